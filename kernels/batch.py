@@ -1,0 +1,146 @@
+"""Integrate a batch of scenes that share one modal model in one compiled loop.
+
+A batch is what one dask task runs: hundreds of scenes (different spin profiles, lengths or
+materials, all entering through per-scene scalars) so that the per-task overhead of the
+scheduler is paid once per batch.  Each scene's probe statistics are accumulated on the fly, so
+a sweep without histories keeps no time series at all.
+"""
+import math
+
+import numpy as np
+
+from .accelerate import jit
+from .clock import wall_clock
+from .integrators import newmark_acceleration, newmark_step, rk4_step
+
+RK4 = 0
+NEWMARK = 1
+
+STATUS_OK = 0
+STATUS_DIVERGED = 1
+
+# A run is called diverged when any modal amplitude (in units of L) exceeds this bound: every
+# mode shape is O(1), so the beam would then be deflected by some ten lengths.
+DIVERGENCE_BOUND = 10.0
+
+# Columns of the per-scene summary array.
+U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
+N_SUMMARY = 5
+
+
+@jit
+def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
+                    n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
+
+    Per-scene inputs (arrays over the batch): the frequency scales ``c_axial = EA/(rho L^2)`` and
+    ``c_bending = EI/(rho L^4)``, the spin profile (``omega_s``, ``t_s``; t_s <= 0 is constant
+    spin), the step ``dt``, the output ``stride`` in steps, the beam ``length`` (to turn
+    dimensionless deflections into metres) and the initial state ``y0`` (rows of q/L, q'/L).
+    Outputs: probe histories every stride steps (``hist_u2``/``hist_u1`` may have zero columns to
+    record none), the probe summary columns (U2_MIN ...), ``status``, ``steps_done`` and
+    ``wall_time`` per scene.  A diverged scene keeps NaN for the rest of its history and its
+    summaries.
+    """
+    n1 = model.m11.shape[0]
+    n2 = model.m22.shape[0]
+    n = n1 + n2
+    nu = model.g.shape[0]
+    record = hist_u2.shape[1] > 0
+    y = np.empty(2 * n)
+    acc = np.empty(n)
+    k1 = np.empty(2 * n)
+    k2 = np.empty(2 * n)
+    k3 = np.empty(2 * n)
+    k4 = np.empty(2 * n)
+    ytmp = np.empty(2 * n)
+    qn = np.empty(n)
+    vn = np.empty(n)
+    an = np.empty(n)
+    jac = np.empty((n, n))
+    res = np.empty(n)
+    e = np.empty(nu)
+    hq = np.empty((nu, n2))
+    f1 = np.empty(n1)
+    f2 = np.empty(n2)
+    r1 = np.empty(n1)
+    r2 = np.empty(n2)
+    pu1, pu2, pq = model.probe_u1, model.probe_u2, model.probe_u1_quadratic
+    for s in range(c_axial.shape[0]):
+        started = wall_clock()
+        h = dt[s]
+        n_steps = stride[s] * (n_out - 1)
+        for i in range(2 * n):
+            y[i] = y0[s, i]
+        if method == NEWMARK:
+            newmark_acceleration(model, y, 0.0, omega_s[s], t_s[s], c_axial[s], c_bending[s],
+                                 e, hq, f1, f2, r1, r2, k1, acc)
+        u2_min = np.inf
+        u2_max = -np.inf
+        t_min = 0.0
+        n_steady = 0
+        mean = 0.0
+        m2 = 0.0
+        diverged = False
+        step = 0
+        while True:
+            # Probe deflections (per unit L) of the current state.
+            u2 = 0.0
+            for j in range(n2):
+                u2 += pu2[j] * y[n1 + j]
+            u1 = 0.0
+            for j in range(n1):
+                u1 += pu1[j] * y[j]
+            for j in range(n2):
+                for m in range(n2):
+                    u1 -= 0.5 * pq[j, m] * y[n1 + j] * y[n1 + m]
+            big = 0.0
+            for i in range(n):
+                big = max(big, abs(y[i]))
+            if not big <= DIVERGENCE_BOUND:
+                diverged = True
+                break
+            t = step * h
+            u2 *= length[s]
+            u1 *= length[s]
+            if u2 < u2_min:
+                u2_min = u2
+                t_min = t
+            u2_max = max(u2_max, u2)
+            if t >= t_s[s]:
+                n_steady += 1
+                delta = u2 - mean
+                mean += delta / n_steady
+                m2 += delta * (u2 - mean)
+            if record and step % stride[s] == 0:
+                hist_u2[s, step // stride[s]] = u2
+                hist_u1[s, step // stride[s]] = u1
+            if step == n_steps:
+                break
+            if method == RK4:
+                rk4_step(model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s],
+                         k1, k2, k3, k4, ytmp, e, hq, f1, f2, r1, r2)
+            elif not newmark_step(model, y, acc, t, h, omega_s[s], t_s[s], c_axial[s],
+                                  c_bending[s], qn, vn, an, jac, res, e, hq, f1, f2, r1, r2):
+                step += 1
+                diverged = True
+                break
+            step += 1
+        steps_done[s] = step
+        if diverged:
+            status[s] = STATUS_DIVERGED
+            for j in range(N_SUMMARY):
+                summary[s, j] = np.nan
+            if record:
+                # Samples at or after the first bad step are NaN.
+                for j in range((step + stride[s] - 1) // stride[s], n_out):
+                    hist_u2[s, j] = np.nan
+                    hist_u1[s, j] = np.nan
+        else:
+            status[s] = STATUS_OK
+            summary[s, U2_MIN] = u2_min
+            summary[s, U2_MAX] = u2_max
+            summary[s, T_U2_MIN] = t_min
+            summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
+            summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
+        wall_time[s] = wall_clock() - started

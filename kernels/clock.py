@@ -1,0 +1,21 @@
+"""A wall clock readable from inside a compiled loop (per-scene timings of a batch).
+
+Numba has no clock in nopython mode; a tiny object-mode block takes the GIL for the ~100 ns of
+``time.perf_counter`` and hands it back, so batches on other threads keep running.
+"""
+import time
+import warnings
+
+import numba
+
+from .accelerate import jit
+
+# Numba warns that an object-mode block cannot run in parallel; this block is only the clock read.
+warnings.filterwarnings("ignore", message=".*Code running in object mode won.t allow parallel")
+
+
+@jit
+def wall_clock():
+    with numba.objmode(now="float64"):
+        now = time.perf_counter()
+    return now

@@ -1,0 +1,106 @@
+"""One fixed step of the two integrators, on the first-order state y = (q, q').
+
+- Classical RK4: four state derivatives per step; stable for dt * omega_max < 2.785.
+- Newmark average acceleration (gamma = 1/2, beta = 1/4): unconditionally stable for linear
+  systems, second order; the nonlinear elastic forces are handled by Newton iterations on the
+  end-of-step coordinates with the analytic tangent stiffness.
+"""
+from .accelerate import jit
+from .elastic import tangent_stiffness
+from .linalg import solve_in_place
+from .motion import generalized_forces, state_derivative
+from .spin import spin_rate
+
+NEWTON_MAX_ITERATIONS = 30
+# The Newton correction is accepted at a relative size near round-off of the coordinates; the
+# absolute floor keeps a scene at rest (q = 0) from iterating on noise.
+NEWTON_RTOL = 1e-11
+NEWTON_ATOL = 1e-16
+
+
+@jit(inline="always")
+def rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, k1, k2, k3, k4, ytmp, e, hq, f1, f2, r1, r2):
+    n = y.shape[0]
+    w, wd = spin_rate(t, omega_s, t_s)
+    state_derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
+    for i in range(n):
+        ytmp[i] = y[i] + 0.5 * dt * k1[i]
+    w, wd = spin_rate(t + 0.5 * dt, omega_s, t_s)
+    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k2)
+    for i in range(n):
+        ytmp[i] = y[i] + 0.5 * dt * k2[i]
+    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k3)
+    for i in range(n):
+        ytmp[i] = y[i] + dt * k3[i]
+    w, wd = spin_rate(t + dt, omega_s, t_s)
+    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k4)
+    for i in range(n):
+        y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@jit(inline="always")
+def newmark_acceleration(model, y, t, omega_s, t_s, c_a, c_b, e, hq, f1, f2, r1, r2, dy, acc):
+    """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
+    w, wd = spin_rate(t, omega_s, t_s)
+    state_derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, dy)
+    n = acc.shape[0]
+    for i in range(n):
+        acc[i] = dy[n + i]
+
+
+@jit(inline="always")
+def newmark_step(model, y, acc, t, dt, omega_s, t_s, c_a, c_b, qn, vn, an, jac, res, e, hq,
+                 f1, f2, r1, r2):
+    """Advance (y, acc) by dt; returns False if Newton fails to converge or the tangent is singular."""
+    m11, m22, m12 = model.m11, model.m22, model.m12
+    n1 = m11.shape[0]
+    n = acc.shape[0]
+    w, wd = spin_rate(t + dt, omega_s, t_s)
+    c_mass = 4.0 / (dt * dt)
+    c_gyro = wd + 4.0 * w / dt
+    for i in range(n):
+        qn[i] = y[i]
+        vn[i] = y[n + i]
+        an[i] = acc[i]
+        y[i] = qn[i] + dt * vn[i] + 0.5 * dt * dt * an[i]
+    q1 = y[:n1]
+    q2 = y[n1:n]
+    v1 = y[n:n + n1]
+    v2 = y[n + n1:]
+    for _ in range(NEWTON_MAX_ITERATIONS):
+        for i in range(n):
+            y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
+            acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
+        generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
+        tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
+        for i in range(n1):
+            s = -r1[i]
+            for j in range(n1):
+                s += m11[i, j] * acc[j]
+                jac[i, j] += (c_mass - w * w) * m11[i, j]
+            for j in range(n - n1):
+                jac[i, n1 + j] -= c_gyro * m12[i, j]
+            res[i] = -s
+        for i in range(n - n1):
+            s = -r2[i]
+            for j in range(n - n1):
+                s += m22[i, j] * acc[n1 + j]
+                jac[n1 + i, n1 + j] += (c_mass - w * w) * m22[i, j]
+            for j in range(n1):
+                jac[n1 + i, j] += c_gyro * m12[j, i]
+            res[n1 + i] = -s
+        if not solve_in_place(jac, res):
+            return False
+        step = 0.0
+        size = 0.0
+        for i in range(n):
+            y[i] += res[i]
+            step = max(step, abs(res[i]))
+            size = max(size, abs(y[i]))
+        if not step <= NEWTON_RTOL * size + NEWTON_ATOL:
+            continue
+        for i in range(n):
+            y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
+            acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
+        return True
+    return False

@@ -1,0 +1,12 @@
+"""sweepbeam: flexible beams on a spinning base, by the mode approximation method and the three
+formulations it is compared with, swept over whole grids of scenes."""
+from .formulations import FORMULATIONS, build_model
+from .integrals import modal_integrals
+from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
+from .simulate import INTEGRATORS, simulate
+from .version import __version__
+
+__all__ = [
+    "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
+    "__version__", "build_model", "modal_integrals", "paper_example", "simulate",
+]

@@ -1,0 +1,82 @@
+"""The four formulations as kernel models (MODEL.md, table of elastic forces).
+
+Each builder turns the dimensionless :class:`~sweepbeam.integrals.ModalIntegrals` into the
+:class:`~sweepbeam.kernels.model.ModalModel` array bundle that the integrators run; the choice of
+formulation lives entirely here, the kernels have one code path for all of them.
+"""
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve, solve_triangular
+
+from .integrals import modal_integrals
+from .kernels.a122 import a122
+from .kernels.model import ModalModel
+
+FORMULATIONS = ("linear", "hdv", "naive", "proposed")
+
+# Singular values below this fraction of the largest are dependent directions of the naive
+# strain space (e.g. products of sines that are themselves axial-mode slopes).
+_RANK_TOLERANCE = 1e-11
+
+
+def _no_strain_basis(mu1, mu2):
+    return np.zeros((0, mu1)), np.zeros((0, mu2, mu2))
+
+
+def _projected_strain_basis(ints):
+    """Strain coordinates of the proposed method, e = Lc^-1 (A11 q1 + 1/2 A122(q2, q2)).
+
+    KS = Lc Lc^T is factored once; applying Lc^-1 to A11 and A122 makes the strain basis
+    orthonormal in the EA inner product, so that the strain energy is EA L |e|^2 / 2 and no
+    strain system is solved during a run.
+    """
+    chol = np.linalg.cholesky(ints.KS)
+    g = solve_triangular(chol, ints.A11, lower=True)
+    h = solve_triangular(chol, ints.A122.reshape(ints.nu1, -1), lower=True)
+    return g, h.reshape(ints.nu1, ints.mu2, ints.mu2)
+
+
+def _exact_strain_basis(ints):
+    """An orthonormal basis of every strain u1,x + 1/2 (u2,x)^2 the modes can make.
+
+    The naive method integrates the von Karman energy without projection; on the Gauss rule that
+    is the proposed form with a strain basis spanning the axial slopes and all products of
+    bending slopes, so both methods share one kernel.
+    """
+    root_w = np.sqrt(ints.weights)
+    iu, ju = np.triu_indices(ints.mu2)
+    columns = np.hstack([ints.dphi1, ints.dphi2[:, iu] * ints.dphi2[:, ju]]) * root_w[:, None]
+    u, sing, _ = np.linalg.svd(columns, full_matrices=False)
+    u = u[:, sing > _RANK_TOLERANCE * sing[0]]
+    g = u.T @ (ints.dphi1 * root_w[:, None])
+    return g, a122(np.ascontiguousarray(u), ints.dphi2, root_w)
+
+
+@lru_cache(maxsize=128)
+def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True):
+    """The kernel model of one formulation (cached: scenes of a sweep share it)."""
+    ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain)
+    zero1, zero2 = np.zeros((mu1, mu1)), np.zeros((mu2, mu2))
+    k1, k2, kg, quadratic = ints.K11, ints.K22, zero2, zero2
+    if formulation in ("linear", "hdv"):
+        g, h = _no_strain_basis(mu1, mu2)
+        if formulation == "hdv":
+            # q1 are stretch coordinates: u1 = s - 1/2 int_0^x (u2,x)^2 at the probe.
+            kg, quadratic = ints.KG, ints.probe_slope_squares
+    elif formulation == "proposed":
+        g, h = _projected_strain_basis(ints)
+        k1 = zero1
+        k2 = ints.A22.T @ cho_solve(cho_factor(ints.KB), ints.A22)
+    elif formulation == "naive":
+        g, h = _exact_strain_basis(ints)
+        k1 = zero1
+    else:
+        raise ValueError(f"formulation must be one of {FORMULATIONS}; got {formulation!r}")
+    arrays = dict(
+        m11=ints.m11, m22=ints.m22, m12=ints.m12,
+        minv11=np.linalg.inv(ints.m11), minv22=np.linalg.inv(ints.m22),
+        s1=ints.S1, s2=ints.S2, k1=k1, k2=k2, kg=kg, g=g, h=h,
+        probe_u1=ints.probe_u1, probe_u2=ints.probe_u2, probe_u1_quadratic=quadratic,
+    )
+    return ModalModel(**{k: np.ascontiguousarray(v, dtype=np.float64) for k, v in arrays.items()})

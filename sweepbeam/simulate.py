@@ -1,0 +1,111 @@
+"""One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
+import datetime as _dt
+import time
+
+import numpy as np
+import xarray as xr
+
+from .formulations import FORMULATIONS, build_model
+from .kernels.batch import NEWMARK, RK4, STATUS_DIVERGED, integrate_batch, N_SUMMARY
+from .kernels.spin import spin_history
+from .scenes import Scene, as_modes
+from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, highest_frequencies, steps_and_stride
+from .validation import integer_in_range, one_of, positive_finite
+from .version import __version__
+
+INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
+STATUS_NAMES = ("ok", "diverged", "inaccurate", "unstable_step")
+
+
+def _initial_state(initial_state, n_state):
+    if initial_state is None:
+        return np.zeros((1, n_state))
+    y0 = np.asarray(initial_state, dtype=float).reshape(-1)
+    if y0.shape != (n_state,) or not np.all(np.isfinite(y0)):
+        raise ValueError(f"initial_state must be {n_state} finite numbers (q1, q2, q1', q2' in m "
+                         f"and m/s); got shape {np.shape(initial_state)}")
+    return y0[None, :]
+
+
+def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
+             output_every=None, constant_strain=True, initial_state=None):
+    """Integrate ``scene`` with one formulation and return its probe history.
+
+    Parameters
+    ----------
+    scene : Scene
+    formulation : "linear" | "hdv" | "naive" | "proposed"
+    modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
+    integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
+    dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
+        the stiffest bending mode for Newmark), rounded down to divide the output interval
+    output_every : output stride in steps; default one sample per 10 ms
+    constant_strain : keep the constant axial strain function of the pinned beam (ablation switch)
+    initial_state : optional (q1, q2, q1', q2') in m and m/s; default the beam at rest, undeformed
+
+    Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
+    (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
+    """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
+    one_of("formulation", formulation, FORMULATIONS)
+    one_of("integrator", integrator, tuple(INTEGRATORS))
+    modes = as_modes(modes, scene.support, constant_strain)
+    beam, spin = scene.beam, scene.spin
+    model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain))
+    w_axial, w_bend = highest_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
+                                          scene.support, modes.as_tuple(), constant_strain)
+    if dt is None:
+        interval = DEFAULT_OUTPUT_INTERVAL if output_every is None else None
+        dt_max = default_step(integrator, w_axial, w_bend)
+        if interval is None:
+            stride = integer_in_range("output_every", output_every, 1, 10**9)
+            dt = dt_max
+        else:
+            dt, stride = steps_and_stride(dt_max, interval)
+    else:
+        dt = positive_finite("dt", dt, "s")
+        stride = (max(1, round(DEFAULT_OUTPUT_INTERVAL / dt)) if output_every is None
+                  else integer_in_range("output_every", output_every, 1, 10**9))
+    n_out = int(round(scene.t_end / (dt * stride))) + 1
+    if n_out < 2:
+        raise ValueError(f"t_end = {scene.t_end} s is shorter than one output interval "
+                         f"(dt * output_every = {dt * stride} s)")
+    n_state = 2 * (modes.mu1 + modes.mu2)
+    y0 = _initial_state(initial_state, n_state) / beam.L
+    hist_u2 = np.empty((1, n_out))
+    hist_u1 = np.empty((1, n_out))
+    summary = np.empty((1, N_SUMMARY))
+    status = np.empty(1, np.int8)
+    steps_done = np.empty(1, np.int64)
+    wall = np.empty(1)
+    started = time.perf_counter()
+    integrate_batch(model, INTEGRATORS[integrator], np.array([beam.c_axial]),
+                    np.array([beam.c_bending]), np.array([spin.omega_s]), np.array([spin.T_s]),
+                    np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
+                    hist_u2, hist_u1, summary, status, steps_done, wall)
+    elapsed = time.perf_counter() - started
+    times = np.arange(n_out) * (dt * stride)
+    ds = xr.Dataset(
+        {
+            "u2_probe": ("time", hist_u2[0], {"units": "m", "long_name": "lateral deflection of the probe"}),
+            "u1_probe": ("time", hist_u1[0], {"units": "m", "long_name": "axial deflection of the probe"}),
+            "omega": ("time", spin_history(times, spin.omega_s, spin.T_s),
+                      {"units": "rad/s", "long_name": "angular speed of the base"}),
+        },
+        coords={"time": ("time", times, {"units": "s", "long_name": "time"})},
+    )
+    ds.attrs.update(
+        formulation=formulation, support=scene.support, integrator=integrator,
+        modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
+        nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
+        dt=dt, output_every=stride, t_end=float(times[-1]),
+        status=STATUS_NAMES[STATUS_DIVERGED] if status[0] == STATUS_DIVERGED else "ok",
+        steps_done=int(steps_done[0]), time_diverged=float(steps_done[0] * dt) if status[0] else np.nan,
+        rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
+        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
+        wall_time=elapsed, kernel_time=float(wall[0]), software="sweepbeam " + __version__,
+        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+    )
+    return ds

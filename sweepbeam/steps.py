@@ -1,0 +1,45 @@
+"""Step sizes from the modal model's frequencies (MODEL.md, "Facts that shape the numerics")."""
+import math
+
+import numpy as np
+from scipy.linalg import eigh
+
+from .integrals import modal_integrals
+
+# Classical RK4 on an undamped oscillator is stable for dt * omega < 2 sqrt(2) = 2.83 (2.785 on
+# the negative real axis); default steps stay at half of the smaller bound.
+RK4_STABILITY_LIMIT = 2.785
+RK4_SAFETY = 0.5
+# Newmark's average acceleration rule lengthens a period by (omega dt)^2 / 12; at omega dt = 0.1
+# that is 0.08 % for the stiffest bending mode, and far less for the modes that carry the motion.
+NEWMARK_OMEGA_DT = 0.1
+# Output samples every 10 ms unless asked otherwise: a tenth of the fastest period that the
+# paper's examples show.
+DEFAULT_OUTPUT_INTERVAL = 0.01
+
+
+def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain):
+    """Upper estimates (rad/s) of the highest axial and bending frequency of the linearised model.
+
+    Axial: the tangent c_a (k1 + g^T g) at rest against m11.  Bending: c_b k2 plus the free-end
+    centrifugal stiffening omega_max^2 KG (an upper estimate for every formulation) against m22.
+    """
+    ints = modal_integrals(support, *modes, constant_strain)
+    k_axial = c_axial * (model.k1 + model.g.T @ model.g)
+    w_axial = math.sqrt(max(eigh(k_axial, model.m11, eigvals_only=True)[-1], 0.0))
+    k_bend = c_bending * model.k2 + omega_max**2 * ints.KG
+    w_bend = math.sqrt(max(eigh(k_bend, model.m22, eigvals_only=True)[-1], 0.0))
+    return w_axial, w_bend
+
+
+def default_step(integrator, w_axial, w_bend):
+    """The largest step each integrator should take without being told (s)."""
+    if integrator == "rk4":
+        return RK4_SAFETY * RK4_STABILITY_LIMIT / max(w_axial, w_bend)
+    return NEWMARK_OMEGA_DT / w_bend
+
+
+def steps_and_stride(dt_max, output_interval):
+    """A step no larger than dt_max that divides the output interval: (dt, stride)."""
+    stride = max(1, int(np.ceil(output_interval / dt_max - 1e-9)))
+    return output_interval / stride, stride
