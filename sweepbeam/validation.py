@@ -5,7 +5,7 @@ import numbers
 
 def positive_finite(name, value, unit=""):
     """``value`` as a float, or a ValueError naming ``name`` and the range (0, inf)."""
-    suffix = f" {unit}" if unit else ""
+    suffix = f" ({unit})" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ValueError(f"{name} must be a finite number > 0{suffix}; got {value!r}")
     value = float(value)

@@ -1,0 +1,82 @@
+"""``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
+import argparse
+
+from .formulations import FORMULATIONS
+from .netcdf import write_netcdf
+from .plots import plot_histories
+from .scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
+from .simulate import INTEGRATORS, simulate
+
+
+def add_parser(sub):
+    p = sub.add_parser(
+        "simulate", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        help="integrate one scene; write its probe history (netCDF) and a plot (PNG)",
+        description="Integrate one scene. Units: lengths m, rho kg/m, E Pa, A m^2, I m^4, "
+                    "omega rad/s, times s. The probe is the free end of a cantilever and the "
+                    "midpoint of a pinned beam; u2 is its lateral deflection in m.")
+    p.add_argument("--example", type=int, choices=(1, 2),
+                   help="the paper's example (1: cantilever L=10 m; 2: pinned L=20 m); "
+                        "other scene options then override its values")
+    p.add_argument("--support", choices=("cantilever", "pinned"), default=None,
+                   help="cantilever (clamped-free) or pinned (both ends pinned and held axially)")
+    p.add_argument("--length", "-L", type=float, default=None, help="beam length L (m)")
+    for name, unit in (("rho", "kg/m"), ("E", "Pa"), ("A", "m^2"), ("I", "m^4")):
+        p.add_argument(f"--{name}", type=float, default=PAPER_MATERIAL[name],
+                       help=f"{name} ({unit})")
+    p.add_argument("--omega-s", type=float, default=None,
+                   help="final spin speed Omega_s (rad/s); default 6 (the paper's)")
+    p.add_argument("--t-s", type=float, default=None,
+                   help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
+    p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
+    p.add_argument("--formulation", choices=FORMULATIONS, action="append", dest="formulations",
+                   help="elastic model, default proposed; repeat the option to run several "
+                        "(all on one plot)")
+    p.add_argument("--modes", type=int, nargs=4, metavar=("MU1", "MU2", "NU1", "NU2"),
+                   help="axial modes, bending modes, axial strain and curvature functions; "
+                        "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
+    p.add_argument("--no-constant-strain", action="store_true",
+                   help="drop the constant axial strain function (pinned beam ablation)")
+    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default="rk4")
+    p.add_argument("--dt", type=float, default=None,
+                   help="time step (s); default from the model's highest frequency")
+    p.add_argument("--output-every", type=int, default=None,
+                   help="output stride in steps; default one sample per 10 ms")
+    p.add_argument("--out", default="sweepbeam-simulate.nc", help="netCDF file (one per "
+                   "formulation: the formulation's name is inserted before .nc when several run)")
+    p.add_argument("--plot", default=None, help="PNG of the probe history; default OUT with .png")
+    p.set_defaults(func=run)
+
+
+def scene_from_args(args):
+    if args.example:
+        base = paper_example(args.example, t_end=args.t_end)
+        support = args.support or base.support
+        length = args.length if args.length is not None else base.beam.L
+    else:
+        if args.support is None or args.length is None:
+            raise ValueError("--support and --length are required without --example")
+        support, length = args.support, args.length
+    omega_s = 6.0 if args.omega_s is None else args.omega_s
+    t_s = 15.0 if args.t_s is None else args.t_s
+    spin = ConstantSpin(omega_s) if t_s == 0 else SpinUp(omega_s, t_s)
+    beam = Beam(rho=args.rho, E=args.E, A=args.A, I=args.I, L=length)
+    return Scene(beam, support, spin, args.t_end)
+
+
+def run(args):
+    scene = scene_from_args(args)
+    formulations = list(dict.fromkeys(args.formulations or ["proposed"]))
+    results = []
+    for formulation in formulations:
+        ds = simulate(scene, formulation=formulation, modes=args.modes,
+                      integrator=args.integrator, dt=args.dt, output_every=args.output_every,
+                      constant_strain=not args.no_constant_strain)
+        out = args.out if len(formulations) == 1 else args.out.replace(".nc", "") + f"-{formulation}.nc"
+        write_netcdf(ds, out)
+        results.append(ds)
+        print(f"{formulation:9s} {ds.attrs['status']:9s} min u2 = {float(ds.u2_probe.min()):+.5f} m"
+              f"  dt = {ds.attrs['dt']:.3g} s  kernel {ds.attrs['kernel_time'] * 1e3:.1f} ms  -> {out}")
+    plot = args.plot or args.out.replace(".nc", "") + ".png"
+    plot_histories(results, plot)
+    print(f"plot -> {plot}")

@@ -1,0 +1,36 @@
+"""PNG figures: probe histories (more figures live with the analyses that make them)."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_histories(datasets, path, title=None, labels=None):
+    """Plot u2_probe against time for one or more ``simulate`` datasets into ``path``.
+
+    A diverged run is drawn up to where it left the plot's range and labelled as diverged.
+    """
+    datasets = list(datasets)
+    labels = labels or [ds.attrs["formulation"] for ds in datasets]
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    finite = [ds.u2_probe.where(ds.attrs["status"] == "ok") for ds in datasets]
+    span = max((float(abs(f).max()) for f in finite if f.notnull().any()), default=1.0)
+    for ds, label in zip(datasets, labels):
+        u2 = ds.u2_probe
+        if ds.attrs["status"] != "ok":
+            label = f"{label} (diverged)"
+            u2 = u2.where(abs(u2) <= 1.5 * span)
+        ax.plot(ds.time, u2, label=label, lw=1.4)
+    ax.set_ylim(-1.15 * span, 1.15 * span)
+    ax.set_xlabel("time t (s)")
+    first = datasets[0].attrs
+    probe = "free end" if first["support"] == "cantilever" else "midpoint"
+    ax.set_ylabel(f"lateral deflection u2 at the {probe} (m)")
+    ax.axhline(0.0, color="0.7", lw=0.6)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title(title or f"{first['support']}, L = {first['L']:g} m, "
+                 f"Omega_s = {first['omega_s']:g} rad/s, T_s = {first['T_s']:g} s")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
