@@ -11,10 +11,8 @@ import numpy as np
 
 from .accelerate import jit
 from .clock import wall_clock
-from .integrators import newmark_acceleration, newmark_step, rk4_step
-
-RK4 = 0
-NEWMARK = 1
+from .integrators import NEWMARK, RK4, advance, start  # noqa: F401 (method codes re-exported)
+from .workspace import make_workspace
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
@@ -45,26 +43,9 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     n1 = model.m11.shape[0]
     n2 = model.m22.shape[0]
     n = n1 + n2
-    nu = model.g.shape[0]
     record = hist_u2.shape[1] > 0
     y = np.empty(2 * n)
-    acc = np.empty(n)
-    k1 = np.empty(2 * n)
-    k2 = np.empty(2 * n)
-    k3 = np.empty(2 * n)
-    k4 = np.empty(2 * n)
-    ytmp = np.empty(2 * n)
-    qn = np.empty(n)
-    vn = np.empty(n)
-    an = np.empty(n)
-    jac = np.empty((n, n))
-    res = np.empty(n)
-    e = np.empty(nu)
-    hq = np.empty((nu, n2))
-    f1 = np.empty(n1)
-    f2 = np.empty(n2)
-    r1 = np.empty(n1)
-    r2 = np.empty(n2)
+    ws = make_workspace(model)
     pu1, pu2, pq = model.probe_u1, model.probe_u2, model.probe_u1_quadratic
     for s in range(c_axial.shape[0]):
         started = wall_clock()
@@ -72,9 +53,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
         n_steps = stride[s] * (n_out - 1)
         for i in range(2 * n):
             y[i] = y0[s, i]
-        if method == NEWMARK:
-            newmark_acceleration(model, y, 0.0, omega_s[s], t_s[s], c_axial[s], c_bending[s],
-                                 e, hq, f1, f2, r1, r2, k1, acc)
+        start(method, model, y, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
         u2_min = np.inf
         u2_max = -np.inf
         t_min = 0.0
@@ -117,11 +96,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
                 hist_u1[s, step // stride[s]] = u1
             if step == n_steps:
                 break
-            if method == RK4:
-                rk4_step(model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s],
-                         k1, k2, k3, k4, ytmp, e, hq, f1, f2, r1, r2)
-            elif not newmark_step(model, y, acc, t, h, omega_s[s], t_s[s], c_axial[s],
-                                  c_bending[s], qn, vn, an, jac, res, e, hq, f1, f2, r1, r2):
+            if not advance(method, model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws):
                 step += 1
                 diverged = True
                 break

@@ -18,8 +18,14 @@ NEWTON_RTOL = 1e-11
 NEWTON_ATOL = 1e-16
 
 
+RK4 = 0
+NEWMARK = 1
+
+
 @jit(inline="always")
-def rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, k1, k2, k3, k4, ytmp, e, hq, f1, f2, r1, r2):
+def rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    k1, k2, k3, k4, ytmp = ws.k1, ws.k2, ws.k3, ws.k4, ws.ytmp
+    e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
     n = y.shape[0]
     w, wd = spin_rate(t, omega_s, t_s)
     state_derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
@@ -39,19 +45,20 @@ def rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, k1, k2, k3, k4, ytmp, e, h
 
 
 @jit(inline="always")
-def newmark_acceleration(model, y, t, omega_s, t_s, c_a, c_b, e, hq, f1, f2, r1, r2, dy, acc):
+def newmark_acceleration(model, y, t, omega_s, t_s, c_a, c_b, ws):
     """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
     w, wd = spin_rate(t, omega_s, t_s)
-    state_derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, dy)
-    n = acc.shape[0]
+    state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2, ws.k1)
+    n = ws.acc.shape[0]
     for i in range(n):
-        acc[i] = dy[n + i]
+        ws.acc[i] = ws.k1[n + i]
 
 
 @jit(inline="always")
-def newmark_step(model, y, acc, t, dt, omega_s, t_s, c_a, c_b, qn, vn, an, jac, res, e, hq,
-                 f1, f2, r1, r2):
-    """Advance (y, acc) by dt; returns False if Newton fails to converge or the tangent is singular."""
+def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    """Advance (y, ws.acc) by dt; False if Newton fails to converge or the tangent is singular."""
+    acc, qn, vn, an, jac, res = ws.acc, ws.qn, ws.vn, ws.an, ws.jac, ws.res
+    e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
     m11, m22, m12 = model.m11, model.m22, model.m12
     n1 = m11.shape[0]
     n = acc.shape[0]
@@ -104,3 +111,19 @@ def newmark_step(model, y, acc, t, dt, omega_s, t_s, c_a, c_b, qn, vn, an, jac, 
             acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
         return True
     return False
+
+
+@jit(inline="always")
+def start(method, model, y, omega_s, t_s, c_a, c_b, ws):
+    """Prepare the integrator's own state at t = 0 (Newmark needs the initial acceleration)."""
+    if method == NEWMARK:
+        newmark_acceleration(model, y, 0.0, omega_s, t_s, c_a, c_b, ws)
+
+
+@jit(inline="always")
+def advance(method, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    """One step of either integrator; False when the step could not be taken."""
+    if method == RK4:
+        rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+        return True
+    return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)

@@ -6,7 +6,7 @@ import numpy as np
 import xarray as xr
 
 from .formulations import FORMULATIONS, build_model
-from .kernels.batch import NEWMARK, RK4, STATUS_DIVERGED, integrate_batch, N_SUMMARY
+from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
 from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, highest_frequencies, steps_and_stride

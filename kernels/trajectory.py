@@ -1,0 +1,23 @@
+"""Full state histories of one scene (energy checks, linearisation, baselines)."""
+import numpy as np
+
+from .accelerate import jit
+from .integrators import advance, start
+from .workspace import make_workspace
+
+
+@jit
+def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
+    """States y = (q/L, q'/L) every ``stride`` steps from t = 0; rows after a failed step are NaN."""
+    n_out = n_steps // stride + 1
+    states = np.full((n_out, y0.shape[0]), np.nan)
+    y = y0.copy()
+    ws = make_workspace(model)
+    start(method, model, y, omega_s, t_s, c_axial, c_bending, ws)
+    states[0] = y
+    for step in range(n_steps):
+        if not advance(method, model, y, step * dt, dt, omega_s, t_s, c_axial, c_bending, ws):
+            break
+        if (step + 1) % stride == 0:
+            states[(step + 1) // stride] = y
+    return states

@@ -1,0 +1,25 @@
+"""Scratch arrays of one integration, allocated once per batch so the step loop allocates nothing."""
+from collections import namedtuple
+
+import numpy as np
+
+from .accelerate import jit
+
+Workspace = namedtuple(
+    "Workspace",
+    ["acc", "k1", "k2", "k3", "k4", "ytmp", "qn", "vn", "an", "jac", "res",
+     "e", "hq", "f1", "f2", "r1", "r2"],
+)
+
+
+@jit
+def make_workspace(model):
+    n1 = model.m11.shape[0]
+    n2 = model.m22.shape[0]
+    n = n1 + n2
+    nu = model.g.shape[0]
+    return Workspace(
+        np.empty(n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n),
+        np.empty(2 * n), np.empty(n), np.empty(n), np.empty(n), np.empty((n, n)), np.empty(n),
+        np.empty(nu), np.empty((nu, n2)), np.empty(n1), np.empty(n2), np.empty(n1), np.empty(n2),
+    )
