@@ -1,0 +1,17 @@
+import functools
+
+import pytest
+
+import sweepbeam as sb
+
+
+@functools.lru_cache(maxsize=None)
+def run(example, formulation, modes=None, integrator="rk4", constant_strain=True, dt=None):
+    """Paper example runs shared by several test files (each costs up to a second)."""
+    return sb.simulate(sb.paper_example(example), formulation=formulation, modes=modes,
+                       integrator=integrator, constant_strain=constant_strain, dt=dt)
+
+
+@pytest.fixture(scope="session")
+def paper_run():
+    return run

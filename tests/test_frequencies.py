@@ -1,0 +1,75 @@
+"""Natural frequencies at rest (MODEL.md, facts that shape the numerics): the model's
+linearisation, and a free vibration integrated by both integrators."""
+import numpy as np
+import pytest
+from scipy.linalg import block_diag, eigh
+
+import sweepbeam as sb
+from sweepbeam.formulations import build_model
+from sweepbeam.kernels.elastic import strain_and_forces, tangent_stiffness
+from sweepbeam.modes import clamped_free_roots
+
+BEAM = dict(rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)
+
+
+def frequencies_at_rest(support, formulation, modes, beam):
+    model = build_model(support, formulation, *modes)
+    n1, n2 = modes[0], modes[1]
+    nu = model.g.shape[0]
+    e, hq = np.empty(nu), np.empty((nu, n2))
+    strain_and_forces(model, np.zeros(n1), np.zeros(n2), 0.0, beam.c_axial, beam.c_bending,
+                      e, hq, np.empty(n1), np.empty(n2))
+    kt = np.empty((n1 + n2, n1 + n2))
+    tangent_stiffness(model, 0.0, beam.c_axial, beam.c_bending, e, hq, kt)
+    # At rest there is no axial-bending coupling: each block has its own spectrum.
+    np.testing.assert_allclose(kt[:n1, n1:], 0.0, atol=1e-12 * np.abs(kt).max())
+    w_axial = np.sqrt(eigh(kt[:n1, :n1], model.m11, eigvals_only=True))
+    w_bend = np.sqrt(eigh(kt[n1:, n1:], model.m22, eigvals_only=True))
+    return w_axial, w_bend
+
+
+@pytest.mark.parametrize("formulation", sb.FORMULATIONS)
+@pytest.mark.parametrize("support", ["cantilever", "pinned"])
+@pytest.mark.parametrize("length", [5.0, 10.0, 20.0])
+def test_frequencies_at_rest_match_the_continuous_beam(support, formulation, length):
+    beam = sb.Beam(L=length, **BEAM)
+    modes = (6, 8, 7, 8)
+    w_axial, w_bend = frequencies_at_rest(support, formulation, modes, beam)
+    i1, i2 = np.arange(1, 7), np.arange(1, 9)
+    if support == "cantilever":
+        exact_axial = (2 * i1 - 1) * np.pi / (2 * length) * np.sqrt(beam.EA / beam.rho)
+        exact_bend = clamped_free_roots(8) ** 2 * np.sqrt(beam.c_bending)
+    else:
+        exact_axial = i1 * np.pi / length * np.sqrt(beam.EA / beam.rho)
+        exact_bend = (i2 * np.pi) ** 2 * np.sqrt(beam.c_bending)
+    # The modes are the exact eigenfunctions, so only quadrature round-off separates the model's
+    # frequencies from the continuous beam's: 1e-10 relative is far above it.
+    np.testing.assert_allclose(w_axial, exact_axial, rtol=1e-10)
+    np.testing.assert_allclose(w_bend, exact_bend, rtol=1e-10)
+
+
+def test_paper_values_of_the_cantilever_at_rest():
+    beam = sb.Beam(L=10.0, **BEAM)
+    w_axial, w_bend = frequencies_at_rest("cantilever", "proposed", (3, 3, 3, 3), beam)
+    np.testing.assert_allclose(w_bend, [3.80, 23.8, 66.6], rtol=3e-3)   # MODEL.md, 3 digits
+    np.testing.assert_allclose(w_axial, [759, 2277, 3796], rtol=1e-3)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "newmark"])
+def test_free_vibration_period_of_the_first_bending_mode(integrator):
+    """A beam at rest released from its first bending mode swings at omega_1 (integrated)."""
+    beam = sb.Beam(L=10.0, **BEAM)
+    omega1 = clamped_free_roots(1)[0] ** 2 * np.sqrt(beam.c_bending)
+    y0 = np.zeros(10)
+    y0[2] = 1e-3  # q2_1 = 1 mm: small enough that the membrane stiffening is ~1e-9 relative
+    scene = sb.Scene(beam, "cantilever", sb.ConstantSpin(0.0), t_end=5 * 2 * np.pi / omega1)
+    ds = sb.simulate(scene, integrator=integrator, dt=2e-4, output_every=1, initial_state=y0)
+    u = ds.u2_probe.values
+    t = ds.time.values
+    crossings = np.nonzero((u[:-1] > 0) & (u[1:] <= 0))[0]
+    # Linear interpolation of the downward zero crossings; their spacing is the period.
+    tc = t[crossings] + u[crossings] / (u[crossings] - u[crossings + 1]) * (t[1] - t[0])
+    period = np.mean(np.diff(tc))
+    # Interpolation error ~ (omega dt)^2 / 8 per crossing, and Newmark lengthens the period by
+    # (omega dt)^2 / 12: both ~1e-7 here; 1e-5 leaves room.
+    assert period == pytest.approx(2 * np.pi / omega1, rel=1e-5)
