@@ -281,3 +281,28 @@ def critical_speed(beam, support, formulation, omega_max, modes=None, constant_s
         else:
             high, kind = mid, mid_kind
     return 0.5 * (low + high), kind
+
+
+def settled_branch(beam, support, formulation, omegas, modes=None, constant_strain=True):
+    """:func:`settled_state` at each of ``omegas`` (increasing), by continuation: a buckled state
+    found at one speed is Newton's start at the next, so the post-buckled branch is followed
+    without searching for it again; a fresh search runs only where that continuation fails."""
+    form = _Formulation(beam, support, formulation, modes, constant_strain)
+    states, previous = [], None
+    for omega in np.asarray(omegas, dtype=float):
+        state = None
+        if previous is not None and previous.branch == BUCKLED:
+            try:
+                q = _newton(form, previous.q, omega)
+                if np.max(np.abs(q[form.n1:])) > BUCKLED_MIN_SIZE:
+                    state = _analyse(form, q, omega, BUCKLED)
+                    state = state if state.stable else None
+            except (ValueError, np.linalg.LinAlgError):
+                state = None
+        if state is None:
+            straight = _straight(form, omega)
+            stable = [s for s in [straight] + _buckled(form, straight, omega) if s.stable]
+            state = min(stable, key=lambda s: s.potential) if stable else straight
+        states.append(state)
+        previous = state
+    return states

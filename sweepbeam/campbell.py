@@ -1,0 +1,186 @@
+"""Campbell diagrams and critical speeds: the xarray face of :mod:`sweepbeam.stability`.
+
+``campbell`` follows the state a beam settles in (straight, then post-buckled where it buckles)
+over a range of constant spin speeds and returns its rotating-frame frequencies; ``critical_speeds``
+puts each formulation's loss of stability of the straight state side by side over beam lengths.
+"""
+import numpy as np
+import xarray as xr
+
+from .formulations import FORMULATIONS
+from .modes import SUPPORTS, clamped_free_roots
+from .scenes import PAPER_MATERIAL, Beam, as_modes
+from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
+from .version import __version__
+
+# The paper's beams: the default length of each support (MODEL.md, Table 1).
+PAPER_LENGTH = {"cantilever": 10.0, "pinned": 20.0}
+# A mode counts as bending when most of its modal mass is in the bending coordinates.
+BENDING_SHARE = 0.5
+
+_INSTABILITY_FLAG = dict(flag_values=np.arange(3, dtype=np.int8),
+                         flag_meanings=" ".join(INSTABILITY_NAMES))
+
+
+def first_bending_frequency(beam, support):
+    """The first bending frequency at rest (rad/s): (beta_1 L)^2 sqrt(EI / rho L^4) for the
+    cantilever, pi^2 sqrt(EI / rho L^4) for the pinned beam.  The linear model loses stability at
+    exactly this spin speed (its stiffness K22 - Omega^2 m22 turns indefinite there)."""
+    root = clamped_free_roots(1)[0] if support == "cantilever" else np.pi
+    return root**2 * np.sqrt(beam.c_bending)
+
+
+def _beam(beam, support):
+    return beam if beam is not None else Beam(L=PAPER_LENGTH[support], **PAPER_MATERIAL)
+
+
+def campbell(formulation="proposed", support="cantilever", omega=None, beam=None, modes=None,
+             constant_strain=True, path=None):
+    """Rotating-frame frequencies of ``formulation`` against constant spin speed.
+
+    Parameters
+    ----------
+    omega : spin speeds (rad/s); default 0 ... 3 omega_1 in 121 steps (omega_1 the first bending
+        frequency at rest)
+    beam : a :class:`~sweepbeam.Beam`; default the paper's beam of this support (L = 10 m
+        cantilever, 20 m pinned)
+    modes, constant_strain : as for :func:`~sweepbeam.simulate`
+    path : if given, a PNG Campbell diagram is written there
+
+    Returns a Dataset over (omega, mode) with ``frequency`` (rad/s), ``growth_rate`` (1/s),
+    ``bending_share``, and over omega the state followed (``branch``, ``u1_static``,
+    ``u2_static``) and its ``instability``; attrs ``critical_speed`` (rad/s; NaN if the straight
+    state stays stable in the range) and how the diagram was made.
+    """
+    beam = _beam(beam, support)
+    modes = as_modes(modes, support, constant_strain)
+    omega_1 = first_bending_frequency(beam, support)
+    omega = (np.linspace(0.0, 3.0 * omega_1, 121) if omega is None
+             else np.sort(np.asarray(omega, dtype=float)))
+    if omega.ndim != 1 or omega.size < 1 or not np.all(np.isfinite(omega)) or omega[0] < 0:
+        raise ValueError("omega must be a 1-d array of finite spin speeds >= 0 (rad/s)")
+    states = settled_branch(beam, support, formulation, omega, modes, constant_strain)
+    w_max = float(omega[-1]) if omega[-1] > 0 else omega_1
+    w_crit, kind = critical_speed(beam, support, formulation, w_max, modes, constant_strain)
+    per_mode = {name: np.array([getattr(s.modes, name) for s in states])
+                for name in ("frequency", "growth_rate", "bending_share")}
+    ds = xr.Dataset(
+        {
+            "frequency": (("omega", "mode"), per_mode["frequency"],
+                          {"units": "rad/s", "long_name": "natural frequency in the spinning frame"}),
+            "growth_rate": (("omega", "mode"), per_mode["growth_rate"],
+                            {"units": "1/s", "long_name": "growth rate |Re(lambda)| of unstable modes"}),
+            "bending_share": (("omega", "mode"), per_mode["bending_share"],
+                              {"units": "1", "long_name": "share of the modal mass in bending coordinates"}),
+            "branch": ("omega", np.array([s.branch for s in states], np.int8),
+                       {"units": "1", "long_name": "steady state followed",
+                        "flag_values": np.array([0, 1], np.int8), "flag_meanings": "straight buckled"}),
+            "instability": ("omega", np.array([s.modes.instability for s in states], np.int8),
+                            {"units": "1", "long_name": "stability of the state followed",
+                             **_INSTABILITY_FLAG}),
+            "u1_static": ("omega", np.array([s.u1_probe for s in states]),
+                          {"units": "m", "long_name": "axial deflection of the probe at rest in the spinning frame"}),
+            "u2_static": ("omega", np.array([s.u2_probe for s in states]),
+                          {"units": "m", "long_name": "lateral deflection of the probe at rest in the spinning frame"}),
+        },
+        coords={
+            "omega": ("omega", omega, {"units": "rad/s", "long_name": "constant spin speed"}),
+            "mode": ("mode", np.arange(1, per_mode["frequency"].shape[1] + 1),
+                     {"units": "1", "long_name": "mode number, by increasing frequency"}),
+        },
+    )
+    ds.attrs.update(
+        formulation=formulation, support=support, modes=np.array(modes.as_tuple(), np.int32),
+        constant_strain=int(bool(constant_strain)), rho=beam.rho, E=beam.E, A=beam.A, I=beam.I,
+        L=beam.L, omega_1=omega_1, critical_speed=w_crit, critical_instability=INSTABILITY_NAMES[kind],
+        software="sweepbeam " + __version__,
+    )
+    if path is not None:
+        plot_campbell(ds, path)
+    return ds
+
+
+def plot_campbell(ds, path):
+    """Bending frequencies (bottom) and axial frequencies (top) against spin speed, the unstable
+    range shaded, the critical speed and the buckling of the followed state marked."""
+    from .plots import plt
+
+    bending = (ds.bending_share > BENDING_SHARE).any("omega")
+    fig, (ax_axial, ax_bend) = plt.subplots(
+        2, 1, sharex=True, figsize=(7.0, 6.0), constrained_layout=True,
+        gridspec_kw=dict(height_ratios=(1, 2.2)))
+    for ax, selected in ((ax_bend, bending), (ax_axial, ~bending)):
+        for mode in ds.mode.values[selected.values]:
+            line, = ax.plot(ds.omega, ds.frequency.sel(mode=mode), lw=1.5, label=f"mode {mode}")
+            growth = ds.growth_rate.sel(mode=mode)
+            if bool((growth > 0).any()):
+                ax.plot(ds.omega, growth.where(growth > 0), ls="--", lw=1.2, color=line.get_color(),
+                        label=f"mode {mode} growth rate (1/s)")
+        ax.grid(alpha=0.3)
+    ax_bend.plot(ds.omega, ds.omega, color="0.5", ls=":", lw=1, label="1 x spin speed")
+    unstable = (ds.instability != NONE).values
+    for ax in (ax_bend, ax_axial):
+        ax.fill_between(ds.omega, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
+                        color="tab:red", alpha=0.12, lw=0, label="unstable" if ax is ax_bend else None)
+    w_crit = ds.attrs["critical_speed"]
+    if np.isfinite(w_crit):
+        buckles = bool((ds.branch == BUCKLED).any())
+        label = (f"buckling speed {w_crit:.3g} rad/s" if buckles
+                 else f"critical speed {w_crit:.3g} rad/s ({ds.attrs['critical_instability']})")
+        for ax in (ax_bend, ax_axial):
+            ax.axvline(w_crit, color="tab:red", ls="--", lw=1.2, label=label if ax is ax_bend else None)
+    ax_bend.axvline(ds.attrs["omega_1"], color="k", ls=":", lw=0.8,
+                    label=f"omega_1 at rest {ds.attrs['omega_1']:.3g} rad/s")
+    bend_top = float(ds.frequency.where(bending).max()) if bool(bending.any()) else 1.0
+    ax_bend.set_ylim(0, 1.08 * max(bend_top, float(ds.omega.max())))
+    ax_bend.set_xlabel("spin speed Omega (rad/s)")
+    ax_bend.set_ylabel("bending frequency (rad/s)")
+    ax_axial.set_ylabel("axial (rad/s)")
+    ax_bend.legend(loc="upper left", fontsize=8)
+    a = ds.attrs
+    ax_axial.set_title(f"Campbell diagram (spinning frame): {a['formulation']}, {a['support']}, "
+                       f"L = {a['L']:g} m, modes {tuple(int(m) for m in a['modes'])}", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulations=FORMULATIONS,
+                    modes=None, material=None, constant_strain=True, search_up_to=4.0):
+    """Each formulation's critical speed of the straight state, side by side over beam lengths.
+
+    ``search_up_to``: the search range in multiples of omega_1(L), the first bending frequency at
+    rest.  Returns a Dataset over (formulation, L) with ``critical_speed`` (rad/s, NaN where the
+    straight state stays stable), its ``instability`` kind and ``ratio`` = critical_speed / omega_1,
+    plus ``omega_1`` over L.
+    """
+    material = dict(PAPER_MATERIAL if material is None else material)
+    if support not in SUPPORTS:
+        raise ValueError(f"support must be one of {tuple(SUPPORTS)}; got {support!r}")
+    lengths = np.asarray(lengths, dtype=float)
+    beams = [Beam(L=float(length), **material) for length in lengths]
+    omega_1 = np.array([first_bending_frequency(b, support) for b in beams])
+    speed = np.full((len(formulations), lengths.size), np.nan)
+    kind = np.zeros(speed.shape, np.int8)
+    for i, formulation in enumerate(formulations):
+        for j, beam in enumerate(beams):
+            speed[i, j], kind[i, j] = critical_speed(beam, support, formulation,
+                                                     search_up_to * omega_1[j], modes,
+                                                     constant_strain)
+    ds = xr.Dataset(
+        {
+            "critical_speed": (("formulation", "L"), speed,
+                               {"units": "rad/s", "long_name": "lowest spin speed at which the straight state is unstable"}),
+            "instability": (("formulation", "L"), kind,
+                            {"units": "1", "long_name": "kind of the loss of stability", **_INSTABILITY_FLAG}),
+            "ratio": (("formulation", "L"), speed / omega_1,
+                      {"units": "1", "long_name": "critical speed / first bending frequency at rest"}),
+            "omega_1": ("L", omega_1, {"units": "rad/s", "long_name": "first bending frequency at rest"}),
+        },
+        coords={"formulation": ("formulation", list(formulations), {"long_name": "formulation"}),
+                "L": ("L", lengths, {"units": "m", "long_name": "beam length"})},
+    )
+    ds.attrs.update(support=support, search_up_to=search_up_to,
+                    modes=np.array(as_modes(modes, support, constant_strain).as_tuple(), np.int32),
+                    software="sweepbeam " + __version__, **material)
+    return ds
