@@ -10,8 +10,10 @@ import numba
 
 from .accelerate import jit
 
-# Numba warns that an object-mode block cannot run in parallel; this block is only the clock read.
-warnings.filterwarnings("ignore", message=".*Code running in object mode won.t allow parallel")
+# Numba warns, when it compiles, that an object-mode block cannot run in parallel; this one only
+# reads the clock (its message starts with terminal colour codes, hence the leading .*).
+warnings.filterwarnings("ignore", message=r".*Code running in object mode won't allow parallel",
+                        category=numba.NumbaWarning)
 
 
 @jit
