@@ -2,10 +2,10 @@
 import argparse
 import sys
 
-from . import cli_simulate
+from . import cli_simulate, cli_sweep
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
-COMMANDS = [cli_simulate]
+COMMANDS = [cli_simulate, cli_sweep]
 
 
 def build_parser():

@@ -1,0 +1,48 @@
+"""What one dask task runs: a batch of scenes of one formulation through one ``integrate_batch``.
+
+A job is a plain dict of small arrays (cheap to pickle to another process or machine); the worker
+rebuilds the modal model from its cached builder, so no model crosses the wire.  Every scene is
+integrated from its own inputs only, which is why results do not depend on how scenes are batched.
+"""
+import numpy as np
+
+from .formulations import build_model
+from .kernels.batch import N_SUMMARY, integrate_batch
+from .simulate import INTEGRATORS
+from .version import __version__
+
+
+def integrate_job(job):
+    """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
+
+    ``job`` keys: support, formulation, modes, constant_strain, integrator, start, stop (the
+    scenes' flat indices), c_axial, c_bending, omega_s, T_s, dt, stride, L (arrays), n_out and
+    record (keep histories).
+    """
+    model = build_model(job["support"], job["formulation"], *job["modes"],
+                        bool(job["constant_strain"]))
+    n = len(job["L"])
+    n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
+    n_hist = job["n_out"] if job["record"] else 0
+    out = dict(start=job["start"], stop=job["stop"],
+               summary=np.empty((n, N_SUMMARY)), status=np.empty(n, np.int8),
+               steps=np.empty(n, np.int64), wall_time=np.empty(n),
+               u2_probe=np.empty((n, n_hist)), u1_probe=np.empty((n, n_hist)))
+    # Arrays are made C-contiguous with fixed dtypes so that every call hits the one compiled
+    # (and cached) signature of integrate_batch that the parent warmed.
+    f64 = lambda name: np.ascontiguousarray(job[name], dtype=np.float64)  # noqa: E731
+    integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
+                    f64("omega_s"), f64("T_s"), f64("dt"),
+                    np.ascontiguousarray(job["stride"], dtype=np.int64), f64("L"),
+                    np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
+                    out["summary"], out["status"], out["steps"], out["wall_time"])
+    return out
+
+
+def warm_job(job):
+    """Compile (or load from the disk cache) the kernels with a one-scene, one-step copy of
+    ``job``; returns the software version so that a cluster's workers can be checked."""
+    tiny = {k: (v[:1] if isinstance(v, np.ndarray) else v) for k, v in job.items()}
+    tiny.update(n_out=2, stride=np.ones(1, np.int64), stop=tiny["start"] + 1)
+    integrate_job(tiny)
+    return __version__

@@ -1,0 +1,272 @@
+"""The sweep's configuration: read (TOML or a mapping), checked and made canonical before any work.
+
+A config is a small nested mapping (the same keys in a TOML file and in ``sweep(...)``)::
+
+    support = "cantilever"                      # required: "cantilever" | "pinned"
+    formulations = ["proposed", "hdv"]          # default ["proposed"]
+    integrator = "rk4"                          # "rk4" | "newmark"
+    dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
+    t_end = 20.0                                # s
+    modes = [2, 3, 2, 3]                        # default the paper's for the support
+    constant_strain = true                      # pinned-beam ablation switch
+    history_interval = 0.05                     # s; omit (or false) to keep no histories
+    [grid]                                      # each axis: a number, a list, or a range table
+    omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
+    T_s = [5, 10, 15]                              # s, >= 0; 0 is constant spin from t = 0
+    L = { start = 5, stop = 20, step = 5 }         # m, > 0 (ranges include stop)
+    [material]                                  # default the paper's Table 1
+    rho = 1.2                                   # kg/m; also E (Pa), A (m^2), I (m^4)
+
+Every error is a ValueError that names the key (``grid.omega_s``, ``material.E`` ...) and the
+accepted range.  The canonical form resolves ranges into their values, so two configs that
+describe the same scenes have the same hash, and the hash is what resume compares.
+"""
+import hashlib
+import json
+import math
+import numbers
+import os
+import tomllib
+from dataclasses import dataclass
+
+import numpy as np
+
+from .formulations import FORMULATIONS
+from .modes import SUPPORTS
+from .scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
+from .simulate import INTEGRATORS
+from .steps import DEFAULT_OUTPUT_INTERVAL
+from .validation import one_of, positive_finite
+
+TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
+            "history_interval", "grid", "material")
+GRID_AXES = ("omega_s", "T_s", "L")
+GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
+# omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
+GRID_ALLOWS_ZERO = {"omega_s": True, "T_s": True, "L": False}
+RANGE_KEYS = ("start", "stop", "num", "step")
+MATERIAL_UNITS = {"rho": "kg/m", "E": "Pa", "A": "m^2", "I": "m^4"}
+# Histories are held in memory until the file is written; beyond this a sweep should use a
+# coarser history_interval (or none) rather than exhaust the machine.
+MAX_HISTORY_BYTES = 4 * 2**30
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    support: str
+    formulations: tuple
+    integrator: str
+    dt: object  # "auto" or a step in s
+    t_end: float
+    modes: tuple  # (mu1, mu2, nu1, nu2)
+    constant_strain: bool
+    history_interval: object  # None or s
+    omega_s: tuple
+    T_s: tuple
+    L: tuple
+    material: dict
+
+    @property
+    def shape(self):
+        return (len(self.formulations), len(self.omega_s), len(self.T_s), len(self.L))
+
+    @property
+    def n_scenes(self):
+        return math.prod(self.shape)
+
+    @property
+    def output_interval(self):
+        """The interval that steps are fitted to: the history interval, else simulate's default
+        (so that a sweep without histories has the same steps, and summaries, as one with)."""
+        return DEFAULT_OUTPUT_INTERVAL if self.history_interval is None else self.history_interval
+
+    def canonical(self):
+        """A JSON-able dict of every setting that changes a result (not how it is run)."""
+        return dict(
+            support=self.support, formulations=list(self.formulations),
+            integrator=self.integrator, dt=self.dt, t_end=self.t_end, modes=list(self.modes),
+            constant_strain=self.constant_strain, history_interval=self.history_interval,
+            grid={axis: list(getattr(self, axis)) for axis in GRID_AXES},
+            material=dict(self.material))
+
+    def to_json(self):
+        return json.dumps(self.canonical(), sort_keys=True)
+
+    @property
+    def hash(self):
+        return hashlib.sha256(self.to_json().encode()).hexdigest()
+
+
+def load_config(path):
+    """Read a TOML config file (errors name the file)."""
+    path = os.fspath(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ValueError(f"config file {path!r} does not exist") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"config file {path!r} is not valid TOML: {err}") from None
+
+
+def _number(key, value):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{key} must be a number; got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{key} must be finite; got {value!r}")
+    return value
+
+
+def _check_keys(where, mapping, accepted):
+    if not isinstance(mapping, dict):
+        raise ValueError(f"{where} must be a table (mapping) of {', '.join(accepted)}; "
+                         f"got {mapping!r}")
+    unknown = [k for k in mapping if k not in accepted]
+    if unknown:
+        raise ValueError(f"unknown key {unknown[0]!r} in {where}; accepted keys: "
+                         f"{', '.join(accepted)}")
+
+
+def _range_values(key, spec):
+    """{start, stop, num} (numpy.linspace) or {start, stop, step}; both include stop."""
+    _check_keys(key, spec, RANGE_KEYS)
+    for needed in ("start", "stop"):
+        if needed not in spec:
+            raise ValueError(f"{key} range needs 'start' and 'stop' and one of 'num', 'step'; "
+                             f"'{needed}' is missing")
+    if ("num" in spec) == ("step" in spec):
+        raise ValueError(f"{key} range needs exactly one of 'num' (count) and 'step' (spacing)")
+    start, stop = _number(f"{key}.start", spec["start"]), _number(f"{key}.stop", spec["stop"])
+    if stop < start:
+        raise ValueError(f"{key} range is empty: stop = {stop} < start = {start}")
+    if "num" in spec:
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, numbers.Integral) or num < 1:
+            raise ValueError(f"{key}.num must be an integer >= 1; got {num!r}")
+        if num > 1 and stop == start:
+            raise ValueError(f"{key} range has num = {num} but start = stop = {start}")
+        return np.linspace(start, stop, int(num))
+    step = _number(f"{key}.step", spec["step"])
+    if step <= 0:
+        raise ValueError(f"{key}.step must be > 0; got {step!r}")
+    # The small tolerance keeps stop when (stop - start) / step is an integer up to round-off.
+    count = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(count)
+
+
+def grid_axis(axis, spec):
+    """The values of one grid axis (a number, a non-empty list, or a range), checked."""
+    key = f"grid.{axis}"
+    if isinstance(spec, dict):
+        values = _range_values(key, spec)
+    elif isinstance(spec, (list, tuple, np.ndarray)):
+        if len(spec) == 0:
+            raise ValueError(f"{key} is an empty list; give at least one value")
+        values = np.array([_number(f"{key}[{i}]", v) for i, v in enumerate(spec)])
+    else:
+        values = np.array([_number(key, spec)])
+    low = values.min()
+    if low < 0 or (low == 0 and not GRID_ALLOWS_ZERO[axis]):
+        bound = ">= 0" if GRID_ALLOWS_ZERO[axis] else "> 0"
+        raise ValueError(f"{key} values must be {bound} ({GRID_UNITS[axis]}); got {low!r}")
+    if len(np.unique(values)) != len(values):
+        raise ValueError(f"{key} has repeated values; each value must appear once")
+    return tuple(float(v) for v in values)
+
+
+def _paper_grid(support):
+    example = paper_example(1 if support == "cantilever" else 2)
+    return {"omega_s": PAPER_SPIN.omega_s, "T_s": PAPER_SPIN.T_s, "L": example.beam.L}
+
+
+def _formulations(value):
+    names = [value] if isinstance(value, str) else value
+    if not isinstance(names, (list, tuple)) or not names:
+        raise ValueError(f"formulations must be a non-empty list of {', '.join(FORMULATIONS)}; "
+                         f"got {value!r}")
+    for name in names:
+        one_of("formulations", name, FORMULATIONS)
+    if len(set(names)) != len(names):
+        raise ValueError(f"formulations lists a formulation twice: {names!r}")
+    return tuple(names)
+
+
+def _material(value):
+    _check_keys("material", value, tuple(MATERIAL_UNITS))
+    material = {**PAPER_MATERIAL, **value}
+    for name, unit in MATERIAL_UNITS.items():
+        material[name] = positive_finite(f"material.{name}", material[name], unit)
+    return material
+
+
+def _modes(value, support, constant_strain):
+    try:
+        return as_modes(value, support, constant_strain).as_tuple()
+    except ValueError as err:
+        raise ValueError(f"modes = {value!r}: {err}") from None
+
+
+def parse_config(mapping):
+    """Check a config mapping and return its :class:`SweepConfig` (ValueError naming the key)."""
+    _check_keys("the config", mapping, TOP_KEYS)
+    if "support" not in mapping:
+        raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
+    support = one_of("support", mapping["support"], tuple(SUPPORTS))
+    formulations = _formulations(mapping.get("formulations", "proposed"))
+    integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
+    dt = mapping.get("dt", "auto")
+    if dt != "auto":
+        if isinstance(dt, str):
+            raise ValueError(f"dt must be 'auto' or a finite number > 0 (s); got {dt!r}")
+        dt = positive_finite("dt", dt, "s")
+    t_end = positive_finite("t_end", mapping.get("t_end", PAPER_T_END), "s")
+    constant_strain = mapping.get("constant_strain", True)
+    if not isinstance(constant_strain, bool):
+        raise ValueError(f"constant_strain must be true or false; got {constant_strain!r}")
+    modes = _modes(mapping.get("modes"), support, constant_strain)
+    history_interval = mapping.get("history_interval")
+    if history_interval is False:
+        history_interval = None
+    if history_interval is not None:
+        history_interval = positive_finite("history_interval", history_interval, "s")
+    interval = DEFAULT_OUTPUT_INTERVAL if history_interval is None else history_interval
+    if t_end < interval:
+        raise ValueError(f"t_end = {t_end} s is shorter than the output interval {interval} s "
+                         f"(history_interval)")
+    grid_spec = mapping.get("grid", {})
+    _check_keys("[grid]", grid_spec, GRID_AXES)
+    grid = {**_paper_grid(support), **grid_spec}
+    axes = {axis: grid_axis(axis, grid[axis]) for axis in GRID_AXES}
+    material = _material(mapping.get("material", {}))
+    for length in axes["L"]:
+        Beam(L=length, **material)  # the scene-level check, once per length
+    config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
+                         history_interval, material=material, **axes)
+    if history_interval is not None:
+        n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
+        if n_bytes > MAX_HISTORY_BYTES:
+            raise ValueError(f"history_interval = {history_interval} s would hold "
+                             f"{n_bytes / 2**30:.1f} GiB of histories in memory (limit "
+                             f"{MAX_HISTORY_BYTES / 2**30:.0f} GiB); use a coarser interval, a "
+                             f"smaller grid, or no histories")
+    return config
+
+
+def diff_configs(old, new):
+    """Human-readable lines for the settings that differ between two canonical dicts."""
+    def flat(d, prefix=""):
+        for key, value in d.items():
+            if isinstance(value, dict):
+                yield from flat(value, f"{prefix}{key}.")
+            else:
+                yield f"{prefix}{key}", value
+
+    def short(value):
+        if isinstance(value, list) and len(value) > 4:
+            return f"{len(value)} values from {value[0]} to {value[-1]}"
+        return repr(value)
+
+    a, b = dict(flat(old)), dict(flat(new))
+    return [f"{key}: {short(a.get(key))} -> {short(b.get(key))}"
+            for key in sorted(set(a) | set(b)) if a.get(key) != b.get(key)]

@@ -1,0 +1,112 @@
+"""Running batches on dask: the local default, a given client or a scheduler address, all alike.
+
+Every sweep runs through a dask.distributed Client, so the default local run and a cluster run
+are the same code: the default is a LocalCluster made for the sweep and closed after it.  Tasks are
+submitted a few at a time (twice the worker threads) and handled as they complete, so memory holds
+the batches in flight, never the whole sweep's task graph.
+"""
+import os
+import traceback
+from contextlib import contextmanager
+
+from .sweep_batch import integrate_job, warm_job
+from .version import __version__
+
+EXECUTORS = ("auto", "threads", "processes")
+# Measured with sweeps/bench_scaling.py (docs/sweep.md): with nogil kernels, threads in one
+# process match processes on throughput and skip their start-up (spawning interpreters, loading
+# the Numba cache in each) and the pickling of every job and result.
+DEFAULT_EXECUTOR = "threads"
+TASKS_IN_FLIGHT_PER_THREAD = 2
+
+
+def local_cores():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+@contextmanager
+def dask_client(client=None, scheduler=None, executor="auto", workers=None):
+    """The Client a sweep runs on: ``client`` as given, one connected to ``scheduler``, or a
+    LocalCluster of ``workers`` threads (or processes) that lives as long as the sweep."""
+    from distributed import Client, LocalCluster  # imported late: `sweepbeam` imports fast
+
+    if client is not None:
+        yield client
+        return
+    if scheduler is not None:
+        try:
+            remote = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as err:
+            raise ValueError(f"cannot connect to the dask scheduler at {scheduler!r}: {err}") from None
+        with remote:
+            yield remote
+        return
+    kind = DEFAULT_EXECUTOR if executor == "auto" else executor
+    n = workers or local_cores()
+    if kind == "threads":
+        cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
+                               dashboard_address=None)
+    else:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+    with cluster, Client(cluster) as local:
+        yield local
+
+
+def worker_threads(client):
+    return max(1, sum(client.nthreads().values()))
+
+
+def warm_workers(client, job):
+    """Load the compiled kernels on every worker: first on one, then on the rest.
+
+    Workers that share a disk share the Numba cache; letting one fill it before the others read
+    avoids several processes writing one cache file at once (which can crash Numba).  Also checks
+    that the workers run this version of sweepbeam: mixed versions could give mixed results.
+    """
+    workers = list(client.scheduler_info()["workers"])
+    versions = dict(client.run(warm_job, job, workers=workers[:1]))
+    if len(workers) > 1:
+        versions.update(client.run(warm_job, job, workers=workers[1:]))
+    wrong = {w: v for w, v in versions.items() if v != __version__}
+    if wrong:
+        raise ValueError(f"dask workers run another sweepbeam version than this one "
+                         f"({__version__}): {wrong}; install the same version on the cluster")
+
+
+def run_batches(client, plan, ranges, on_result, on_failure):
+    """Integrate the batches ``ranges`` (start, stop) of ``plan``; call ``on_result(out)`` for
+    each finished one and ``on_failure(start, stop, message)`` for each that raised."""
+    from distributed import as_completed
+
+    ranges = iter(ranges)
+    pending = {}
+    completed = as_completed()
+
+    def submit_next():
+        batch = next(ranges, None)
+        if batch is None:
+            return
+        future = client.submit(integrate_job, plan.job(*batch), pure=False)
+        pending[future] = batch
+        completed.add(future)
+
+    for _ in range(TASKS_IN_FLIGHT_PER_THREAD * worker_threads(client)):
+        submit_next()
+    try:
+        for future in completed:
+            start, stop = pending.pop(future)
+            if future.status == "finished":
+                on_result(future.result())
+            else:
+                err = future.exception()
+                where = "".join(traceback.format_tb(future.traceback())[-2:])
+                on_failure(start, stop, f"{type(err).__name__}: {err}\n{where}")
+            future.release()
+            submit_next()
+    finally:
+        if pending:  # interrupted: do not leave work running on a shared cluster
+            client.cancel(list(pending))
