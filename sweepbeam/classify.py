@@ -1,0 +1,219 @@
+"""Classification of sweep scenes: ok, diverged, inaccurate, unstable_step.
+
+A sweep (:func:`sweepbeam.sweep`) marks a scene ok or diverged.  :func:`classify` refines that
+after the fact:
+
+- ``unstable_step`` (3): the scene diverged because the integrator, not the physics, blew up:
+  RK4 with dt * omega_max beyond its stability limit, or any integrator diverging where the
+  linearized physics at Omega_s is stable.  omega_max is the highest frequency of the modal model
+  (linearized about its steady state, :mod:`sweepbeam.stability`), not an upper estimate.
+- ``diverged`` (1): the remaining divergences: the physics itself is unstable (the linear model
+  above its first bending frequency, or the pinned beam's straight state above buckling).
+- ``inaccurate`` (2): the scene ran but its probe history departs from a reference by more than
+  a tolerance (relative to the reference's peak deflection): this is what shows the naive
+  method's membrane locking and HDV's missing tension.  The default reference is the proposed
+  formulation with converged modes, swept over the same grid.
+"""
+import math
+
+import numpy as np
+import xarray as xr
+
+from .scenes import Beam, ConstantSpin, Scene
+from .simulate import STATUS_NAMES, simulate
+from .stability import _Formulation, _straight, settled_state
+
+OK, DIVERGED, INACCURATE, UNSTABLE_STEP = range(4)
+
+# Classical RK4 on an undamped oscillator (eigenvalues on the imaginary axis) is stable for
+# dt * omega <= 2 sqrt(2) = 2.828 (|R(iy)|^2 = 1 - y^6/72 + y^8/576); 2.785 is its limit on the
+# negative real axis, which only damping would reach.  step_limit() measures 2.8286 on the
+# modal model (tests/test_stability_steps.py), so the imaginary-axis value is the one that applies.
+RK4_STEP_LIMIT = 2.0 * math.sqrt(2.0)
+# The reference's mode counts: one more axial and twice the bending modes of the paper's; the
+# paper examples' probe histories then move by < 0.2 % of their peak under a further refinement
+# (docs/stability.md), far below DEFAULT_TOLERANCE.
+REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
+# A history is inaccurate when it departs from the reference by more than this fraction of the
+# reference's peak deflection.  The paper calls agreeing the proposed/HDV cantilever (0.3 %) and
+# the proposed/naive pinned beam (14 %, the naive beam's phase drifts); its failures, naive
+# locking (59 %) and HDV's pinned beam (> 100 %), are far above.  A fifth separates the two.
+DEFAULT_TOLERANCE = 0.2
+# Reference peaks below this fraction of L count as "no deflection" (a beam at rest): the error
+# is then measured against this floor instead of dividing by ~0.
+DEFLECTION_FLOOR = 1e-6
+
+
+def _scene_beams(result):
+    material = {name: float(result.attrs[name]) for name in ("rho", "E", "A", "I")}
+    return [Beam(L=float(length), **material) for length in result.L.values]
+
+
+def _modes(result):
+    return tuple(int(m) for m in result.attrs["modes"])
+
+
+def linearized_dynamics(result):
+    """Per (formulation, omega_s, L): the highest frequency omega_max (rad/s) of the linearized
+    modal model over the spin range (at rest and at Omega_s; the axial frequencies that bound the
+    step barely change with spin) and whether the state settled in at Omega_s is stable."""
+    support, modes = result.attrs["support"], _modes(result)
+    constant_strain = bool(result.attrs.get("constant_strain", 1))
+    beams = _scene_beams(result)
+    shape = (result.formulation.size, result.omega_s.size, result.L.size)
+    omega_max = np.empty(shape)
+    stable = np.empty(shape, np.int8)
+    for i, formulation in enumerate(result.formulation.values):
+        for k, beam in enumerate(beams):
+            form = _Formulation(beam, support, str(formulation), modes, constant_strain)
+            at_rest = _straight(form, 0.0).modes.frequency.max()
+            for j, omega in enumerate(result.omega_s.values):
+                settled = settled_state(beam, support, str(formulation), float(omega), modes,
+                                        constant_strain)
+                omega_max[i, j, k] = max(at_rest, settled.modes.frequency.max())
+                stable[i, j, k] = settled.stable
+    dims = ("formulation", "omega_s", "L")
+    return xr.Dataset({
+        "omega_max": (dims, omega_max, {"units": "rad/s", "long_name": "highest frequency of the linearized modal model"}),
+        "stable_physics": (dims, stable, {"units": "1", "long_name": "the steady state at omega_s is stable (linearized)",
+                                          "flag_values": np.array([0, 1], np.int8), "flag_meanings": "unstable stable"}),
+    }, coords={name: result[name] for name in dims})
+
+
+def reference_sweep(result, modes=None, **sweep_options):
+    """The default reference: the proposed formulation with converged modes on ``result``'s grid,
+    spin profiles, material, end time and history interval (RK4 at its default step)."""
+    from .sweep import sweep
+
+    support = result.attrs["support"]
+    interval = result.attrs.get("history_interval", np.nan)
+    config = dict(
+        support=support, formulations=["proposed"], integrator="rk4", dt="auto",
+        t_end=float(result.attrs["t_end"]), modes=list(modes or REFERENCE_MODES[support]),
+        constant_strain=bool(result.attrs.get("constant_strain", 1)),
+        grid={axis: [float(v) for v in result[axis].values] for axis in ("omega_s", "T_s", "L")},
+        material={name: float(result.attrs[name]) for name in ("rho", "E", "A", "I")})
+    if np.isfinite(interval):
+        config["history_interval"] = float(interval)
+    sweep_options.setdefault("progress", False)
+    return sweep(config, **sweep_options)
+
+
+def _reference(result, reference, sweep_options):
+    if reference is None:
+        reference = reference_sweep(result, **sweep_options)
+    if isinstance(reference, str):
+        if reference not in result.formulation.values:
+            raise ValueError(f"reference formulation {reference!r} is not in the sweep "
+                             f"({', '.join(result.formulation.values)})")
+        return result.sel(formulation=reference)
+    if not isinstance(reference, xr.Dataset):
+        raise ValueError("reference must be None, a formulation of the sweep, or a sweep Dataset")
+    if "formulation" in reference.dims:
+        names = list(reference.formulation.values)
+        if "proposed" not in names and len(names) != 1:
+            raise ValueError(f"reference sweep has formulations {names}: give one, or 'proposed'")
+        reference = reference.sel(formulation="proposed" if "proposed" in names else names[0])
+    for axis in ("omega_s", "T_s", "L"):
+        if not np.array_equal(reference[axis].values, result[axis].values):
+            raise ValueError(f"reference sweep's {axis} grid differs from the result's")
+    return reference
+
+
+def probe_error(result, reference):
+    """max_t |u2 - u2_ref| / max_t |u2_ref| (histories), or, without histories, the same over
+    the extremes u2_min, u2_max.  NaN where either run diverged."""
+    floor = DEFLECTION_FLOOR * result.L
+    if "u2_probe" in result and "u2_probe" in reference:
+        ref = reference.u2_probe
+        if not np.array_equal(ref.time.values, result.time.values):
+            ref = ref.interp(time=result.time)
+        diff = abs(result.u2_probe - ref).max("time", skipna=False)
+        peak = np.maximum(abs(ref).max("time", skipna=False), floor)
+        how = "max over time of |u2 - u2_ref| / max |u2_ref|"
+    else:
+        diff = np.maximum(abs(result.u2_min - reference.u2_min), abs(result.u2_max - reference.u2_max))
+        peak = np.maximum(np.maximum(abs(reference.u2_min), abs(reference.u2_max)), floor)
+        how = "max(|u2_min - ref|, |u2_max - ref|) / max(|u2_min|, |u2_max|) of the reference"
+    error = (diff / peak).where(result.status == OK)
+    return error.assign_attrs(units="1", long_name="error of the probe deflection against the reference",
+                              comment=how)
+
+
+def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
+             **sweep_options):
+    """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
+    unstable_step, and the variables that decided it.
+
+    reference : None (sweep the proposed formulation with :data:`REFERENCE_MODES`; keyword
+        ``sweep_options`` such as ``executor``, ``workers`` go to that sweep), the name of a
+        formulation in ``result``, or a sweep Dataset on the same grid.
+    tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.
+    rk4_limit : dt * omega_max beyond which RK4 is unstable.
+
+    Adds ``error`` (see :func:`probe_error`), ``peak_deflection`` (m), ``omega_max`` (rad/s),
+    ``dt_omega_max``, ``stable_physics``; attrs record the tolerance and the reference.
+    """
+    if not 0 < tolerance < np.inf:
+        raise ValueError(f"tolerance must be a number > 0 (fraction of the peak); got {tolerance!r}")
+    ref = _reference(result, reference, sweep_options)
+    out = result.copy()
+    dynamics = linearized_dynamics(result)
+    out.update(dynamics)
+    out["dt_omega_max"] = (result.dt * dynamics.omega_max).assign_attrs(
+        units="1", long_name="time step times the highest frequency")
+    out["peak_deflection"] = np.maximum(abs(result.u2_min), abs(result.u2_max)).assign_attrs(
+        units="m", long_name="peak lateral deflection of the probe")
+    out["error"] = probe_error(result, ref)
+    diverged = result.status != OK
+    step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
+    integrator_failed = diverged & (step_limited | (dynamics.stable_physics == 1))
+    status = xr.where(out.error > tolerance, INACCURATE, OK)
+    status = xr.where(diverged, DIVERGED, status)
+    status = xr.where(integrator_failed, UNSTABLE_STEP, status)
+    out["status"] = status.astype(np.int8).transpose(*result.status.dims).assign_attrs(
+        {**result.status.attrs, "comment": "classified by sweepbeam.classify"})
+    out.attrs.update(
+        classification_tolerance=tolerance, rk4_step_limit=rk4_limit,
+        reference=(reference if isinstance(reference, str) else
+                   "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))))
+    return out
+
+
+def status_fractions(classified, **selection):
+    """Fraction of scenes of each status over the selected part of the grid (dims as in sel)."""
+    status = classified.status.sel(**selection)
+    return {name: float((status == code).mean()) for code, name in enumerate(STATUS_NAMES)}
+
+
+def step_limit(beam=None, support="cantilever", steps=20000, low=2.6, high=3.0, rtol=1e-4,
+                   integrator="rk4"):
+    """Measure the step limit: the smallest dt * omega_max (bisected in [low, high]) at which the
+    beam at rest, perturbed in every mode, diverges within ``steps`` steps.
+
+    The linear formulation at rest is an undamped linear system, so this isolates the integrator.
+    With ``steps`` steps, divergence (amplitude x 1e4) is seen once the per-step growth exceeds
+    ~9 / steps; for RK4 that is within 2e-4 above the true limit at 20000 steps.
+    Returns (limit, omega_max); limit is nan if no divergence up to ``high`` (e.g. Newmark).
+    """
+    beam = beam or Beam(L=10.0, rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)
+    form = _Formulation(beam, support, "linear")
+    omega_max = float(_straight(form, 0.0).modes.frequency.max())
+    y0 = np.zeros(2 * (form.n1 + form.n2))
+    y0[:form.n1 + form.n2] = 1e-3 * beam.L  # every coordinate a thousandth of L: all modes move
+
+    def diverges(ratio):
+        dt = ratio / omega_max
+        scene = Scene(beam, support, ConstantSpin(0.0), steps * dt)
+        run = simulate(scene, "linear", integrator=integrator, dt=dt, output_every=steps,
+                       initial_state=y0)
+        return run.attrs["status"] != "ok"
+
+    if not diverges(high):
+        return float("nan"), omega_max
+    if diverges(low):
+        raise ValueError(f"already unstable at dt * omega_max = {low}; lower 'low'")
+    while high - low > rtol * high:
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if diverges(mid) else (mid, high)
+    return 0.5 * (low + high), omega_max
