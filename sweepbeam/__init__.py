@@ -1,5 +1,7 @@
 """sweepbeam: flexible beams on a spinning base, by the mode approximation method and the three
 formulations it is compared with, swept over whole grids of scenes."""
+from .campbell import campbell, critical_speeds
+from .classify import classify
 from .formulations import FORMULATIONS, build_model
 from .integrals import modal_integrals
 from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
@@ -11,3 +13,4 @@ __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
     "__version__", "build_model", "modal_integrals", "paper_example", "simulate",
 ]
+__all__ += ["campbell", "classify", "critical_speeds"]

@@ -2,10 +2,10 @@
 import argparse
 import sys
 
-from . import cli_simulate, cli_sweep
+from . import cli_plot, cli_simulate, cli_sweep
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
-COMMANDS = [cli_simulate, cli_sweep]
+COMMANDS = [cli_simulate, cli_sweep, cli_plot]
 
 
 def build_parser():

@@ -1,0 +1,149 @@
+"""Stability maps of a classified sweep: where each formulation and integrator can be trusted.
+
+One figure per beam length over (Omega_s, T_s) and one per spin-up time over (Omega_s, L), one
+panel per formulation: the status of every scene as colours, contours of the peak deflection
+(solid) and of the error against the reference (dashed), and the critical speeds of the linear
+analysis overlaid (the linear model's loss of stability; on the pinned beam also the proposed
+formulation's buckling speed).
+"""
+import os
+
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.patches import Patch
+
+from .plots import plt
+from .scenes import Beam
+from .simulate import STATUS_NAMES
+from .stability import critical_speed
+
+STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294")  # ok diverged inaccurate unstable_step
+ERROR_LEVELS = (0.05, 0.2, 0.5)
+# The critical-speed curves over L are computed at this many lengths (they are smooth, ~ 1/L^2).
+CURVE_POINTS = 24
+
+
+def _critical_curve(ds, formulation, lengths):
+    material = {name: float(ds.attrs[name]) for name in ("rho", "E", "A", "I")}
+    modes = tuple(int(m) for m in ds.attrs["modes"])
+    top = 1.5 * float(ds.omega_s.max())
+    speeds = [critical_speed(Beam(L=float(length), **material), ds.attrs["support"], formulation,
+                             top, modes, bool(ds.attrs.get("constant_strain", 1)))[0]
+              for length in lengths]
+    return np.array(speeds)
+
+
+def _overlays(ds):
+    """(label, style, formulation) of the critical-speed lines to draw."""
+    lines = [("linear critical speed", dict(color="k", ls="-", lw=1.6), "linear")]
+    if ds.attrs["support"] == "pinned":
+        lines.append(("proposed buckling speed", dict(color="k", ls=":", lw=1.6), "proposed"))
+    return lines
+
+
+def _panel(ax, status, x, y, peak, error):
+    cmap = ListedColormap(STATUS_COLOURS)
+    norm = BoundaryNorm(np.arange(-0.5, len(STATUS_NAMES)), cmap.N)
+    ax.pcolormesh(x, y, status.T, cmap=cmap, norm=norm, shading="nearest")
+    if x.size > 1 and y.size > 1:
+        finite = np.isfinite(peak)
+        if finite.sum() > 3 and np.nanmax(peak) > np.nanmin(peak):
+            cs = ax.contour(x, y, peak.T, levels=5, colors="0.25", linewidths=0.8)
+            ax.clabel(cs, fmt="%.2g m", fontsize=7)
+        if error is not None and np.isfinite(error).sum() > 3:
+            levels = [v for v in ERROR_LEVELS if np.nanmin(error) < v < np.nanmax(error)]
+            if levels:
+                ce = ax.contour(x, y, error.T, levels=levels, colors="tab:blue", linewidths=1.0,
+                                linestyles="--")
+                ax.clabel(ce, fmt=lambda v: f"{100 * v:.0f} %", fontsize=7)
+
+
+def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
+    n = len(panels)
+    cols = min(n, 2 if n == 4 else n)
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols + 0.5, 3.4 * rows + 0.6),
+                             squeeze=False, sharex=True, sharey=True, constrained_layout=True)
+    for ax, (name, status, peak, error) in zip(axes.flat, panels):
+        _panel(ax, status, x, y, peak, error)
+        overlay(ax)
+        ax.set_title(name, fontsize=10)
+        ax.set_xlim(x.min() - 0.5 * _spacing(x), x.max() + 0.5 * _spacing(x))
+        ax.set_ylim(y.min() - 0.5 * _spacing(y), y.max() + 0.5 * _spacing(y))
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel(xlabel)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(ylabel)
+    handles = [Patch(color=c, label=s) for c, s in zip(STATUS_COLOURS, STATUS_NAMES)]
+    handles += [plt.Line2D([], [], color="0.25", lw=0.8, label="peak |u2| (m)"),
+                plt.Line2D([], [], color="tab:blue", ls="--", lw=1.0, label="error vs reference")]
+    handles += [plt.Line2D([], [], label=label, **style) for label, style, _ in _overlays(ds)]
+    fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
+    fig.suptitle(title, fontsize=11)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _spacing(v):
+    return float(np.min(np.diff(v))) if v.size > 1 else 1.0
+
+
+def _panels(ds, **selection):
+    sub = ds.sel(**selection)
+    peak = np.maximum(abs(sub.u2_min), abs(sub.u2_max))
+    return [(str(f), sub.status.sel(formulation=f).values,
+             peak.sel(formulation=f).values,
+             sub.error.sel(formulation=f).values if "error" in sub else None)
+            for f in sub.formulation.values]
+
+
+def _title(ds, what):
+    a = ds.attrs
+    modes = " ".join(str(int(m)) for m in a["modes"])
+    step = "auto dt" if a.get("dt_rule", "auto") == "auto" else f"dt = {a['dt_setting']:.3g} s"
+    return f"{a['support']} beam, {what}: {a['integrator']}, {step}, modes ({modes})"
+
+
+def plot_maps(ds, prefix):
+    """Write the stability maps of the (classified) sweep ``ds``; returns the PNG paths.
+
+    ``prefix``: path prefix; files are PREFIX-L{L}.png over (Omega_s, T_s) for each L (when
+    T_s has several values) and PREFIX-Ts{T_s}.png over (Omega_s, L) for each T_s (when L has
+    several values).
+    """
+    folder = os.path.dirname(os.path.abspath(prefix))
+    os.makedirs(folder, exist_ok=True)
+    omega = ds.omega_s.values
+    paths = []
+    if ds.T_s.size > 1:
+        for length in ds.L.values:
+            speeds = {f: _critical_curve(ds, f, [length])[0] for _, _, f in _overlays(ds)}
+
+            def overlay(ax, speeds=speeds):
+                for _, style, f in _overlays(ds):
+                    if np.isfinite(speeds[f]):
+                        ax.axvline(speeds[f], **style)
+
+            paths.append(_figure(ds, _panels(ds, L=length), omega, ds.T_s.values,
+                                 "final spin speed Omega_s (rad/s)", "spin-up time T_s (s)",
+                                 _title(ds, f"L = {length:g} m"), f"{prefix}-L{length:g}.png",
+                                 overlay))
+    if ds.L.size > 1:
+        lengths = np.linspace(ds.L.values.min(), ds.L.values.max(), CURVE_POINTS)
+        curves = {f: _critical_curve(ds, f, lengths) for _, _, f in _overlays(ds)}
+
+        def overlay(ax):
+            for _, style, f in _overlays(ds):
+                ax.plot(curves[f], lengths, **style)
+
+        for t_s in ds.T_s.values:
+            what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"
+            paths.append(_figure(ds, _panels(ds, T_s=t_s), omega, ds.L.values,
+                                 "final spin speed Omega_s (rad/s)", "beam length L (m)",
+                                 _title(ds, what), f"{prefix}-Ts{t_s:g}.png", overlay))
+    if not paths:
+        raise ValueError("the sweep needs several values of T_s or of L (and of omega_s) to map")
+    return paths
