@@ -166,7 +166,7 @@ def grid_axis(axis, spec):
         values = np.array([_number(f"{key}[{i}]", v) for i, v in enumerate(spec)])
     else:
         values = np.array([_number(key, spec)])
-    low = values.min()
+    low = float(values.min())
     if low < 0 or (low == 0 and not GRID_ALLOWS_ZERO[axis]):
         bound = ">= 0" if GRID_ALLOWS_ZERO[axis] else "> 0"
         raise ValueError(f"{key} values must be {bound} ({GRID_UNITS[axis]}); got {low!r}")

@@ -45,13 +45,15 @@ def dask_client(client=None, scheduler=None, executor="auto", workers=None):
             yield remote
         return
     kind = DEFAULT_EXECUTOR if executor == "auto" else executor
+    # ":0": the scheduler's HTTP server takes any free port, so concurrent sweeps do not collide
+    # on 8787.
     n = workers or local_cores()
     if kind == "threads":
         cluster = LocalCluster(n_workers=1, threads_per_worker=n, processes=False,
-                               dashboard_address=None)
+                               dashboard_address=":0")
     else:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address=":0")
     with cluster, Client(cluster) as local:
         yield local
 
