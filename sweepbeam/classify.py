@@ -4,11 +4,12 @@ A sweep (:func:`sweepbeam.sweep`) marks a scene ok or diverged.  :func:`classify
 after the fact:
 
 - ``unstable_step`` (3): the scene diverged because the integrator, not the physics, blew up:
-  RK4 with dt * omega_max beyond its stability limit, or any integrator diverging where the
-  linearized physics at Omega_s is stable.  omega_max is the highest frequency of the modal model
-  (linearized about its steady state, :mod:`sweepbeam.stability`), not an upper estimate.
-- ``diverged`` (1): the remaining divergences: the physics itself is unstable (the linear model
-  above its first bending frequency, or the pinned beam's straight state above buckling).
+  RK4 with dt * omega_max beyond its stability limit.  omega_max is the highest frequency of the
+  modal model (linearized about its steady state, :mod:`sweepbeam.stability`), not an estimate.
+- ``diverged`` (1): the remaining divergences, those of the model itself: the linear model above
+  its first bending frequency, and transients beyond any model's range (a fast spin-up of a long
+  beam deflects it by several lengths: every integrator and step then diverges alike, although
+  the steady state at Omega_s is stable; ``stable_physics`` tells these apart).
 - ``inaccurate`` (2): the scene ran but its probe history departs from a reference by more than
   a tolerance (relative to the reference's peak deflection): this is what shows the naive
   method's membrane locking and HDV's missing tension.  The default reference is the proposed
@@ -56,8 +57,16 @@ def _modes(result):
 def linearized_dynamics(result):
     """Per (formulation, omega_s, L): the highest frequency omega_max (rad/s) of the linearized
     modal model over the spin range (at rest and at Omega_s; the axial frequencies that bound the
-    step barely change with spin) and whether the state settled in at Omega_s is stable."""
+    step barely change with spin) and whether the state settled in at Omega_s is stable.  A sweep
+    whose axial modes are condensed quasi-statically (attr ``axial``) has no axial frequencies:
+    omega_max is then its highest bending frequency."""
     support, modes = result.attrs["support"], _modes(result)
+    condensed = result.attrs.get("axial", "dynamic") == "condensed"
+
+    def highest(state):
+        f = state.modes.frequency
+        return f[state.modes.bending_share > 0.5].max() if condensed else f.max()
+
     constant_strain = bool(result.attrs.get("constant_strain", 1))
     beams = _scene_beams(result)
     shape = (result.formulation.size, result.omega_s.size, result.L.size)
@@ -66,11 +75,11 @@ def linearized_dynamics(result):
     for i, formulation in enumerate(result.formulation.values):
         for k, beam in enumerate(beams):
             form = _Formulation(beam, support, str(formulation), modes, constant_strain)
-            at_rest = _straight(form, 0.0).modes.frequency.max()
+            at_rest = highest(_straight(form, 0.0))
             for j, omega in enumerate(result.omega_s.values):
                 settled = settled_state(beam, support, str(formulation), float(omega), modes,
                                         constant_strain)
-                omega_max[i, j, k] = max(at_rest, settled.modes.frequency.max())
+                omega_max[i, j, k] = max(at_rest, highest(settled))
                 stable[i, j, k] = settled.stable
     dims = ("formulation", "omega_s", "L")
     return xr.Dataset({
@@ -167,7 +176,10 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     out["error"] = probe_error(result, ref)
     diverged = result.status != OK
     step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
-    integrator_failed = diverged & (step_limited | (dynamics.stable_physics == 1))
+    # Only the step decides: a diverged scene whose steady state is stable is not evidence of
+    # the integrator (measured: the proposed 14 m cantilever spun up to 6 rad/s in 5 s reaches
+    # u2 = -45 m at t = 3.6 s with RK4 at 0.83 and 0.2 ms and with Newmark at 2 and 1 ms).
+    integrator_failed = diverged & step_limited
     status = xr.where(out.error > tolerance, INACCURATE, OK)
     status = xr.where(diverged, DIVERGED, status)
     status = xr.where(integrator_failed, UNSTABLE_STEP, status)

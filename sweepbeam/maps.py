@@ -107,19 +107,19 @@ def _title(ds, what):
     return f"{a['support']} beam, {what}: {a['integrator']}, {step}, modes ({modes})"
 
 
-def plot_maps(ds, prefix):
+def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
     """Write the stability maps of the (classified) sweep ``ds``; returns the PNG paths.
 
     ``prefix``: path prefix; files are PREFIX-L{L}.png over (Omega_s, T_s) for each L (when
     T_s has several values) and PREFIX-Ts{T_s}.png over (Omega_s, L) for each T_s (when L has
-    several values).
+    several values).  ``lengths``, ``spin_up_times``: draw only these of the maps (default all).
     """
     folder = os.path.dirname(os.path.abspath(prefix))
     os.makedirs(folder, exist_ok=True)
     omega = ds.omega_s.values
     paths = []
     if ds.T_s.size > 1:
-        for length in ds.L.values:
+        for length in (ds.L.values if lengths is None else lengths):
             speeds = {f: _critical_curve(ds, f, [length])[0] for _, _, f in _overlays(ds)}
 
             def overlay(ax, speeds=speeds):
@@ -139,7 +139,7 @@ def plot_maps(ds, prefix):
             for _, style, f in _overlays(ds):
                 ax.plot(curves[f], lengths, **style)
 
-        for t_s in ds.T_s.values:
+        for t_s in (ds.T_s.values if spin_up_times is None else spin_up_times):
             what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"
             paths.append(_figure(ds, _panels(ds, T_s=t_s), omega, ds.L.values,
                                  "final spin speed Omega_s (rad/s)", "beam length L (m)",
