@@ -31,14 +31,15 @@ OK, DIVERGED, INACCURATE, UNSTABLE_STEP = range(4)
 # negative real axis, which only damping would reach.  step_limit() measures 2.8286 on the
 # modal model (tests/test_stability_steps.py), so the imaginary-axis value is the one that applies.
 RK4_STEP_LIMIT = 2.0 * math.sqrt(2.0)
-# The reference's mode counts: one more axial and twice the bending modes of the paper's; the
-# paper examples' probe histories then move by < 0.2 % of their peak under a further refinement
-# (docs/stability.md), far below DEFAULT_TOLERANCE.
+# The reference's mode counts: twice the paper's axial and bending modes.  Refining further to
+# (6, 8, 6, 8) / (6, 8, 7, 8) moves the paper examples' probe histories by 0.04 % (cantilever)
+# and 1.3 % (pinned) of their peak: an order below DEFAULT_TOLERANCE.
 REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
-# A history is inaccurate when it departs from the reference by more than this fraction of the
-# reference's peak deflection.  The paper calls agreeing the proposed/HDV cantilever (0.3 %) and
-# the proposed/naive pinned beam (14 %, the naive beam's phase drifts); its failures, naive
-# locking (59 %) and HDV's pinned beam (> 100 %), are far above.  A fifth separates the two.
+# A scene is inaccurate when it departs from the reference by more than this fraction of the
+# reference's peak deflection (:func:`probe_error`).  At the paper's two points the methods it
+# calls agreeing stay well below (cantilever: HDV 0.3 %, proposed 0.4 %; pinned: proposed 4 %,
+# naive 13 %) and its failures far above (naive locking 59 %, HDV on the pinned beam 480 %):
+# a fifth separates the two.
 DEFAULT_TOLERANCE = 0.2
 # Reference peaks below this fraction of L count as "no deflection" (a beam at rest): the error
 # is then measured against this floor instead of dividing by ~0.
@@ -130,23 +131,40 @@ def _reference(result, reference, sweep_options):
 
 
 def probe_error(result, reference):
-    """max_t |u2 - u2_ref| / max_t |u2_ref| (histories), or, without histories, the same over
-    the extremes u2_min, u2_max.  NaN where either run diverged."""
+    """The probe's departure from the reference, as a fraction of the reference's peak |u2|.
+
+    The larger of: the history error max |u2 - u2_ref| during the spin-up (t <= T_s; needs
+    histories), and the error of the statistics that describe the rest of the run: the extremes
+    u2_min, u2_max and the mean and standard deviation for t >= T_s.  After the spin-up the beam
+    oscillates undamped, and a frequency error of 1 % shifts the phase by a whole period every
+    100 periods: a point-by-point comparison would then call two runs of the same amplitude and
+    mean different, while the statistics see what changes the outcome (a lower amplitude, a
+    buckled beam staying in one well or snapping between both).  NaN where either run diverged.
+    Returns (error, error_spin_up, error_steady).
+    """
     floor = DEFLECTION_FLOOR * result.L
+    peak = np.maximum(np.maximum(abs(reference.u2_min), abs(reference.u2_max)), floor)
+    statistics = [abs(result[name] - reference[name]) for name in
+                  ("u2_min", "u2_max", "steady_mean", "steady_std")]
+    steady = statistics[0]
+    for term in statistics[1:]:
+        steady = np.maximum(steady, term)
+    steady = steady / peak
     if "u2_probe" in result and "u2_probe" in reference:
         ref = reference.u2_probe
         if not np.array_equal(ref.time.values, result.time.values):
             ref = ref.interp(time=result.time)
-        diff = abs(result.u2_probe - ref).max("time", skipna=False)
-        peak = np.maximum(abs(ref).max("time", skipna=False), floor)
-        how = "max over time of |u2 - u2_ref| / max |u2_ref|"
+        during = result.time <= result.T_s
+        spin_up = abs(result.u2_probe - ref).where(during).max("time") / peak
+        spin_up = spin_up.fillna(0.0)  # T_s = 0: constant spin, no spin-up window
     else:
-        diff = np.maximum(abs(result.u2_min - reference.u2_min), abs(result.u2_max - reference.u2_max))
-        peak = np.maximum(np.maximum(abs(reference.u2_min), abs(reference.u2_max)), floor)
-        how = "max(|u2_min - ref|, |u2_max - ref|) / max(|u2_min|, |u2_max|) of the reference"
-    error = (diff / peak).where(result.status == OK)
-    return error.assign_attrs(units="1", long_name="error of the probe deflection against the reference",
-                              comment=how)
+        spin_up = xr.zeros_like(steady)
+    ran = result.status == OK
+    error = np.maximum(spin_up, steady).where(ran)
+    attrs = dict(units="1", comment="fraction of the reference's peak |u2|")
+    return (error.assign_attrs(long_name="error of the probe deflection against the reference", **attrs),
+            spin_up.where(ran).assign_attrs(long_name="error of the probe history during the spin-up", **attrs),
+            steady.where(ran).assign_attrs(long_name="error of the extremes and of the steady mean and std", **attrs))
 
 
 def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
@@ -160,7 +178,8 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.
     rk4_limit : dt * omega_max beyond which RK4 is unstable.
 
-    Adds ``error`` (see :func:`probe_error`), ``peak_deflection`` (m), ``omega_max`` (rad/s),
+    Adds ``error``, ``error_spin_up``, ``error_steady`` (see :func:`probe_error`),
+    ``peak_deflection`` (m), ``omega_max`` (rad/s),
     ``dt_omega_max``, ``stable_physics``; attrs record the tolerance and the reference.
     """
     if not 0 < tolerance < np.inf:
@@ -173,7 +192,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
         units="1", long_name="time step times the highest frequency")
     out["peak_deflection"] = np.maximum(abs(result.u2_min), abs(result.u2_max)).assign_attrs(
         units="m", long_name="peak lateral deflection of the probe")
-    out["error"] = probe_error(result, ref)
+    out["error"], out["error_spin_up"], out["error_steady"] = probe_error(result, ref)
     diverged = result.status != OK
     step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
     # Only the step decides: a diverged scene whose steady state is stable is not evidence of
