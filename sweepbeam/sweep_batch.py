@@ -28,12 +28,13 @@ def integrate_job(job):
                summary=np.empty((n, N_SUMMARY)), status=np.empty(n, np.int8),
                steps=np.empty(n, np.int64), wall_time=np.empty(n),
                u2_probe=np.empty((n, n_hist)), u1_probe=np.empty((n, n_hist)))
-    # Arrays are made C-contiguous with fixed dtypes so that every call hits the one compiled
-    # (and cached) signature of integrate_batch that the parent warmed.
-    f64 = lambda name: np.ascontiguousarray(job[name], dtype=np.float64)  # noqa: E731
+    # Fresh C-contiguous, writeable copies with fixed dtypes, so that every call hits the one
+    # compiled (and cached) signature of integrate_batch that the parent warmed: Numba types a
+    # read-only array (as deserialisation may deliver) differently and would compile again.
+    f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
                     f64("omega_s"), f64("T_s"), f64("dt"),
-                    np.ascontiguousarray(job["stride"], dtype=np.int64), f64("L"),
+                    np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["wall_time"])
     return out

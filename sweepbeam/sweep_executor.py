@@ -13,9 +13,10 @@ from .sweep_batch import integrate_job, warm_job
 from .version import __version__
 
 EXECUTORS = ("auto", "threads", "processes")
-# Measured with sweeps/bench_scaling.py (docs/sweep.md): with nogil kernels, threads in one
-# process match processes on throughput and skip their start-up (spawning interpreters, loading
-# the Numba cache in each) and the pickling of every job and result.
+# Threads, measured (sweeps/bench_scaling.py, docs/sweep.md): the kernels release the GIL, so
+# threads in one process scale like processes, and they skip what processes pay on every sweep:
+# spawning interpreters that import sweepbeam and load the Numba cache (7 s against 0.2 s for a
+# 24-scene sweep on 2 workers here) and pickling every job and result.
 DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
 
