@@ -19,8 +19,10 @@ from .stability import critical_speed
 
 STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294")  # ok diverged inaccurate unstable_step
 ERROR_LEVELS = (0.05, 0.2, 0.5)
-# The critical-speed curves over L are computed at this many lengths (they are smooth, ~ 1/L^2).
-CURVE_POINTS = 24
+# The critical-speed curves over L are computed at this many lengths and drawn through them by
+# interpolating log(speed) against log(L): they are close to speed ~ 1/L^2 (the bending scale).
+CURVE_POINTS = 6
+DRAWN_POINTS = 60
 
 
 def _critical_curve(ds, formulation, lengths):
@@ -132,12 +134,18 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
                                  _title(ds, f"L = {length:g} m"), f"{prefix}-L{length:g}.png",
                                  overlay))
     if ds.L.size > 1:
-        lengths = np.linspace(ds.L.values.min(), ds.L.values.max(), CURVE_POINTS)
-        curves = {f: _critical_curve(ds, f, lengths) for _, _, f in _overlays(ds)}
+        low, high = ds.L.values.min(), ds.L.values.max()
+        computed = np.geomspace(low, high, CURVE_POINTS)
+        drawn = np.geomspace(low, high, DRAWN_POINTS)
+        curves = {}
+        for _, _, f in _overlays(ds):
+            speeds = _critical_curve(ds, f, computed)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                curves[f] = np.exp(np.interp(np.log(drawn), np.log(computed), np.log(speeds)))
 
         def overlay(ax):
             for _, style, f in _overlays(ds):
-                ax.plot(curves[f], lengths, **style)
+                ax.plot(curves[f], drawn, **style)
 
         for t_s in (ds.T_s.values if spin_up_times is None else spin_up_times):
             what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"

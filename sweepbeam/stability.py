@@ -267,12 +267,11 @@ def critical_speed(beam, support, formulation, omega_max, modes=None, constant_s
         return _straight(form, omega).modes.instability
 
     speeds = np.linspace(omega_max / CRITICAL_SCAN, omega_max, CRITICAL_SCAN)
-    kinds = [unstable(w) for w in speeds]
-    first = next((i for i, kind in enumerate(kinds) if kind != NONE), None)
+    first = next(((i, kind) for i, kind in enumerate(map(unstable, speeds)) if kind != NONE), None)
     if first is None:
         return float("nan"), NONE
+    first, kind = first
     low, high = (0.0 if first == 0 else speeds[first - 1]), speeds[first]
-    kind = kinds[first]
     while high - low > CRITICAL_RTOL * high:
         mid = 0.5 * (low + high)
         mid_kind = unstable(mid)

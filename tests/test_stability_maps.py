@@ -1,0 +1,97 @@
+"""Classified sweeps and their maps: the paper's findings over a grid, not only at its two points."""
+import os
+
+import numpy as np
+import pytest
+
+import sweepbeam as sb
+from sweepbeam.campbell import first_bending_frequency
+from sweepbeam.classify import DIVERGED, INACCURATE, OK, status_fractions
+from sweepbeam.cli import main
+from sweepbeam.maps import plot_maps
+from sweepbeam.netcdf import write_netcdf
+from sweepbeam.scenes import PAPER_MATERIAL
+from sweepbeam.stability import critical_speed
+
+GRIDS = {
+    "cantilever": dict(omega_s=[2.0, 5.0, 8.0], T_s=[5.0, 15.0], L=[8.0, 10.0]),
+    "pinned": dict(omega_s=[1.0, 4.0, 7.0], T_s=[5.0, 15.0], L=[15.0, 20.0]),
+}
+
+
+@pytest.fixture(scope="module", params=["cantilever", "pinned"])
+def classified(request):
+    support = request.param
+    config = dict(support=support, formulations=list(sb.FORMULATIONS), t_end=20.0,
+                  history_interval=0.05, grid=GRIDS[support])
+    result = sb.sweep(config, executor="threads", workers=2, progress=False)
+    return sb.classify(result, executor="threads", workers=2)
+
+
+def beam(length):
+    return sb.Beam(L=length, **PAPER_MATERIAL)
+
+
+def test_linear_divergence_boundary_falls_on_the_linear_prediction(classified):
+    linear = classified.sel(formulation="linear")
+    support = classified.attrs["support"]
+    for length in classified.L.values:
+        omega_cr = first_bending_frequency(beam(length), support)
+        for omega in classified.omega_s.values:
+            status = linear.status.sel(L=length, omega_s=omega).values
+            # The grid's speeds sit >= 15 % from every critical speed, where divergence from the
+            # spin-up's disturbance takes a few seconds: all or nothing within the 20 s run.
+            if omega > omega_cr:
+                assert (status == DIVERGED).all(), (length, omega)
+            else:
+                assert (status != DIVERGED).all(), (length, omega)
+
+
+def test_proposed_is_ok_everywhere(classified):
+    # The converged reference is the proposed method with more modes: the paper's modes stay
+    # within the tolerance over the whole grid.
+    assert status_fractions(classified, formulation="proposed")["ok"] == 1.0
+
+
+def test_naive_locks_on_the_cantilever_and_hdv_fails_on_the_pinned_beam(classified):
+    support = classified.attrs["support"]
+    if support == "cantilever":
+        # Membrane locking: far too stiff in the spin-up wherever the beam deflects visibly;
+        # the paper's agreeing pair (proposed, HDV) stays ok.
+        assert status_fractions(classified, formulation="naive", omega_s=[5.0, 8.0])["inaccurate"] == 1.0
+        assert status_fractions(classified, formulation="hdv")["ok"] == 1.0
+        # Locking grows with the deflection: at 2 rad/s the naive error is already ~ the tolerance.
+        assert float(classified.error.sel(formulation="naive", omega_s=[5.0, 8.0]).min()) > 0.3
+    else:
+        # HDV's free-end tension cannot represent the held beam's compression: wherever the
+        # proposed beam buckles (above its buckling speed), HDV is inaccurate; naive agrees.
+        for length in classified.L.values:
+            buckling, _ = critical_speed(beam(length), "pinned", "proposed", 10.0)
+            above = [w for w in classified.omega_s.values if w > 1.15 * buckling]
+            assert above
+            hdv = classified.status.sel(formulation="hdv", L=length, omega_s=above)
+            assert (hdv == INACCURATE).all(), length
+        # Naive agrees with the reference on most of the grid (the paper: "proposed and naive
+        # agree"); near the buckling speed a few scenes differ in whether the beam snaps between
+        # its two wells after the spin-up, a sensitive outcome (3 of 4 is the bar, 11 of 12 seen).
+        assert status_fractions(classified, formulation="naive")["ok"] >= 0.75
+
+
+def test_maps_and_the_plot_command_write_pngs(classified, tmp_path):
+    paths = plot_maps(classified, str(tmp_path / "map"), lengths=[classified.L.values[-1]],
+                      spin_up_times=[15.0])
+    assert len(paths) == 2 and all(os.path.getsize(p) > 10_000 for p in paths)
+    # The CLI on a stored, already classified file (no new reference sweep).
+    stored = write_netcdf(classified, tmp_path / "classified.nc")
+    assert main(["plot", str(stored), "--no-classify", "-o", str(tmp_path / "cli")]) == 0
+    assert len(list(tmp_path.glob("cli-*.png"))) == classified.L.size + classified.T_s.size
+    # Re-classifying against a formulation of the file itself is cheap and keeps the statuses
+    # of the rows that are their own reference.
+    assert main(["plot", str(stored), "--reference", "proposed", "-o", str(tmp_path / "ref")]) == 0
+
+
+def test_plot_command_reports_bad_input(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["plot", str(tmp_path / "missing.nc")])
+    assert exc.value.code == 2
+    assert "does not exist" in capsys.readouterr().err
