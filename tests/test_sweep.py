@@ -141,14 +141,15 @@ def test_a_failing_batch_is_reported_with_its_scenes(reference, tmp_path, monkey
 
 # --- resume -----------------------------------------------------------------------------------
 
-# About 2 s of integration in 1-scene batches on one worker: long enough to kill mid-run.
+# 72 scenes that all run to the end (no divergence cuts one short), 1-2 s of integration in
+# 1-scene batches on one worker: long enough to kill mid-run.
 KILLED = """
 support = "cantilever"
 formulations = ["proposed"]
 t_end = 10.0
 [grid]
-omega_s = {start = 1.0, stop = 8.0, num = 8}
-T_s = [1.0, 2.0, 3.0]
+omega_s = {start = 0.5, stop = 2.0, num = 8}
+T_s = [2.0, 3.0, 4.0]
 L = [10.0, 11.0, 12.0]
 """
 
