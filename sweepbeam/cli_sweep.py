@@ -32,8 +32,8 @@ def add_parser(sub):
                    help="local execution: threads (nogil kernels, the 'auto' choice) or "
                         "processes")
     p.add_argument("--batch-size", type=int, default=None,
-                   help="scenes per dask task; default up to 256, fewer so every worker gets "
-                        "several (results do not depend on it)")
+                   help="scenes per dask task; default 8 to 256, so that every worker thread "
+                        "gets ~16 tasks (results do not depend on it)")
     p.add_argument("--restart", "--overwrite", action="store_true",
                    help="discard checkpoints of an earlier run and overwrite OUT, even if they "
                         "come from a different config")

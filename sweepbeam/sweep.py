@@ -22,10 +22,12 @@ from .sweep_batch import warm_job
 from .sweep_plan import ScenePlan
 from .validation import integer_in_range, one_of
 
-# A batch should keep a worker busy for a good while (dask costs ~1 ms per task, a scene a few
-# ms or more) yet leave enough batches for every thread to get several, so none idles at the end.
+# A batch should keep a worker busy for a good while (dask and the checkpoint cost a few ms per
+# task, a scene a few ms or more) yet leave every thread many batches: the last ones then finish
+# close together, the progress bar moves, and a kill loses little work.
+MIN_BATCH_SIZE = 8
 MAX_BATCH_SIZE = 256
-BATCHES_PER_THREAD = 4
+BATCHES_PER_THREAD = 16
 # Failed scenes listed in the error message per batch (all of them are in SweepFailed.failed).
 LISTED_SCENES = 5
 
@@ -82,8 +84,9 @@ def _finished_output(out, cfg, restart):
 
 def _batch_size(batch_size, n_todo, threads):
     if batch_size is not None:
-        return integer_in_range("batch_size", batch_size, 1, 10**7)
-    return max(1, min(MAX_BATCH_SIZE, math.ceil(n_todo / (BATCHES_PER_THREAD * threads))))
+        return batch_size
+    share = math.ceil(n_todo / (BATCHES_PER_THREAD * threads))
+    return max(MIN_BATCH_SIZE, min(MAX_BATCH_SIZE, share))
 
 
 def _progress_bar(progress, total, initial):
@@ -150,7 +153,7 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     client : a ``distributed.Client`` to run on; or ``scheduler``: the address of one.  By
         default a LocalCluster of ``workers`` (default: the usable cores) threads, or processes
         with ``executor="processes"``, is made for the sweep.
-    batch_size : scenes per dask task; default up to 256, fewer so each thread gets several.
+    batch_size : scenes per dask task; default 8 to 256, so that each thread gets ~16 tasks.
     progress : a tqdm bar; None shows it when stderr is a terminal.
 
     Returns the Dataset with dims (formulation, omega_s, T_s, L): the summaries ``u2_min``,
@@ -168,6 +171,10 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
         integer_in_range("batch_size", batch_size, 1, 10**7)
     if client is not None and scheduler is not None:
         raise ValueError("give either client or scheduler, not both")
+    if (client is not None or scheduler is not None) and (workers is not None
+                                                          or executor != "auto"):
+        raise ValueError("workers and executor choose the local cluster; with a client or "
+                         "scheduler the cluster's own workers run the sweep")
     out = None if out is None else os.fspath(out)
     plan = ScenePlan(cfg)
     results = SceneResults(plan)

@@ -79,6 +79,12 @@ def test_bad_execution_options_are_named(option, value, monkeypatch):
         sb.sweep(GOOD, **{option: value})
 
 
+def test_local_options_with_a_cluster_are_refused(monkeypatch):
+    monkeypatch.setattr(SWEEP_MODULE, "_compute", lambda *a, **k: pytest.fail("computed"))
+    with pytest.raises(ValueError, match="workers and executor"):
+        sb.sweep(GOOD, scheduler="tcp://127.0.0.1:8786", workers=2)
+
+
 def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
     cfg = parse_config(with_(grid_omega_s={"start": 1.0, "stop": 12.0, "num": 12},
                              grid_L={"start": 5.0, "stop": 20.0, "step": 5.0}, grid_T_s=0))
