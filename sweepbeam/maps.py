@@ -19,6 +19,7 @@ from .stability import critical_speed
 
 STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294")  # ok diverged inaccurate unstable_step
 ERROR_LEVELS = (0.05, 0.2, 0.5)
+STEP_LIMIT_STYLE = dict(color="#2d004b", ls="--", lw=1.8)
 # The critical-speed curves over L are computed at this many lengths and drawn through them by
 # interpolating log(speed) against log(L): they are close to speed ~ 1/L^2 (the bending scale).
 CURVE_POINTS = 6
@@ -68,7 +69,7 @@ def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
                              squeeze=False, sharex=True, sharey=True, constrained_layout=True)
     for ax, (name, status, peak, error) in zip(axes.flat, panels):
         _panel(ax, status, x, y, peak, error)
-        overlay(ax)
+        overlay(ax, name)
         ax.set_title(name, fontsize=10)
         ax.set_xlim(x.min() - 0.5 * _spacing(x), x.max() + 0.5 * _spacing(x))
         ax.set_ylim(y.min() - 0.5 * _spacing(y), y.max() + 0.5 * _spacing(y))
@@ -82,11 +83,18 @@ def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
     handles += [plt.Line2D([], [], color="0.25", lw=0.8, label="peak |u2| (m)"),
                 plt.Line2D([], [], color="tab:blue", ls="--", lw=1.0, label="error vs reference")]
     handles += [plt.Line2D([], [], label=label, **style) for label, style, _ in _overlays(ds)]
+    if _step_limited(ds):
+        handles.append(plt.Line2D([], [], label="RK4 step limit", **STEP_LIMIT_STYLE))
     fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def _step_limited(ds):
+    """Whether to draw where dt * omega_max crosses the RK4 limit (a classified RK4 sweep)."""
+    return ds.attrs.get("integrator") == "rk4" and "dt_omega_max" in ds and "rk4_step_limit" in ds.attrs
 
 
 def _spacing(v):
@@ -124,7 +132,7 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
         for length in (ds.L.values if lengths is None else lengths):
             speeds = {f: _critical_curve(ds, f, [length])[0] for _, _, f in _overlays(ds)}
 
-            def overlay(ax, speeds=speeds):
+            def overlay(ax, formulation, speeds=speeds):
                 for _, style, f in _overlays(ds):
                     if np.isfinite(speeds[f]):
                         ax.axvline(speeds[f], **style)
@@ -143,9 +151,15 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
             with np.errstate(divide="ignore", invalid="ignore"):
                 curves[f] = np.exp(np.interp(np.log(drawn), np.log(computed), np.log(speeds)))
 
-        def overlay(ax):
+        def overlay(ax, formulation):
             for _, style, f in _overlays(ds):
                 ax.plot(curves[f], drawn, **style)
+            if _step_limited(ds):
+                # dt * omega_max does not depend on T_s: one line per formulation over (Omega_s, L).
+                ratio = ds.dt_omega_max.sel(formulation=formulation).transpose("omega_s", "L")
+                if float(ratio.min()) < ds.attrs["rk4_step_limit"] < float(ratio.max()):
+                    ax.contour(omega, ds.L.values, ratio.values.T, levels=[ds.attrs["rk4_step_limit"]],
+                               colors=STEP_LIMIT_STYLE["color"], linewidths=STEP_LIMIT_STYLE["lw"])
 
         for t_s in (ds.T_s.values if spin_up_times is None else spin_up_times):
             what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"

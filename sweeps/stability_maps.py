@@ -60,7 +60,7 @@ def report(support, ds):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--docs", default="docs", help="folder of the PNG maps")
-    parser.add_argument("--work", default="sweeps/out", help="folder of the netCDF results")
+    parser.add_argument("--work", default="scratch/stability", help="folder of the netCDF results")
     parser.add_argument("--workers", type=int, default=None, help="worker threads")
     parser.add_argument("--all-maps", action="store_true", help="every L and T_s map")
     parser.add_argument("--support", choices=("cantilever", "pinned"), action="append")
