@@ -22,7 +22,7 @@ import xarray as xr
 
 from .scenes import Beam, ConstantSpin, Scene
 from .simulate import STATUS_NAMES, simulate
-from .stability import _Formulation, _straight, settled_state
+from .stability import settled_state, straight_state
 
 OK, DIVERGED, INACCURATE, UNSTABLE_STEP = range(4)
 
@@ -75,8 +75,8 @@ def linearized_dynamics(result):
     stable = np.empty(shape, np.int8)
     for i, formulation in enumerate(result.formulation.values):
         for k, beam in enumerate(beams):
-            form = _Formulation(beam, support, str(formulation), modes, constant_strain)
-            at_rest = highest(_straight(form, 0.0))
+            at_rest = highest(straight_state(beam, support, str(formulation), 0.0, modes,
+                                             constant_strain))
             for j, omega in enumerate(result.omega_s.values):
                 settled = settled_state(beam, support, str(formulation), float(omega), modes,
                                         constant_strain)
@@ -228,10 +228,11 @@ def step_limit(beam=None, support="cantilever", steps=20000, low=2.6, high=3.0, 
     Returns (limit, omega_max); limit is nan if no divergence up to ``high`` (e.g. Newmark).
     """
     beam = beam or Beam(L=10.0, rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)
-    form = _Formulation(beam, support, "linear")
-    omega_max = float(_straight(form, 0.0).modes.frequency.max())
-    y0 = np.zeros(2 * (form.n1 + form.n2))
-    y0[:form.n1 + form.n2] = 1e-3 * beam.L  # every coordinate a thousandth of L: all modes move
+    at_rest = straight_state(beam, support, "linear", 0.0)
+    omega_max = float(at_rest.modes.frequency.max())
+    n = at_rest.q.size
+    y0 = np.zeros(2 * n)
+    y0[:n] = 1e-3 * beam.L  # every coordinate a thousandth of L: all modes move
 
     def diverges(ratio):
         dt = ratio / omega_max

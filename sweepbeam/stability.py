@@ -195,7 +195,10 @@ def _newton(form, q, omega):
     q = np.array(q, dtype=float)
     for _ in range(NEWTON_MAX_ITERATIONS):
         residual, stiffness = form.residual_and_stiffness(q, omega)
-        step = np.linalg.solve(stiffness, residual)
+        try:
+            step = np.linalg.solve(stiffness, residual)
+        except np.linalg.LinAlgError:
+            break  # exactly singular: a critical speed hit dead on
         q += step
         if np.max(np.abs(step)) <= NEWTON_RTOL * np.max(np.abs(q)) + NEWTON_ATOL:
             return q
@@ -218,7 +221,10 @@ def _buckled(form, straight, omega):
     values, vectors = eigh(stiffness, form.mass)
     if values[0] >= 0.0:
         return []
-    softest = vectors[:, 0] / np.max(np.abs(vectors[form.n1:, 0]))
+    lateral = np.max(np.abs(vectors[form.n1:, 0]))
+    if lateral == 0.0:
+        return []  # an axial mode went soft: not a buckling of the beam
+    softest = vectors[:, 0] / lateral
     found = []
     for sign in (1.0, -1.0):
         guess = straight.q + sign * BUCKLING_SEED * softest
@@ -233,6 +239,12 @@ def _buckled(form, straight, omega):
         if np.max(np.abs(q[form.n1:])) > BUCKLED_MIN_SIZE:
             found.append(_analyse(form, q, omega, BUCKLED))
     return found
+
+
+def straight_state(beam, support, formulation, omega, modes=None, constant_strain=True):
+    """The straight (only stretched) steady state at constant spin ``omega`` (rad/s), stable or
+    not: the state every spin-up starts from, and the one whose loss of stability is critical."""
+    return _straight(_Formulation(beam, support, formulation, modes, constant_strain), omega)
 
 
 def steady_states(beam, support, formulation, omega, modes=None, constant_strain=True):
