@@ -59,8 +59,9 @@ def run(args):
         reference = args.reference
         if reference is not None and reference.endswith(".nc"):
             reference = _open(reference)
+        # progress=None: a bar for the reference sweep when stderr is a terminal.
         ds = classify(ds, reference=reference, tolerance=args.tolerance, workers=args.workers,
-                      executor=args.executor)
+                      executor=args.executor, progress=None)
         if args.save:
             write_netcdf(ds, args.save)
             print(f"classified dataset -> {args.save}")

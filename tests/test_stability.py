@@ -106,6 +106,8 @@ def midpoint_response(omega, straight, t_end=30.0, kick=1e-3):
     q = straight.q * b.L
     q[2] += kick  # first bending coordinate (after mu1 = 2 axial ones)
     scene = sb.Scene(b, "pinned", sb.ConstantSpin(omega), t_end)
+    # Newmark at 5 ms resolves the bending modes (dt * omega <= 0.2 for the third) and stays
+    # stable on the unresolved axial ones, which starting from the stretched state barely move.
     run = sb.simulate(scene, "proposed", initial_state=np.concatenate([q, np.zeros_like(q)]),
                       integrator="newmark", dt=5e-3)
     return run.u2_probe.values
@@ -129,4 +131,4 @@ def test_pinned_buckling_speed_is_where_the_simulated_midpoint_buckles():
             # Unstable: the kick grows into the post-buckled well and swings about the buckled
             # state (undamped: between near-straight and ~sqrt(2) times the static deflection).
             assert 0.9 * buckled < peak < 2.0 * buckled
-            assert buckled > 10e-3
+            assert buckled > 10e-3  # 10x the kick: the switch is not the kick itself

@@ -80,6 +80,7 @@ def test_naive_locks_on_the_cantilever_and_hdv_fails_on_the_pinned_beam(classifi
 def test_maps_and_the_plot_command_write_pngs(classified, tmp_path):
     paths = plot_maps(classified, str(tmp_path / "map"), lengths=[classified.L.values[-1]],
                       spin_up_times=[15.0])
+    # A map with its four panels and legend is ~100 kB; an empty figure would be a few kB.
     assert len(paths) == 2 and all(os.path.getsize(p) > 10_000 for p in paths)
     # The CLI on a stored, already classified file (no new reference sweep).
     stored = write_netcdf(classified, tmp_path / "classified.nc")
