@@ -130,6 +130,11 @@ def _reference(result, reference, sweep_options):
     return reference
 
 
+def _blew_up(status):
+    """Scenes that did not run to the end (a classified file may be classified again)."""
+    return status.isin([DIVERGED, UNSTABLE_STEP])
+
+
 def probe_error(result, reference):
     """The probe's departure from the reference, as a fraction of the reference's peak |u2|.
 
@@ -159,7 +164,7 @@ def probe_error(result, reference):
         spin_up = spin_up.fillna(0.0)  # T_s = 0: constant spin, no spin-up window
     else:
         spin_up = xr.zeros_like(steady)
-    ran = result.status == OK
+    ran = ~_blew_up(result.status)
     error = np.maximum(spin_up, steady).where(ran)
     attrs = dict(units="1", comment="fraction of the reference's peak |u2|")
     return (error.assign_attrs(long_name="error of the probe deflection against the reference", **attrs),
@@ -193,7 +198,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     out["peak_deflection"] = np.maximum(abs(result.u2_min), abs(result.u2_max)).assign_attrs(
         units="m", long_name="peak lateral deflection of the probe")
     out["error"], out["error_spin_up"], out["error_steady"] = probe_error(result, ref)
-    diverged = result.status != OK
+    diverged = _blew_up(result.status)
     step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
     # Only the step decides: a diverged scene whose steady state is stable is not evidence of
     # the integrator (measured: the proposed 14 m cantilever spun up to 6 rad/s in 5 s reaches
