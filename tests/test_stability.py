@@ -132,3 +132,17 @@ def test_pinned_buckling_speed_is_where_the_simulated_midpoint_buckles():
             # state (undamped: between near-straight and ~sqrt(2) times the static deflection).
             assert 0.9 * buckled < peak < 2.0 * buckled
             assert buckled > 10e-3  # 10x the kick: the switch is not the kick itself
+
+
+def test_campbell_dataset_is_self_describing_and_draws_its_diagram(tmp_path):
+    path = tmp_path / "campbell.png"
+    ds = campbell("linear", "cantilever", omega=np.linspace(0.0, 8.0, 17), path=path)
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert {"units", "long_name"} <= set(ds[name].attrs), name
+    assert ds.attrs["critical_speed"] == pytest.approx(ds.attrs["omega_1"], rel=1e-4)
+    assert ds.attrs["critical_instability"] == "divergence"
+    # Above the critical speed the first mode no longer oscillates: it grows.
+    above = ds.sel(omega=slice(4.0, None))
+    assert (above.instability == st.DIVERGENCE).all()
+    assert (above.growth_rate.sel(mode=1) > 0).all() and (above.frequency.sel(mode=1) == 0).all()
+    assert path.stat().st_size > 10_000  # a drawn two-panel figure, not an empty one

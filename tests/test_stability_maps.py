@@ -96,3 +96,9 @@ def test_plot_command_reports_bad_input(tmp_path, capsys):
         main(["plot", str(tmp_path / "missing.nc")])
     assert exc.value.code == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_classifying_twice_changes_nothing(classified):
+    once = sb.classify(classified, reference="proposed")
+    twice = sb.classify(once, reference="proposed")
+    assert (once.status == twice.status).all()
