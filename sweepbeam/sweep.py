@@ -10,6 +10,7 @@ import json
 import math
 import os
 import warnings
+from collections.abc import Mapping
 
 import xarray as xr
 
@@ -50,17 +51,15 @@ def resolve_config(config=None, **settings):
         mapping = {}
     elif isinstance(config, (str, os.PathLike)):
         mapping = load_config(config)
-    elif isinstance(config, dict):
+    elif isinstance(config, Mapping):
         mapping = dict(config)
     else:
         raise ValueError(f"config must be a TOML file path or a mapping; got {config!r}")
-    grid = dict(mapping.get("grid", {}))
-    for axis in GRID_AXES:
-        if axis in settings:
-            grid[axis] = settings.pop(axis)
+    axes = {axis: settings.pop(axis) for axis in GRID_AXES if axis in settings}
     mapping.update(settings)
-    if grid:
-        mapping["grid"] = grid
+    if axes:
+        grid = mapping.get("grid", {})
+        mapping["grid"] = {**grid, **axes} if isinstance(grid, Mapping) else grid
     return parse_config(mapping)
 
 
@@ -82,6 +81,20 @@ def _finished_output(out, cfg, restart):
                      f"(restart=True) to overwrite it, or choose another output file")
 
 
+def _resume(out, cfg, restart, results):
+    """The checkpoints of ``out``, with every batch they already hold stored in ``results``."""
+    checkpoints = Checkpoints(out, cfg)
+    if restart:
+        checkpoints.remove()
+    checkpoints.open()
+    for batch in checkpoints.load():
+        try:
+            results.store(batch)
+        except (ValueError, KeyError) as err:
+            warnings.warn(f"ignoring a checkpoint that does not fit this sweep: {err}")
+    return checkpoints
+
+
 def _batch_size(batch_size, n_todo, threads):
     if batch_size is not None:
         return batch_size
@@ -90,7 +103,7 @@ def _batch_size(batch_size, n_todo, threads):
 
 
 def _progress_bar(progress, total, initial):
-    from tqdm.auto import tqdm
+    from tqdm import tqdm
 
     # progress=None: a bar when stderr is a terminal (tqdm's own rule), none in logs and tests.
     return tqdm(total=total, initial=initial, unit="scene", desc="sweep", smoothing=0.1,
@@ -184,15 +197,7 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
         if finished is not None:
             Checkpoints(out, cfg).remove()  # left if a run was killed after writing out
             return finished
-        checkpoints = Checkpoints(out, cfg)
-        if restart:
-            checkpoints.remove()
-        checkpoints.open()
-        for batch in checkpoints.load():
-            try:
-                results.store(batch)
-            except (ValueError, KeyError) as err:
-                warnings.warn(f"ignoring a checkpoint that does not fit this sweep: {err}")
+        checkpoints = _resume(out, cfg, restart, results)
     if not results.done.all():
         _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
                  progress)

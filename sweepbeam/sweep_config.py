@@ -27,6 +27,7 @@ import math
 import numbers
 import os
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -119,7 +120,7 @@ def _number(key, value):
 
 
 def _check_keys(where, mapping, accepted):
-    if not isinstance(mapping, dict):
+    if not isinstance(mapping, Mapping):
         raise ValueError(f"{where} must be a table (mapping) of {', '.join(accepted)}; "
                          f"got {mapping!r}")
     unknown = [k for k in mapping if k not in accepted]
@@ -158,7 +159,7 @@ def _range_values(key, spec):
 def grid_axis(axis, spec):
     """The values of one grid axis (a number, a non-empty list, or a range), checked."""
     key = f"grid.{axis}"
-    if isinstance(spec, dict):
+    if isinstance(spec, Mapping):
         values = _range_values(key, spec)
     elif isinstance(spec, (list, tuple, np.ndarray)):
         if len(spec) == 0:

@@ -65,15 +65,15 @@ def main(argv=None):
     print(f"{n} scenes: cantilever, proposed, rk4 at the default step, t_end = {args.t_end} s; "
           f"{local_cores()} usable cores; sweepbeam {sb.__version__}")
 
-    bare, bare_kernel = best(args.repeat, lambda: bare_loop(config))
+    bare, _ = best(args.repeat, lambda: bare_loop(config))
     print(f"  bare integrate_batch loop   {bare:7.2f} s  {n / bare:7.1f} scenes/s  "
           f"{bare / n * 1e3:6.2f} ms/scene")
-    rows = {}
+    rows, kernels = {}, {}
     for label, options in (("sweep, 1 worker, threads", dict(workers=1, executor="threads")),
                            ("sweep, 2 workers, threads", dict(workers=2, executor="threads")),
                            ("sweep, 2 workers, processes", dict(workers=2, executor="processes"))):
         elapsed, kernel = best(args.repeat, lambda: timed_sweep(config, **options))
-        rows[label] = elapsed
+        rows[label], kernels[label] = elapsed, kernel
         print(f"  {label:27s} {elapsed:7.2f} s  {n / elapsed:7.1f} scenes/s  "
               f"{elapsed / n * 1e3:6.2f} ms/scene  (in the kernel {kernel / n * 1e3:.2f} ms/scene)")
     one, two = rows["sweep, 1 worker, threads"], rows["sweep, 2 workers, threads"]
@@ -82,7 +82,10 @@ def main(argv=None):
     print(f"time per scene, 1-worker sweep / bare:   {one / bare:5.3f}    (target <= 1.10)")
     print(f"throughput threads / processes (2):      {procs / two:5.2f}x   "
           f"({'threads' if two <= procs else 'processes'} faster here)")
-    print(f"kernel time per scene, bare loop:        {bare_kernel / n * 1e3:.2f} ms")
+    # Load-robust overhead: the 1-worker sweep's wall time against the kernel time it measured
+    # itself, so that other jobs slowing the machine between the two runs do not count.
+    print(f"1-worker sweep wall / its kernel time:   {one / kernels['sweep, 1 worker, threads']:5.3f}"
+          f"    (the sweep's own overhead, whatever the machine's load)")
     return 0
 
 
