@@ -134,8 +134,16 @@ def test_a_failing_batch_is_reported_with_its_scenes(reference, tmp_path, monkey
     assert "L=14" in message and "L=10" not in message
     assert len(err.value.failed) == 8 and not out.exists()
     assert len(glob.glob(f"{out}.partial/batch-*.npz")) == 16  # the others are kept
-    monkeypatch.setattr(SWEEP_EXECUTOR, "integrate_job", real)
+    log = tmp_path / "computed.txt"  # dask may run a copy of the task function: log to a file
+
+    def logged(job):
+        with open(log, "a") as f:
+            f.writelines(f"{length}\n" for length in job["L"])
+        return real(job)
+
+    monkeypatch.setattr(SWEEP_EXECUTOR, "integrate_job", logged)
     resumed = sb.sweep(SMALL, out=out, progress=False)
+    assert log.read_text().split() == ["14.0"] * 8  # only the scenes that had failed
     xr.testing.assert_identical(comparable(resumed), comparable(reference))
 
 
