@@ -11,7 +11,7 @@ import numpy as np
 
 from .accelerate import jit
 from .clock import wall_clock
-from .integrators import NEWMARK, RK4, advance, start  # noqa: F401 (method codes re-exported)
+from .integrators import NEWMARK, RK4, advance, settle, start  # noqa: F401 (codes re-exported)
 from .workspace import make_workspace
 
 STATUS_OK = 0
@@ -63,6 +63,10 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
         diverged = False
         step = 0
         while True:
+            t = step * h
+            if record and step % stride[s] == 0:
+                # u1 reads condensed axial coordinates: bring them to time t first.
+                settle(method, model, y, t, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
             # Probe deflections (per unit L) of the current state.
             u2 = 0.0
             for j in range(n2):
@@ -79,7 +83,6 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
             if not big <= DIVERGENCE_BOUND:
                 diverged = True
                 break
-            t = step * h
             u2 *= length[s]
             u1 *= length[s]
             if u2 < u2_min:

@@ -55,6 +55,19 @@ def newmark_acceleration(model, y, t, omega_s, t_s, c_a, c_b, ws):
 
 
 @jit(inline="always")
+def newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc):
+    """Velocities (into y) and accelerations of the end-of-step coordinates y[:n] by Newmark's
+    average-acceleration rule; condensed axial coordinates have no acceleration."""
+    n = acc.shape[0]
+    for i in range(n):
+        y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
+        acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
+    if condensed:
+        for i in range(n1):
+            acc[i] = 0.0
+
+
+@jit(inline="always")
 def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     """Advance (y, ws.acc) by dt; False if Newton fails to converge or the tangent is singular."""
     acc, qn, vn, an, jac, res = ws.acc, ws.qn, ws.vn, ws.an, ws.jac, ws.res
@@ -62,6 +75,12 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     m11, m22, m12 = model.m11, model.m22, model.m12
     n1 = m11.shape[0]
     n = acc.shape[0]
+    # Condensed axial modes (kernels/motion.py) have no axial inertia: the axial rows of the
+    # Newton system become the static axial equation, and q1' follows from the trapezoidal rule
+    # like every other velocity.  The factor is exactly 1.0 otherwise, leaving the arithmetic
+    # unchanged.
+    condensed = model.static_axial_modes.shape[0] > 0
+    axial_inertia = 0.0 if condensed else 1.0
     w, wd = spin_rate(t + dt, omega_s, t_s)
     c_mass = 4.0 / (dt * dt)
     c_gyro = wd + 4.0 * w / dt
@@ -75,16 +94,14 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
     for _ in range(NEWTON_MAX_ITERATIONS):
-        for i in range(n):
-            y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
-            acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
+        newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
         tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
         for i in range(n1):
             s = -r1[i]
             for j in range(n1):
                 s += m11[i, j] * acc[j]
-                jac[i, j] += (c_mass - w * w) * m11[i, j]
+                jac[i, j] += (axial_inertia * c_mass - w * w) * m11[i, j]
             for j in range(n - n1):
                 jac[i, n1 + j] -= c_gyro * m12[i, j]
             res[i] = -s
@@ -106,9 +123,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
             size = max(size, abs(y[i]))
         if not step <= NEWTON_RTOL * size + NEWTON_ATOL:
             continue
-        for i in range(n):
-            y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
-            acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
+        newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc)
         return True
     return False
 
@@ -118,6 +133,21 @@ def start(method, model, y, omega_s, t_s, c_a, c_b, ws):
     """Prepare the integrator's own state at t = 0 (Newmark needs the initial acceleration)."""
     if method == NEWMARK:
         newmark_acceleration(model, y, 0.0, omega_s, t_s, c_a, c_b, ws)
+
+
+@jit(inline="always")
+def settle(method, model, y, t, omega_s, t_s, c_a, c_b, ws):
+    """Make the algebraic slots of y (condensed axial coordinates) those of its dynamic ones at t.
+
+    RK4 fills them exactly only where it evaluates the state derivative (a step's start); after
+    a step they hold an RK4 update of q1 by q1', accurate to the step's order.  Call this before
+    reading q1 (probe u1, stored states).  A no-op for models with axial inertia and for Newmark, whose Newton solve already
+    satisfies the static axial equation at the end of the step.
+    """
+    if method == RK4 and model.static_axial_modes.shape[0] > 0:
+        w, wd = spin_rate(t, omega_s, t_s)
+        state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2,
+                         ws.k1)
 
 
 @jit(inline="always")

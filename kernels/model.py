@@ -8,6 +8,11 @@ basis made orthonormal in the EA inner product: ``g`` (nu x mu1) and ``h`` (nu x
 that the strain coordinates are ``e = g q1 + 1/2 h(q2, q2)`` and the membrane energy per
 (EA L) is ``|e|^2 / 2``.  The probe vectors turn coordinates into the probe's deflections;
 ``probe_u1_quadratic`` is the axial shortening term of the stretch coordinates (HDV only).
+
+Axial condensation: a model whose axial modes are condensed quasi-statically carries the
+m11-orthonormal eigenvectors ``static_axial_modes`` (mu1 x mu1) of its axial stiffness
+``k1 + g^T g`` and their eigenvalues ``static_axial_stiffness`` (per c_axial); a model with axial
+inertia (the default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
 """
 from collections import namedtuple
 
@@ -17,5 +22,6 @@ ModalModel = namedtuple(
         "m11", "m22", "m12", "minv11", "minv22", "s1", "s2",
         "k1", "k2", "kg", "g", "h",
         "probe_u1", "probe_u2", "probe_u1_quadratic",
+        "static_axial_modes", "static_axial_stiffness",
     ],
 )

@@ -2,7 +2,7 @@
 import numpy as np
 
 from .accelerate import jit
-from .integrators import advance, start
+from .integrators import advance, settle, start
 from .workspace import make_workspace
 
 
@@ -14,10 +14,12 @@ def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_
     y = y0.copy()
     ws = make_workspace(model)
     start(method, model, y, omega_s, t_s, c_axial, c_bending, ws)
+    settle(method, model, y, 0.0, omega_s, t_s, c_axial, c_bending, ws)
     states[0] = y
     for step in range(n_steps):
         if not advance(method, model, y, step * dt, dt, omega_s, t_s, c_axial, c_bending, ws):
             break
         if (step + 1) % stride == 0:
+            settle(method, model, y, (step + 1) * dt, omega_s, t_s, c_axial, c_bending, ws)
             states[(step + 1) // stride] = y
     return states

@@ -7,13 +7,17 @@ formulation lives entirely here, the kernels have one code path for all of them.
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
+from scipy.linalg import cho_factor, cho_solve, eigh, solve_triangular
 
 from .integrals import modal_integrals
 from .kernels.a122 import a122
 from .kernels.model import ModalModel
 
 FORMULATIONS = ("linear", "hdv", "naive", "proposed")
+# "dynamic": axial modes with their inertia.  "condensed": axial modes solved quasi-statically
+# from the axial equation at every evaluation (kernels/motion.py): their frequencies sit far
+# above the excitation, and dropping them removes the stiffness that limits an explicit step.
+AXIAL_MODELS = ("dynamic", "condensed")
 
 # Singular values below this fraction of the largest are dependent directions of the naive
 # strain space (e.g. products of sines that are themselves axial-mode slopes).
@@ -53,9 +57,25 @@ def _exact_strain_basis(ints):
     return g, a122(np.ascontiguousarray(u), ints.dphi2, root_w)
 
 
+def _static_axial_basis(m11, k1, g):
+    """m11-orthonormal eigenvectors and eigenvalues of the axial stiffness k1 + g^T g (per c_a),
+    so that a condensed model solves its axial equation without a factorization per step."""
+    stiffness, modes = eigh(k1 + g.T @ g, m11)
+    return modes, stiffness
+
+
+def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic"):
+    """The kernel model of one formulation (cached: scenes of a sweep share it).
+
+    ``axial="condensed"`` gives the same model with its axial modes condensed quasi-statically.
+    """
+    if axial not in AXIAL_MODELS:
+        raise ValueError(f"axial must be one of {AXIAL_MODELS}; got {axial!r}")
+    return _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial)
+
+
 @lru_cache(maxsize=128)
-def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True):
-    """The kernel model of one formulation (cached: scenes of a sweep share it)."""
+def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial):
     ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain)
     zero1, zero2 = np.zeros((mu1, mu1)), np.zeros((mu2, mu2))
     k1, k2, kg, quadratic = ints.K11, ints.K22, zero2, zero2
@@ -78,5 +98,9 @@ def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True):
         minv11=np.linalg.inv(ints.m11), minv22=np.linalg.inv(ints.m22),
         s1=ints.S1, s2=ints.S2, k1=k1, k2=k2, kg=kg, g=g, h=h,
         probe_u1=ints.probe_u1, probe_u2=ints.probe_u2, probe_u1_quadratic=quadratic,
+        static_axial_modes=np.zeros((0, 0)), static_axial_stiffness=np.zeros(0),
     )
+    if axial == "condensed":
+        phi, lam = _static_axial_basis(ints.m11, k1, g)
+        arrays.update(static_axial_modes=phi, static_axial_stiffness=lam)
     return ModalModel(**{k: np.ascontiguousarray(v, dtype=np.float64) for k, v in arrays.items()})

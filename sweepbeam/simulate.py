@@ -5,7 +5,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from .formulations import FORMULATIONS, build_model
+from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
@@ -28,7 +28,7 @@ def _initial_state(initial_state, n_state):
 
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
-             output_every=None, constant_strain=True, initial_state=None):
+             output_every=None, constant_strain=True, initial_state=None, axial="dynamic"):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
@@ -42,6 +42,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     output_every : output stride in steps; default one sample per 10 ms
     constant_strain : keep the constant axial strain function of the pinned beam (ablation switch)
     initial_state : optional (q1, q2, q1', q2') in m and m/s; default the beam at rest, undeformed
+    axial : "dynamic" (axial modes with inertia) | "condensed" (axial modes follow the bending
+        quasi-statically: q1 solves the axial equation without inertia and q1' is its rate, so
+        the default RK4 step is set by the bending frequencies alone; q1, q1' of
+        ``initial_state`` are then ignored)
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
@@ -50,11 +54,15 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, FORMULATIONS)
     one_of("integrator", integrator, tuple(INTEGRATORS))
+    one_of("axial", axial, AXIAL_MODELS)
     modes = as_modes(modes, scene.support, constant_strain)
     beam, spin = scene.beam, scene.spin
-    model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain))
+    model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain),
+                        axial=axial)
     w_axial, w_bend = highest_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
                                           scene.support, modes.as_tuple(), constant_strain)
+    if axial == "condensed":
+        w_axial = 0.0  # no axial dynamics left to resolve
     if dt is None:
         interval = DEFAULT_OUTPUT_INTERVAL if output_every is None else None
         dt_max = default_step(integrator, w_axial, w_bend)
@@ -96,7 +104,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         coords={"time": ("time", times, {"units": "s", "long_name": "time"})},
     )
     ds.attrs.update(
-        formulation=formulation, support=scene.support, integrator=integrator,
+        formulation=formulation, support=scene.support, integrator=integrator, axial=axial,
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
         dt=dt, output_every=stride, t_end=float(times[-1]),

@@ -117,3 +117,16 @@ def test_implicit_solver_with_analytic_jacobian_agrees():
 def test_bad_solver_is_named():
     with pytest.raises(ValueError, match="method"):
         solve_scene(paper_example(1), method="Euler")
+
+
+@pytest.mark.parametrize("example", [1, 2])
+def test_reference_is_step_converged(example):
+    """The reference's last halving moved the history by less than 1e-7 m, after at least two
+    halvings whose changes shrink (RK4's fourth order, or round-off once below ~1e-12 m)."""
+    from sweepbeam.reference import MIN_HALVINGS, REFERENCE_TOLERANCE, reference_solution
+
+    ds, rows = reference_solution(example)
+    assert len(rows) >= MIN_HALVINGS + 1
+    assert rows[-1].change < REFERENCE_TOLERANCE
+    assert rows[-1].change <= max(rows[-2].change, 1e-12)
+    assert rows[-1].dt == ds.attrs["dt"] and ds.attrs["status"] == "ok"
