@@ -1,0 +1,203 @@
+"""How close the kernels run to this machine's limits (printed by speed_accuracy.py).
+
+- The arithmetic lower bound of an RK4 step: the floating-point operations of four state
+  derivatives and the stage updates, counted from the loops of kernels/elastic.py, motion.py and
+  integrators.py, at the scalar rate this machine measures (independent multiply-adds, no SIMD:
+  the kernels are compiled without fastmath, so nothing is vectorised across a reduction).
+- Time to the first scene in a new process with a warm cache of compiled kernels.
+- Peak memory of a 10 000-scene run without histories.
+
+Usage: python sweeps/machine_limits.py   (or through speed_accuracy.py)
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numba
+import numpy as np
+
+from sweepbeam import build_model, paper_example, simulate
+
+
+@numba.njit(cache=True, fastmath=False)
+def _independent_multiply_adds(n, x):
+    """8 independent chains of a = a * x + c: the scalar throughput, free of latency stalls."""
+    a0, a1, a2, a3, a4, a5, a6, a7 = 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7
+    c = 1e-9
+    for _ in range(n):
+        a0 = a0 * x + c
+        a1 = a1 * x + c
+        a2 = a2 * x + c
+        a3 = a3 * x + c
+        a4 = a4 * x + c
+        a5 = a5 * x + c
+        a6 = a6 * x + c
+        a7 = a7 * x + c
+    return a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7
+
+
+@numba.njit(cache=True, fastmath=False)
+def _dependent_multiply_adds(n, x):
+    """One chain: the latency of a multiply-add, the rate of a short dot product's reduction."""
+    a = 1.0
+    c = 1e-9
+    for _ in range(n):
+        a = a * x + c
+    return a
+
+
+def scalar_rates(n=50_000_000, repeats=3):
+    """(throughput, latency-bound) rates in flop/s; a multiply-add counts as two flops."""
+    out = []
+    for kernel, chains in ((_independent_multiply_adds, 8), (_dependent_multiply_adds, 1)):
+        kernel(10, 0.999999)
+        best = np.inf
+        for _ in range(repeats):
+            started = time.perf_counter()
+            kernel(n // chains, 0.999999)
+            best = min(best, time.perf_counter() - started)
+        out.append(2.0 * (n // chains) * chains / best)
+    return tuple(out)
+
+
+def state_derivative_flops(n1, n2, nu):
+    """Flops of one state_derivative of the dynamic model, counted from the kernel loops."""
+    strain = nu * (2 * n1 + 2 * n2 * n2 + 2 * n2 + 2)
+    forces = n1 * (2 * n1 + 2 * nu + 1) + n2 * (4 * n2 + 2 * nu + 5)
+    generalized = 1 + n1 * (2 + 3 * n1 + 5 * n2) + n2 * (2 + 3 * n2 + 5 * n1)
+    inverse_mass = 2 * n1 * n1 + 2 * n2 * n2
+    return strain + forces + generalized + inverse_mass
+
+
+def rk4_step_flops(n1, n2, nu):
+    """Four state derivatives, three stage states (2 flops each) and the final update (7)."""
+    n_state = 2 * (n1 + n2)
+    return 4 * state_derivative_flops(n1, n2, nu) + n_state * (3 * 2 + 7)
+
+
+def rk4_step_cost(example=1, repeats=5):
+    """Measured seconds per RK4 step of the dynamic proposed model (best of repeats)."""
+    scene = paper_example(example)
+    best = np.inf
+    for _ in range(repeats):
+        ds = simulate(scene, "proposed", integrator="rk4")
+        best = min(best, ds.attrs["kernel_time"] / ds.attrs["steps_done"])
+    model = build_model(scene.support, "proposed", *map(int, ds.attrs["modes"]))
+    return best, rk4_step_flops(model.m11.shape[0], model.m22.shape[0], model.g.shape[0])
+
+
+_FIRST_SCENE = """
+import time
+started = time.perf_counter()
+import sweepbeam
+ds = sweepbeam.simulate(sweepbeam.paper_example(1))
+print(time.perf_counter() - started, float(ds.u2_probe.min()))
+"""
+
+
+def first_scene_time():
+    """(seconds from interpreter start to the first scene done, seconds inside Python) in a new
+    process, after one run that makes sure the cache is warm."""
+    subprocess.run([sys.executable, "-c", _FIRST_SCENE], check=True, capture_output=True)
+    started = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", _FIRST_SCENE], check=True, capture_output=True,
+                         text=True)
+    total = time.perf_counter() - started
+    return total, float(out.stdout.split()[0])
+
+
+_BATCH_MEMORY = """
+import json, resource, time
+import numpy as np
+from sweepbeam import build_model, paper_example
+from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
+n_scenes, batch, dt, t_end = {n_scenes}, {batch}, {dt}, {t_end}
+scene = paper_example(1)
+model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")
+# A grid over spin speed, spin-up time and length (25 x 20 x 20), material of the paper.
+omega_s, t_s, length = (a.ravel() for a in np.meshgrid(
+    np.linspace(2.0, 10.0, 25), np.linspace(5.0, 15.0, 20), np.linspace(8.0, 12.0, 20)))
+beam = scene.beam
+c_axial = beam.EA / (beam.rho * length**2)
+c_bending = beam.EI / (beam.rho * length**4)
+n_out = int(round(t_end / dt)) + 1
+started = time.perf_counter()
+worst = 0
+for lo in range(0, n_scenes, batch):
+    hi = min(lo + batch, n_scenes)
+    m = hi - lo
+    summary = np.empty((m, N_SUMMARY)); status = np.empty(m, np.int8)
+    steps = np.empty(m, np.int64); wall = np.empty(m)
+    integrate_batch(model, RK4, c_axial[lo:hi], c_bending[lo:hi], omega_s[lo:hi], t_s[lo:hi],
+                    np.full(m, dt), np.ones(m, np.int64), length[lo:hi], np.zeros((m, 10)), n_out,
+                    np.empty((m, 0)), np.empty((m, 0)), summary, status, steps, wall)
+    worst += int(status.sum())
+print(json.dumps(dict(seconds=time.perf_counter() - started, diverged=worst,
+                      peak_rss_kib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)))
+"""
+
+
+def batch_peak_memory(n_scenes=10_000, batch=500, dt=0.01, t_end=20.0):
+    """Peak resident memory (bytes) of a process that runs n_scenes through integrate_batch
+    without histories (condensed proposed model, RK4), and its run time."""
+    code = _BATCH_MEMORY.format(n_scenes=n_scenes, batch=batch, dt=dt, t_end=t_end)
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    return result["peak_rss_kib"] * 1024, result["seconds"], result["diverged"]
+
+
+_ALLOCATIONS = """
+from numba.core.runtime import rtsys
+import sweepbeam as sb
+sb.simulate(sb.paper_example(1, t_end=1.0))  # loads the kernels and starts the runtime
+for t_end in (1.0, 1.0, 4.0):  # one more warm-up, then a short and a long run
+    before = rtsys.get_allocation_stats().alloc
+    ds = sb.simulate(sb.paper_example(1, t_end=t_end), integrator="{integrator}")
+    print(rtsys.get_allocation_stats().alloc - before, ds.attrs["steps_done"])
+"""
+
+
+def step_loop_allocations(integrator="rk4"):
+    """Extra NRT allocations of a run four times longer than another (0: none in the loop)."""
+    env = dict(os.environ, NUMBA_NRT_STATS="1")
+    out = subprocess.run([sys.executable, "-c", _ALLOCATIONS.format(integrator=integrator)],
+                         check=True, capture_output=True, text=True, env=env)
+    (_, _), (short, short_steps), (long, long_steps) = (
+        map(int, line.split()) for line in out.stdout.split("\n") if line.strip())
+    return long - short, long_steps - short_steps
+
+
+def report():
+    """The printed lines and a dict of the figures."""
+    throughput, latency = scalar_rates()
+    step, flops = rk4_step_cost()
+    bound = flops / throughput
+    total, inside = first_scene_time()
+    memory, seconds, diverged = batch_peak_memory()
+    allocations = {name: step_loop_allocations(name) for name in ("rk4", "newmark")}
+    figures = dict(scalar_rate_flops=throughput, latency_bound_rate_flops=latency,
+                   rk4_step_flops=flops, rk4_step_seconds=step, rk4_step_lower_bound=bound,
+                   first_scene_seconds=total, first_scene_seconds_in_python=inside,
+                   batch_peak_memory_bytes=memory, batch_seconds=seconds,
+                   batch_diverged=diverged)
+    lines = [
+        f"scalar rate: {throughput / 1e9:.2f} Gflop/s independent multiply-adds, "
+        f"{latency / 1e9:.2f} Gflop/s in one dependent chain",
+        f"RK4 step (example 1, proposed, dynamic): {step * 1e9:.0f} ns measured; "
+        f"{flops} flops -> lower bound {bound * 1e9:.0f} ns; ratio {step / bound:.1f} "
+        f"(target <= 3)",
+        f"first scene in a new process, warm cache: {total:.2f} s from interpreter start "
+        f"({inside:.2f} s after it; target < 2 s)",
+        "allocations in the step loop: " + ", ".join(
+            f"{name} {extra} more over {steps} more steps" for name, (extra, steps)
+            in allocations.items()),
+        f"10 000 scenes without histories (condensed RK4, 20 s each): peak memory "
+        f"{memory / 2**20:.0f} MiB (target < 1024 MiB), {seconds:.1f} s, {diverged} diverged",
+    ]
+    return lines, figures
+
+
+if __name__ == "__main__":
+    print("\n".join(report()[0]))

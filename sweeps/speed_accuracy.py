@@ -1,0 +1,256 @@
+"""Speed against accuracy on the paper's two examples: the work-precision chart.
+
+For each example (proposed formulation), every method's probe history is compared with the
+step-converged reference of the paper's model (sweepbeam.reference): the maximum |u2 - u2_ref|
+over the 20 s run and the error of the peak deflection, against the wall time per scene.
+
+- SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
+  rtol 1e-3 ... 1e-10, time = the solve_ivp call;
+- sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
+- cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes.
+
+Writes <out>/speed_accuracy.nc (one row per run) and <out>/speed_accuracy.png, prints the
+reference convergence tables, the work-precision table and the machine-limit figures.
+
+    python sweeps/speed_accuracy.py                 # everything (~30 min on one core)
+    python sweeps/speed_accuracy.py --quick         # rtol 1e-3, 1e-6, 1e-9 and fewer steps
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+import xarray as xr
+
+from sweepbeam import paper_example, simulate
+from sweepbeam.baseline import SOLVERS, solve_scene
+from sweepbeam.netcdf import write_netcdf
+from sweepbeam.reference import format_rows, max_change, mode_convergence, peak, reference_solution
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import machine_limits  # noqa: E402 (a sibling script)
+
+TARGET_ERROR = 1e-4  # m, the accuracy at which the issue's speed target is quoted
+RTOLS = [10.0**-k for k in range(3, 11)]
+QUICK_RTOLS = [1e-3, 1e-6, 1e-9]
+# Steps (s) that divide the 10 ms output interval or are multiples of it, so every run's samples
+# sit on the reference's.  Dynamic RK4 is held by the axial modes (1.2 ms on example 1).
+RK4_STRIDES = [9, 10, 12, 17, 24, 34]
+NEWMARK_STEPS = [0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625]
+CONDENSED_RK4_STEPS = [0.02, 0.01, 0.005, 0.0025, 0.00125]
+FEWER_MODES = {"cantilever": [(1, 1, 1, 1), (1, 2, 1, 2), (2, 2, 2, 2)],
+               "pinned": [(1, 1, 2, 1), (1, 2, 2, 2), (2, 2, 3, 2)]}
+REPEATS = 3  # sweepbeam runs take milliseconds: best of a few, to see past scheduler noise
+
+
+def errors(ds, ref):
+    """(max |u2 - u2_ref|, |peak - peak_ref|) in m on the run's samples; inf if it diverged."""
+    u2 = ds.u2_probe.values
+    if ds.attrs.get("status") not in ("ok",) or np.isnan(u2).any():
+        return np.inf, np.inf
+    inside = ds.time.values <= ref.time.values[-1] + 1e-9
+    ref_u2 = ref.u2_probe.sel(time=ds.time.values[inside], method="nearest", tolerance=1e-9)
+    return max_change(u2[inside], ref_u2.values), abs(peak(u2) - peak(ref.u2_probe.values))
+
+
+def sweepbeam_run(scene, **kwargs):
+    """Best per-scene kernel time of REPEATS runs, and the dataset."""
+    best, ds = np.inf, None
+    for _ in range(REPEATS):
+        ds = simulate(scene, "proposed", **kwargs)
+        best = min(best, ds.attrs["kernel_time"])
+        if ds.attrs["status"] != "ok":
+            break
+    return best, ds
+
+
+def sweepbeam_plan(support, quick):
+    """(method label, parameter name, parameter value, simulate kwargs) of every sweepbeam run."""
+    pick = (lambda xs: xs[::2]) if quick else (lambda xs: xs)
+    plan = [("sweepbeam RK4", "dt", 0.01 / s, dict(dt=0.01 / s, output_every=s))
+            for s in pick(RK4_STRIDES)]
+    plan += [("sweepbeam Newmark", "dt", dt, dict(integrator="newmark", dt=dt))
+             for dt in pick(NEWMARK_STEPS)]
+    plan += [("sweepbeam RK4, axial condensed", "dt", dt, dict(dt=dt, axial="condensed"))
+             for dt in pick(CONDENSED_RK4_STEPS)]
+    plan += [("sweepbeam Newmark, axial condensed", "dt", dt,
+              dict(integrator="newmark", dt=dt, axial="condensed")) for dt in pick(NEWMARK_STEPS)]
+    for modes in FEWER_MODES[support]:
+        plan += [(f"sweepbeam RK4, condensed, modes {modes}", "dt", dt,
+                  dict(dt=dt, axial="condensed", modes=modes)) for dt in (0.02, 0.01)]
+    return plan
+
+
+def run_example(example, rtols, solvers, quick):
+    scene = paper_example(example)
+    ref, rows = reference_solution(example)
+    print(f"\n== example {example}: {scene.support}, L = {scene.beam.L} m; reference: RK4, "
+          f"paper modes, step halved until the history moves < 1e-7 m")
+    print(format_rows(rows))
+    records = []
+    for label, pname, value, kwargs in sweepbeam_plan(scene.support, quick):
+        seconds, ds = sweepbeam_run(scene, **kwargs)
+        records.append((example, label, pname, value, seconds, *errors(ds, ref),
+                        ds.attrs["status"], ds.attrs["steps_done"]))
+        print(f"  {label:44s} dt={value:9.3e}  {seconds * 1e3:9.2f} ms  "
+              f"max err {records[-1][5]:9.2e}  {ds.attrs['status']}", flush=True)
+    for solver in solvers:
+        for rtol in rtols:
+            ds = solve_scene(scene, "proposed", method=solver, rtol=rtol)
+            records.append((example, f"SciPy {solver}", "rtol", rtol, ds.attrs["wall_time"],
+                            *errors(ds, ref), ds.attrs["status"], ds.attrs["nfev"]))
+            print(f"  {'SciPy ' + solver:44s} rtol={rtol:7.0e}  {ds.attrs['wall_time']:9.2f} s   "
+                  f"max err {records[-1][5]:9.2e}  nfev {ds.attrs['nfev']}", flush=True)
+    return records
+
+
+def as_dataset(records, limits):
+    cols = list(zip(*records))
+    ds = xr.Dataset(
+        {
+            "example": ("run", np.array(cols[0], np.int32), {"long_name": "paper example"}),
+            "method": ("run", np.array(cols[1], dtype=str), {"long_name": "method (curve)"}),
+            "parameter_name": ("run", np.array(cols[2], dtype=str)),
+            "parameter": ("run", np.array(cols[3], float),
+                          {"long_name": "step dt (s) or solve_ivp rtol"}),
+            "time_per_scene": ("run", np.array(cols[4], float),
+                               {"units": "s", "long_name": "wall time per scene"}),
+            "max_error": ("run", np.array(cols[5], float), {
+                "units": "m", "long_name": "max |u2 - u2_ref| of the probe over the run"}),
+            "peak_error": ("run", np.array(cols[6], float), {
+                "units": "m", "long_name": "|peak u2 - peak u2_ref| (peak = largest |u2|)"}),
+            "status": ("run", np.array(cols[7], dtype=str)),
+            "work": ("run", np.array(cols[8], np.int64),
+                     {"long_name": "steps (sweepbeam) or RHS evaluations (SciPy)"}),
+        },
+        attrs={"title": "sweepbeam speed-accuracy benchmark, paper examples 1 and 2",
+               "reference": "RK4, proposed, paper modes, step-converged to 1e-7 m",
+               **{k: float(v) for k, v in limits.items()}},
+    )
+    return ds
+
+
+def fastest_within(ds, example, method=None, prefix=None, target=TARGET_ERROR):
+    """The fastest run of one method (or of all methods starting with prefix) that reaches
+    max_error <= target; None if none does."""
+    chosen = ds.method == method if prefix is None else ds.method.str.startswith(prefix)
+    sel = ds.where((ds.example == example) & chosen & (ds.max_error <= target), drop=True)
+    if sel.sizes["run"] == 0:
+        return None
+    return sel.isel(run=int(np.argmin(sel.time_per_scene.values)))
+
+
+def table(ds):
+    lines = [f"{'example':>7}  {'method':44s} {'fastest <= 1e-4 m':>18} {'setting':>12} "
+             f"{'max err (m)':>11} {'best max err':>12}"]
+    for example in np.unique(ds.example.values):
+        for method in dict.fromkeys(ds.method.values[ds.example.values == example]):
+            best = fastest_within(ds, example, method)
+            runs = ds.where((ds.example == example) & (ds.method == method), drop=True)
+            floor = float(runs.max_error.min())
+            if best is None:
+                lines.append(f"{example:>7}  {method:44s} {'not reached':>18} {'':>12} {'':>11} "
+                             f"{floor:12.2e}")
+            else:
+                lines.append(f"{example:>7}  {method:44s} {float(best.time_per_scene):16.4f} s "
+                             f"{str(best.parameter_name.values)}={float(best.parameter):8.1e} "
+                             f"{float(best.max_error):11.2e} {floor:12.2e}")
+    return "\n".join(lines)
+
+
+def speedup_line(ds, example=1):
+    fast = fastest_within(ds, example, prefix="sweepbeam")
+    slow = fastest_within(ds, example, prefix="SciPy")
+    if fast is None or slow is None:
+        return f"example {example}: no pair of runs reaches {TARGET_ERROR} m on both sides"
+    ratio = float(slow.time_per_scene) / float(fast.time_per_scene)
+    return (f"example {example} at max error <= {TARGET_ERROR:g} m: fastest sweepbeam "
+            f"{fast.method.values} ({float(fast.time_per_scene) * 1e3:.2f} ms) vs fastest SciPy "
+            f"{slow.method.values} rtol {float(slow.parameter):.0e} "
+            f"({float(slow.time_per_scene):.3f} s): {ratio:.0f}x (target >= 1000x)")
+
+
+def chart(ds, path, truncation):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    examples = np.unique(ds.example.values)
+    fig, axes = plt.subplots(len(examples), 2, figsize=(13, 5.2 * len(examples)), squeeze=False)
+    methods = list(dict.fromkeys(ds.method.values))
+    colors = plt.get_cmap("tab20")(np.linspace(0, 1, max(len(methods), 2)))
+    for row, example in enumerate(examples):
+        for col, (var, title) in enumerate((("max_error", "max |u2 - u2_ref| over the run"),
+                                            ("peak_error", "error of the peak deflection"))):
+            ax = axes[row, col]
+            for color, method in zip(colors, methods):
+                runs = ds.where((ds.example == example) & (ds.method == method), drop=True)
+                ok = np.isfinite(runs[var].values) & (runs[var].values > 0)
+                if not ok.any():
+                    continue
+                order = np.argsort(runs.time_per_scene.values[ok])
+                style = "o-" if method.startswith("sweepbeam") else "s--"
+                ax.loglog(runs.time_per_scene.values[ok][order],
+                          np.maximum(runs[var].values[ok][order], 1e-15), style, color=color,
+                          label=method, ms=4, lw=1.2)
+            ax.axhline(TARGET_ERROR, color="k", lw=0.8, ls=":")
+            if example in truncation:
+                ax.axhline(truncation[example], color="grey", lw=0.8, ls="-.")
+                ax.text(0.01, truncation[example] * 1.3, "mode truncation of the paper's modes",
+                        fontsize=7, color="grey", transform=ax.get_yaxis_transform())
+            ax.set_xlabel("wall time per scene (s)")
+            ax.set_ylabel(f"{var.replace('_', ' ')} (m)")
+            ax.set_title(f"example {example}: {title}", fontsize=10)
+            ax.grid(True, which="both", alpha=0.25)
+    axes[0, 1].legend(fontsize=7, loc="upper right", ncol=1)
+    fig.suptitle("sweepbeam vs SciPy solve_ivp: error against the converged reference "
+                 "(proposed formulation, paper modes unless noted)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--quick", action="store_true", help="fewer rtols and steps")
+    parser.add_argument("--examples", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=SOLVERS)
+    parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs"),
+                        help="folder for speed_accuracy.nc and .png (default docs/)")
+    parser.add_argument("--no-limits", action="store_true",
+                        help="skip the machine-limit figures (scalar rate, first scene, memory)")
+    parser.add_argument("--no-modes", action="store_true",
+                        help="skip the mode-convergence table")
+    args = parser.parse_args(argv)
+    rtols = QUICK_RTOLS if args.quick else RTOLS
+    records, truncation = [], {}
+    for example in args.examples:
+        if not args.no_modes:
+            rows = mode_convergence(example)
+            print(f"\n== example {example}: mode convergence (proposed, RK4 at its default step; "
+                  f"change = against the previous row)")
+            print(format_rows(rows))
+            paper = reference_solution(example)[0].u2_probe.values
+            richest = simulate(paper_example(example), "proposed", modes=rows[-1].modes)
+            truncation[example] = max_change(paper, richest.u2_probe.values)
+            print(f"paper modes against {rows[-1].modes}: {truncation[example]:.2e} m")
+        records += run_example(example, rtols, args.solvers, args.quick)
+    limits = {}
+    limit_lines = []
+    if not args.no_limits:
+        limit_lines, limits = machine_limits.report()
+    ds = as_dataset(records, limits)
+    os.makedirs(args.out, exist_ok=True)
+    write_netcdf(ds, os.path.join(args.out, "speed_accuracy.nc"))
+    chart(ds, os.path.join(args.out, "speed_accuracy.png"), truncation)
+    print("\n== work-precision table (time per scene; 'best max err' = smallest error reached)")
+    print(table(ds))
+    print()
+    for example in args.examples:
+        print(speedup_line(ds, example))
+    for line in limit_lines:
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
