@@ -1,5 +1,6 @@
 """Bad sweep configs are refused before any computation, with the key and accepted range named."""
 import importlib
+import os
 import subprocess
 import sys
 
@@ -96,6 +97,16 @@ def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
     assert parse_config(with_(t_end=2.0)).hash != parse_config(GOOD).hash
     # Keyword settings and grid axes override the mapping.
     assert resolve_config(GOOD, omega_s=[3.0, 4.0], t_end=2.0).omega_s == (3.0, 4.0)
+
+
+@pytest.mark.parametrize("name, support", [("cantilever", "cantilever"), ("pinned", "pinned")])
+def test_the_shipped_configs_are_valid(name, support):
+    path = os.path.join(os.path.dirname(__file__), "..", "sweeps", f"{name}.toml")
+    cfg = resolve_config(path)
+    assert cfg.support == support and set(cfg.formulations) == set(sb.FORMULATIONS)
+    assert (cfg.omega_s[0], cfg.omega_s[-1], cfg.T_s[0], cfg.T_s[-1], cfg.L[0], cfg.L[-1]) == (
+        1.0, 12.0, 5.0, 30.0, 5.0, 20.0)
+    assert cfg.t_end > max(cfg.T_s)  # steady statistics for every scene
 
 
 def test_cli_prints_the_error_without_a_traceback(tmp_path):
