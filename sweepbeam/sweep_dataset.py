@@ -4,7 +4,8 @@ import datetime as _dt
 import numpy as np
 import xarray as xr
 
-from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN
+from .kernels.batch import (N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN,
+                            U2_MAX, U2_MIN)
 from .modes import SUPPORTS
 from .simulate import STATUS_NAMES
 from .version import __version__
@@ -40,7 +41,8 @@ class SceneResults:
         """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint)."""
         start, stop = out["start"], out["stop"]
         if not 0 <= start < stop <= self.done.size:
-            raise ValueError(f"batch {start}..{stop} is outside the sweep's {self.done.size} scenes")
+            raise ValueError(f"batch {start}..{stop} is outside the sweep's "
+                             f"{self.done.size} scenes")
         for name in ("summary", "status", "steps", "wall_time", "u2_probe", "u1_probe"):
             target = getattr(self, name)[start:stop]
             if out[name].shape != target.shape:

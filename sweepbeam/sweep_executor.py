@@ -41,7 +41,8 @@ def dask_client(client=None, scheduler=None, executor="auto", workers=None):
         try:
             remote = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError) as err:
-            raise ValueError(f"cannot connect to the dask scheduler at {scheduler!r}: {err}") from None
+            raise ValueError(f"cannot connect to the dask scheduler at {scheduler!r}: "
+                             f"{err}") from None
         with remote:
             yield remote
         return

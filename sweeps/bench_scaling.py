@@ -15,8 +15,6 @@ Targets are quoted, not asserted: other work on the machine moves these numbers.
 import argparse
 import time
 
-import numpy as np
-
 import sweepbeam as sb
 from sweepbeam.sweep import resolve_config
 from sweepbeam.sweep_batch import integrate_job, warm_job
@@ -84,7 +82,8 @@ def main(argv=None):
           f"({'threads' if two <= procs else 'processes'} faster here)")
     # Load-robust overhead: the 1-worker sweep's wall time against the kernel time it measured
     # itself, so that other jobs slowing the machine between the two runs do not count.
-    print(f"1-worker sweep wall / its kernel time:   {one / kernels['sweep, 1 worker, threads']:5.3f}"
+    own = one / kernels["sweep, 1 worker, threads"]
+    print(f"1-worker sweep wall / its kernel time:   {own:5.3f}"
           f"    (the sweep's own overhead, whatever the machine's load)")
     return 0
 
