@@ -15,12 +15,12 @@ from .version import __version__
 def integrate_job(job):
     """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
 
-    ``job`` keys: support, formulation, modes, constant_strain, integrator, start, stop (the
+    ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, start, stop (the
     scenes' flat indices), c_axial, c_bending, omega_s, T_s, dt, stride, L (arrays), n_out and
     record (keep histories).
     """
     model = build_model(job["support"], job["formulation"], *job["modes"],
-                        bool(job["constant_strain"]))
+                        bool(job["constant_strain"]), axial=job["axial"])
     n = len(job["L"])
     n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
     n_hist = job["n_out"] if job["record"] else 0

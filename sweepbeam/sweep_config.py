@@ -9,6 +9,7 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     t_end = 20.0                                # s
     modes = [2, 3, 2, 3]                        # default the paper's for the support
     constant_strain = true                      # pinned-beam ablation switch
+    axial = "dynamic"                           # or "condensed" (quasi-static axial modes)
     history_interval = 0.05                     # s; omit (or false) to keep no histories
     [grid]                                      # each axis: a number, a list, or a range table
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
@@ -32,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formulations import FORMULATIONS
+from .formulations import AXIAL_MODELS, FORMULATIONS
 from .modes import SUPPORTS
 from .scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
 from .simulate import INTEGRATORS
@@ -40,7 +41,7 @@ from .steps import DEFAULT_OUTPUT_INTERVAL
 from .validation import one_of, positive_finite
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "history_interval", "grid", "material")
+            "axial", "history_interval", "grid", "material")
 GRID_AXES = ("omega_s", "T_s", "L")
 GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 # omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
@@ -66,6 +67,7 @@ class SweepConfig:
     T_s: tuple
     L: tuple
     material: dict
+    axial: str = "dynamic"
 
     @property
     def shape(self):
@@ -88,7 +90,10 @@ class SweepConfig:
             integrator=self.integrator, dt=self.dt, t_end=self.t_end, modes=list(self.modes),
             constant_strain=self.constant_strain, history_interval=self.history_interval,
             grid={axis: list(getattr(self, axis)) for axis in GRID_AXES},
-            material=dict(self.material))
+            material=dict(self.material),
+            # Only when not the default, so that configs written before the key existed keep
+            # their hash (and their checkpoints stay resumable).
+            **({} if self.axial == "dynamic" else {"axial": self.axial}))
 
     def to_json(self):
         return json.dumps(self.canonical(), sort_keys=True)
@@ -226,6 +231,7 @@ def parse_config(mapping):
     if not isinstance(constant_strain, bool):
         raise ValueError(f"constant_strain must be true or false; got {constant_strain!r}")
     modes = _modes(mapping.get("modes"), support, constant_strain)
+    axial = one_of("axial", mapping.get("axial", "dynamic"), AXIAL_MODELS)
     history_interval = mapping.get("history_interval")
     if history_interval is False:
         history_interval = None
@@ -243,7 +249,7 @@ def parse_config(mapping):
     for length in axes["L"]:
         Beam(L=length, **material)  # the scene-level check, once per length
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
-                         history_interval, material=material, **axes)
+                         history_interval, material=material, axial=axial, **axes)
     if history_interval is not None:
         n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
         if n_bytes > MAX_HISTORY_BYTES:

@@ -79,7 +79,8 @@ class SceneResults:
                                            "differs between runs)"}),
             dt=(STEP_DIMS, plan.dt, {"units": "s", "long_name": "time step"}),
             omega_axial_max=(STEP_DIMS, plan.omega_axial_max, {
-                "units": "rad/s", "long_name": "upper estimate of the highest axial frequency"}),
+                "units": "rad/s", "long_name": "upper estimate of the highest axial frequency "
+                                           "(0 with condensed axial modes)"}),
             omega_bending_max=(STEP_DIMS, plan.omega_bending_max, {
                 "units": "rad/s", "long_name": "upper estimate of the highest bending frequency "
                                                "at omega_s"}),
@@ -119,7 +120,7 @@ def settings_attrs(cfg):
         dt_setting=np.nan if cfg.dt == "auto" else cfg.dt,
         t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
         mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
-        constant_strain=int(cfg.constant_strain),
+        constant_strain=int(cfg.constant_strain), axial=cfg.axial,
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
         **{name: value for name, value in cfg.material.items()},

@@ -35,12 +35,14 @@ class ScenePlan:
         self.omega_bending_max = np.empty((n_f, n_om, n_l))
         for f, formulation in enumerate(config.formulations):
             model = build_model(config.support, formulation, *config.modes,
-                                config.constant_strain)
+                                config.constant_strain, axial=config.axial)
             for i, omega in enumerate(config.omega_s):
                 for k in range(n_l):
                     w_a, w_b = highest_frequencies(model, self.c_axial[k], self.c_bending[k],
                                                    omega, config.support, config.modes,
                                                    config.constant_strain)
+                    if config.axial == "condensed":
+                        w_a = 0.0  # as simulate: no axial dynamics left to resolve
                     self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
                     self.dt[f, i, k], self.stride[f, i, k] = step_and_stride(config, w_a, w_b)
         # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
@@ -68,7 +70,7 @@ class ScenePlan:
         cfg = self.config
         return dict(
             support=cfg.support, formulation=cfg.formulations[f[0]], modes=cfg.modes,
-            constant_strain=cfg.constant_strain, integrator=cfg.integrator,
+            constant_strain=cfg.constant_strain, axial=cfg.axial, integrator=cfg.integrator,
             start=int(start), stop=int(stop),
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],

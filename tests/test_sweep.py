@@ -86,6 +86,18 @@ def test_a_scene_matches_simulate_bit_for_bit(formulation, omega_s):
         assert np.isnan(float(swept.u2_min))
 
 
+def test_condensed_axial_modes_match_simulate():
+    ds = sb.sweep(SMALL, axial="condensed", formulations=["proposed"], omega_s=[2.0], L=[12.0],
+                  history_interval=0.01, progress=False)
+    scene = sb.Scene(sb.Beam(L=12.0, **sb.scenes.PAPER_MATERIAL), "cantilever",
+                     sb.SpinUp(2.0, 1.0), 2.0)
+    alone = sb.simulate(scene, formulation="proposed", axial="condensed")
+    swept = ds.sel(formulation="proposed", omega_s=2.0, T_s=1.0, L=12.0)
+    np.testing.assert_array_equal(swept.u2_probe.values, alone.u2_probe.values)
+    assert float(swept.dt) == alone.attrs["dt"] and ds.attrs["axial"] == "condensed"
+    assert float(swept.omega_axial_max) == 0.0
+
+
 @pytest.mark.parametrize("options", [dict(batch_size=1, workers=1), dict(batch_size=5, workers=2),
                                      dict(batch_size=7, executor="processes", workers=2)],
                          ids=["1x1", "5x2-threads", "7x2-processes"])

@@ -59,6 +59,7 @@ BAD = [
     (with_(material={"E": -1.0}), "material.E"),
     (with_(material={"G": 2.6e10}), "G"),
     (with_(constant_strain="yes"), "constant_strain"),
+    (with_(axial="static"), "axial"),
 ]
 
 
@@ -95,6 +96,9 @@ def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
                               grid_T_s=[0.0]))
     assert same.hash == cfg.hash
     assert parse_config(with_(t_end=2.0)).hash != parse_config(GOOD).hash
+    # The default axial model leaves the hash as it was before the key existed.
+    assert parse_config(with_(axial="dynamic")).hash == parse_config(GOOD).hash
+    assert parse_config(with_(axial="condensed")).hash != parse_config(GOOD).hash
     # Keyword settings and grid axes override the mapping.
     assert resolve_config(GOOD, omega_s=[3.0, 4.0], t_end=2.0).omega_s == (3.0, 4.0)
 
