@@ -11,6 +11,6 @@ from .version import __version__
 
 __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
-    "__version__", "build_model", "modal_integrals", "paper_example", "simulate",
+    "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
+    "modal_integrals", "paper_example", "simulate", "sweep",
 ]
-__all__ += ["campbell", "classify", "critical_speeds"]

@@ -9,7 +9,7 @@ from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
-from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, highest_frequencies, steps_and_stride
+from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
 from .validation import integer_in_range, one_of, positive_finite
 from .version import __version__
 
@@ -59,22 +59,15 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     beam, spin = scene.beam, scene.spin
     model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain),
                         axial=axial)
-    w_axial, w_bend = highest_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
-                                          scene.support, modes.as_tuple(), constant_strain)
-    if axial == "condensed":
-        w_axial = 0.0  # no axial dynamics left to resolve
-    if dt is None:
-        interval = DEFAULT_OUTPUT_INTERVAL if output_every is None else None
-        dt_max = default_step(integrator, w_axial, w_bend)
-        if interval is None:
-            stride = integer_in_range("output_every", output_every, 1, 10**9)
-            dt = dt_max
-        else:
-            dt, stride = steps_and_stride(dt_max, interval)
-    else:
+    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
+                                       scene.support, modes.as_tuple(), constant_strain, axial)
+    if dt is not None:
         dt = positive_finite("dt", dt, "s")
-        stride = (max(1, round(DEFAULT_OUTPUT_INTERVAL / dt)) if output_every is None
-                  else integer_in_range("output_every", output_every, 1, 10**9))
+    if output_every is None:
+        dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
+    else:
+        stride = integer_in_range("output_every", output_every, 1, 10**9)
+        dt = default_step(integrator, w_axial, w_bend) if dt is None else dt
     n_out = int(round(scene.t_end / (dt * stride))) + 1
     if n_out < 2:
         raise ValueError(f"t_end = {scene.t_end} s is shorter than one output interval "

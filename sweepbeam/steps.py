@@ -43,3 +43,18 @@ def steps_and_stride(dt_max, output_interval):
     """A step no larger than dt_max that divides the output interval: (dt, stride)."""
     stride = max(1, int(np.ceil(output_interval / dt_max - 1e-9)))
     return output_interval / stride, stride
+
+
+def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain, axial):
+    """The (axial, bending) frequencies that bound the step; condensed axial modes bound none."""
+    w_axial, w_bend = highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
+                                          constant_strain)
+    return (0.0 if axial == "condensed" else w_axial), w_bend
+
+
+def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):
+    """(dt, stride) of a scene: the default step fitted to the output interval when dt is None,
+    else the given step with the nearest whole stride."""
+    if dt is None:
+        return steps_and_stride(default_step(integrator, w_axial, w_bend), output_interval)
+    return dt, max(1, round(output_interval / dt))

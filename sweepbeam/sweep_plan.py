@@ -9,16 +9,7 @@ import numpy as np
 
 from .formulations import build_model
 from .scenes import Beam
-from .steps import default_step, highest_frequencies, steps_and_stride
-
-
-def step_and_stride(config, w_axial, w_bending):
-    """(dt, stride) of one scene: simulate's default step fitted to the output interval, or the
-    configured step with the nearest whole stride."""
-    interval = config.output_interval
-    if config.dt == "auto":
-        return steps_and_stride(default_step(config.integrator, w_axial, w_bending), interval)
-    return config.dt, max(1, round(interval / config.dt))
+from .steps import step_and_stride, step_frequencies
 
 
 class ScenePlan:
@@ -38,13 +29,13 @@ class ScenePlan:
                                 config.constant_strain, axial=config.axial)
             for i, omega in enumerate(config.omega_s):
                 for k in range(n_l):
-                    w_a, w_b = highest_frequencies(model, self.c_axial[k], self.c_bending[k],
-                                                   omega, config.support, config.modes,
-                                                   config.constant_strain)
-                    if config.axial == "condensed":
-                        w_a = 0.0  # as simulate: no axial dynamics left to resolve
+                    w_a, w_b = step_frequencies(model, self.c_axial[k], self.c_bending[k], omega,
+                                                config.support, config.modes,
+                                                config.constant_strain, config.axial)
                     self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
-                    self.dt[f, i, k], self.stride[f, i, k] = step_and_stride(config, w_a, w_b)
+                    self.dt[f, i, k], self.stride[f, i, k] = step_and_stride(
+                        config.integrator, None if config.dt == "auto" else config.dt, w_a, w_b,
+                        config.output_interval)
         # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
         # number of configured steps otherwise (the same for every scene either way).
         self.sample_interval = (config.output_interval if config.dt == "auto"
