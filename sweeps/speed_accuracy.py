@@ -178,7 +178,9 @@ def chart(ds, path, truncation):
     examples = np.unique(ds.example.values)
     fig, axes = plt.subplots(len(examples), 2, figsize=(13, 5.2 * len(examples)), squeeze=False)
     methods = list(dict.fromkeys(ds.method.values))
-    colors = plt.get_cmap("tab20")(np.linspace(0, 1, max(len(methods), 2)))
+    # sweepbeam in solid warm/green/blue tones, SciPy in dashed greys and purples.
+    palette = list(plt.get_cmap("tab10").colors) + list(plt.get_cmap("Dark2").colors)
+    colors = [palette[i % len(palette)] for i in range(len(methods))]
     for row, example in enumerate(examples):
         for col, (var, title) in enumerate((("max_error", "max |u2 - u2_ref| over the run"),
                                             ("peak_error", "error of the peak deflection"))):
@@ -202,7 +204,8 @@ def chart(ds, path, truncation):
             ax.set_ylabel(f"{var.replace('_', ' ')} (m)")
             ax.set_title(f"example {example}: {title}", fontsize=10)
             ax.grid(True, which="both", alpha=0.25)
-    axes[0, 1].legend(fontsize=7, loc="upper right", ncol=1)
+    for row in range(len(examples)):
+        axes[row, 1].legend(fontsize=7, loc="upper right", ncol=1)
     fig.suptitle("sweepbeam vs SciPy solve_ivp: error against the converged reference "
                  "(proposed formulation, paper modes unless noted)", fontsize=11)
     fig.tight_layout()
@@ -221,7 +224,18 @@ def main(argv=None):
                         help="skip the machine-limit figures (scalar rate, first scene, memory)")
     parser.add_argument("--no-modes", action="store_true",
                         help="skip the mode-convergence table")
+    parser.add_argument("--replot", metavar="NC", help="redraw the chart and table of a "
+                        "speed_accuracy.nc instead of running anything")
     args = parser.parse_args(argv)
+    if args.replot:
+        ds = xr.load_dataset(args.replot)
+        truncation = {int(k.rsplit("_", 1)[1]): float(v) for k, v in ds.attrs.items()
+                      if k.startswith("mode_truncation_example_")}
+        chart(ds, os.path.splitext(args.replot)[0] + ".png", truncation)
+        print(table(ds))
+        for example in np.unique(ds.example.values):
+            print(speedup_line(ds, example))
+        return
     rtols = QUICK_RTOLS if args.quick else RTOLS
     records, truncation = [], {}
     for example in args.examples:
@@ -240,6 +254,7 @@ def main(argv=None):
     if not args.no_limits:
         limit_lines, limits = machine_limits.report()
     ds = as_dataset(records, limits)
+    ds.attrs.update({f"mode_truncation_example_{k}": v for k, v in truncation.items()})
     os.makedirs(args.out, exist_ok=True)
     write_netcdf(ds, os.path.join(args.out, "speed_accuracy.nc"))
     chart(ds, os.path.join(args.out, "speed_accuracy.png"), truncation)
