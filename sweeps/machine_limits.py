@@ -117,7 +117,9 @@ n_scenes, batch, dt, t_end = {n_scenes}, {batch}, {dt}, {t_end}
 scene = paper_example(1)
 model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")
 # A grid over spin speed, spin-up time and length (25 x 20 x 20), material of the paper.  The
-# 5 ms step keeps RK4 stable for the stiffest scene (8 m at 10 rad/s; 10 ms is not).
+# fastest spin-ups of the longest beams (e.g. 10 rad/s in 5 s, 12 m) throw the tip beyond 10 L
+# and are flagged diverged: the dynamic model and any smaller step do the same (physics, not
+# the step).
 omega_s, t_s, length = (a.ravel() for a in np.meshgrid(
     np.linspace(2.0, 10.0, 25), np.linspace(5.0, 15.0, 20), np.linspace(8.0, 12.0, 20)))
 beam = scene.beam
@@ -140,7 +142,7 @@ print(json.dumps(dict(seconds=time.perf_counter() - started, diverged=worst,
 """
 
 
-def batch_peak_memory(n_scenes=10_000, batch=500, dt=0.005, t_end=20.0):
+def batch_peak_memory(n_scenes=10_000, batch=500, dt=0.01, t_end=20.0):
     """Peak resident memory (bytes) of a process that runs n_scenes through integrate_batch
     without histories (condensed proposed model, RK4), and its run time."""
     code = _BATCH_MEMORY.format(n_scenes=n_scenes, batch=batch, dt=dt, t_end=t_end)
