@@ -103,12 +103,11 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
 def plot_campbell(ds, path):
     """Bending frequencies (bottom) and axial frequencies (top) against spin speed, the unstable
     range shaded, the critical speed and the buckling of the followed state marked."""
-    from .plots import plt
+    from .plots import new_figure
 
     bending = (ds.bending_share > BENDING_SHARE).any("omega")
-    fig, (ax_axial, ax_bend) = plt.subplots(
-        2, 1, sharex=True, figsize=(7.0, 6.0), constrained_layout=True,
-        gridspec_kw=dict(height_ratios=(1, 2.2)))
+    fig, (ax_axial, ax_bend) = new_figure(
+        2, 1, sharex=True, figsize=(7.0, 6.0), gridspec_kw=dict(height_ratios=(1, 2.2)))
     for ax, selected in ((ax_bend, bending), (ax_axial, ~bending)):
         for mode in ds.mode.values[selected.values]:
             line, = ax.plot(ds.omega, ds.frequency.sel(mode=mode), lw=1.5, label=f"mode {mode}")
@@ -121,7 +120,8 @@ def plot_campbell(ds, path):
     unstable = (ds.instability != NONE).values
     for ax in (ax_bend, ax_axial):
         ax.fill_between(ds.omega, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
-                        color="tab:red", alpha=0.12, lw=0, label="unstable" if ax is ax_bend else None)
+                        color="tab:red", alpha=0.12, lw=0,
+                        label="unstable" if ax is ax_bend and unstable.any() else None)
     w_crit = ds.attrs["critical_speed"]
     if np.isfinite(w_crit):
         buckles = bool((ds.branch == BUCKLED).any())
@@ -141,7 +141,6 @@ def plot_campbell(ds, path):
     ax_axial.set_title(f"Campbell diagram (spinning frame): {a['formulation']}, {a['support']}, "
                        f"L = {a['L']:g} m, modes {tuple(int(m) for m in a['modes'])}", fontsize=10)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

@@ -10,9 +10,10 @@ import os
 
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .plots import plt
+from .plots import new_figure
 from .scenes import Beam
 from .simulate import STATUS_NAMES
 from .stability import critical_speed
@@ -65,8 +66,8 @@ def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
     n = len(panels)
     cols = min(n, 2 if n == 4 else n)
     rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols + 0.5, 3.4 * rows + 0.6),
-                             squeeze=False, sharex=True, sharey=True, constrained_layout=True)
+    fig, axes = new_figure(rows, cols, figsize=(4.2 * cols + 0.5, 3.4 * rows + 0.6),
+                           squeeze=False, sharex=True, sharey=True)
     for ax, (name, status, peak, error) in zip(axes.flat, panels):
         _panel(ax, status, x, y, peak, error)
         overlay(ax, name)
@@ -80,15 +81,14 @@ def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
     for ax in axes[:, 0]:
         ax.set_ylabel(ylabel)
     handles = [Patch(color=c, label=s) for c, s in zip(STATUS_COLOURS, STATUS_NAMES)]
-    handles += [plt.Line2D([], [], color="0.25", lw=0.8, label="peak |u2| (m)"),
-                plt.Line2D([], [], color="tab:blue", ls="--", lw=1.0, label="error vs reference")]
-    handles += [plt.Line2D([], [], label=label, **style) for label, style, _ in _overlays(ds)]
+    handles += [Line2D([], [], color="0.25", lw=0.8, label="peak |u2| (m)"),
+                Line2D([], [], color="tab:blue", ls="--", lw=1.0, label="error vs reference")]
+    handles += [Line2D([], [], label=label, **style) for label, style, _ in _overlays(ds)]
     if _step_limited(ds):
-        handles.append(plt.Line2D([], [], label="RK4 step limit", **STEP_LIMIT_STYLE))
+        handles.append(Line2D([], [], label="RK4 step limit", **STEP_LIMIT_STYLE))
     fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 

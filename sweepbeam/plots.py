@@ -1,8 +1,13 @@
 """PNG figures: probe histories (more figures live with the analyses that make them)."""
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+
+def new_figure(nrows=1, ncols=1, figsize=(7.5, 4.2), **subplots):
+    """A figure outside pyplot: it needs no GUI backend, switches none (a notebook's inline
+    backend keeps working), holds no global state (safe in worker threads) and is freed with its
+    last reference.  Returns (figure, axes) like ``plt.subplots``."""
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(nrows, ncols, **subplots)
 
 
 def plot_histories(datasets, path, title=None, labels=None):
@@ -12,7 +17,7 @@ def plot_histories(datasets, path, title=None, labels=None):
     """
     datasets = list(datasets)
     labels = labels or [ds.attrs["formulation"] for ds in datasets]
-    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    fig, ax = new_figure()
     finite = [ds.u2_probe.where(ds.attrs["status"] == "ok") for ds in datasets]
     span = max((float(abs(f).max()) for f in finite if f.notnull().any()), default=1.0)
     for ds, label in zip(datasets, labels):
@@ -32,5 +37,4 @@ def plot_histories(datasets, path, title=None, labels=None):
     ax.set_title(title or f"{first['support']}, L = {first['L']:g} m, "
                  f"Omega_s = {first['omega_s']:g} rad/s, T_s = {first['T_s']:g} s")
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path
