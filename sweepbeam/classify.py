@@ -1,4 +1,4 @@
-"""Classification of sweep scenes: ok, diverged, inaccurate, unstable_step.
+"""Classification of sweep scenes: ok, diverged, inaccurate, unstable_step, unverified.
 
 A sweep (:func:`sweepbeam.sweep`) marks a scene ok or diverged.  :func:`classify` refines that
 after the fact:
@@ -14,6 +14,8 @@ after the fact:
   a tolerance (relative to the reference's peak deflection): this is what shows the naive
   method's membrane locking and HDV's missing tension.  The default reference is the proposed
   formulation with converged modes, swept over the same grid.
+- ``unverified`` (4): the scene ran but the reference diverged there, so nothing can be said of
+  its accuracy (it is not counted ok).
 """
 import math
 
@@ -24,7 +26,7 @@ from .scenes import Beam, ConstantSpin, Scene
 from .simulate import STATUS_NAMES, simulate
 from .stability import settled_state, straight_state
 
-OK, DIVERGED, INACCURATE, UNSTABLE_STEP = range(4)
+OK, DIVERGED, INACCURATE, UNSTABLE_STEP, UNVERIFIED = range(5)
 
 # Classical RK4 on an undamped oscillator (eigenvalues on the imaginary axis) is stable for
 # dt * omega <= 2 sqrt(2) = 2.828 (|R(iy)|^2 = 1 - y^6/72 + y^8/576); 2.785 is its limit on the
@@ -175,7 +177,7 @@ def probe_error(result, reference):
 def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
              **sweep_options):
     """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
-    unstable_step, and the variables that decided it.
+    unstable_step / unverified, and the variables that decided it.
 
     reference : None (sweep the proposed formulation with :data:`REFERENCE_MODES`; keyword
         ``sweep_options`` such as ``executor``, ``workers`` go to that sweep), the name of a
@@ -205,6 +207,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     # u2 = -45 m at t = 3.6 s with RK4 at 0.83 and 0.2 ms and with Newmark at 2 and 1 ms).
     integrator_failed = diverged & step_limited
     status = xr.where(out.error > tolerance, INACCURATE, OK)
+    status = xr.where(out.error.isnull(), UNVERIFIED, status)  # ran, but the reference did not
     status = xr.where(diverged, DIVERGED, status)
     status = xr.where(integrator_failed, UNSTABLE_STEP, status)
     out["status"] = status.astype(np.int8).transpose(*result.status.dims).assign_attrs(

@@ -18,7 +18,8 @@ from .scenes import Beam
 from .simulate import STATUS_NAMES
 from .stability import critical_speed
 
-STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294")  # ok diverged inaccurate unstable_step
+# ok, diverged, inaccurate, unstable_step, unverified (the reference diverged)
+STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294", "#bdbdbd")
 ERROR_LEVELS = (0.05, 0.2, 0.5)
 STEP_LIMIT_STYLE = dict(color="#2d004b", ls="--", lw=1.8)
 # The critical-speed curves over L are computed at this many lengths and drawn through them by

@@ -14,7 +14,8 @@ from .validation import integer_in_range, one_of, positive_finite
 from .version import __version__
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
-STATUS_NAMES = ("ok", "diverged", "inaccurate", "unstable_step")
+# Status codes of a scene: simulate and sweep set the first two, sweepbeam.classify the others.
+STATUS_NAMES = ("ok", "diverged", "inaccurate", "unstable_step", "unverified")
 
 
 def _initial_state(initial_state, n_state):

@@ -68,7 +68,7 @@ class SceneResults:
                 "units": "1", "long_name": "outcome of the scene",
                 "flag_values": np.arange(len(STATUS_NAMES), dtype=np.int8),
                 "flag_meanings": " ".join(STATUS_NAMES),
-                "comment": "inaccurate and unstable_step are set by the stability "
+                "comment": "inaccurate, unstable_step and unverified are set by the stability "
                            "classification; a sweep itself sets ok or diverged"}),
             t_diverged=(DIMS, np.where(diverged, grid(self.steps) * step_dt, np.nan), {
                 "units": "s", "long_name": "time at which the scene was found diverged "

@@ -42,8 +42,8 @@ def test_dataset_layout_and_metadata(reference):
     for name, var in ds.data_vars.items():
         assert "units" in var.attrs and "long_name" in var.attrs, name
     assert ds.status.dtype == np.int8
-    assert list(ds.status.attrs["flag_values"]) == [0, 1, 2, 3]
-    assert ds.status.attrs["flag_meanings"] == "ok diverged inaccurate unstable_step"
+    assert list(ds.status.attrs["flag_values"]) == [0, 1, 2, 3, 4]
+    assert ds.status.attrs["flag_meanings"] == "ok diverged inaccurate unstable_step unverified"
     for key in ("support", "integrator", "t_end", "modes", "config", "config_hash", "software",
                 "created", "rho", "E", "A", "I"):
         assert key in ds.attrs, key
