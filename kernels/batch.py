@@ -11,7 +11,7 @@ import numpy as np
 
 from .accelerate import jit
 from .clock import wall_clock
-from .integrators import NEWMARK, RK4, advance, settle, start  # noqa: F401 (codes re-exported)
+from .integrators import NEWMARK, RK4, scheme  # noqa: F401 (method codes re-exported)
 from .workspace import make_workspace
 
 STATUS_OK = 0
@@ -26,7 +26,6 @@ U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
 N_SUMMARY = 5
 
 
-@jit
 def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
                     n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
@@ -40,6 +39,17 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     ``wall_time`` per scene.  A diverged scene keeps NaN for the rest of its history and its
     summaries.
     """
+    # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
+    # GIL, so batches on several threads run in parallel.
+    _integrate_scenes(*scheme(method, model), model, c_axial, c_bending, omega_s, t_s, dt, stride,
+                      length, y0, int(n_out), hist_u2, hist_u1, summary, status, steps_done,
+                      wall_time)
+
+
+@jit
+def _integrate_scenes(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt,
+                      stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                      wall_time):
     n1 = model.m11.shape[0]
     n2 = model.m22.shape[0]
     n = n1 + n2
@@ -53,7 +63,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
         n_steps = stride[s] * (n_out - 1)
         for i in range(2 * n):
             y[i] = y0[s, i]
-        start(method, model, y, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
+        begin(model, y, 0.0, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
         u2_min = np.inf
         u2_max = -np.inf
         t_min = 0.0
@@ -66,7 +76,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
             t = step * h
             if record and step % stride[s] == 0:
                 # u1 reads condensed axial coordinates: bring them to time t first.
-                settle(method, model, y, t, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
+                settle(model, y, t, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
             # Probe deflections (per unit L) of the current state.
             u2 = 0.0
             for j in range(n2):
@@ -99,7 +109,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
                 hist_u1[s, step // stride[s]] = u1
             if step == n_steps:
                 break
-            if not advance(method, model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws):
+            if not advance(model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws):
                 step += 1
                 diverged = True
                 break

@@ -1,6 +1,7 @@
 """One fixed step of the two integrators, on the first-order state y = (q, q').
 
-- Classical RK4: four state derivatives per step; stable for dt * omega_max < 2.785.
+- Classical RK4: four state derivatives per step; stable for dt * omega_max < 2 sqrt(2) on
+  undamped modes (2.785 on the negative real axis).
 - Newmark average acceleration (gamma = 1/2, beta = 1/4): unconditionally stable for linear
   systems, second order; the nonlinear elastic forces are handled by Newton iterations on the
   end-of-step coordinates with the analytic tangent stiffness.
@@ -8,7 +9,7 @@
 from .accelerate import jit
 from .elastic import tangent_stiffness
 from .linalg import solve_in_place
-from .motion import generalized_forces, state_derivative
+from .motion import condensed_state_derivative, generalized_forces, state_derivative
 from .spin import spin_rate
 
 NEWTON_MAX_ITERATIONS = 30
@@ -23,32 +24,33 @@ NEWMARK = 1
 
 
 @jit(inline="always")
-def rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+def rk4_step(derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    """One RK4 step; ``derivative`` is state_derivative or condensed_state_derivative."""
     k1, k2, k3, k4, ytmp = ws.k1, ws.k2, ws.k3, ws.k4, ws.ytmp
     e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
     n = y.shape[0]
     w, wd = spin_rate(t, omega_s, t_s)
-    state_derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
+    derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
     for i in range(n):
         ytmp[i] = y[i] + 0.5 * dt * k1[i]
     w, wd = spin_rate(t + 0.5 * dt, omega_s, t_s)
-    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k2)
+    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k2)
     for i in range(n):
         ytmp[i] = y[i] + 0.5 * dt * k2[i]
-    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k3)
+    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k3)
     for i in range(n):
         ytmp[i] = y[i] + dt * k3[i]
     w, wd = spin_rate(t + dt, omega_s, t_s)
-    state_derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k4)
+    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k4)
     for i in range(n):
         y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @jit(inline="always")
-def newmark_acceleration(model, y, t, omega_s, t_s, c_a, c_b, ws):
+def newmark_acceleration(derivative, model, y, t, omega_s, t_s, c_a, c_b, ws):
     """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
     w, wd = spin_rate(t, omega_s, t_s)
-    state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2, ws.k1)
+    derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2, ws.k1)
     n = ws.acc.shape[0]
     for i in range(n):
         ws.acc[i] = ws.k1[n + i]
@@ -128,32 +130,67 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return False
 
 
-@jit(inline="always")
-def start(method, model, y, omega_s, t_s, c_a, c_b, ws):
-    """Prepare the integrator's own state at t = 0 (Newmark needs the initial acceleration)."""
-    if method == NEWMARK:
-        newmark_acceleration(model, y, 0.0, omega_s, t_s, c_a, c_b, ws)
+# The integration schemes.  A driver loop receives a scheme's three functions as arguments, so
+# Numba compiles (and caches) one loop per scheme: a run-time branch between schemes inside the
+# step loop made every step 2-3 times slower (a branch's arrays escape into calls that the other
+# branch never makes, and their reference counting can no longer be pruned).  The scheme is
+# picked in Python (:func:`scheme`): a compiled caller passing these functions on could not be
+# cached.
+#   begin(model, y, t, ...)        prepares the integrator's own state at t = 0
+#   advance(model, y, t, dt, ...)  one step; False when the step could not be taken
+#   settle(model, y, t, ...)       makes y readable at t (the algebraic slots of condensed models)
 
 
-@jit(inline="always")
-def settle(method, model, y, t, omega_s, t_s, c_a, c_b, ws):
-    """Make the algebraic slots of y (condensed axial coordinates) those of its dynamic ones at t.
-
-    RK4 fills them exactly only where it evaluates the state derivative (a step's start); after
-    a step they hold an RK4 update of q1 by q1', accurate to the step's order.  Call this before
-    reading q1 (probe u1, stored states).  A no-op for models with axial inertia and for Newmark, whose Newton solve already
-    satisfies the static axial equation at the end of the step.
-    """
-    if method == RK4 and model.static_axial_modes.shape[0] > 0:
-        w, wd = spin_rate(t, omega_s, t_s)
-        state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2,
-                         ws.k1)
+@jit
+def keep(model, y, t, omega_s, t_s, c_a, c_b, ws):
+    """Nothing to prepare or settle."""
 
 
-@jit(inline="always")
-def advance(method, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    """One step of either integrator; False when the step could not be taken."""
-    if method == RK4:
-        rk4_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
-        return True
+@jit
+def rk4_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    rk4_step(state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+    return True
+
+
+@jit
+def rk4_condensed_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+    rk4_step(condensed_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+    return True
+
+
+@jit
+def condensed_settle(model, y, t, omega_s, t_s, c_a, c_b, ws):
+    """RK4 fills the condensed q1, q1' exactly only where it evaluates the state derivative (a
+    step's start); after a step they hold an RK4 update of q1 by q1', accurate to the step's
+    order.  Newmark's Newton solve satisfies the static axial equation itself."""
+    w, wd = spin_rate(t, omega_s, t_s)
+    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1,
+                               ws.r2, ws.k1)
+
+
+@jit
+def newmark_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
+    newmark_acceleration(state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
+
+
+@jit
+def newmark_condensed_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
+    newmark_acceleration(condensed_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
+
+
+@jit
+def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+
+
+SCHEMES = {
+    (RK4, False): (keep, rk4_advance, keep),
+    (RK4, True): (keep, rk4_condensed_advance, condensed_settle),
+    (NEWMARK, False): (newmark_begin, newmark_advance, keep),
+    (NEWMARK, True): (newmark_condensed_begin, newmark_advance, keep),
+}
+
+
+def scheme(method, model):
+    """(begin, advance, settle) of integrator ``method`` (RK4 or NEWMARK) for ``model``."""
+    return SCHEMES[int(method), model.static_axial_modes.shape[0] > 0]

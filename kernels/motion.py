@@ -11,7 +11,8 @@ inertia: q1 follows (q2, q2', omega) through the axial equation without m11 q1''
 velocity q1' is the time derivative of that static solution (it carries the Coriolis coupling
 2 omega m21 q1').  The neglected axial inertia is of relative size
 (omega_excitation / omega_axial)^2.  The q1, q1' slots of the state then hold algebraic values:
-state_derivative overwrites them with the condensed q1 and q1', and q1' has zero derivative.
+condensed_state_derivative overwrites them with the condensed q1 and q1', and q1' has zero
+derivative.
 """
 from .accelerate import jit
 from .elastic import strain_and_forces
@@ -129,28 +130,14 @@ def static_axial_solve(phi, lam, c_a, w2, rhs, z, x):
 
 
 @jit(inline="always")
-def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
-    """dy/dt for the first-order state y = (q1, q2, q1', q2')."""
-    n1 = model.m11.shape[0]
-    n2 = model.m22.shape[0]
+def accelerations(model, y, r1, r2, dy):
+    """dy = (q', M^-1 r): the first-order form of the equations, given the right-hand sides."""
+    minv11, minv22 = model.minv11, model.minv22
+    n1 = minv11.shape[0]
+    n2 = minv22.shape[0]
     n = n1 + n2
-    q1 = y[:n1]
-    q2 = y[n1:n]
-    v1 = y[n:n + n1]
-    v2 = y[n + n1:]
-    condensed = model.static_axial_modes.shape[0] > 0
-    if condensed:
-        for i in range(n1):
-            q1[i] = 0.0
-            v1[i] = 0.0
-    generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2)
-    if condensed:
-        # f1 and the lateral acceleration slots of dy serve as scratch here.
-        condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, f1, q1, v1,
-                       dy[n + n1:])
     for i in range(n):
         dy[i] = y[n + i]
-    minv11, minv22 = model.minv11, model.minv22
     for i in range(n1):
         s = 0.0
         for j in range(n1):
@@ -161,3 +148,37 @@ def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2
         for j in range(n2):
             s += minv22[i, j] * r2[j]
         dy[n + n1 + i] = s
+
+
+@jit(inline="always")
+def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
+    """dy/dt for the first-order state y = (q1, q2, q1', q2') of a model with axial inertia."""
+    n1 = model.m11.shape[0]
+    n = n1 + model.m22.shape[0]
+    generalized_forces(model, y[:n1], y[n1:n], y[n:n + n1], y[n + n1:], omega, omega_dot,
+                       c_a, c_b, e, hq, f1, f2, r1, r2)
+    accelerations(model, y, r1, r2, dy)
+
+
+@jit(inline="always")
+def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
+    """dy/dt of a model with condensed axial modes; overwrites the algebraic q1, q1' slots of y.
+
+    A separate function, not a branch of :func:`state_derivative`: the mere presence of the
+    condensation call in the dynamic model's compiled step made it 3-4 times slower (the views
+    it receives can no longer be kept free of reference counting).
+    """
+    n1 = model.m11.shape[0]
+    n2 = model.m22.shape[0]
+    n = n1 + n2
+    q1 = y[:n1]
+    q2 = y[n1:n]
+    v1 = y[n:n + n1]
+    v2 = y[n + n1:]
+    for i in range(n1):
+        q1[i] = 0.0
+        v1[i] = 0.0
+    generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2)
+    # f1 and the lateral acceleration slots of dy serve as scratch here.
+    condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, f1, q1, v1, dy[n + n1:])
+    accelerations(model, y, r1, r2, dy)

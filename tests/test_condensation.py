@@ -10,7 +10,7 @@ import pytest
 from sweepbeam import ConstantSpin, build_model, paper_example, simulate
 from sweepbeam.baseline import ModalEquations
 from sweepbeam.kernels.batch import RK4
-from sweepbeam.kernels.motion import state_derivative
+from sweepbeam.kernels.motion import condensed_state_derivative
 from sweepbeam.kernels.spin import spin_rate
 from sweepbeam.kernels.trajectory import integrate_trajectory
 from sweepbeam.reference import max_change, peak, reference_solution
@@ -30,7 +30,7 @@ def _derivative(model, y, t, omega_s=6.0, t_s=15.0):
                np.empty(n2))
     dy = np.empty_like(y)
     w, wd = spin_rate(t, omega_s, t_s)
-    state_derivative(model, y, w, wd, C_AXIAL, C_BENDING, *buffers, dy)
+    condensed_state_derivative(model, y, w, wd, C_AXIAL, C_BENDING, *buffers, dy)
     return dy
 
 
