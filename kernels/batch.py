@@ -74,27 +74,22 @@ def _integrate_scenes(begin, advance, settle, model, c_axial, c_bending, omega_s
         step = 0
         while True:
             t = step * h
-            if record and step % stride[s] == 0:
+            sample = record and step % stride[s] == 0
+            if sample:
                 # u1 reads condensed axial coordinates: bring them to time t first.
                 settle(model, y, t, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
-            # Probe deflections (per unit L) of the current state.
-            u2 = 0.0
-            for j in range(n2):
-                u2 += pu2[j] * y[n1 + j]
-            u1 = 0.0
-            for j in range(n1):
-                u1 += pu1[j] * y[j]
-            for j in range(n2):
-                for m in range(n2):
-                    u1 -= 0.5 * pq[j, m] * y[n1 + j] * y[n1 + m]
             big = 0.0
             for i in range(n):
                 big = max(big, abs(y[i]))
             if not big <= DIVERGENCE_BOUND:
                 diverged = True
                 break
+            # The lateral probe deflection feeds the statistics at every step; the axial one is
+            # only recorded.
+            u2 = 0.0
+            for j in range(n2):
+                u2 += pu2[j] * y[n1 + j]
             u2 *= length[s]
-            u1 *= length[s]
             if u2 < u2_min:
                 u2_min = u2
                 t_min = t
@@ -104,9 +99,15 @@ def _integrate_scenes(begin, advance, settle, model, c_axial, c_bending, omega_s
                 delta = u2 - mean
                 mean += delta / n_steady
                 m2 += delta * (u2 - mean)
-            if record and step % stride[s] == 0:
+            if sample:
+                u1 = 0.0
+                for j in range(n1):
+                    u1 += pu1[j] * y[j]
+                for j in range(n2):
+                    for m in range(n2):
+                        u1 -= 0.5 * pq[j, m] * y[n1 + j] * y[n1 + m]
                 hist_u2[s, step // stride[s]] = u2
-                hist_u1[s, step // stride[s]] = u1
+                hist_u1[s, step // stride[s]] = u1 * length[s]
             if step == n_steps:
                 break
             if not advance(model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws):
