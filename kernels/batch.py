@@ -11,7 +11,10 @@ import numpy as np
 
 from .accelerate import jit
 from .clock import wall_clock
-from .integrators import NEWMARK, RK4, scheme  # noqa: F401 (method codes re-exported)
+from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
+                          RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
+                          newmark_begin, newmark_condensed_begin, rk4_advance,
+                          rk4_condensed_advance, scheme)
 from .workspace import make_workspace
 
 STATUS_OK = 0
@@ -41,15 +44,14 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     """
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
-    _integrate_scenes(*scheme(method, model), model, c_axial, c_bending, omega_s, t_s, dt, stride,
-                      length, y0, int(n_out), hist_u2, hist_u1, summary, status, steps_done,
-                      wall_time)
+    drive = _DRIVERS[scheme(method, model)]
+    drive(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, int(n_out), hist_u2,
+          hist_u1, summary, status, steps_done, wall_time)
 
 
-@jit
-def _integrate_scenes(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt,
-                      stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                      wall_time):
+@jit(inline="always")
+def _scene_loop(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt, stride,
+                length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
     n1 = model.m11.shape[0]
     n2 = model.m22.shape[0]
     n = n1 + n2
@@ -133,3 +135,41 @@ def _integrate_scenes(begin, advance, settle, model, c_axial, c_bending, omega_s
             summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
             summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
         wall_time[s] = wall_clock() - started
+
+
+# The scheme's functions reach the loop as constants of these thin drivers, where _scene_loop is
+# inlined: a compiled function taking them as arguments is keyed in the disk cache by their
+# in-process identity, misses the cache in every new process and cannot save its index.
+@jit
+def _rk4_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2,
+                hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(keep, rk4_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt, stride,
+                length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time)
+
+
+@jit
+def _rk4_condensed_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
+                          hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(keep, rk4_condensed_advance, condensed_settle, model, c_axial, c_bending, omega_s,
+                t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time)
+
+
+@jit
+def _newmark_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
+                    hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(newmark_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt,
+                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                wall_time)
+
+
+@jit
+def _newmark_condensed_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
+                              n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(newmark_condensed_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s,
+                t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time)
+
+
+_DRIVERS = {RK4_SCHEME: _rk4_scenes, RK4_CONDENSED: _rk4_condensed_scenes,
+            NEWMARK_SCHEME: _newmark_scenes, NEWMARK_CONDENSED: _newmark_condensed_scenes}

@@ -130,12 +130,11 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return False
 
 
-# The integration schemes.  A driver loop receives a scheme's three functions as arguments, so
-# Numba compiles (and caches) one loop per scheme: a run-time branch between schemes inside the
-# step loop made every step 2-3 times slower (a branch's arrays escape into calls that the other
-# branch never makes, and their reference counting can no longer be pruned).  The scheme is
-# picked in Python (:func:`scheme`): a compiled caller passing these functions on could not be
-# cached.
+# The integration schemes.  Each driver loop (kernels/batch.py, kernels/trajectory.py) is
+# compiled once per scheme with the scheme's three functions fixed, and the scheme is picked in
+# Python (:func:`scheme`): a run-time branch between schemes inside the step loop made every
+# step 2-3 times slower (a branch's arrays escape into calls that the other branch never makes,
+# and their reference counting can no longer be pruned).
 #   begin(model, y, t, ...)        prepares the integrator's own state at t = 0
 #   advance(model, y, t, dt, ...)  one step; False when the step could not be taken
 #   settle(model, y, t, ...)       makes y readable at t (the algebraic slots of condensed models)
@@ -183,14 +182,11 @@ def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
 
 
-SCHEMES = {
-    (RK4, False): (keep, rk4_advance, keep),
-    (RK4, True): (keep, rk4_condensed_advance, condensed_settle),
-    (NEWMARK, False): (newmark_begin, newmark_advance, keep),
-    (NEWMARK, True): (newmark_condensed_begin, newmark_advance, keep),
-}
+RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED = range(4)
 
 
 def scheme(method, model):
-    """(begin, advance, settle) of integrator ``method`` (RK4 or NEWMARK) for ``model``."""
-    return SCHEMES[int(method), model.static_axial_modes.shape[0] > 0]
+    """Which scheme integrator ``method`` (RK4 or NEWMARK) runs for ``model``."""
+    condensed = model.static_axial_modes.shape[0] > 0
+    return (RK4_CONDENSED if condensed else RK4_SCHEME) if int(method) == RK4 else (
+        NEWMARK_CONDENSED if condensed else NEWMARK_SCHEME)

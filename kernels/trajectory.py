@@ -2,18 +2,20 @@
 import numpy as np
 
 from .accelerate import jit
-from .integrators import scheme
+from .integrators import (NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4_CONDENSED, RK4_SCHEME,
+                          condensed_settle, keep, newmark_advance, newmark_begin,
+                          newmark_condensed_begin, rk4_advance, rk4_condensed_advance, scheme)
 from .workspace import make_workspace
 
 
 def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
     """States y = (q/L, q'/L) every ``stride`` steps from t = 0; rows after a failed step are NaN."""
-    return _trajectory(*scheme(method, model), model, float(c_axial), float(c_bending),
-                       float(omega_s), float(t_s), float(dt), int(n_steps), int(stride),
-                       np.ascontiguousarray(y0, dtype=np.float64))
+    drive = _DRIVERS[scheme(method, model)]
+    return drive(model, float(c_axial), float(c_bending), float(omega_s), float(t_s), float(dt),
+                 int(n_steps), int(stride), np.ascontiguousarray(y0, dtype=np.float64))
 
 
-@jit
+@jit(inline="always")
 def _trajectory(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt, n_steps,
                 stride, y0):
     n_out = n_steps // stride + 1
@@ -30,3 +32,33 @@ def _trajectory(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s,
             settle(model, y, (step + 1) * dt, omega_s, t_s, c_axial, c_bending, ws)
             states[(step + 1) // stride] = y
     return states
+
+
+# One compiled loop per scheme, its functions fixed as constants (see kernels/batch.py).
+@jit
+def _rk4_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
+    return _trajectory(keep, rk4_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt,
+                       n_steps, stride, y0)
+
+
+@jit
+def _rk4_condensed_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
+    return _trajectory(keep, rk4_condensed_advance, condensed_settle, model, c_axial, c_bending,
+                       omega_s, t_s, dt, n_steps, stride, y0)
+
+
+@jit
+def _newmark_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
+    return _trajectory(newmark_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s,
+                       t_s, dt, n_steps, stride, y0)
+
+
+@jit
+def _newmark_condensed_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride,
+                                  y0):
+    return _trajectory(newmark_condensed_begin, newmark_advance, keep, model, c_axial, c_bending,
+                       omega_s, t_s, dt, n_steps, stride, y0)
+
+
+_DRIVERS = {RK4_SCHEME: _rk4_trajectory, RK4_CONDENSED: _rk4_condensed_trajectory,
+            NEWMARK_SCHEME: _newmark_trajectory, NEWMARK_CONDENSED: _newmark_condensed_trajectory}
