@@ -6,7 +6,7 @@ from .formulations import FORMULATIONS, build_model
 from .integrals import modal_integrals
 from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
 from .simulate import INTEGRATORS, simulate
-from .sweep import SweepFailed, sweep
+from .sweep_run import SweepFailed, sweep
 from .version import __version__
 
 __all__ = [

@@ -4,7 +4,7 @@ import os
 import sys
 import time
 
-from .sweep import SweepFailed, resolve_config, sweep
+from .sweep_run import SweepFailed, resolve_config, sweep
 from .sweep_executor import EXECUTORS
 
 

@@ -16,7 +16,7 @@ import argparse
 import time
 
 import sweepbeam as sb
-from sweepbeam.sweep import resolve_config
+from sweepbeam.sweep_run import resolve_config
 from sweepbeam.sweep_batch import integrate_job, warm_job
 from sweepbeam.sweep_executor import local_cores
 from sweepbeam.sweep_plan import ScenePlan

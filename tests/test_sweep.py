@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.sweep import SweepFailed
+from sweepbeam.sweep_run import SweepFailed
 
 SWEEP_EXECUTOR = importlib.import_module("sweepbeam.sweep_executor")
 
@@ -214,7 +214,7 @@ def test_a_changed_config_is_refused_until_restart(tmp_path):
     assert changed.returncode == 2 and "Traceback" not in changed.stderr
     assert "t_end: 1.0 -> 0.5" in changed.stderr and "--restart" in changed.stderr
     from sweepbeam.sweep_checkpoint import Checkpoints
-    from sweepbeam.sweep import resolve_config
+    from sweepbeam.sweep_run import resolve_config
 
     Checkpoints(tmp_path / "b.nc", resolve_config(str(config), t_end=1.0)).open()
     refused = run_cli(config, tmp_path / "b.nc")

@@ -1,5 +1,4 @@
 """Bad sweep configs are refused before any computation, with the key and accepted range named."""
-import importlib
 import os
 import subprocess
 import sys
@@ -8,11 +7,10 @@ import numpy as np
 import pytest
 
 import sweepbeam as sb
-from sweepbeam.sweep import resolve_config
+from sweepbeam.sweep_run import resolve_config
 from sweepbeam.sweep_config import parse_config
 
-# The module (sweepbeam.sweep is the function once the package has exported it).
-SWEEP_MODULE = importlib.import_module("sweepbeam.sweep")
+from sweepbeam import sweep_run as SWEEP_MODULE  # noqa: N812
 
 GOOD = dict(support="cantilever", formulations=["proposed"], t_end=1.0,
             grid=dict(omega_s=[2.0], T_s=[1.0], L=[10.0]))
