@@ -67,7 +67,7 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
     """
     phi, lam, g, m11, m12 = (model.static_axial_modes, model.static_axial_stiffness, model.g,
                              model.m11, model.m12)
-    minv22, s1, h = model.minv22, model.s1, model.h
+    minv22, s1 = model.minv22, model.s1
     n1 = q1.shape[0]
     n2 = q2.shape[0]
     nu = g.shape[0]

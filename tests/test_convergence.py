@@ -1,6 +1,5 @@
 """Step convergence on paper example 1: RK4 at order 4, Newmark at order 2, and the two agree."""
 import numpy as np
-import pytest
 
 import sweepbeam as sb
 

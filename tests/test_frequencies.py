@@ -2,7 +2,7 @@
 linearisation, and a free vibration integrated by both integrators."""
 import numpy as np
 import pytest
-from scipy.linalg import block_diag, eigh
+from scipy.linalg import eigh
 
 import sweepbeam as sb
 from sweepbeam.formulations import build_model

@@ -1,12 +1,11 @@
 """Classified sweeps and their maps: the paper's findings over a grid, not only at its two points."""
 import os
 
-import numpy as np
 import pytest
 
 import sweepbeam as sb
 from sweepbeam.campbell import first_bending_frequency
-from sweepbeam.classify import DIVERGED, INACCURATE, OK, status_fractions
+from sweepbeam.classify import DIVERGED, INACCURATE, status_fractions
 from sweepbeam.cli import main
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
