@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from .accelerate import jit
+from .borrow import borrowed
 from .clock import wall_clock
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
                           RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
@@ -45,19 +46,23 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
     drive = _DRIVERS[scheme(method, model)]
-    drive(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, int(n_out), hist_u2,
-          hist_u1, summary, status, steps_done, wall_time)
+    # The scratch is allocated here, so that the compiled loop can borrow it (kernels/borrow.py).
+    ws = make_workspace(model)
+    y = np.empty(y0.shape[1])
+    drive(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, int(n_out),
+          hist_u2, hist_u1, summary, status, steps_done, wall_time)
 
 
 @jit(inline="always")
-def _scene_loop(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt, stride,
-                length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+def _scene_loop(begin, advance, settle, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
+                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                wall_time):
+    # The caller owns the model, the workspace and the state for the whole call.
+    model, ws, y = borrowed((model, ws, y))
     n1 = model.m11.shape[0]
     n2 = model.m22.shape[0]
     n = n1 + n2
     record = hist_u2.shape[1] > 0
-    y = np.empty(2 * n)
-    ws = make_workspace(model)
     pu1, pu2, pq = model.probe_u1, model.probe_u2, model.probe_u1_quadratic
     for s in range(c_axial.shape[0]):
         started = wall_clock()
@@ -141,33 +146,34 @@ def _scene_loop(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s,
 # inlined: a compiled function taking them as arguments is keyed in the disk cache by their
 # in-process identity, misses the cache in every new process and cannot save its index.
 @jit
-def _rk4_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2,
-                hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt, stride,
-                length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time)
-
-
-@jit
-def _rk4_condensed_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
-                          hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_condensed_advance, condensed_settle, model, c_axial, c_bending, omega_s,
-                t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                steps_done, wall_time)
-
-
-@jit
-def _newmark_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
-                    hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt,
+def _rk4_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
+                hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(keep, rk4_advance, keep, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
                 stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
                 wall_time)
 
 
 @jit
-def _newmark_condensed_scenes(model, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
-                              n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_condensed_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s,
+def _rk4_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
+                          n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(keep, rk4_condensed_advance, condensed_settle, model, ws, y, c_axial, c_bending,
+                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time)
+
+
+@jit
+def _newmark_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
+                    hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(newmark_begin, newmark_advance, keep, model, ws, y, c_axial, c_bending, omega_s,
                 t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time)
+
+
+@jit
+def _newmark_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length,
+                              y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(newmark_condensed_begin, newmark_advance, keep, model, ws, y, c_axial, c_bending,
+                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time)
 
 

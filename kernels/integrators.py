@@ -9,7 +9,8 @@
 from .accelerate import jit
 from .elastic import tangent_stiffness
 from .linalg import solve_in_place
-from .motion import condensed_state_derivative, generalized_forces, state_derivative
+from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
+                     state_derivative)
 from .spin import spin_rate
 
 NEWTON_MAX_ITERATIONS = 30
@@ -95,10 +96,19 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
+    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:n1], ws.k2[:n1]
     for _ in range(NEWTON_MAX_ITERATIONS):
         newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
         tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
+        if condensed:
+            # The axial inertia of the foreshortening (kernels/motion.condense_axial), with q2'
+            # and q2'' of the step's start.  Taken at the iterate's, it feeds q2'' = c_mass (...)
+            # back through q1 and the trapezoidal q1' into the lateral rows, and steps below
+            # about 1 ms go unstable; the lag is first order in dt on a term that is itself
+            # (omega_bending / omega_axial)^2 of the axial response.
+            axial_inertia_of_bending(model, vn[n1:], an[n1:], c_a, w * w, hq, inertia, scratch_z,
+                                     scratch_x)
         for i in range(n1):
             s = -r1[i]
             for j in range(n1):
@@ -107,6 +117,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
             for j in range(n - n1):
                 jac[i, n1 + j] -= c_gyro * m12[i, j]
             res[i] = -s
+            if condensed:
+                res[i] += inertia[i]
         for i in range(n - n1):
             s = -r2[i]
             for j in range(n - n1):

@@ -6,11 +6,12 @@
 :func:`generalized_forces` returns the right-hand sides (everything but the mass times the
 acceleration); RK4 multiplies by the inverse mass blocks, Newmark uses them in its residual.
 
-A model with condensed axial modes (``model.static_axial_modes`` not empty) drops the axial
-inertia: q1 follows (q2, q2', omega) through the axial equation without m11 q1'', and the axial
-velocity q1' is the time derivative of that static solution (it carries the Coriolis coupling
-2 omega m21 q1').  The neglected axial inertia is of relative size
-(omega_excitation / omega_axial)^2.  The q1, q1' slots of the state then hold algebraic values:
+A model with condensed axial modes (``model.static_axial_modes`` not empty) has no axial degrees
+of freedom: q1 follows (q2, q2', q2'', omega) through the axial equation with the axial inertia
+to first order in (omega_bending / omega_axial)^2 (the inertia of the foreshortening), and the
+axial velocity q1' is the time derivative of the static solution (it carries the Coriolis
+coupling 2 omega m21 q1').  See :func:`condense_axial`.  The q1, q1' slots of the state then
+hold algebraic values:
 condensed_state_derivative overwrites them with the condensed q1 and q1', and q1' has zero
 derivative.
 """
@@ -43,14 +44,27 @@ def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq,
 
 @jit(inline="always")
 def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v1, a2):
-    """Solve the axial equation without inertia for q1 and q1', and correct the lateral forces.
+    """Solve the axial equation for q1 and q1' with the axial inertia to first order, and
+    correct the lateral forces.
 
     On entry e, hq, r1, r2 are those of q1 = 0 and q1' = 0, so r1 = F, the axial load of
-    (q2, q2', omega); the static axial equation is A q1 = F with A = c_a K - omega^2 m11 and
+    (q2, q2', omega); the axial equation is m11 q1'' + A q1 = F with A = c_a K - omega^2 m11 and
     K = k1 + g^T g.  With K phi_i = lambda_i m11 phi_i (phi_i m11-orthonormal, formed once),
-    A^-1 = sum_i phi_i phi_i^T / (c_a lambda_i - omega^2): no factorization during a run.
+    A^-1 = sum_i phi_i phi_i^T / a_i with a_i = c_a lambda_i - omega^2, and
+    A^-1 m11 A^-1 = sum_i phi_i phi_i^T / a_i^2: no factorization during a run.
     The lateral forces are linear in q1 and q1' at fixed q2 (through e, omega_dot m21 q1 and the
     Coriolis force 2 omega m21 q1'), so r2 is corrected, not recomputed.
+
+    q1 = A^-1 F - A^-1 m11 q1s'': the static solution q1s = A^-1 F, less the first term of the
+    quasi-static series in (omega_bending / omega_axial)^2.  Of q1s'' only the foreshortening
+    part is kept, q1s'' = -A^-1 c_a g^T d2/dt2 [1/2 h(q2, q2)], with
+        d2/dt2 [1/2 h_k(q2, q2)] = h_k(q2', q2') + (h_k q2) . q2''.
+    It is the kinetic energy of the axial shortening that follows a bent beam's vibration: the
+    lateral mass grows by the square of the slope, and dropping it left the residual vibration
+    after a spin-up 5e-4 slow in frequency (1.4e-4 m off on the paper's cantilever, 1.5e-5 m
+    with it).  The other parts of q1s'' (the Coriolis load 2 omega m12 q2' differentiated twice)
+    enter the lateral motion at (omega_bending / omega_axial)^2 times the gyroscopic coupling,
+    itself of relative size 4 omega^2 / omega_axial^2.
 
     q1' is the time derivative of the static solution, A q1' = dF/dt - dA/dt q1:
         A q1' = 2 omega omega_dot (s1 + m11 q1) + m12 (3 omega_dot q2' + 2 omega q2'')
@@ -65,31 +79,24 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
     On exit q1, q1' are filled, e and r2 are those of (q1, q2, q1', q2'), r1 = 0 (no axial
     acceleration).  ``z`` (mu1) and ``a2`` (mu2) are scratch.
     """
-    phi, lam, g, m11, m12 = (model.static_axial_modes, model.static_axial_stiffness, model.g,
-                             model.m11, model.m12)
-    minv22, s1 = model.minv22, model.s1
+    g, m11, m12, minv22, s1 = model.g, model.m11, model.m12, model.minv22, model.s1
     n1 = q1.shape[0]
     n2 = q2.shape[0]
     nu = g.shape[0]
     w2 = omega * omega
-    static_axial_solve(phi, lam, c_a, w2, r1, z, q1)
-    for k in range(nu):
-        gq = 0.0
-        for j in range(n1):
-            gq += g[k, j] * q1[j]
-        e[k] += gq
-        for i in range(n2):
-            r2[i] -= c_a * gq * hq[k, i]
-    for i in range(n2):
-        s = 0.0
-        for j in range(n1):
-            s += m12[j, i] * q1[j]
-        r2[i] -= omega_dot * s
+    static_axial_solve(model, c_a, w2, False, r1, z, q1)
+    shift_lateral_forces(model, q1, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n2):
             s += minv22[i, j] * r2[j]
         a2[i] = s
+    # The inertia correction, parked in v1 until q1' is formed.
+    foreshortening_load(model, v2, a2, c_a, hq, r1)
+    static_axial_solve(model, c_a, w2, True, r1, z, v1)
+    shift_lateral_forces(model, v1, omega_dot, c_a, e, hq, r2)
+    for i in range(n1):
+        q1[i] += v1[i]
     for i in range(n1):
         s = 2.0 * omega * omega_dot * s1[i]
         for j in range(n1):
@@ -103,7 +110,7 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
             rate += hq[k, j] * v2[j]
         for i in range(n1):
             r1[i] -= c_a * g[k, i] * rate
-    static_axial_solve(phi, lam, c_a, w2, r1, z, v1)
+    static_axial_solve(model, c_a, w2, False, r1, z, v1)
     for i in range(n2):
         s = 0.0
         for j in range(n1):
@@ -114,14 +121,74 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
 
 
 @jit(inline="always")
-def static_axial_solve(phi, lam, c_a, w2, rhs, z, x):
-    """x = (c_a K - w2 m11)^-1 rhs in the m11-orthonormal eigenvectors phi of K; z is scratch."""
+def foreshortening_load(model, v2, a2, c_a, hq, out):
+    """out = c_a g^T d2/dt2 [1/2 h(q2, q2)], the axial load whose static response is minus the
+    second derivative of the foreshortening: the axial inertia of a bending beam (see
+    :func:`condense_axial`); hq = h q2 from :func:`strain_and_forces`."""
+    g, h = model.g, model.h
+    n1 = out.shape[0]
+    n2 = v2.shape[0]
+    for i in range(n1):
+        out[i] = 0.0
+    for k in range(g.shape[0]):
+        shortening = 0.0
+        for j in range(n2):
+            s = 0.0
+            for m in range(n2):
+                s += h[k, j, m] * v2[m]
+            shortening += s * v2[j] + hq[k, j] * a2[j]
+        for i in range(n1):
+            out[i] += c_a * g[k, i] * shortening
+
+
+@jit(inline="always")
+def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
+    """t = m11 A^-1 c_a g^T d2/dt2 [1/2 h(q2, q2)]: the axial inertia force -m11 q1s'' of the
+    foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x and z scratch."""
+    m11 = model.m11
+    n1 = t.shape[0]
+    foreshortening_load(model, v2, a2, c_a, hq, t)
+    static_axial_solve(model, c_a, w2, False, t, z, x)
+    for i in range(n1):
+        s = 0.0
+        for j in range(n1):
+            s += m11[i, j] * x[j]
+        t[i] = s
+
+
+@jit(inline="always")
+def shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2):
+    """e and the lateral forces r2 after q1 moves by dq1 at fixed q2 (membrane strain g dq1 and
+    the Euler force omega_dot m21 dq1)."""
+    g, m12 = model.g, model.m12
+    n1 = dq1.shape[0]
+    n2 = r2.shape[0]
+    for k in range(g.shape[0]):
+        gq = 0.0
+        for j in range(n1):
+            gq += g[k, j] * dq1[j]
+        e[k] += gq
+        for i in range(n2):
+            r2[i] -= c_a * gq * hq[k, i]
+    for i in range(n2):
+        s = 0.0
+        for j in range(n1):
+            s += m12[j, i] * dq1[j]
+        r2[i] -= omega_dot * s
+
+
+@jit(inline="always")
+def static_axial_solve(model, c_a, w2, squared, rhs, z, x):
+    """x = A^-1 rhs (or A^-1 m11 A^-1 rhs if ``squared``), A = c_a K - w2 m11, in the
+    m11-orthonormal eigenvectors phi of K; z is scratch."""
+    phi, lam = model.static_axial_modes, model.static_axial_stiffness
     n1 = x.shape[0]
     for i in range(n1):
         s = 0.0
         for j in range(n1):
             s += phi[j, i] * rhs[j]
-        z[i] = s / (c_a * lam[i] - w2)
+        a = c_a * lam[i] - w2
+        z[i] = s / (a * a) if squared else s / a
     for i in range(n1):
         s = 0.0
         for j in range(n1):

@@ -2,6 +2,7 @@
 import numpy as np
 
 from .accelerate import jit
+from .borrow import borrowed
 from .integrators import (NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4_CONDENSED, RK4_SCHEME,
                           condensed_settle, keep, newmark_advance, newmark_begin,
                           newmark_condensed_begin, rk4_advance, rk4_condensed_advance, scheme)
@@ -18,6 +19,7 @@ def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_
 @jit(inline="always")
 def _trajectory(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt, n_steps,
                 stride, y0):
+    model = borrowed(model)  # owned by the caller for the whole call (kernels/borrow.py)
     n_out = n_steps // stride + 1
     states = np.full((n_out, y0.shape[0]), np.nan)
     y = y0.copy()
