@@ -12,6 +12,7 @@ import numpy as np
 from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
+from .model import mode_counts
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
                           RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
                           newmark_begin, newmark_condensed_begin, rk4_advance,
@@ -59,8 +60,7 @@ def _scene_loop(begin, advance, settle, model, ws, y, c_axial, c_bending, omega_
                 wall_time):
     # The caller owns the model, the workspace and the state for the whole call.
     model, ws, y = borrowed((model, ws, y))
-    n1 = model.m11.shape[0]
-    n2 = model.m22.shape[0]
+    n1, n2, _ = mode_counts(model)
     n = n1 + n2
     record = hist_u2.shape[1] > 0
     pu1, pu2, pq = model.probe_u1, model.probe_u2, model.probe_u1_quadratic

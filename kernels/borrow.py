@@ -9,7 +9,8 @@ machine an uncontended atomic costs several nanoseconds; one state derivative is
 ``borrowed(x)`` returns ``x`` (an array, or a tuple of arrays such as a ModalModel) with the
 reference-count slots emptied.  Reference counting on an empty slot is a test and a return, not
 an atomic.  The caller must keep the owner alive while the borrowed value is used: the drivers
-borrow the model that their own caller passed in, which outlives the call.
+borrow what their own caller passed in (model, workspace, state), which outlives the call.  A
+borrowed array must never be returned to Python: it has no owner to hand over.
 """
 from numba import types
 from numba.core import cgutils

@@ -11,15 +11,14 @@ f2 = c_b k2 q2 + omega^2 kg q2 + c_a sum_k e_k h_k q2,  with e = g q1 + 1/2 h(q2
   so the projection is exact and the energy is the full von Karman energy.
 """
 from .accelerate import jit
+from .model import mode_counts
 
 
 @jit(inline="always")
 def strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2):
     """Fill e (strain coordinates), hq = h q2 (their slope in q2), and the elastic forces f1, f2."""
     k1, k2, kg, g, h = model.k1, model.k2, model.kg, model.g, model.h
-    n1 = q1.shape[0]
-    n2 = q2.shape[0]
-    nu = g.shape[0]
+    n1, n2, nu = mode_counts(model)
     w2 = omega * omega
     for k in range(nu):
         ek = 0.0
@@ -60,9 +59,7 @@ def tangent_stiffness(model, omega, c_a, c_b, e, hq, kt):
     the stress term c_a sum_k e_k h_k in the (q2, q2) block.
     """
     k1, k2, kg, g, h = model.k1, model.k2, model.kg, model.g, model.h
-    n1 = k1.shape[0]
-    n2 = k2.shape[0]
-    nu = g.shape[0]
+    n1, n2, nu = mode_counts(model)
     w2 = omega * omega
     for i in range(n1):
         for j in range(n1):

@@ -9,6 +9,7 @@
 from .accelerate import jit
 from .elastic import tangent_stiffness
 from .linalg import solve_in_place
+from .model import mode_counts
 from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
                      state_derivative)
 from .spin import spin_rate
@@ -29,7 +30,8 @@ def rk4_step(derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     """One RK4 step; ``derivative`` is state_derivative or condensed_state_derivative."""
     k1, k2, k3, k4, ytmp = ws.k1, ws.k2, ws.k3, ws.k4, ws.ytmp
     e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
-    n = y.shape[0]
+    n1, n2, _ = mode_counts(model)
+    n = 2 * (n1 + n2)
     w, wd = spin_rate(t, omega_s, t_s)
     derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
     for i in range(n):
@@ -52,16 +54,18 @@ def newmark_acceleration(derivative, model, y, t, omega_s, t_s, c_a, c_b, ws):
     """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
     w, wd = spin_rate(t, omega_s, t_s)
     derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2, ws.k1)
-    n = ws.acc.shape[0]
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
     for i in range(n):
         ws.acc[i] = ws.k1[n + i]
 
 
 @jit(inline="always")
-def newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc):
+def newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc):
     """Velocities (into y) and accelerations of the end-of-step coordinates y[:n] by Newmark's
     average-acceleration rule; condensed axial coordinates have no acceleration."""
-    n = acc.shape[0]
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
     for i in range(n):
         y[n + i] = 2.0 / dt * (y[i] - qn[i]) - vn[i]
         acc[i] = c_mass * (y[i] - qn[i] - dt * vn[i]) - an[i]
@@ -76,8 +80,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     acc, qn, vn, an, jac, res = ws.acc, ws.qn, ws.vn, ws.an, ws.jac, ws.res
     e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
     m11, m22, m12 = model.m11, model.m22, model.m12
-    n1 = m11.shape[0]
-    n = acc.shape[0]
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
     # Condensed axial modes (kernels/motion.py) have no axial inertia: the axial rows of the
     # Newton system become the static axial equation, and q1' follows from the trapezoidal rule
     # like every other velocity.  The factor is exactly 1.0 otherwise, leaving the arithmetic
@@ -96,9 +100,9 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
-    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:n1], ws.k2[:n1]
+    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:2 * n1], ws.k2[:n1]
     for _ in range(NEWTON_MAX_ITERATIONS):
-        newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc)
+        newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
         tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
         if condensed:
@@ -137,7 +141,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
             size = max(size, abs(y[i]))
         if not step <= NEWTON_RTOL * size + NEWTON_ATOL:
             continue
-        newmark_rates(y, qn, vn, an, dt, c_mass, condensed, n1, acc)
+        newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
         return True
     return False
 

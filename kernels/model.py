@@ -13,8 +13,16 @@ Axial condensation: a model whose axial modes are condensed quasi-statically car
 m11-orthonormal eigenvectors ``static_axial_modes`` (mu1 x mu1) of its axial stiffness
 ``k1 + g^T g`` and their eigenvalues ``static_axial_stiffness`` (per c_axial); a model with axial
 inertia (the default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
+
+Mode counts: ``counts`` is ``()`` for a model whose kernels read the mode counts (mu1, mu2, nu)
+from its arrays at run time, or ``(zeros(mu1), zeros(mu2), zeros(nu))`` as tuples, which puts
+the counts into the model's Numba type: the kernels are then compiled for these counts, every
+loop has a constant trip count and the compiler unrolls the small ones.  Same arithmetic in the
+same order, so the results are bit-identical; one compilation per mode set (cached on disk).
 """
 from collections import namedtuple
+
+from numba.extending import overload
 
 ModalModel = namedtuple(
     "ModalModel",
@@ -23,5 +31,25 @@ ModalModel = namedtuple(
         "k1", "k2", "kg", "g", "h",
         "probe_u1", "probe_u2", "probe_u1_quadratic",
         "static_axial_modes", "static_axial_stiffness",
+        "counts",
     ],
 )
+
+
+def counts_for(mu1, mu2, nu):
+    """The ``counts`` entry of a model compiled for its mode counts."""
+    return ((0,) * mu1, (0,) * mu2, (0,) * nu)
+
+
+def mode_counts(model):
+    """(mu1, mu2, nu): axial modes, bending modes, strain coordinates."""
+    return model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
+
+
+@overload(mode_counts, inline="always")
+def _mode_counts(model):
+    counts = model.types[model.fields.index("counts")]
+    if len(counts) == 0:
+        return mode_counts
+    mu1, mu2, nu = (len(c) for c in counts)
+    return lambda model: (mu1, mu2, nu)

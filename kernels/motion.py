@@ -17,14 +17,14 @@ derivative.
 """
 from .accelerate import jit
 from .elastic import strain_and_forces
+from .model import mode_counts
 
 
 @jit(inline="always")
 def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2):
     m11, m22, m12, s1, s2 = model.m11, model.m22, model.m12, model.s1, model.s2
     strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2)
-    n1 = q1.shape[0]
-    n2 = q2.shape[0]
+    n1, n2, _ = mode_counts(model)
     w2 = omega * omega
     for i in range(n1):
         s = w2 * s1[i] - f1[i]
@@ -77,40 +77,42 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
     On exit q1, q1' are filled, e and r2 are those of (q1, q2, q1', q2'), r1 = 0 (no axial
-    acceleration).  ``z`` (mu1) and ``a2`` (mu2) are scratch.
+    acceleration).  ``z`` (4 mu1) and ``a2`` (mu2) are scratch.
     """
     g, m11, m12, minv22, s1 = model.g, model.m11, model.m12, model.minv22, model.s1
-    n1 = q1.shape[0]
-    n2 = q2.shape[0]
-    nu = g.shape[0]
-    w2 = omega * omega
-    static_axial_solve(model, c_a, w2, False, r1, z, q1)
+    n1, n2, nu = mode_counts(model)
+    compliance = z[3 * n1:4 * n1]
+    axial_compliance(model, c_a, omega * omega, compliance)
+    static_axial_solve(model, compliance, r1, z, q1)
     shift_lateral_forces(model, q1, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n2):
             s += minv22[i, j] * r2[j]
         a2[i] = s
-    # The inertia correction, parked in v1 until q1' is formed.
-    foreshortening_load(model, v2, a2, c_a, hq, r1)
-    static_axial_solve(model, c_a, w2, True, r1, z, v1)
-    shift_lateral_forces(model, v1, omega_dot, c_a, e, hq, r2)
-    for i in range(n1):
-        q1[i] += v1[i]
+    # The loads of the two remaining axial solves, which run side by side: the rate of the
+    # static solution (r1 -> q1') and the inertia of the foreshortening (z[mu1:] -> dq1).  The
+    # terms known early are summed first, so that the sums wait only for q1s and q2''.
     for i in range(n1):
         s = 2.0 * omega * omega_dot * s1[i]
+        for j in range(n2):
+            s += 3.0 * omega_dot * m12[i, j] * v2[j]
+        for k in range(nu):
+            rate = 0.0
+            for j in range(n2):
+                rate += hq[k, j] * v2[j]
+            s -= c_a * g[k, i] * rate
         for j in range(n1):
             s += 2.0 * omega * omega_dot * m11[i, j] * q1[j]
         for j in range(n2):
-            s += m12[i, j] * (3.0 * omega_dot * v2[j] + 2.0 * omega * a2[j])
+            s += 2.0 * omega * m12[i, j] * a2[j]
         r1[i] = s
-    for k in range(nu):
-        rate = 0.0
-        for j in range(n2):
-            rate += hq[k, j] * v2[j]
-        for i in range(n1):
-            r1[i] -= c_a * g[k, i] * rate
-    static_axial_solve(model, c_a, w2, False, r1, z, v1)
+    dq1 = z[n1:2 * n1]
+    foreshortening_load(model, v2, a2, c_a, hq, dq1)
+    static_axial_solve_pair(model, compliance, r1, dq1, z[:n1], z[2 * n1:3 * n1], v1, dq1)
+    for i in range(n1):
+        q1[i] += dq1[i]
+    shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n1):
@@ -126,11 +128,10 @@ def foreshortening_load(model, v2, a2, c_a, hq, out):
     second derivative of the foreshortening: the axial inertia of a bending beam (see
     :func:`condense_axial`); hq = h q2 from :func:`strain_and_forces`."""
     g, h = model.g, model.h
-    n1 = out.shape[0]
-    n2 = v2.shape[0]
+    n1, n2, nu = mode_counts(model)
     for i in range(n1):
         out[i] = 0.0
-    for k in range(g.shape[0]):
+    for k in range(nu):
         shortening = 0.0
         for j in range(n2):
             s = 0.0
@@ -146,9 +147,10 @@ def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
     """t = m11 A^-1 c_a g^T d2/dt2 [1/2 h(q2, q2)]: the axial inertia force -m11 q1s'' of the
     foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x and z scratch."""
     m11 = model.m11
-    n1 = t.shape[0]
+    n1, _, _ = mode_counts(model)
     foreshortening_load(model, v2, a2, c_a, hq, t)
-    static_axial_solve(model, c_a, w2, False, t, z, x)
+    axial_compliance(model, c_a, w2, z[n1:2 * n1])
+    static_axial_solve(model, z[n1:2 * n1], t, z, x)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
@@ -161,9 +163,8 @@ def shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2):
     """e and the lateral forces r2 after q1 moves by dq1 at fixed q2 (membrane strain g dq1 and
     the Euler force omega_dot m21 dq1)."""
     g, m12 = model.g, model.m12
-    n1 = dq1.shape[0]
-    n2 = r2.shape[0]
-    for k in range(g.shape[0]):
+    n1, n2, nu = mode_counts(model)
+    for k in range(nu):
         gq = 0.0
         for j in range(n1):
             gq += g[k, j] * dq1[j]
@@ -178,17 +179,26 @@ def shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2):
 
 
 @jit(inline="always")
-def static_axial_solve(model, c_a, w2, squared, rhs, z, x):
-    """x = A^-1 rhs (or A^-1 m11 A^-1 rhs if ``squared``), A = c_a K - w2 m11, in the
-    m11-orthonormal eigenvectors phi of K; z is scratch."""
-    phi, lam = model.static_axial_modes, model.static_axial_stiffness
-    n1 = x.shape[0]
+def axial_compliance(model, c_a, w2, out):
+    """out_i = 1 / a_i = 1 / (c_a lambda_i - w2): A^-1 in the axial eigenvectors.  Formed first,
+    so that no division waits on the axial loads."""
+    lam = model.static_axial_stiffness
+    n1, _, _ = mode_counts(model)
+    for i in range(n1):
+        out[i] = 1.0 / (c_a * lam[i] - w2)
+
+
+@jit(inline="always")
+def static_axial_solve(model, compliance, rhs, z, x):
+    """x = A^-1 rhs, A = c_a K - w2 m11, in the m11-orthonormal eigenvectors phi of K (see
+    :func:`axial_compliance`); z is scratch."""
+    phi = model.static_axial_modes
+    n1, _, _ = mode_counts(model)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
             s += phi[j, i] * rhs[j]
-        a = c_a * lam[i] - w2
-        z[i] = s / (a * a) if squared else s / a
+        z[i] = s * compliance[i]
     for i in range(n1):
         s = 0.0
         for j in range(n1):
@@ -197,11 +207,34 @@ def static_axial_solve(model, c_a, w2, squared, rhs, z, x):
 
 
 @jit(inline="always")
+def static_axial_solve_pair(model, compliance, rhs, rhs_squared, z, z_squared, x, x_squared):
+    """x = A^-1 rhs and x_squared = A^-1 m11 A^-1 rhs_squared in one pass over phi (two
+    independent chains for the processor to overlap); x_squared may be rhs_squared."""
+    phi = model.static_axial_modes
+    n1, _, _ = mode_counts(model)
+    for i in range(n1):
+        s = 0.0
+        s_squared = 0.0
+        for j in range(n1):
+            s += phi[j, i] * rhs[j]
+            s_squared += phi[j, i] * rhs_squared[j]
+        z[i] = s * compliance[i]
+        z_squared[i] = s_squared * compliance[i] * compliance[i]
+    for i in range(n1):
+        s = 0.0
+        s_squared = 0.0
+        for j in range(n1):
+            s += phi[i, j] * z[j]
+            s_squared += phi[i, j] * z_squared[j]
+        x[i] = s
+        x_squared[i] = s_squared
+
+
+@jit(inline="always")
 def accelerations(model, y, r1, r2, dy):
     """dy = (q', M^-1 r): the first-order form of the equations, given the right-hand sides."""
     minv11, minv22 = model.minv11, model.minv22
-    n1 = minv11.shape[0]
-    n2 = minv22.shape[0]
+    n1, n2, _ = mode_counts(model)
     n = n1 + n2
     for i in range(n):
         dy[i] = y[n + i]
@@ -220,8 +253,8 @@ def accelerations(model, y, r1, r2, dy):
 @jit(inline="always")
 def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
     """dy/dt for the first-order state y = (q1, q2, q1', q2') of a model with axial inertia."""
-    n1 = model.m11.shape[0]
-    n = n1 + model.m22.shape[0]
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
     generalized_forces(model, y[:n1], y[n1:n], y[n:n + n1], y[n + n1:], omega, omega_dot,
                        c_a, c_b, e, hq, f1, f2, r1, r2)
     accelerations(model, y, r1, r2, dy)
@@ -235,8 +268,7 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
     condensation call in the dynamic model's compiled step made it 3-4 times slower (the views
     it receives can no longer be kept free of reference counting).
     """
-    n1 = model.m11.shape[0]
-    n2 = model.m22.shape[0]
+    n1, n2, _ = mode_counts(model)
     n = n1 + n2
     q1 = y[:n1]
     q2 = y[n1:n]
@@ -246,6 +278,6 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
         q1[i] = 0.0
         v1[i] = 0.0
     generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2)
-    # f1 and the lateral acceleration slots of dy serve as scratch here.
+    # f1 (4 mu1 long in a Workspace) and the lateral acceleration slots of dy serve as scratch.
     condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, f1, q1, v1, dy[n + n1:])
     accelerations(model, y, r1, r2, dy)

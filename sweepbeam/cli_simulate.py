@@ -1,7 +1,7 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
 import argparse
 
-from .formulations import FORMULATIONS
+from .formulations import AXIAL_MODELS, FORMULATIONS
 from .netcdf import write_netcdf
 from .plots import plot_histories
 from .scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
@@ -38,6 +38,12 @@ def add_parser(sub):
     p.add_argument("--no-constant-strain", action="store_true",
                    help="drop the constant axial strain function (pinned beam ablation)")
     p.add_argument("--integrator", choices=tuple(INTEGRATORS), default="rk4")
+    p.add_argument("--axial", choices=AXIAL_MODELS, default="dynamic",
+                   help="axial modes with their inertia, or condensed quasi-statically (the "
+                        "RK4 step is then set by the bending alone)")
+    p.add_argument("--specialize", action="store_true",
+                   help="compile the step loop for the mode counts: same results, faster steps, "
+                        "one compilation (cached on disk) per mode set")
     p.add_argument("--dt", type=float, default=None,
                    help="time step (s); default from the model's highest frequency")
     p.add_argument("--output-every", type=int, default=None,
@@ -71,7 +77,8 @@ def run(args):
     for formulation in formulations:
         ds = simulate(scene, formulation=formulation, modes=args.modes,
                       integrator=args.integrator, dt=args.dt, output_every=args.output_every,
-                      constant_strain=not args.no_constant_strain)
+                      constant_strain=not args.no_constant_strain, axial=args.axial,
+                      specialize=args.specialize)
         out = args.out if len(formulations) == 1 else args.out.replace(".nc", "") + f"-{formulation}.nc"
         write_netcdf(ds, out)
         results.append(ds)

@@ -11,7 +11,7 @@ from scipy.linalg import cho_factor, cho_solve, eigh, solve_triangular
 
 from .integrals import modal_integrals
 from .kernels.a122 import a122
-from .kernels.model import ModalModel
+from .kernels.model import ModalModel, counts_for
 
 FORMULATIONS = ("linear", "hdv", "naive", "proposed")
 # "dynamic": axial modes with their inertia.  "condensed": axial modes solved quasi-statically
@@ -64,14 +64,20 @@ def _static_axial_basis(m11, k1, g):
     return modes, stiffness
 
 
-def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic"):
+def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic",
+                specialize=False):
     """The kernel model of one formulation (cached: scenes of a sweep share it).
 
     ``axial="condensed"`` gives the same model with its axial modes condensed quasi-statically.
+    ``specialize=True`` gives the same model with its mode counts in its compiled type
+    (kernels/model.py): faster steps, bit-identical results, one compilation per mode set.
     """
     if axial not in AXIAL_MODELS:
         raise ValueError(f"axial must be one of {AXIAL_MODELS}; got {axial!r}")
-    return _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial)
+    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial)
+    if not specialize:
+        return generic
+    return generic._replace(counts=counts_for(mu1, mu2, generic.g.shape[0]))
 
 
 @lru_cache(maxsize=128)
@@ -103,4 +109,5 @@ def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axia
     if axial == "condensed":
         phi, lam = _static_axial_basis(ints.m11, k1, g)
         arrays.update(static_axial_modes=phi, static_axial_stiffness=lam)
-    return ModalModel(**{k: np.ascontiguousarray(v, dtype=np.float64) for k, v in arrays.items()})
+    return ModalModel(counts=(), **{k: np.ascontiguousarray(v, dtype=np.float64)
+                                    for k, v in arrays.items()})

@@ -29,7 +29,8 @@ def _initial_state(initial_state, n_state):
 
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
-             output_every=None, constant_strain=True, initial_state=None, axial="dynamic"):
+             output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
+             specialize=False):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
@@ -47,6 +48,9 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         quasi-statically: q1 solves the axial equation without inertia and q1' is its rate, so
         the default RK4 step is set by the bending frequencies alone; q1, q1' of
         ``initial_state`` are then ignored)
+    specialize : compile the step loop for this model's mode counts (kernels/model.py): the same
+        results to the last bit, a step 1.5-4 times cheaper, and one compilation (tens of seconds,
+        then cached on disk) per mode set, axial model and integrator
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
@@ -56,10 +60,12 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     one_of("formulation", formulation, FORMULATIONS)
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
+    if not isinstance(specialize, (bool, np.bool_)):
+        raise ValueError(f"specialize must be True or False; got {specialize!r}")
     modes = as_modes(modes, scene.support, constant_strain)
     beam, spin = scene.beam, scene.spin
     model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain),
-                        axial=axial)
+                        axial=axial, specialize=bool(specialize))
     w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
                                        scene.support, modes.as_tuple(), constant_strain, axial)
     if dt is not None:
@@ -99,6 +105,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     )
     ds.attrs.update(
         formulation=formulation, support=scene.support, integrator=integrator, axial=axial,
+        specialize=int(bool(specialize)),
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
         dt=dt, output_every=stride, t_end=float(times[-1]),

@@ -20,7 +20,8 @@ def integrate_job(job):
     record (keep histories).
     """
     model = build_model(job["support"], job["formulation"], *job["modes"],
-                        bool(job["constant_strain"]), axial=job["axial"])
+                        bool(job["constant_strain"]), axial=job["axial"],
+                        specialize=bool(job.get("specialize", False)))
     n = len(job["L"])
     n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
     n_hist = job["n_out"] if job["record"] else 0

@@ -10,6 +10,7 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     modes = [2, 3, 2, 3]                        # default the paper's for the support
     constant_strain = true                      # pinned-beam ablation switch
     axial = "dynamic"                           # or "condensed" (quasi-static axial modes)
+    specialize = false                          # compile for the mode counts (faster steps)
     history_interval = 0.05                     # s; omit (or false) to keep no histories
     [grid]                                      # each axis: a number, a list, or a range table
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
@@ -41,7 +42,7 @@ from .steps import DEFAULT_OUTPUT_INTERVAL
 from .validation import one_of, positive_finite
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "axial", "history_interval", "grid", "material")
+            "axial", "specialize", "history_interval", "grid", "material")
 GRID_AXES = ("omega_s", "T_s", "L")
 GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 # omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
@@ -68,6 +69,8 @@ class SweepConfig:
     L: tuple
     material: dict
     axial: str = "dynamic"
+    # How the scenes are run, not what they give (bit-identical results): not in the hash.
+    specialize: bool = False
 
     @property
     def shape(self):
@@ -232,6 +235,9 @@ def parse_config(mapping):
         raise ValueError(f"constant_strain must be true or false; got {constant_strain!r}")
     modes = _modes(mapping.get("modes"), support, constant_strain)
     axial = one_of("axial", mapping.get("axial", "dynamic"), AXIAL_MODELS)
+    specialize = mapping.get("specialize", False)
+    if not isinstance(specialize, bool):
+        raise ValueError(f"specialize must be true or false; got {specialize!r}")
     history_interval = mapping.get("history_interval")
     if history_interval is False:
         history_interval = None
@@ -249,7 +255,8 @@ def parse_config(mapping):
     for length in axes["L"]:
         Beam(L=length, **material)  # the scene-level check, once per length
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
-                         history_interval, material=material, axial=axial, **axes)
+                         history_interval, material=material, axial=axial,
+                         specialize=specialize, **axes)
     if history_interval is not None:
         n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
         if n_bytes > MAX_HISTORY_BYTES:

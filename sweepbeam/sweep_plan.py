@@ -61,7 +61,8 @@ class ScenePlan:
         cfg = self.config
         return dict(
             support=cfg.support, formulation=cfg.formulations[f[0]], modes=cfg.modes,
-            constant_strain=cfg.constant_strain, axial=cfg.axial, integrator=cfg.integrator,
+            constant_strain=cfg.constant_strain, axial=cfg.axial, specialize=cfg.specialize,
+            integrator=cfg.integrator,
             start=int(start), stop=int(stop),
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],

@@ -13,6 +13,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import numba
@@ -77,12 +78,13 @@ def rk4_step_flops(n1, n2, nu):
     return 4 * state_derivative_flops(n1, n2, nu) + n_state * (3 * 2 + 7)
 
 
-def rk4_step_cost(example=1, repeats=5):
-    """Measured seconds per RK4 step of the dynamic proposed model (best of repeats)."""
+def rk4_step_cost(example=1, repeats=5, **options):
+    """Measured seconds per RK4 step of the dynamic proposed model (best of repeats); options
+    go to simulate (specialize=True: kernels compiled for the mode counts)."""
     scene = paper_example(example)
     best = np.inf
     for _ in range(repeats):
-        ds = simulate(scene, "proposed", integrator="rk4")
+        ds = simulate(scene, "proposed", integrator="rk4", **options)
         best = min(best, ds.attrs["kernel_time"] / ds.attrs["steps_done"])
     model = build_model(scene.support, "proposed", *map(int, ds.attrs["modes"]))
     return best, rk4_step_flops(model.m11.shape[0], model.m22.shape[0], model.g.shape[0])
@@ -92,19 +94,26 @@ _FIRST_SCENE = """
 import time
 started = time.perf_counter()
 import sweepbeam
-ds = sweepbeam.simulate(sweepbeam.paper_example(1))
+ds = sweepbeam.simulate(sweepbeam.paper_example(1), **{options!r})
 print(time.perf_counter() - started, float(ds.u2_probe.min()))
 """
 
 
-def first_scene_time():
+def first_scene_time(cold=False, **options):
     """(seconds from interpreter start to the first scene done, seconds inside Python) in a new
-    process, after one run that makes sure the cache is warm."""
-    subprocess.run([sys.executable, "-c", _FIRST_SCENE], check=True, capture_output=True)
-    started = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", _FIRST_SCENE], check=True, capture_output=True,
-                         text=True)
-    total = time.perf_counter() - started
+    process: after one run that makes sure the cache is warm, or ``cold`` with an empty Numba
+    cache (every kernel compiled in that process)."""
+    script = _FIRST_SCENE.format(options=options)
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as empty:
+        if cold:
+            env["NUMBA_CACHE_DIR"] = empty
+        else:
+            subprocess.run([sys.executable, "-c", script], check=True, capture_output=True)
+        started = time.perf_counter()
+        out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
+                             text=True, env=env)
+        total = time.perf_counter() - started
     return total, float(out.stdout.split()[0])
 
 
@@ -176,13 +185,20 @@ def report():
     """The printed lines and a dict of the figures."""
     throughput, latency = scalar_rates()
     step, flops = rk4_step_cost()
+    special_step, _ = rk4_step_cost(specialize=True)
     bound = flops / throughput
     total, inside = first_scene_time()
+    fastest = dict(axial="condensed", dt=0.04, specialize=True)
+    special_total, _ = first_scene_time(**fastest)
+    cold_total, _ = first_scene_time(cold=True, **fastest)
     memory, seconds, diverged = batch_peak_memory()
     allocations = {name: step_loop_allocations(name) for name in ("rk4", "newmark")}
     figures = dict(scalar_rate_flops=throughput, latency_bound_rate_flops=latency,
                    rk4_step_flops=flops, rk4_step_seconds=step, rk4_step_lower_bound=bound,
+                   rk4_step_seconds_specialized=special_step,
                    first_scene_seconds=total, first_scene_seconds_in_python=inside,
+                   first_scene_seconds_specialized=special_total,
+                   first_scene_seconds_specialized_cold=cold_total,
                    batch_peak_memory_bytes=memory, batch_seconds=seconds,
                    batch_diverged=diverged)
     lines = [
@@ -190,9 +206,12 @@ def report():
         f"{latency / 1e9:.2f} Gflop/s in one dependent chain",
         f"RK4 step (example 1, proposed, dynamic): {step * 1e9:.0f} ns measured; "
         f"{flops} flops -> lower bound {bound * 1e9:.0f} ns; ratio {step / bound:.1f} "
-        f"(target <= 3)",
+        f"(target <= 3); compiled for the mode counts (specialize=True): "
+        f"{special_step * 1e9:.0f} ns, ratio {special_step / bound:.1f}",
         f"first scene in a new process, warm cache: {total:.2f} s from interpreter start "
-        f"({inside:.2f} s after it; target < 2 s)",
+        f"({inside:.2f} s after it; target < 2 s); the fastest option (condensed, specialized, "
+        f"dt = 40 ms): {special_total:.2f} s warm, {cold_total:.1f} s with an empty cache "
+        f"(every kernel it needs compiled once)",
         "allocations in the step loop: " + ", ".join(
             f"{name} {extra} more over {steps} more steps" for name, (extra, steps)
             in allocations.items()),

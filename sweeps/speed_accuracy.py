@@ -7,7 +7,10 @@ over the 20 s run and the error of the peak deflection, against the wall time pe
 - SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
   rtol 1e-3 ... 1e-10, time = the solve_ivp call;
 - sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
-- cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes.
+- cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes;
+- the same runs with kernels compiled for the mode counts ("specialized": the same results to
+  the last bit, faster steps; the one-time compilation is not in the time per scene, and
+  machine_limits prints it).
 
 Writes <out>/speed_accuracy.nc (one row per run) and <out>/speed_accuracy.png, prints the
 reference convergence tables, the work-precision table and the machine-limit figures.
@@ -37,9 +40,12 @@ QUICK_RTOLS = [1e-3, 1e-6, 1e-9]
 # sit on the reference's.  Dynamic RK4 is held by the axial modes (1.2 ms on example 1).
 RK4_STRIDES = [9, 10, 12, 17, 24, 34]
 NEWMARK_STEPS = [0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625]
-CONDENSED_RK4_STEPS = [0.02, 0.01, 0.005, 0.0025, 0.00125]
+# Condensed RK4 is held by the third bending mode (~67 rad/s on example 1: 42 ms).
+CONDENSED_RK4_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125]
 FEWER_MODES = {"cantilever": [(1, 1, 1, 1), (1, 2, 1, 2), (2, 2, 2, 2)],
                "pinned": [(1, 1, 2, 1), (1, 2, 2, 2), (2, 2, 3, 2)]}
+SPECIALIZED = ("sweepbeam RK4", "sweepbeam RK4, axial condensed",
+               "sweepbeam Newmark, axial condensed")
 REPEATS = 3  # sweepbeam runs take milliseconds: best of a few, to see past scheduler noise
 
 
@@ -78,7 +84,9 @@ def sweepbeam_plan(support, quick):
     for modes in FEWER_MODES[support]:
         plan += [(f"sweepbeam RK4, condensed, modes {modes}", "dt", dt,
                   dict(dt=dt, axial="condensed", modes=modes)) for dt in (0.02, 0.01)]
-    return plan
+    specialized = [(f"{label}, specialized", name, value, dict(kwargs, specialize=True))
+                   for label, name, value, kwargs in plan if label in SPECIALIZED]
+    return plan + specialized
 
 
 def run_example(example, rtols, solvers, quick):

@@ -86,9 +86,12 @@ def test_a_scene_matches_simulate_bit_for_bit(formulation, omega_s):
         assert np.isnan(float(swept.u2_min))
 
 
-def test_condensed_axial_modes_match_simulate():
+@pytest.mark.parametrize("specialize", [False, True])
+def test_condensed_axial_modes_match_simulate(specialize):
+    """Also with kernels compiled for the mode counts (the sweep's ``specialize``): the same
+    bits as the generic simulate."""
     ds = sb.sweep(SMALL, axial="condensed", formulations=["proposed"], omega_s=[2.0], L=[12.0],
-                  history_interval=0.01, progress=False)
+                  history_interval=0.01, progress=False, specialize=specialize)
     scene = sb.Scene(sb.Beam(L=12.0, **sb.scenes.PAPER_MATERIAL), "cantilever",
                      sb.SpinUp(2.0, 1.0), 2.0)
     alone = sb.simulate(scene, formulation="proposed", axial="condensed")

@@ -58,6 +58,7 @@ BAD = [
     (with_(material={"G": 2.6e10}), "G"),
     (with_(constant_strain="yes"), "constant_strain"),
     (with_(axial="static"), "axial"),
+    (with_(specialize="yes"), "specialize"),
 ]
 
 
@@ -97,6 +98,8 @@ def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
     # The default axial model leaves the hash as it was before the key existed.
     assert parse_config(with_(axial="dynamic")).hash == parse_config(GOOD).hash
     assert parse_config(with_(axial="condensed")).hash != parse_config(GOOD).hash
+    # Specialized kernels give the same bits: how a sweep runs, not what it gives.
+    assert parse_config(with_(specialize=True)).hash == parse_config(GOOD).hash
     # Keyword settings and grid axes override the mapping.
     assert resolve_config(GOOD, omega_s=[3.0, 4.0], t_end=2.0).omega_s == (3.0, 4.0)
 
