@@ -55,7 +55,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
 
 
 @jit(inline="always")
-def _scene_loop(begin, advance, settle, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
+def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
                 stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
                 wall_time):
     # The caller owns the model, the workspace and the state for the whole call.
@@ -81,10 +81,12 @@ def _scene_loop(begin, advance, settle, model, ws, y, c_axial, c_bending, omega_
         step = 0
         while True:
             t = step * h
+            # The axial slots of a condensed model hold, after an RK4 step, RK4's own update of
+            # the condensed q1 by q1' from the exact q1 of the step's start (begin makes t = 0
+            # exact): O(dt^5), and ~1e-9 m for the rate of the inertia correction that q1'
+            # leaves out.  u1 reads them as they are; an evaluation per sample to make them
+            # exact would cost a fifth of a step.
             sample = record and step % stride[s] == 0
-            if sample:
-                # u1 reads condensed axial coordinates: bring them to time t first.
-                settle(model, y, t, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
             big = 0.0
             for i in range(n):
                 big = max(big, abs(y[i]))
@@ -148,7 +150,7 @@ def _scene_loop(begin, advance, settle, model, ws, y, c_axial, c_bending, omega_
 @jit
 def _rk4_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
                 hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_advance, keep, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
+    _scene_loop(keep, rk4_advance, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
                 stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
                 wall_time)
 
@@ -156,7 +158,7 @@ def _rk4_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, leng
 @jit
 def _rk4_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
                           n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_condensed_advance, condensed_settle, model, ws, y, c_axial, c_bending,
+    _scene_loop(condensed_settle, rk4_condensed_advance, model, ws, y, c_axial, c_bending,
                 omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time)
 
@@ -164,7 +166,7 @@ def _rk4_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, st
 @jit
 def _newmark_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_begin, newmark_advance, keep, model, ws, y, c_axial, c_bending, omega_s,
+    _scene_loop(newmark_begin, newmark_advance, model, ws, y, c_axial, c_bending, omega_s,
                 t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time)
 
@@ -172,7 +174,7 @@ def _newmark_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, 
 @jit
 def _newmark_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length,
                               y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_condensed_begin, newmark_advance, keep, model, ws, y, c_axial, c_bending,
+    _scene_loop(newmark_condensed_begin, newmark_advance, model, ws, y, c_axial, c_bending,
                 omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time)
 

@@ -46,7 +46,12 @@ FEWER_MODES = {"cantilever": [(1, 1, 1, 1), (1, 2, 1, 2), (2, 2, 2, 2)],
                "pinned": [(1, 1, 2, 1), (1, 2, 2, 2), (2, 2, 3, 2)]}
 SPECIALIZED = ("sweepbeam RK4", "sweepbeam RK4, axial condensed",
                "sweepbeam Newmark, axial condensed")
-REPEATS = 3  # sweepbeam runs take milliseconds: best of a few, to see past scheduler noise
+# Best of a few runs, to see past the machine's noise (on this 2-core VM the same loop runs at
+# one of two speeds from one moment to the next).  sweepbeam runs take milliseconds; SciPy runs
+# are repeated too while they are short (under SCIPY_REPEAT_BUDGET s in all).
+REPEATS = 7
+SCIPY_REPEATS = 3
+SCIPY_REPEAT_BUDGET = 2.0
 
 
 def errors(ds, ref):
@@ -66,6 +71,19 @@ def sweepbeam_run(scene, **kwargs):
         ds = simulate(scene, "proposed", **kwargs)
         best = min(best, ds.attrs["kernel_time"])
         if ds.attrs["status"] != "ok":
+            break
+    return best, ds
+
+
+def scipy_run(scene, solver, rtol):
+    """Best wall time of up to SCIPY_REPEATS solve_ivp runs (while they stay short), and the
+    dataset."""
+    best, spent, ds = np.inf, 0.0, None
+    for _ in range(SCIPY_REPEATS):
+        ds = solve_scene(scene, "proposed", method=solver, rtol=rtol)
+        best = min(best, ds.attrs["wall_time"])
+        spent += ds.attrs["wall_time"]
+        if spent > SCIPY_REPEAT_BUDGET or ds.attrs["status"] != "ok":
             break
     return best, ds
 
@@ -104,10 +122,10 @@ def run_example(example, rtols, solvers, quick):
               f"max err {records[-1][5]:9.2e}  {ds.attrs['status']}", flush=True)
     for solver in solvers:
         for rtol in rtols:
-            ds = solve_scene(scene, "proposed", method=solver, rtol=rtol)
-            records.append((example, f"SciPy {solver}", "rtol", rtol, ds.attrs["wall_time"],
+            seconds, ds = scipy_run(scene, solver, rtol)
+            records.append((example, f"SciPy {solver}", "rtol", rtol, seconds,
                             *errors(ds, ref), ds.attrs["status"], ds.attrs["nfev"]))
-            print(f"  {'SciPy ' + solver:44s} rtol={rtol:7.0e}  {ds.attrs['wall_time']:9.2f} s   "
+            print(f"  {'SciPy ' + solver:44s} rtol={rtol:7.0e}  {seconds:9.3f} s   "
                   f"max err {records[-1][5]:9.2e}  nfev {ds.attrs['nfev']}", flush=True)
     return records
 
