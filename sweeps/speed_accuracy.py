@@ -196,6 +196,41 @@ def speedup_line(ds, example=1):
             f"({float(slow.time_per_scene):.3f} s): {ratio:.0f}x (target >= 1000x)")
 
 
+def head_to_head(ds, example=1, rounds=5):
+    """The speed target's pair (fastest sweepbeam and fastest SciPy run at <= TARGET_ERROR)
+    timed again in alternation, round after round, so that both see the same state of the
+    machine: (per-round ratios, best sweepbeam time, best SciPy time), or None."""
+    fast = fastest_within(ds, example, prefix="sweepbeam")
+    slow = fastest_within(ds, example, prefix="SciPy")
+    if fast is None or slow is None:
+        return None
+    scene = paper_example(example)
+    kwargs = next(kw for label, _, value, kw in sweepbeam_plan(scene.support, quick=False)
+                  if label == str(fast.method.values) and value == float(fast.parameter))
+    solver, rtol = str(slow.method.values).split()[1], float(slow.parameter)
+    ratios, fast_times, slow_times = [], [], []
+    for _ in range(rounds):
+        fast_times.append(sweepbeam_run(scene, **kwargs)[0])
+        slow_times.append(solve_scene(scene, "proposed", method=solver, rtol=rtol).attrs["wall_time"])
+        ratios.append(slow_times[-1] / fast_times[-1])
+    return ratios, min(fast_times), min(slow_times)
+
+
+def record_pair(ds, example, result):
+    ratios, fast, slow = result
+    ds.attrs.update({f"head_to_head_example_{example}_median_ratio": float(np.median(ratios)),
+                     f"head_to_head_example_{example}_best_ratio": slow / fast,
+                     f"head_to_head_example_{example}_rounds": len(ratios)})
+
+
+def head_to_head_line(example, result):
+    ratios, fast, slow = result
+    return (f"example {example}, the same pair timed in {len(ratios)} alternating rounds: "
+            f"ratio per round {', '.join(f'{r:.0f}x' for r in ratios)}; median "
+            f"{np.median(ratios):.0f}x; best against best {slow / fast:.0f}x "
+            f"({fast * 1e3:.3f} ms vs {slow:.3f} s)")
+
+
 def chart(ds, path, truncation):
     import matplotlib
     matplotlib.use("Agg")
@@ -252,7 +287,18 @@ def main(argv=None):
                         help="skip the mode-convergence table")
     parser.add_argument("--replot", metavar="NC", help="redraw the chart and table of a "
                         "speed_accuracy.nc instead of running anything")
+    parser.add_argument("--pair", metavar="NC", help="only time the speed target's pair of a "
+                        "speed_accuracy.nc again, in alternating rounds, and record it there")
     args = parser.parse_args(argv)
+    if args.pair:
+        ds = xr.load_dataset(args.pair)
+        for example in args.examples:
+            result = head_to_head(ds, example)
+            if result is not None:
+                record_pair(ds, example, result)
+                print(head_to_head_line(example, result))
+        write_netcdf(ds, args.pair)
+        return
     if args.replot:
         ds = xr.load_dataset(args.replot)
         truncation = {int(k.rsplit("_", 1)[1]): float(v) for k, v in ds.attrs.items()
@@ -280,6 +326,12 @@ def main(argv=None):
     if not args.no_limits:
         limit_lines, limits = machine_limits.report()
     ds = as_dataset(records, limits)
+    pairs = {}
+    for example in args.examples:
+        result = head_to_head(ds, example)
+        if result is not None:
+            pairs[example] = result
+            record_pair(ds, example, result)
     ds.attrs.update({f"mode_truncation_example_{k}": v for k, v in truncation.items()})
     os.makedirs(args.out, exist_ok=True)
     write_netcdf(ds, os.path.join(args.out, "speed_accuracy.nc"))
@@ -289,6 +341,8 @@ def main(argv=None):
     print()
     for example in args.examples:
         print(speedup_line(ds, example))
+        if example in pairs:
+            print(head_to_head_line(example, pairs[example]))
     for line in limit_lines:
         print(line)
 
