@@ -12,11 +12,11 @@ import numpy as np
 from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
-from .model import mode_counts
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
                           RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
                           newmark_begin, newmark_condensed_begin, rk4_advance,
                           rk4_condensed_advance, scheme)
+from .model import mode_counts
 from .workspace import make_workspace
 
 STATUS_OK = 0
@@ -84,8 +84,8 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
             # The axial slots of a condensed model hold, after an RK4 step, RK4's own update of
             # the condensed q1 by q1' from the exact q1 of the step's start (begin makes t = 0
             # exact): O(dt^5), and ~1e-9 m for the rate of the inertia correction that q1'
-            # leaves out.  u1 reads them as they are; an evaluation per sample to make them
-            # exact would cost a fifth of a step.
+            # leaves out (Newmark's solve the axial equation themselves).  u1 reads them as
+            # they are; an evaluation per sample to make them exact would cost a fifth of a step.
             sample = record and step % stride[s] == 0
             big = 0.0
             for i in range(n):

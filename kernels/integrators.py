@@ -82,9 +82,10 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     m11, m22, m12 = model.m11, model.m22, model.m12
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
-    # Condensed axial modes (kernels/motion.py) have no axial inertia: the axial rows of the
-    # Newton system become the static axial equation, and q1' follows from the trapezoidal rule
-    # like every other velocity.  The factor is exactly 1.0 otherwise, leaving the arithmetic
+    # Condensed axial modes (kernels/motion.py) have no axial degrees of freedom: the axial rows
+    # of the Newton system become the axial equation without m11 q1'' and with the inertia of
+    # the foreshortening as a load, and q1' follows from the trapezoidal rule like every other
+    # velocity.  The factor is exactly 1.0 otherwise, leaving the arithmetic
     # unchanged.
     condensed = model.static_axial_modes.shape[0] > 0
     axial_inertia = 0.0 if condensed else 1.0
@@ -153,7 +154,9 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
 # and their reference counting can no longer be pruned).
 #   begin(model, y, t, ...)        prepares the integrator's own state at t = 0
 #   advance(model, y, t, dt, ...)  one step; False when the step could not be taken
-#   settle(model, y, t, ...)       makes y readable at t (the algebraic slots of condensed models)
+#   settle(model, y, t, ...)       makes y readable at t (the algebraic slots of condensed models;
+#                                  the trajectory driver settles each stored state, the batch
+#                                  driver only t = 0, as begin)
 
 
 @jit

@@ -145,7 +145,8 @@ def foreshortening_load(model, v2, a2, c_a, hq, out):
 @jit(inline="always")
 def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
     """t = m11 A^-1 c_a g^T d2/dt2 [1/2 h(q2, q2)]: the axial inertia force -m11 q1s'' of the
-    foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x and z scratch."""
+    foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x (mu1) and z
+    (2 mu1) are scratch."""
     m11 = model.m11
     n1, _, _ = mode_counts(model)
     foreshortening_load(model, v2, a2, c_a, hq, t)

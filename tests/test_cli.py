@@ -30,3 +30,16 @@ def test_help_states_units():
                           capture_output=True, text=True, check=True).stdout
     for unit in ("rad/s", "kg/m", "Pa", "m^4", "(s)"):
         assert unit in text
+
+
+def test_simulate_command_passes_the_model_options(tmp_path):
+    """--axial and --specialize reach simulate (the specialized condensed cantilever is the
+    speed chart's fastest option, compiled once for the suite)."""
+    from sweepbeam.cli import main
+    out = tmp_path / "fast.nc"
+    assert main(["simulate", "--example", "1", "--t-end", "2", "--axial", "condensed",
+                 "--specialize", "--dt", "0.02", "--out", str(out)]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["axial"] == "condensed" and ds.attrs["specialize"] == 1
+        api = sb.simulate(sb.paper_example(1, t_end=2.0), axial="condensed", dt=0.02)
+        np.testing.assert_array_equal(ds.u2_probe.values, api.u2_probe.values)
