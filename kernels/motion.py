@@ -77,22 +77,22 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
     On exit q1, q1' are filled, e and r2 are those of (q1, q2, q1', q2'), r1 = 0 (no axial
-    acceleration).  ``z`` (4 mu1) and ``a2`` (mu2) are scratch.
+    acceleration).  ``z`` (3 mu1) and ``a2`` (mu2) are scratch.
     """
     g, m11, m12, minv22, s1 = model.g, model.m11, model.m12, model.minv22, model.s1
     n1, n2, nu = mode_counts(model)
-    compliance = z[3 * n1:4 * n1]
+    compliance = z[2 * n1:3 * n1]
     axial_compliance(model, c_a, omega * omega, compliance)
-    static_axial_solve(model, compliance, r1, z, q1)
+    static_axial_solve(model, compliance, False, r1, z, q1)
     shift_lateral_forces(model, q1, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n2):
             s += minv22[i, j] * r2[j]
         a2[i] = s
-    # The loads of the two remaining axial solves, which run side by side: the rate of the
-    # static solution (r1 -> q1') and the inertia of the foreshortening (z[mu1:] -> dq1).  The
-    # terms known early are summed first, so that the sums wait only for q1s and q2''.
+    # The loads of the two remaining axial solves: the rate of the static solution (r1 -> q1')
+    # and the inertia of the foreshortening (z[mu1:2 mu1] -> dq1).  The terms known early are
+    # summed first, so that the sums wait only for q1s and q2''.
     for i in range(n1):
         s = 2.0 * omega * omega_dot * s1[i]
         for j in range(n2):
@@ -109,7 +109,8 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
         r1[i] = s
     dq1 = z[n1:2 * n1]
     foreshortening_load(model, v2, a2, c_a, hq, dq1)
-    static_axial_solve_pair(model, compliance, r1, dq1, z[:n1], z[2 * n1:3 * n1], v1, dq1)
+    static_axial_solve(model, compliance, False, r1, z, v1)
+    static_axial_solve(model, compliance, True, dq1, z, dq1)
     for i in range(n1):
         q1[i] += dq1[i]
     shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2)
@@ -151,7 +152,7 @@ def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
     n1, _, _ = mode_counts(model)
     foreshortening_load(model, v2, a2, c_a, hq, t)
     axial_compliance(model, c_a, w2, z[n1:2 * n1])
-    static_axial_solve(model, z[n1:2 * n1], t, z, x)
+    static_axial_solve(model, z[n1:2 * n1], False, t, z, x)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
@@ -190,45 +191,22 @@ def axial_compliance(model, c_a, w2, out):
 
 
 @jit(inline="always")
-def static_axial_solve(model, compliance, rhs, z, x):
-    """x = A^-1 rhs, A = c_a K - w2 m11, in the m11-orthonormal eigenvectors phi of K (see
-    :func:`axial_compliance`); z is scratch."""
+def static_axial_solve(model, compliance, squared, rhs, z, x):
+    """x = A^-1 rhs (A^-1 m11 A^-1 rhs if ``squared``), A = c_a K - w2 m11, in the
+    m11-orthonormal eigenvectors phi of K (see :func:`axial_compliance`); z is scratch, and x
+    may be rhs."""
     phi = model.static_axial_modes
     n1, _, _ = mode_counts(model)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
             s += phi[j, i] * rhs[j]
-        z[i] = s * compliance[i]
+        z[i] = s * compliance[i] * compliance[i] if squared else s * compliance[i]
     for i in range(n1):
         s = 0.0
         for j in range(n1):
             s += phi[i, j] * z[j]
         x[i] = s
-
-
-@jit(inline="always")
-def static_axial_solve_pair(model, compliance, rhs, rhs_squared, z, z_squared, x, x_squared):
-    """x = A^-1 rhs and x_squared = A^-1 m11 A^-1 rhs_squared in one pass over phi (two
-    independent chains for the processor to overlap); x_squared may be rhs_squared."""
-    phi = model.static_axial_modes
-    n1, _, _ = mode_counts(model)
-    for i in range(n1):
-        s = 0.0
-        s_squared = 0.0
-        for j in range(n1):
-            s += phi[j, i] * rhs[j]
-            s_squared += phi[j, i] * rhs_squared[j]
-        z[i] = s * compliance[i]
-        z_squared[i] = s_squared * compliance[i] * compliance[i]
-    for i in range(n1):
-        s = 0.0
-        s_squared = 0.0
-        for j in range(n1):
-            s += phi[i, j] * z[j]
-            s_squared += phi[i, j] * z_squared[j]
-        x[i] = s
-        x_squared[i] = s_squared
 
 
 @jit(inline="always")
@@ -279,6 +257,6 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
         q1[i] = 0.0
         v1[i] = 0.0
     generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2)
-    # f1 (4 mu1 long in a Workspace) and the lateral acceleration slots of dy serve as scratch.
+    # f1 (3 mu1 long in a Workspace) and the lateral acceleration slots of dy serve as scratch.
     condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, f1, q1, v1, dy[n + n1:])
     accelerations(model, y, r1, r2, dy)

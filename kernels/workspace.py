@@ -1,6 +1,6 @@
 """Scratch arrays of one integration, allocated once per batch so the step loop allocates nothing.
 
-``f1`` is 4 mu1 long: the elastic axial forces, then the scratch of the axial condensation
+``f1`` is 3 mu1 long: the elastic axial forces, then the scratch of the axial condensation
 (kernels/motion.condense_axial).  The kernels loop over the mode counts, not over array lengths.
 """
 from collections import namedtuple
@@ -25,5 +25,5 @@ def make_workspace(model):
     return Workspace(
         np.empty(n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n),
         np.empty(2 * n), np.empty(n), np.empty(n), np.empty(n), np.empty((n, n)), np.empty(n),
-        np.empty(nu), np.empty((nu, n2)), np.empty(4 * n1), np.empty(n2), np.empty(n1), np.empty(n2),
+        np.empty(nu), np.empty((nu, n2)), np.empty(3 * n1), np.empty(n2), np.empty(n1), np.empty(n2),
     )

@@ -27,7 +27,7 @@ CASES = [
 
 def _derivative(model, y, t, omega_s=6.0, t_s=15.0):
     n1, n2, nu = model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
-    buffers = (np.empty(nu), np.empty((nu, n2)), np.empty(4 * n1), np.empty(n2), np.empty(n1),
+    buffers = (np.empty(nu), np.empty((nu, n2)), np.empty(3 * n1), np.empty(n2), np.empty(n1),
                np.empty(n2))
     dy = np.empty_like(y)
     w, wd = spin_rate(t, omega_s, t_s)
