@@ -15,15 +15,20 @@ from .model import mode_counts
 
 
 @jit(inline="always")
-def strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2):
-    """Fill e (strain coordinates), hq = h q2 (their slope in q2), and the elastic forces f1, f2."""
+def strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2, axial_at_rest=False):
+    """Fill e (strain coordinates), hq = h q2 (their slope in q2), and the elastic forces f1, f2.
+
+    ``axial_at_rest`` (a constant of the caller, so the compiler drops the branch): take q1 = 0
+    without reading it and leave f1 alone; the condensed model (kernels/motion.py) adds its
+    axial response afterwards."""
     k1, k2, kg, g, h = model.k1, model.k2, model.kg, model.g, model.h
     n1, n2, nu = mode_counts(model)
     w2 = omega * omega
     for k in range(nu):
         ek = 0.0
-        for j in range(n1):
-            ek += g[k, j] * q1[j]
+        if not axial_at_rest:
+            for j in range(n1):
+                ek += g[k, j] * q1[j]
         quad = 0.0
         for j in range(n2):
             s = 0.0
@@ -32,7 +37,7 @@ def strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2):
             hq[k, j] = s
             quad += s * q2[j]
         e[k] = ek + 0.5 * quad
-    for i in range(n1):
+    for i in range(0 if axial_at_rest else n1):
         s = 0.0
         for j in range(n1):
             s += k1[i, j] * q1[j]

@@ -101,7 +101,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
-    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:2 * n1], ws.k2[:n1]
+    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:n1], ws.k2[:n1]
     for _ in range(NEWTON_MAX_ITERATIONS):
         newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)

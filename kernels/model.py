@@ -10,9 +10,11 @@ that the strain coordinates are ``e = g q1 + 1/2 h(q2, q2)`` and the membrane en
 ``probe_u1_quadratic`` is the axial shortening term of the stretch coordinates (HDV only).
 
 Axial condensation: a model whose axial modes are condensed quasi-statically carries the
-m11-orthonormal eigenvectors ``static_axial_modes`` (mu1 x mu1) of its axial stiffness
-``k1 + g^T g`` and their eigenvalues ``static_axial_stiffness`` (per c_axial); a model with axial
-inertia (the default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
+m11-orthonormal eigenvectors ``static_axial_modes`` phi (mu1 x mu1) of its axial stiffness
+``k1 + g^T g``, their eigenvalues ``static_axial_stiffness`` (per c_axial), and the couplings in
+the axial eigen-coordinates p (q1 = phi p): ``static_axial_g = g phi``, ``static_axial_m12 =
+phi^T m12``, ``static_axial_s1 = phi^T s1`` (phi^T m11 phi = I, so m11 drops out); a model with
+axial inertia (the default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
 
 Mode counts: ``counts`` is ``()`` for a model whose kernels read the mode counts (mu1, mu2, nu)
 from its arrays at run time, or ``(zeros(mu1), zeros(mu2), zeros(nu))`` as tuples, which puts
@@ -31,6 +33,7 @@ ModalModel = namedtuple(
         "k1", "k2", "kg", "g", "h",
         "probe_u1", "probe_u2", "probe_u1_quadratic",
         "static_axial_modes", "static_axial_stiffness",
+        "static_axial_g", "static_axial_m12", "static_axial_s1",
         "counts",
     ],
 )

@@ -22,10 +22,10 @@ from .model import mode_counts
 
 @jit(inline="always")
 def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2):
-    m11, m22, m12, s1, s2 = model.m11, model.m22, model.m12, model.s1, model.s2
     strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2)
     n1, n2, _ = mode_counts(model)
     w2 = omega * omega
+    m11, m12, s1 = model.m11, model.m12, model.s1
     for i in range(n1):
         s = w2 * s1[i] - f1[i]
         for j in range(n1):
@@ -33,27 +33,40 @@ def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq,
         for j in range(n2):
             s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
         r1[i] = s
+    lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2)
+
+
+@jit(inline="always")
+def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=False):
+    """The lateral right-hand sides r2, given the elastic forces f2; ``axial_at_rest`` takes
+    q1 = q1' = 0 without reading them (see strain_and_forces)."""
+    m22, m12, s2 = model.m22, model.m12, model.s2
+    n1, n2, _ = mode_counts(model)
+    w2 = omega * omega
     for i in range(n2):
         s = -omega_dot * s2[i] - f2[i]
         for j in range(n2):
             s += w2 * m22[i, j] * q2[j]
-        for j in range(n1):
-            s -= m12[j, i] * (2.0 * omega * v1[j] + omega_dot * q1[j])
+        if not axial_at_rest:
+            for j in range(n1):
+                s -= m12[j, i] * (2.0 * omega * v1[j] + omega_dot * q1[j])
         r2[i] = s
 
 
 @jit(inline="always")
-def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v1, a2):
+def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, z, dp, q1, v1, a2):
     """Solve the axial equation for q1 and q1' with the axial inertia to first order, and
     correct the lateral forces.
 
-    On entry e, hq, r1, r2 are those of q1 = 0 and q1' = 0, so r1 = F, the axial load of
-    (q2, q2', omega); the axial equation is m11 q1'' + A q1 = F with A = c_a K - omega^2 m11 and
-    K = k1 + g^T g.  With K phi_i = lambda_i m11 phi_i (phi_i m11-orthonormal, formed once),
-    A^-1 = sum_i phi_i phi_i^T / a_i with a_i = c_a lambda_i - omega^2, and
-    A^-1 m11 A^-1 = sum_i phi_i phi_i^T / a_i^2: no factorization during a run.
-    The lateral forces are linear in q1 and q1' at fixed q2 (through e, omega_dot m21 q1 and the
-    Coriolis force 2 omega m21 q1'), so r2 is corrected, not recomputed.
+    On entry e, hq, r2 are those of q1 = 0 and q1' = 0.  The axial equation is
+    m11 q1'' + A q1 = F, with F the axial load of (q2, q2', omega), A = c_a K - omega^2 m11 and
+    K = k1 + g^T g.  It is solved in the axial eigen-coordinates p, q1 = phi p with
+    K phi = m11 phi diag(lambda) and phi^T m11 phi = I (kernels/model.py): there
+    A = diag(a_i), a_i = c_a lambda_i - omega^2, so each solve is a product by the compliances
+    1 / a_i (A^-1 m11 A^-1 becomes 1 / a_i^2), and the loads are formed in p directly through
+    g phi, phi^T m12 and phi^T s1.  The lateral forces are linear in q1 and q1' at fixed q2
+    (through e, omega_dot m21 q1 and the Coriolis force 2 omega m21 q1'), so r2 is corrected,
+    not recomputed.
 
     q1 = A^-1 F - A^-1 m11 q1s'': the static solution q1s = A^-1 F, less the first term of the
     quasi-static series in (omega_bending / omega_axial)^2.  Of q1s'' only the foreshortening
@@ -76,59 +89,68 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, z, q1, v
     Dropping q1' altogether would remove the gyroscopic coupling that shapes the residual
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
-    On exit q1, q1' are filled, e and r2 are those of (q1, q2, q1', q2'), r1 = 0 (no axial
-    acceleration).  ``z`` (3 mu1) and ``a2`` (mu2) are scratch.
+    On exit q1, q1' are filled and e and r2 are those of (q1, q2, q1', q2').  ``z`` (3 mu1),
+    ``dp`` (mu1) and ``a2`` (mu2) are scratch.
     """
-    g, m11, m12, minv22, s1 = model.g, model.m11, model.m12, model.minv22, model.s1
+    g, m12, s1 = model.static_axial_g, model.static_axial_m12, model.static_axial_s1
+    phi, minv22 = model.static_axial_modes, model.minv22
     n1, n2, nu = mode_counts(model)
-    compliance = z[2 * n1:3 * n1]
-    axial_compliance(model, c_a, omega * omega, compliance)
-    static_axial_solve(model, compliance, False, r1, z, q1)
-    shift_lateral_forces(model, q1, omega_dot, c_a, e, hq, r2)
+    compliance, p, pv = z[:n1], z[n1:2 * n1], z[2 * n1:3 * n1]
+    w2 = omega * omega
+    axial_compliance(model, c_a, w2, compliance)
+    for i in range(n1):
+        s = 0.0
+        for k in range(nu):
+            s += g[k, i] * e[k]
+        s = w2 * s1[i] - c_a * s
+        for j in range(n2):
+            s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
+        p[i] = compliance[i] * s
+    shift_lateral_forces(model, p, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n2):
             s += minv22[i, j] * r2[j]
         a2[i] = s
-    # The loads of the two remaining axial solves: the rate of the static solution (r1 -> q1')
-    # and the inertia of the foreshortening (z[mu1:2 mu1] -> dq1).  The terms known early are
-    # summed first, so that the sums wait only for q1s and q2''.
+    # The loads of the two remaining axial solves: the rate of the static solution (pv) and the
+    # inertia of the foreshortening (dp).  The terms known early are summed first, so that the
+    # sums wait only for the static p and the first-pass q2''.
     for i in range(n1):
         s = 2.0 * omega * omega_dot * s1[i]
         for j in range(n2):
             s += 3.0 * omega_dot * m12[i, j] * v2[j]
-        for k in range(nu):
-            rate = 0.0
-            for j in range(n2):
-                rate += hq[k, j] * v2[j]
-            s -= c_a * g[k, i] * rate
-        for j in range(n1):
-            s += 2.0 * omega * omega_dot * m11[i, j] * q1[j]
+        pv[i] = s
+    for k in range(nu):
+        rate = 0.0
+        for j in range(n2):
+            rate += hq[k, j] * v2[j]
+        for i in range(n1):
+            pv[i] -= c_a * g[k, i] * rate
+    for i in range(n1):
+        s = pv[i] + 2.0 * omega * omega_dot * p[i]
         for j in range(n2):
             s += 2.0 * omega * m12[i, j] * a2[j]
-        r1[i] = s
-    dq1 = z[n1:2 * n1]
-    foreshortening_load(model, v2, a2, c_a, hq, dq1)
-    static_axial_solve(model, compliance, False, r1, z, v1)
-    static_axial_solve(model, compliance, True, dq1, z, dq1)
+        pv[i] = compliance[i] * s
+    foreshortening_load(model, v2, a2, c_a, hq, dp)
     for i in range(n1):
-        q1[i] += dq1[i]
-    shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2)
+        dp[i] *= compliance[i] * compliance[i]
+        p[i] += dp[i]
+    shift_lateral_forces(model, dp, omega_dot, c_a, e, hq, r2)
     for i in range(n2):
         s = 0.0
         for j in range(n1):
-            s += m12[j, i] * v1[j]
+            s += m12[j, i] * pv[j]
         r2[i] -= 2.0 * omega * s
-    for i in range(n1):
-        r1[i] = 0.0
+    from_axial_coordinates(model, p, q1)
+    from_axial_coordinates(model, pv, v1)
 
 
 @jit(inline="always")
 def foreshortening_load(model, v2, a2, c_a, hq, out):
-    """out = c_a g^T d2/dt2 [1/2 h(q2, q2)], the axial load whose static response is minus the
-    second derivative of the foreshortening: the axial inertia of a bending beam (see
-    :func:`condense_axial`); hq = h q2 from :func:`strain_and_forces`."""
-    g, h = model.g, model.h
+    """out = phi^T c_a g^T d2/dt2 [1/2 h(q2, q2)], in the axial eigen-coordinates: the axial
+    load whose static response is minus the second derivative of the foreshortening, the axial
+    inertia of a bending beam (see :func:`condense_axial`); hq = h q2 from strain_and_forces."""
+    g, h = model.static_axial_g, model.h
     n1, n2, nu = mode_counts(model)
     for i in range(n1):
         out[i] = 0.0
@@ -146,13 +168,15 @@ def foreshortening_load(model, v2, a2, c_a, hq, out):
 @jit(inline="always")
 def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
     """t = m11 A^-1 c_a g^T d2/dt2 [1/2 h(q2, q2)]: the axial inertia force -m11 q1s'' of the
-    foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x (mu1) and z
-    (2 mu1) are scratch."""
+    foreshortening, as Newmark's condensed axial rows take it (A q1 = F + t); x and z (mu1
+    each) are scratch."""
     m11 = model.m11
     n1, _, _ = mode_counts(model)
     foreshortening_load(model, v2, a2, c_a, hq, t)
-    axial_compliance(model, c_a, w2, z[n1:2 * n1])
-    static_axial_solve(model, z[n1:2 * n1], False, t, z, x)
+    axial_compliance(model, c_a, w2, z)
+    for i in range(n1):
+        z[i] *= t[i]
+    from_axial_coordinates(model, z, x)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
@@ -161,29 +185,29 @@ def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
 
 
 @jit(inline="always")
-def shift_lateral_forces(model, dq1, omega_dot, c_a, e, hq, r2):
-    """e and the lateral forces r2 after q1 moves by dq1 at fixed q2 (membrane strain g dq1 and
-    the Euler force omega_dot m21 dq1)."""
-    g, m12 = model.g, model.m12
+def shift_lateral_forces(model, dp, omega_dot, c_a, e, hq, r2):
+    """e and the lateral forces r2 after q1 moves by phi dp at fixed q2 (membrane strain
+    g phi dp and the Euler force omega_dot m21 phi dp)."""
+    g, m12 = model.static_axial_g, model.static_axial_m12
     n1, n2, nu = mode_counts(model)
     for k in range(nu):
         gq = 0.0
         for j in range(n1):
-            gq += g[k, j] * dq1[j]
+            gq += g[k, j] * dp[j]
         e[k] += gq
         for i in range(n2):
             r2[i] -= c_a * gq * hq[k, i]
     for i in range(n2):
         s = 0.0
         for j in range(n1):
-            s += m12[j, i] * dq1[j]
+            s += m12[j, i] * dp[j]
         r2[i] -= omega_dot * s
 
 
 @jit(inline="always")
 def axial_compliance(model, c_a, w2, out):
-    """out_i = 1 / a_i = 1 / (c_a lambda_i - w2): A^-1 in the axial eigenvectors.  Formed first,
-    so that no division waits on the axial loads."""
+    """out_i = 1 / a_i = 1 / (c_a lambda_i - w2): A^-1 in the axial eigen-coordinates.  Formed
+    first, so that no division waits on the axial loads."""
     lam = model.static_axial_stiffness
     n1, _, _ = mode_counts(model)
     for i in range(n1):
@@ -191,27 +215,21 @@ def axial_compliance(model, c_a, w2, out):
 
 
 @jit(inline="always")
-def static_axial_solve(model, compliance, squared, rhs, z, x):
-    """x = A^-1 rhs (A^-1 m11 A^-1 rhs if ``squared``), A = c_a K - w2 m11, in the
-    m11-orthonormal eigenvectors phi of K (see :func:`axial_compliance`); z is scratch, and x
-    may be rhs."""
+def from_axial_coordinates(model, p, x):
+    """x = phi p: axial modal coordinates from the axial eigen-coordinates."""
     phi = model.static_axial_modes
     n1, _, _ = mode_counts(model)
     for i in range(n1):
         s = 0.0
         for j in range(n1):
-            s += phi[j, i] * rhs[j]
-        z[i] = s * compliance[i] * compliance[i] if squared else s * compliance[i]
-    for i in range(n1):
-        s = 0.0
-        for j in range(n1):
-            s += phi[i, j] * z[j]
+            s += phi[i, j] * p[j]
         x[i] = s
 
 
 @jit(inline="always")
-def accelerations(model, y, r1, r2, dy):
-    """dy = (q', M^-1 r): the first-order form of the equations, given the right-hand sides."""
+def accelerations(model, y, r1, r2, dy, condensed=False):
+    """dy = (q', M^-1 r): the first-order form of the equations, given the right-hand sides
+    (a ``condensed`` model's q1 has no acceleration, and r1 is not read)."""
     minv11, minv22 = model.minv11, model.minv22
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
@@ -219,8 +237,9 @@ def accelerations(model, y, r1, r2, dy):
         dy[i] = y[n + i]
     for i in range(n1):
         s = 0.0
-        for j in range(n1):
-            s += minv11[i, j] * r1[j]
+        if not condensed:
+            for j in range(n1):
+                s += minv11[i, j] * r1[j]
         dy[n + i] = s
     for i in range(n2):
         s = 0.0
@@ -253,10 +272,9 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
-    for i in range(n1):
-        q1[i] = 0.0
-        v1[i] = 0.0
-    generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2)
-    # f1 (3 mu1 long in a Workspace) and the lateral acceleration slots of dy serve as scratch.
-    condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r1, r2, f1, q1, v1, dy[n + n1:])
-    accelerations(model, y, r1, r2, dy)
+    # The forces at q1 = q1' = 0, then the axial response on top; f1 (3 mu1 long in a
+    # Workspace), r1 and the lateral acceleration slots of dy serve as scratch.
+    strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2, True)
+    lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, True)
+    condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, f1, r1, q1, v1, dy[n + n1:])
+    accelerations(model, y, r1, r2, dy, True)
