@@ -12,7 +12,7 @@ from .linalg import solve_in_place
 from .model import mode_counts
 from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
                      state_derivative)
-from .spin import spin_rate
+from .spin import spin_rate, spin_rates_of_step
 
 NEWTON_MAX_ITERATIONS = 30
 # The Newton correction is accepted at a relative size near round-off of the coordinates; the
@@ -32,19 +32,18 @@ def rk4_step(derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
     n1, n2, _ = mode_counts(model)
     n = 2 * (n1 + n2)
-    w, wd = spin_rate(t, omega_s, t_s)
-    derivative(model, y, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k1)
+    spin = ws.spin
+    spin_rates_of_step(t, dt, omega_s, t_s, spin)
+    derivative(model, y, spin[3], spin[4], c_a, c_b, e, hq, f1, f2, r1, r2, k1)
     for i in range(n):
         ytmp[i] = y[i] + 0.5 * dt * k1[i]
-    w, wd = spin_rate(t + 0.5 * dt, omega_s, t_s)
-    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k2)
+    derivative(model, ytmp, spin[5], spin[6], c_a, c_b, e, hq, f1, f2, r1, r2, k2)
     for i in range(n):
         ytmp[i] = y[i] + 0.5 * dt * k2[i]
-    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k3)
+    derivative(model, ytmp, spin[5], spin[6], c_a, c_b, e, hq, f1, f2, r1, r2, k3)
     for i in range(n):
         ytmp[i] = y[i] + dt * k3[i]
-    w, wd = spin_rate(t + dt, omega_s, t_s)
-    derivative(model, ytmp, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, k4)
+    derivative(model, ytmp, spin[7], spin[8], c_a, c_b, e, hq, f1, f2, r1, r2, k4)
     for i in range(n):
         y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 

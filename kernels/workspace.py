@@ -12,7 +12,7 @@ from .accelerate import jit
 Workspace = namedtuple(
     "Workspace",
     ["acc", "k1", "k2", "k3", "k4", "ytmp", "qn", "vn", "an", "jac", "res",
-     "e", "hq", "f1", "f2", "r1", "r2"],
+     "e", "hq", "f1", "f2", "r1", "r2", "spin"],
 )
 
 
@@ -26,4 +26,5 @@ def make_workspace(model):
         np.empty(n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n),
         np.empty(2 * n), np.empty(n), np.empty(n), np.empty(n), np.empty((n, n)), np.empty(n),
         np.empty(nu), np.empty((nu, n2)), np.empty(3 * n1), np.empty(n2), np.empty(n1), np.empty(n2),
+        np.full(9, np.nan),
     )
