@@ -163,13 +163,13 @@ def keep(model, y, t, omega_s, t_s, c_a, c_b, ws):
     """Nothing to prepare or settle."""
 
 
-@jit
+@jit(inline="always")
 def rk4_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     rk4_step(state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
     return True
 
 
-@jit
+@jit(inline="always")
 def rk4_condensed_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     rk4_step(condensed_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
     return True
@@ -195,7 +195,7 @@ def newmark_condensed_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
     newmark_acceleration(condensed_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
 
 
-@jit
+@jit(inline="always")
 def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
 

@@ -89,37 +89,28 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, z, dp, q1, v
     Dropping q1' altogether would remove the gyroscopic coupling that shapes the residual
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
-    On exit q1, q1' are filled and e and r2 are those of (q1, q2, q1', q2').  ``z`` (3 mu1),
-    ``dp`` (mu1) and ``a2`` (mu2) are scratch.
+    On exit q1, q1' are filled and r2 is that of (q1, q2, q1', q2'); e and hq stay those of
+    q1 = 0.  ``z`` (3 mu1), ``dp`` (mu1) and ``a2`` (mu2) are scratch.
     """
     g, m12, s1 = model.static_axial_g, model.static_axial_m12, model.static_axial_s1
-    phi, minv22 = model.static_axial_modes, model.minv22
+    minv22 = model.minv22
     n1, n2, nu = mode_counts(model)
     compliance, p, pv = z[:n1], z[n1:2 * n1], z[2 * n1:3 * n1]
     w2 = omega * omega
     axial_compliance(model, c_a, w2, compliance)
+    # The static load, and the terms of the rate's load (pv) that are known early, so that its
+    # sums wait only for the static p and the first-pass q2''; m12 q2' serves both.
     for i in range(n1):
         s = 0.0
         for k in range(nu):
             s += g[k, i] * e[k]
-        s = w2 * s1[i] - c_a * s
+        mv = 0.0
+        mq = 0.0
         for j in range(n2):
-            s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
-        p[i] = compliance[i] * s
-    shift_lateral_forces(model, p, omega_dot, c_a, e, hq, r2)
-    for i in range(n2):
-        s = 0.0
-        for j in range(n2):
-            s += minv22[i, j] * r2[j]
-        a2[i] = s
-    # The loads of the two remaining axial solves: the rate of the static solution (pv) and the
-    # inertia of the foreshortening (dp).  The terms known early are summed first, so that the
-    # sums wait only for the static p and the first-pass q2''.
-    for i in range(n1):
-        s = 2.0 * omega * omega_dot * s1[i]
-        for j in range(n2):
-            s += 3.0 * omega_dot * m12[i, j] * v2[j]
-        pv[i] = s
+            mv += m12[i, j] * v2[j]
+            mq += m12[i, j] * q2[j]
+        p[i] = compliance[i] * (w2 * s1[i] - c_a * s + 2.0 * omega * mv + omega_dot * mq)
+        pv[i] = 2.0 * omega * omega_dot * s1[i] + 3.0 * omega_dot * mv
     for k in range(nu):
         rate = 0.0
         for j in range(n2):
@@ -127,22 +118,29 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, z, dp, q1, v
         for i in range(n1):
             pv[i] -= c_a * g[k, i] * rate
     for i in range(n1):
-        s = pv[i] + 2.0 * omega * omega_dot * p[i]
+        dp[i] = omega_dot * p[i]
+    shift_lateral_forces(model, p, dp, c_a, hq, r2)
+    for i in range(n2):
+        s = 0.0
         for j in range(n2):
-            s += 2.0 * omega * m12[i, j] * a2[j]
-        pv[i] = compliance[i] * s
+            s += minv22[i, j] * r2[j]
+        a2[i] = s
+    for i in range(n1):
+        s = 0.0
+        for j in range(n2):
+            s += m12[i, j] * a2[j]
+        pv[i] = compliance[i] * (pv[i] + 2.0 * omega * (omega_dot * p[i] + s))
+    # The inertia of the foreshortening (dp), then the lateral forces of dp and of q1': the
+    # membrane force of g phi dp, and the Euler and Coriolis forces of omega_dot dp + 2 omega p'.
     foreshortening_load(model, v2, a2, c_a, hq, dp)
     for i in range(n1):
         dp[i] *= compliance[i] * compliance[i]
         p[i] += dp[i]
-    shift_lateral_forces(model, dp, omega_dot, c_a, e, hq, r2)
-    for i in range(n2):
-        s = 0.0
-        for j in range(n1):
-            s += m12[j, i] * pv[j]
-        r2[i] -= 2.0 * omega * s
     from_axial_coordinates(model, p, q1)
     from_axial_coordinates(model, pv, v1)
+    for i in range(n1):
+        pv[i] = omega_dot * dp[i] + 2.0 * omega * pv[i]
+    shift_lateral_forces(model, dp, pv, c_a, hq, r2)
 
 
 @jit(inline="always")
@@ -185,23 +183,23 @@ def axial_inertia_of_bending(model, v2, a2, c_a, w2, hq, t, z, x):
 
 
 @jit(inline="always")
-def shift_lateral_forces(model, dp, omega_dot, c_a, e, hq, r2):
-    """e and the lateral forces r2 after q1 moves by phi dp at fixed q2 (membrane strain
-    g phi dp and the Euler force omega_dot m21 phi dp)."""
+def shift_lateral_forces(model, dp, inertial, c_a, hq, r2):
+    """The lateral forces r2 after q1 moves by phi dp at fixed q2 (the membrane force of the
+    strain g phi dp) with the axial inertial load ``inertial`` (in p; m21 phi inertial is the
+    Euler and Coriolis force)."""
     g, m12 = model.static_axial_g, model.static_axial_m12
     n1, n2, nu = mode_counts(model)
     for k in range(nu):
         gq = 0.0
         for j in range(n1):
             gq += g[k, j] * dp[j]
-        e[k] += gq
         for i in range(n2):
             r2[i] -= c_a * gq * hq[k, i]
     for i in range(n2):
         s = 0.0
         for j in range(n1):
-            s += m12[j, i] * dp[j]
-        r2[i] -= omega_dot * s
+            s += m12[j, i] * inertial[j]
+        r2[i] -= s
 
 
 @jit(inline="always")
