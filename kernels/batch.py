@@ -14,8 +14,9 @@ from .borrow import borrowed
 from .clock import wall_clock
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
                           RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
-                          newmark_begin, newmark_condensed_begin, rk4_advance,
-                          rk4_condensed_advance, scheme)
+                          newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
+                          rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
+                          rk4_condensed_advance_inlined, scheme)
 from .model import mode_counts
 from .workspace import make_workspace
 
@@ -46,7 +47,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     """
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
-    drive = _DRIVERS[scheme(method, model)]
+    drive = _DRIVERS[scheme(method, model), len(model.counts) > 0]
     # The scratch is allocated here, so that the compiled loop can borrow it (kernels/borrow.py).
     ws = make_workspace(model)
     y = np.empty(y0.shape[1])
@@ -146,11 +147,21 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
 
 # The scheme's functions reach the loop as constants of these thin drivers, where _scene_loop is
 # inlined: a compiled function taking them as arguments is keyed in the disk cache by their
-# in-process identity, misses the cache in every new process and cannot save its index.
+# in-process identity, misses the cache in every new process and cannot save its index.  Each
+# scheme has a driver that calls its step (generic models) and one with the step inlined
+# (models compiled for their mode counts; kernels/integrators.py says why).
 @jit
 def _rk4_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
                 hist_u2, hist_u1, summary, status, steps_done, wall_time):
     _scene_loop(keep, rk4_advance, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
+                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                wall_time)
+
+
+@jit
+def _rk4_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
+                        n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(keep, rk4_advance_inlined, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
                 stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
                 wall_time)
 
@@ -164,10 +175,27 @@ def _rk4_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, st
 
 
 @jit
+def _rk4_condensed_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride,
+                                  length, y0, n_out, hist_u2, hist_u1, summary, status,
+                                  steps_done, wall_time):
+    _scene_loop(condensed_settle, rk4_condensed_advance_inlined, model, ws, y, c_axial,
+                c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1,
+                summary, status, steps_done, wall_time)
+
+
+@jit
 def _newmark_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall_time):
     _scene_loop(newmark_begin, newmark_advance, model, ws, y, c_axial, c_bending, omega_s,
                 t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time)
+
+
+@jit
+def _newmark_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length,
+                            y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+    _scene_loop(newmark_begin, newmark_advance_inlined, model, ws, y, c_axial, c_bending,
+                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time)
 
 
@@ -179,5 +207,20 @@ def _newmark_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt
                 steps_done, wall_time)
 
 
-_DRIVERS = {RK4_SCHEME: _rk4_scenes, RK4_CONDENSED: _rk4_condensed_scenes,
-            NEWMARK_SCHEME: _newmark_scenes, NEWMARK_CONDENSED: _newmark_condensed_scenes}
+@jit
+def _newmark_condensed_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride,
+                                      length, y0, n_out, hist_u2, hist_u1, summary, status,
+                                      steps_done, wall_time):
+    _scene_loop(newmark_condensed_begin, newmark_advance_inlined, model, ws, y, c_axial,
+                c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1,
+                summary, status, steps_done, wall_time)
+
+
+# (scheme, compiled for the mode counts) -> driver
+_DRIVERS = {(RK4_SCHEME, False): _rk4_scenes, (RK4_SCHEME, True): _rk4_scenes_inlined,
+            (RK4_CONDENSED, False): _rk4_condensed_scenes,
+            (RK4_CONDENSED, True): _rk4_condensed_scenes_inlined,
+            (NEWMARK_SCHEME, False): _newmark_scenes,
+            (NEWMARK_SCHEME, True): _newmark_scenes_inlined,
+            (NEWMARK_CONDENSED, False): _newmark_condensed_scenes,
+            (NEWMARK_CONDENSED, True): _newmark_condensed_scenes_inlined}

@@ -163,13 +163,13 @@ def keep(model, y, t, omega_s, t_s, c_a, c_b, ws):
     """Nothing to prepare or settle."""
 
 
-@jit(inline="always")
+@jit
 def rk4_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     rk4_step(state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
     return True
 
 
-@jit(inline="always")
+@jit
 def rk4_condensed_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     rk4_step(condensed_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
     return True
@@ -195,9 +195,19 @@ def newmark_condensed_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
     newmark_acceleration(condensed_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
 
 
-@jit(inline="always")
+@jit
 def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+
+
+# The same steps inlined into the batch loops of models compiled for their mode counts
+# (kernels/model.py).  Called, a step receives the whole model and workspace as some 300 words
+# on the stack every step (seen in the loop's assembly: a fifth of a specialized condensed
+# step).  Inlined into the loop of a generic model, it made the loop's compilation take 2 GiB
+# and 75 s for a few per cent of a step that costs several times more, so generic loops call.
+rk4_advance_inlined = jit(inline="always")(rk4_advance.py_func)
+rk4_condensed_advance_inlined = jit(inline="always")(rk4_condensed_advance.py_func)
+newmark_advance_inlined = jit(inline="always")(newmark_advance.py_func)
 
 
 RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED = range(4)
