@@ -119,6 +119,17 @@ def first_scene_time(cold=False, **options):
 
 _BATCH_MEMORY = """
 import json, resource, time
+def peak_rss_kib():
+    # The high-water mark of this process's own memory: ru_maxrss would fold in the parent's
+    # (Linux carries the pre-exec image's peak into it, and a spawning benchmark holds GiBs).
+    try:
+        with open("/proc/self/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 import numpy as np
 from sweepbeam import build_model, paper_example
 from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
@@ -147,7 +158,7 @@ for lo in range(0, n_scenes, batch):
                     np.empty((m, 0)), np.empty((m, 0)), summary, status, steps, wall)
     worst += int(status.sum())
 print(json.dumps(dict(seconds=time.perf_counter() - started, diverged=worst,
-                      peak_rss_kib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)))
+                      peak_rss_kib=peak_rss_kib())))
 """
 
 
