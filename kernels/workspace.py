@@ -2,7 +2,8 @@
 
 ``f1`` is 3 mu1 long: the elastic axial forces, then the scratch of the axial condensation
 (kernels/motion.condense_axial).  ``spin`` (9) holds the spin rates of the current RK4 step and
-the half-step phase they were made with (kernels/spin.spin_rates_of_step).  The kernels loop over the mode counts, not over array lengths.
+the half-step phase they were made with (kernels/spin.spin_rates_of_step).  The kernels loop
+over the mode counts, not over array lengths.
 """
 from collections import namedtuple
 

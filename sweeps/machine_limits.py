@@ -119,6 +119,11 @@ def first_scene_time(cold=False, **options):
 
 _BATCH_MEMORY = """
 import json, resource, time
+import numpy as np
+from sweepbeam import build_model, paper_example
+from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
+
+
 def peak_rss_kib():
     # The high-water mark of this process's own memory: ru_maxrss would fold in the parent's
     # (Linux carries the pre-exec image's peak into it, and a spawning benchmark holds GiBs).
@@ -130,9 +135,8 @@ def peak_rss_kib():
     except OSError:
         pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-import numpy as np
-from sweepbeam import build_model, paper_example
-from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
+
+
 n_scenes, batch, dt, t_end = {n_scenes}, {batch}, {dt}, {t_end}
 scene = paper_example(1)
 model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")
