@@ -6,8 +6,8 @@ from .formulations import FORMULATIONS, build_model
 from .integrals import modal_integrals
 from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
 from .simulate import INTEGRATORS, simulate
-from .sweep_run import SweepFailed, sweep
-from .version import __version__
+from .engine import SweepFailed, sweep
+from ._version import __version__
 
 __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",

@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 from .formulations import FORMULATIONS, build_model
 from .scenes import Scene, as_modes
 from .steps import DEFAULT_OUTPUT_INTERVAL
-from .validation import one_of, positive_finite
+from ._validation import one_of, positive_finite
 
 SOLVERS = ("RK45", "DOP853", "LSODA", "Radau", "BDF")
 # Solvers that use the Jacobian (LSODA only once it switches to its stiff method).

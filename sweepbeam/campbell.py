@@ -11,7 +11,7 @@ from .formulations import FORMULATIONS
 from .modes import SUPPORTS, clamped_free_roots
 from .scenes import PAPER_MATERIAL, Beam, as_modes
 from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
-from .version import __version__
+from ._version import __version__
 
 # The paper's beams: the default length of each support (MODEL.md, Table 1).
 PAPER_LENGTH = {"cantilever": 10.0, "pinned": 20.0}

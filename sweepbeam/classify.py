@@ -95,7 +95,7 @@ def linearized_dynamics(result):
 def reference_sweep(result, modes=None, **sweep_options):
     """The default reference: the proposed formulation with converged modes on ``result``'s grid,
     spin profiles, material, end time and history interval (RK4 at its default step)."""
-    from .sweep_run import sweep
+    from .engine import sweep
 
     support = result.attrs["support"]
     interval = result.attrs.get("history_interval", np.nan)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Union
 
 from .modes import SUPPORTS
-from .validation import integer_in_range, one_of, positive_finite
+from ._validation import integer_in_range, one_of, positive_finite
 
 # Mode counts are accurate well past this (tests check 16); more would only cost time.
 MAX_MODES = 16

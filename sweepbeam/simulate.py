@@ -10,8 +10,8 @@ from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_b
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
 from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
-from .validation import integer_in_range, one_of, positive_finite
-from .version import __version__
+from ._validation import integer_in_range, one_of, positive_finite
+from ._version import __version__
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
 # Status codes of a scene: simulate and sweep set the first two, sweepbeam.classify the others.

@@ -30,7 +30,7 @@ from .formulations import FORMULATIONS, build_model
 from .kernels.elastic import strain_and_forces, tangent_stiffness
 from .modes import SUPPORTS
 from .scenes import Beam, as_modes
-from .validation import one_of
+from ._validation import one_of
 
 NEWTON_MAX_ITERATIONS = 50
 # Newton stops when its step is at round-off of the coordinates (the absolute floor covers the

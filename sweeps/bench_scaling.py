@@ -16,10 +16,10 @@ import argparse
 import time
 
 import sweepbeam as sb
-from sweepbeam.sweep_run import resolve_config
-from sweepbeam.sweep_batch import integrate_job, warm_job
-from sweepbeam.sweep_executor import local_cores
-from sweepbeam.sweep_plan import ScenePlan
+from sweepbeam.engine import resolve_config
+from sweepbeam.engine._batch import integrate_job, warm_job
+from sweepbeam.engine._executor import local_cores
+from sweepbeam.engine._plan import ScenePlan
 
 
 def grid_config(n_scenes, t_end):

@@ -13,9 +13,9 @@ import pytest
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.sweep_run import SweepFailed
+from sweepbeam.engine import SweepFailed
 
-SWEEP_EXECUTOR = importlib.import_module("sweepbeam.sweep_executor")
+SWEEP_EXECUTOR = importlib.import_module("sweepbeam.engine._executor")
 
 # Small and short: linear diverges above its critical speed (3.8 rad/s at L = 10 m, within
 # about a second of a 1 s spin-up to 12 rad/s), the rest run to the end.  T_s = 0 is constant spin.
@@ -216,8 +216,8 @@ def test_a_changed_config_is_refused_until_restart(tmp_path):
     changed = run_cli(config, out)
     assert changed.returncode == 2 and "Traceback" not in changed.stderr
     assert "t_end: 1.0 -> 0.5" in changed.stderr and "--restart" in changed.stderr
-    from sweepbeam.sweep_checkpoint import Checkpoints
-    from sweepbeam.sweep_run import resolve_config
+    from sweepbeam.engine._checkpoint import Checkpoints
+    from sweepbeam.engine import resolve_config
 
     Checkpoints(tmp_path / "b.nc", resolve_config(str(config), t_end=1.0)).open()
     refused = run_cli(config, tmp_path / "b.nc")

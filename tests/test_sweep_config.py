@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 import sweepbeam as sb
-from sweepbeam.sweep_run import resolve_config
-from sweepbeam.sweep_config import parse_config
+from sweepbeam.engine import parse_config, resolve_config
 
-from sweepbeam import sweep_run as SWEEP_MODULE  # noqa: N812
+from sweepbeam.engine import _run as SWEEP_MODULE  # noqa: N812
 
 GOOD = dict(support="cantilever", formulations=["proposed"], t_end=1.0,
             grid=dict(omega_s=[2.0], T_s=[1.0], L=[10.0]))

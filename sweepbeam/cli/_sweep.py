@@ -4,8 +4,7 @@ import os
 import sys
 import time
 
-from .sweep_run import SweepFailed, resolve_config, sweep
-from .sweep_executor import EXECUTORS
+from ..engine import EXECUTORS, SweepFailed, resolve_config, sweep
 
 
 def add_parser(sub):

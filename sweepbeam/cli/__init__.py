@@ -1,11 +1,10 @@
 """The ``sweepbeam`` command: one subcommand per job, each defined next to what it runs."""
 import argparse
-import sys
 
-from . import cli_plot, cli_simulate, cli_sweep
+from . import _plot, _simulate, _sweep
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
-COMMANDS = [cli_simulate, cli_sweep, cli_plot]
+COMMANDS = [_simulate, _sweep, _plot]
 
 
 def build_parser():
@@ -27,6 +26,3 @@ def main(argv=None):
     except ValueError as err:  # bad input found at the edge: a message, not a traceback
         parser.exit(2, f"sweepbeam {args.command}: error: {err}\n")
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -6,10 +6,10 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
-from .formulations import build_model
-from .kernels.batch import N_SUMMARY, integrate_batch
-from .simulate import INTEGRATORS
-from .version import __version__
+from ..formulations import build_model
+from ..kernels.batch import N_SUMMARY, integrate_batch
+from ..simulate import INTEGRATORS
+from .._version import __version__
 
 
 def integrate_job(job):

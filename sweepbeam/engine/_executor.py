@@ -9,8 +9,8 @@ import os
 import traceback
 from contextlib import contextmanager
 
-from .sweep_batch import integrate_job, warm_job
-from .version import __version__
+from ._batch import integrate_job, warm_job
+from .._version import __version__
 
 EXECUTORS = ("auto", "threads", "processes")
 # Threads, measured (sweeps/bench_scaling.py, docs/sweep.md): the kernels release the GIL, so

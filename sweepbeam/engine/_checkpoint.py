@@ -15,8 +15,8 @@ import warnings
 
 import numpy as np
 
-from .sweep_config import diff_configs
-from .version import __version__
+from ._config import diff_configs
+from .._version import __version__
 
 MANIFEST = "manifest.json"
 

@@ -1,11 +1,11 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
 import argparse
 
-from .formulations import AXIAL_MODELS, FORMULATIONS
-from .netcdf import write_netcdf
-from .plots import plot_histories
-from .scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
-from .simulate import INTEGRATORS, simulate
+from ..formulations import AXIAL_MODELS, FORMULATIONS
+from ..netcdf import write_netcdf
+from ..plots import plot_histories
+from ..scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
+from ..simulate import INTEGRATORS, simulate
 
 
 def add_parser(sub):

@@ -34,12 +34,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formulations import AXIAL_MODELS, FORMULATIONS
-from .modes import SUPPORTS
-from .scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
-from .simulate import INTEGRATORS
-from .steps import DEFAULT_OUTPUT_INTERVAL
-from .validation import one_of, positive_finite
+from ..formulations import AXIAL_MODELS, FORMULATIONS
+from ..modes import SUPPORTS
+from ..scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
+from ..simulate import INTEGRATORS
+from ..steps import DEFAULT_OUTPUT_INTERVAL
+from .._validation import one_of, positive_finite
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
             "axial", "specialize", "history_interval", "grid", "material")

@@ -4,11 +4,11 @@ import datetime as _dt
 import numpy as np
 import xarray as xr
 
-from .kernels.batch import (N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN,
+from ..kernels.batch import (N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN,
                             U2_MAX, U2_MIN)
-from .modes import SUPPORTS
-from .simulate import STATUS_NAMES
-from .version import __version__
+from ..modes import SUPPORTS
+from ..simulate import STATUS_NAMES
+from .._version import __version__
 
 DIMS = ("formulation", "omega_s", "T_s", "L")
 STEP_DIMS = ("formulation", "omega_s", "L")  # the step does not depend on T_s

@@ -4,10 +4,10 @@ import os
 
 import xarray as xr
 
-from .classify import DEFAULT_TOLERANCE, classify
-from .maps import plot_maps
-from .netcdf import write_netcdf
-from .sweep_executor import EXECUTORS
+from ..classify import DEFAULT_TOLERANCE, classify
+from ..maps import plot_maps
+from ..netcdf import write_netcdf
+from ..engine import EXECUTORS
 
 
 def add_parser(sub):

@@ -7,9 +7,9 @@ per such triple, with the same rules as ``simulate``.
 """
 import numpy as np
 
-from .formulations import build_model
-from .scenes import Beam
-from .steps import step_and_stride, step_frequencies
+from ..formulations import build_model
+from ..scenes import Beam
+from ..steps import step_and_stride, step_frequencies
 
 
 class ScenePlan:

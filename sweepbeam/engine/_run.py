@@ -1,8 +1,8 @@
 """``sweep``: a grid of scenes over (formulation, omega_s, T_s, L) to one xarray Dataset.
 
-The pieces: :mod:`.sweep_config` checks the config, :mod:`.sweep_plan` numbers the scenes and
-fits their steps, :mod:`.sweep_batch` is the dask task, :mod:`.sweep_executor` runs the tasks,
-:mod:`.sweep_checkpoint` keeps finished batches on disk and :mod:`.sweep_dataset` assembles the
+The pieces: :mod:`._config` checks the config, :mod:`._plan` numbers the scenes and
+fits their steps, :mod:`._batch` is the dask task, :mod:`._executor` runs the tasks,
+:mod:`._checkpoint` keeps finished batches on disk and :mod:`._dataset` assembles the
 result.  Results depend only on the config: not on batch size, workers, scheduler or on how
 many times the sweep was interrupted and resumed (only ``wall_time`` and ``created`` differ).
 """
@@ -14,14 +14,14 @@ from collections.abc import Mapping
 
 import xarray as xr
 
-from .netcdf import write_netcdf
-from .sweep_checkpoint import Checkpoints
-from .sweep_config import GRID_AXES, diff_configs, load_config, parse_config
-from .sweep_dataset import SceneResults
-from .sweep_executor import (EXECUTORS, dask_client, run_batches, warm_workers, worker_threads)
-from .sweep_batch import warm_job
-from .sweep_plan import ScenePlan
-from .validation import integer_in_range, one_of
+from ..netcdf import write_netcdf
+from ._checkpoint import Checkpoints
+from ._config import GRID_AXES, diff_configs, load_config, parse_config
+from ._dataset import SceneResults
+from ._executor import (EXECUTORS, dask_client, run_batches, warm_workers, worker_threads)
+from ._batch import warm_job
+from ._plan import ScenePlan
+from .._validation import integer_in_range, one_of
 
 # A batch should keep a worker busy for a good while (dask and the checkpoint cost a few ms per
 # task, a scene a few ms or more) yet leave every thread many batches: the last ones then finish
@@ -156,7 +156,7 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
 
     Parameters
     ----------
-    config : path of a TOML file, or a mapping with the same keys (see :mod:`.sweep_config`);
+    config : path of a TOML file, or a mapping with the same keys (see :mod:`._config`);
         keyword ``settings`` override its keys (``omega_s=``, ``T_s=``, ``L=`` set grid axes).
     out : netCDF file to write (atomically).  With ``out``, finished batches are checkpointed
         in ``OUT.partial/`` and calling again with the same config resumes: only missing scenes
