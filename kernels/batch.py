@@ -86,7 +86,8 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
             # the condensed q1 by q1' from the exact q1 of the step's start (begin makes t = 0
             # exact): O(dt^5), and ~1e-9 m for the rate of the inertia correction that q1'
             # leaves out (Newmark's solve the axial equation themselves).  u1 reads them as
-            # they are; an evaluation per sample to make them exact would cost a fifth of a step.
+            # they are; an evaluation per sample to make them exact would cost a fraction of a
+            # step per sample (measured: docs/speed.md).
             sample = record and step % stride[s] == 0
             big = 0.0
             for i in range(n):

@@ -3,9 +3,9 @@
 Every array a compiled function binds (a namedtuple field, an argument of an inlined function, a
 slice) takes a reference, and each reference is an atomic increment and decrement.  Numba's
 reference-count pruner removes most of them, but not reliably: in the step loop of the condensed
-model it left some 25 pairs per state derivative, about a third of the step's time by perf and
-nearly half by the step's cost without them (on this machine an uncontended atomic costs several
-nanoseconds; one state derivative is ~0.1 us).
+model it left some 25 pairs per state derivative, and an atomic costs as much as many of the
+step's floating-point operations (the measured share of the step: docs/speed.md, "Borrowed
+arrays").
 
 ``borrowed(x)`` returns ``x`` (an array, or a tuple of arrays such as a ModalModel) with the
 reference-count slots emptied.  Reference counting on an empty slot is a test and a return, not

@@ -1,7 +1,7 @@
 """A wall clock readable from inside a compiled loop (per-scene timings of a batch).
 
-Numba has no clock in nopython mode; a tiny object-mode block takes the GIL for the ~100 ns of
-``time.perf_counter`` and hands it back, so batches on other threads keep running.
+Numba has no clock in nopython mode; a tiny object-mode block takes the GIL only for the call
+of ``time.perf_counter`` and hands it back, so batches on other threads keep running.
 """
 import time
 import warnings

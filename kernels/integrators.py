@@ -149,8 +149,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
 # The integration schemes.  Each driver loop (kernels/batch.py, kernels/trajectory.py) is
 # compiled once per scheme with the scheme's three functions fixed, and the scheme is picked in
 # Python (:func:`scheme`): a run-time branch between schemes inside the step loop made every
-# step 2-3 times slower (a branch's arrays escape into calls that the other branch never makes,
-# and their reference counting can no longer be pruned).
+# step several times slower (a branch's arrays escape into calls that the other branch never
+# makes, and their reference counting can no longer be pruned; docs/speed.md has the figures).
 #   begin(model, y, t, ...)        prepares the integrator's own state at t = 0
 #   advance(model, y, t, dt, ...)  one step; False when the step could not be taken
 #   settle(model, y, t, ...)       makes y readable at t (the algebraic slots of condensed models;
@@ -202,9 +202,10 @@ def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
 
 # The same steps inlined into the batch loops of models compiled for their mode counts
 # (kernels/model.py).  Called, a step receives the whole model and workspace as some 300 words
-# on the stack every step (seen in the loop's assembly: a fifth of a specialized condensed
-# step).  Inlined into the loop of a generic model, it made the loop's compilation take 2 GiB
-# and 75 s for a few per cent of a step that costs several times more, so generic loops call.
+# on the stack every step (seen in the loop's assembly), a large share of a specialized step.
+# Inlined into the loop of a generic model, it makes the loop's compilation several times
+# dearer in memory and time for a small share of a step that costs several times more, so
+# generic loops call (docs/speed.md, "The step inlined into the batch loop", has the figures).
 rk4_advance_inlined = jit(inline="always")(rk4_advance.py_func)
 rk4_condensed_advance_inlined = jit(inline="always")(rk4_condensed_advance.py_func)
 newmark_advance_inlined = jit(inline="always")(newmark_advance.py_func)

@@ -261,8 +261,8 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
     """dy/dt of a model with condensed axial modes; overwrites the algebraic q1, q1' slots of y.
 
     A separate function, not a branch of :func:`state_derivative`: the mere presence of the
-    condensation call in the dynamic model's compiled step made it 3-4 times slower (the views
-    it receives can no longer be kept free of reference counting).
+    condensation call in the dynamic model's compiled step made it several times slower (the
+    views it receives can no longer be kept free of reference counting; docs/speed.md).
     """
     n1, n2, _ = mode_counts(model)
     n = n1 + n2

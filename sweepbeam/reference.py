@@ -6,7 +6,7 @@ exact solution of the modal model than that change.  ``mode_convergence`` refine
 same scene and reports how much each refinement moves the history: the truncation error of a mode
 set, which no time integrator can remove.
 
-Every reference is cheap (well under a second per RK4 run), so it is recomputed when asked for and
+Every reference is a few RK4 runs of one scene, so it is recomputed when asked for and
 memoised in the process; nothing is written to disk.
 """
 from dataclasses import dataclass

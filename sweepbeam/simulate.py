@@ -49,9 +49,9 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         the default RK4 step is set by the bending frequencies alone; q1, q1' of
         ``initial_state`` are then ignored)
     specialize : compile the step loop for this model's mode counts (kernels/model.py): the same
-        results to the last bit, a scene 2.6-5.9 times cheaper on the paper's examples
-        (docs/speed.md), and one compilation (about a minute, then cached on disk) per mode
-        set, axial model and integrator
+        results to the last bit, a cheaper scene (constant loop lengths, unrolled small
+        loops; measured gain in docs/speed.md), and one compilation (then cached on disk) per
+        mode set, axial model and integrator
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").

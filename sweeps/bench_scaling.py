@@ -1,6 +1,6 @@
 """Sweep throughput: 1 and 2 workers, threads against processes, and the sweep's overhead.
 
-    python sweeps/bench_scaling.py                  # ~40 s on 2 cores
+    python sweeps/bench_scaling.py                  # figures and run time: docs/speed.md
     python sweeps/bench_scaling.py --scenes 800 --repeat 3
 
 Prints, for one grid of scenes (proposed cantilever, RK4 at its default step, no divergence so

@@ -15,7 +15,7 @@ over the 20 s run and the error of the peak deflection, against the wall time pe
 Writes <out>/speed_accuracy.nc (one row per run) and <out>/speed_accuracy.png, prints the
 reference convergence tables, the work-precision table and the machine-limit figures.
 
-    python sweeps/speed_accuracy.py                 # everything (~30 min on one core)
+    python sweeps/speed_accuracy.py                 # everything (run time: docs/speed.md)
     python sweeps/speed_accuracy.py --quick         # rtol 1e-3, 1e-6, 1e-9 and fewer steps
 """
 import argparse

@@ -1,6 +1,6 @@
 """Campbell diagrams, critical speeds side by side, and the measured RK4 step limit.
 
-    python sweeps/stability_campbell.py      # ~30 s; PNGs into docs/, tables printed as Markdown
+    python sweeps/stability_campbell.py      # PNGs into docs/, tables printed as Markdown
 """
 import argparse
 import math

@@ -1,6 +1,6 @@
 """Stability maps of both supports: sweep all four formulations, classify, draw.
 
-    python sweeps/stability_maps.py                 # ~3 min on 2 cores; PNGs into docs/
+    python sweeps/stability_maps.py                 # PNGs into docs/ (run time: README)
     python sweeps/stability_maps.py --all-maps      # every L and T_s map, not only the docs' ones
 
 Each support is swept over (Omega_s, T_s, L) with RK4 at its default step, classified against

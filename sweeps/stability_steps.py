@@ -1,6 +1,6 @@
 """Where the integrator, not the physics, fails: one fixed step over a grid of beam lengths.
 
-    python sweeps/stability_steps.py        # ~1 min on 2 cores; PNGs into docs/
+    python sweeps/stability_steps.py        # PNGs into docs/
 
 With a fixed dt, dt * omega_max grows as 1/L (the highest, axial, frequency is ~ sqrt(EA/rho)/L):
 RK4 blows up on the short beams, beyond its limit 2 sqrt(2) (classified ``unstable_step``),

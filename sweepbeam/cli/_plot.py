@@ -16,7 +16,8 @@ def add_parser(sub):
         help="stability maps (PNG) of a sweep result, after classifying its scenes",
         description="Classify every scene of a sweep (ok, diverged, inaccurate: its probe "
                     "history departs from a reference by more than TOLERANCE of the reference's "
-                    "peak; unstable_step: the integrator, not the physics, blew up) and draw "
+                    "peak; unstable_step: the integrator, not the physics, blew up; "
+                    "unverified: the reference itself diverged) and draw "
                     "maps over (Omega_s in rad/s, T_s in s) for each L and over (Omega_s, L in m) "
                     "for each T_s, one panel per formulation, with contours of the peak "
                     "deflection (m) and of the error, and the linear critical speed overlaid.")

@@ -13,10 +13,10 @@ from ._batch import integrate_job, warm_job
 from .._version import __version__
 
 EXECUTORS = ("auto", "threads", "processes")
-# Threads, measured (sweeps/bench_scaling.py, docs/sweep.md): the kernels release the GIL, so
-# threads in one process scale like processes, and they skip what processes pay on every sweep:
-# spawning interpreters that import sweepbeam and load the Numba cache (7 s against 0.2 s for a
-# 24-scene sweep on 2 workers here) and pickling every job and result.
+# Threads (measured with sweeps/bench_scaling.py; figures in docs/speed.md, "Sweep throughput"): the
+# kernels release the GIL, so threads in one process scale like processes, and they skip what
+# processes pay on every sweep: spawning interpreters that import sweepbeam and load the Numba
+# cache, and pickling every job and result.
 DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
 

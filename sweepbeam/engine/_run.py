@@ -23,9 +23,9 @@ from ._batch import warm_job
 from ._plan import ScenePlan
 from .._validation import integer_in_range, one_of
 
-# A batch should keep a worker busy for a good while (dask and the checkpoint cost a few ms per
-# task, a scene a few ms or more) yet leave every thread many batches: the last ones then finish
-# close together, the progress bar moves, and a kill loses little work.
+# A batch should keep a worker busy for a good while (dask and the checkpoint cost a fixed
+# amount per task, comparable to a scene) yet leave every thread many batches: the last ones
+# then finish close together, the progress bar moves, and a kill loses little work.
 MIN_BATCH_SIZE = 8
 MAX_BATCH_SIZE = 256
 BATCHES_PER_THREAD = 16
