@@ -1,4 +1,4 @@
-"""Equations of motion in the spinning frame (MODEL.md, corrected eqs. 27-28).
+"""Equations of motion in the spinning frame (docs/model.md, corrected eqs. 27-28).
 
     m11 q1'' = omega^2 S1 + 2 omega m12 q2' + omegadot m12 q2 + omega^2 m11 q1 - f1
     m22 q2'' = -omegadot S2 - 2 omega m21 q1' - omegadot m21 q1 + omega^2 m22 q2 - f2

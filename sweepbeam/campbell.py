@@ -13,7 +13,7 @@ from .scenes import PAPER_MATERIAL, Beam, as_modes
 from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
 from ._version import __version__
 
-# The paper's beams: the default length of each support (MODEL.md, Table 1).
+# The paper's beams: the default length of each support (docs/model.md, Table 1).
 PAPER_LENGTH = {"cantilever": 10.0, "pinned": 20.0}
 # A mode counts as bending when most of its modal mass is in the bending coordinates.
 BENDING_SHARE = 0.5

@@ -1,4 +1,4 @@
-"""The four formulations as kernel models (MODEL.md, table of elastic forces).
+"""The four formulations as kernel models (docs/model.md, "The four formulations").
 
 Each builder turns the dimensionless :class:`~sweepbeam.integrals.ModalIntegrals` into the
 :class:`~sweepbeam.kernels.model.ModalModel` array bundle that the integrators run; the choice of

@@ -1,4 +1,4 @@
-"""Modal integrals (MODEL.md, eqs. 29-34 and 40-41) by Gauss quadrature over xi = x / L.
+"""Modal integrals (docs/model.md, eqs. 29-34 and 40-41) by Gauss quadrature over xi = x / L.
 
 The integrals are computed once per (support, modes) for a beam of unit length and unit
 properties; :meth:`ModalIntegrals.scaled` turns them into those of any beam by the powers of L
@@ -8,9 +8,9 @@ dimensionless in xi (and u = sum phi q with q in metres):
     R ~ rho L      S ~ rho L^2    m ~ rho L      K11 ~ EA / L   K22 ~ EI / L^3   KG ~ rho L
     A11 ~ EA       A22 ~ EI / L   A122 ~ EA / L  KS ~ EA L      KB ~ EI L
 
-(MODEL.md quotes A11 ~ EA/L, A22 ~ EI/L^3, A122 ~ EA/L^2, which hold for strain functions that
-carry the 1/L of a derivative; its KS, KB hold for dimensionless ones.  The elastic forces after
-the strain systems are solved do not depend on that choice.)
+(Strain functions that carry the 1/L of a derivative would give A11 ~ EA/L, A22 ~ EI/L^3,
+A122 ~ EA/L^2 instead.  The elastic forces after the strain systems are solved do not depend on
+that choice; docs/model.md, "Scaling with L".)
 """
 from dataclasses import dataclass
 from functools import lru_cache

@@ -1,4 +1,4 @@
-"""Mode functions of the two supports, written in xi = x / L (MODEL.md, "Mode functions").
+"""Mode functions of the two supports, written in xi = x / L (docs/model.md, "Mode functions of the two supports").
 
 Every function returns an array of shape (len(xi), count): column i is mode i + 1 evaluated at xi,
 or its ``derivative``-th derivative with respect to xi (divide by L**d for d/dx).  The strain

@@ -1,7 +1,7 @@
 """Steady states at constant spin and the linearized gyroscopic system about them.
 
 At constant spin omega, a state at rest in the spinning frame solves the static equations
-(MODEL.md eqs. 27-28 with q' = q'' = 0, omega_dot = 0)
+(docs/model.md, eqs. 27-28 with q' = q'' = 0, omega_dot = 0)
 
     r(q) = omega^2 (s + M q) - f(q) = 0,       s = (S1, 0),  M = diag(m11, m22),
 

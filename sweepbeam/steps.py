@@ -1,4 +1,4 @@
-"""Step sizes from the modal model's frequencies (MODEL.md, "Facts that shape the numerics")."""
+"""Step sizes from the modal model's frequencies (docs/model.md, "Facts that shape the numerics")."""
 import math
 
 import numpy as np

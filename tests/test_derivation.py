@@ -1,6 +1,6 @@
-"""An independent symbolic check of the equations of motion (MODEL.md, "How to verify").
+"""An independent symbolic check of the equations of motion (docs/model.md, "The equations of motion").
 
-For each formulation and support, the energies T and V of MODEL.md are written with sympy as
+For each formulation and support, the energies T and V of docs/model.md are written with sympy as
 integrands in xi = x / L over [0, 1], expanded as polynomials in the generalized coordinates and
 velocities, and every coefficient function is integrated numerically with SciPy's adaptive
 Gauss-Kronrod ``quad_vec`` (the package uses a fixed Gauss-Legendre rule).  Lagrange's equations
@@ -89,7 +89,7 @@ def clamped_free_mode(i):
 
 @lru_cache(maxsize=None)
 def mode_expressions(support, mu1, mu2, nu1, nu2, constant_strain):
-    """phi1, phi2, psi1, psi2 as sympy expressions of xi (MODEL.md, "Mode functions")."""
+    """phi1, phi2, psi1, psi2 as sympy expressions of xi (docs/model.md, "Mode functions of the two supports")."""
     pi = sp.pi
     if support == "cantilever":
         phi1 = [sp.sin((2 * i - 1) * pi * XI / 2) for i in range(1, mu1 + 1)]

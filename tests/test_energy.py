@@ -1,4 +1,4 @@
-"""The Jacobi integral h = T2 - T0 + V is conserved at constant spin (MODEL.md, how to verify),
+"""The Jacobi integral h = T2 - T0 + V is conserved at constant spin (docs/model.md, "Conservation"),
 and the integrators' drift of it shrinks at their order as dt shrinks."""
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Natural frequencies at rest (MODEL.md, facts that shape the numerics): the model's
+"""Natural frequencies at rest (docs/model.md, facts that shape the numerics): the model's
 linearisation, and a free vibration integrated by both integrators."""
 import numpy as np
 import pytest
@@ -51,7 +51,7 @@ def test_frequencies_at_rest_match_the_continuous_beam(support, formulation, len
 def test_paper_values_of_the_cantilever_at_rest():
     beam = sb.Beam(L=10.0, **BEAM)
     w_axial, w_bend = frequencies_at_rest("cantilever", "proposed", (3, 3, 3, 3), beam)
-    np.testing.assert_allclose(w_bend, [3.80, 23.8, 66.6], rtol=3e-3)   # MODEL.md, 3 digits
+    np.testing.assert_allclose(w_bend, [3.80, 23.8, 66.6], rtol=3e-3)   # docs/model.md, 3 digits
     np.testing.assert_allclose(w_axial, [759, 2277, 3796], rtol=1e-3)
 
 

@@ -1,4 +1,4 @@
-"""Mode functions: accurate to round-off for 16 modes of each kind (MODEL.md, mode functions)."""
+"""Mode functions: accurate to round-off for 16 modes of each kind (docs/model.md, mode functions)."""
 import numpy as np
 import pytest
 

@@ -1,5 +1,5 @@
 """``pip install .`` ships the kernels folder as ``sweepbeam.kernels`` and no top-level ``kernels``
-(a PyPI package of that name exists; DESIGN.md)."""
+(a PyPI package of that name exists; docs/design.md)."""
 import subprocess
 import sys
 import zipfile

@@ -1,4 +1,4 @@
-"""The seed paper's two examples (MODEL.md, "The paper's two examples"; issue #2, items 5-7)."""
+"""The seed paper's two examples (docs/model.md, "The paper's two examples"; issue #2, items 5-7)."""
 import numpy as np
 import pytest
 
