@@ -1,6 +1,30 @@
-"""Checks at the edge: every bad input names its parameter and the accepted range."""
+"""Checks at the edge: every bad input names its parameter and the accepted range.
+
+Besides single values, the work a call would do is bounded here (:func:`check_work`,
+:func:`check_memory`) and output paths are checked before anything is computed
+(:func:`output_path`), so that a typo costs a message, not hours or a lost result.
+"""
 import math
 import numbers
+import os
+import tempfile
+
+import numpy as np
+
+# Integration steps one call may take unless told otherwise (``max_steps=``, ``--max-steps``):
+# at 0.2-2 us a step (docs/speed.md) about 1-10 core-hours, far beyond any of the project's own
+# runs (a full stability map is ~1e8 steps) and far below the days that a typo (dt = 1e-12,
+# t_end = 1e9, L = 1e-6) would ask for.
+DEFAULT_MAX_STEPS = 2 * 10**10
+# Arrays one call may hold in memory (histories, per-scene results); beyond this the machine
+# would swap or raise MemoryError deep inside NumPy.
+MAX_MEMORY_BYTES = 4 * 2**30
+# Scenes one sweep may hold: their per-scene results alone are ~100 bytes each, and planning
+# them is a few eigenvalue problems per (formulation, omega_s, L).
+MAX_SCENES = 10**7
+# An end time counts as a whole number of output intervals when it is one to this fraction of
+# an interval (round-off of t_end / interval is ~1e-16 * the count).
+WHOLE_INTERVALS_TOLERANCE = 1e-6
 
 
 def positive_finite(name, value, unit=""):
@@ -14,6 +38,17 @@ def positive_finite(name, value, unit=""):
     return value
 
 
+def non_negative_finite(name, value, unit=""):
+    """``value`` as a float >= 0 (bools refused: False is not a speed)."""
+    suffix = f" ({unit})" if unit else ""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a finite number >= 0{suffix}; got {value!r}")
+    value = float(value)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ValueError(f"{name} must be a finite number >= 0{suffix}; got {value!r}")
+    return value
+
+
 def integer_in_range(name, value, low, high):
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
@@ -23,6 +58,103 @@ def integer_in_range(name, value, low, high):
 
 
 def one_of(name, value, choices):
-    if value not in choices:
+    try:
+        known = value in choices
+    except TypeError:  # unhashable, e.g. a list where a name belongs
+        known = False
+    if not known:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}; got {value!r}")
     return value
+
+
+def boolean(name, value):
+    """True or False only: None, "no" or 0 would be read as a choice the caller did not make."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False; got {value!r}")
+    return bool(value)
+
+
+def max_steps_setting(value):
+    """The ``max_steps`` override: None (the default limit) or an integer >= 1."""
+    if value is None:
+        return DEFAULT_MAX_STEPS
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)  # 1e11 from a user who means it
+    return integer_in_range("max_steps", value, 1, 10**18)
+
+
+def check_work(n_steps, max_steps, what, cause):
+    """Refuse a call that would take more than ``max_steps`` integration steps; ``cause`` names
+    the parameters that set the count, ``what`` the call."""
+    limit = max_steps_setting(max_steps)
+    if n_steps > limit:
+        raise ValueError(
+            f"{what} would take {n_steps:.3g} integration steps ({cause}), more than "
+            f"max_steps = {limit:.3g} (hours of computing); check those parameters, or pass "
+            f"max_steps= (--max-steps) a larger limit if you mean it")
+
+
+def check_memory(n_bytes, what, advice):
+    if n_bytes > MAX_MEMORY_BYTES:
+        raise ValueError(f"{what} would hold {n_bytes / 2**30:.3g} GiB in memory (limit "
+                         f"{MAX_MEMORY_BYTES / 2**30:.0f} GiB); {advice}")
+
+
+def whole_intervals(t_end, interval, interval_name):
+    """The number of output intervals in ``t_end``, refusing an end time that is not a whole
+    number of them: rounding it would run to another end time than the one asked for."""
+    count = t_end / interval
+    if not math.isfinite(count):
+        raise ValueError(f"t_end = {t_end!r} s over {interval_name} = {interval!r} s is not a "
+                         f"finite count of output samples")
+    whole = round(count)
+    if whole < 1:
+        raise ValueError(f"t_end = {t_end!r} s is shorter than one output interval "
+                         f"({interval_name} = {interval!r} s)")
+    if abs(count - whole) > WHOLE_INTERVALS_TOLERANCE:
+        below, above = math.floor(count), math.ceil(count)
+        options = " or ".join(f"{n * interval:.10g}" for n in (below, above) if n >= 1)
+        raise ValueError(f"t_end = {t_end!r} s is not a whole number of output intervals "
+                         f"({interval_name} = {interval!r} s; {count:.6g} of them): the run "
+                         f"would end at another time than t_end; use t_end = {options} s, or "
+                         f"an interval that divides t_end")
+    return whole
+
+
+def output_path(name, path, suffix=None):
+    """``path`` as a str if a file can be written there: refuse before any work a path that is
+    empty, not a path, an existing folder, or inside a folder that cannot be written (the
+    folders still missing are created on writing).  ``suffix``: the extension it must have."""
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"{name} must be a file path (str or os.PathLike); got {path!r}")
+    path = os.fspath(path)
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not path.strip():
+        raise ValueError(f"{name} must be a file path; got an empty string")
+    if suffix is not None and not path.endswith(suffix):
+        raise ValueError(f"{name} must end with {suffix}; got {path!r}")
+    if os.path.isdir(path):
+        raise ValueError(f"{name} = {path!r} is a folder; give a file path inside it")
+    folder = os.path.dirname(os.path.abspath(path))
+    existing = folder
+    while not os.path.exists(existing):
+        existing = os.path.dirname(existing)
+    if not os.path.isdir(existing):
+        raise ValueError(f"{name} = {path!r} cannot be written: {existing!r} is a file, not a "
+                         f"folder")
+    if existing == folder:
+        _check_writable(name, path, folder)
+    else:  # the missing folders will be made by the writer: the first existing one must allow it
+        _check_writable(name, path, existing)
+    return path
+
+
+def _check_writable(name, path, folder):
+    # A trial file rather than os.access: access() says yes to root on a read-only mount.
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as err:
+        raise ValueError(f"{name} = {path!r} cannot be written: folder {folder!r} is not "
+                         f"writable ({err.strerror})") from None

@@ -2,11 +2,13 @@
 
 Everything is validated where it is made, so a bad value is reported by name before any work.
 """
+import math
+import sys
 from dataclasses import dataclass
 from typing import Union
 
 from .modes import SUPPORTS
-from ._validation import integer_in_range, one_of, positive_finite
+from ._validation import integer_in_range, non_negative_finite, one_of, positive_finite
 
 # Mode counts are accurate well past this (tests check 16); more would only cost time.
 MAX_MODES = 16
@@ -26,6 +28,28 @@ class Beam:
     def __post_init__(self):
         for name, unit in (("rho", "kg/m"), ("E", "Pa"), ("A", "m^2"), ("I", "m^4"), ("L", "m")):
             object.__setattr__(self, name, positive_finite(name, getattr(self, name), unit))
+        self._check_scales()
+
+    def _check_scales(self):
+        """Each value may be finite while a scale the model runs on is not: L = 1e200 overflows
+        L^4, rho = 1e-320 (subnormal) makes EA / rho infinite, E = 1e300 with A = 1e10 gives an
+        infinite EA.  Refused here rather than as an OverflowError or a NaN history."""
+        given = (f"rho = {self.rho!r} kg/m, E = {self.E!r} Pa, A = {self.A!r} m^2, "
+                 f"I = {self.I!r} m^4, L = {self.L!r} m")
+        for label, scale in (("EA", lambda: self.EA), ("EI", lambda: self.EI),
+                             ("EA / (rho L^2)", lambda: self.c_axial),
+                             ("EI / (rho L^4)", lambda: self.c_bending),
+                             ("rho L^4", lambda: self.rho * self.L**4)):
+            try:
+                value = scale()
+            except (OverflowError, ZeroDivisionError):
+                value = math.inf
+            # Normal floats only: a subnormal scale has lost its digits already.
+            if not (math.isfinite(value) and value >= sys.float_info.min):
+                raise ValueError(
+                    f"the beam's {label} = {value!r} is not a finite normal number for {given}; "
+                    f"rho, E, A, I and L must be of sizes whose products stay within "
+                    f"[{sys.float_info.min:.3g}, {sys.float_info.max:.3g}]")
 
     @property
     def EA(self):
@@ -65,10 +89,7 @@ class ConstantSpin:
     omega: float
 
     def __post_init__(self):
-        value = self.omega
-        if value != 0:
-            value = positive_finite("omega", value, "rad/s")
-        object.__setattr__(self, "omega", float(value))
+        object.__setattr__(self, "omega", non_negative_finite("omega", self.omega, "rad/s"))
 
     @property
     def omega_s(self):

@@ -1,6 +1,7 @@
 """One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
 import datetime as _dt
 import time
+import warnings
 
 import numpy as np
 import xarray as xr
@@ -9,8 +10,10 @@ from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
-from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
-from ._validation import integer_in_range, one_of, positive_finite
+from .steps import (DEFAULT_OUTPUT_INTERVAL, RK4_STABILITY_LIMIT, default_step, step_and_stride,
+                    step_frequencies)
+from ._validation import (boolean, check_memory, check_work, integer_in_range, max_steps_setting,
+                          one_of, positive_finite, whole_intervals)
 from ._version import __version__
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
@@ -21,16 +24,57 @@ STATUS_NAMES = ("ok", "diverged", "inaccurate", "unstable_step", "unverified")
 def _initial_state(initial_state, n_state):
     if initial_state is None:
         return np.zeros((1, n_state))
-    y0 = np.asarray(initial_state, dtype=float).reshape(-1)
+    expected = (f"initial_state must be {n_state} finite numbers (q1, q2, q1', q2' in m and "
+                f"m/s)")
+    if isinstance(initial_state, (str, bytes)):
+        raise ValueError(f"{expected}; got {initial_state!r}")
+    try:
+        y0 = np.asarray(initial_state, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValueError(f"{expected}; got {initial_state!r}") from None
     if y0.shape != (n_state,) or not np.all(np.isfinite(y0)):
-        raise ValueError(f"initial_state must be {n_state} finite numbers (q1, q2, q1', q2' in m "
-                         f"and m/s); got shape {np.shape(initial_state)}")
+        raise ValueError(f"{expected}; got shape {np.shape(initial_state)}")
     return y0[None, :]
+
+
+def rk4_step_too_long(integrator, dt, omega_max):
+    """Whether a fixed RK4 step is past the stability limit of the model's highest frequency
+    (MODEL.md: dt * omega_max < 2.785); Newmark's rule has no such limit."""
+    return integrator == "rk4" and dt * omega_max > RK4_STABILITY_LIMIT
+
+
+def check_run(scene, integrator, dt, stride, omega_max, n_series, max_steps=None,
+              dt_given=True):
+    """The number of output samples of a run of ``scene`` with steps ``dt`` every ``stride``
+    of which is recorded, after refusing what would not be the run asked for: an end time that
+    is not a whole number of output intervals, more than ``max_steps`` steps, or ``n_series``
+    float histories larger than memory allows.  Warns when a fixed RK4 step is past its
+    stability limit at ``omega_max`` (rad/s).  Shared by every formulation's ``simulate``."""
+    interval = dt * stride
+    n_intervals = whole_intervals(scene.t_end, interval, "dt * output_every")
+    n_steps = n_intervals * stride
+    rule = "" if dt_given else (
+        f", the default step for the model's highest frequency {omega_max:.3g} rad/s, which L, "
+        f"the material, omega_s and the modes set")
+    check_work(n_steps, max_steps, "this simulation",
+               f"t_end = {scene.t_end:g} s in steps of dt = {dt:.3g} s{rule}")
+    n_out = n_intervals + 1
+    check_memory(n_series * 8 * n_out, f"the history of t_end = {scene.t_end:g} s every "
+                 f"{interval:.3g} s ({n_out:.3g} samples)",
+                 "use a larger output_every (or dt), or a shorter t_end")
+    if rk4_step_too_long(integrator, dt, omega_max):
+        warnings.warn(
+            f"dt = {dt:.3g} s is past RK4's stability limit: dt * omega_max = "
+            f"{dt * omega_max:.3g} > {RK4_STABILITY_LIMIT} (omega_max = {omega_max:.4g} rad/s, "
+            f"the model's highest frequency); the run will blow up numerically (status "
+            f"'unstable_step'). Use dt < {RK4_STABILITY_LIMIT / omega_max:.3g} s, "
+            f"axial='condensed' or integrator='newmark'", RuntimeWarning, stacklevel=3)
+    return n_out
 
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=False):
+             specialize=False, max_steps=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
@@ -52,36 +96,47 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         results to the last bit, a scene 2.6-5.9 times cheaper on the paper's examples
         (docs/speed.md), and one compilation (about a minute, then cached on disk) per mode
         set, axial model and integrator
+    max_steps : refuse a run of more integration steps than this (default
+        ``DEFAULT_MAX_STEPS``, hours of computing: a typo in t_end, dt or L should cost a
+        message, not days)
+
+    t_end must be a whole number of output intervals (dt * output_every): the run ends exactly
+    at t_end or is refused, never rounded to a nearby end time.  A fixed RK4 step past the
+    stability limit of the model's highest frequency is warned about, and a run that then
+    diverges has status "unstable_step" (the integrator, not the physics, blew up).
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
-    (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
+    (rad/s); attrs record how it was made and ``status`` ("ok", "diverged" or
+    "unstable_step").
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, FORMULATIONS)
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
-    if not isinstance(specialize, (bool, np.bool_)):
-        raise ValueError(f"specialize must be True or False; got {specialize!r}")
-    modes = as_modes(modes, scene.support, constant_strain)
-    beam, spin = scene.beam, scene.spin
-    model = build_model(scene.support, formulation, *modes.as_tuple(), bool(constant_strain),
-                        axial=axial, specialize=bool(specialize))
-    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
-                                       scene.support, modes.as_tuple(), constant_strain, axial)
+    specialize = boolean("specialize", specialize)
+    constant_strain = boolean("constant_strain", constant_strain)
     if dt is not None:
         dt = positive_finite("dt", dt, "s")
+    if output_every is not None:
+        output_every = integer_in_range("output_every", output_every, 1, 10**9)
+    max_steps_setting(max_steps)
+    modes = as_modes(modes, scene.support, constant_strain)
+    beam, spin = scene.beam, scene.spin
+    y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
+    model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
+                        axial=axial, specialize=specialize)
+    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
+                                       scene.support, modes.as_tuple(), constant_strain, axial)
+    dt_given = dt is not None
     if output_every is None:
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
     else:
-        stride = integer_in_range("output_every", output_every, 1, 10**9)
+        stride = output_every
         dt = default_step(integrator, w_axial, w_bend) if dt is None else dt
-    n_out = int(round(scene.t_end / (dt * stride))) + 1
-    if n_out < 2:
-        raise ValueError(f"t_end = {scene.t_end} s is shorter than one output interval "
-                         f"(dt * output_every = {dt * stride} s)")
-    n_state = 2 * (modes.mu1 + modes.mu2)
-    y0 = _initial_state(initial_state, n_state) / beam.L
+    # u2, u1, omega and time, each held twice while the Dataset is built.
+    n_out = check_run(scene, integrator, dt, stride, max(w_axial, w_bend), 8, max_steps,
+                      dt_given)
     hist_u2 = np.empty((1, n_out))
     hist_u1 = np.empty((1, n_out))
     summary = np.empty((1, N_SUMMARY))
@@ -110,7 +165,9 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
         dt=dt, output_every=stride, t_end=float(times[-1]),
-        status=STATUS_NAMES[STATUS_DIVERGED] if status[0] == STATUS_DIVERGED else "ok",
+        status=("ok" if status[0] != STATUS_DIVERGED
+                else "unstable_step" if rk4_step_too_long(integrator, dt, max(w_axial, w_bend))
+                else STATUS_NAMES[STATUS_DIVERGED]),
         steps_done=int(steps_done[0]), time_diverged=float(steps_done[0] * dt) if status[0] else np.nan,
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,

@@ -122,7 +122,9 @@ def test_condensation_allows_a_much_larger_rk4_step():
     assert condensed.attrs["dt"] >= 10 * dynamic.attrs["dt"]
     # At the 10 ms output interval as the step, the dynamic model blows up and the condensed
     # one stays within its model error of the converged dynamic solution.
-    assert simulate(scene, "proposed", dt=0.01).attrs["status"] == "diverged"
+    # (dt * omega_max = 23 > 2.785: simulate warns and names the status unstable_step)
+    with pytest.warns(RuntimeWarning, match="past RK4's stability limit"):
+        assert simulate(scene, "proposed", dt=0.01).attrs["status"] == "unstable_step"
     fast = simulate(scene, "proposed", axial="condensed", dt=0.01)
     assert fast.attrs["status"] == "ok"
     assert max_change(fast.u2_probe, dynamic.u2_probe) < 3e-4

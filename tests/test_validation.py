@@ -24,7 +24,7 @@ def test_spin_profiles_are_validated():
         sb.SpinUp(omega_s=-6.0, T_s=15.0)
     with pytest.raises(ValueError, match="T_s must be a finite number > 0"):
         sb.SpinUp(omega_s=6.0, T_s=0.0)
-    with pytest.raises(ValueError, match="omega must be a finite number > 0"):
+    with pytest.raises(ValueError, match="omega must be a finite number >= 0"):
         sb.ConstantSpin(math.nan)
     assert sb.ConstantSpin(0.0).omega == 0.0  # a beam at rest is a valid scene
 

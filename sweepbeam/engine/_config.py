@@ -39,7 +39,7 @@ from ..modes import SUPPORTS
 from ..scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
 from ..simulate import INTEGRATORS
 from ..steps import DEFAULT_OUTPUT_INTERVAL
-from .._validation import one_of, positive_finite
+from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
             "axial", "specialize", "history_interval", "grid", "material")
@@ -49,9 +49,6 @@ GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 GRID_ALLOWS_ZERO = {"omega_s": True, "T_s": True, "L": False}
 RANGE_KEYS = ("start", "stop", "num", "step")
 MATERIAL_UNITS = {"rho": "kg/m", "E": "Pa", "A": "m^2", "I": "m^4"}
-# Histories are held in memory until the file is written; beyond this a sweep should use a
-# coarser history_interval (or none) rather than exhaust the machine.
-MAX_HISTORY_BYTES = 4 * 2**30
 
 
 @dataclass(frozen=True)
@@ -109,6 +106,8 @@ class SweepConfig:
 def load_config(path):
     """Read a TOML config file (errors name the file)."""
     path = os.fspath(path)
+    if os.path.isdir(path):
+        raise ValueError(f"config file {path!r} is a folder; give the path of a TOML file")
     try:
         with open(path, "rb") as f:
             return tomllib.load(f)
@@ -116,6 +115,11 @@ def load_config(path):
         raise ValueError(f"config file {path!r} does not exist") from None
     except tomllib.TOMLDecodeError as err:
         raise ValueError(f"config file {path!r} is not valid TOML: {err}") from None
+    except UnicodeDecodeError:  # tomllib reads UTF-8 text only
+        raise ValueError(f"config file {path!r} is not valid TOML: it is not UTF-8 text (a "
+                         f"binary file?)") from None
+    except OSError as err:
+        raise ValueError(f"config file {path!r} cannot be read: {err.strerror}") from None
 
 
 def _number(key, value):
@@ -137,6 +141,14 @@ def _check_keys(where, mapping, accepted):
                          f"{', '.join(accepted)}")
 
 
+def _check_axis_size(key, count):
+    """Before the values are made: a range of 1e9 values would exhaust memory right here."""
+    if count > MAX_SCENES:
+        raise ValueError(f"{key} range has {count:.3g} values; a sweep holds at most "
+                         f"{MAX_SCENES:.0e} scenes in all: use fewer values (num) or a larger "
+                         f"step")
+
+
 def _range_values(key, spec):
     """{start, stop, num} (numpy.linspace) or {start, stop, step}; both include stop."""
     _check_keys(key, spec, RANGE_KEYS)
@@ -153,6 +165,7 @@ def _range_values(key, spec):
         num = spec["num"]
         if isinstance(num, bool) or not isinstance(num, numbers.Integral) or num < 1:
             raise ValueError(f"{key}.num must be an integer >= 1; got {num!r}")
+        _check_axis_size(key, num)
         if num > 1 and stop == start:
             raise ValueError(f"{key} range has num = {num} but start = stop = {start}")
         return np.linspace(start, stop, int(num))
@@ -161,6 +174,7 @@ def _range_values(key, spec):
         raise ValueError(f"{key}.step must be > 0; got {step!r}")
     # The small tolerance keeps stop when (stop - start) / step is an integer up to round-off.
     count = int(math.floor((stop - start) / step + 1e-9)) + 1
+    _check_axis_size(key, count)
     return start + step * np.arange(count)
 
 
@@ -244,26 +258,33 @@ def parse_config(mapping):
     if history_interval is not None:
         history_interval = positive_finite("history_interval", history_interval, "s")
     interval = DEFAULT_OUTPUT_INTERVAL if history_interval is None else history_interval
-    if t_end < interval:
-        raise ValueError(f"t_end = {t_end} s is shorter than the output interval {interval} s "
-                         f"(history_interval)")
+    if dt == "auto":  # a fixed dt fits its own interval: checked with the steps (_plan)
+        whole_intervals(t_end, interval, "history_interval" if history_interval is not None
+                        else "the default output interval")
     grid_spec = mapping.get("grid", {})
     _check_keys("[grid]", grid_spec, GRID_AXES)
     grid = {**_paper_grid(support), **grid_spec}
     axes = {axis: grid_axis(axis, grid[axis]) for axis in GRID_AXES}
+    n_scenes = len(formulations) * math.prod(len(values) for values in axes.values())
+    if n_scenes > MAX_SCENES:
+        sizes = " x ".join(str(len(v)) for v in ([formulations] + list(axes.values())))
+        raise ValueError(f"the grid has {n_scenes:.3g} scenes (formulations x grid.omega_s x "
+                         f"grid.T_s x grid.L = {sizes}), more than a sweep may hold "
+                         f"({MAX_SCENES:.0e}); use fewer values or split the sweep")
     material = _material(mapping.get("material", {}))
     for length in axes["L"]:
         Beam(L=length, **material)  # the scene-level check, once per length
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
                          history_interval, material=material, axial=axial,
                          specialize=specialize, **axes)
-    if history_interval is not None:
-        n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
-        if n_bytes > MAX_HISTORY_BYTES:
-            raise ValueError(f"history_interval = {history_interval} s would hold "
-                             f"{n_bytes / 2**30:.1f} GiB of histories in memory (limit "
-                             f"{MAX_HISTORY_BYTES / 2**30:.0f} GiB); use a coarser interval, a "
-                             f"smaller grid, or no histories")
+    n_history = 0 if history_interval is None else int(round(t_end / history_interval)) + 1
+    # Per scene: the summaries, status, steps and wall time (~60 bytes), two histories; the
+    # Dataset made at the end holds a second copy.
+    check_memory(2 * config.n_scenes * (64 + 2 * 8 * n_history),
+                 f"the results of {config.n_scenes} scenes"
+                 + (f" with histories every history_interval = {history_interval} s"
+                    if n_history else ""),
+                 "use a coarser history_interval (or none), a smaller grid, or a shorter t_end")
     return config
 
 

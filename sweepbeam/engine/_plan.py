@@ -9,14 +9,31 @@ import numpy as np
 
 from ..formulations import build_model
 from ..scenes import Beam
-from ..steps import step_and_stride, step_frequencies
+from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
+from .._validation import check_work, whole_intervals
 
 
 class ScenePlan:
-    def __init__(self, config):
+    def __init__(self, config, max_steps=None):
+        """Plan the scenes of ``config``, refusing beyond ``max_steps`` integration steps in all
+        (default ``DEFAULT_MAX_STEPS``) before the work of planning grows with the grid."""
         self.config = config
         self.shape = config.shape
-        n_f, n_om, _, n_l = self.shape
+        n_f, n_om, n_t, n_l = self.shape
+        fixed_dt = None if config.dt == "auto" else config.dt
+        # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
+        # number of configured steps otherwise (the same for every scene either way).
+        if fixed_dt is None:
+            self.sample_interval, interval_name = config.output_interval, "the output interval"
+        else:
+            _, stride = step_and_stride(config.integrator, fixed_dt, 0.0, 0.0,
+                                        config.output_interval)
+            self.sample_interval, interval_name = fixed_dt * stride, f"dt x {stride} steps"
+        n_intervals = whole_intervals(config.t_end, self.sample_interval, interval_name)
+        self.n_out = n_intervals + 1
+        # Every scene takes at least one step per interval: a cheap bound before any planning.
+        self._check_work(self.n_scenes * n_intervals * (1 if fixed_dt is None else stride),
+                         max_steps, "" if fixed_dt is None else f"dt = {fixed_dt:g} s")
         beams = [Beam(L=length, **config.material) for length in config.L]
         self.c_axial = np.array([b.c_axial for b in beams])
         self.c_bending = np.array([b.c_bending for b in beams])
@@ -32,18 +49,49 @@ class ScenePlan:
                     w_a, w_b = step_frequencies(model, self.c_axial[k], self.c_bending[k], omega,
                                                 config.support, config.modes,
                                                 config.constant_strain, config.axial)
+                    dt, stride = step_and_stride(config.integrator, fixed_dt, w_a, w_b,
+                                                 config.output_interval)
+                    # One scene past the limit is refused by name (and before its stride could
+                    # overflow int64).
+                    self._check_work(n_t * n_intervals * stride, max_steps,
+                                     f"{n_t} scene(s) with omega_s = {omega:g} rad/s, L = "
+                                     f"{config.L[k]:g} m: dt = {dt:.3g} s")
                     self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
-                    self.dt[f, i, k], self.stride[f, i, k] = step_and_stride(
-                        config.integrator, None if config.dt == "auto" else config.dt, w_a, w_b,
-                        config.output_interval)
-        # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
-        # number of configured steps otherwise (the same for every scene either way).
-        self.sample_interval = (config.output_interval if config.dt == "auto"
-                                else config.dt * int(self.stride.flat[0]))
-        self.n_out = int(round(config.t_end / self.sample_interval)) + 1
-        if self.n_out < 2:
-            raise ValueError(f"t_end = {config.t_end} s is shorter than one output interval "
-                             f"({self.sample_interval} s)")
+                    self.dt[f, i, k], self.stride[f, i, k] = dt, stride
+        self._check_work(self.n_steps, max_steps, f"dt down to {float(self.dt.min()):.3g} s")
+
+    def _check_work(self, n_steps, max_steps, steps):
+        auto = self.config.dt == "auto"
+        check_work(n_steps, max_steps, f"this sweep of {self.n_scenes} scenes",
+                   f"t_end = {self.config.t_end:g} s" + (f", {steps}" if steps else "")
+                   + (" (the default step, set by grid.L, the material, grid.omega_s and the "
+                      "modes)" if auto and steps else ""))
+
+    @property
+    def n_steps(self):
+        """Integration steps of the whole sweep (a T_s does not change a scene's step)."""
+        n_t = self.shape[2]
+        return int(n_t * (self.n_out - 1) * self.stride.astype(object).sum())
+
+    def warnings(self):
+        """What the user should know before the run: messages, one per concern."""
+        cfg, found = self.config, []
+        late = [t for t in cfg.T_s if t > cfg.t_end]
+        if late:
+            found.append(f"T_s = {', '.join(f'{t:g}' for t in late)} s > t_end = "
+                         f"{cfg.t_end:g} s: those scenes end before the spin is steady, so "
+                         f"their steady_mean and steady_std are NaN")
+        if cfg.integrator == "rk4" and cfg.dt != "auto":
+            ratio = self.dt * np.maximum(self.omega_axial_max, self.omega_bending_max)
+            past = ratio > RK4_STABILITY_LIMIT
+            if past.any():
+                found.append(
+                    f"dt = {cfg.dt:g} s is past RK4's stability limit (dt * omega_max > "
+                    f"{RK4_STABILITY_LIMIT}, up to {ratio.max():.3g}) for "
+                    f"{int(past.sum()) * self.shape[2]} of {self.n_scenes} scenes: they will "
+                    f"blow up numerically (classify marks them unstable_step); use a smaller "
+                    f"dt, dt = \"auto\", axial = \"condensed\" or integrator = \"newmark\"")
+        return found
 
     @property
     def n_scenes(self):

@@ -9,19 +9,23 @@ many times the sweep was interrupted and resumed (only ``wall_time`` and ``creat
 import json
 import math
 import os
+import socket
+import sys
+import time
 import warnings
 from collections.abc import Mapping
+from contextlib import contextmanager
 
 import xarray as xr
 
-from ..netcdf import write_netcdf
-from ._checkpoint import Checkpoints
+from ..netcdf import process_alive, write_netcdf
+from ._checkpoint import MANIFEST, Checkpoints, checkpoint_folder
 from ._config import GRID_AXES, diff_configs, load_config, parse_config
 from ._dataset import SceneResults
 from ._executor import (EXECUTORS, dask_client, run_batches, warm_workers, worker_threads)
 from ._batch import warm_job
 from ._plan import ScenePlan
-from .._validation import integer_in_range, one_of
+from .._validation import integer_in_range, max_steps_setting, one_of, output_path
 
 # A batch should keep a worker busy for a good while (dask and the checkpoint cost a few ms per
 # task, a scene a few ms or more) yet leave every thread many batches: the last ones then finish
@@ -31,6 +35,8 @@ MAX_BATCH_SIZE = 256
 BATCHES_PER_THREAD = 16
 # Failed scenes listed in the error message per batch (all of them are in SweepFailed.failed).
 LISTED_SCENES = 5
+# Without a terminal (logs, CI, nohup) a line of progress this often, instead of a bar.
+PROGRESS_LINE_SECONDS = 10.0
 
 
 class SweepFailed(RuntimeError):
@@ -63,6 +69,100 @@ def resolve_config(config=None, **settings):
     return parse_config(mapping)
 
 
+def _scheduler_address(scheduler):
+    """Check a dask scheduler address before any work (dask's own errors come late and do not
+    say which setting they are about)."""
+    if not isinstance(scheduler, str) or not scheduler.strip() or any(c.isspace()
+                                                                        for c in scheduler):
+        raise ValueError(f"scheduler must be the address of a dask scheduler, e.g. "
+                         f"'tcp://host:8786'; got {scheduler!r}")
+    from distributed.comm import registry
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(scheduler)
+        registry.get_backend(scheme)
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            parse_host_port(location)
+    except ValueError as err:
+        raise ValueError(f"scheduler must be the address of a dask scheduler, e.g. "
+                         f"'tcp://host:8786'; got {scheduler!r} ({err})") from None
+    return scheduler
+
+
+def _check_output(out):
+    """Every problem of the output path found before any work (the result would be lost)."""
+    out = output_path("out", out)
+    folder = checkpoint_folder(out)
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        raise ValueError(f"{folder} exists and is not a folder: it is where the checkpoints of "
+                         f"out = {out!r} go; remove it or choose another output file")
+    return out
+
+
+def _lock_holder(path):
+    """(pid, host) written in a lock file, or None if it cannot be read."""
+    try:
+        with open(path) as f:
+            pid, host = f.read().split()
+        return int(pid), host
+    except (OSError, ValueError):
+        return None
+
+
+def _alive(pid, host):
+    # Another machine's process cannot be seen from here: its lock is never taken over.
+    return host != socket.gethostname() or process_alive(pid)
+
+
+@contextmanager
+def output_lock(out):
+    """Hold ``OUT.lock`` (naming this process) while a sweep writes ``out``: a second sweep on
+    the same output is refused instead of crashing when the first one removes its checkpoints.
+    A lock left by a process that died (kill -9) is taken over."""
+    path = out + ".lock"
+    mine = (os.getpid(), socket.gethostname())
+    for _ in range(3):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            holder = _lock_holder(path)
+            if holder is not None and _alive(*holder):
+                raise ValueError(
+                    f"out = {out!r} is being written by another sweep (pid {holder[0]} on "
+                    f"{holder[1]}, lock file {path}); wait for it to finish or choose another "
+                    f"output file (if that process is gone, remove {path})") from None
+            if holder is None and time.time() - _mtime(path) < 5.0:
+                time.sleep(0.5)  # another process may be writing its pid into it right now
+                continue
+            try:
+                os.remove(path)  # stale: its process is gone
+            except FileNotFoundError:
+                pass
+            except IsADirectoryError:
+                raise ValueError(f"{path} is a folder; it is the lock file of out = {out!r}: "
+                                 f"remove it or choose another output file") from None
+            continue
+        with os.fdopen(fd, "w") as f:
+            f.write(f"{mine[0]} {mine[1]}\n")
+        break
+    else:
+        raise ValueError(f"cannot take the lock file {path} of out = {out!r}; remove it if no "
+                         f"sweep is writing that output")
+    try:
+        yield
+    finally:
+        if _lock_holder(path) == mine:
+            os.remove(path)
+
+
+def _mtime(path):
+    try:
+        return os.path.getmtime(path)
+    except OSError:
+        return 0.0
+
+
 def _finished_output(out, cfg, restart):
     """The dataset already in ``out`` if it is this sweep's; refuse to overwrite another one."""
     if restart or not os.path.exists(out):
@@ -86,7 +186,12 @@ def _resume(out, cfg, restart, results):
     checkpoints = Checkpoints(out, cfg)
     if restart:
         checkpoints.remove()
-    checkpoints.open()
+    try:
+        checkpoints.open()
+    except (json.JSONDecodeError, UnicodeDecodeError, OSError) as err:
+        manifest = os.path.join(checkpoints.folder, MANIFEST)
+        raise ValueError(f"checkpoint manifest {manifest} cannot be read ({err}); pass --restart "
+                         f"(restart=True) to discard the checkpoints and start over") from None
     for batch in checkpoints.load():
         try:
             results.store(batch)
@@ -102,12 +207,46 @@ def _batch_size(batch_size, n_todo, threads):
     return max(MIN_BATCH_SIZE, min(MAX_BATCH_SIZE, share))
 
 
-def _progress_bar(progress, total, initial):
-    from tqdm import tqdm
+class _Progress:
+    """A tqdm bar on a terminal; without one (progress=None in a log, CI, nohup) a line to
+    stderr every PROGRESS_LINE_SECONDS, so that a long sweep is never silent."""
 
-    # progress=None: a bar when stderr is a terminal (tqdm's own rule), none in logs and tests.
-    return tqdm(total=total, initial=initial, unit="scene", desc="sweep", smoothing=0.1,
-                disable=None if progress is None else not progress)
+    def __init__(self, progress, label, total, initial):
+        from tqdm import tqdm
+
+        self.label, self.total, self.done, self.initial = label, total, initial, initial
+        self.started = self.last = time.monotonic()
+        self.lines = progress is None and not sys.stderr.isatty()
+        self.bar = tqdm(total=total, initial=initial, unit="scene", desc=label, smoothing=0.1,
+                        disable=self.lines or (None if progress is None else not progress))
+        if self.lines:
+            kept = f", {initial} from checkpoints" if initial else ""
+            self._say(f"{total - initial} scenes to compute{kept}")
+
+    def _say(self, text):
+        print(f"{self.label}: {text}", file=sys.stderr, flush=True)
+
+    def update(self, n, **postfix):
+        self.done += n
+        self.bar.update(n)
+        self.bar.set_postfix(**postfix, refresh=False)
+        now = time.monotonic()
+        if self.lines and now - self.last >= PROGRESS_LINE_SECONDS:
+            self.last = now
+            rate = (self.done - self.initial) / (now - self.started)
+            left = (self.total - self.done) / rate if rate > 0 else math.inf
+            counts = "".join(f", {v} {k}" for k, v in postfix.items() if v)
+            self._say(f"{self.done}/{self.total} scenes ({100 * self.done / self.total:.0f} %)"
+                      f"{counts}, {now - self.started:.0f} s elapsed, about {left:.0f} s left")
+
+    def postfix(self, **postfix):
+        self.bar.set_postfix(**postfix, refresh=False)
+
+    def close(self):
+        self.bar.close()
+        if self.lines:
+            self._say(f"{self.done}/{self.total} scenes done in "
+                      f"{time.monotonic() - self.started:.1f} s")
 
 
 def _failure_report(plan, failed, checkpoints):
@@ -124,7 +263,7 @@ def _failure_report(plan, failed, checkpoints):
 
 
 def _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
-             progress):
+             progress, label):
     first = next(plan.batches(results.done, 1))
     warm_job(plan.job(*first))  # compile or load the kernels here, before any worker starts
     failed = []
@@ -133,25 +272,28 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
         if checkpoints is not None:
             checkpoints.save(out)
         results.store(out)
-        bar.update(out["stop"] - out["start"])
-        bar.set_postfix(diverged=results.n_diverged, refresh=False)
+        bar.update(out["stop"] - out["start"], diverged=results.n_diverged)
 
     def on_failure(start, stop, message):
         failed.append((start, stop, plan.scene_labels(start, stop), message))
-        bar.set_postfix(diverged=results.n_diverged, failed=len(failed), refresh=False)
+        bar.postfix(diverged=results.n_diverged, failed=len(failed))
 
     with dask_client(client, scheduler, executor, workers) as dask:
         warm_workers(dask, plan.job(*first))
         n_todo = int((~results.done).sum())
         size = _batch_size(batch_size, n_todo, worker_threads(dask))
-        with _progress_bar(progress, plan.n_scenes, int(results.done.sum())) as bar:
+        bar = _Progress(progress, label, plan.n_scenes, int(results.done.sum()))
+        try:
             run_batches(dask, plan, plan.batches(results.done, size), on_result, on_failure)
+        finally:
+            bar.close()
     if failed:
         raise SweepFailed(_failure_report(plan, failed, checkpoints), failed)
 
 
 def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto", workers=None,
-          batch_size=None, progress=None, restart=False, **settings):
+          batch_size=None, progress=None, restart=False, max_steps=None, label="sweep",
+          **settings):
     """Run every scene of a grid and return the results as an ``xarray.Dataset``.
 
     Parameters
@@ -167,7 +309,15 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
         default a LocalCluster of ``workers`` (default: the usable cores) threads, or processes
         with ``executor="processes"``, is made for the sweep.
     batch_size : scenes per dask task; default 8 to 256, so that each thread gets ~16 tasks.
-    progress : a tqdm bar; None shows it when stderr is a terminal.
+    progress : True: a tqdm bar; False: nothing; None: a bar when stderr is a terminal, else a
+        line to stderr every 10 s (logs, CI, nohup never see a silent sweep).
+    restart : discard checkpoints and an existing ``out`` of another config.
+    max_steps : refuse a sweep of more integration steps in all than this (default
+        ``DEFAULT_MAX_STEPS``: hours of computing), estimated before anything runs.
+    label : the name of the sweep in progress lines and messages (e.g. "reference sweep").
+
+    While it writes ``out`` the sweep holds ``OUT.lock`` (naming its pid): a second sweep on the
+    same output is refused; the lock of a process that died is taken over.
 
     Returns the Dataset with dims (formulation, omega_s, T_s, L): the summaries ``u2_min``,
     ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags ok,
@@ -184,23 +334,46 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
         integer_in_range("batch_size", batch_size, 1, 10**7)
     if client is not None and scheduler is not None:
         raise ValueError("give either client or scheduler, not both")
+    if scheduler is not None:
+        _scheduler_address(scheduler)
     if (client is not None or scheduler is not None) and (workers is not None
                                                           or executor != "auto"):
         raise ValueError("workers and executor choose the local cluster; with a client or "
                          "scheduler the cluster's own workers run the sweep")
-    out = None if out is None else os.fspath(out)
-    plan = ScenePlan(cfg)
+    if progress is not None and not isinstance(progress, bool):
+        raise ValueError(f"progress must be True, False or None; got {progress!r}")
+    if not isinstance(label, str):
+        raise ValueError(f"label must be a str; got {label!r}")
+    max_steps_setting(max_steps)
+    if out is None:
+        return _run(cfg, None, client, scheduler, executor, workers, batch_size, progress,
+                    restart, max_steps, label)
+    out = _check_output(out)
+    with output_lock(out):
+        return _run(cfg, out, client, scheduler, executor, workers, batch_size, progress,
+                    restart, max_steps, label)
+
+
+def _run(cfg, out, client, scheduler, executor, workers, batch_size, progress, restart,
+         max_steps, label):
+    plan = ScenePlan(cfg, max_steps)
+    for message in plan.warnings():
+        warnings.warn(message, UserWarning, stacklevel=3)
     results = SceneResults(plan)
     checkpoints = None
     if out is not None:
         finished = _finished_output(out, cfg, restart)
         if finished is not None:
             Checkpoints(out, cfg).remove()  # left if a run was killed after writing out
+            if progress is not False:
+                print(f"{label}: {out} already holds this sweep ({plan.n_scenes} scenes): "
+                      f"reused it, nothing computed (restart=True, --restart, recomputes it)",
+                      file=sys.stderr, flush=True)
             return finished
         checkpoints = _resume(out, cfg, restart, results)
     if not results.done.all():
         _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
-                 progress)
+                 progress, label)
     ds = results.to_dataset()
     if out is not None:
         write_netcdf(ds, out)
@@ -208,4 +381,4 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     return ds
 
 
-__all__ = ["SweepFailed", "resolve_config", "sweep"]
+__all__ = ["SweepFailed", "output_lock", "resolve_config", "sweep"]
