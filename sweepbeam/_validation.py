@@ -7,6 +7,7 @@ Besides single values, the work a call would do is bounded here (:func:`check_wo
 import math
 import numbers
 import os
+import sys
 import tempfile
 
 import numpy as np
@@ -19,9 +20,9 @@ DEFAULT_MAX_STEPS = 2 * 10**10
 # Arrays one call may hold in memory (histories, per-scene results); beyond this the machine
 # would swap or raise MemoryError deep inside NumPy.
 MAX_MEMORY_BYTES = 4 * 2**30
-# Scenes one sweep may hold: their per-scene results alone are ~100 bytes each, and planning
-# them is a few eigenvalue problems per (formulation, omega_s, L).
-MAX_SCENES = 10**7
+# Scenes one sweep may hold: planning takes two small eigenvalue problems (60 us) per
+# (formulation, omega_s, L), so a grid of this many distinct ones plans in about a minute.
+MAX_SCENES = 10**6
 # An end time counts as a whole number of output intervals when it is one to this fraction of
 # an interval (round-off of t_end / interval is ~1e-16 * the count).
 WHOLE_INTERVALS_TOLERANCE = 1e-6
@@ -35,6 +36,9 @@ def positive_finite(name, value, unit=""):
     value = float(value)
     if not (math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite number > 0{suffix}; got {value!r}")
+    if value < sys.float_info.min:  # subnormal: its digits are gone, 1 / value is infinite
+        raise ValueError(f"{name} must be a finite number > 0{suffix} in the normal float range "
+                         f"(>= {sys.float_info.min:.3g}); got {value!r}")
     return value
 
 
@@ -83,15 +87,16 @@ def max_steps_setting(value):
     return integer_in_range("max_steps", value, 1, 10**18)
 
 
-def check_work(n_steps, max_steps, what, cause):
+def check_work(n_steps, max_steps, what, cause, at_least=False):
     """Refuse a call that would take more than ``max_steps`` integration steps; ``cause`` names
-    the parameters that set the count, ``what`` the call."""
+    the parameters that set the count, ``what`` the call; ``at_least``: the count is a bound."""
     limit = max_steps_setting(max_steps)
     if n_steps > limit:
+        default = " (hours of computing)" if max_steps is None else ""
         raise ValueError(
-            f"{what} would take {n_steps:.3g} integration steps ({cause}), more than "
-            f"max_steps = {limit:.3g} (hours of computing); check those parameters, or pass "
-            f"max_steps= (--max-steps) a larger limit if you mean it")
+            f"{what} would take {'at least ' if at_least else ''}{n_steps:.3g} integration "
+            f"steps ({cause}), more than max_steps = {limit:.3g}{default}; check those "
+            f"parameters, or pass max_steps= (--max-steps) a larger limit if you mean it")
 
 
 def check_memory(n_bytes, what, advice):

@@ -42,14 +42,15 @@ class Beam:
                              ("rho L^4", lambda: self.rho * self.L**4)):
             try:
                 value = scale()
+                shown = repr(value)
             except (OverflowError, ZeroDivisionError):
-                value = math.inf
+                value, shown = math.inf, "out of the float range"
             # Normal floats only: a subnormal scale has lost its digits already.
             if not (math.isfinite(value) and value >= sys.float_info.min):
                 raise ValueError(
-                    f"the beam's {label} = {value!r} is not a finite normal number for {given}; "
-                    f"rho, E, A, I and L must be of sizes whose products stay within "
-                    f"[{sys.float_info.min:.3g}, {sys.float_info.max:.3g}]")
+                    f"the beam's {label} is {shown} for {given}; rho, E, A, I and L must be of "
+                    f"sizes whose products stay within [{sys.float_info.min:.3g}, "
+                    f"{sys.float_info.max:.3g}]")
 
     @property
     def EA(self):

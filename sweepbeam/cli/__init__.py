@@ -1,7 +1,10 @@
 """The ``sweepbeam`` command: one subcommand per job, each defined next to what it runs."""
 import argparse
+import sys
+import warnings
 
 from . import _plot, _simulate, _sweep
+from .._version import __version__
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
 COMMANDS = [_simulate, _sweep, _plot]
@@ -12,17 +15,28 @@ def build_parser():
         prog="sweepbeam",
         description="Flexible beams on a spinning base: simulate one scene, sweep grids of scenes. "
                     "All quantities are SI: m, kg/m, Pa, m^2, m^4, rad/s, s.")
+    parser.add_argument("--version", action="version", version=f"sweepbeam {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMANDS:
         module.add_parser(sub)
     return parser
 
 
+def _warning_line(command):
+    """Warnings as one line naming the command, not the source line that raised them."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"sweepbeam {command}: warning: {message}", file=file or sys.stderr, flush=True)
+    return show
+
+
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
+    shown = warnings.showwarning
+    warnings.showwarning = _warning_line(args.command)
     try:
         return args.func(args) or 0
     except ValueError as err:  # bad input found at the edge: a message, not a traceback
         parser.exit(2, f"sweepbeam {args.command}: error: {err}\n")
-
+    finally:
+        warnings.showwarning = shown

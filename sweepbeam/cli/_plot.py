@@ -1,25 +1,31 @@
 """``sweepbeam plot RESULT.nc``: classify a sweep and draw its stability maps (PNG)."""
-import argparse
 import os
 
+import numpy as np
 import xarray as xr
 
 from ..classify import DEFAULT_TOLERANCE, classify
-from ..maps import plot_maps
+from ..maps import STATUS_COLOURS, plot_maps
+from ..plots import new_figure
+from ..simulate import STATUS_NAMES
 from ..netcdf import write_netcdf
 from ..engine import EXECUTORS
+from .._validation import output_path
+from ._options import HelpFormatter
 
 
 def add_parser(sub):
     p = sub.add_parser(
-        "plot", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        "plot", formatter_class=HelpFormatter,
         help="stability maps (PNG) of a sweep result, after classifying its scenes",
         description="Classify every scene of a sweep (ok, diverged, inaccurate: its probe "
                     "history departs from a reference by more than TOLERANCE of the reference's "
                     "peak; unstable_step: the integrator, not the physics, blew up) and draw "
                     "maps over (Omega_s in rad/s, T_s in s) for each L and over (Omega_s, L in m) "
                     "for each T_s, one panel per formulation, with contours of the peak "
-                    "deflection (m) and of the error, and the linear critical speed overlaid.")
+                    "deflection (m) and of the error, and the linear critical speed overlaid. "
+                    "A grid with a single T_s and a single L is drawn as the peak deflection "
+                    "over Omega_s (PREFIX-omega_s.png).")
     p.add_argument("result", metavar="RESULT.nc", help="netCDF file written by 'sweepbeam sweep'")
     p.add_argument("--out", "-o", default=None,
                    help="path prefix of the PNG files (PREFIX-L<L>.png, PREFIX-Ts<T_s>.png); "
@@ -51,20 +57,56 @@ def _open(path):
         raise ValueError(f"{path} cannot be read as netCDF: {err}") from None
 
 
+def plot_line(ds, path):
+    """The peak deflection of each formulation over Omega_s, marked by status: the map of a
+    grid with a single T_s and a single L."""
+    fig, ax = new_figure()
+    sub = ds.isel(T_s=0, L=0)
+    peak = np.maximum(abs(sub.u2_min), abs(sub.u2_max))
+    omega = sub.omega_s.values
+    for f in sub.formulation.values:
+        line, = ax.plot(omega, peak.sel(formulation=f).values, lw=1.2, label=str(f))
+        status = sub.status.sel(formulation=f).values
+        ax.scatter(omega, np.where(np.isfinite(peak.sel(formulation=f).values),
+                                   peak.sel(formulation=f).values, 0.0),
+                   c=[STATUS_COLOURS[int(code)] for code in status], edgecolors=line.get_color(),
+                   zorder=3, s=36)
+    for code, name in enumerate(STATUS_NAMES):
+        ax.scatter([], [], c=STATUS_COLOURS[code], edgecolors="0.3", label=name)
+    ax.set_xlabel("final spin speed Omega_s (rad/s)")
+    ax.set_ylabel("peak |u2| of the probe (m); status as fill")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    t_s = float(sub.T_s)
+    spin = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"
+    ax.set_title(f"{ds.attrs.get('support', '')} beam, L = {float(sub.L):g} m, {spin}")
+    fig.savefig(path, dpi=100)
+    return path
+
+
 def run(args):
     ds = _open(args.result)
     if "status" not in ds or "formulation" not in ds.dims:
         raise ValueError(f"{args.result} is not a sweep result (no status over formulation)")
+    # Where the maps and the classified file go is checked before the reference sweep runs.
+    prefix = args.out or os.path.splitext(args.result)[0]
+    output_path("--out", prefix + ".png")
+    if args.save:
+        output_path("--save", args.save)
     if not args.no_classify:
         reference = args.reference
         if reference is not None and reference.endswith(".nc"):
             reference = _open(reference)
-        # progress=None: a bar for the reference sweep when stderr is a terminal.
+        # progress=None: a bar for the reference sweep on a terminal, lines in a log.
         ds = classify(ds, reference=reference, tolerance=args.tolerance, workers=args.workers,
-                      executor=args.executor, progress=None)
+                      executor=args.executor, progress=None, label="reference sweep")
         if args.save:
             write_netcdf(ds, args.save)
             print(f"classified dataset -> {args.save}")
-    prefix = args.out or os.path.splitext(args.result)[0]
-    for path in plot_maps(ds, prefix):
+    if ds.T_s.size == 1 and ds.L.size == 1:
+        os.makedirs(os.path.dirname(os.path.abspath(prefix)), exist_ok=True)
+        paths = [plot_line(ds, f"{prefix}-omega_s.png")]
+    else:
+        paths = plot_maps(ds, prefix)
+    for path in paths:
         print(f"map -> {path}")

@@ -1,16 +1,18 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
-import argparse
+import os
 
 from ..formulations import AXIAL_MODELS, FORMULATIONS
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
 from ..scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
 from ..simulate import INTEGRATORS, simulate
+from .._validation import output_path
+from ._options import HelpFormatter, add_max_steps
 
 
 def add_parser(sub):
     p = sub.add_parser(
-        "simulate", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        "simulate", formatter_class=HelpFormatter,
         help="integrate one scene; write its probe history (netCDF) and a plot (PNG)",
         description="Integrate one scene. Units: lengths m, rho kg/m, E Pa, A m^2, I m^4, "
                     "omega rad/s, times s. The probe is the free end of a cantilever and the "
@@ -37,7 +39,10 @@ def add_parser(sub):
                         "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
     p.add_argument("--no-constant-strain", action="store_true",
                    help="drop the constant axial strain function (pinned beam ablation)")
-    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default="rk4")
+    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default="rk4",
+                   help="rk4: fixed-step classical Runge-Kutta (stable for dt * omega_max < "
+                        "2.785, omega_max the model's highest frequency); newmark: average "
+                        "acceleration with Newton iterations (unconditionally stable)")
     p.add_argument("--axial", choices=AXIAL_MODELS, default="dynamic",
                    help="axial modes with their inertia, or condensed quasi-statically (the "
                         "RK4 step is then set by the bending alone)")
@@ -47,10 +52,14 @@ def add_parser(sub):
     p.add_argument("--dt", type=float, default=None,
                    help="time step (s); default from the model's highest frequency")
     p.add_argument("--output-every", type=int, default=None,
-                   help="output stride in steps; default one sample per 10 ms")
+                   help="output stride in steps; default one sample per 10 ms (t_end must be a "
+                        "whole number of samples)")
+    add_max_steps(p, "a run")
     p.add_argument("--out", default="sweepbeam-simulate.nc", help="netCDF file (one per "
-                   "formulation: the formulation's name is inserted before .nc when several run)")
-    p.add_argument("--plot", default=None, help="PNG of the probe history; default OUT with .png")
+                   "formulation: -FORMULATION is inserted before the extension when several "
+                   "run)")
+    p.add_argument("--plot", default=None,
+                   help="PNG of the probe history; default OUT with .png for .nc")
     p.set_defaults(func=run)
 
 
@@ -70,20 +79,35 @@ def scene_from_args(args):
     return Scene(beam, support, spin, args.t_end)
 
 
+def output_paths(out, formulations, plot):
+    """The netCDF file of each formulation and the PNG, checked before anything runs (a path
+    that cannot be written would lose the result).  Only the extension of the file name is
+    replaced: ``a.nc.d/x.nc`` gives ``a.nc.d/x-proposed.nc``."""
+    out = output_path("--out", out)
+    stem, ext = os.path.splitext(out)
+    ext = ext or ".nc"
+    files = {f: (out if len(formulations) == 1 else f"{stem}-{f}{ext}") for f in formulations}
+    for path in files.values():
+        output_path("--out", path)
+    return files, output_path("--plot", plot or stem + ".png")
+
+
 def run(args):
     scene = scene_from_args(args)
     formulations = list(dict.fromkeys(args.formulations or ["proposed"]))
+    files, plot = output_paths(args.out, formulations, args.plot)
     results = []
     for formulation in formulations:
         ds = simulate(scene, formulation=formulation, modes=args.modes,
                       integrator=args.integrator, dt=args.dt, output_every=args.output_every,
                       constant_strain=not args.no_constant_strain, axial=args.axial,
-                      specialize=args.specialize)
-        out = args.out if len(formulations) == 1 else args.out.replace(".nc", "") + f"-{formulation}.nc"
+                      specialize=args.specialize, max_steps=args.max_steps)
+        out = files[formulation]
         write_netcdf(ds, out)
         results.append(ds)
-        print(f"{formulation:9s} {ds.attrs['status']:9s} min u2 = {float(ds.u2_probe.min()):+.5f} m"
-              f"  dt = {ds.attrs['dt']:.3g} s  kernel {ds.attrs['kernel_time'] * 1e3:.1f} ms  -> {out}")
-    plot = args.plot or args.out.replace(".nc", "") + ".png"
+        print(f"{formulation:9s} {ds.attrs['status']:13s} min u2 = "
+              f"{float(ds.u2_probe.min()):+.5f} m  dt = {ds.attrs['dt']:.3g} s  kernel "
+              f"{ds.attrs['kernel_time'] * 1e3:.1f} ms  -> {out}")
+    os.makedirs(os.path.dirname(os.path.abspath(plot)), exist_ok=True)
     plot_histories(results, plot)
     print(f"plot -> {plot}")

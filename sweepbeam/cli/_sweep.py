@@ -1,15 +1,15 @@
 """``sweepbeam sweep CONFIG.toml``: a grid of scenes to one netCDF file, resumable."""
-import argparse
 import os
 import sys
 import time
 
 from ..engine import EXECUTORS, SweepFailed, resolve_config, sweep
+from ._options import HelpFormatter, add_max_steps
 
 
 def add_parser(sub):
     p = sub.add_parser(
-        "sweep", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        "sweep", formatter_class=HelpFormatter,
         help="run a grid of scenes (TOML config) into one netCDF dataset; resumable",
         description="Run every scene of the grid described by CONFIG (TOML; see sweeps/*.toml): "
                     "omega_s (rad/s), T_s (s; 0 = constant spin) and L (m) as lists or "
@@ -36,7 +36,10 @@ def add_parser(sub):
     p.add_argument("--restart", "--overwrite", action="store_true",
                    help="discard checkpoints of an earlier run and overwrite OUT, even if they "
                         "come from a different config")
-    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
+    add_max_steps(p, "a sweep")
+    p.add_argument("--quiet", "-q", action="store_true",
+                   help="no progress (a bar on a terminal, else a line every 10 s to stderr) "
+                        "and no summary")
     p.set_defaults(func=run)
 
 
@@ -47,7 +50,8 @@ def run(args):
     try:
         ds = sweep(config.canonical(), out, scheduler=args.scheduler, executor=args.executor,
                    workers=args.workers, batch_size=args.batch_size,
-                   progress=False if args.quiet else None, restart=args.restart)
+                   progress=False if args.quiet else None, restart=args.restart,
+                   max_steps=args.max_steps)
     except SweepFailed as err:
         print(f"sweepbeam sweep: {err}", file=sys.stderr)
         return 1
@@ -60,6 +64,8 @@ def run(args):
                   for code, name in zip(ds.status.attrs["flag_values"],
                                         ds.status.attrs["flag_meanings"].split())}
         shown = ", ".join(f"{n} {name}" for name, n in counts.items() if n)
-        print(f"{config.n_scenes} scenes ({shown}) in {time.perf_counter() - started:.1f} s "
-              f"-> {out}")
+        # A dataset read back from the file (the sweep was finished already) keeps its source.
+        how = ("reused, nothing computed" if ds.encoding.get("source")
+               else f"in {time.perf_counter() - started:.1f} s")
+        print(f"{config.n_scenes} scenes ({shown}) {how} -> {out}")
     return 0

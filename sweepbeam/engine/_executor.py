@@ -5,6 +5,7 @@ are the same code: the default is a LocalCluster made for the sweep and closed a
 submitted a few at a time (twice the worker threads) and handled as they complete, so memory holds
 the batches in flight, never the whole sweep's task graph.
 """
+import logging
 import os
 import traceback
 from contextlib import contextmanager
@@ -19,6 +20,24 @@ EXECUTORS = ("auto", "threads", "processes")
 # 24-scene sweep on 2 workers here) and pickling every job and result.
 DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
+# A worker logs a warning for every task that was running when it was cancelled: after Ctrl-C
+# (run_batches cancels what is in flight) those lines would bury the resume message.
+CANCELLATION_LOGGER = "distributed.worker.state_machine"
+
+
+class _DropCancelled(logging.Filter):
+    def filter(self, record):
+        return "CancelledError" not in record.getMessage()
+
+
+@contextmanager
+def _quiet_cancellation():
+    logger, quiet = logging.getLogger(CANCELLATION_LOGGER), _DropCancelled()
+    logger.addFilter(quiet)
+    try:
+        yield
+    finally:
+        logger.removeFilter(quiet)
 
 
 def local_cores():
@@ -56,7 +75,7 @@ def dask_client(client=None, scheduler=None, executor="auto", workers=None):
     else:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0")
-    with cluster, Client(cluster) as local:
+    with _quiet_cancellation(), cluster, Client(cluster) as local:
         yield local
 
 

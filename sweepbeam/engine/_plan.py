@@ -33,7 +33,8 @@ class ScenePlan:
         self.n_out = n_intervals + 1
         # Every scene takes at least one step per interval: a cheap bound before any planning.
         self._check_work(self.n_scenes * n_intervals * (1 if fixed_dt is None else stride),
-                         max_steps, "" if fixed_dt is None else f"dt = {fixed_dt:g} s")
+                         max_steps, "" if fixed_dt is None else f"dt = {fixed_dt:g} s",
+                         at_least=fixed_dt is None)
         beams = [Beam(L=length, **config.material) for length in config.L]
         self.c_axial = np.array([b.c_axial for b in beams])
         self.c_bending = np.array([b.c_bending for b in beams])
@@ -55,17 +56,17 @@ class ScenePlan:
                     # overflow int64).
                     self._check_work(n_t * n_intervals * stride, max_steps,
                                      f"{n_t} scene(s) with omega_s = {omega:g} rad/s, L = "
-                                     f"{config.L[k]:g} m: dt = {dt:.3g} s")
+                                     f"{config.L[k]:g} m: dt = {dt:.3g} s", at_least=True)
                     self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
                     self.dt[f, i, k], self.stride[f, i, k] = dt, stride
         self._check_work(self.n_steps, max_steps, f"dt down to {float(self.dt.min()):.3g} s")
 
-    def _check_work(self, n_steps, max_steps, steps):
+    def _check_work(self, n_steps, max_steps, steps, at_least=False):
         auto = self.config.dt == "auto"
         check_work(n_steps, max_steps, f"this sweep of {self.n_scenes} scenes",
                    f"t_end = {self.config.t_end:g} s" + (f", {steps}" if steps else "")
                    + (" (the default step, set by grid.L, the material, grid.omega_s and the "
-                      "modes)" if auto and steps else ""))
+                      "modes)" if auto and steps else ""), at_least)
 
     @property
     def n_steps(self):

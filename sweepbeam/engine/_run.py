@@ -215,7 +215,7 @@ class _Progress:
         from tqdm import tqdm
 
         self.label, self.total, self.done, self.initial = label, total, initial, initial
-        self.started = self.last = time.monotonic()
+        self.started = self.last = self.timed_from = time.monotonic()
         self.lines = progress is None and not sys.stderr.isatty()
         self.bar = tqdm(total=total, initial=initial, unit="scene", desc=label, smoothing=0.1,
                         disable=self.lines or (None if progress is None else not progress))
@@ -233,11 +233,15 @@ class _Progress:
         now = time.monotonic()
         if self.lines and now - self.last >= PROGRESS_LINE_SECONDS:
             self.last = now
-            rate = (self.done - self.initial) / (now - self.started)
+            rate = (self.done - self.initial) / max(now - self.timed_from, 1e-9)
             left = (self.total - self.done) / rate if rate > 0 else math.inf
             counts = "".join(f", {v} {k}" for k, v in postfix.items() if v)
             self._say(f"{self.done}/{self.total} scenes ({100 * self.done / self.total:.0f} %)"
                       f"{counts}, {now - self.started:.0f} s elapsed, about {left:.0f} s left")
+
+    def running(self):
+        """The kernels are loaded: the rate (and the time left) is measured from here."""
+        self.timed_from = time.monotonic()
 
     def postfix(self, **postfix):
         self.bar.set_postfix(**postfix, refresh=False)
@@ -245,7 +249,8 @@ class _Progress:
     def close(self):
         self.bar.close()
         if self.lines:
-            self._say(f"{self.done}/{self.total} scenes done in "
+            how = "done" if self.done == self.total else "stopped"
+            self._say(f"{self.done}/{self.total} scenes {how} after "
                       f"{time.monotonic() - self.started:.1f} s")
 
 
@@ -265,8 +270,9 @@ def _failure_report(plan, failed, checkpoints):
 def _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
              progress, label):
     first = next(plan.batches(results.done, 1))
-    warm_job(plan.job(*first))  # compile or load the kernels here, before any worker starts
     failed = []
+    # The bar (or the first line) comes before the kernels load: a compilation takes a minute.
+    bar = _Progress(progress, label, plan.n_scenes, int(results.done.sum()))
 
     def on_result(out):
         if checkpoints is not None:
@@ -278,15 +284,16 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
         failed.append((start, stop, plan.scene_labels(start, stop), message))
         bar.postfix(diverged=results.n_diverged, failed=len(failed))
 
-    with dask_client(client, scheduler, executor, workers) as dask:
-        warm_workers(dask, plan.job(*first))
-        n_todo = int((~results.done).sum())
-        size = _batch_size(batch_size, n_todo, worker_threads(dask))
-        bar = _Progress(progress, label, plan.n_scenes, int(results.done.sum()))
-        try:
+    try:
+        warm_job(plan.job(*first))  # compile or load the kernels here, before any worker starts
+        with dask_client(client, scheduler, executor, workers) as dask:
+            warm_workers(dask, plan.job(*first))
+            n_todo = int((~results.done).sum())
+            size = _batch_size(batch_size, n_todo, worker_threads(dask))
+            bar.running()
             run_batches(dask, plan, plan.batches(results.done, size), on_result, on_failure)
-        finally:
-            bar.close()
+    finally:
+        bar.close()
     if failed:
         raise SweepFailed(_failure_report(plan, failed, checkpoints), failed)
 
