@@ -118,7 +118,7 @@ def whole_intervals(t_end, interval, interval_name):
                          f"({interval_name} = {interval!r} s)")
     if abs(count - whole) > WHOLE_INTERVALS_TOLERANCE:
         below, above = math.floor(count), math.ceil(count)
-        options = " or ".join(f"{n * interval:.10g}" for n in (below, above) if n >= 1)
+        options = " or ".join(f"{n * interval:.12g}" for n in (below, above) if n >= 1)
         raise ValueError(f"t_end = {t_end!r} s is not a whole number of output intervals "
                          f"({interval_name} = {interval!r} s; {count:.6g} of them): the run "
                          f"would end at another time than t_end; use t_end = {options} s, or "

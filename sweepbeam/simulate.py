@@ -1,5 +1,6 @@
 """One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
 import datetime as _dt
+import math
 import time
 import warnings
 
@@ -85,7 +86,8 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
     dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
         the stiffest bending mode for Newmark), rounded down to divide the output interval
-    output_every : output stride in steps; default one sample per 10 ms
+    output_every : output stride in steps; default one sample per 10 ms (with output_every and
+        no dt, the default step is shortened to fit a whole number of samples into t_end)
     constant_strain : keep the constant axial strain function of the pinned beam (ablation switch)
     initial_state : optional (q1, q2, q1', q2') in m and m/s; default the beam at rest, undeformed
     axial : "dynamic" (axial modes with inertia) | "condensed" (axial modes follow the bending
@@ -133,7 +135,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
     else:
         stride = output_every
-        dt = default_step(integrator, w_axial, w_bend) if dt is None else dt
+        if dt is None:  # the default step, shortened to end exactly at t_end
+            dt_max = default_step(integrator, w_axial, w_bend)
+            dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
+                                                         - 1e-9)))
     # u2, u1, omega and time, each held twice while the Dataset is built.
     n_out = check_run(scene, integrator, dt, stride, max(w_axial, w_bend), 8, max_steps,
                       dt_given)

@@ -8,6 +8,7 @@ the CF-annotated result and ``_run`` ties them into :func:`sweep`.
 """
 from ._config import load_config, parse_config
 from ._executor import EXECUTORS
-from ._run import SweepFailed, resolve_config, sweep
+from ._run import SweepFailed, output_lock, resolve_config, sweep
 
-__all__ = ["EXECUTORS", "SweepFailed", "load_config", "parse_config", "resolve_config", "sweep"]
+__all__ = ["EXECUTORS", "SweepFailed", "load_config", "output_lock", "parse_config",
+           "resolve_config", "sweep"]

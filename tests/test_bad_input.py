@@ -1,0 +1,339 @@
+"""Bad input, case by case: each is refused at the edge with a message that names the parameter
+(or handled sensibly), never a traceback from inside, never a hang.
+
+Every case is a line of code run against a small namespace (SETUP).  The cases that would run
+for hours if their bound were lost run together in one subprocess with a timeout, which reports
+each case as a JSON line (one Python start-up for all of them); the others run in this process.
+None of them reaches a compiled kernel: they are refused before any integration starts.
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import sweepbeam as sb
+
+SETUP = '''
+import os
+import sweepbeam as sb
+from sweepbeam.cli import main
+
+MATERIAL = dict(rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)
+
+
+def beam(**kw):
+    return sb.Beam(**{**MATERIAL, "L": 10.0, **kw})
+
+
+def scene(t_end=20.0, omega_s=6.0, **kw):
+    return sb.Scene(beam(**kw), "cantilever", sb.SpinUp(omega_s, 15.0), t_end)
+
+
+def grid(**kw):
+    return {"support": "cantilever", "t_end": 1.0, **kw}
+
+
+def path(name):
+    return os.path.join(TMP, name)
+
+
+def make(name, content=None, folder=False):
+    """A file (or folder) under the case's temporary folder; returns its path."""
+    where = path(name)
+    os.makedirs(os.path.dirname(where), exist_ok=True)
+    if folder:
+        os.makedirs(where, exist_ok=True)
+    else:
+        with open(where, "wb") as f:
+            f.write(content or b"")
+    return where
+'''
+
+RUNNER = '''
+import contextlib, io, warnings
+
+
+def outcome(code, namespace):
+    """(kind, message): kind is 'ValueError', 'exit N' (the CLI's SystemExit), 'accepted', or
+    the name of any other exception (which the user would see as a traceback)."""
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err), warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            exec(code, namespace)
+    except ValueError as e:
+        return "ValueError", str(e)
+    except SystemExit as e:
+        return f"exit {e.code}", err.getvalue()
+    except Exception as e:  # noqa: BLE001 (what a user would meet as a traceback)
+        return type(e).__name__, str(e)
+    return "accepted", err.getvalue()
+'''
+
+# (id, code, pattern the message must match: it names the parameter)
+# Unbounded work if a bound were lost: run in one subprocess with a timeout.
+HANG_CASES = [
+    ("simulate t_end 1e9", "sb.simulate(scene(t_end=1e9))", r"t_end = 1e\+09 s.*max_steps"),
+    ("simulate dt 1e-12", "sb.simulate(scene(), dt=1e-12)", r"dt = 1e-12 s.*max_steps"),
+    ("simulate dt 1e-300", "sb.simulate(scene(), dt=1e-300)", r"dt = 1e-300 s.*max_steps"),
+    ("simulate L 1e-6", "sb.simulate(scene(L=1e-6))", r"dt = 2.09e-16 s, the default step.*L"),
+    ("simulate Omega_s 1e12", "sb.simulate(scene(omega_s=1e12))",
+     r"the default step.*omega_s.*max_steps"),
+    ("simulate t_end 1e7 (memory)", "sb.simulate(scene(t_end=1e7))",
+     r"history of t_end = 1e\+07 s.*GiB"),
+    ("sweep range num 1e9", "sb.sweep(grid(grid={'omega_s': {'start': 1, 'stop': 12, "
+     "'num': 10**9}}))", r"grid\.omega_s range has 1e\+09 values"),
+    ("sweep range step 1e-12", "sb.sweep(grid(grid={'L': {'start': 1, 'stop': 12, "
+     "'step': 1e-12}}))", r"grid\.L range has 1.1e\+13 values"),
+    ("sweep 1e9-scene grid", "sb.sweep(grid(grid={'omega_s': list(range(1, 1001)), "
+     "'T_s': list(range(1, 1001)), 'L': list(range(1, 1001))}))",
+     r"grid has 1e\+09 scenes .*grid\.omega_s x grid\.T_s x grid\.L"),
+    ("sweep t_end 1e9", "sb.sweep(grid(t_end=1e9))", r"t_end = 1e\+09 s.*max_steps"),
+    ("sweep dt 1e-12", "sb.sweep(grid(dt=1e-12))", r"dt = 1e-12 s.*max_steps"),
+    ("sweep L 1e-6", "sb.sweep(grid(grid={'L': 1e-6}))", r"L = 1e-06 m.*grid\.L.*max_steps"),
+    ("sweep Omega_s 1e12", "sb.sweep(grid(grid={'omega_s': 1e12}))",
+     r"omega_s = 1e\+12 rad/s.*max_steps"),
+    ("sweep histories 1e9 samples", "sb.sweep(grid(t_end=1e7, history_interval=0.01), "
+     "max_steps=10**15)", r"history_interval = 0.01 s.*GiB"),
+    ("cli simulate t_end 1e9", "main(['simulate', '--example', '1', '--t-end', '1e9', "
+     "'--out', path('x.nc')])", r"sweepbeam simulate: error: .*t_end = 1e\+09 s.*--max-steps"),
+    ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
+     "dt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
+]
+
+# Refused before any work: run here.
+FAST_CASES = [
+    ("Beam L 1e200", "beam(L=1e200)", r"EA / \(rho L\^2\) is out of the float range .*L = 1e\+200 m"),
+    ("Beam rho 1e-320", "beam(rho=1e-320)", r"^rho must be a finite number > 0 \(kg/m\) in the normal"),
+    ("Beam E 1e300 A 1e10", "beam(E=1e300, A=1e10)", r"EA is inf .*E = 1e\+300 Pa, A = 10000000000.0 m\^2"),
+    ("Beam I 1e-300 E 1e-10", "beam(I=1e-300, E=1e-10)", r"EI is .* I = 1e-300"),
+    ("ConstantSpin(False)", "sb.ConstantSpin(False)", r"^omega must be a finite number >= 0"),
+    ("ConstantSpin(True)", "sb.ConstantSpin(True)", r"^omega must be a finite number >= 0"),
+    ("SpinUp(True, 15)", "sb.SpinUp(True, 15.0)", r"^omega_s must be a finite number > 0"),
+    ("simulate dt 5e-324", "sb.simulate(scene(), dt=5e-324)", r"^dt must be .* normal float"),
+    ("simulate constant_strain None", "sb.simulate(scene(), constant_strain=None)",
+     r"^constant_strain must be True or False; got None"),
+    ("simulate constant_strain 'no'", "sb.simulate(scene(), constant_strain='no')",
+     r"^constant_strain must be True or False; got 'no'"),
+    ("simulate initial_state 'abc'", "sb.simulate(scene(), initial_state='abc')",
+     r"^initial_state must be 10 finite numbers .*'abc'"),
+    ("simulate initial_state [[1], 'x']", "sb.simulate(scene(), initial_state=[[1], 'x'])",
+     r"^initial_state must be 10 finite numbers"),
+    ("simulate dt 15 t_end 20", "sb.simulate(scene(), dt=15.0)",
+     r"^t_end = 20.0 s is not a whole number of output intervals .*15.0 s.*t_end = 15 or 30 s"),
+    ("simulate t_end 0.006", "sb.simulate(scene(t_end=0.006))",
+     r"^t_end = 0.006 s is not a whole number .*use t_end = 0.01 s"),
+    ("simulate t_end 0.004", "sb.simulate(scene(t_end=0.004))",
+     r"^t_end = 0.004 s is shorter than one output interval"),
+    ("simulate dt 100 t_end 20", "sb.simulate(scene(), dt=100.0)",
+     r"^t_end = 20.0 s is shorter than one output interval"),
+    ("simulate max_steps 'many'", "sb.simulate(scene(), max_steps='many')",
+     r"^max_steps must be an integer"),
+    ("sweep out 123", "sb.sweep(grid(), out=123)", r"^out must be a file path .*got 123"),
+    ("sweep out ''", "sb.sweep(grid(), out='')", r"^out must be a file path; got an empty string"),
+    ("sweep out a folder", "sb.sweep(grid(), out=make('d', folder=True))", r"^out = .*d' is a folder"),
+    ("sweep out a folder, restart", "sb.sweep(grid(), out=make('d', folder=True), restart=True)",
+     r"^out = .*d' is a folder"),
+    ("sweep out under a file", "sb.sweep(grid(), out=os.path.join(make('f'), 'x.nc'))",
+     r"^out = .*cannot be written: .*f' is a file, not a folder"),
+    ("sweep out.partial a file", "make('p.nc.partial'); sb.sweep(grid(), out=path('p.nc'))",
+     r"p\.nc\.partial exists and is not a folder"),
+    ("sweep scheduler 'not a url'", "sb.sweep(grid(), scheduler='not a url')",
+     r"^scheduler must be the address of a dask scheduler.*'not a url'"),
+    ("sweep scheduler 'foo://h:1'", "sb.sweep(grid(), scheduler='foo://h:1')",
+     r"^scheduler must be the address .*unknown address scheme"),
+    ("sweep scheduler 123", "sb.sweep(grid(), scheduler=123)", r"^scheduler must be the address"),
+    ("sweep config a folder", "sb.sweep(make('cfg', folder=True))",
+     r"^config file .*cfg' is a folder"),
+    ("sweep binary TOML", "sb.sweep(make('bin.toml', bytes(range(256))))",
+     r"^config file .*bin\.toml' is not valid TOML"),
+    ("sweep corrupt manifest", "make('m.nc.partial/manifest.json', b'{not json');"
+     "sb.sweep(grid(), out=path('m.nc'))",
+     r"^checkpoint manifest .*m\.nc\.partial/manifest\.json cannot be read.*restart"),
+    ("sweep locked output", "import socket; make('l.nc.lock', f'{os.getppid()} "
+     "{socket.gethostname()}'.encode()); sb.sweep(grid(), out=path('l.nc'))",
+     r"^out = .*l\.nc' is being written by another sweep \(pid \d+"),
+    ("sweep max_steps 0", "sb.sweep(grid(), max_steps=0)", r"^max_steps must be an integer in \[1"),
+    ("sweep progress 'yes'", "sb.sweep(grid(), progress='yes')", r"^progress must be True"),
+    ("sweep dt 15 t_end 20", "sb.sweep(grid(dt=15.0, t_end=20.0))",
+     r"^t_end = 20.0 s is not a whole number of output intervals"),
+    ("sweep t_end 0.006", "sb.sweep(grid(t_end=0.006))", r"^t_end = 0.006 s is not a whole number"),
+    ("sweep constant_strain 'no'", "sb.sweep(grid(constant_strain='no'))",
+     r"^constant_strain must be true or false"),
+    ("sweep L 1e200", "sb.sweep(grid(grid={'L': 1e200}))", r"out of the float range .*L = 1e\+200"),
+    ("cli simulate --out a folder", "main(['simulate', '--example', '1', '--out', "
+     "make('od', folder=True)])", r"sweepbeam simulate: error: --out = .*od' is a folder"),
+    ("cli simulate --plot under a file", "main(['simulate', '--example', '1', '--out', "
+     "path('ok.nc'), '--plot', os.path.join(make('pf'), 'p.png')])",
+     r"sweepbeam simulate: error: --plot = .*is a file, not a folder"),
+    ("cli simulate --out ''", "main(['simulate', '--example', '1', '--out', ''])",
+     r"--out must be a file path; got an empty string"),
+    ("cli sweep --max-steps abc", "main(['sweep', 'x.toml', '--max-steps', 'abc'])",
+     r"argument --max-steps: must be a whole number"),
+    ("cli sweep config folder", "main(['sweep', make('cd', folder=True)])",
+     r"sweepbeam sweep: error: config file .*cd' is a folder"),
+    ("cli plot not netCDF", "main(['plot', make('r.nc', b'x')])",
+     r"sweepbeam plot: error: .*r\.nc cannot be read as netCDF"),
+]
+
+namespace_code = SETUP + RUNNER
+
+
+def _namespace(tmp):
+    ns = {"TMP": str(tmp)}
+    exec(namespace_code, ns)
+    return ns
+
+
+@pytest.fixture(scope="module")
+def hang_outcomes(tmp_path_factory):
+    """All HANG_CASES in one subprocess; a case missing from its report hung or crashed it."""
+    tmp = tmp_path_factory.mktemp("hang")
+    script = namespace_code + '''
+import json, sys
+for name, code in json.loads(sys.argv[1]):
+    kind, message = outcome(code, dict(globals()))
+    print(json.dumps([name, kind, message]), flush=True)
+'''
+    cases = [(name, code) for name, code, _ in HANG_CASES]
+    env = dict(os.environ, PYTHONWARNINGS="ignore")
+    try:
+        # Each case is refused in well under a second (the first imports dask: ~2 s); a
+        # hang is hours, so a minute separates the two on a busy machine.
+        proc = subprocess.run([sys.executable, "-c", f"TMP = {str(tmp)!r}\n" + script,
+                               json.dumps(cases)], capture_output=True, text=True, timeout=120,
+                              env=env)
+        stdout, stderr = proc.stdout, proc.stderr
+    except subprocess.TimeoutExpired as err:
+        stdout = err.stdout.decode() if isinstance(err.stdout, bytes) else (err.stdout or "")
+        stderr = "timed out"
+    report = {}
+    for line in stdout.splitlines():
+        name, kind, message = json.loads(line)
+        report[name] = (kind, message)
+    return report, stderr
+
+
+def _check(kind, message, pattern):
+    assert kind in ("ValueError", "exit 2"), f"{kind}: {message}"
+    assert "Traceback" not in message
+    assert re.search(pattern, message, re.S), message
+
+
+@pytest.mark.parametrize("name,code,pattern", HANG_CASES, ids=[c[0] for c in HANG_CASES])
+def test_unbounded_work_is_refused(hang_outcomes, name, code, pattern):
+    report, stderr = hang_outcomes
+    assert name in report, f"the case hung or crashed the subprocess: {stderr[-2000:]}"
+    _check(*report[name], pattern)
+
+
+@pytest.mark.parametrize("name,code,pattern", FAST_CASES, ids=[c[0] for c in FAST_CASES])
+def test_bad_input_is_refused_by_name(tmp_path, name, code, pattern):
+    ns = _namespace(tmp_path)
+    _check(*ns["outcome"](code, ns), pattern)
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_read_only_output_folder_is_refused_before_computing(tmp_path):
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o555)
+    try:
+        with pytest.raises(ValueError, match=r"out = .* cannot be written: folder .* is not writable"):
+            sb.sweep({"support": "cantilever", "t_end": 1.0}, out=folder / "x.nc")
+    finally:
+        folder.chmod(0o755)
+
+
+def test_max_steps_override_lets_a_long_run_through():
+    """The limit is a guard, not a cap: max_steps above the count lets the run be planned (it
+    is then refused by the next bound, memory, which no override lifts)."""
+    scene = sb.paper_example(1, t_end=1e8)  # 1.7e11 steps of 0.59 ms
+    with pytest.raises(ValueError, match="GiB"):
+        sb.simulate(scene, output_every=1, max_steps=10**12)
+    with pytest.raises(ValueError, match="max_steps"):
+        sb.simulate(scene, output_every=1)
+
+
+def test_stale_temporaries_of_the_same_output_are_removed(tmp_path):
+    """A kill -9 during the final write leaves .NAME.tmp-PID-*.nc: the next write of NAME
+    removes it once PID is gone, and leaves a live writer's and other outputs' alone."""
+    from sweepbeam.netcdf import write_netcdf
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = tmp_path / f".x.nc.tmp-{dead.pid}-abc.nc"
+    live = tmp_path / f".x.nc.tmp-{os.getppid()}-def.nc"
+    other = tmp_path / f".y.nc.tmp-{dead.pid}-ghi.nc"
+    for path in (stale, live, other):
+        path.write_bytes(b"half a file")
+    write_netcdf(xr.Dataset({"a": ("t", np.arange(3.0))}), tmp_path / "x.nc")
+    assert not stale.exists() and live.exists() and other.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        [live.name, other.name, "x.nc"])
+
+
+def test_output_lock_names_the_pid_and_takes_over_a_dead_one(tmp_path):
+    import socket
+    from sweepbeam.engine import output_lock
+
+    out = str(tmp_path / "s.nc")
+    lock = tmp_path / "s.nc.lock"
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    lock.write_text(f"{dead.pid} {socket.gethostname()}\n")
+    with output_lock(out):
+        assert lock.read_text().split() == [str(os.getpid()), socket.gethostname()]
+        with pytest.raises(ValueError, match=rf"being written by another sweep \(pid "
+                                             rf"{os.getpid()}"):
+            with output_lock(out):
+                pass
+    assert not lock.exists()
+
+
+def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
+    from sweepbeam.engine import resolve_config
+    from sweepbeam.engine._plan import ScenePlan
+
+    plan = ScenePlan(resolve_config({"support": "cantilever", "t_end": 4.0, "dt": 0.01,
+                                     "grid": {"T_s": [2.0, 5.0, 8.0], "L": [10.0]}}))
+    late, step = plan.warnings()
+    assert late.startswith("T_s = 5, 8 s > t_end = 4 s") and "steady_mean" in late
+    # dt * omega_max = 0.01 s * 2280 rad/s, the upper estimate of the second axial frequency
+    # of the 10 m cantilever (2277 rad/s, MODEL.md).
+    assert "past RK4's stability limit" in step and "up to 22.8" in step
+    assert "3 of 3 scenes" in step
+    assert ScenePlan(resolve_config({"support": "cantilever", "t_end": 20.0})).warnings() == []
+
+
+def test_rk4_past_its_step_limit_warns_and_marks_unstable_step():
+    """The issue's case (example 2, dt = 10 ms): dt * omega_max = 15, far past 2.785."""
+    with pytest.warns(RuntimeWarning, match=r"dt \* omega_max = 15.2 > 2.785"):
+        ds = sb.simulate(sb.paper_example(2, t_end=2.0), dt=0.01)
+    assert ds.attrs["status"] == "unstable_step"
+    # Newmark is not step-limited: the same step runs without a warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert sb.simulate(sb.paper_example(2, t_end=2.0), integrator="newmark",
+                           dt=0.01).attrs["status"] == "ok"
+
+
+def test_a_whole_number_of_intervals_is_accepted_to_round_off():
+    """t_end = 0.3 s at 10 ms is 29.999999999999996 intervals in floats: it is whole."""
+    ds = sb.simulate(sb.paper_example(1, t_end=0.3), axial="condensed")
+    assert ds.sizes["time"] == 31 and ds.attrs["t_end"] == pytest.approx(0.3, rel=1e-12)
+
+
+def test_the_runner_sees_a_traceback_for_what_it_is(tmp_path):
+    """The suite's own check: an exception other than ValueError would not pass as refused."""
+    ns = _namespace(tmp_path)
+    assert ns["outcome"]("1 / 0", ns)[0] == "ZeroDivisionError"
+    assert ns["outcome"]("sb.ConstantSpin(0.0)", ns)[0] == "accepted"
+    with pytest.raises(AssertionError):
+        _check(*ns["outcome"]("1 / 0", ns), ".*")
