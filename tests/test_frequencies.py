@@ -62,8 +62,11 @@ def test_free_vibration_period_of_the_first_bending_mode(integrator):
     omega1 = clamped_free_roots(1)[0] ** 2 * np.sqrt(beam.c_bending)
     y0 = np.zeros(10)
     y0[2] = 1e-3  # q2_1 = 1 mm: small enough that the membrane stiffening is ~1e-9 relative
-    scene = sb.Scene(beam, "cantilever", sb.ConstantSpin(0.0), t_end=5 * 2 * np.pi / omega1)
-    ds = sb.simulate(scene, integrator=integrator, dt=2e-4, output_every=1, initial_state=y0)
+    dt = 2e-4
+    # About five periods, as a whole number of steps (simulate refuses to round t_end).
+    t_end = round(5 * 2 * np.pi / omega1 / dt) * dt
+    scene = sb.Scene(beam, "cantilever", sb.ConstantSpin(0.0), t_end=t_end)
+    ds = sb.simulate(scene, integrator=integrator, dt=dt, output_every=1, initial_state=y0)
     u = ds.u2_probe.values
     t = ds.time.values
     crossings = np.nonzero((u[:-1] > 0) & (u[1:] <= 0))[0]
