@@ -1,8 +1,11 @@
-"""``sweepbeam simulate`` writes a netCDF dataset that reproduces the API's, and a PNG."""
+"""``sweepbeam simulate`` writes a netCDF dataset that reproduces the API's, and a PNG; the
+command's edges: version, help, output names, progress without a terminal, reuse, Ctrl-C."""
+import os
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 import xarray as xr
 
 import sweepbeam as sb
@@ -43,3 +46,84 @@ def test_simulate_command_passes_the_model_options(tmp_path):
         assert ds.attrs["axial"] == "condensed" and ds.attrs["specialize"] == 1
         api = sb.simulate(sb.paper_example(1, t_end=2.0), axial="condensed", dt=0.02)
         np.testing.assert_array_equal(ds.u2_probe.values, api.u2_probe.values)
+
+
+def test_version_and_help_strings(capsys):
+    from sweepbeam.cli import build_parser, main
+    with pytest.raises(SystemExit) as exited:
+        main(["--version"])
+    assert exited.value.code == 0
+    assert capsys.readouterr().out.strip() == f"sweepbeam {sb.__version__}"
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for name, command in sub.choices.items():
+        text = command.format_help()
+        # A default is said once: by the help itself or by argparse, never "(default: None)".
+        assert "(default: None)" not in text and "(default: False)" not in text, name
+        formatter = command._get_formatter()
+        for action in command._actions:
+            assert action.help, f"{name} {action.option_strings} has no help"
+            if "default" in action.help:  # said by the help: argparse adds nothing
+                assert formatter._get_help_string(action) == action.help, action.option_strings
+    assert "Runge-Kutta" in sub.choices["simulate"].format_help()
+
+
+def test_simulate_output_names_replace_only_the_extension(tmp_path):
+    from sweepbeam.cli._simulate import output_paths
+    folder = tmp_path / "a.nc.d"
+    files, plot = output_paths(str(folder / "x.nc"), ["proposed", "hdv"], None)
+    assert files == {"proposed": str(folder / "x-proposed.nc"), "hdv": str(folder / "x-hdv.nc")}
+    assert plot == str(folder / "x.png")
+    files, plot = output_paths(str(tmp_path / "run"), ["proposed"], None)
+    assert files == {"proposed": str(tmp_path / "run")} and plot == str(tmp_path / "run.png")
+
+
+TINY = 'support = "cantilever"\nt_end = 0.5\n[grid]\nomega_s = [2.0, 4.0, 6.0]\nT_s = [0.2]\nL = [10.0]\n'
+
+
+def test_sweep_reports_progress_without_a_terminal_and_reuse(tmp_path, capsys, monkeypatch):
+    """Under capsys stderr is not a terminal: progress comes as lines (here one per batch, the
+    interval set to 0), a rerun says it reused the file, and plot draws one T_s and one L as a
+    line over omega_s."""
+    from sweepbeam.cli import main
+    run_module = __import__("sweepbeam.engine._run", fromlist=["PROGRESS_LINE_SECONDS"])
+    monkeypatch.setattr(run_module, "PROGRESS_LINE_SECONDS", 0.0)
+    config, out = tmp_path / "tiny.toml", tmp_path / "tiny.nc"
+    config.write_text(TINY)
+    assert main(["sweep", str(config), "--out", str(out), "--batch-size", "1", "--workers", "1"]) == 0
+    first = capsys.readouterr()
+    assert "sweep: 3 scenes to compute" in first.err
+    assert "sweep: 2/3 scenes (67 %)" in first.err and "sweep: 3/3 scenes done" in first.err
+    assert "in " in first.out and "reused" not in first.out
+    assert main(["sweep", str(config), "--out", str(out)]) == 0
+    again = capsys.readouterr()
+    assert "already holds this sweep (3 scenes): reused it" in again.err
+    assert "reused, nothing computed" in again.out
+    assert main(["plot", str(out), "--no-classify", "--out", str(tmp_path / "maps" / "m")]) == 0
+    assert (tmp_path / "maps" / "m-omega_s.png").stat().st_size > 10_000
+    assert not list(tmp_path.glob("*.lock")) and not list(tmp_path.glob(".*.tmp-*"))
+
+
+def test_ctrl_c_prints_only_the_resume_message(tmp_path):
+    """SIGINT once batches are being checkpointed: exit 130, the resume message, and none of
+    the dask workers' CancelledError warnings for the tasks cancelled in flight."""
+    import glob
+    import signal
+    import time
+    config, out = tmp_path / "long.toml", tmp_path / "long.nc"
+    config.write_text('support = "cantilever"\nt_end = 40.0\n[grid]\n'
+                      'omega_s = { start = 1, stop = 12, num = 40 }\nT_s = [5.0, 10.0]\n'
+                      'L = [4.0, 5.0, 6.0]\n')
+    proc = subprocess.Popen([sys.executable, "-m", "sweepbeam.cli", "sweep", str(config), "--out",
+                             str(out), "--batch-size", "2"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    while (not glob.glob(f"{out}.partial/batch-*.npz") and proc.poll() is None
+           and time.monotonic() < deadline):
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted; finished batches are kept in" in err
+    assert "CancelledError" not in err and "Traceback" not in err, err
+    assert not os.path.exists(f"{out}.lock")
