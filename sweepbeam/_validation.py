@@ -28,29 +28,28 @@ MAX_SCENES = 10**6
 WHOLE_INTERVALS_TOLERANCE = 1e-6
 
 
+def _finite_real(name, value, unit, bound, accepted):
+    suffix = f" ({unit})" if unit else ""
+    # bools refused: True is not a length, nor False a speed
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a finite number {bound}{suffix}; got {value!r}")
+    value = float(value)
+    if not (math.isfinite(value) and accepted(value)):
+        raise ValueError(f"{name} must be a finite number {bound}{suffix}; got {value!r}")
+    if 0.0 < value < sys.float_info.min:  # subnormal: its digits are gone, 1 / value is infinite
+        raise ValueError(f"{name} must be a finite number {bound}{suffix} in the normal float "
+                         f"range (>= {sys.float_info.min:.3g}); got {value!r}")
+    return value
+
+
 def positive_finite(name, value, unit=""):
     """``value`` as a float, or a ValueError naming ``name`` and the range (0, inf)."""
-    suffix = f" ({unit})" if unit else ""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a finite number > 0{suffix}; got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f"{name} must be a finite number > 0{suffix}; got {value!r}")
-    if value < sys.float_info.min:  # subnormal: its digits are gone, 1 / value is infinite
-        raise ValueError(f"{name} must be a finite number > 0{suffix} in the normal float range "
-                         f"(>= {sys.float_info.min:.3g}); got {value!r}")
-    return value
+    return _finite_real(name, value, unit, "> 0", lambda v: v > 0.0)
 
 
 def non_negative_finite(name, value, unit=""):
-    """``value`` as a float >= 0 (bools refused: False is not a speed)."""
-    suffix = f" ({unit})" if unit else ""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a finite number >= 0{suffix}; got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and value >= 0.0):
-        raise ValueError(f"{name} must be a finite number >= 0{suffix}; got {value!r}")
-    return value
+    """``value`` as a float >= 0."""
+    return _finite_real(name, value, unit, ">= 0", lambda v: v >= 0.0)
 
 
 def integer_in_range(name, value, low, high):

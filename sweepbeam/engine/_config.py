@@ -20,7 +20,10 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     rho = 1.2                                   # kg/m; also E (Pa), A (m^2), I (m^4)
 
 Every error is a ValueError that names the key (``grid.omega_s``, ``material.E`` ...) and the
-accepted range.  The canonical form resolves ranges into their values, so two configs that
+accepted range.  t_end must be a whole number of output intervals (the history interval, else
+10 ms; with a fixed dt, the whole number of steps nearest to it): a sweep ends exactly at t_end
+or is refused, never rounded to a nearby end time.  A grid holds at most ``MAX_SCENES`` scenes
+and its results at most ``MAX_MEMORY_BYTES`` (_validation), checked before any value is made.  The canonical form resolves ranges into their values, so two configs that
 describe the same scenes have the same hash, and the hash is what resume compares.
 """
 import hashlib
