@@ -104,9 +104,11 @@ def test_sweep_reports_progress_without_a_terminal_and_reuse(tmp_path, capsys, m
     assert not list(tmp_path.glob("*.lock")) and not list(tmp_path.glob(".*.tmp-*"))
 
 
-def test_ctrl_c_prints_only_the_resume_message(tmp_path):
-    """SIGINT once batches are being checkpointed: exit 130, the resume message, and none of
-    the dask workers' CancelledError warnings for the tasks cancelled in flight."""
+@pytest.mark.parametrize("executor", ["threads", "processes"])
+def test_ctrl_c_prints_only_the_resume_message(tmp_path, executor):
+    """SIGINT to the process group (a terminal's Ctrl-C) once batches are being checkpointed:
+    exit 130 and the resume message, without the dask workers' CancelledError warnings for the
+    tasks cancelled in flight, or worker processes' KeyboardInterrupt tracebacks."""
     import glob
     import signal
     import time
@@ -115,15 +117,17 @@ def test_ctrl_c_prints_only_the_resume_message(tmp_path):
                       'omega_s = { start = 1, stop = 12, num = 40 }\nT_s = [5.0, 10.0]\n'
                       'L = [4.0, 5.0, 6.0]\n')
     proc = subprocess.Popen([sys.executable, "-m", "sweepbeam.cli", "sweep", str(config), "--out",
-                             str(out), "--batch-size", "2"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                             str(out), "--batch-size", "2", "--executor", executor, "--workers",
+                             "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
     deadline = time.monotonic() + 300
     while (not glob.glob(f"{out}.partial/batch-*.npz") and proc.poll() is None
            and time.monotonic() < deadline):
         time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
+    os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "interrupted; finished batches are kept in" in err
     assert "CancelledError" not in err and "Traceback" not in err, err
+    assert "WARNING" not in err, err
     assert not os.path.exists(f"{out}.lock")

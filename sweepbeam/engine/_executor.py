@@ -7,6 +7,7 @@ the batches in flight, never the whole sweep's task graph.
 """
 import logging
 import os
+import signal
 import traceback
 from contextlib import contextmanager
 
@@ -20,24 +21,46 @@ EXECUTORS = ("auto", "threads", "processes")
 # 24-scene sweep on 2 workers here) and pickling every job and result.
 DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
-# A worker logs a warning for every task that was running when it was cancelled: after Ctrl-C
-# (run_batches cancels what is in flight) those lines would bury the resume message.
-CANCELLATION_LOGGER = "distributed.worker.state_machine"
+# After Ctrl-C run_batches cancels the tasks in flight: a worker then logs a warning for each
+# task it was running, and a nanny one for a worker process still busy in a compiled loop (it is
+# killed).  Those lines would bury the resume message; nothing else from these loggers is hidden.
+CANCELLATION_NOISE = {"distributed.worker.state_machine": "CancelledError",
+                      "distributed.nanny": "still alive after"}
 
 
-class _DropCancelled(logging.Filter):
+class _DropCancellation(logging.Filter):
+    def __init__(self, text):
+        super().__init__()
+        self.text = text
+
     def filter(self, record):
-        return "CancelledError" not in record.getMessage()
+        return self.text not in record.getMessage()
+
+
+def quiet_worker_cancellation():
+    """Run in each worker process of a local process cluster (they live only for the sweep).
+
+    A terminal's Ctrl-C reaches the whole process group: the workers leave it to the sweep's
+    process, which cancels their tasks and closes them, instead of each printing a traceback."""
+    for name, text in CANCELLATION_NOISE.items():
+        logging.getLogger(name).addFilter(_DropCancellation(text))
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the process's main thread: its traceback is the lesser evil
+        pass
 
 
 @contextmanager
 def _quiet_cancellation():
-    logger, quiet = logging.getLogger(CANCELLATION_LOGGER), _DropCancelled()
-    logger.addFilter(quiet)
+    filters = [(logging.getLogger(name), _DropCancellation(text))
+               for name, text in CANCELLATION_NOISE.items()]
+    for logger, quiet in filters:
+        logger.addFilter(quiet)
     try:
         yield
     finally:
-        logger.removeFilter(quiet)
+        for logger, quiet in filters:
+            logger.removeFilter(quiet)
 
 
 def local_cores():
@@ -76,6 +99,8 @@ def dask_client(client=None, scheduler=None, executor="auto", workers=None):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0")
     with _quiet_cancellation(), cluster, Client(cluster) as local:
+        if kind == "processes":  # their workers log in their own processes
+            local.run(quiet_worker_cancellation)
         yield local
 
 
