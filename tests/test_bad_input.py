@@ -337,3 +337,20 @@ def test_the_runner_sees_a_traceback_for_what_it_is(tmp_path):
     assert ns["outcome"]("sb.ConstantSpin(0.0)", ns)[0] == "accepted"
     with pytest.raises(AssertionError):
         _check(*ns["outcome"]("1 / 0", ns), ".*")
+
+
+def test_an_unwritable_folder_is_refused_even_for_root(tmp_path, monkeypatch):
+    """Root writes into a chmod 555 folder, so the check makes a trial file; a folder where that
+    fails (a read-only mount) is refused by name before any work."""
+    import tempfile
+    from sweepbeam import _validation
+
+    def read_only(*args, **kwargs):
+        raise PermissionError(13, "Read-only file system")
+
+    monkeypatch.setattr(tempfile, "TemporaryFile", read_only)
+    with pytest.raises(ValueError, match=r"^out = .*x\.nc' cannot be written: folder .* is not "
+                                         r"writable \(Read-only file system\)"):
+        _validation.output_path("out", tmp_path / "x.nc")
+    with pytest.raises(ValueError, match=r"^out = .*not writable"):  # missing folders: the first
+        _validation.output_path("out", tmp_path / "new" / "x.nc")     # existing one is tried

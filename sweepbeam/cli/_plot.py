@@ -65,16 +65,19 @@ def plot_line(ds, path):
     peak = np.maximum(abs(sub.u2_min), abs(sub.u2_max))
     omega = sub.omega_s.values
     for f in sub.formulation.values:
-        line, = ax.plot(omega, peak.sel(formulation=f).values, lw=1.2, label=str(f))
-        status = sub.status.sel(formulation=f).values
-        ax.scatter(omega, np.where(np.isfinite(peak.sel(formulation=f).values),
-                                   peak.sel(formulation=f).values, 0.0),
-                   c=[STATUS_COLOURS[int(code)] for code in status], edgecolors=line.get_color(),
+        values = peak.sel(formulation=f).values
+        line, = ax.plot(omega, values, lw=1.2, label=str(f))
+        fill = np.array([STATUS_COLOURS[int(code)] for code in sub.status.sel(formulation=f).values])
+        finite = np.isfinite(values)
+        ax.scatter(omega[finite], values[finite], c=fill[finite], edgecolors=line.get_color(),
                    zorder=3, s=36)
+        # A run that blew up has no peak: marked on the top edge, not at a made-up value.
+        ax.scatter(omega[~finite], np.full((~finite).sum(), 0.97), c=fill[~finite], marker="X",
+                   edgecolors=line.get_color(), zorder=3, s=60, transform=ax.get_xaxis_transform())
     for code, name in enumerate(STATUS_NAMES):
         ax.scatter([], [], c=STATUS_COLOURS[code], edgecolors="0.3", label=name)
     ax.set_xlabel("final spin speed Omega_s (rad/s)")
-    ax.set_ylabel("peak |u2| of the probe (m); status as fill")
+    ax.set_ylabel("peak |u2| of the probe (m); X on top: blew up")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
     t_s = float(sub.T_s)
