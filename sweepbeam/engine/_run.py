@@ -122,30 +122,23 @@ def output_lock(out):
     A lock left by a process that died (kill -9) is taken over."""
     path = out + ".lock"
     mine = (os.getpid(), socket.gethostname())
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     for _ in range(3):
-        try:
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            holder = _lock_holder(path)
-            if holder is not None and _alive(*holder):
-                raise ValueError(
-                    f"out = {out!r} is being written by another sweep (pid {holder[0]} on "
-                    f"{holder[1]}, lock file {path}); wait for it to finish or choose another "
-                    f"output file (if that process is gone, remove {path})") from None
-            if holder is None and time.time() - _mtime(path) < 5.0:
-                time.sleep(0.5)  # another process may be writing its pid into it right now
-                continue
-            try:
-                os.remove(path)  # stale: its process is gone
-            except FileNotFoundError:
-                pass
-            except IsADirectoryError:
-                raise ValueError(f"{path} is a folder; it is the lock file of out = {out!r}: "
-                                 f"remove it or choose another output file") from None
-            continue
-        with os.fdopen(fd, "w") as f:
-            f.write(f"{mine[0]} {mine[1]}\n")
-        break
+        if _take(path, mine):
+            break
+        holder = _lock_holder(path)
+        if holder is not None and _alive(*holder):
+            raise ValueError(
+                f"out = {out!r} is being written by another sweep (pid {holder[0]} on "
+                f"{holder[1]}, lock file {path}); wait for it to finish or choose another output "
+                f"file (if that process is gone, remove {path})")
+        try:  # its process is gone (or it is not a lock this code wrote): take it over
+            os.remove(path)
+        except FileNotFoundError:
+            pass
+        except IsADirectoryError:
+            raise ValueError(f"{path} is a folder; it is the lock file of out = {out!r}: "
+                             f"remove it or choose another output file") from None
     else:
         raise ValueError(f"cannot take the lock file {path} of out = {out!r}; remove it if no "
                          f"sweep is writing that output")
@@ -156,11 +149,27 @@ def output_lock(out):
             os.remove(path)
 
 
-def _mtime(path):
+def _take(path, holder):
+    """Create the lock file with its content in one step (a hard link of a finished file), so
+    that no reader ever sees it empty; False if it exists."""
+    tmp = f"{path}.{holder[0]}.tmp"
+    with open(tmp, "w") as f:
+        f.write(f"{holder[0]} {holder[1]}\n")
     try:
-        return os.path.getmtime(path)
-    except OSError:
-        return 0.0
+        os.link(tmp, path)
+        return True
+    except FileExistsError:
+        return False
+    except OSError:  # a file system without hard links: create it exclusively, then write
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            return False
+        with os.fdopen(fd, "w") as f:
+            f.write(f"{holder[0]} {holder[1]}\n")
+        return True
+    finally:
+        os.remove(tmp)
 
 
 def _finished_output(out, cfg, restart):
