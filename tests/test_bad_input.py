@@ -295,6 +295,8 @@ def test_output_lock_names_the_pid_and_takes_over_a_dead_one(tmp_path):
             with output_lock(out):
                 pass
     assert not lock.exists()
+    with output_lock(str(tmp_path / "new" / "s.nc")):  # the output's folder is made for it
+        assert (tmp_path / "new" / "s.nc.lock").exists()
 
 
 def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
