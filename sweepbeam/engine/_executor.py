@@ -5,7 +5,9 @@ are the same code: the default is a LocalCluster made for the sweep and closed a
 submitted a few at a time (twice the worker threads) and handled as they complete, so memory holds
 the batches in flight, never the whole sweep's task graph.
 """
+import logging
 import os
+import signal
 import traceback
 from contextlib import contextmanager
 
@@ -19,6 +21,46 @@ EXECUTORS = ("auto", "threads", "processes")
 # cache, and pickling every job and result.
 DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
+# After Ctrl-C run_batches cancels the tasks in flight: a worker then logs a warning for each
+# task it was running, and a nanny one for a worker process still busy in a compiled loop (it is
+# killed).  Those lines would bury the resume message; nothing else from these loggers is hidden.
+CANCELLATION_NOISE = {"distributed.worker.state_machine": "CancelledError",
+                      "distributed.nanny": "still alive after"}
+
+
+class _DropCancellation(logging.Filter):
+    def __init__(self, text):
+        super().__init__()
+        self.text = text
+
+    def filter(self, record):
+        return self.text not in record.getMessage()
+
+
+def quiet_worker_cancellation():
+    """Run in each worker process of a local process cluster (they live only for the sweep).
+
+    A terminal's Ctrl-C reaches the whole process group: the workers leave it to the sweep's
+    process, which cancels their tasks and closes them, instead of each printing a traceback."""
+    for name, text in CANCELLATION_NOISE.items():
+        logging.getLogger(name).addFilter(_DropCancellation(text))
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the process's main thread: its traceback is the lesser evil
+        pass
+
+
+@contextmanager
+def _quiet_cancellation():
+    filters = [(logging.getLogger(name), _DropCancellation(text))
+               for name, text in CANCELLATION_NOISE.items()]
+    for logger, quiet in filters:
+        logger.addFilter(quiet)
+    try:
+        yield
+    finally:
+        for logger, quiet in filters:
+            logger.removeFilter(quiet)
 
 
 def local_cores():
@@ -56,7 +98,9 @@ def dask_client(client=None, scheduler=None, executor="auto", workers=None):
     else:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0")
-    with cluster, Client(cluster) as local:
+    with _quiet_cancellation(), cluster, Client(cluster) as local:
+        if kind == "processes":  # their workers log in their own processes
+            local.run(quiet_worker_cancellation)
         yield local
 
 
