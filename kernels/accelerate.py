@@ -4,8 +4,9 @@
 new process loads instead of compiling.  Numba keys a cached function on its own source file only,
 but the kernels inline functions from their neighbours (``integrate_batch`` holds the whole step):
 an edit to ``elastic.py`` would leave a stale ``integrate_batch`` in the cache.  The locators
-below add a digest of every kernel source to the key, so any kernel edit recompiles everything.  ``nogil=True`` lets a thread pool run batches of scenes on
-all cores at once.  ``error_model="numpy"`` makes a division by zero give inf/nan (which the
+below add a digest of every kernel source to the key, so any kernel edit recompiles everything
+(tests/test_cache_key.py edits a kernel and watches it recompile).  ``nogil=True`` lets a thread
+pool run batches of scenes on all cores at once.  ``error_model="numpy"`` makes a division by zero give inf/nan (which the
 integrators detect and flag as divergence) instead of raising inside the loop, and avoids the
 per-division zero check.  ``fastmath`` stays off: results must be bit-identical whatever the batch
 size, worker count or scheduler, and reassociation would make them depend on vector widths.
@@ -39,7 +40,8 @@ def _kernel_sources_digest():
     return digest.hexdigest()
 
 
-_KERNEL_SOURCES_DIGEST = _kernel_sources_digest()
+# Public: sweepbeam keys checkpoints, workers and dataset attrs on it (sweepbeam._version).
+KERNEL_SOURCES_DIGEST = _kernel_sources_digest()
 
 
 class _KernelSourcesStamp:
@@ -52,13 +54,23 @@ class _KernelSourcesStamp:
         return super().from_function(py_func, py_file)
 
     def get_source_stamp(self):
-        return (super().get_source_stamp(), _KERNEL_SOURCES_DIGEST)
+        return (super().get_source_stamp(), KERNEL_SOURCES_DIGEST)
+
+
+def _numba_locator(name):
+    """One of Numba's cache locators.  They are private API: Numba 0.60 and 0.61 name them with a
+    leading underscore (``_InTreeCacheLocator``), 0.62 on without; both are looked up so that the
+    floor in pyproject.toml is the oldest Numba the project is tested on, not the newest."""
+    found = getattr(caching, name, None) or getattr(caching, "_" + name, None)
+    if found is None:
+        raise ImportError(f"numba {numba.__version__} has no cache locator {name}: sweepbeam's "
+                          f"kernels need numba >= 0.60")
+    return found
 
 
 _LOCATORS = [
-    type("Kernel" + base.__name__, (_KernelSourcesStamp, base), {})
-    for base in (caching.UserProvidedCacheLocator, caching.InTreeCacheLocator,
-                 caching.UserWideCacheLocator)
+    type("Kernel" + name, (_KernelSourcesStamp, _numba_locator(name)), {})
+    for name in ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")
 ]
 caching.CacheImpl._locator_classes[:0] = [
     loc for loc in _LOCATORS if loc not in caching.CacheImpl._locator_classes

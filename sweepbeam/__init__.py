@@ -4,6 +4,7 @@ from .campbell import campbell, critical_speeds
 from .classify import classify
 from .formulations import FORMULATIONS, build_model
 from .integrals import modal_integrals
+from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
 from .simulate import INTEGRATORS, simulate
 from .engine import SweepFailed, sweep
@@ -12,5 +13,5 @@ from ._version import __version__
 __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
     "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
-    "modal_integrals", "paper_example", "simulate", "sweep",
+    "modal_integrals", "open_dataset", "paper_example", "simulate", "sweep",
 ]

@@ -11,13 +11,13 @@ import math
 import time
 
 import numpy as np
-import xarray as xr
 from scipy.integrate import solve_ivp
 
 from .formulations import FORMULATIONS, build_model
 from .scenes import Scene, as_modes
 from .steps import DEFAULT_OUTPUT_INTERVAL
 from ._validation import one_of, positive_finite
+from ._variables import dataset_attrs, make_dataset
 
 SOLVERS = ("RK45", "DOP853", "LSODA", "Radau", "BDF")
 # Solvers that use the Jacobian (LSODA only once it switches to its stiff method).
@@ -150,13 +150,9 @@ def solve_scene(scene, formulation="proposed", modes=None, method="RK45", rtol=1
     u1 = np.full(n_out, np.nan)
     done = sol.y.shape[1]
     u2[:done], u1[:done] = (beam.L * u for u in eqs.probe(sol.y))
-    ds = xr.Dataset(
-        {
-            "u2_probe": ("time", u2, {"units": "m", "long_name": "lateral deflection of the probe"}),
-            "u1_probe": ("time", u1, {"units": "m", "long_name": "axial deflection of the probe"}),
-        },
-        coords={"time": ("time", times, {"units": "s", "long_name": "time"})},
-    )
+    ds = make_dataset({"u2_probe": u2, "u1_probe": u1}, coords={"time": times},
+                      attrs=dataset_attrs(f"SciPy baseline: {formulation}, {scene.support} beam",
+                                          f"solve_scene(method={method!r})"))
     ds.attrs.update(
         formulation=formulation, support=scene.support, integrator="scipy." + method,
         modes=np.array(modes.as_tuple(), np.int32), rtol=rtol, atol=atol,

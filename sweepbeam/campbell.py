@@ -5,22 +5,17 @@ over a range of constant spin speeds and returns its rotating-frame frequencies;
 puts each formulation's loss of stability of the straight state side by side over beam lengths.
 """
 import numpy as np
-import xarray as xr
 
 from .formulations import FORMULATIONS
 from .modes import SUPPORTS, clamped_free_roots
 from .scenes import PAPER_MATERIAL, Beam, as_modes
 from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
-from ._version import __version__
+from ._variables import dataset_attrs, make_dataset, variable
 
 # The paper's beams: the default length of each support (MODEL.md, Table 1).
 PAPER_LENGTH = {"cantilever": 10.0, "pinned": 20.0}
 # A mode counts as bending when most of its modal mass is in the bending coordinates.
 BENDING_SHARE = 0.5
-
-_INSTABILITY_FLAG = dict(flag_values=np.arange(3, dtype=np.int8),
-                         flag_meanings=" ".join(INSTABILITY_NAMES))
-
 
 def first_bending_frequency(beam, support):
     """The first bending frequency at rest (rad/s): (beta_1 L)^2 sqrt(EI / rho L^4) for the
@@ -64,36 +59,21 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
     w_crit, kind = critical_speed(beam, support, formulation, w_max, modes, constant_strain)
     per_mode = {name: np.array([getattr(s.modes, name) for s in states])
                 for name in ("frequency", "growth_rate", "bending_share")}
-    ds = xr.Dataset(
-        {
-            "frequency": (("omega", "mode"), per_mode["frequency"],
-                          {"units": "rad/s", "long_name": "natural frequency in the spinning frame"}),
-            "growth_rate": (("omega", "mode"), per_mode["growth_rate"],
-                            {"units": "1/s", "long_name": "growth rate |Re(lambda)| of unstable modes"}),
-            "bending_share": (("omega", "mode"), per_mode["bending_share"],
-                              {"units": "1", "long_name": "share of the modal mass in bending coordinates"}),
-            "branch": ("omega", np.array([s.branch for s in states], np.int8),
-                       {"units": "1", "long_name": "steady state followed",
-                        "flag_values": np.array([0, 1], np.int8), "flag_meanings": "straight buckled"}),
-            "instability": ("omega", np.array([s.modes.instability for s in states], np.int8),
-                            {"units": "1", "long_name": "stability of the state followed",
-                             **_INSTABILITY_FLAG}),
-            "u1_static": ("omega", np.array([s.u1_probe for s in states]),
-                          {"units": "m", "long_name": "axial deflection of the probe at rest in the spinning frame"}),
-            "u2_static": ("omega", np.array([s.u2_probe for s in states]),
-                          {"units": "m", "long_name": "lateral deflection of the probe at rest in the spinning frame"}),
-        },
-        coords={
-            "omega": ("omega", omega, {"units": "rad/s", "long_name": "constant spin speed"}),
-            "mode": ("mode", np.arange(1, per_mode["frequency"].shape[1] + 1),
-                     {"units": "1", "long_name": "mode number, by increasing frequency"}),
-        },
+    ds = make_dataset(
+        {**per_mode,
+         "branch": [s.branch for s in states],
+         "instability": [s.modes.instability for s in states],
+         "u1_static": [s.u1_probe for s in states],
+         "u2_static": [s.u2_probe for s in states]},
+        coords={"omega": variable("omega", omega, dims=("omega",)),
+                "mode": np.arange(1, per_mode["frequency"].shape[1] + 1)},
+        attrs=dataset_attrs(f"sweepbeam Campbell diagram: {formulation}, {support} beam, "
+                            f"L = {beam.L:g} m", f"campbell(formulation={formulation!r})"),
     )
     ds.attrs.update(
         formulation=formulation, support=support, modes=np.array(modes.as_tuple(), np.int32),
         constant_strain=int(bool(constant_strain)), rho=beam.rho, E=beam.E, A=beam.A, I=beam.I,
         L=beam.L, omega_1=omega_1, critical_speed=w_crit, critical_instability=INSTABILITY_NAMES[kind],
-        software="sweepbeam " + __version__,
     )
     if path is not None:
         plot_campbell(ds, path)
@@ -166,20 +146,16 @@ def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulation
             speed[i, j], kind[i, j] = critical_speed(beam, support, formulation,
                                                      search_up_to * omega_1[j], modes,
                                                      constant_strain)
-    ds = xr.Dataset(
-        {
-            "critical_speed": (("formulation", "L"), speed,
-                               {"units": "rad/s", "long_name": "lowest spin speed at which the straight state is unstable"}),
-            "instability": (("formulation", "L"), kind,
-                            {"units": "1", "long_name": "kind of the loss of stability", **_INSTABILITY_FLAG}),
-            "ratio": (("formulation", "L"), speed / omega_1,
-                      {"units": "1", "long_name": "critical speed / first bending frequency at rest"}),
-            "omega_1": ("L", omega_1, {"units": "rad/s", "long_name": "first bending frequency at rest"}),
-        },
-        coords={"formulation": ("formulation", list(formulations), {"long_name": "formulation"}),
-                "L": ("L", lengths, {"units": "m", "long_name": "beam length"})},
+    over = lambda name, data: variable(name, data, over=("formulation",))  # noqa: E731
+    ds = make_dataset(
+        {"critical_speed": over("critical_speed", speed),
+         "instability": variable("instability", kind, dims=("formulation", "L")),
+         "ratio": over("ratio", speed / omega_1), "omega_1": omega_1},
+        coords={"formulation": list(formulations), "L": lengths},
+        attrs=dataset_attrs(f"sweepbeam critical speeds: {support} beam",
+                            f"critical_speeds(support={support!r})"),
     )
     ds.attrs.update(support=support, search_up_to=search_up_to,
                     modes=np.array(as_modes(modes, support, constant_strain).as_tuple(), np.int32),
-                    software="sweepbeam " + __version__, **material)
+                    **material)
     return ds

@@ -23,10 +23,12 @@ import numpy as np
 import xarray as xr
 
 from .scenes import Beam, ConstantSpin, Scene
-from .simulate import STATUS_NAMES, simulate
+from .simulate import simulate
 from .stability import settled_state, straight_state
+from .status import STATUS_NAMES, Status
+from ._variables import make_dataset, now, variable
 
-OK, DIVERGED, INACCURATE, UNSTABLE_STEP, UNVERIFIED = range(5)
+OK, DIVERGED, INACCURATE, UNSTABLE_STEP, UNVERIFIED = Status
 
 # Classical RK4 on an undamped oscillator (eigenvalues on the imaginary axis) is stable for
 # dt * omega <= 2 sqrt(2) = 2.828 (|R(iy)|^2 = 1 - y^6/72 + y^8/576); 2.785 is its limit on the
@@ -85,11 +87,9 @@ def linearized_dynamics(result):
                 omega_max[i, j, k] = max(at_rest, highest(settled))
                 stable[i, j, k] = settled.stable
     dims = ("formulation", "omega_s", "L")
-    return xr.Dataset({
-        "omega_max": (dims, omega_max, {"units": "rad/s", "long_name": "highest frequency of the linearized modal model"}),
-        "stable_physics": (dims, stable, {"units": "1", "long_name": "the steady state at omega_s is stable (linearized)",
-                                          "flag_values": np.array([0, 1], np.int8), "flag_meanings": "unstable stable"}),
-    }, coords={name: result[name] for name in dims})
+    return make_dataset({"omega_max": variable("omega_max", omega_max, over=dims),
+                         "stable_physics": variable("stable_physics", stable, over=dims)},
+                        coords={name: result[name] for name in dims})
 
 
 def reference_sweep(result, modes=None, **sweep_options):
@@ -167,11 +167,9 @@ def probe_error(result, reference):
     else:
         spin_up = xr.zeros_like(steady)
     ran = ~_blew_up(result.status)
-    error = np.maximum(spin_up, steady).where(ran)
-    attrs = dict(units="1", comment="fraction of the reference's peak |u2|")
-    return (error.assign_attrs(long_name="error of the probe deflection against the reference", **attrs),
-            spin_up.where(ran).assign_attrs(long_name="error of the probe history during the spin-up", **attrs),
-            steady.where(ran).assign_attrs(long_name="error of the extremes and of the steady mean and std", **attrs))
+    return (variable("error", np.maximum(spin_up, steady).where(ran)),
+            variable("error_spin_up", spin_up.where(ran)),
+            variable("error_steady", steady.where(ran)))
 
 
 def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
@@ -195,10 +193,9 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     out = result.copy()
     dynamics = linearized_dynamics(result)
     out.update(dynamics)
-    out["dt_omega_max"] = (result.dt * dynamics.omega_max).assign_attrs(
-        units="1", long_name="time step times the highest frequency")
-    out["peak_deflection"] = np.maximum(abs(result.u2_min), abs(result.u2_max)).assign_attrs(
-        units="m", long_name="peak lateral deflection of the probe")
+    out["dt_omega_max"] = variable("dt_omega_max", result.dt * dynamics.omega_max)
+    out["peak_deflection"] = variable("peak_deflection",
+                                      np.maximum(abs(result.u2_min), abs(result.u2_max)))
     out["error"], out["error_spin_up"], out["error_steady"] = probe_error(result, ref)
     diverged = _blew_up(result.status)
     step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
@@ -210,9 +207,12 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     status = xr.where(out.error.isnull(), UNVERIFIED, status)  # ran, but the reference did not
     status = xr.where(diverged, DIVERGED, status)
     status = xr.where(integrator_failed, UNSTABLE_STEP, status)
-    out["status"] = status.astype(np.int8).transpose(*result.status.dims).assign_attrs(
-        {**result.status.attrs, "comment": "classified by sweepbeam.classify"})
+    out["status"] = variable("status", status.transpose(*result.status.dims)).assign_attrs(
+        comment="classified by sweepbeam.classify")
+    history = result.attrs.get("history", "")
     out.attrs.update(
+        history=(history + "\n" if history else "") + f"{now()} sweepbeam classify "
+                f"(tolerance {tolerance:g}, rk4_step_limit {rk4_limit:g})",
         classification_tolerance=tolerance, rk4_step_limit=rk4_limit,
         reference=(reference if isinstance(reference, str) else
                    "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))))

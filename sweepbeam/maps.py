@@ -15,7 +15,7 @@ from matplotlib.patches import Patch
 
 from .plots import new_figure
 from .scenes import Beam
-from .simulate import STATUS_NAMES
+from .status import STATUS_NAMES
 from .stability import critical_speed
 
 # ok, diverged, inaccurate, unstable_step, unverified (the reference diverged)

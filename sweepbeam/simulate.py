@@ -1,21 +1,18 @@
 """One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
-import datetime as _dt
 import time
 
 import numpy as np
-import xarray as xr
 
 from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
-from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
+from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
+from .status import Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
 from ._validation import integer_in_range, one_of, positive_finite
-from ._version import __version__
+from ._variables import dataset_attrs, make_dataset
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
-# Status codes of a scene: simulate and sweep set the first two, sweepbeam.classify the others.
-STATUS_NAMES = ("ok", "diverged", "inaccurate", "unstable_step", "unverified")
 
 
 def _initial_state(initial_state, n_state):
@@ -54,8 +51,11 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         set, axial model and integrator
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
-    (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
+    (rad/s); attrs record how it was made (with the kernel digest and Numba version), the
+    outcome by the names a sweep uses (``status`` "ok" or "diverged", ``steps``, ``t_diverged``,
+    ``kernel_time`` the compiled loop's clock) and ``wall_time``, the whole call.
     """
+    started = time.perf_counter()
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, FORMULATIONS)
@@ -88,34 +88,33 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     status = np.empty(1, np.int8)
     steps_done = np.empty(1, np.int64)
     wall = np.empty(1)
-    started = time.perf_counter()
     integrate_batch(model, INTEGRATORS[integrator], np.array([beam.c_axial]),
                     np.array([beam.c_bending]), np.array([spin.omega_s]), np.array([spin.T_s]),
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall)
-    elapsed = time.perf_counter() - started
     times = np.arange(n_out) * (dt * stride)
-    ds = xr.Dataset(
-        {
-            "u2_probe": ("time", hist_u2[0], {"units": "m", "long_name": "lateral deflection of the probe"}),
-            "u1_probe": ("time", hist_u1[0], {"units": "m", "long_name": "axial deflection of the probe"}),
-            "omega": ("time", spin_history(times, spin.omega_s, spin.T_s),
-                      {"units": "rad/s", "long_name": "angular speed of the base"}),
-        },
-        coords={"time": ("time", times, {"units": "s", "long_name": "time"})},
-    )
+    ds = make_dataset(
+        {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0],
+         "omega": spin_history(times, spin.omega_s, spin.T_s)},
+        coords={"time": times},
+        attrs=dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
+                            f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
+                            f"integrator={integrator!r}, axial={axial!r})"))
+    code = Status(int(status[0]))
     ds.attrs.update(
         formulation=formulation, support=scene.support, integrator=integrator, axial=axial,
         specialize=int(bool(specialize)),
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
         dt=dt, output_every=stride, t_end=float(times[-1]),
-        status=STATUS_NAMES[STATUS_DIVERGED] if status[0] == STATUS_DIVERGED else "ok",
-        steps_done=int(steps_done[0]), time_diverged=float(steps_done[0] * dt) if status[0] else np.nan,
+        # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
+        status=code.meaning, steps=int(steps_done[0]),
+        t_diverged=float(steps_done[0] * dt) if code == Status.DIVERGED else np.nan,
+        kernel_time=float(wall[0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
-        wall_time=elapsed, kernel_time=float(wall[0]), software="sweepbeam " + __version__,
-        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
+        wall_time=time.perf_counter() - started,
     )
     return ds

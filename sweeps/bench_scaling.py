@@ -37,7 +37,7 @@ def bare_loop(config):
     warm_job(job)
     started = time.perf_counter()
     out = integrate_job(job)
-    return time.perf_counter() - started, out["wall_time"].sum()
+    return time.perf_counter() - started, out["kernel_time"].sum()
 
 
 def timed_sweep(config, **options):
@@ -45,7 +45,7 @@ def timed_sweep(config, **options):
     ds = sb.sweep(config, progress=False, **options)
     elapsed = time.perf_counter() - started
     assert int((ds.status != 0).sum()) == 0, "the benchmark grid should not diverge"
-    return elapsed, float(ds.wall_time.sum())
+    return elapsed, float(ds.kernel_time.sum())
 
 
 def best(runs, measure):

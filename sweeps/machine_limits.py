@@ -85,7 +85,7 @@ def rk4_step_cost(example=1, repeats=5, **options):
     best = np.inf
     for _ in range(repeats):
         ds = simulate(scene, "proposed", integrator="rk4", **options)
-        best = min(best, ds.attrs["kernel_time"] / ds.attrs["steps_done"])
+        best = min(best, ds.attrs["kernel_time"] / ds.attrs["steps"])
     model = build_model(scene.support, "proposed", *map(int, ds.attrs["modes"]))
     return best, rk4_step_flops(model.m11.shape[0], model.m22.shape[0], model.g.shape[0])
 
@@ -182,7 +182,7 @@ sb.simulate(sb.paper_example(1, t_end=1.0))  # loads the kernels and starts the 
 for t_end in (1.0, 1.0, 4.0):  # one more warm-up, then a short and a long run
     before = rtsys.get_allocation_stats().alloc
     ds = sb.simulate(sb.paper_example(1, t_end=t_end), integrator="{integrator}")
-    print(rtsys.get_allocation_stats().alloc - before, ds.attrs["steps_done"])
+    print(rtsys.get_allocation_stats().alloc - before, ds.attrs["steps"])
 """
 
 

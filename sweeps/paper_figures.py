@@ -27,7 +27,7 @@ def figures(folder):
         path = plot_histories(runs, folder / FILES[example], title=TITLES[example])
         for ds in runs:
             outcome = (f"min u2 = {float(ds.u2_probe.min()):+.4f} m" if ds.attrs["status"] == "ok"
-                       else f"diverged at t = {ds.attrs['time_diverged']:.2f} s")
+                       else f"diverged at t = {ds.attrs['t_diverged']:.2f} s")
             print(f"example {example}  {ds.attrs['formulation']:9s} {outcome}")
         print(f"  -> {path}")
 

@@ -117,7 +117,7 @@ def run_example(example, rtols, solvers, quick):
     for label, pname, value, kwargs in sweepbeam_plan(scene.support, quick):
         seconds, ds = sweepbeam_run(scene, **kwargs)
         records.append((example, label, pname, value, seconds, *errors(ds, ref),
-                        ds.attrs["status"], ds.attrs["steps_done"]))
+                        ds.attrs["status"], ds.attrs["steps"]))
         print(f"  {label:44s} dt={value:9.3e}  {seconds * 1e3:9.2f} ms  "
               f"max err {records[-1][5]:9.2e}  {ds.attrs['status']}", flush=True)
     for solver in solvers:

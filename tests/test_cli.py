@@ -3,7 +3,6 @@ import subprocess
 import sys
 
 import numpy as np
-import xarray as xr
 
 import sweepbeam as sb
 
@@ -16,7 +15,7 @@ def test_simulate_command_writes_dataset_and_plot(tmp_path):
         capture_output=True, text=True, check=True)
     assert "proposed" in proc.stdout and "hdv" in proc.stdout
     assert (tmp_path / "run.png").stat().st_size > 10_000
-    with xr.open_dataset(tmp_path / "run-proposed.nc") as ds:
+    with sb.open_dataset(tmp_path / "run-proposed.nc") as ds:
         assert ds.u2_probe.attrs["units"] == "m" and ds.omega.attrs["units"] == "rad/s"
         assert ds.attrs["formulation"] == "proposed" and ds.attrs["status"] == "ok"
         api = sb.simulate(sb.paper_example(2, t_end=4.0), formulation="proposed")
@@ -39,7 +38,7 @@ def test_simulate_command_passes_the_model_options(tmp_path):
     out = tmp_path / "fast.nc"
     assert main(["simulate", "--example", "1", "--t-end", "2", "--axial", "condensed",
                  "--specialize", "--dt", "0.02", "--out", str(out)]) == 0
-    with xr.open_dataset(out) as ds:
+    with sb.open_dataset(out) as ds:
         assert ds.attrs["axial"] == "condensed" and ds.attrs["specialize"] == 1
         api = sb.simulate(sb.paper_example(1, t_end=2.0), axial="condensed", dt=0.02)
         np.testing.assert_array_equal(ds.u2_probe.values, api.u2_probe.values)

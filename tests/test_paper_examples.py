@@ -34,9 +34,9 @@ def test_example1_linear_model_diverges(paper_run):
     assert ds.attrs["status"] == "diverged"
     # Above omega_1 = 3.80 rad/s, K22 - omega^2 m22 is indefinite: it leaves the bound of 10 L
     # before the end, and the rest of its history is NaN.
-    assert ds.attrs["time_diverged"] < ds.attrs["t_end"]
+    assert ds.attrs["t_diverged"] < ds.attrs["t_end"]
     assert np.isnan(ds.u2_probe.values[-1])
-    assert ds.omega.sel(time=ds.attrs["time_diverged"], method="nearest") > 3.80
+    assert ds.omega.sel(time=ds.attrs["t_diverged"], method="nearest") > 3.80
 
 
 # Example 2: pinned-pinned (held axially), L = 20 m, modes (2, 3, 3, 3).

@@ -24,9 +24,10 @@ SMALL = dict(support="cantilever", formulations=["linear", "proposed"], t_end=2.
 
 
 def comparable(ds):
-    """Everything but what a run measures (wall_time) and when it ran (created)."""
-    ds = ds.drop_vars("wall_time")
+    """Everything but what a run measures (kernel_time) and when it ran (created, history)."""
+    ds = ds.drop_vars("kernel_time")
     ds.attrs.pop("created")
+    ds.attrs.pop("history")
     return ds
 
 
@@ -124,7 +125,7 @@ def test_written_file_round_trips_and_is_compressed(reference, tmp_path):
     out = tmp_path / "small.nc"
     written = sb.sweep(SMALL, out=out, progress=False)
     assert not os.path.exists(f"{out}.partial")  # checkpoints go once the file is complete
-    with xr.open_dataset(out) as ds:
+    with sb.open_dataset(out) as ds:
         xr.testing.assert_identical(comparable(ds.load()), comparable(reference))
         assert ds.u2_min.encoding["zlib"] and ds.status.dtype == np.int8
     # Calling again returns the finished file, computing nothing.
@@ -202,7 +203,7 @@ def test_a_killed_sweep_resumes_to_the_uninterrupted_result(tmp_path):
     resumed = run_cli(config, out, "--batch-size", "4")  # another batch size: still resumable
     assert resumed.returncode == 0, resumed.stderr
     uninterrupted = sb.sweep(str(config), progress=False)
-    with xr.open_dataset(out) as ds:
+    with sb.open_dataset(out) as ds:
         xr.testing.assert_identical(comparable(ds.load()), comparable(uninterrupted))
 
 

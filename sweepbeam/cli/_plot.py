@@ -2,11 +2,10 @@
 import argparse
 import os
 
-import xarray as xr
 
 from ..classify import DEFAULT_TOLERANCE, classify
 from ..maps import plot_maps
-from ..netcdf import write_netcdf
+from ..netcdf import open_dataset, write_netcdf
 from ..engine import EXECUTORS
 
 
@@ -45,7 +44,7 @@ def _open(path):
     if not os.path.exists(path):
         raise ValueError(f"{path} does not exist")
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
+        with open_dataset(path) as ds:
             return ds.load()
     except OSError as err:
         raise ValueError(f"{path} cannot be read as netCDF: {err}") from None

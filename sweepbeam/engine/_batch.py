@@ -9,7 +9,7 @@ import numpy as np
 from ..formulations import build_model
 from ..kernels.batch import N_SUMMARY, integrate_batch
 from ..simulate import INTEGRATORS
-from .._version import __version__
+from .._version import provenance
 
 
 def integrate_job(job):
@@ -27,7 +27,7 @@ def integrate_job(job):
     n_hist = job["n_out"] if job["record"] else 0
     out = dict(start=job["start"], stop=job["stop"],
                summary=np.empty((n, N_SUMMARY)), status=np.empty(n, np.int8),
-               steps=np.empty(n, np.int64), wall_time=np.empty(n),
+               steps=np.empty(n, np.int64), kernel_time=np.empty(n),
                u2_probe=np.empty((n, n_hist)), u1_probe=np.empty((n, n_hist)))
     # Fresh C-contiguous, writeable copies with fixed dtypes, so that every call hits the one
     # compiled (and cached) signature of integrate_batch that the parent warmed: Numba types a
@@ -37,14 +37,15 @@ def integrate_job(job):
                     f64("omega_s"), f64("T_s"), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
-                    out["summary"], out["status"], out["steps"], out["wall_time"])
+                    out["summary"], out["status"], out["steps"], out["kernel_time"])
     return out
 
 
 def warm_job(job):
     """Compile (or load from the disk cache) the kernels with a one-scene, one-step copy of
-    ``job``; returns the software version so that a cluster's workers can be checked."""
+    ``job``; returns the worker's code (sweepbeam version, kernel digest, Numba version) so that
+    a cluster's workers can be checked against the parent."""
     tiny = {k: (v[:1] if isinstance(v, np.ndarray) else v) for k, v in job.items()}
     tiny.update(n_out=2, stride=np.ones(1, np.int64), stop=tiny["start"] + 1)
     integrate_job(tiny)
-    return __version__
+    return provenance()

@@ -1,6 +1,8 @@
 """Checkpoints of a sweep in progress: a folder next to the output, one small file per batch.
 
-``OUT.nc.partial/manifest.json`` records the canonical config, its hash and the software version;
+``OUT.nc.partial/manifest.json`` records the canonical config, its hash and the code that computed
+the batches (sweepbeam version, kernel-source digest, Numba version: a kernel edit keeps the
+version, and resuming across it would mix two codes' results);
 ``batch-START-STOP.npz`` holds the outputs of scenes START..STOP-1.  Every file is written to a
 temporary name and renamed, so a kill -9 at any moment leaves only whole files (a stray ``.tmp``
 is ignored and removed).  Resume reads the batches back and computes only the scenes none of them
@@ -16,7 +18,7 @@ import warnings
 import numpy as np
 
 from ._config import diff_configs
-from .._version import __version__
+from .._version import provenance
 
 MANIFEST = "manifest.json"
 
@@ -39,6 +41,13 @@ def _write_atomically(folder, name, write):
         raise
 
 
+def code_changes(old, new):
+    """What differs between the code that made ``old`` and ``new`` (provenance dicts), as
+    "key: old -> new; ..."; empty if nothing does."""
+    return "; ".join(f"{key}: {old.get(key, 'unknown')} -> {new.get(key, 'unknown')}"
+                     for key in provenance() if old.get(key) != new.get(key))
+
+
 class Checkpoints:
     def __init__(self, out, config):
         self.folder = checkpoint_folder(out)
@@ -50,7 +59,7 @@ class Checkpoints:
     def open(self):
         """Create the folder, or check that the one there belongs to this very config."""
         manifest = dict(config=self.config.canonical(), config_hash=self.config.hash,
-                        software=__version__, n_scenes=self.config.n_scenes)
+                        n_scenes=self.config.n_scenes, **provenance())
         path = os.path.join(self.folder, MANIFEST)
         if os.path.exists(path):
             with open(path) as f:
@@ -62,11 +71,12 @@ class Checkpoints:
                     f"{changes or 'unknown'}). Resuming would mix two sweeps: rerun with "
                     f"--restart (sweep(..., restart=True)) to discard them, or choose another "
                     f"output file")
-            if old.get("software") != __version__:
+            changed = code_changes(old, manifest)
+            if changed:
                 raise ValueError(
-                    f"{self.folder} was made by sweepbeam {old.get('software')}, this is "
-                    f"{__version__}; results could differ, so they are not mixed: rerun with "
-                    f"--restart (sweep(..., restart=True)) to start over")
+                    f"{self.folder} holds checkpoints computed by other code ({changed}); "
+                    f"results could differ, so they are not mixed: rerun with --restart "
+                    f"(sweep(..., restart=True)) to start over")
             return
         os.makedirs(self.folder, exist_ok=True)
         _write_atomically(self.folder, MANIFEST,

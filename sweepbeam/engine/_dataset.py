@@ -1,26 +1,17 @@
 """The sweep's results: flat per-scene arrays while it runs, one CF-annotated Dataset at the end."""
-import datetime as _dt
-
 import numpy as np
-import xarray as xr
 
-from ..kernels.batch import (N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN,
-                            U2_MAX, U2_MIN)
+from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN
 from ..modes import SUPPORTS
-from ..simulate import STATUS_NAMES
-from .._version import __version__
+from ..status import Status
+from .._variables import dataset_attrs, make_dataset, variable
 
 DIMS = ("formulation", "omega_s", "T_s", "L")
 STEP_DIMS = ("formulation", "omega_s", "L")  # the step does not depend on T_s
 
-SUMMARIES = {
-    "u2_min": (U2_MIN, "m", "minimum lateral deflection of the probe"),
-    "u2_max": (U2_MAX, "m", "maximum lateral deflection of the probe"),
-    "t_u2_min": (T_U2_MIN, "s", "time of the minimum lateral deflection of the probe"),
-    "steady_mean": (STEADY_MEAN, "m", "mean lateral deflection of the probe for t >= T_s"),
-    "steady_std": (STEADY_STD, "m",
-                   "standard deviation of the lateral deflection of the probe for t >= T_s"),
-}
+# Columns of the kernels' summary array, by variable name.
+SUMMARIES = {"u2_min": U2_MIN, "u2_max": U2_MAX, "t_u2_min": T_U2_MIN,
+             "steady_mean": STEADY_MEAN, "steady_std": STEADY_STD}
 
 
 class SceneResults:
@@ -33,7 +24,7 @@ class SceneResults:
         self.summary = np.full((n, N_SUMMARY), np.nan)
         self.status = np.zeros(n, np.int8)
         self.steps = np.zeros(n, np.int64)
-        self.wall_time = np.full(n, np.nan)
+        self.kernel_time = np.full(n, np.nan)
         self.u2_probe = np.full((n, n_hist), np.nan)
         self.u1_probe = np.full((n, n_hist), np.nan)
 
@@ -43,7 +34,7 @@ class SceneResults:
         if not 0 <= start < stop <= self.done.size:
             raise ValueError(f"batch {start}..{stop} is outside the sweep's "
                              f"{self.done.size} scenes")
-        for name in ("summary", "status", "steps", "wall_time", "u2_probe", "u1_probe"):
+        for name in ("summary", "status", "steps", "kernel_time", "u2_probe", "u1_probe"):
             target = getattr(self, name)[start:stop]
             if out[name].shape != target.shape:
                 raise ValueError(f"batch {start}..{stop}: {name} has shape {out[name].shape}, "
@@ -53,67 +44,42 @@ class SceneResults:
 
     @property
     def n_diverged(self):
-        return int(np.count_nonzero(self.status[self.done] == STATUS_DIVERGED))
+        return int(np.count_nonzero(self.status[self.done] == Status.DIVERGED))
 
     def to_dataset(self, created=None):
         plan, cfg = self.plan, self.plan.config
         shape = plan.shape
         grid = lambda a: a.reshape(shape)  # noqa: E731
-        variables = {name: (DIMS, grid(self.summary[:, col]), {"units": units, "long_name": long})
-                     for name, (col, units, long) in SUMMARIES.items()}
+        over_grid = lambda name, a: variable(name, grid(a), over=DIMS)  # noqa: E731
+        over_step = lambda name, a: variable(name, a, over=STEP_DIMS)  # noqa: E731
         step_dt = plan.dt[:, :, None, :]  # broadcast over T_s
-        diverged = grid(self.status) == STATUS_DIVERGED
+        diverged = grid(self.status) == Status.DIVERGED
+        variables = {name: over_grid(name, self.summary[:, col]) for name, col in SUMMARIES.items()}
         variables.update(
-            status=(DIMS, grid(self.status), {
-                "units": "1", "long_name": "outcome of the scene",
-                "flag_values": np.arange(len(STATUS_NAMES), dtype=np.int8),
-                "flag_meanings": " ".join(STATUS_NAMES),
-                "comment": "inaccurate, unstable_step and unverified are set by the stability "
-                           "classification; a sweep itself sets ok or diverged"}),
-            t_diverged=(DIMS, np.where(diverged, grid(self.steps) * step_dt, np.nan), {
-                "units": "s", "long_name": "time at which the scene was found diverged "
-                                           "(NaN if it did not diverge)"}),
-            steps=(DIMS, grid(self.steps), {"units": "1", "long_name": "time steps taken"}),
-            wall_time=(DIMS, grid(self.wall_time), {
-                "units": "s", "long_name": "wall time of the scene's integration (measured: "
-                                           "differs between runs)"}),
-            dt=(STEP_DIMS, plan.dt, {"units": "s", "long_name": "time step"}),
-            omega_axial_max=(STEP_DIMS, plan.omega_axial_max, {
-                "units": "rad/s", "long_name": "upper estimate of the highest axial frequency "
-                                           "(0 with condensed axial modes)"}),
-            omega_bending_max=(STEP_DIMS, plan.omega_bending_max, {
-                "units": "rad/s", "long_name": "upper estimate of the highest bending frequency "
-                                               "at omega_s"}),
+            status=over_grid("status", self.status),
+            t_diverged=over_grid("t_diverged", np.where(diverged, grid(self.steps) * step_dt,
+                                                        np.nan)),
+            steps=over_grid("steps", self.steps),
+            kernel_time=over_grid("kernel_time", self.kernel_time),
+            dt=over_step("dt", plan.dt),
+            omega_axial_max=over_step("omega_axial_max", plan.omega_axial_max),
+            omega_bending_max=over_step("omega_bending_max", plan.omega_bending_max),
         )
-        coords = {
-            "formulation": ("formulation", list(cfg.formulations),
-                            {"long_name": "elastic formulation"}),
-            "omega_s": ("omega_s", np.array(cfg.omega_s),
-                        {"units": "rad/s", "long_name": "final spin speed Omega_s"}),
-            "T_s": ("T_s", np.array(cfg.T_s), {
-                "units": "s", "long_name": "spin-up time T_s (0: constant spin at omega_s "
-                                           "from t = 0)"}),
-            "L": ("L", np.array(cfg.L), {"units": "m", "long_name": "beam length"}),
-        }
+        coords = {"formulation": list(cfg.formulations), "omega_s": np.array(cfg.omega_s),
+                  "T_s": np.array(cfg.T_s), "L": np.array(cfg.L)}
         if cfg.history_interval is not None:
-            coords["time"] = ("time", plan.times, {"units": "s", "long_name": "time"})
-            hist = lambda a: a.reshape(shape + (plan.n_out,))  # noqa: E731
-            variables["u2_probe"] = (DIMS + ("time",), hist(self.u2_probe), {
-                "units": "m", "long_name": "lateral deflection of the probe"})
-            variables["u1_probe"] = (DIMS + ("time",), hist(self.u1_probe), {
-                "units": "m", "long_name": "axial deflection of the probe"})
-        ds = xr.Dataset(variables, coords=coords)
-        ds.attrs.update(settings_attrs(cfg))
-        created = created or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-        ds.attrs.update(software="sweepbeam " + __version__, created=created)
-        return ds
+            coords["time"] = plan.times
+            for name in ("u2_probe", "u1_probe"):
+                variables[name] = variable(name, getattr(self, name).reshape(shape + (plan.n_out,)),
+                                           over=DIMS)
+        attrs = dataset_attrs(f"sweepbeam sweep: {cfg.support} beam, {cfg.n_scenes} scenes",
+                              f"sweep (config_hash {cfg.hash})", created)
+        return make_dataset(variables, coords, {**settings_attrs(cfg), **attrs})
 
 
 def settings_attrs(cfg):
     """Every setting as netCDF-storable attributes (no None or bool), plus the config itself."""
     return dict(
-        title=f"sweepbeam sweep: {cfg.support} beam, {cfg.n_scenes} scenes",
-        Conventions="CF-1.8",
         support=cfg.support, probe_xi=SUPPORTS[cfg.support].probe_xi,
         formulations=" ".join(cfg.formulations), integrator=cfg.integrator,
         dt_rule="auto" if cfg.dt == "auto" else "fixed",

@@ -10,7 +10,8 @@ import traceback
 from contextlib import contextmanager
 
 from ._batch import integrate_job, warm_job
-from .._version import __version__
+from ._checkpoint import code_changes
+from .._version import provenance
 
 EXECUTORS = ("auto", "threads", "processes")
 # Threads, measured (sweeps/bench_scaling.py, docs/sweep.md): the kernels release the GIL, so
@@ -69,16 +70,20 @@ def warm_workers(client, job):
 
     Workers that share a disk share the Numba cache; letting one fill it before the others read
     avoids several processes writing one cache file at once (which can crash Numba).  Also checks
-    that the workers run this version of sweepbeam: mixed versions could give mixed results.
+    that the workers run this very code (sweepbeam version, kernel sources, Numba): mixed code
+    could give mixed results.
     """
     workers = list(client.scheduler_info()["workers"])
     versions = dict(client.run(warm_job, job, workers=workers[:1]))
     if len(workers) > 1:
         versions.update(client.run(warm_job, job, workers=workers[1:]))
-    wrong = {w: v for w, v in versions.items() if v != __version__}
+    here = provenance()
+    wrong = {worker: code_changes(here, theirs) for worker, theirs in versions.items()}
+    wrong = {worker: changes for worker, changes in wrong.items() if changes}
     if wrong:
-        raise ValueError(f"dask workers run another sweepbeam version than this one "
-                         f"({__version__}): {wrong}; install the same version on the cluster")
+        listed = "; ".join(f"{worker}: {changes}" for worker, changes in wrong.items())
+        raise ValueError(f"dask workers run other code than this process (this -> worker: "
+                         f"{listed}); install the same sweepbeam and Numba on the cluster")
 
 
 def run_batches(client, plan, ranges, on_result, on_failure):

@@ -4,7 +4,8 @@ The pieces: :mod:`._config` checks the config, :mod:`._plan` numbers the scenes 
 fits their steps, :mod:`._batch` is the dask task, :mod:`._executor` runs the tasks,
 :mod:`._checkpoint` keeps finished batches on disk and :mod:`._dataset` assembles the
 result.  Results depend only on the config: not on batch size, workers, scheduler or on how
-many times the sweep was interrupted and resumed (only ``wall_time`` and ``created`` differ).
+many times the sweep was interrupted and resumed (only ``kernel_time``, ``created`` and ``history``
+differ).
 """
 import json
 import math
@@ -12,9 +13,8 @@ import os
 import warnings
 from collections.abc import Mapping
 
-import xarray as xr
 
-from ..netcdf import write_netcdf
+from ..netcdf import open_dataset, write_netcdf
 from ._checkpoint import Checkpoints
 from ._config import GRID_AXES, diff_configs, load_config, parse_config
 from ._dataset import SceneResults
@@ -68,7 +68,7 @@ def _finished_output(out, cfg, restart):
     if restart or not os.path.exists(out):
         return None
     try:
-        with xr.open_dataset(out, engine="netcdf4") as existing:
+        with open_dataset(out) as existing:
             old_config = existing.attrs.get("config")
             if existing.attrs.get("config_hash") == cfg.hash and old_config is not None:
                 return existing.load()
@@ -171,7 +171,7 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
 
     Returns the Dataset with dims (formulation, omega_s, T_s, L): the summaries ``u2_min``,
     ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags ok,
-    diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``wall_time``, the step
+    diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``kernel_time``, the step
     ``dt`` and frequency bounds over (formulation, omega_s, L), and with ``history_interval`` the
     probe histories ``u2_probe``, ``u1_probe`` over an extra ``time`` dim.  Raises ValueError for
     a bad config (before computing anything) and :class:`SweepFailed` if some batch raised.
