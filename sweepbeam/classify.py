@@ -209,6 +209,8 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     status = xr.where(integrator_failed, UNSTABLE_STEP, status)
     out["status"] = variable("status", status.transpose(*result.status.dims)).assign_attrs(
         comment="classified by sweepbeam.classify")
+    # xr.where keeps no attrs, not even its coordinates', and assigning its result replaced them.
+    out = out.assign_coords({name: result[name] for name in result.coords})
     history = result.attrs.get("history", "")
     out.attrs.update(
         history=(history + "\n" if history else "") + f"{now()} sweepbeam classify "
