@@ -16,3 +16,10 @@ def provenance():
     workers are compared on all three; every Dataset carries them as attributes."""
     return dict(software="sweepbeam " + __version__, kernel_sources_sha256=KERNEL_SOURCES_DIGEST,
                 numba_version=numba.__version__)
+
+
+def code_changes(old, new):
+    """What differs between the code of two :func:`provenance` dicts (a missing key counts as
+    different), as "key: old -> new; ..."; empty if nothing does."""
+    return "; ".join(f"{key}: {old.get(key, 'unknown')} -> {new.get(key, 'unknown')}"
+                     for key in provenance() if old.get(key) != new.get(key))

@@ -18,7 +18,7 @@ import warnings
 import numpy as np
 
 from ._config import diff_configs
-from .._version import provenance
+from .._version import code_changes, provenance
 
 MANIFEST = "manifest.json"
 
@@ -39,13 +39,6 @@ def _write_atomically(folder, name, write):
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
-
-
-def code_changes(old, new):
-    """What differs between the code that made ``old`` and ``new`` (provenance dicts), as
-    "key: old -> new; ..."; empty if nothing does."""
-    return "; ".join(f"{key}: {old.get(key, 'unknown')} -> {new.get(key, 'unknown')}"
-                     for key in provenance() if old.get(key) != new.get(key))
 
 
 class Checkpoints:

@@ -10,8 +10,7 @@ import traceback
 from contextlib import contextmanager
 
 from ._batch import integrate_job, warm_job
-from ._checkpoint import code_changes
-from .._version import provenance
+from .._version import code_changes, provenance
 
 EXECUTORS = ("auto", "threads", "processes")
 # Threads, measured (sweeps/bench_scaling.py, docs/sweep.md): the kernels release the GIL, so
