@@ -12,6 +12,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 import sweepbeam.kernels.accelerate as accelerate
 
 HELPER = "from .accelerate import jit\n\n\n@jit(inline='always')\ndef offset():\n    return {}\n"
@@ -36,21 +38,25 @@ CHILD = textwrap.dedent("""\
 
 
 def _run(root, cache):
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    env = {key: value for key, value in os.environ.items() if key != "NUMBA_CACHE_DIR"}
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(cache)
     proc = subprocess.run([sys.executable, "-c", CHILD, str(root)], capture_output=True,
                           text=True, env=env, timeout=300)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout.splitlines()[-1])
 
 
-def test_editing_a_neighbouring_kernel_recompiles(tmp_path):
+# Both places Numba keeps a cache: a folder of the user's choice, and __pycache__ beside the sources.
+@pytest.mark.parametrize("where", ["NUMBA_CACHE_DIR", "in-tree"])
+def test_editing_a_neighbouring_kernel_recompiles(tmp_path, where):
     package = tmp_path / "tinykernels"
     package.mkdir()
     (package / "__init__.py").write_text("")
     shutil.copy(accelerate.__file__, package / "accelerate.py")
     (package / "helper.py").write_text(HELPER.format("1.0"))
     (package / "tiny.py").write_text(TINY)
-    cache = tmp_path / "cache"
+    cache = tmp_path / "cache" if where == "NUMBA_CACHE_DIR" else None
 
     assert _run(tmp_path, cache) == dict(value=2.0, hits=0, misses=1)  # compiled, stored
     assert _run(tmp_path, cache) == dict(value=2.0, hits=1, misses=0)  # loaded: the cache works
@@ -58,3 +64,5 @@ def test_editing_a_neighbouring_kernel_recompiles(tmp_path):
     (package / "helper.py").write_text(HELPER.format("5.0"))
     assert _run(tmp_path, cache) == dict(value=6.0, hits=0, misses=1)
     assert _run(tmp_path, cache) == dict(value=6.0, hits=1, misses=0)
+    if cache is None:
+        assert list((package / "__pycache__").glob("tiny.shifted-*.nbi"))  # it was in-tree
