@@ -31,7 +31,7 @@ class Refinement:
     label: str
     dt: float
     modes: tuple
-    wall_time: float
+    kernel_time: float  # the compiled loop's clock (simulate's kernel_time), s
     u2_peak: float
     change: float  # max |u2 - u2 of the previous row| over the run (m); nan on the first row
 
@@ -119,7 +119,7 @@ def format_rows(rows):
     lines = [f"{'modes':>16} {'dt (s)':>11} {'kernel (s)':>10} {'u2 peak (m)':>14} "
              f"{'change (m)':>11}"]
     for r in rows:
-        lines.append(f"{str(r.modes):>16} {r.dt:11.3e} {r.wall_time:10.3f} {r.u2_peak:14.9f} "
+        lines.append(f"{str(r.modes):>16} {r.dt:11.3e} {r.kernel_time:10.3f} {r.u2_peak:14.9f} "
                      f"{r.change:11.2e}")
     return "\n".join(lines)
 
