@@ -6,9 +6,9 @@ but the kernels inline functions from their neighbours (``integrate_batch`` hold
 an edit to ``elastic.py`` would leave a stale ``integrate_batch`` in the cache.  The locators
 below add a digest of every kernel source to the key, so any kernel edit recompiles everything
 (tests/test_cache_key.py edits a kernel and watches it recompile).  ``nogil=True`` lets a thread
-pool run batches of scenes on all cores at once.  ``error_model="numpy"`` makes a division by zero give inf/nan (which the
-integrators detect and flag as divergence) instead of raising inside the loop, and avoids the
-per-division zero check.  ``fastmath`` stays off: results must be bit-identical whatever the batch
+pool run batches of scenes on all cores at once.  ``error_model="numpy"`` makes a division by
+zero give inf/nan (which the integrators detect and flag as divergence) instead of raising inside
+the loop, and avoids the per-division zero check.  ``fastmath`` stays off: results must be bit-identical whatever the batch
 size, worker count or scheduler, and reassociation would make them depend on vector widths.
 """
 import hashlib

@@ -7,11 +7,12 @@ from .integrals import modal_integrals
 from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
 from .simulate import INTEGRATORS, simulate
+from .status import Status
 from .engine import SweepFailed, sweep
 from ._version import __version__
 
 __all__ = [
-    "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
+    "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp", "Status",
     "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
     "modal_integrals", "open_dataset", "paper_example", "simulate", "sweep",
 ]

@@ -47,7 +47,7 @@ def _run(root, cache):
     return json.loads(proc.stdout.splitlines()[-1])
 
 
-# Both places Numba keeps a cache: a folder of the user's choice, and __pycache__ beside the sources.
+# Both places Numba keeps a cache: a folder of the user's choice, __pycache__ beside the sources.
 @pytest.mark.parametrize("where", ["NUMBA_CACHE_DIR", "in-tree"])
 def test_editing_a_neighbouring_kernel_recompiles(tmp_path, where):
     package = tmp_path / "tinykernels"

@@ -171,10 +171,12 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
 
     Returns the Dataset with dims (formulation, omega_s, T_s, L): the summaries ``u2_min``,
     ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags ok,
-    diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``kernel_time``, the step
-    ``dt`` and frequency bounds over (formulation, omega_s, L), and with ``history_interval`` the
-    probe histories ``u2_probe``, ``u1_probe`` over an extra ``time`` dim.  Raises ValueError for
-    a bad config (before computing anything) and :class:`SweepFailed` if some batch raised.
+    diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``kernel_time``
+    (the compiled loop's clock per scene), the step ``dt`` and frequency bounds over (formulation,
+    omega_s, L), and with ``history_interval`` the probe histories ``u2_probe``, ``u1_probe`` over
+    an extra ``time`` dim; attrs with the settings and the code that ran (see
+    :mod:`sweepbeam._variables`).  Raises ValueError for a bad config (before computing anything)
+    and :class:`SweepFailed` if some batch raised.
     """
     cfg = resolve_config(config, **settings)
     one_of("executor", executor, EXECUTORS)
