@@ -2,13 +2,12 @@
 import os
 
 import numpy as np
-import xarray as xr
 
 from ..classify import DEFAULT_TOLERANCE, classify
 from ..maps import STATUS_COLOURS, plot_maps
 from ..plots import new_figure
-from ..simulate import STATUS_NAMES
-from ..netcdf import write_netcdf
+from ..netcdf import open_dataset, write_netcdf
+from ..status import STATUS_NAMES
 from ..engine import EXECUTORS
 from .._validation import output_path
 from ._options import HelpFormatter
@@ -52,7 +51,7 @@ def _open(path):
     if not os.path.exists(path):
         raise ValueError(f"{path} does not exist")
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
+        with open_dataset(path) as ds:
             return ds.load()
     except OSError as err:
         raise ValueError(f"{path} cannot be read as netCDF: {err}") from None
