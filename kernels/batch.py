@@ -13,10 +13,10 @@ from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
-                          RK4_CONDENSED, RK4_SCHEME, condensed_settle, keep, newmark_advance,
+                          RK4_CONDENSED, RK4_SCHEME, condensed_settle, newmark_advance,
                           newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
-                          rk4_condensed_advance_inlined, scheme)
+                          rk4_condensed_advance_inlined, scheme, skip)
 from .model import mode_counts
 from .workspace import make_workspace
 
@@ -48,19 +48,20 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
     drive = _DRIVERS[scheme(method, model), len(model.counts) > 0]
-    # The scratch is allocated here, so that the compiled loop can borrow it (kernels/borrow.py).
-    ws = make_workspace(model)
-    y = np.empty(y0.shape[1])
-    drive(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, int(n_out),
-          hist_u2, hist_u1, summary, status, steps_done, wall_time)
+    # The scratch and the state are allocated here, so that the compiled loop can borrow them
+    # (kernels/borrow.py).
+    owned = (model, make_workspace(model), np.empty(y0.shape[1]))
+    scenes = (c_axial, c_bending, omega_s, t_s, dt, stride, length, y0)
+    results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
+    drive(owned, scenes, int(n_out), results)
 
 
 @jit(inline="always")
-def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
-                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                wall_time):
+def _scene_loop(begin, advance, owned, scenes, n_out, results):
     # The caller owns the model, the workspace and the state for the whole call.
-    model, ws, y = borrowed((model, ws, y))
+    model, ws, y = borrowed(owned)
+    c_axial, c_bending, omega_s, t_s, dt, stride, length, y0 = scenes
+    hist_u2, hist_u1, summary, status, steps_done, wall_time = results
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
     record = hist_u2.shape[1] > 0
@@ -151,69 +152,43 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
 # scheme has a driver that calls its step (generic models) and one with the step inlined
 # (models compiled for their mode counts; kernels/integrators.py says why).
 @jit
-def _rk4_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
-                hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_advance, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
-                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                wall_time)
+def _rk4_scenes(owned, scenes, n_out, results):
+    _scene_loop(skip, rk4_advance, owned, scenes, n_out, results)
 
 
 @jit
-def _rk4_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
-                        n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(keep, rk4_advance_inlined, model, ws, y, c_axial, c_bending, omega_s, t_s, dt,
-                stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                wall_time)
+def _rk4_scenes_inlined(owned, scenes, n_out, results):
+    _scene_loop(skip, rk4_advance_inlined, owned, scenes, n_out, results)
 
 
 @jit
-def _rk4_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
-                          n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(condensed_settle, rk4_condensed_advance, model, ws, y, c_axial, c_bending,
-                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                steps_done, wall_time)
+def _rk4_condensed_scenes(owned, scenes, n_out, results):
+    _scene_loop(condensed_settle, rk4_condensed_advance, owned, scenes, n_out, results)
 
 
 @jit
-def _rk4_condensed_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride,
-                                  length, y0, n_out, hist_u2, hist_u1, summary, status,
-                                  steps_done, wall_time):
-    _scene_loop(condensed_settle, rk4_condensed_advance_inlined, model, ws, y, c_axial,
-                c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1,
-                summary, status, steps_done, wall_time)
+def _rk4_condensed_scenes_inlined(owned, scenes, n_out, results):
+    _scene_loop(condensed_settle, rk4_condensed_advance_inlined, owned, scenes, n_out, results)
 
 
 @jit
-def _newmark_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0, n_out,
-                    hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_begin, newmark_advance, model, ws, y, c_axial, c_bending, omega_s,
-                t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                steps_done, wall_time)
+def _newmark_scenes(owned, scenes, n_out, results):
+    _scene_loop(newmark_begin, newmark_advance, owned, scenes, n_out, results)
 
 
 @jit
-def _newmark_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length,
-                            y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_begin, newmark_advance_inlined, model, ws, y, c_axial, c_bending,
-                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                steps_done, wall_time)
+def _newmark_scenes_inlined(owned, scenes, n_out, results):
+    _scene_loop(newmark_begin, newmark_advance_inlined, owned, scenes, n_out, results)
 
 
 @jit
-def _newmark_condensed_scenes(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride, length,
-                              y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
-    _scene_loop(newmark_condensed_begin, newmark_advance, model, ws, y, c_axial, c_bending,
-                omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                steps_done, wall_time)
+def _newmark_condensed_scenes(owned, scenes, n_out, results):
+    _scene_loop(newmark_condensed_begin, newmark_advance, owned, scenes, n_out, results)
 
 
 @jit
-def _newmark_condensed_scenes_inlined(model, ws, y, c_axial, c_bending, omega_s, t_s, dt, stride,
-                                      length, y0, n_out, hist_u2, hist_u1, summary, status,
-                                      steps_done, wall_time):
-    _scene_loop(newmark_condensed_begin, newmark_advance_inlined, model, ws, y, c_axial,
-                c_bending, omega_s, t_s, dt, stride, length, y0, n_out, hist_u2, hist_u1,
-                summary, status, steps_done, wall_time)
+def _newmark_condensed_scenes_inlined(owned, scenes, n_out, results):
+    _scene_loop(newmark_condensed_begin, newmark_advance_inlined, owned, scenes, n_out, results)
 
 
 # (scheme, compiled for the mode counts) -> driver

@@ -9,7 +9,7 @@
 from .accelerate import jit
 from .elastic import tangent_stiffness
 from .linalg import solve_in_place
-from .model import mode_counts
+from .model import is_condensed, mode_counts
 from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
                      state_derivative)
 from .spin import spin_rate, spin_rates_of_step
@@ -26,37 +26,44 @@ NEWMARK = 1
 
 
 @jit(inline="always")
+def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
+    """state_derivative with its forces in the Workspace ``ws``, called as
+    condensed_state_derivative is."""
+    state_derivative(model, y, omega, omega_dot, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1,
+                     ws.r2, dy)
+
+
+@jit(inline="always")
 def rk4_step(derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    """One RK4 step; ``derivative`` is state_derivative or condensed_state_derivative."""
-    k1, k2, k3, k4, ytmp = ws.k1, ws.k2, ws.k3, ws.k4, ws.ytmp
-    e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
+    """One RK4 step; ``derivative`` is dynamic_state_derivative or condensed_state_derivative."""
+    d1, d2, d3, d4, stage = ws.stage1, ws.stage2, ws.stage3, ws.stage4, ws.stage_state
     n1, n2, _ = mode_counts(model)
     n = 2 * (n1 + n2)
     spin = ws.spin
     spin_rates_of_step(t, dt, omega_s, t_s, spin)
-    derivative(model, y, spin[3], spin[4], c_a, c_b, e, hq, f1, f2, r1, r2, k1)
+    derivative(model, y, spin[3], spin[4], c_a, c_b, ws, d1)
     for i in range(n):
-        ytmp[i] = y[i] + 0.5 * dt * k1[i]
-    derivative(model, ytmp, spin[5], spin[6], c_a, c_b, e, hq, f1, f2, r1, r2, k2)
+        stage[i] = y[i] + 0.5 * dt * d1[i]
+    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d2)
     for i in range(n):
-        ytmp[i] = y[i] + 0.5 * dt * k2[i]
-    derivative(model, ytmp, spin[5], spin[6], c_a, c_b, e, hq, f1, f2, r1, r2, k3)
+        stage[i] = y[i] + 0.5 * dt * d2[i]
+    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d3)
     for i in range(n):
-        ytmp[i] = y[i] + dt * k3[i]
-    derivative(model, ytmp, spin[7], spin[8], c_a, c_b, e, hq, f1, f2, r1, r2, k4)
+        stage[i] = y[i] + dt * d3[i]
+    derivative(model, stage, spin[7], spin[8], c_a, c_b, ws, d4)
     for i in range(n):
-        y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        y[i] += dt / 6.0 * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i])
 
 
 @jit(inline="always")
 def newmark_acceleration(derivative, model, y, t, omega_s, t_s, c_a, c_b, ws):
     """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
     w, wd = spin_rate(t, omega_s, t_s)
-    derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2, ws.k1)
+    derivative(model, y, w, wd, c_a, c_b, ws, ws.rates)
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
     for i in range(n):
-        ws.acc[i] = ws.k1[n + i]
+        ws.acc[i] = ws.rates[n + i]
 
 
 @jit(inline="always")
@@ -86,7 +93,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     # the foreshortening as a load, and q1' follows from the trapezoidal rule like every other
     # velocity.  The factor is exactly 1.0 otherwise, leaving the arithmetic
     # unchanged.
-    condensed = model.static_axial_modes.shape[0] > 0
+    condensed = is_condensed(model)
     axial_inertia = 0.0 if condensed else 1.0
     w, wd = spin_rate(t + dt, omega_s, t_s)
     c_mass = 4.0 / (dt * dt)
@@ -100,7 +107,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
-    inertia, scratch_z, scratch_x = ws.ytmp[:n1], ws.k1[:n1], ws.k2[:n1]
+    inertia = ws.foreshortening_inertia
     for _ in range(NEWTON_MAX_ITERATIONS):
         newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
@@ -111,8 +118,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
             # back through q1 and the trapezoidal q1' into the lateral rows, and steps below
             # about 1 ms go unstable; the lag is first order in dt on a term that is itself
             # (omega_bending / omega_axial)^2 of the axial response.
-            axial_inertia_of_bending(model, vn[n1:], an[n1:], c_a, w * w, hq, inertia, scratch_z,
-                                     scratch_x)
+            axial_inertia_of_bending(model, vn[n1:], an[n1:], c_a, w * w, hq, inertia,
+                                     ws.inertia_p, ws.inertia_q1)
         for i in range(n1):
             s = -r1[i]
             for j in range(n1):
@@ -159,13 +166,13 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
 
 
 @jit
-def keep(model, y, t, omega_s, t_s, c_a, c_b, ws):
+def skip(model, y, t, omega_s, t_s, c_a, c_b, ws):
     """Nothing to prepare or settle."""
 
 
 @jit
 def rk4_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    rk4_step(state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+    rk4_step(dynamic_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
     return True
 
 
@@ -181,13 +188,12 @@ def condensed_settle(model, y, t, omega_s, t_s, c_a, c_b, ws):
     step's start); after a step they hold an RK4 update of q1 by q1', accurate to the step's
     order.  Newmark's Newton solve satisfies the static axial equation itself."""
     w, wd = spin_rate(t, omega_s, t_s)
-    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1,
-                               ws.r2, ws.k1)
+    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates)
 
 
 @jit
 def newmark_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
-    newmark_acceleration(state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
+    newmark_acceleration(dynamic_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
 
 
 @jit
@@ -215,6 +221,6 @@ RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED = range(4)
 
 def scheme(method, model):
     """Which scheme integrator ``method`` (RK4 or NEWMARK) runs for ``model``."""
-    condensed = model.static_axial_modes.shape[0] > 0
+    condensed = is_condensed(model)
     return (RK4_CONDENSED if condensed else RK4_SCHEME) if int(method) == RK4 else (
         NEWMARK_CONDENSED if condensed else NEWMARK_SCHEME)

@@ -10,11 +10,11 @@ that the strain coordinates are ``e = g q1 + 1/2 h(q2, q2)`` and the membrane en
 ``probe_u1_quadratic`` is the axial shortening term of the stretch coordinates (HDV only).
 
 Axial condensation: a model whose axial modes are condensed quasi-statically carries the
-m11-orthonormal eigenvectors ``static_axial_modes`` phi (mu1 x mu1) of its axial stiffness
-``k1 + g^T g``, their eigenvalues ``static_axial_stiffness`` (per c_axial), and the couplings in
-the axial eigen-coordinates p (q1 = phi p): ``static_axial_g = g phi``, ``static_axial_m12 =
-phi^T m12``, ``static_axial_s1 = phi^T s1`` (phi^T m11 phi = I, so m11 drops out); a model with
-axial inertia (the default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
+m11-orthonormal eigenvectors ``condensed_modes`` phi (mu1 x mu1) of its axial stiffness
+``k1 + g^T g``, their eigenvalues ``condensed_stiffness`` (per c_axial), and the couplings in the
+axial eigen-coordinates p (q1 = phi p): ``condensed_g = g phi``, ``condensed_m12 = phi^T m12``,
+``condensed_s1 = phi^T s1`` (phi^T m11 phi = I, so m11 drops out); a model with axial inertia (the
+default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
 
 Mode counts: ``counts`` is ``()`` for a model whose kernels read the mode counts (mu1, mu2, nu)
 from its arrays at run time, or ``(zeros(mu1), zeros(mu2), zeros(nu))`` as tuples, which puts
@@ -32,8 +32,8 @@ ModalModel = namedtuple(
         "m11", "m22", "m12", "minv11", "minv22", "s1", "s2",
         "k1", "k2", "kg", "g", "h",
         "probe_u1", "probe_u2", "probe_u1_quadratic",
-        "static_axial_modes", "static_axial_stiffness",
-        "static_axial_g", "static_axial_m12", "static_axial_s1",
+        "condensed_modes", "condensed_stiffness",
+        "condensed_g", "condensed_m12", "condensed_s1",
         "counts",
     ],
 )
@@ -42,6 +42,16 @@ ModalModel = namedtuple(
 def counts_for(mu1, mu2, nu):
     """The ``counts`` entry of a model compiled for its mode counts."""
     return ((0,) * mu1, (0,) * mu2, (0,) * nu)
+
+
+def is_condensed(model):
+    """Whether the model's axial modes are condensed (its condensed_* arrays are filled)."""
+    return model.condensed_modes.shape[0] > 0
+
+
+@overload(is_condensed, inline="always")
+def _is_condensed(model):
+    return is_condensed
 
 
 def mode_counts(model):

@@ -6,7 +6,7 @@
 :func:`generalized_forces` returns the right-hand sides (everything but the mass times the
 acceleration); RK4 multiplies by the inverse mass blocks, Newmark uses them in its residual.
 
-A model with condensed axial modes (``model.static_axial_modes`` not empty) has no axial degrees
+A model with condensed axial modes (``model.condensed_modes`` not empty) has no axial degrees
 of freedom: q1 follows (q2, q2', q2'', omega) through the axial equation with the axial inertia
 to first order in (omega_bending / omega_axial)^2 (the inertia of the foreshortening), and the
 axial velocity q1' is the time derivative of the static solution (it carries the Coriolis
@@ -54,7 +54,7 @@ def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=Fa
 
 
 @jit(inline="always")
-def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, z, dp, q1, v1, a2):
+def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws):
     """Solve the axial equation for q1 and q1' with the axial inertia to first order, and
     correct the lateral forces.
 
@@ -90,12 +90,13 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, z, dp, q1, v
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
     On exit q1, q1' are filled and r2 is that of (q1, q2, q1', q2'); e and hq stay those of
-    q1 = 0.  ``z`` (3 mu1), ``dp`` (mu1) and ``a2`` (mu2) are scratch.
+    q1 = 0.  The condensation's own fields of the Workspace ``ws`` are scratch.
     """
-    g, m12, s1 = model.static_axial_g, model.static_axial_m12, model.static_axial_s1
+    g, m12, s1 = model.condensed_g, model.condensed_m12, model.condensed_s1
     minv22 = model.minv22
     n1, n2, nu = mode_counts(model)
-    compliance, p, pv = z[:n1], z[n1:2 * n1], z[2 * n1:3 * n1]
+    compliance, p, pv = ws.compliance, ws.axial_p, ws.axial_rate
+    dp, a2 = ws.axial_correction, ws.first_pass_acc
     w2 = omega * omega
     axial_compliance(model, c_a, w2, compliance)
     # The static load, and the terms of the rate's load (pv) that are known early, so that its
@@ -148,7 +149,7 @@ def foreshortening_load(model, v2, a2, c_a, hq, out):
     """out = phi^T c_a g^T d2/dt2 [1/2 h(q2, q2)], in the axial eigen-coordinates: the axial
     load whose static response is minus the second derivative of the foreshortening, the axial
     inertia of a bending beam (see :func:`condense_axial`); hq = h q2 from strain_and_forces."""
-    g, h = model.static_axial_g, model.h
+    g, h = model.condensed_g, model.h
     n1, n2, nu = mode_counts(model)
     for i in range(n1):
         out[i] = 0.0
@@ -187,7 +188,7 @@ def shift_lateral_forces(model, dp, inertial, c_a, hq, r2):
     """The lateral forces r2 after q1 moves by phi dp at fixed q2 (the membrane force of the
     strain g phi dp) with the axial inertial load ``inertial`` (in p; m21 phi inertial is the
     Euler and Coriolis force)."""
-    g, m12 = model.static_axial_g, model.static_axial_m12
+    g, m12 = model.condensed_g, model.condensed_m12
     n1, n2, nu = mode_counts(model)
     for k in range(nu):
         gq = 0.0
@@ -206,7 +207,7 @@ def shift_lateral_forces(model, dp, inertial, c_a, hq, r2):
 def axial_compliance(model, c_a, w2, out):
     """out_i = 1 / a_i = 1 / (c_a lambda_i - w2): A^-1 in the axial eigen-coordinates.  Formed
     first, so that no division waits on the axial loads."""
-    lam = model.static_axial_stiffness
+    lam = model.condensed_stiffness
     n1, _, _ = mode_counts(model)
     for i in range(n1):
         out[i] = 1.0 / (c_a * lam[i] - w2)
@@ -215,7 +216,7 @@ def axial_compliance(model, c_a, w2, out):
 @jit(inline="always")
 def from_axial_coordinates(model, p, x):
     """x = phi p: axial modal coordinates from the axial eigen-coordinates."""
-    phi = model.static_axial_modes
+    phi = model.condensed_modes
     n1, _, _ = mode_counts(model)
     for i in range(n1):
         s = 0.0
@@ -257,8 +258,9 @@ def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2
 
 
 @jit(inline="always")
-def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
+def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
     """dy/dt of a model with condensed axial modes; overwrites the algebraic q1, q1' slots of y.
+    ``ws`` is a Workspace (kernels/workspace.py): its force and condensation fields are filled.
 
     A separate function, not a branch of :func:`state_derivative`: the mere presence of the
     condensation call in the dynamic model's compiled step made it 3-4 times slower (the views
@@ -270,9 +272,8 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, 
     q2 = y[n1:n]
     v1 = y[n:n + n1]
     v2 = y[n + n1:]
-    # The forces at q1 = q1' = 0, then the axial response on top; f1 (3 mu1 long in a
-    # Workspace), r1 and the lateral acceleration slots of dy serve as scratch.
-    strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2, True)
-    lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, True)
-    condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, f1, r1, q1, v1, dy[n + n1:])
-    accelerations(model, y, r1, r2, dy, True)
+    # The forces at q1 = q1' = 0 (f1 and r1 are not formed), then the axial response on top.
+    strain_and_forces(model, q1, q2, omega, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, True)
+    lateral_forces(model, q1, q2, v1, omega, omega_dot, ws.f2, ws.r2, True)
+    condense_axial(model, q2, v2, omega, omega_dot, c_a, ws.e, ws.hq, ws.r2, q1, v1, ws)
+    accelerations(model, y, ws.r1, ws.r2, dy, True)

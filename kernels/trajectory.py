@@ -4,22 +4,25 @@ import numpy as np
 from .accelerate import jit
 from .borrow import borrowed
 from .integrators import (NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4_CONDENSED, RK4_SCHEME,
-                          condensed_settle, keep, newmark_advance, newmark_begin,
-                          newmark_condensed_begin, rk4_advance, rk4_condensed_advance, scheme)
+                          condensed_settle, newmark_advance, newmark_begin,
+                          newmark_condensed_begin, rk4_advance, rk4_condensed_advance, scheme,
+                          skip)
 from .workspace import make_workspace
 
 
 def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
     """States y = (q/L, q'/L) every ``stride`` steps from t = 0; rows after a failed step are NaN."""
     drive = _DRIVERS[scheme(method, model)]
-    return drive(model, float(c_axial), float(c_bending), float(omega_s), float(t_s), float(dt),
-                 int(n_steps), int(stride), np.ascontiguousarray(y0, dtype=np.float64))
+    scene = (float(c_axial), float(c_bending), float(omega_s), float(t_s), float(dt))
+    run = (int(n_steps), int(stride), np.ascontiguousarray(y0, dtype=np.float64))
+    return drive(model, scene, run)
 
 
 @jit(inline="always")
-def _trajectory(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s, dt, n_steps,
-                stride, y0):
+def _trajectory(begin, advance, settle, model, scene, run):
     model = borrowed(model)  # owned by the caller for the whole call (kernels/borrow.py)
+    c_axial, c_bending, omega_s, t_s, dt = scene
+    n_steps, stride, y0 = run
     n_out = n_steps // stride + 1
     states = np.full((n_out, y0.shape[0]), np.nan)
     y = y0.copy()
@@ -38,28 +41,23 @@ def _trajectory(begin, advance, settle, model, c_axial, c_bending, omega_s, t_s,
 
 # One compiled loop per scheme, its functions fixed as constants (see kernels/batch.py).
 @jit
-def _rk4_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
-    return _trajectory(keep, rk4_advance, keep, model, c_axial, c_bending, omega_s, t_s, dt,
-                       n_steps, stride, y0)
+def _rk4_trajectory(model, scene, run):
+    return _trajectory(skip, rk4_advance, skip, model, scene, run)
 
 
 @jit
-def _rk4_condensed_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
-    return _trajectory(keep, rk4_condensed_advance, condensed_settle, model, c_axial, c_bending,
-                       omega_s, t_s, dt, n_steps, stride, y0)
+def _rk4_condensed_trajectory(model, scene, run):
+    return _trajectory(skip, rk4_condensed_advance, condensed_settle, model, scene, run)
 
 
 @jit
-def _newmark_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
-    return _trajectory(newmark_begin, newmark_advance, keep, model, c_axial, c_bending, omega_s,
-                       t_s, dt, n_steps, stride, y0)
+def _newmark_trajectory(model, scene, run):
+    return _trajectory(newmark_begin, newmark_advance, skip, model, scene, run)
 
 
 @jit
-def _newmark_condensed_trajectory(model, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride,
-                                  y0):
-    return _trajectory(newmark_condensed_begin, newmark_advance, keep, model, c_axial, c_bending,
-                       omega_s, t_s, dt, n_steps, stride, y0)
+def _newmark_condensed_trajectory(model, scene, run):
+    return _trajectory(newmark_condensed_begin, newmark_advance, skip, model, scene, run)
 
 
 _DRIVERS = {RK4_SCHEME: _rk4_trajectory, RK4_CONDENSED: _rk4_condensed_trajectory,

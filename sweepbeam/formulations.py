@@ -57,15 +57,15 @@ def _exact_strain_basis(ints):
     return g, a122(np.ascontiguousarray(u), ints.dphi2, root_w)
 
 
-def _static_axial_basis(m11, m12, s1, k1, g):
+def _condensed_axial_basis(m11, m12, s1, k1, g):
     """The axial eigen-coordinates of a condensed model (kernels/model.py): m11-orthonormal
     eigenvectors phi and eigenvalues of the axial stiffness k1 + g^T g (per c_a), and the arrays
     that couple the axial coordinates p (q1 = phi p) to the rest: g phi, phi^T m12, phi^T s1.
     In p the axial equation is diagonal, so it is solved without a factorization per step."""
     stiffness, modes = eigh(k1 + g.T @ g, m11)
-    return dict(static_axial_modes=modes, static_axial_stiffness=stiffness,
-                static_axial_g=g @ modes, static_axial_m12=modes.T @ m12,
-                static_axial_s1=modes.T @ s1)
+    return dict(condensed_modes=modes, condensed_stiffness=stiffness,
+                condensed_g=g @ modes, condensed_m12=modes.T @ m12,
+                condensed_s1=modes.T @ s1)
 
 
 def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic",
@@ -108,11 +108,11 @@ def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axia
         minv11=np.linalg.inv(ints.m11), minv22=np.linalg.inv(ints.m22),
         s1=ints.S1, s2=ints.S2, k1=k1, k2=k2, kg=kg, g=g, h=h,
         probe_u1=ints.probe_u1, probe_u2=ints.probe_u2, probe_u1_quadratic=quadratic,
-        static_axial_modes=np.zeros((0, 0)), static_axial_stiffness=np.zeros(0),
-        static_axial_g=np.zeros((0, 0)), static_axial_m12=np.zeros((0, 0)),
-        static_axial_s1=np.zeros(0),
+        condensed_modes=np.zeros((0, 0)), condensed_stiffness=np.zeros(0),
+        condensed_g=np.zeros((0, 0)), condensed_m12=np.zeros((0, 0)),
+        condensed_s1=np.zeros(0),
     )
     if axial == "condensed":
-        arrays.update(_static_axial_basis(ints.m11, ints.m12, ints.S1, k1, g))
+        arrays.update(_condensed_axial_basis(ints.m11, ints.m12, ints.S1, k1, g))
     return ModalModel(counts=(), **{k: np.ascontiguousarray(v, dtype=np.float64)
                                     for k, v in arrays.items()})

@@ -39,7 +39,7 @@ def default_step(integrator, w_axial, w_bend):
     return NEWMARK_OMEGA_DT / w_bend
 
 
-def steps_and_stride(dt_max, output_interval):
+def dividing_step(dt_max, output_interval):
     """A step no larger than dt_max that divides the output interval: (dt, stride)."""
     stride = max(1, int(np.ceil(output_interval / dt_max - 1e-9)))
     return output_interval / stride, stride
@@ -56,5 +56,5 @@ def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):
     """(dt, stride) of a scene: the default step fitted to the output interval when dt is None,
     else the given step with the nearest whole stride."""
     if dt is None:
-        return steps_and_stride(default_step(integrator, w_axial, w_bend), output_interval)
+        return dividing_step(default_step(integrator, w_axial, w_bend), output_interval)
     return dt, max(1, round(output_interval / dt))

@@ -1,9 +1,16 @@
 """kernels/borrow.py: the same arrays without reference counts, inside compiled code only."""
+import re
+
 import numba
 import numpy as np
+import pytest
 
-from sweepbeam import build_model
+from sweepbeam import build_model, paper_example, simulate
+from sweepbeam.kernels import batch
+from sweepbeam.kernels.accelerate import JIT_OPTIONS
 from sweepbeam.kernels.borrow import borrowed
+from sweepbeam.kernels.integrators import RK4_CONDENSED
+from sweepbeam.kernels.workspace import make_workspace
 
 
 @numba.njit
@@ -34,3 +41,43 @@ def test_borrowed_arrays_are_views_of_the_owners_data():
 def test_a_borrowed_model_reads_the_same_numbers():
     model = build_model("cantilever", "proposed", 2, 3, 2, 3)
     assert _model_sum(model) == model.m11.sum() + model.h.sum() + 2
+
+
+def _array_count(value):
+    if isinstance(value, np.ndarray):
+        return 1
+    if isinstance(value, tuple):
+        return sum(_array_count(v) for v in value)
+    return 0
+
+
+@pytest.mark.compile_heavy
+def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
+    """The compiled loop itself: every array that the generic condensed RK4 loop passes to its
+    step (a called function, kernels/integrators.py) has a null meminfo and parent, so the
+    step's reference counting on them is a test and a return, not an atomic.
+
+    Read from the LLVM IR of a fresh, uncached compilation of the driver (Numba does not keep
+    the IR of code loaded from its disk cache).  Checked to fail: with ``borrowed`` made a
+    ref-counted identity, the loop passes the owners' meminfo pointers and none is null.  The
+    loops of specialized models inline the step, and there Numba's pruner already keeps the
+    reference counts out of the loop (seen in their IR on a (1, 2, 1, 2) model, with and
+    without borrowing), so this is the loop where borrowing is what keeps them out.
+    """
+    fresh = numba.njit(**{**JIT_OPTIONS, "cache": False})(batch._rk4_condensed_scenes.py_func)
+    monkeypatch.setitem(batch._DRIVERS, (RK4_CONDENSED, False), fresh)
+    ds = simulate(paper_example(1, t_end=0.1), axial="condensed", dt=0.02)
+    assert ds.attrs["status"] == "ok" and len(fresh.signatures) == 1
+    ir = fresh.inspect_llvm(fresh.signatures[0])
+    model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")
+    owned = (model, make_workspace(model), np.empty(10))
+    # The loop's own function (not its CPython wrapper): its calls of the step, one per loop.
+    loop = re.search(r"^define [^\n]*@_ZN9sweepbeam7kernels5batch21_rk4_condensed_scenes.*?^\}",
+                     ir, flags=re.S | re.M).group(0)
+    calls = re.findall(r"@_ZN9sweepbeam7kernels11integrators21rk4_condensed_advance[\w.$]*"
+                       r"\(([^\n]*)\)", loop)
+    assert len(calls) == 1
+    # An array travels as (meminfo, parent, nitems, itemsize, data, shape, strides): two null
+    # pointers per array when borrowed.  The call's other pointers (return slot, exception
+    # info, data) are never null.
+    assert calls[0].count("ptr null") == 2 * _array_count(owned)

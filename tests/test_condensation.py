@@ -14,6 +14,7 @@ from sweepbeam.kernels.batch import RK4
 from sweepbeam.kernels.motion import condensed_state_derivative
 from sweepbeam.kernels.spin import spin_rate
 from sweepbeam.kernels.trajectory import integrate_trajectory
+from sweepbeam.kernels.workspace import make_workspace
 from sweepbeam.reference import max_change, peak, reference_solution
 
 C_AXIAL, C_BENDING = 2.8e7 / 1.2 / 10**2, 1.4e4 / 1.2 / 10**4
@@ -26,12 +27,9 @@ CASES = [
 
 
 def _derivative(model, y, t, omega_s=6.0, t_s=15.0):
-    n1, n2, nu = model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
-    buffers = (np.empty(nu), np.empty((nu, n2)), np.empty(3 * n1), np.empty(n2), np.empty(n1),
-               np.empty(n2))
     dy = np.empty_like(y)
     w, wd = spin_rate(t, omega_s, t_s)
-    condensed_state_derivative(model, y, w, wd, C_AXIAL, C_BENDING, *buffers, dy)
+    condensed_state_derivative(model, y, w, wd, C_AXIAL, C_BENDING, make_workspace(model), dy)
     return dy
 
 
@@ -75,6 +73,7 @@ def test_condensed_state_carries_the_axial_inertia_of_the_foreshortening(support
     np.testing.assert_array_equal(dy[n:n + n1], 0.0)
 
 
+@pytest.mark.compile_heavy  # the only user of the condensed RK4 integrate_trajectory
 def test_condensed_axial_rate_is_the_time_derivative_of_q1():
     """q1' in the algebraic slots equals d/dt of the condensed q1 along a trajectory.
 

@@ -29,6 +29,7 @@ def energy_drift(formulation, method, dt, support="cantilever", modes=(2, 3, 2, 
     return np.max(np.abs(h - h[0])) / abs(h[0])
 
 
+@pytest.mark.compile_heavy  # the only user of its integrate_trajectory scheme
 @pytest.mark.parametrize("formulation", sb.FORMULATIONS)
 def test_rk4_conserves_the_jacobi_integral_at_fourth_order(formulation):
     # The swing stretches the beam and excites the axial modes (2277 rad/s and the membrane
@@ -41,6 +42,7 @@ def test_rk4_conserves_the_jacobi_integral_at_fourth_order(formulation):
     assert drifts[-1] < 1e-4
 
 
+@pytest.mark.compile_heavy  # the only user of its integrate_trajectory scheme
 @pytest.mark.parametrize("formulation", sb.FORMULATIONS)
 def test_newmark_conserves_the_jacobi_integral_at_second_order(formulation):
     drifts = [energy_drift(formulation, NEWMARK, dt) for dt in (2e-4, 1e-4, 5e-5)]

@@ -14,7 +14,8 @@ from sweepbeam.kernels.model import mode_counts
 
 CASES = [
     (1, dict(axial="condensed", dt=0.02)),           # the fastest option of the speed chart
-    (2, dict(integrator="newmark", dt=0.01)),
+    # Compiled for this test alone (the first case's loop is shared with test_cli, test_sweep).
+    pytest.param(2, dict(integrator="newmark", dt=0.01), marks=pytest.mark.compile_heavy),
 ]
 
 
