@@ -1,0 +1,256 @@
+"""The step loop of the exact beam: generalized-alpha with Newton on the banded tangent.
+
+Equations of motion in the frame spinning with the base (angle theta, Omega = theta', a3 x . = J),
+per rho L, for the nodal coordinates q (kernels/exact_beam.py):
+
+    M (q'' + 2 Omega J q' + Omega' J q - Omega^2 q) + f(q) = 0,   M = Ms (x) I2 constant.
+
+The centrifugal load is the -Omega^2 M q term itself (q is the position, not a displacement), so
+there is no load vector; M commutes with J, and every term is banded.
+
+Why generalized-alpha (Chung & Hulbert 1993) with rho_inf ~ 0.9: the mesh has axial frequencies
+of order 10^4-10^5 rad/s (c_a^(1/2) N) and bending ones of order c_b^(1/2) N^2, none of which the
+step resolves or the response needs.  An explicit rule would need steps below 1/omega_max.  The
+trapezoidal rule (Newmark average acceleration) is unconditionally stable only for linear
+systems: on a nonlinear beam the undamped, unresolved axial modes exchange energy with the
+bending through the stretch and can grow, and Newton then struggles.  An energy-momentum rule
+(Simo-Tarnow) cures that exactly but its discrete gradient of the curvature energy costs a
+second, messier tangent.  Generalized-alpha is second order, unconditionally stable on the
+linearized system, damps the unresolved modes by a fixed factor per step (spectral radius
+rho_inf at omega dt -> inf) and leaves the resolved ones almost untouched (the damping of a mode
+is O((omega dt)^3)), with the plain tangent of the forces.  rho_inf = 1 is the trapezoidal rule.
+
+Each step is Newton on q_{n+1} with the analytic tangent
+    S = Ms (x) [c_m I + c_g J] + (1 - alpha_f) K_t(q_f),
+    c_m = (1 - alpha_m)/(beta dt^2) - (1 - alpha_f) Omega_f^2,
+    c_g = (1 - alpha_f) (2 gamma Omega_f/(beta dt) + Omega'_f),
+factored by a banded LU (kernels/exact_beam.py), and nothing is allocated in the loop.
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+
+from .accelerate import jit
+from .clock import wall_clock
+from .exact_beam import (WIDTH, add_mass_block, band_factor, band_solve, constrain,
+                         elastic_force_and_tangent, mass_times)
+from .spin import spin_rate
+
+STATUS_OK = 0
+STATUS_DIVERGED = 1
+# A run is called diverged when any coordinate exceeds ten beam lengths (as the modal models),
+# or when Newton fails to converge within a step.
+DIVERGENCE_BOUND = 10.0
+U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
+N_SUMMARY = 5
+
+# The mesh, shared by every scene of a batch (all arrays; see kernels/exact_beam.py):
+# ms the scalar mass band, dn/d2n/wq the quadrature tables, fixed the held coordinates (int8),
+# probe_index the q indices of the x components of the 4 Hermite quantities at the probe,
+# probe_weight their weights, probe_xi (1,) the probe's undeformed xi, q_rest the straight beam.
+ExactMesh = namedtuple("ExactMesh", ["ms", "dn", "d2n", "wq", "fixed", "probe_index",
+                                     "probe_weight", "probe_xi", "q_rest"])
+ExactWork = namedtuple("ExactWork", ["q", "v", "a", "q1", "v1", "a1", "qf", "vf", "w", "r",
+                                     "band", "grad", "hess"])
+
+
+def make_work(n):
+    """Scratch for a mesh of n coordinates (allocated once per batch, outside the loop)."""
+    return ExactWork(*(np.empty(n) for _ in range(10)), np.empty((n, WIDTH)), np.empty(4),
+                     np.empty((4, 4)))
+
+
+def alpha_parameters(rho_inf):
+    """(alpha_m, alpha_f, beta, gamma) of Chung-Hulbert generalized-alpha for spectral radius
+    rho_inf in [0, 1]: second order, and optimal high-frequency damping for that radius."""
+    alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+    alpha_f = rho_inf / (rho_inf + 1.0)
+    gamma = 0.5 - alpha_m + alpha_f
+    beta = 0.25 * (1.0 - alpha_m + alpha_f) ** 2
+    return np.array([alpha_m, alpha_f, beta, gamma])
+
+
+@jit(inline="always")
+def _n_elements(mesh):
+    return mesh.ms.shape[0] // 2 - 1
+
+
+@jit(inline="always")
+def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
+    """The consistent initial acceleration from the equations of motion at t = 0."""
+    n = ws.q.shape[0]
+    ws.r[:] = 0.0
+    ws.band[:, :] = 0.0
+    elastic_force_and_tangent(ws.q, _n_elements(mesh), mesh.dn, mesh.d2n, mesh.wq, c_a, c_b,
+                              ws.r, ws.band, 0.0, ws.grad, ws.hess)
+    add_mass_block(mesh.ms, 1.0, 0.0, ws.band)
+    for i in range(n):
+        ws.r[i] = -ws.r[i]
+    constrain(ws.band, ws.r, mesh.fixed)
+    if not band_factor(ws.band):
+        return False
+    band_solve(ws.band, ws.r)
+    for i in range(0, n, 2):
+        # -(2 Omega J v + Omega' J q - Omega^2 q), J (x, y) = (-y, x)
+        ax = 2.0 * omega * ws.v[i + 1] + omega_dot * ws.q[i + 1] + omega * omega * ws.q[i]
+        ay = -2.0 * omega * ws.v[i] - omega_dot * ws.q[i] + omega * omega * ws.q[i + 1]
+        ws.a[i] = 0.0 if mesh.fixed[i] else ws.r[i] + ax
+        ws.a[i + 1] = 0.0 if mesh.fixed[i + 1] else ws.r[i + 1] + ay
+    return True
+
+
+@jit(inline="always")
+def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
+    """One generalized-alpha step from (q, v, a) at t; returns the Newton iterations used, or -1
+    if Newton failed (no convergence in max_iter, a bad pivot, or a non-finite increment)."""
+    alpha_m, alpha_f, beta, gamma = alpha[0], alpha[1], alpha[2], alpha[3]
+    n = ws.q.shape[0]
+    omega, omega_dot = spin_rate(t + (1.0 - alpha_f) * h, omega_s, t_s)
+    c_m = (1.0 - alpha_m) / (beta * h * h) - (1.0 - alpha_f) * omega * omega
+    c_g = (1.0 - alpha_f) * (2.0 * gamma * omega / (beta * h) + omega_dot)
+    ne = _n_elements(mesh)
+    for i in range(n):
+        ws.q1[i] = ws.q[i] + h * ws.v[i] + 0.5 * h * h * ws.a[i]
+    for it in range(max_iter):
+        for i in range(n):
+            ws.a1[i] = (ws.q1[i] - ws.q[i] - h * ws.v[i] - h * h * (0.5 - beta) * ws.a[i]) / (beta * h * h)
+            ws.v1[i] = ws.v[i] + h * ((1.0 - gamma) * ws.a[i] + gamma * ws.a1[i])
+            ws.qf[i] = (1.0 - alpha_f) * ws.q1[i] + alpha_f * ws.q[i]
+            ws.vf[i] = (1.0 - alpha_f) * ws.v1[i] + alpha_f * ws.v[i]
+        for i in range(0, n, 2):
+            ws.w[i] = ((1.0 - alpha_m) * ws.a1[i] + alpha_m * ws.a[i]
+                       - 2.0 * omega * ws.vf[i + 1] - omega_dot * ws.qf[i + 1]
+                       - omega * omega * ws.qf[i])
+            ws.w[i + 1] = ((1.0 - alpha_m) * ws.a1[i + 1] + alpha_m * ws.a[i + 1]
+                           + 2.0 * omega * ws.vf[i] + omega_dot * ws.qf[i]
+                           - omega * omega * ws.qf[i + 1])
+        mass_times(mesh.ms, ws.w, ws.r)
+        ws.band[:, :] = 0.0
+        elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wq, c_a, c_b, ws.r,
+                                  ws.band, 1.0 - alpha_f, ws.grad, ws.hess)
+        add_mass_block(mesh.ms, c_m, c_g, ws.band)
+        for i in range(n):
+            ws.r[i] = -ws.r[i]
+        constrain(ws.band, ws.r, mesh.fixed)
+        if not band_factor(ws.band):
+            return -1
+        band_solve(ws.band, ws.r)
+        big = 0.0
+        for i in range(n):
+            ws.q1[i] += ws.r[i]
+            big = max(big, abs(ws.r[i]))
+        if not big < np.inf:
+            return -1
+        if big <= tol:
+            for i in range(n):
+                a1 = (ws.q1[i] - ws.q[i] - h * ws.v[i] - h * h * (0.5 - beta) * ws.a[i]) / (beta * h * h)
+                ws.v[i] = ws.v[i] + h * ((1.0 - gamma) * ws.a[i] + gamma * a1)
+                ws.a[i] = a1
+                ws.q[i] = ws.q1[i]
+            return it + 1
+    return -1
+
+
+@jit
+def begin(mesh, ws, omega, omega_dot, c_a, c_b):
+    """:func:`_begin` for Python callers (tests that follow the whole state)."""
+    return _begin(mesh, ws, omega, omega_dot, c_a, c_b)
+
+
+@jit
+def advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
+    """:func:`_advance` for Python callers (tests that follow the whole state)."""
+    return _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter)
+
+
+@jit(inline="always")
+def _probe(mesh, q):
+    """(u1, u2) of the probe per L: its position in the spinning frame minus the undeformed one."""
+    x = 0.0
+    y = 0.0
+    for k in range(4):
+        x += mesh.probe_weight[k] * q[mesh.probe_index[k]]
+        y += mesh.probe_weight[k] * q[mesh.probe_index[k] + 1]
+    return x - mesh.probe_xi[0], y
+
+
+@jit
+def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, omega_s, t_s, dt,
+                          stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                          steps_done, wall_time, iterations):
+    """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
+
+    The same per-scene inputs and outputs as kernels/batch.integrate_batch (``y0`` rows hold the
+    nodal q then q' per L, a scene at rest being q_rest, 0), plus ``iterations``: the Newton
+    iterations each scene took in all.  A diverged scene keeps NaN for the rest of its history
+    and its summaries.
+    """
+    n = ws.q.shape[0]
+    record = hist_u2.shape[1] > 0
+    for s in range(c_axial.shape[0]):
+        started = wall_clock()
+        h = dt[s]
+        n_steps = stride[s] * (n_out - 1)
+        for i in range(n):
+            ws.q[i] = y0[s, i]
+            ws.v[i] = 0.0 if mesh.fixed[i] else y0[s, n + i]
+        omega0, omega_dot0 = spin_rate(0.0, omega_s[s], t_s[s])
+        diverged = not _begin(mesh, ws, omega0, omega_dot0, c_axial[s], c_bending[s])
+        u2_min = np.inf
+        u2_max = -np.inf
+        t_min = 0.0
+        n_steady = 0
+        mean = 0.0
+        m2 = 0.0
+        step = 0
+        total = 0
+        while not diverged:
+            t = step * h
+            big = 0.0
+            for i in range(n):
+                big = max(big, abs(ws.q[i]))
+            if not big <= DIVERGENCE_BOUND:
+                diverged = True
+                break
+            u1, u2 = _probe(mesh, ws.q)
+            u2 *= length[s]
+            if u2 < u2_min:
+                u2_min = u2
+                t_min = t
+            u2_max = max(u2_max, u2)
+            if t >= t_s[s]:
+                n_steady += 1
+                delta = u2 - mean
+                mean += delta / n_steady
+                m2 += delta * (u2 - mean)
+            if record and step % stride[s] == 0:
+                hist_u2[s, step // stride[s]] = u2
+                hist_u1[s, step // stride[s]] = u1 * length[s]
+            if step == n_steps:
+                break
+            used = _advance(mesh, ws, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], alpha,
+                            tol, max_iter)
+            step += 1
+            if used < 0:
+                diverged = True
+                break
+            total += used
+        steps_done[s] = step
+        iterations[s] = total
+        if diverged:
+            status[s] = STATUS_DIVERGED
+            for j in range(N_SUMMARY):
+                summary[s, j] = np.nan
+            if record:
+                for j in range((step + stride[s] - 1) // stride[s], n_out):
+                    hist_u2[s, j] = np.nan
+                    hist_u1[s, j] = np.nan
+        else:
+            status[s] = STATUS_OK
+            summary[s, U2_MIN] = u2_min
+            summary[s, U2_MAX] = u2_max
+            summary[s, T_U2_MIN] = t_min
+            summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
+            summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
+        wall_time[s] = wall_clock() - started
