@@ -6,13 +6,22 @@ spinning with the base; the same supports, probes, spin profiles and Dataset con
 formulations.  docs/exact.md argues the discretization and the integrator and holds the evidence
 for the defaults below.
 """
+import datetime as _dt
+import math
+import time
 from functools import lru_cache
 
 import numpy as np
+import xarray as xr
 
 from .kernels.exact_beam import MASS_BAND
-from .kernels.exact_integrator import ExactMesh, alpha_parameters, integrate_exact_batch, make_work
+from .kernels.exact_integrator import (STATUS_DIVERGED, ExactMesh, alpha_parameters,
+                                       integrate_exact_batch, make_work)
+from .kernels.spin import spin_history
+from .modes import clamped_free_roots
+from .steps import DEFAULT_OUTPUT_INTERVAL, steps_and_stride
 from ._validation import integer_in_range, positive_finite
+from ._version import __version__
 
 # Gauss points per element.  The energy density is rational in the nodal coordinates; this many
 # points integrate a straight (or uniformly stretched) element's energy exactly, and the peak of
@@ -30,8 +39,12 @@ NEWTON_TOL = 1e-11
 NEWTON_MAX_ITER = 25
 # Default discretization (docs/exact.md, "Convergence"): peaks within 1e-4 relative of a run
 # with 4x the elements and a quarter of the step on both paper examples.
-DEFAULT_ELEMENTS = 8
-DEFAULT_DT = 2e-3
+DEFAULT_ELEMENTS = 16
+# The default step is STEP_PHASE / omega_ref with omega_ref = sqrt(omega_1^2 + Omega_s^2), an
+# upper estimate of the first bending frequency at speed (omega_1 at rest, raised at most by the
+# centrifugal stiffening of a string, Omega_s^2): generalized-alpha's relative period error is
+# about (omega dt)^2 / 12, 5e-5 at omega dt = 0.025 for the mode that carries the motion.
+STEP_PHASE = 0.025
 
 
 def gauss_legendre_unit(points):
@@ -99,8 +112,24 @@ def build_mesh(support, elements):
                      f64(weights[0]), np.array([probe_xi]), q_rest)
 
 
-def check_step(dt):
-    return DEFAULT_DT if dt is None else positive_finite("dt", dt, "s")
+def first_frequency(beam, support):
+    """The first bending frequency at rest (rad/s) of the clamped-free or pinned-pinned beam."""
+    root = clamped_free_roots(1)[0] if support == "cantilever" else math.pi
+    return root**2 * math.sqrt(beam.c_bending)
+
+
+def default_step(beam, support, omega_s):
+    """The largest default step (s) of a scene: STEP_PHASE / sqrt(omega_1^2 + Omega_s^2)."""
+    return STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+
+
+def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL):
+    """(dt, stride): the default step fitted to the output interval when dt is None, else the
+    checked step with the nearest whole stride (as the modal formulations)."""
+    if dt is None:
+        return steps_and_stride(default_step(beam, support, omega_s), output_interval)
+    dt = positive_finite("dt", dt, "s")
+    return dt, max(1, round(output_interval / dt))
 
 
 def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, n_out, record=True,
@@ -126,3 +155,65 @@ def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, 
                           int(n_out), out["u2_probe"], out["u1_probe"], out["summary"],
                           out["status"], out["steps"], out["wall_time"], out["iterations"])
     return out
+
+
+def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_state=None,
+                   rho_inf=RHO_INF):
+    """``sweepbeam.simulate(scene, formulation="exact")``: the same Dataset contract.
+
+    elements : number of equal cable elements, an integer in [2, MAX_ELEMENTS]; default
+        DEFAULT_ELEMENTS
+    dt : step (s); default :func:`default_step`, rounded down to divide the output interval
+    output_every : output stride in steps; default one sample per 10 ms
+    initial_state : not supported (the modal coordinates have no meaning here): must be None
+    rho_inf : generalized-alpha's spectral radius at infinite frequency, in [0, 1]
+    """
+    if initial_state is not None:
+        raise ValueError("initial_state is not supported for formulation='exact' (it holds "
+                         "modal coordinates); the exact beam starts straight and at rest")
+    if isinstance(rho_inf, bool) or not (isinstance(rho_inf, (int, float)) and 0 <= rho_inf <= 1):
+        raise ValueError(f"rho_inf must be a number in [0, 1]; got {rho_inf!r}")
+    n_el = check_elements(elements, scene.support)
+    beam, spin = scene.beam, scene.spin
+    if output_every is None:
+        dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_s)
+    else:
+        stride = integer_in_range("output_every", output_every, 1, 10**9)
+        dt = (default_step(beam, scene.support, spin.omega_s) if dt is None
+              else positive_finite("dt", dt, "s"))
+    n_out = int(round(scene.t_end / (dt * stride))) + 1
+    if n_out < 2:
+        raise ValueError(f"t_end = {scene.t_end} s is shorter than one output interval "
+                         f"(dt * output_every = {dt * stride} s)")
+    mesh = build_mesh(scene.support, n_el)
+    started = time.perf_counter()
+    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, spin.omega_s, spin.T_s, dt, stride,
+                          beam.L, n_out, rho_inf=float(rho_inf))
+    elapsed = time.perf_counter() - started
+    times = np.arange(n_out) * (dt * stride)
+    diverged = out["status"][0] == STATUS_DIVERGED
+    ds = xr.Dataset(
+        {
+            "u2_probe": ("time", out["u2_probe"][0],
+                         {"units": "m", "long_name": "lateral deflection of the probe"}),
+            "u1_probe": ("time", out["u1_probe"][0],
+                         {"units": "m", "long_name": "axial deflection of the probe"}),
+            "omega": ("time", spin_history(times, spin.omega_s, spin.T_s),
+                      {"units": "rad/s", "long_name": "angular speed of the base"}),
+        },
+        coords={"time": ("time", times, {"units": "s", "long_name": "time"})},
+    )
+    ds.attrs.update(
+        formulation="exact", support=scene.support, integrator="generalized_alpha",
+        rho_inf=float(rho_inf), elements=n_el, gauss_points=GAUSS_POINTS,
+        dt=dt, output_every=stride, t_end=float(times[-1]),
+        status="diverged" if diverged else "ok", steps_done=int(out["steps"][0]),
+        time_diverged=float(out["steps"][0] * dt) if diverged else np.nan,
+        newton_iterations=int(out["iterations"][0]),
+        rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
+        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        probe_xi=float(mesh.probe_xi[0]), wall_time=elapsed,
+        kernel_time=float(out["wall_time"][0]), software="sweepbeam " + __version__,
+        created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+    )
+    return ds

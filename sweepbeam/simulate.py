@@ -5,7 +5,8 @@ import time
 import numpy as np
 import xarray as xr
 
-from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
+from .exact import simulate_exact
+from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, STATUS_DIVERGED, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
@@ -30,13 +31,15 @@ def _initial_state(initial_state, n_state):
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=False):
+             specialize=False, elements=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
     ----------
     scene : Scene
-    formulation : "linear" | "hdv" | "naive" | "proposed"
+    formulation : "linear" | "hdv" | "naive" | "proposed" | "exact" (the fully nonlinear beam
+        of cable elements, sweepbeam/exact.py: modes, integrator, axial, specialize and
+        constant_strain do not apply to it)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
     dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
@@ -52,13 +55,21 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         results to the last bit, a scene 2.6-5.9 times cheaper on the paper's examples
         (docs/speed.md), and one compilation (about a minute, then cached on disk) per mode
         set, axial model and integrator
+    elements : number of cable elements of the exact beam (formulation "exact" only); default
+        converged (sweepbeam/exact.py)
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
-    one_of("formulation", formulation, FORMULATIONS)
+    one_of("formulation", formulation, ALL_FORMULATIONS)
+    if formulation == EXACT:
+        return simulate_exact(scene, elements=elements, dt=dt, output_every=output_every,
+                              initial_state=initial_state)
+    if elements is not None:
+        raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
+                         f"{elements!r} with formulation {formulation!r}")
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
     if not isinstance(specialize, (bool, np.bool_)):
