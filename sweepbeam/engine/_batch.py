@@ -6,7 +6,8 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
-from ..formulations import build_model
+from ..exact import build_mesh, check_elements, integrate_exact
+from ..formulations import EXACT, build_model
 from ..kernels.batch import N_SUMMARY, integrate_batch
 from ..simulate import INTEGRATORS
 from .._version import __version__
@@ -17,8 +18,10 @@ def integrate_job(job):
 
     ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, start, stop (the
     scenes' flat indices), c_axial, c_bending, omega_s, T_s, dt, stride, L (arrays), n_out and
-    record (keep histories).
+    record (keep histories); elements (the exact formulation's mesh, None for its default).
     """
+    if job["formulation"] == EXACT:
+        return _integrate_exact_job(job)
     model = build_model(job["support"], job["formulation"], *job["modes"],
                         bool(job["constant_strain"]), axial=job["axial"],
                         specialize=bool(job.get("specialize", False)))
@@ -39,6 +42,15 @@ def integrate_job(job):
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["wall_time"])
     return out
+
+
+def _integrate_exact_job(job):
+    mesh = build_mesh(job["support"], check_elements(job.get("elements"), job["support"]))
+    out = integrate_exact(mesh, job["c_axial"], job["c_bending"], job["omega_s"], job["T_s"],
+                          job["dt"], job["stride"], job["L"], int(job["n_out"]),
+                          record=bool(job["record"]))
+    out.pop("iterations")
+    return dict(out, start=job["start"], stop=job["stop"])
 
 
 def warm_job(job):

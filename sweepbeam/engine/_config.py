@@ -11,6 +11,7 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     constant_strain = true                      # pinned-beam ablation switch
     axial = "dynamic"                           # or "condensed" (quasi-static axial modes)
     specialize = false                          # compile for the mode counts (faster steps)
+    elements = 16                               # cable elements of the "exact" formulation
     history_interval = 0.05                     # s; omit (or false) to keep no histories
     [grid]                                      # each axis: a number, a list, or a range table
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
@@ -34,7 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..formulations import AXIAL_MODELS, FORMULATIONS
+from ..exact import check_elements
+from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
 from ..scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
 from ..simulate import INTEGRATORS
@@ -42,7 +44,7 @@ from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import one_of, positive_finite
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "axial", "specialize", "history_interval", "grid", "material")
+            "axial", "specialize", "history_interval", "grid", "material", "elements")
 GRID_AXES = ("omega_s", "T_s", "L")
 GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 # omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
@@ -71,6 +73,8 @@ class SweepConfig:
     axial: str = "dynamic"
     # How the scenes are run, not what they give (bit-identical results): not in the hash.
     specialize: bool = False
+    # Cable elements of the exact formulation (None: its converged default).
+    elements: object = None
 
     @property
     def shape(self):
@@ -96,7 +100,8 @@ class SweepConfig:
             material=dict(self.material),
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
-            **({} if self.axial == "dynamic" else {"axial": self.axial}))
+            **({} if self.axial == "dynamic" else {"axial": self.axial}),
+            **({} if self.elements is None else {"elements": self.elements}))
 
     def to_json(self):
         return json.dumps(self.canonical(), sort_keys=True)
@@ -192,10 +197,10 @@ def _paper_grid(support):
 def _formulations(value):
     names = [value] if isinstance(value, str) else value
     if not isinstance(names, (list, tuple)) or not names:
-        raise ValueError(f"formulations must be a non-empty list of {', '.join(FORMULATIONS)}; "
-                         f"got {value!r}")
+        raise ValueError(f"formulations must be a non-empty list of "
+                         f"{', '.join(ALL_FORMULATIONS)}; got {value!r}")
     for name in names:
-        one_of("formulations", name, FORMULATIONS)
+        one_of("formulations", name, ALL_FORMULATIONS)
     if len(set(names)) != len(names):
         raise ValueError(f"formulations lists a formulation twice: {names!r}")
     return tuple(names)
@@ -238,6 +243,9 @@ def parse_config(mapping):
     specialize = mapping.get("specialize", False)
     if not isinstance(specialize, bool):
         raise ValueError(f"specialize must be true or false; got {specialize!r}")
+    elements = mapping.get("elements")
+    if elements is not None:
+        elements = check_elements(elements, support)
     history_interval = mapping.get("history_interval")
     if history_interval is False:
         history_interval = None
@@ -256,7 +264,7 @@ def parse_config(mapping):
         Beam(L=length, **material)  # the scene-level check, once per length
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
                          history_interval, material=material, axial=axial,
-                         specialize=specialize, **axes)
+                         specialize=specialize, elements=elements, **axes)
     if history_interval is not None:
         n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
         if n_bytes > MAX_HISTORY_BYTES:

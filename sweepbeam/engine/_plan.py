@@ -7,7 +7,8 @@ per such triple, with the same rules as ``simulate``.
 """
 import numpy as np
 
-from ..formulations import build_model
+from .. import exact
+from ..formulations import EXACT, build_model
 from ..scenes import Beam
 from ..steps import step_and_stride, step_frequencies
 
@@ -25,6 +26,9 @@ class ScenePlan:
         self.omega_axial_max = np.empty((n_f, n_om, n_l))
         self.omega_bending_max = np.empty((n_f, n_om, n_l))
         for f, formulation in enumerate(config.formulations):
+            if formulation == EXACT:
+                self._exact_steps(f, beams)
+                continue
             model = build_model(config.support, formulation, *config.modes,
                                 config.constant_strain, axial=config.axial)
             for i, omega in enumerate(config.omega_s):
@@ -45,6 +49,25 @@ class ScenePlan:
             raise ValueError(f"t_end = {config.t_end} s is shorter than one output interval "
                              f"({self.sample_interval} s)")
 
+    def _exact_steps(self, f, beams):
+        """Steps of the exact formulation (sweepbeam/exact.py); it has no modal frequencies."""
+        cfg = self.config
+        self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
+        for i, omega in enumerate(cfg.omega_s):
+            for k, beam in enumerate(beams):
+                self.dt[f, i, k], self.stride[f, i, k] = exact.step_and_stride(
+                    None if cfg.dt == "auto" else cfg.dt, beam, cfg.support, omega,
+                    cfg.output_interval)
+
+    def first_jobs(self, done):
+        """One single-scene job of each formulation with scenes left: what warms the kernels."""
+        per_formulation = self.n_scenes // self.shape[0]
+        for f in range(self.shape[0]):
+            todo = np.flatnonzero(~done[f * per_formulation:(f + 1) * per_formulation])
+            if todo.size:
+                start = f * per_formulation + int(todo[0])
+                yield self.job(start, start + 1)
+
     @property
     def n_scenes(self):
         return int(np.prod(self.shape))
@@ -62,7 +85,7 @@ class ScenePlan:
         return dict(
             support=cfg.support, formulation=cfg.formulations[f[0]], modes=cfg.modes,
             constant_strain=cfg.constant_strain, axial=cfg.axial, specialize=cfg.specialize,
-            integrator=cfg.integrator,
+            integrator=cfg.integrator, elements=cfg.elements,
             start=int(start), stop=int(stop),
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],

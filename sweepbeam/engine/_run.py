@@ -125,8 +125,11 @@ def _failure_report(plan, failed, checkpoints):
 
 def _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
              progress):
-    first = next(plan.batches(results.done, 1))
-    warm_job(plan.job(*first))  # compile or load the kernels here, before any worker starts
+    # Compile or load the kernels here, before any worker starts: each formulation's (the exact
+    # beam runs other kernels than the modal ones).
+    warm = list(plan.first_jobs(results.done))
+    for job in warm:
+        warm_job(job)
     failed = []
 
     def on_result(out):
@@ -141,7 +144,8 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
         bar.set_postfix(diverged=results.n_diverged, failed=len(failed), refresh=False)
 
     with dask_client(client, scheduler, executor, workers) as dask:
-        warm_workers(dask, plan.job(*first))
+        for job in warm:
+            warm_workers(dask, job)
         n_todo = int((~results.done).sum())
         size = _batch_size(batch_size, n_todo, worker_threads(dask))
         with _progress_bar(progress, plan.n_scenes, int(results.done.sum())) as bar:
