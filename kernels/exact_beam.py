@@ -15,9 +15,10 @@ shape indices 2e .. 2e + 3, so every matrix of the model is banded with half-ban
 Hermite mass matrix over shape indices, kept as a band ``ms[p, p' - p + 3]``.
 
 Quadrature tables come from the Python side (every element has the same length 1/N): ``dn[g, k]``
-and ``d2n[g, k]`` are the first and second xi-derivatives of the four Hermite functions at Gauss
-point g (slope functions scaled by the element length), ``wq[g]`` the weights times the element
-length.
+and ``d2n[g, k]`` are the first and second xi-derivatives of the four Hermite functions at point g
+(slope functions scaled by the element length), ``wa[g]`` and ``wb[g]`` the weights (times the
+element length) of the axial and the bending energy there: the two energies may be integrated by
+different rules (sweepbeam/exact.py says why), a point of one rule having weight 0 in the other.
 """
 import math
 
@@ -101,33 +102,31 @@ def _point_gradient_hessian(ax, ay, bx, by, c_a, c_b, grad, hess):
 
 
 @jit
-def strain_energy(q, n_elements, dn, d2n, wq, c_a, c_b):
+def strain_energy(q, n_elements, dn, d2n, wa, wb, c_a, c_b):
     """V / (rho L^3) of the configuration q."""
     total = 0.0
     for e in range(n_elements):
-        for g in range(wq.shape[0]):
+        for g in range(wa.shape[0]):
             ax, ay, bx, by = _point_derivatives(q, 4 * e, dn, d2n, g)
-            total += wq[g] * point_energy(ax, ay, bx, by, c_a, c_b)
+            total += point_energy(ax, ay, bx, by, c_a * wa[g], c_b * wb[g])
     return total
 
 
 @jit(inline="always")
-def elastic_force_and_tangent(q, n_elements, dn, d2n, wq, c_a, c_b, force, band, scale,
+def elastic_force_and_tangent(q, n_elements, dn, d2n, wa, wb, c_a, c_b, force, band, scale,
                               grad, hess):
     """Add the elastic force dV/dq into ``force`` and ``scale`` times its tangent into the band
     matrix ``band[i, j - i + BAND]``; ``grad`` (4) and ``hess`` (4 x 4) are scratch."""
     for e in range(n_elements):
         first = 4 * e
-        for g in range(wq.shape[0]):
+        for g in range(wa.shape[0]):
             ax, ay, bx, by = _point_derivatives(q, first, dn, d2n, g)
-            _point_gradient_hessian(ax, ay, bx, by, c_a, c_b, grad, hess)
-            w = wq[g]
+            _point_gradient_hessian(ax, ay, bx, by, c_a * wa[g], c_b * wb[g], grad, hess)
             for k in range(4):
                 for c in range(2):
-                    force[first + 2 * k + c] += w * (dn[g, k] * grad[c] + d2n[g, k] * grad[2 + c])
+                    force[first + 2 * k + c] += dn[g, k] * grad[c] + d2n[g, k] * grad[2 + c]
             if scale == 0.0:
                 continue
-            ws = w * scale
             for k in range(4):
                 for c in range(2):
                     row = 2 * k + c
@@ -137,7 +136,7 @@ def elastic_force_and_tangent(q, n_elements, dn, d2n, wq, c_a, c_b, force, band,
                             value = (dn[g, k] * (dn[g, m] * hess[c, d] + d2n[g, m] * hess[c, 2 + d])
                                      + d2n[g, k] * (dn[g, m] * hess[2 + c, d]
                                                     + d2n[g, m] * hess[2 + c, 2 + d]))
-                            band[first + row, col - row + BAND] += ws * value
+                            band[first + row, col - row + BAND] += scale * value
 
 
 @jit(inline="always")
@@ -224,17 +223,18 @@ def band_solve(band, rhs):
 
 
 @jit
-def elastic_state(q, n_elements, dn, d2n, wq, c_a, c_b, force, band, grad, hess):
+def elastic_state(q, n_elements, dn, d2n, wa, wb, c_a, c_b, force, band, grad, hess):
     """The elastic force (into ``force``) and its tangent (into ``band``) at q, both zeroed first:
     the linearization that the static and eigenvalue analyses on the Python side use."""
     force[:] = 0.0
     band[:, :] = 0.0
-    elastic_force_and_tangent(q, n_elements, dn, d2n, wq, c_a, c_b, force, band, 1.0, grad, hess)
+    elastic_force_and_tangent(q, n_elements, dn, d2n, wa, wb, c_a, c_b, force, band, 1.0, grad,
+                              hess)
 
 
 @jit
-def static_solve(q, load, fixed, n_elements, dn, d2n, wq, c_a, c_b, increments, tol, max_iter,
-                 force, band, grad, hess):
+def static_solve(q, load, fixed, n_elements, dn, d2n, wa, wb, c_a, c_b, increments, tol,
+                 max_iter, force, band, grad, hess):
     """Static equilibrium f(q) = lambda * load by Newton, lambda in ``increments`` equal steps
     (a continuation, so that large deflections are reached through equilibria); q is updated in
     place from its starting value.  Returns the largest Newton count of an increment, or -1 if an
@@ -246,8 +246,8 @@ def static_solve(q, load, fixed, n_elements, dn, d2n, wq, c_a, c_b, increments, 
         for it in range(max_iter):
             force[:] = 0.0
             band[:, :] = 0.0
-            elastic_force_and_tangent(q, n_elements, dn, d2n, wq, c_a, c_b, force, band, 1.0,
-                                      grad, hess)
+            elastic_force_and_tangent(q, n_elements, dn, d2n, wa, wb, c_a, c_b, force, band,
+                                      1.0, grad, hess)
             for i in range(q.shape[0]):
                 force[i] = lam * load[i] - force[i]
             constrain(band, force, fixed)

@@ -46,10 +46,10 @@ U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
 N_SUMMARY = 5
 
 # The mesh, shared by every scene of a batch (all arrays; see kernels/exact_beam.py):
-# ms the scalar mass band, dn/d2n/wq the quadrature tables, fixed the held coordinates (int8),
+# ms the scalar mass band, dn/d2n/wa/wb the quadrature tables, fixed the held coordinates (int8),
 # probe_index the q indices of the x components of the 4 Hermite quantities at the probe,
 # probe_weight their weights, probe_xi (1,) the probe's undeformed xi, q_rest the straight beam.
-ExactMesh = namedtuple("ExactMesh", ["ms", "dn", "d2n", "wq", "fixed", "probe_index",
+ExactMesh = namedtuple("ExactMesh", ["ms", "dn", "d2n", "wa", "wb", "fixed", "probe_index",
                                      "probe_weight", "probe_xi", "q_rest"])
 ExactWork = namedtuple("ExactWork", ["q", "v", "a", "q1", "v1", "a1", "qf", "vf", "w", "r",
                                      "band", "grad", "hess"])
@@ -82,7 +82,7 @@ def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
     n = ws.q.shape[0]
     ws.r[:] = 0.0
     ws.band[:, :] = 0.0
-    elastic_force_and_tangent(ws.q, _n_elements(mesh), mesh.dn, mesh.d2n, mesh.wq, c_a, c_b,
+    elastic_force_and_tangent(ws.q, _n_elements(mesh), mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b,
                               ws.r, ws.band, 0.0, ws.grad, ws.hess)
     add_mass_block(mesh.ms, 1.0, 0.0, ws.band)
     for i in range(n):
@@ -127,7 +127,7 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
                            - omega * omega * ws.qf[i + 1])
         mass_times(mesh.ms, ws.w, ws.r)
         ws.band[:, :] = 0.0
-        elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wq, c_a, c_b, ws.r,
+        elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b, ws.r,
                                   ws.band, 1.0 - alpha_f, ws.grad, ws.hess)
         add_mass_block(mesh.ms, c_m, c_g, ws.band)
         for i in range(n):

@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 import xarray as xr
 
-from .kernels.exact_beam import MASS_BAND
+from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (STATUS_DIVERGED, ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
 from .kernels.spin import spin_history
@@ -23,10 +23,12 @@ from .steps import DEFAULT_OUTPUT_INTERVAL, steps_and_stride
 from ._validation import integer_in_range, positive_finite
 from ._version import __version__
 
-# Gauss points per element.  The energy density is rational in the nodal coordinates; this many
-# points integrate a straight (or uniformly stretched) element's energy exactly, and the peak of
-# the paper's examples moves by < 1e-7 relative from 4 to 6 points (docs/exact.md).
-GAUSS_POINTS = 4
+# Gauss points per element for the axial and the bending energy.  Three integrate both energies
+# of the linearized beam exactly (u1,x^2 and u2,xx^2 are polynomials of degree 4 and 2), and
+# impose fewer of the spurious membrane constraints that make cubic cable elements lock than four
+# do: the elastica of tests/test_exact_statics.py is 30 % closer at 8-32 elements (docs/exact.md).
+AXIAL_POINTS = 3
+BENDING_POINTS = 3
 # Element counts accepted (a cable element per 1/MAX_ELEMENTS of the beam is far past converged
 # for any scene this tool sweeps; more only costs time).
 MAX_ELEMENTS = 512
@@ -75,11 +77,13 @@ def check_elements(elements, support):
 
 
 @lru_cache(maxsize=32)
-def build_mesh(support, elements):
+def build_mesh(support, elements, axial_points=None, bending_points=None):
     """The :class:`~sweepbeam.kernels.exact_integrator.ExactMesh` of ``elements`` equal elements."""
     n_el = check_elements(elements, support)
     h = 1.0 / n_el
-    s, w = gauss_legendre_unit(GAUSS_POINTS)
+    sa, wa = gauss_legendre_unit(axial_points or AXIAL_POINTS)
+    sb, wb = gauss_legendre_unit(bending_points or BENDING_POINTS)
+    s = np.concatenate([sa, sb])
     _, dn, d2n = hermite(s, h)
     # The scalar mass matrix of an element, exact (the integrand is a degree-6 polynomial).
     sm, wm = gauss_legendre_unit(4)
@@ -107,7 +111,9 @@ def build_mesh(support, elements):
     q_rest[0::4] = np.arange(n_el + 1) * h
     q_rest[2::4] = 1.0
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    return ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * w), fixed,
+    zeros = lambda w: np.zeros_like(w)  # noqa: E731
+    return ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * np.concatenate([wa, zeros(wb)])),
+                     f64(h * np.concatenate([zeros(wa), wb])), fixed,
                      np.array([4 * e, 4 * e + 2, 4 * e + 4, 4 * e + 6], np.int64),
                      f64(weights[0]), np.array([probe_xi]), q_rest)
 
@@ -205,7 +211,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     )
     ds.attrs.update(
         formulation="exact", support=scene.support, integrator="generalized_alpha",
-        rho_inf=float(rho_inf), elements=n_el, gauss_points=GAUSS_POINTS,
+        rho_inf=float(rho_inf), elements=n_el, axial_points=AXIAL_POINTS, bending_points=BENDING_POINTS,
         dt=dt, output_every=stride, t_end=float(times[-1]),
         status="diverged" if diverged else "ok", steps_done=int(out["steps"][0]),
         time_diverged=float(out["steps"][0] * dt) if diverged else np.nan,
@@ -217,3 +223,79 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     )
     return ds
+
+
+# The linearized beam, for static and eigenvalue analyses (dense: a mesh has some 100
+# coordinates, and these run once per speed, not per step).
+
+def dense_mass(mesh):
+    """M = Ms (x) I2 as a dense matrix over every coordinate."""
+    n_shape = mesh.ms.shape[0]
+    ms = np.zeros((n_shape, n_shape))
+    for p in range(n_shape):
+        for j in range(max(0, p - MASS_BAND), min(n_shape, p + MASS_BAND + 1)):
+            ms[p, j] = mesh.ms[p, j - p + MASS_BAND]
+    return np.kron(ms, np.eye(2))
+
+
+def elastic_force_and_tangent(mesh, q, c_axial, c_bending):
+    """The elastic force f(q) and its tangent K(q) (dense), per rho L^2 with q per L."""
+    n = q.shape[0]
+    force, band = np.zeros(n), np.zeros((n, WIDTH))
+    elastic_state(np.ascontiguousarray(q, dtype=np.float64), mesh.ms.shape[0] // 2 - 1, mesh.dn,
+                  mesh.d2n, mesh.wa, mesh.wb, float(c_axial), float(c_bending), force, band, np.empty(4),
+                  np.empty((4, 4)))
+    rows = np.repeat(np.arange(n), WIDTH)
+    cols = rows + np.tile(np.arange(WIDTH) - BAND, n)
+    inside = (cols >= 0) & (cols < n)
+    tangent = np.zeros((n, n))
+    tangent[rows[inside], cols[inside]] = band.reshape(-1)[inside]
+    return force, tangent
+
+
+def spinning_straight_state(mesh, c_axial, c_bending, omega, tol=1e-13, max_iter=50):
+    """The steady state at constant spin that stays straight: f(q) = omega^2 M q by Newton from
+    the undeformed beam (the lateral coordinates stay zero by symmetry)."""
+    mass = dense_mass(mesh)
+    free = np.flatnonzero(mesh.fixed == 0)
+    q = mesh.q_rest.copy()
+    for _ in range(max_iter):
+        force, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
+        residual = (force - omega**2 * mass @ q)[free]
+        step = np.linalg.solve((tangent - omega**2 * mass)[np.ix_(free, free)], -residual)
+        q[free] += step
+        if np.max(np.abs(step)) <= tol:
+            return q
+    raise ValueError(f"Newton found no straight steady state at omega = {omega:g} rad/s")
+
+
+def linearization(mesh, c_axial, c_bending, omega, q):
+    """(M, G, K, n_axial) of the motion about the steady state q at constant spin omega:
+    M x'' + G x' + K x = 0 over the free coordinates, the axial (x) components first and the
+    lateral (y) ones after, as :func:`sweepbeam.stability.eigenanalysis` takes them.
+    G = 2 omega M J (Coriolis), K = K_t(q) - omega^2 M (centrifugal softening)."""
+    mass = dense_mass(mesh)
+    _, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
+    n = q.shape[0]
+    turn = np.kron(np.eye(n // 2), np.array([[0.0, -1.0], [1.0, 0.0]]))
+    free = np.flatnonzero(mesh.fixed == 0)
+    order = np.concatenate([free[free % 2 == 0], free[free % 2 == 1]])
+    pick = np.ix_(order, order)
+    return (mass[pick], (2.0 * omega * mass @ turn)[pick],
+            (tangent - omega**2 * mass)[pick], int(np.count_nonzero(order % 2 == 0)))
+
+
+def static_tip_load(mesh, c_axial, c_bending, load, increments=20, tol=1e-12, max_iter=50):
+    """The static equilibrium of the beam at rest under a dead load (load_x, load_y) per
+    rho L^2 at the free end (cantilever), reached in equal load increments; returns q."""
+    n = mesh.q_rest.shape[0]
+    vector = np.zeros(n)
+    vector[n - 4:n - 2] = load
+    q = mesh.q_rest.copy()
+    worst = static_solve(q, vector, mesh.fixed, mesh.ms.shape[0] // 2 - 1, mesh.dn, mesh.d2n,
+                         mesh.wa, mesh.wb, float(c_axial), float(c_bending), int(increments), float(tol),
+                         int(max_iter), np.zeros(n), np.zeros((n, WIDTH)), np.empty(4),
+                         np.empty((4, 4)))
+    if worst < 0:
+        raise ValueError("Newton did not converge for the static tip load; use more increments")
+    return q
