@@ -47,6 +47,9 @@ DEFAULT_ELEMENTS = 16
 # centrifugal stiffening of a string, Omega_s^2): generalized-alpha's relative period error is
 # about (omega dt)^2 / 12, 5e-5 at omega dt = 0.025 for the mode that carries the motion.
 STEP_PHASE = 0.025
+# A given step may resolve the first mode more coarsely, but not beyond a radian per step (six
+# steps a period): past that the step is no longer an approximation of the beam's motion.
+MAX_STEP_PHASE = 1.0
 
 
 def gauss_legendre_unit(points):
@@ -134,8 +137,18 @@ def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_I
     checked step with the nearest whole stride (as the modal formulations)."""
     if dt is None:
         return steps_and_stride(default_step(beam, support, omega_s), output_interval)
-    dt = positive_finite("dt", dt, "s")
+    dt = check_step(dt, beam, support, omega_s)
     return dt, max(1, round(output_interval / dt))
+
+
+def check_step(dt, beam, support, omega_s):
+    """A given step, checked: > 0 and at most MAX_STEP_PHASE / omega_ref (s)."""
+    dt = positive_finite("dt", dt, "s")
+    limit = MAX_STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+    if dt > limit:
+        raise ValueError(f"dt must be in (0, {limit:.4g}] s for the exact beam of this scene (a "
+                         f"radian per step of its first bending frequency at speed); got {dt!r}")
+    return dt
 
 
 def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, n_out, record=True,
@@ -186,7 +199,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     else:
         stride = integer_in_range("output_every", output_every, 1, 10**9)
         dt = (default_step(beam, scene.support, spin.omega_s) if dt is None
-              else positive_finite("dt", dt, "s"))
+              else check_step(dt, beam, scene.support, spin.omega_s))
     n_out = int(round(scene.t_end / (dt * stride))) + 1
     if n_out < 2:
         raise ValueError(f"t_end = {scene.t_end} s is shorter than one output interval "
