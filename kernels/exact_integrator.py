@@ -20,7 +20,8 @@ linearized system, damps the unresolved modes by a fixed factor per step (spectr
 rho_inf at omega dt -> inf) and leaves the resolved ones almost untouched (the damping of a mode
 is O((omega dt)^3)), with the plain tangent of the forces.  rho_inf = 1 is the trapezoidal rule.
 
-Each step is Newton on q_{n+1} with the analytic tangent
+Each step is Newton on q_{n+1} with the analytic tangent (frozen after the step's first iteration
+for a few: modified Newton)
     S = Ms (x) [c_m I + c_g J] + (1 - alpha_f) K_t(q_f),
     c_m = (1 - alpha_m)/(beta dt^2) - (1 - alpha_f) Omega_f^2,
     c_g = (1 - alpha_f) (2 gamma Omega_f/(beta dt) + Omega'_f),
@@ -42,6 +43,8 @@ STATUS_DIVERGED = 1
 # A run is called diverged when any coordinate exceeds ten beam lengths (as the modal models),
 # or when Newton fails to converge within a step.
 DIVERGENCE_BOUND = 10.0
+# Newton iterations of a step that reuse its first tangent before it is rebuilt at each.
+FROZEN_ITERATIONS = 4
 U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
 N_SUMMARY = 5
 
@@ -126,15 +129,22 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
                            + 2.0 * omega * ws.vf[i] + omega_dot * ws.qf[i]
                            - omega * omega * ws.qf[i + 1])
         mass_times(mesh.ms, ws.w, ws.r)
-        ws.band[:, :] = 0.0
-        elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b, ws.r,
-                                  ws.band, 1.0 - alpha_f, ws.grad, ws.hess)
-        add_mass_block(mesh.ms, c_m, c_g, ws.band)
+        # The tangent of the step's first iteration serves the next ones (modified Newton): the
+        # predictor is so close that the tangent hardly changes, and an iteration then costs a
+        # residual and a back-substitution.  Past FROZEN_ITERATIONS it is rebuilt every time.
+        fresh = it == 0 or it >= FROZEN_ITERATIONS
+        if fresh:
+            ws.band[:, :] = 0.0
+        elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b,
+                                  ws.r, ws.band, (1.0 - alpha_f) if fresh else 0.0, ws.grad,
+                                  ws.hess)
         for i in range(n):
-            ws.r[i] = -ws.r[i]
-        constrain(ws.band, ws.r, mesh.fixed)
-        if not band_factor(ws.band):
-            return -1
+            ws.r[i] = 0.0 if mesh.fixed[i] else -ws.r[i]
+        if fresh:
+            add_mass_block(mesh.ms, c_m, c_g, ws.band)
+            constrain(ws.band, ws.r, mesh.fixed)
+            if not band_factor(ws.band):
+                return -1
         band_solve(ws.band, ws.r)
         big = 0.0
         for i in range(n):
