@@ -56,7 +56,7 @@ def test_pinned_beam_needs_the_constant_strain_function_counted():
 
 
 @pytest.mark.parametrize("kwargs,pattern", [
-    (dict(formulation="exact"), r"formulation must be one of 'linear', 'hdv', 'naive', 'proposed'"),
+    (dict(formulation="elastica"), r"formulation must be one of 'linear', 'hdv', 'naive', 'proposed', 'exact'"),
     (dict(integrator="euler"), r"integrator must be one of 'rk4', 'newmark'"),
     (dict(dt=-1e-3), r"dt must be a finite number > 0 \(s\)"),
     (dict(output_every=0), r"output_every must be an integer in \[1, "),
