@@ -5,7 +5,6 @@ materials, all entering through per-scene scalars) so that the per-task overhead
 scheduler is paid once per batch.  Each scene's probe statistics are accumulated on the fly, so
 a sweep without histories keeps no time series at all.
 """
-import math
 
 import numpy as np
 
@@ -18,18 +17,16 @@ from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # no
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme)
 from .model import mode_counts
+from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK, STEADY_MEAN,  # noqa: F401
+                            STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN, add_sample, close_scene,
+                            summary_start)
 from .workspace import make_workspace
 
-STATUS_OK = 0
-STATUS_DIVERGED = 1
 
 # A run is called diverged when any modal amplitude (in units of L) exceeds this bound: every
 # mode shape is O(1), so the beam would then be deflected by some ten lengths.
 DIVERGENCE_BOUND = 10.0
 
-# Columns of the per-scene summary array.
-U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
-N_SUMMARY = 5
 
 
 def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
@@ -72,12 +69,7 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
         for i in range(2 * n):
             y[i] = y0[s, i]
         begin(model, y, 0.0, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
-        u2_min = np.inf
-        u2_max = -np.inf
-        t_min = 0.0
-        n_steady = 0
-        mean = 0.0
-        m2 = 0.0
+        u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
         step = 0
         while True:
@@ -100,15 +92,8 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
             for j in range(n2):
                 u2 += pu2[j] * y[n1 + j]
             u2 *= length[s]
-            if u2 < u2_min:
-                u2_min = u2
-                t_min = t
-            u2_max = max(u2_max, u2)
-            if t >= t_s[s]:
-                n_steady += 1
-                delta = u2 - mean
-                mean += delta / n_steady
-                m2 += delta * (u2 - mean)
+            u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
+                u2, t, t_s[s], u2_min, u2_max, t_min, n_steady, mean, m2)
             if sample:
                 u1 = 0.0
                 for j in range(n1):
@@ -126,22 +111,8 @@ def _scene_loop(begin, advance, model, ws, y, c_axial, c_bending, omega_s, t_s, 
                 break
             step += 1
         steps_done[s] = step
-        if diverged:
-            status[s] = STATUS_DIVERGED
-            for j in range(N_SUMMARY):
-                summary[s, j] = np.nan
-            if record:
-                # Samples at or after the first bad step are NaN.
-                for j in range((step + stride[s] - 1) // stride[s], n_out):
-                    hist_u2[s, j] = np.nan
-                    hist_u1[s, j] = np.nan
-        else:
-            status[s] = STATUS_OK
-            summary[s, U2_MIN] = u2_min
-            summary[s, U2_MAX] = u2_max
-            summary[s, T_U2_MIN] = t_min
-            summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
-            summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
+        close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
+                    mean, m2, hist_u2, hist_u1, summary, status)
         wall_time[s] = wall_clock() - started
 
 

@@ -27,7 +27,6 @@ for a few: modified Newton)
     c_g = (1 - alpha_f) (2 gamma Omega_f/(beta dt) + Omega'_f),
 factored by a banded LU (kernels/exact_beam.py), and nothing is allocated in the loop.
 """
-import math
 from collections import namedtuple
 
 import numpy as np
@@ -36,17 +35,15 @@ from .accelerate import jit
 from .clock import wall_clock
 from .exact_beam import (WIDTH, add_mass_block, band_factor, band_solve, constrain,
                          elastic_force_and_tangent, mass_times)
+from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK,  # noqa: F401
+                            add_sample, close_scene, summary_start)
 from .spin import spin_rate
 
-STATUS_OK = 0
-STATUS_DIVERGED = 1
 # A run is called diverged when any coordinate exceeds ten beam lengths (as the modal models),
 # or when Newton fails to converge within a step.
 DIVERGENCE_BOUND = 10.0
 # Newton iterations of a step that reuse its first tangent before it is rebuilt at each.
 FROZEN_ITERATIONS = 4
-U2_MIN, U2_MAX, T_U2_MIN, STEADY_MEAN, STEADY_STD = 0, 1, 2, 3, 4
-N_SUMMARY = 5
 
 # The mesh, shared by every scene of a batch (all arrays; see kernels/exact_beam.py):
 # ms the scalar mass band, dn/d2n/wa/wb the quadrature tables, fixed the held coordinates (int8),
@@ -207,12 +204,7 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
             ws.v[i] = 0.0 if mesh.fixed[i] else y0[s, n + i]
         omega0, omega_dot0 = spin_rate(0.0, omega_s[s], t_s[s])
         diverged = not _begin(mesh, ws, omega0, omega_dot0, c_axial[s], c_bending[s])
-        u2_min = np.inf
-        u2_max = -np.inf
-        t_min = 0.0
-        n_steady = 0
-        mean = 0.0
-        m2 = 0.0
+        u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         step = 0
         total = 0
         while not diverged:
@@ -225,15 +217,8 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
                 break
             u1, u2 = _probe(mesh, ws.q)
             u2 *= length[s]
-            if u2 < u2_min:
-                u2_min = u2
-                t_min = t
-            u2_max = max(u2_max, u2)
-            if t >= t_s[s]:
-                n_steady += 1
-                delta = u2 - mean
-                mean += delta / n_steady
-                m2 += delta * (u2 - mean)
+            u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
+                u2, t, t_s[s], u2_min, u2_max, t_min, n_steady, mean, m2)
             if record and step % stride[s] == 0:
                 hist_u2[s, step // stride[s]] = u2
                 hist_u1[s, step // stride[s]] = u1 * length[s]
@@ -248,19 +233,6 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
             total += used
         steps_done[s] = step
         iterations[s] = total
-        if diverged:
-            status[s] = STATUS_DIVERGED
-            for j in range(N_SUMMARY):
-                summary[s, j] = np.nan
-            if record:
-                for j in range((step + stride[s] - 1) // stride[s], n_out):
-                    hist_u2[s, j] = np.nan
-                    hist_u1[s, j] = np.nan
-        else:
-            status[s] = STATUS_OK
-            summary[s, U2_MIN] = u2_min
-            summary[s, U2_MAX] = u2_max
-            summary[s, T_U2_MIN] = t_min
-            summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
-            summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
+        close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
+                    mean, m2, hist_u2, hist_u1, summary, status)
         wall_time[s] = wall_clock() - started
