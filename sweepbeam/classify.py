@@ -12,8 +12,10 @@ after the fact:
   the steady state at Omega_s is stable; ``stable_physics`` tells these apart).
 - ``inaccurate`` (2): the scene ran but its probe history departs from a reference by more than
   a tolerance (relative to the reference's peak deflection): this is what shows the naive
-  method's membrane locking and HDV's missing tension.  The default reference is the proposed
-  formulation with converged modes, swept over the same grid.
+  method's membrane locking, HDV's missing tension, and the proposed method's own model error
+  where the von Karman strain no longer holds.  The default reference is the exact beam
+  (``formulation="exact"``, sweepbeam/exact.py: nothing truncated, converged discretization),
+  swept over the same grid.
 - ``unverified`` (4): the scene ran but the reference diverged there, so nothing can be said of
   its accuracy (it is not counted ok).
 """
@@ -22,6 +24,7 @@ import math
 import numpy as np
 import xarray as xr
 
+from .formulations import EXACT
 from .scenes import Beam, ConstantSpin, Scene
 from .simulate import STATUS_NAMES, simulate
 from .stability import settled_state, straight_state
@@ -33,16 +36,19 @@ OK, DIVERGED, INACCURATE, UNSTABLE_STEP, UNVERIFIED = range(5)
 # negative real axis, which only damping would reach.  step_limit() measures 2.8286 on the
 # modal model (tests/test_stability_steps.py), so the imaginary-axis value is the one that applies.
 RK4_STEP_LIMIT = 2.0 * math.sqrt(2.0)
-# The reference's mode counts: twice the paper's axial and bending modes.  Refining further to
-# (6, 8, 6, 8) / (6, 8, 7, 8) moves the paper examples' probe histories by 0.04 % (cantilever)
-# and 1.3 % (pinned) of their peak: an order below DEFAULT_TOLERANCE.
+# Mode counts of a proposed-method reference (reference_sweep(..., formulation="proposed")), and
+# of the stand-in for the exact beam's steady-state analysis (linearized_dynamics): twice the
+# paper's axial and bending modes.  Refining further to (6, 8, 6, 8) / (6, 8, 7, 8) moves the
+# paper examples' probe histories by 0.04 % (cantilever) and 1.3 % (pinned) of their peak.
 REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
 # A scene is inaccurate when it departs from the reference by more than this fraction of the
-# reference's peak deflection (:func:`probe_error`).  At the paper's two points the methods it
-# calls agreeing stay well below (cantilever: HDV 0.3 %, proposed 0.4 %; pinned: proposed 4 %,
-# naive 13 %) and its failures far above (naive locking 59 %, HDV on the pinned beam 480 %):
-# a fifth separates the two.
-DEFAULT_TOLERANCE = 0.2
+# reference's peak deflection (:func:`probe_error`).  The reference is the truth (the exact beam,
+# converged to ~1e-4 of its peak), so the tolerance only says how wrong is wrong: 5 % is what a
+# plot of the history shows at a glance, and what the von Karman strain costs the proposed
+# method where a 12 m beam swings 3 m (issue 11); the paper's own claims of agreement hold well
+# inside it (its two examples: proposed 0.6 % and 0.2 % off the exact beam's peak), and its
+# failures are far outside (naive locking, HDV on the held beam: tens of per cent).
+DEFAULT_TOLERANCE = 0.05
 # Reference peaks below this fraction of L count as "no deflection" (a beam at rest): the error
 # is then measured against this floor instead of dividing by ~0.
 DEFLECTION_FLOOR = 1e-6
@@ -76,13 +82,19 @@ def linearized_dynamics(result):
     omega_max = np.empty(shape)
     stable = np.empty(shape, np.int8)
     for i, formulation in enumerate(result.formulation.values):
+        # The exact beam has no modal model: no step limit applies to its implicit integrator
+        # (omega_max NaN), and the proposed method with converged modes stands in for its
+        # steady states (the two linearizations agree to the order of the axial strain:
+        # tests/test_exact_linear.py).
+        exact = formulation == EXACT
+        form, form_modes = ("proposed", REFERENCE_MODES[support]) if exact else (str(formulation), modes)
         for k, beam in enumerate(beams):
-            at_rest = highest(straight_state(beam, support, str(formulation), 0.0, modes,
+            at_rest = highest(straight_state(beam, support, form, 0.0, form_modes,
                                              constant_strain))
             for j, omega in enumerate(result.omega_s.values):
-                settled = settled_state(beam, support, str(formulation), float(omega), modes,
+                settled = settled_state(beam, support, form, float(omega), form_modes,
                                         constant_strain)
-                omega_max[i, j, k] = max(at_rest, highest(settled))
+                omega_max[i, j, k] = np.nan if exact else max(at_rest, highest(settled))
                 stable[i, j, k] = settled.stable
     dims = ("formulation", "omega_s", "L")
     return xr.Dataset({
@@ -92,15 +104,19 @@ def linearized_dynamics(result):
     }, coords={name: result[name] for name in dims})
 
 
-def reference_sweep(result, modes=None, **sweep_options):
-    """The default reference: the proposed formulation with converged modes on ``result``'s grid,
-    spin profiles, material, end time and history interval (RK4 at its default step)."""
+def reference_sweep(result, modes=None, formulation=EXACT, **sweep_options):
+    """The default reference: the exact beam at its converged defaults on ``result``'s grid,
+    spin profiles, material, end time and history interval.  ``formulation="proposed"`` gives the
+    earlier reference, the proposed method with converged modes (``modes``, default
+    REFERENCE_MODES) and RK4 at its default step."""
     from .engine import sweep
 
+    if formulation not in (EXACT, "proposed"):
+        raise ValueError(f"reference formulation must be 'exact' or 'proposed'; got {formulation!r}")
     support = result.attrs["support"]
     interval = result.attrs.get("history_interval", np.nan)
     config = dict(
-        support=support, formulations=["proposed"], integrator="rk4", dt="auto",
+        support=support, formulations=[formulation], integrator="rk4", dt="auto",
         t_end=float(result.attrs["t_end"]), modes=list(modes or REFERENCE_MODES[support]),
         constant_strain=bool(result.attrs.get("constant_strain", 1)),
         grid={axis: [float(v) for v in result[axis].values] for axis in ("omega_s", "T_s", "L")},
@@ -123,9 +139,11 @@ def _reference(result, reference, sweep_options):
         raise ValueError("reference must be None, a formulation of the sweep, or a sweep Dataset")
     if "formulation" in reference.dims:
         names = list(reference.formulation.values)
-        if "proposed" not in names and len(names) != 1:
-            raise ValueError(f"reference sweep has formulations {names}: give one, or 'proposed'")
-        reference = reference.sel(formulation="proposed" if "proposed" in names else names[0])
+        preferred = next((name for name in (EXACT, "proposed") if name in names), None)
+        if preferred is None and len(names) != 1:
+            raise ValueError(f"reference sweep has formulations {names}: give one, or one "
+                             f"with 'exact' or 'proposed'")
+        reference = reference.sel(formulation=preferred or names[0])
     for axis in ("omega_s", "T_s", "L"):
         if not np.array_equal(reference[axis].values, result[axis].values):
             raise ValueError(f"reference sweep's {axis} grid differs from the result's")
@@ -179,9 +197,10 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
     unstable_step / unverified, and the variables that decided it.
 
-    reference : None (sweep the proposed formulation with :data:`REFERENCE_MODES`; keyword
-        ``sweep_options`` such as ``executor``, ``workers`` go to that sweep), the name of a
-        formulation in ``result``, or a sweep Dataset on the same grid.
+    reference : None (sweep the exact beam at its converged defaults; keyword ``sweep_options``
+        such as ``executor``, ``workers`` go to that sweep), the name of a formulation in
+        ``result``, or a sweep Dataset on the same grid (its "exact" row if it has one, else
+        its "proposed" row, else its only one).
     tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.
     rk4_limit : dt * omega_max beyond which RK4 is unstable.
 
@@ -214,9 +233,14 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
         {**result.status.attrs, "comment": "classified by sweepbeam.classify"})
     out.attrs.update(
         classification_tolerance=tolerance, rk4_step_limit=rk4_limit,
-        reference=(reference if isinstance(reference, str) else
-                   "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))))
+        reference=(reference if isinstance(reference, str) else _reference_name(ref)))
     return out
+
+
+def _reference_name(ref):
+    if "formulation" in ref.coords and str(ref.formulation.values) == EXACT:
+        return "exact"
+    return "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))
 
 
 def status_fractions(classified, **selection):

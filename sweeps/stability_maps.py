@@ -14,7 +14,7 @@ import pathlib
 import numpy as np
 
 import sweepbeam as sb
-from sweepbeam.classify import REFERENCE_MODES, classify, reference_sweep, status_fractions
+from sweepbeam.classify import classify, reference_sweep, status_fractions
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
 
@@ -45,7 +45,6 @@ def classified(support, work, workers):
     ref_path = work / f"{support}-reference.nc"
     reference = reference_sweep(ds, out=ref_path, workers=workers)
     out = classify(ds, reference=reference)
-    out.attrs["reference"] = f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}"
     write_netcdf(out, work / f"{support}-classified.nc")
     return out
 

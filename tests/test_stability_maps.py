@@ -46,10 +46,16 @@ def test_linear_divergence_boundary_falls_on_the_linear_prediction(classified):
                 assert (status != DIVERGED).all(), (length, omega)
 
 
-def test_proposed_is_ok_everywhere(classified):
-    # The converged reference is the proposed method with more modes: the paper's modes stay
-    # within the tolerance over the whole grid.
-    assert status_fractions(classified, formulation="proposed")["ok"] == 1.0
+def test_proposed_is_ok_except_where_the_beam_swings_far(classified):
+    # The reference is the exact beam.  The proposed method with the paper's modes stays within
+    # the 5 % tolerance over the grid except at the fastest spin-up of the longest beam to the
+    # highest speed, where von Karman's strain no longer holds (measured 10 % on the cantilever,
+    # 6 % on the pinned beam; against the proposed method with more modes both were below 1 %).
+    proposed = classified.sel(formulation="proposed")
+    inaccurate = proposed.status == INACCURATE
+    assert int(inaccurate.sum()) == 1
+    assert bool(inaccurate.sel(omega_s=proposed.omega_s.max(), T_s=5.0, L=proposed.L.max()))
+    assert status_fractions(classified, formulation="proposed")["diverged"] == 0.0
 
 
 def test_naive_locks_on_the_cantilever_and_hdv_fails_on_the_pinned_beam(classified):
@@ -59,7 +65,7 @@ def test_naive_locks_on_the_cantilever_and_hdv_fails_on_the_pinned_beam(classifi
         # the paper's agreeing pair (proposed, HDV) stays ok.
         assert status_fractions(classified, formulation="naive", omega_s=[5.0, 8.0])["inaccurate"] == 1.0
         assert status_fractions(classified, formulation="hdv")["ok"] == 1.0
-        # Locking grows with the deflection: at 2 rad/s the naive error is already ~ the tolerance.
+        # Locking grows with the deflection: past 2 rad/s the naive error is 35-81 % (measured).
         assert float(classified.error.sel(formulation="naive", omega_s=[5.0, 8.0]).min()) > 0.3
     else:
         # HDV's free-end tension cannot represent the held beam's compression: wherever the
@@ -70,10 +76,13 @@ def test_naive_locks_on_the_cantilever_and_hdv_fails_on_the_pinned_beam(classifi
             assert above
             hdv = classified.status.sel(formulation="hdv", L=length, omega_s=above)
             assert (hdv == INACCURATE).all(), length
-        # Naive agrees with the reference on most of the grid (the paper: "proposed and naive
-        # agree"); near the buckling speed a few scenes differ in whether the beam snaps between
-        # its two wells after the spin-up, a sensitive outcome (3 of 4 is the bar, 11 of 12 seen).
-        assert status_fractions(classified, formulation="naive")["ok"] >= 0.75
+        # Naive agrees with the exact beam below the buckling speed (the paper: "proposed and
+        # naive agree"); past it, in the post-buckled motion, it departs from the truth by up to
+        # 25 % (median 9 %, measured) where the proposed method stays within 6 % (median 3 %).
+        assert status_fractions(classified, formulation="naive", omega_s=[1.0])["ok"] == 1.0
+        past = dict(omega_s=[4.0, 7.0])
+        assert (float(classified.error.sel(formulation="naive", **past).median())
+                > float(classified.error.sel(formulation="proposed", **past).median()))
 
 
 def test_maps_and_the_plot_command_write_pngs(classified, tmp_path):

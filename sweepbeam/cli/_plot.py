@@ -27,7 +27,7 @@ def add_parser(sub):
     p.add_argument("--reference", default=None, metavar="FORMULATION|FILE.nc",
                    help="what the error is measured against: a formulation of the sweep, or "
                         "another sweep's netCDF file on the same grid; default: sweep the "
-                        "proposed formulation with converged modes now")
+                        "exact beam (formulation 'exact', converged) now")
     p.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE,
                    help="largest accepted error, as a fraction of the reference's peak deflection")
     p.add_argument("--no-classify", action="store_true",
