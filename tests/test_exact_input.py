@@ -48,3 +48,17 @@ def test_sweep_runs_exact_scenes_as_simulate_does():
         np.testing.assert_array_equal(swept.values, single.u2_probe.values)
         assert result.status.sel(formulation="exact", omega_s=omega).item() == 0
         assert result.dt.sel(formulation="exact", omega_s=omega).item() == single.dt
+
+
+def test_cli_runs_the_exact_beam_and_names_bad_elements(tmp_path, capsys):
+    from sweepbeam.cli import main
+
+    out = tmp_path / "x.nc"
+    assert main(["simulate", "--example", "1", "--t-end", "0.5", "--formulation", "exact",
+                 "--elements", "8", "--out", str(out)]) == 0
+    assert "exact" in capsys.readouterr().out and out.exists()
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--example", "1", "--formulation", "exact", "--elements", "1",
+              "--out", str(out)])
+    assert exc.value.code == 2
+    assert "elements must be an integer in [2, 512]; got 1" in capsys.readouterr().err

@@ -1,7 +1,7 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
 import argparse
 
-from ..formulations import AXIAL_MODELS, FORMULATIONS
+from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
 from ..scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
@@ -29,9 +29,12 @@ def add_parser(sub):
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
-    p.add_argument("--formulation", choices=FORMULATIONS, action="append", dest="formulations",
+    p.add_argument("--formulation", choices=ALL_FORMULATIONS, action="append",
+                   dest="formulations",
                    help="elastic model, default proposed; repeat the option to run several "
-                        "(all on one plot)")
+                        "(all on one plot); exact is the fully nonlinear beam (docs/exact.md)")
+    p.add_argument("--elements", type=int, default=None,
+                   help="cable elements of the exact beam; default converged (16)")
     p.add_argument("--modes", type=int, nargs=4, metavar=("MU1", "MU2", "NU1", "NU2"),
                    help="axial modes, bending modes, axial strain and curvature functions; "
                         "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
@@ -78,7 +81,8 @@ def run(args):
         ds = simulate(scene, formulation=formulation, modes=args.modes,
                       integrator=args.integrator, dt=args.dt, output_every=args.output_every,
                       constant_strain=not args.no_constant_strain, axial=args.axial,
-                      specialize=args.specialize)
+                      specialize=args.specialize,
+                      elements=args.elements if formulation == EXACT else None)
         out = args.out if len(formulations) == 1 else args.out.replace(".nc", "") + f"-{formulation}.nc"
         write_netcdf(ds, out)
         results.append(ds)
