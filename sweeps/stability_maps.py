@@ -4,7 +4,8 @@
     python sweeps/stability_maps.py --all-maps      # every L and T_s map, not only the docs' ones
 
 Each support is swept over (Omega_s, T_s, L) with RK4 at its default step, classified against
-the proposed formulation with converged modes (sweepbeam.classify), and mapped (sweepbeam.maps).
+the exact beam swept on the same grid (sweepbeam.classify's default reference), and mapped
+(sweepbeam.maps).
 The classified datasets are kept in --work (resumable: rerunning reuses finished sweeps); the
 same maps come from `sweepbeam plot WORK/<support>.nc --reference WORK/<support>-reference.nc`.
 """
