@@ -27,6 +27,7 @@ for a few: modified Newton)
     c_g = (1 - alpha_f) (2 gamma Omega_f/(beta dt) + Omega'_f),
 factored by a banded LU (kernels/exact_beam.py), and nothing is allocated in the loop.
 """
+import math
 from collections import namedtuple
 
 import numpy as np
@@ -48,9 +49,10 @@ FROZEN_ITERATIONS = 4
 # The mesh, shared by every scene of a batch (all arrays; see kernels/exact_beam.py):
 # ms the scalar mass band, dn/d2n/wa/wb the quadrature tables, fixed the held coordinates (int8),
 # probe_index the q indices of the x components of the 4 Hermite quantities at the probe,
-# probe_weight their weights, probe_xi (1,) the probe's undeformed xi, q_rest the straight beam.
+# probe_weight their weights, probe_slope_weight those of the slope r' there, probe_xi (1,) the
+# probe's undeformed xi, q_rest the straight beam.
 ExactMesh = namedtuple("ExactMesh", ["ms", "dn", "d2n", "wa", "wb", "fixed", "probe_index",
-                                     "probe_weight", "probe_xi", "q_rest"])
+                                     "probe_weight", "probe_slope_weight", "probe_xi", "q_rest"])
 ExactWork = namedtuple("ExactWork", ["q", "v", "a", "q1", "v1", "a1", "qf", "vf", "w", "r",
                                      "band", "grad", "hess"])
 
@@ -182,15 +184,27 @@ def _probe(mesh, q):
     return x - mesh.probe_xi[0], y
 
 
+@jit(inline="always")
+def _probe_rotation(mesh, q):
+    """The angle (rad) of the beam's tangent at the probe against the spinning frame's a1."""
+    x = 0.0
+    y = 0.0
+    for k in range(4):
+        x += mesh.probe_slope_weight[k] * q[mesh.probe_index[k]]
+        y += mesh.probe_slope_weight[k] * q[mesh.probe_index[k] + 1]
+    return math.atan2(y, x)
+
+
 @jit
 def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, omega_s, t_s, dt,
                           stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
-                          steps_done, wall_time, iterations):
+                          steps_done, wall_time, iterations, rotation_peak):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
     The same per-scene inputs and outputs as kernels/batch.integrate_batch (``y0`` rows hold the
     nodal q then q' per L, a scene at rest being q_rest, 0), plus ``iterations``: the Newton
-    iterations each scene took in all.  A diverged scene keeps NaN for the rest of its history
+    iterations each scene took in all, and ``rotation_peak``: the largest |rotation| of the
+    section at the probe (rad; NaN if diverged).  A diverged scene keeps NaN for the rest of its history
     and its summaries.
     """
     n = ws.q.shape[0]
@@ -207,6 +221,7 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         step = 0
         total = 0
+        turn = 0.0
         while not diverged:
             t = step * h
             big = 0.0
@@ -216,6 +231,7 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
                 diverged = True
                 break
             u1, u2 = _probe(mesh, ws.q)
+            turn = max(turn, abs(_probe_rotation(mesh, ws.q)))
             u2 *= length[s]
             u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
                 u2, t, t_s[s], u2_min, u2_max, t_min, n_steady, mean, m2)
@@ -233,6 +249,7 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
             total += used
         steps_done[s] = step
         iterations[s] = total
+        rotation_peak[s] = np.nan if diverged else turn
         close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
                     mean, m2, hist_u2, hist_u1, summary, status)
         wall_time[s] = wall_clock() - started

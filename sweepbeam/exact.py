@@ -109,7 +109,7 @@ def build_mesh(support, elements, axial_points=None, bending_points=None):
         fixed[[0, 1, 4 * n_el, 4 * n_el + 1]] = 1
         probe_xi = 0.5
     e = min(int(np.floor(probe_xi * n_el)), n_el - 1)
-    weights, _, _ = hermite(np.array([probe_xi * n_el - e]), h)
+    weights, slope_weights, _ = hermite(np.array([probe_xi * n_el - e]), h)
     q_rest = np.zeros(n)
     q_rest[0::4] = np.arange(n_el + 1) * h
     q_rest[2::4] = 1.0
@@ -118,7 +118,7 @@ def build_mesh(support, elements, axial_points=None, bending_points=None):
     return ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * np.concatenate([wa, zeros(wb)])),
                      f64(h * np.concatenate([zeros(wa), wb])), fixed,
                      np.array([4 * e, 4 * e + 2, 4 * e + 4, 4 * e + 6], np.int64),
-                     f64(weights[0]), np.array([probe_xi]), q_rest)
+                     f64(weights[0]), f64(slope_weights[0]), np.array([probe_xi]), q_rest)
 
 
 def first_frequency(beam, support):
@@ -166,13 +166,14 @@ def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, 
     out = dict(u2_probe=np.empty((n_scenes, n_hist)), u1_probe=np.empty((n_scenes, n_hist)),
                summary=np.empty((n_scenes, 5)), status=np.empty(n_scenes, np.int8),
                steps=np.empty(n_scenes, np.int64), wall_time=np.empty(n_scenes),
-               iterations=np.empty(n_scenes, np.int64))
+               iterations=np.empty(n_scenes, np.int64), rotation_peak=np.empty(n_scenes))
     integrate_exact_batch(mesh, make_work(n), alpha_parameters(rho_inf), NEWTON_TOL,
                           NEWTON_MAX_ITER, c_axial, as_batch(c_bending), as_batch(omega_s),
                           as_batch(t_s), as_batch(dt), as_batch(stride, np.int64),
                           as_batch(length), np.ascontiguousarray(y0, dtype=np.float64),
                           int(n_out), out["u2_probe"], out["u1_probe"], out["summary"],
-                          out["status"], out["steps"], out["wall_time"], out["iterations"])
+                          out["status"], out["steps"], out["wall_time"], out["iterations"],
+                          out["rotation_peak"])
     return out
 
 
@@ -229,6 +230,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         status="diverged" if diverged else "ok", steps_done=int(out["steps"][0]),
         time_diverged=float(out["steps"][0] * dt) if diverged else np.nan,
         newton_iterations=int(out["iterations"][0]),
+        peak_rotation=float(out["rotation_peak"][0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
         probe_xi=float(mesh.probe_xi[0]), wall_time=elapsed,

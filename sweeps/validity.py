@@ -8,10 +8,10 @@ Sweeps fast and slow spin-ups of cantilevers (Table 1 material) with the four mo
 (RK4, default steps, the paper's modes) and the exact beam, measures each scene's error against
 the exact beam (sweepbeam.classify.probe_error: the larger of the history error during the
 spin-up and the error of the extremes and steady statistics after it, as a fraction of the
-exact peak), and plots it against the exact beam's peak tip deflection / L.  Prints, per
-formulation, the largest peak deflection / L below which every scene stays within 1 % and 5 %:
-for the proposed method that is the validity limit of its von Karman strain.  Diverged scenes
-are drawn at the top of the plot.
+exact peak), and plots it against the exact beam's peak tip deflection / L and its peak tip
+rotation.  Prints, per formulation, the largest peak deflection / L (and rotation) below which
+every scene stays within 1 % and 5 %: for the proposed method that is the validity limit of its
+von Karman strain.  Diverged scenes are drawn at the top of the plot.
 """
 import argparse
 import pathlib
@@ -19,7 +19,10 @@ import pathlib
 import numpy as np
 
 import sweepbeam as sb
+from sweepbeam import exact
 from sweepbeam.classify import probe_error
+from sweepbeam.engine import resolve_config
+from sweepbeam.engine._plan import ScenePlan
 from sweepbeam.plots import new_figure
 
 GRID = dict(omega_s=[1.0, 2.0, 3.0, 4.0, 6.0, 8.0], T_s=[5.0, 15.0],
@@ -29,14 +32,30 @@ LIMITS = (0.01, 0.05)
 DIVERGED_AT = 3.0  # where diverged scenes are drawn (error axis)
 
 
+def config():
+    return dict(support="cantilever", formulations=list(sb.FORMULATIONS) + ["exact"],
+                t_end=T_END, history_interval=0.05, grid=GRID)
+
+
 def errors(workers):
-    config = dict(support="cantilever", formulations=list(sb.FORMULATIONS) + ["exact"],
-                  t_end=T_END, history_interval=0.05, grid=GRID)
-    result = sb.sweep(config, workers=workers, progress=False)
+    result = sb.sweep(config(), workers=workers, progress=False)
     truth = result.sel(formulation="exact")
     error, _, _ = probe_error(result, truth)
     swing = (np.maximum(abs(truth.u2_min), abs(truth.u2_max)) / truth.L)
     return result, error, swing
+
+
+def peak_rotations():
+    """The exact beam's peak tip rotation (deg) of every scene, in the sweep's scene order (the
+    sweep's dataset does not carry it: one batch through the exact kernel here)."""
+    plan = ScenePlan(resolve_config(config()))
+    per_formulation = plan.n_scenes // plan.shape[0]
+    start = (plan.shape[0] - 1) * per_formulation  # exact is the last formulation
+    job = plan.job(start, start + per_formulation)
+    out = exact.integrate_exact(exact.build_mesh("cantilever", None), job["c_axial"],
+                                job["c_bending"], job["omega_s"], job["T_s"], job["dt"],
+                                job["stride"], job["L"], job["n_out"], record=False)
+    return np.degrees(out["rotation_peak"])
 
 
 def validity_limit(error, swing, limit):
@@ -58,30 +77,38 @@ def main(argv=None):
     args = parser.parse_args(argv)
     result, error, swing = errors(args.workers)
     x = swing.values.reshape(-1)
-    fig, ax = new_figure(figsize=(7.5, 4.6))
-    print(f"{result.sizes['omega_s'] * result.sizes['T_s'] * result.sizes['L']} cantilever "
-          f"spin-ups; exact peak deflection / L from {x.min():.3g} to {x.max():.3g}")
-    print(f"{'formulation':12s} {'max swing/L within 1 %':>24s} {'within 5 %':>12s} "
-          f"{'diverged':>9s}")
+    rotation = peak_rotations()
+    fig, axes = new_figure(1, 2, figsize=(11.0, 4.6), sharey=True)
+    print(f"{x.size} cantilever spin-ups; exact peak deflection / L from {x.min():.3g} to "
+          f"{x.max():.3g}, peak tip rotation from {rotation.min():.3g} to {rotation.max():.3g} deg")
+    print(f"{'formulation':12s} {'within 1 % up to swing/L':>25s} {'(rotation)':>11s} "
+          f"{'within 5 % up to':>17s} {'(rotation)':>11s} {'diverged':>9s}")
     for formulation in sb.FORMULATIONS:
         e = error.sel(formulation=formulation).values.reshape(-1)
         diverged = ~np.isfinite(e)
-        ax.scatter(x[~diverged], np.maximum(e[~diverged], 1e-5), s=14, label=formulation)
-        if diverged.any():
-            ax.scatter(x[diverged], np.full(diverged.sum(), DIVERGED_AT), s=24, marker="x",
-                       color=ax.collections[-1].get_facecolor()[0])
-        limits = [validity_limit(e, x, limit) for limit in LIMITS]
-        print(f"{formulation:12s} {limits[0]:>24.3g} {limits[1]:>12.3g} {diverged.sum():>9d}")
-    for limit in LIMITS:
-        ax.axhline(limit, color="0.5", lw=0.8, ls="--")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("peak tip deflection / L of the exact beam")
-    ax.set_ylabel("error against the exact beam / its peak")
-    ax.set_title(f"cantilever spin-ups (x: diverged, drawn at {DIVERGED_AT:g}); "
+        for ax, abscissa in zip(axes, (x, rotation)):
+            ax.scatter(abscissa[~diverged], np.maximum(e[~diverged], 1e-5), s=14,
+                       label=formulation)
+            if diverged.any():
+                ax.scatter(abscissa[diverged], np.full(diverged.sum(), DIVERGED_AT), s=24,
+                           marker="x", color=ax.collections[-1].get_facecolor()[0])
+        cells = []
+        for limit in LIMITS:
+            cells += [validity_limit(e, x, limit), validity_limit(e, rotation, limit)]
+        print(f"{formulation:12s} {cells[0]:>25.3g} {cells[1]:>9.3g} d {cells[2]:>17.3g} "
+              f"{cells[3]:>9.3g} d {diverged.sum():>9d}")
+    for ax in axes:
+        for limit in LIMITS:
+            ax.axhline(limit, color="0.5", lw=0.8, ls="--")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_xlabel("peak tip deflection / L of the exact beam")
+    axes[1].set_xlabel("peak tip rotation of the exact beam (deg)")
+    axes[0].set_ylabel("error against the exact beam / its peak")
+    axes[1].legend(loc="lower right")
+    fig.suptitle(f"cantilever spin-ups (x: diverged, drawn at {DIVERGED_AT:g}); "
                  "dashed: 1 % and 5 %")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(loc="lower right")
     fig.savefig(args.out, dpi=120)
     print(f"chart -> {args.out}")
 

@@ -8,6 +8,7 @@ import sweepbeam as sb
 from sweepbeam import exact
 from sweepbeam.kernels.exact_beam import strain_energy
 from sweepbeam.kernels.exact_integrator import advance, alpha_parameters, begin, make_work
+from sweepbeam.modes import clamped_free_modes
 from sweepbeam.scenes import PAPER_MATERIAL
 
 BEAM = sb.Beam(L=10.0, **PAPER_MATERIAL)
@@ -77,17 +78,29 @@ def peak(ds):
     return float(np.nanmax(np.abs(ds.u2_probe.values)))
 
 
-def test_agrees_with_proposed_on_the_cantilever_example():
+def test_agrees_with_proposed_on_the_cantilever_example(paper_run):
     """Example 1 swings its tip by 0.57 m on 10 m: the von Karman strain's error is of order
     (u/L)^2 ~ 3e-3; the proposed method with the paper's modes measures 0.6 % off in the peak and
     0.8 % of it over the history.  1 % is that error with a margin; the linear model, which
     misses the centrifugal stiffening, diverges on this scene."""
-    scene = sb.paper_example(1)
-    ref = sb.simulate(scene, "exact")
-    proposed = sb.simulate(scene, "proposed")
+    ref = paper_run(1, "exact")
+    proposed = paper_run(1, "proposed")
     assert proposed.time.size == ref.time.size
     assert abs(peak(proposed) - peak(ref)) < 0.01 * peak(ref)
     assert np.max(np.abs(proposed.u2_probe.values - ref.u2_probe.values)) < 0.01 * peak(ref)
+
+
+def test_peak_rotation_of_the_tip_is_the_first_modes(paper_run):
+    """A spin-up bends the cantilever mostly in its first mode, whose tip turns by
+    phi_1'(L) / phi_1(L) = 1.3765 / L per unit of tip deflection; the peak rotation the kernel
+    records from the tip's slope r' must match that to the share of the other modes and of the
+    quasi-static shape (measured 2.1 % low); 5 % fails for slope weights off by the element
+    length or an angle taken from the wrong components."""
+    ref = paper_run(1, "exact")
+    phi = clamped_free_modes(np.array([1.0]), 1)[0, 0]
+    slope = clamped_free_modes(np.array([1.0]), 1, 1)[0, 0]
+    expected = slope / phi * peak(ref) / ref.L
+    assert ref.peak_rotation == pytest.approx(expected, rel=0.05)
 
 
 def test_agrees_with_proposed_on_the_pinned_example():

@@ -49,7 +49,8 @@ def _integrate_exact_job(job):
     out = integrate_exact(mesh, job["c_axial"], job["c_bending"], job["omega_s"], job["T_s"],
                           job["dt"], job["stride"], job["L"], int(job["n_out"]),
                           record=bool(job["record"]))
-    out.pop("iterations")
+    for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
+        out.pop(extra)
     return dict(out, start=job["start"], stop=job["stop"])
 
 
