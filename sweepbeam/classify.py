@@ -243,6 +243,19 @@ def _reference_name(ref):
     return "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))
 
 
+def validity_limit(error, measure, limit):
+    """The largest ``measure`` (e.g. peak deflection / L, over scenes) below which every scene's
+    ``error`` is within ``limit``; a scene that diverged (NaN error) counts as beyond it.  NaN if
+    even the scene of the smallest measure fails; the largest measure if none does."""
+    error, measure = np.asarray(error).reshape(-1), np.asarray(measure).reshape(-1)
+    order = np.argsort(measure)
+    bad = ~(error[order] <= limit)
+    if not bad.any():
+        return float(measure[order][-1])
+    first = int(np.argmax(bad))
+    return float(measure[order][first - 1]) if first > 0 else float("nan")
+
+
 def status_fractions(classified, **selection):
     """Fraction of scenes of each status over the selected part of the grid (dims as in sel)."""
     status = classified.status.sel(**selection)

@@ -20,7 +20,7 @@ import numpy as np
 
 import sweepbeam as sb
 from sweepbeam import exact
-from sweepbeam.classify import probe_error
+from sweepbeam.classify import probe_error, validity_limit
 from sweepbeam.engine import resolve_config
 from sweepbeam.engine._plan import ScenePlan
 from sweepbeam.plots import new_figure
@@ -56,17 +56,6 @@ def peak_rotations():
                                 job["c_bending"], job["omega_s"], job["T_s"], job["dt"],
                                 job["stride"], job["L"], job["n_out"], record=False)
     return np.degrees(out["rotation_peak"])
-
-
-def validity_limit(error, swing, limit):
-    """The largest swing below which every scene of the formulation is within ``limit``
-    (diverged scenes count as beyond it); NaN if even the smallest fails."""
-    order = np.argsort(swing)
-    bad = ~(error[order] <= limit)
-    if not bad.any():
-        return float(swing[order][-1])
-    first = np.argmax(bad)
-    return float(swing[order][first - 1]) if first > 0 else float("nan")
 
 
 def main(argv=None):

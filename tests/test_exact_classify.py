@@ -46,3 +46,14 @@ def test_a_sweep_with_the_exact_formulation_classifies_it_ok_against_itself(clas
     assert int(out.status.sel(formulation="exact").item()) == OK
     assert float(out.error.sel(formulation="exact").item()) == 0.0
     assert np.isnan(float(out.omega_max.sel(formulation="exact").item()))
+
+
+def test_validity_limit_reads_the_first_failure():
+    from sweepbeam.classify import validity_limit
+
+    measure = np.array([0.3, 0.1, 0.2, 0.4])
+    error = np.array([0.02, 0.001, 0.004, np.nan])  # the largest swing diverged
+    assert validity_limit(error, measure, 0.01) == 0.2
+    assert validity_limit(error, measure, 0.05) == 0.3
+    assert np.isnan(validity_limit(error, measure, 1e-4))
+    assert validity_limit(error[:3], measure[:3], 0.05) == 0.3
