@@ -174,24 +174,27 @@ def advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
 
 
 @jit(inline="always")
-def _probe(mesh, q):
-    """(u1, u2) of the probe per L: its position in the spinning frame minus the undeformed one."""
+def _at_probe(mesh, weights, q):
+    """The Hermite interpolation with ``weights`` of the 4 quantities at the probe: (x, y)."""
     x = 0.0
     y = 0.0
     for k in range(4):
-        x += mesh.probe_weight[k] * q[mesh.probe_index[k]]
-        y += mesh.probe_weight[k] * q[mesh.probe_index[k] + 1]
+        x += weights[k] * q[mesh.probe_index[k]]
+        y += weights[k] * q[mesh.probe_index[k] + 1]
+    return x, y
+
+
+@jit(inline="always")
+def _probe(mesh, q):
+    """(u1, u2) of the probe per L: its position in the spinning frame minus the undeformed one."""
+    x, y = _at_probe(mesh, mesh.probe_weight, q)
     return x - mesh.probe_xi[0], y
 
 
 @jit(inline="always")
 def _probe_rotation(mesh, q):
     """The angle (rad) of the beam's tangent at the probe against the spinning frame's a1."""
-    x = 0.0
-    y = 0.0
-    for k in range(4):
-        x += mesh.probe_slope_weight[k] * q[mesh.probe_index[k]]
-        y += mesh.probe_slope_weight[k] * q[mesh.probe_index[k] + 1]
+    x, y = _at_probe(mesh, mesh.probe_slope_weight, q)
     return math.atan2(y, x)
 
 
