@@ -29,8 +29,8 @@ from ._version import __version__
 # do: the elastica of tests/test_exact_statics.py is 30 % closer at 8-32 elements (docs/exact.md).
 AXIAL_POINTS = 3
 BENDING_POINTS = 3
-# Element counts accepted (a cable element per 1/MAX_ELEMENTS of the beam is far past converged
-# for any scene this tool sweeps; more only costs time).
+# Element counts accepted: 512 is far past converged for every scene measured, including beams
+# that fold back on themselves (docs/exact.md); more would only cost time.
 MAX_ELEMENTS = 512
 # Spectral radius at infinite frequency of generalized-alpha (kernels/exact_integrator.py).
 RHO_INF = 0.9
@@ -39,8 +39,9 @@ RHO_INF = 0.9
 # Newton's quadratic convergence makes the error after the last increment far smaller still.
 NEWTON_TOL = 1e-11
 NEWTON_MAX_ITER = 25
-# Default discretization (docs/exact.md, "Convergence"): peaks within 1e-4 relative of a run
-# with 4x the elements and a quarter of the step on both paper examples.
+# Default discretization (docs/exact.md, "Defaults and convergence"): peaks within 1e-4 relative
+# of a run with 4x the elements and a quarter of the step on both paper examples and on three
+# faster spin-ups (up to an 8 m swing of a 14 m beam); swings of about L need more elements.
 DEFAULT_ELEMENTS = 16
 # The default step is STEP_PHASE / omega_ref with omega_ref = sqrt(omega_1^2 + Omega_s^2), an
 # upper estimate of the first bending frequency at speed (omega_1 at rest, raised at most by the
@@ -72,8 +73,8 @@ def hermite(s, h):
     return value, first, second
 
 
-def check_elements(elements, support):
-    """The element count, checked (the pinned beam's midpoint probe needs no node there)."""
+def check_elements(elements):
+    """The element count, checked (any count: a probe between nodes is interpolated)."""
     if elements is None:
         return DEFAULT_ELEMENTS
     return integer_in_range("elements", elements, 2, MAX_ELEMENTS)
@@ -82,7 +83,7 @@ def check_elements(elements, support):
 @lru_cache(maxsize=32)
 def build_mesh(support, elements, axial_points=None, bending_points=None):
     """The :class:`~sweepbeam.kernels.exact_integrator.ExactMesh` of ``elements`` equal elements."""
-    n_el = check_elements(elements, support)
+    n_el = check_elements(elements)
     h = 1.0 / n_el
     sa, wa = gauss_legendre_unit(axial_points or AXIAL_POINTS)
     sb, wb = gauss_legendre_unit(bending_points or BENDING_POINTS)
@@ -193,7 +194,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
                          "modal coordinates); the exact beam starts straight and at rest")
     if isinstance(rho_inf, bool) or not (isinstance(rho_inf, (int, float)) and 0 <= rho_inf <= 1):
         raise ValueError(f"rho_inf must be a number in [0, 1]; got {rho_inf!r}")
-    n_el = check_elements(elements, scene.support)
+    n_el = check_elements(elements)
     beam, spin = scene.beam, scene.spin
     if output_every is None:
         dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_s)

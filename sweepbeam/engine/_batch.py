@@ -45,7 +45,7 @@ def integrate_job(job):
 
 
 def _integrate_exact_job(job):
-    mesh = build_mesh(job["support"], check_elements(job.get("elements"), job["support"]))
+    mesh = build_mesh(job["support"], check_elements(job.get("elements")))
     out = integrate_exact(mesh, job["c_axial"], job["c_bending"], job["omega_s"], job["T_s"],
                           job["dt"], job["stride"], job["L"], int(job["n_out"]),
                           record=bool(job["record"]))

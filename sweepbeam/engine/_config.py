@@ -245,7 +245,7 @@ def parse_config(mapping):
         raise ValueError(f"specialize must be true or false; got {specialize!r}")
     elements = mapping.get("elements")
     if elements is not None:
-        elements = check_elements(elements, support)
+        elements = check_elements(elements)
     history_interval = mapping.get("history_interval")
     if history_interval is False:
         history_interval = None
