@@ -33,9 +33,9 @@ def test_force_is_the_energy_gradient_and_tangent_its_derivative(support):
                     / (2 * step) for e in basis]).T
     # Central differences err by O(step^2 f''') ~ 1e-12 relative plus round-off ~ eps/step ~ 1e-10
     # relative: 1e-7 of the largest entry is far above both and far below any wrong term.
-    np.testing.assert_allclose(force, grad, atol=1e-7 * np.max(np.abs(force)))
-    np.testing.assert_allclose(tangent, jac, atol=1e-7 * np.max(np.abs(tangent)))
-    np.testing.assert_allclose(tangent, tangent.T, atol=1e-12 * np.max(np.abs(tangent)))
+    np.testing.assert_allclose(force, grad, rtol=0, atol=1e-7 * np.max(np.abs(force)))
+    np.testing.assert_allclose(tangent, jac, rtol=0, atol=1e-7 * np.max(np.abs(tangent)))
+    np.testing.assert_allclose(tangent, tangent.T, rtol=0, atol=1e-12 * np.max(np.abs(tangent)))
 
 
 def test_rigid_motions_cost_nothing():

@@ -70,7 +70,7 @@ def test_spinning_cantilever_frequencies_agree_with_campbell():
         assert modes.instability == NONE
         expected = reference.frequency.values[k, :2]
         # The exact beam differs from von Karman's by terms of the order of the axial strain
-        # (e.g. its curvature per deformed length, kappa / (1 + eps)): measured 1.5 to 3 times
+        # (e.g. its curvature per deformed length, kappa / (1 + eps)): measured 0.4 to 2.7 times
         # the strain scale; 5 times allows for it and fails for any error of the linearization
         # itself (a missing centrifugal softening moves the first frequency by ~40 %).
         tolerance = 5 * axial_strain_scale(b, omega)

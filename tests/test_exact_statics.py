@@ -54,7 +54,7 @@ def test_elastica_under_a_large_tip_load():
     q = exact.static_tip_load(exact.build_mesh("cantilever", 32), SLENDER, 1.0, (0.0, LOAD))
     x, y, theta = tip(q)
     # At 32 elements the tip is off by ~3e-7 L (measured; the next test shows the convergence):
-    # 5e-6 leaves a margin of ten and is a hundredth of the von Karman beam's error here.
+    # 5e-6 leaves a margin of ten.
     assert abs(x - x_ref) < 5e-6 and abs(y - y_ref) < 5e-6
     assert abs(theta - theta_ref) < 5e-6
 
@@ -91,7 +91,9 @@ def test_spinning_bar_stretch(support):
         expected = np.sin(k * xi) / (k * np.cos(k)) - xi
     else:
         expected = np.sin(k * xi) / np.sin(k) - xi
-    # The axial field is smooth and the cubic Hermite interpolation is exact at the nodes up to
-    # O(h^4 (k)^4) ~ 1e-10 at 16 elements; 1e-8 of the stretch allows for the Newton tolerance.
-    np.testing.assert_allclose(q[0::4] - xi, expected, atol=1e-8 * np.max(np.abs(expected)))
+    # Cubic Hermite elements err by O((h k)^4) ~ 2e-7 of the field between the nodes and less at
+    # them: measured 6e-9 (cantilever) and 3e-8 (pinned) of the largest stretch at 16 elements.
+    # 1e-7 is three times the larger; a wrong centrifugal load or axial stiffness is off by O(1).
+    np.testing.assert_allclose(q[0::4] - xi, expected, rtol=0,
+                               atol=1e-7 * np.max(np.abs(expected)))
     assert np.max(np.abs(q[1::2])) == 0.0  # it stays straight
