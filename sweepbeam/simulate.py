@@ -1,19 +1,18 @@
 """One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
 import math
 import time
-import warnings
 
 import numpy as np
 
-from .formulations import AXIAL_MODELS, FORMULATIONS, build_model
+from .exact import simulate_exact
+from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
+from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
-from .steps import (DEFAULT_OUTPUT_INTERVAL, RK4_STABILITY_LIMIT, default_step, step_and_stride,
-                    step_frequencies)
-from ._validation import (boolean, check_memory, check_work, integer_in_range, max_steps_setting,
-                          one_of, positive_finite, whole_intervals)
+from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
+from ._validation import boolean, integer_in_range, max_steps_setting, one_of, positive_finite
 from ._variables import dataset_attrs, make_dataset
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
@@ -35,50 +34,17 @@ def _initial_state(initial_state, n_state):
     return y0[None, :]
 
 
-def rk4_step_too_long(integrator, dt, omega_max):
-    """Whether a fixed RK4 step is past the stability limit of the model's highest frequency
-    (MODEL.md: dt * omega_max < 2.785); Newmark's rule has no such limit."""
-    return integrator == "rk4" and dt * omega_max > RK4_STABILITY_LIMIT
-
-
-def check_run(scene, integrator, dt, stride, omega_max, n_series, max_steps=None,
-              dt_given=True):
-    """The number of output samples of a run of ``scene`` with steps ``dt`` every ``stride``
-    of which is recorded, after refusing what would not be the run asked for: an end time that
-    is not a whole number of output intervals, more than ``max_steps`` steps, or ``n_series``
-    float histories larger than memory allows.  Warns when a fixed RK4 step is past its
-    stability limit at ``omega_max`` (rad/s).  Shared by every formulation's ``simulate``."""
-    interval = dt * stride
-    n_intervals = whole_intervals(scene.t_end, interval, "dt * output_every")
-    n_steps = n_intervals * stride
-    rule = "" if dt_given else (
-        f", the default step for the model's highest frequency {omega_max:.3g} rad/s, which L, "
-        f"the material, omega_s and the modes set")
-    check_work(n_steps, max_steps, "this simulation",
-               f"t_end = {scene.t_end:g} s in steps of dt = {dt:.3g} s{rule}")
-    n_out = n_intervals + 1
-    check_memory(n_series * 8 * n_out, f"the history of t_end = {scene.t_end:g} s every "
-                 f"{interval:.3g} s ({n_out:.3g} samples)",
-                 "use a larger output_every (or dt), or a shorter t_end")
-    if rk4_step_too_long(integrator, dt, omega_max):
-        warnings.warn(
-            f"dt = {dt:.3g} s is past RK4's stability limit: dt * omega_max = "
-            f"{dt * omega_max:.3g} > {RK4_STABILITY_LIMIT} (omega_max = {omega_max:.4g} rad/s, "
-            f"the model's highest frequency); the run will blow up numerically (status "
-            f"'unstable_step'). Use dt < {RK4_STABILITY_LIMIT / omega_max:.3g} s, "
-            f"axial='condensed' or integrator='newmark'", RuntimeWarning, stacklevel=3)
-    return n_out
-
-
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=False, max_steps=None):
+             specialize=False, max_steps=None, elements=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
     ----------
     scene : Scene
-    formulation : "linear" | "hdv" | "naive" | "proposed"
+    formulation : "linear" | "hdv" | "naive" | "proposed" | "exact" (the fully nonlinear beam
+        of cable elements, sweepbeam/exact.py: modes, integrator, axial, specialize and
+        constant_strain do not apply to it)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
     dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
@@ -103,6 +69,8 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     at t_end or is refused, never rounded to a nearby end time.  A fixed RK4 step past the
     stability limit of the model's highest frequency is warned about, and a run that then
     diverges has status "unstable_step" (the integrator, not the physics, blew up).
+    elements : number of cable elements of the exact beam (formulation "exact" only); default
+        converged (sweepbeam/exact.py)
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made (with the kernel digest and Numba version), the
@@ -112,7 +80,13 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     started = time.perf_counter()
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
-    one_of("formulation", formulation, FORMULATIONS)
+    one_of("formulation", formulation, ALL_FORMULATIONS)
+    if formulation == EXACT:
+        return simulate_exact(scene, elements=elements, dt=dt, output_every=output_every,
+                              initial_state=initial_state, max_steps=max_steps)
+    if elements is not None:
+        raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
+                         f"{elements!r} with formulation {formulation!r}")
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
     specialize = boolean("specialize", specialize)

@@ -4,7 +4,8 @@
     python sweeps/stability_maps.py --all-maps      # every L and T_s map, not only the docs' ones
 
 Each support is swept over (Omega_s, T_s, L) with RK4 at its default step, classified against
-the proposed formulation with converged modes (sweepbeam.classify), and mapped (sweepbeam.maps).
+the exact beam swept on the same grid (sweepbeam.classify's default reference), and mapped
+(sweepbeam.maps).
 The classified datasets are kept in --work (resumable: rerunning reuses finished sweeps); the
 same maps come from `sweepbeam plot WORK/<support>.nc --reference WORK/<support>-reference.nc`.
 """
@@ -14,7 +15,7 @@ import pathlib
 import numpy as np
 
 import sweepbeam as sb
-from sweepbeam.classify import REFERENCE_MODES, classify, reference_sweep, status_fractions
+from sweepbeam.classify import classify, reference_sweep, status_fractions
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
 
@@ -45,7 +46,6 @@ def classified(support, work, workers):
     ref_path = work / f"{support}-reference.nc"
     reference = reference_sweep(ds, out=ref_path, workers=workers)
     out = classify(ds, reference=reference)
-    out.attrs["reference"] = f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}"
     write_netcdf(out, work / f"{support}-classified.nc")
     return out
 

@@ -43,6 +43,7 @@ def simulated():
 @pytest.fixture(scope="module")
 def builders(swept, simulated):
     return {"sweep": swept, "simulate": simulated,
+            "simulate_exact": sb.simulate(sb.paper_example(1, t_end=0.2), formulation="exact"),
             "classify": sb.classify(swept, reference="proposed"),
             "campbell": campbell(omega=[0.0, 2.0]),
             "critical_speeds": sb.critical_speeds(lengths=(10.0,),
@@ -55,8 +56,8 @@ def test_kernel_status_codes_are_the_enum():
     assert all(STATUS_NAMES[code] == code.meaning for code in Status)
 
 
-@pytest.mark.parametrize("builder", ["sweep", "simulate", "classify", "campbell",
-                                     "critical_speeds"])
+@pytest.mark.parametrize("builder", ["sweep", "simulate", "simulate_exact", "classify",
+                                     "campbell", "critical_speeds"])
 def test_every_variable_is_the_tables(builders, builder):
     ds = builders[builder]
     for name, var in ds.variables.items():

@@ -277,7 +277,9 @@ def _failure_report(plan, failed, checkpoints):
 
 def _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
              progress, label):
-    first = next(plan.batches(results.done, 1))
+    # Compile or load the kernels here, before any worker starts: each formulation's (the exact
+    # beam runs other kernels than the modal ones).
+    warm = list(plan.first_jobs(results.done))
     failed = []
     # The bar (or the first line) comes before the kernels load: a compilation takes a minute.
     bar = _Progress(progress, label, plan.n_scenes, int(results.done.sum()))
@@ -293,9 +295,11 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
         bar.postfix(diverged=results.n_diverged, failed=len(failed))
 
     try:
-        warm_job(plan.job(*first))  # compile or load the kernels here, before any worker starts
+        for job in warm:
+            warm_job(job)
         with dask_client(client, scheduler, executor, workers) as dask:
-            warm_workers(dask, plan.job(*first))
+            for job in warm:
+                warm_workers(dask, job)
             n_todo = int((~results.done).sum())
             size = _batch_size(batch_size, n_todo, worker_threads(dask))
             bar.running()

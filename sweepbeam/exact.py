@@ -1,0 +1,314 @@
+"""The fully nonlinear beam, ``formulation="exact"``: ANCF cable elements (kernels/exact_beam.py)
+integrated by generalized-alpha (kernels/exact_integrator.py).
+
+Nothing of the kinematics is truncated: exact stretch |r'| - 1, exact curvature, in the frame
+spinning with the base; the same supports, probes, spin profiles and Dataset contract as the modal
+formulations.  docs/exact.md argues the discretization and the integrator and holds the evidence
+for the defaults below.
+"""
+import math
+import time
+from functools import lru_cache
+
+import numpy as np
+
+from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
+from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
+                                       integrate_exact_batch, make_work)
+from .kernels.spin import spin_history
+from .modes import clamped_free_roots
+from .steps import DEFAULT_OUTPUT_INTERVAL, steps_and_stride
+from ._run_limits import check_run
+from .status import Status
+from ._validation import integer_in_range, max_steps_setting, positive_finite
+from ._variables import dataset_attrs, make_dataset
+
+# Gauss points per element for the axial and the bending energy.  Three integrate both energies
+# of the linearized beam exactly (u1,x^2 and u2,xx^2 are polynomials of degree 4 and 2), and
+# impose fewer of the spurious membrane constraints that make cubic cable elements lock than four
+# do: the elastica of tests/test_exact_statics.py is 30 % closer at 8-32 elements (docs/exact.md).
+AXIAL_POINTS = 3
+BENDING_POINTS = 3
+# Element counts accepted: 512 is far past converged for every scene measured, including beams
+# that fold back on themselves (docs/exact.md); more would only cost time.
+MAX_ELEMENTS = 512
+# Spectral radius at infinite frequency of generalized-alpha (kernels/exact_integrator.py).
+RHO_INF = 0.9
+# Newton stops when the largest increment of a coordinate (per L) is below this: 1e-11 L is
+# 1e-10 m on a 10 m beam, six orders below the 1e-4 relative accuracy the defaults aim at, and
+# Newton's quadratic convergence makes the error after the last increment far smaller still.
+NEWTON_TOL = 1e-11
+NEWTON_MAX_ITER = 25
+# Default discretization (docs/exact.md, "Defaults and convergence"): peaks within 1e-4 relative
+# of a run with 4x the elements and a quarter of the step on both paper examples and on three
+# faster spin-ups (up to an 8 m swing of a 14 m beam); swings of about L need more elements.
+DEFAULT_ELEMENTS = 16
+# The default step is STEP_PHASE / omega_ref with omega_ref = sqrt(omega_1^2 + Omega_s^2), an
+# upper estimate of the first bending frequency at speed (omega_1 at rest, raised at most by the
+# centrifugal stiffening of a string, Omega_s^2): generalized-alpha's relative period error is
+# about (omega dt)^2 / 12, 5e-5 at omega dt = 0.025 for the mode that carries the motion.
+STEP_PHASE = 0.025
+# A given step may resolve the first mode more coarsely, but not beyond a radian per step (six
+# steps a period): past that the step is no longer an approximation of the beam's motion.
+MAX_STEP_PHASE = 1.0
+
+
+def gauss_legendre_unit(points):
+    """Nodes and weights of the Gauss-Legendre rule on [0, 1]."""
+    x, w = np.polynomial.legendre.leggauss(points)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def hermite(s, h):
+    """The cubic Hermite functions on an element of length h and their first and second
+    derivatives with respect to xi, at local coordinates s in [0, 1]: three (len(s), 4) arrays
+    for the quantities (r_i, r'_i, r_j, r'_j)."""
+    s = np.asarray(s, dtype=float)
+    value = np.stack([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3,
+                      h * (-s**2 + s**3)], axis=-1)
+    first = np.stack([-6 * s + 6 * s**2, h * (1 - 4 * s + 3 * s**2), 6 * s - 6 * s**2,
+                      h * (-2 * s + 3 * s**2)], axis=-1) / h
+    second = np.stack([-6 + 12 * s, h * (-4 + 6 * s), 6 - 12 * s, h * (-2 + 6 * s)],
+                      axis=-1) / h**2
+    return value, first, second
+
+
+def check_elements(elements):
+    """The element count, checked (any count: a probe between nodes is interpolated)."""
+    if elements is None:
+        return DEFAULT_ELEMENTS
+    return integer_in_range("elements", elements, 2, MAX_ELEMENTS)
+
+
+@lru_cache(maxsize=32)
+def build_mesh(support, elements, axial_points=None, bending_points=None):
+    """The :class:`~sweepbeam.kernels.exact_integrator.ExactMesh` of ``elements`` equal elements."""
+    n_el = check_elements(elements)
+    h = 1.0 / n_el
+    sa, wa = gauss_legendre_unit(axial_points or AXIAL_POINTS)
+    sb, wb = gauss_legendre_unit(bending_points or BENDING_POINTS)
+    s = np.concatenate([sa, sb])
+    _, dn, d2n = hermite(s, h)
+    # The scalar mass matrix of an element, exact (the integrand is a degree-6 polynomial).
+    sm, wm = gauss_legendre_unit(4)
+    nm, _, _ = hermite(sm, h)
+    element_mass = h * np.einsum("g,gk,gl->kl", wm, nm, nm)
+    n_shape = 2 * (n_el + 1)
+    ms = np.zeros((n_shape, 2 * MASS_BAND + 1))
+    for e in range(n_el):
+        for k in range(4):
+            for m in range(4):
+                ms[2 * e + k, m - k + MASS_BAND] += element_mass[k, m]
+    n = 2 * n_shape
+    fixed = np.zeros(n, np.int8)
+    if support == "cantilever":
+        # r(0) = 0 and r'(0) along a1: the slope direction is held, its length (the stretch) free.
+        fixed[[0, 1, 3]] = 1
+        probe_xi = 1.0
+    else:
+        # Both ends pinned on the spinning body, held axially as well; slopes free.
+        fixed[[0, 1, 4 * n_el, 4 * n_el + 1]] = 1
+        probe_xi = 0.5
+    e = min(int(np.floor(probe_xi * n_el)), n_el - 1)
+    weights, slope_weights, _ = hermite(np.array([probe_xi * n_el - e]), h)
+    q_rest = np.zeros(n)
+    q_rest[0::4] = np.arange(n_el + 1) * h
+    q_rest[2::4] = 1.0
+    f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    zeros = lambda w: np.zeros_like(w)  # noqa: E731
+    return ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * np.concatenate([wa, zeros(wb)])),
+                     f64(h * np.concatenate([zeros(wa), wb])), fixed,
+                     np.array([4 * e, 4 * e + 2, 4 * e + 4, 4 * e + 6], np.int64),
+                     f64(weights[0]), f64(slope_weights[0]), np.array([probe_xi]), q_rest)
+
+
+def first_frequency(beam, support):
+    """The first bending frequency at rest (rad/s) of the clamped-free or pinned-pinned beam."""
+    root = clamped_free_roots(1)[0] if support == "cantilever" else math.pi
+    return root**2 * math.sqrt(beam.c_bending)
+
+
+def default_step(beam, support, omega_s):
+    """The largest default step (s) of a scene: STEP_PHASE / sqrt(omega_1^2 + Omega_s^2)."""
+    return STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+
+
+def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL):
+    """(dt, stride): the default step fitted to the output interval when dt is None, else the
+    checked step with the nearest whole stride (as the modal formulations)."""
+    if dt is None:
+        return steps_and_stride(default_step(beam, support, omega_s), output_interval)
+    dt = check_step(dt, beam, support, omega_s)
+    return dt, max(1, round(output_interval / dt))
+
+
+def check_step(dt, beam, support, omega_s):
+    """A given step, checked: > 0 and at most MAX_STEP_PHASE / omega_ref (s)."""
+    dt = positive_finite("dt", dt, "s")
+    limit = MAX_STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+    if dt > limit:
+        raise ValueError(f"dt must be in (0, {limit:.4g}] s for the exact beam of this scene (a "
+                         f"radian per step of its first bending frequency at speed); got {dt!r}")
+    return dt
+
+
+def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, n_out, record=True,
+                    y0=None, rho_inf=RHO_INF):
+    """Run a batch of scenes on one mesh; returns a dict of the kernel's output arrays."""
+    c_axial = np.array(c_axial, dtype=np.float64, ndmin=1)
+    n_scenes = c_axial.shape[0]
+    as_batch = lambda a, dtype=np.float64: np.array(np.broadcast_to(a, (n_scenes,)),  # noqa: E731
+                                                    dtype=dtype, order="C")
+    n = mesh.q_rest.shape[0]
+    if y0 is None:
+        y0 = np.zeros((n_scenes, 2 * n))
+        y0[:, :n] = mesh.q_rest
+    n_hist = n_out if record else 0
+    out = dict(u2_probe=np.empty((n_scenes, n_hist)), u1_probe=np.empty((n_scenes, n_hist)),
+               summary=np.empty((n_scenes, 5)), status=np.empty(n_scenes, np.int8),
+               steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
+               iterations=np.empty(n_scenes, np.int64), rotation_peak=np.empty(n_scenes))
+    integrate_exact_batch(mesh, make_work(n), alpha_parameters(rho_inf), NEWTON_TOL,
+                          NEWTON_MAX_ITER, c_axial, as_batch(c_bending), as_batch(omega_s),
+                          as_batch(t_s), as_batch(dt), as_batch(stride, np.int64),
+                          as_batch(length), np.ascontiguousarray(y0, dtype=np.float64),
+                          int(n_out), out["u2_probe"], out["u1_probe"], out["summary"],
+                          out["status"], out["steps"], out["kernel_time"], out["iterations"],
+                          out["rotation_peak"])
+    return out
+
+
+def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_state=None,
+                   rho_inf=RHO_INF, max_steps=None):
+    """``sweepbeam.simulate(scene, formulation="exact")``: the same Dataset contract.
+
+    elements : number of equal cable elements, an integer in [2, MAX_ELEMENTS]; default
+        DEFAULT_ELEMENTS
+    dt : step (s); default :func:`default_step`, rounded down to divide the output interval
+    output_every : output stride in steps; default one sample per 10 ms
+    initial_state : not supported (the modal coordinates have no meaning here): must be None
+    rho_inf : generalized-alpha's spectral radius at infinite frequency, in [0, 1]
+    max_steps : the step budget of ``simulate``
+    """
+    started = time.perf_counter()
+    if initial_state is not None:
+        raise ValueError("initial_state is not supported for formulation='exact' (it holds "
+                         "modal coordinates); the exact beam starts straight and at rest")
+    if isinstance(rho_inf, bool) or not (isinstance(rho_inf, (int, float)) and 0 <= rho_inf <= 1):
+        raise ValueError(f"rho_inf must be a number in [0, 1]; got {rho_inf!r}")
+    max_steps_setting(max_steps)
+    n_el = check_elements(elements)
+    beam, spin = scene.beam, scene.spin
+    dt_given = dt is not None
+    if output_every is None:
+        dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_s)
+    else:
+        stride = integer_in_range("output_every", output_every, 1, 10**9)
+        dt = (default_step(beam, scene.support, spin.omega_s) if dt is None
+              else check_step(dt, beam, scene.support, spin.omega_s))
+    # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
+    n_out = check_run(scene, "generalized_alpha", dt, stride, 0.0, 8, max_steps, dt_given)
+    mesh = build_mesh(scene.support, n_el)
+    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, spin.omega_s, spin.T_s, dt, stride,
+                          beam.L, n_out, rho_inf=float(rho_inf))
+    times = np.arange(n_out) * (dt * stride)
+    ds = make_dataset(
+        {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
+         "omega": spin_history(times, spin.omega_s, spin.T_s)},
+        coords={"time": times},
+        attrs=dataset_attrs(f"sweepbeam simulate: exact, {scene.support} beam, L = {beam.L:g} m",
+                            f"simulate(formulation='exact', elements={n_el})"))
+    code = Status(int(out["status"][0]))
+    ds.attrs.update(
+        formulation="exact", support=scene.support, integrator="generalized_alpha",
+        rho_inf=float(rho_inf), elements=n_el, axial_points=AXIAL_POINTS, bending_points=BENDING_POINTS,
+        dt=dt, output_every=stride, t_end=float(times[-1]),
+        # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
+        status=code.meaning, steps=int(out["steps"][0]),
+        t_diverged=float(out["steps"][0] * dt) if code != Status.OK else np.nan,
+        kernel_time=float(out["kernel_time"][0]),
+        newton_iterations=int(out["iterations"][0]),
+        peak_rotation=float(out["rotation_peak"][0]),
+        rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
+        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        probe_xi=float(mesh.probe_xi[0]),
+        # The whole call as a user waits for it: mesh, step choice, kernel and this Dataset.
+        wall_time=time.perf_counter() - started,
+    )
+    return ds
+
+
+# The linearized beam, for static and eigenvalue analyses (dense: a mesh has some 100
+# coordinates, and these run once per speed, not per step).
+
+def dense_mass(mesh):
+    """M = Ms (x) I2 as a dense matrix over every coordinate."""
+    n_shape = mesh.ms.shape[0]
+    ms = np.zeros((n_shape, n_shape))
+    for p in range(n_shape):
+        for j in range(max(0, p - MASS_BAND), min(n_shape, p + MASS_BAND + 1)):
+            ms[p, j] = mesh.ms[p, j - p + MASS_BAND]
+    return np.kron(ms, np.eye(2))
+
+
+def elastic_force_and_tangent(mesh, q, c_axial, c_bending):
+    """The elastic force f(q) and its tangent K(q) (dense), per rho L^2 with q per L."""
+    n = q.shape[0]
+    force, band = np.zeros(n), np.zeros((n, WIDTH))
+    elastic_state(np.ascontiguousarray(q, dtype=np.float64), mesh.ms.shape[0] // 2 - 1, mesh.dn,
+                  mesh.d2n, mesh.wa, mesh.wb, float(c_axial), float(c_bending), force, band, np.empty(4),
+                  np.empty((4, 4)))
+    rows = np.repeat(np.arange(n), WIDTH)
+    cols = rows + np.tile(np.arange(WIDTH) - BAND, n)
+    inside = (cols >= 0) & (cols < n)
+    tangent = np.zeros((n, n))
+    tangent[rows[inside], cols[inside]] = band.reshape(-1)[inside]
+    return force, tangent
+
+
+def spinning_straight_state(mesh, c_axial, c_bending, omega, tol=1e-13, max_iter=50):
+    """The steady state at constant spin that stays straight: f(q) = omega^2 M q by Newton from
+    the undeformed beam (the lateral coordinates stay zero by symmetry)."""
+    mass = dense_mass(mesh)
+    free = np.flatnonzero(mesh.fixed == 0)
+    q = mesh.q_rest.copy()
+    for _ in range(max_iter):
+        force, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
+        residual = (force - omega**2 * mass @ q)[free]
+        step = np.linalg.solve((tangent - omega**2 * mass)[np.ix_(free, free)], -residual)
+        q[free] += step
+        if np.max(np.abs(step)) <= tol:
+            return q
+    raise ValueError(f"Newton found no straight steady state at omega = {omega:g} rad/s")
+
+
+def linearization(mesh, c_axial, c_bending, omega, q):
+    """(M, G, K, n_axial) of the motion about the steady state q at constant spin omega:
+    M x'' + G x' + K x = 0 over the free coordinates, the axial (x) components first and the
+    lateral (y) ones after, as :func:`sweepbeam.stability.eigenanalysis` takes them.
+    G = 2 omega M J (Coriolis), K = K_t(q) - omega^2 M (centrifugal softening)."""
+    mass = dense_mass(mesh)
+    _, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
+    n = q.shape[0]
+    turn = np.kron(np.eye(n // 2), np.array([[0.0, -1.0], [1.0, 0.0]]))
+    free = np.flatnonzero(mesh.fixed == 0)
+    order = np.concatenate([free[free % 2 == 0], free[free % 2 == 1]])
+    pick = np.ix_(order, order)
+    return (mass[pick], (2.0 * omega * mass @ turn)[pick],
+            (tangent - omega**2 * mass)[pick], int(np.count_nonzero(order % 2 == 0)))
+
+
+def static_tip_load(mesh, c_axial, c_bending, load, increments=20, tol=1e-12, max_iter=50):
+    """The static equilibrium of the beam at rest under a dead load (load_x, load_y) per
+    rho L^2 at the free end (cantilever), reached in equal load increments; returns q."""
+    n = mesh.q_rest.shape[0]
+    vector = np.zeros(n)
+    vector[n - 4:n - 2] = load
+    q = mesh.q_rest.copy()
+    worst = static_solve(q, vector, mesh.fixed, mesh.ms.shape[0] // 2 - 1, mesh.dn, mesh.d2n,
+                         mesh.wa, mesh.wb, float(c_axial), float(c_bending), int(increments), float(tol),
+                         int(max_iter), np.zeros(n), np.zeros((n, WIDTH)), np.empty(4),
+                         np.empty((4, 4)))
+    if worst < 0:
+        raise ValueError("Newton did not converge for the static tip load; use more increments")
+    return q
