@@ -18,7 +18,7 @@ from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # no
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme, skip)
 from .model import mode_counts
-from .workspace import make_workspace
+from .workspace import workspace_buffer, workspace_views
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
@@ -50,7 +50,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     drive = _DRIVERS[scheme(method, model), len(model.counts) > 0]
     # The scratch and the state are allocated here, so that the compiled loop can borrow them
     # (kernels/borrow.py).
-    owned = (model, make_workspace(model), np.empty(y0.shape[1]))
+    owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
     scenes = (c_axial, c_bending, omega_s, t_s, dt, stride, length, y0)
     results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
     drive(owned, scenes, int(n_out), results)
@@ -59,7 +59,10 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
 @jit(inline="always")
 def _scene_loop(begin, advance, owned, scenes, n_out, results):
     # The caller owns the model, the workspace and the state for the whole call.
-    model, ws, y = borrowed(owned)
+    model, buffer, y = borrowed(owned)
+    # The workspace's views share the buffer's empty reference-count slots; borrowing them again
+    # lets the compiler see it through the reshapes (it cannot see through their helper call).
+    ws = borrowed(workspace_views(buffer, model))
     c_axial, c_bending, omega_s, t_s, dt, stride, length, y0 = scenes
     hist_u2, hist_u1, summary, status, steps_done, wall_time = results
     n1, n2, _ = mode_counts(model)

@@ -10,7 +10,7 @@ from sweepbeam.kernels import batch
 from sweepbeam.kernels.accelerate import JIT_OPTIONS
 from sweepbeam.kernels.borrow import borrowed
 from sweepbeam.kernels.integrators import RK4_CONDENSED
-from sweepbeam.kernels.workspace import make_workspace
+from sweepbeam.kernels.workspace import make_workspace, workspace_buffer
 
 
 @numba.njit
@@ -54,8 +54,9 @@ def _array_count(value):
 @pytest.mark.compile_heavy
 def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
     """The compiled loop itself: every array that the generic condensed RK4 loop passes to its
-    step (a called function, kernels/integrators.py) has a null meminfo and parent, so the
-    step's reference counting on them is a test and a return, not an atomic.
+    step (a called function, kernels/integrators.py): the model, the workspace's views of the
+    borrowed buffer and the state, has a null meminfo and parent, so the step's reference
+    counting on them is a test and a return, not an atomic.
 
     Read from the LLVM IR of a fresh, uncached compilation of the driver (Numba does not keep
     the IR of code loaded from its disk cache).  Checked to fail: with ``borrowed`` made a
@@ -81,3 +82,27 @@ def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
     # pointers per array when borrowed.  The call's other pointers (return slot, exception
     # info, data) are never null.
     assert calls[0].count("ptr null") == 2 * _array_count(owned)
+
+
+def test_the_workspace_fields_tile_one_buffer():
+    """The batch loop borrows one buffer and views it as the Workspace: every field has the
+    length its kernel writes (listed here from the kernels), no two overlap, and together they
+    cover the buffer that workspace_buffer allocates, no more and no less."""
+    model = build_model("pinned", "proposed", 2, 3, 3, 3, axial="condensed")
+    n1, n2, nu = model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
+    n = n1 + n2
+    ws = make_workspace(model)
+    lengths = dict(e=nu, hq=nu * n2, f2=n2, r2=n2, first_pass_acc=n2, spin=9, jac=n * n,
+                   acc=n, qn=n, vn=n, an=n, res=n)
+    lengths.update({name: n1 for name in ("f1", "r1", "compliance", "axial_p", "axial_rate",
+                                          "axial_correction", "foreshortening_inertia",
+                                          "inertia_p", "inertia_q1")})
+    lengths.update({name: 2 * n for name in ("stage1", "stage2", "stage3", "stage4",
+                                             "stage_state", "rates")})
+    assert sorted(lengths) == sorted(ws._fields)
+    assert {name: getattr(ws, name).size for name in ws._fields} == lengths
+    spans = sorted((a.__array_interface__["data"][0], a.nbytes) for a in ws)
+    for (start, size), (following, _) in zip(spans, spans[1:]):
+        assert start + size == following
+    assert spans[-1][0] + spans[-1][1] - spans[0][0] == workspace_buffer(model).nbytes
+    assert np.isnan(ws.spin[0])  # the spin memo starts unset (kernels/spin.py)
