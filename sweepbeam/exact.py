@@ -17,7 +17,7 @@ from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
 from .kernels.spin import spin_history
 from .modes import clamped_free_roots
-from .steps import DEFAULT_OUTPUT_INTERVAL, steps_and_stride
+from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step
 from ._run_limits import check_run
 from .status import Status
 from ._validation import integer_in_range, max_steps_setting, positive_finite
@@ -137,7 +137,7 @@ def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_I
     """(dt, stride): the default step fitted to the output interval when dt is None, else the
     checked step with the nearest whole stride (as the modal formulations)."""
     if dt is None:
-        return steps_and_stride(default_step(beam, support, omega_s), output_interval)
+        return dividing_step(default_step(beam, support, omega_s), output_interval)
     dt = check_step(dt, beam, support, omega_s)
     return dt, max(1, round(output_interval / dt))
 
