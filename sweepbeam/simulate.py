@@ -30,13 +30,16 @@ def _initial_state(initial_state, n_state):
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=False):
+             specialize=None, tolerance=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
     ----------
     scene : Scene
-    formulation : "linear" | "hdv" | "naive" | "proposed"
+    formulation : "linear" | "hdv" | "naive" | "proposed" | "auto" (sweepbeam/auto.py: the
+        cheapest modal model meeting ``tolerance``; it chooses modes, axial, integrator, dt and
+        specialize itself, and says what it chose in the attrs ``model`` and ``error_estimate``)
+    tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
     dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
@@ -48,7 +51,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         quasi-statically: q1 solves the axial equation without inertia and q1' is its rate, so
         the default RK4 step is set by the bending frequencies alone; q1, q1' of
         ``initial_state`` are then ignored)
-    specialize : compile the step loop for this model's mode counts (kernels/model.py): the same
+    specialize : (default False; for "auto": when the compilation pays) compile the step loop for this model's mode counts (kernels/model.py): the same
         results to the last bit, a scene 2.6-5.9 times cheaper on the paper's examples
         (docs/speed.md), and one compilation (about a minute, then cached on disk) per mode
         set, axial model and integrator
@@ -58,6 +61,12 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
+    if formulation == "auto":
+        return _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state,
+                              specialize, tolerance)
+    if tolerance is not None:
+        raise ValueError("tolerance applies to formulation='auto' only")
+    specialize = False if specialize is None else specialize
     one_of("formulation", formulation, FORMULATIONS)
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
@@ -119,3 +128,19 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     )
     return ds
+
+
+def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state, specialize,
+                   tolerance):
+    from . import auto
+
+    for name, value in (("modes", modes), ("dt", dt), ("initial_state", initial_state)):
+        if value is not None:
+            raise ValueError(f"{name} cannot be set with formulation='auto' (it chooses the "
+                             f"model and runs from rest); got {value!r}")
+    if constant_strain is not True:
+        raise ValueError("constant_strain=False is an ablation of a fixed model, not for 'auto'")
+    if specialize is not None and not isinstance(specialize, (bool, np.bool_)):
+        raise ValueError(f"specialize must be True, False or None (decide); got {specialize!r}")
+    return auto.simulate_auto(scene, auto.DEFAULT_TOLERANCE if tolerance is None else tolerance,
+                              output_every, specialize)
