@@ -37,6 +37,7 @@ from .modes import SUPPORTS, clamped_free_roots
 from .steps import RK4_STABILITY_LIMIT, highest_frequencies
 from ._validation import positive_finite
 
+AUTO = "auto"  # the formulation name that asks for a choice
 DEFAULT_TOLERANCE = 0.01
 # Below 1e-6 the modal model's own fidelity (condensation, round-off over 1e5 steps) is the
 # floor; above a half, "within tolerance" would not say the run resembles the beam at all.
@@ -418,10 +419,39 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached):
     )
 
 
-def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None):
-    """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module)."""
+def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
+           specialize=None):
+    """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
+
+    A scene whose numbers were decided before reuses that choice and its truncation estimate and
+    runs only the choice and its coarse twin; ``specialize=None`` specializes when it pays.
+    """
     import time
 
+    tolerance = check_tolerance(tolerance)
+    key = decision_key(scene, tolerance, max_dt)
+    started = time.perf_counter()
+    decision = _DECISIONS.get(key)
+    if decision is None:
+        decision, main, coarse = decide(scene, tolerance, max_dt, output_interval)
+        _DECISIONS[key] = decision
+        est = estimate(scene, main, coarse, decision.modes_error, "shadow run")
+        return decision.choice, main, est, decision.cost, False
+    choice = decision.choice
+    n_steps = scene.t_end / choice.dt
+    spec = should_specialize(choice, scene.support, n_steps) if specialize is None else specialize
+    choice = replace(choice, specialize=bool(spec))
+    stride = _stride(choice.dt, output_interval)
+    main = _run(scene, choice, stride)
+    coarse = _run(scene, replace(choice, dt=2 * choice.dt), max(1, stride // 2))
+    est = estimate(scene, main, coarse, decision.modes_error,
+                   "decision cache (shadow run of a scene with the same numbers)")
+    cost = time.perf_counter() - started - main.attrs["wall_time"]
+    return choice, main, est, cost, True
+
+
+def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None):
+    """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module)."""
     from .steps import DEFAULT_OUTPUT_INTERVAL
 
     tolerance = check_tolerance(tolerance)
@@ -429,29 +459,9 @@ def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, special
         raise ValueError("output_every cannot be set with formulation='auto': the samples follow "
                          "the chosen step (one per max(dt, 10 ms))")
     max_dt = (2**MAX_STEP_DOUBLINGS) * DEFAULT_OUTPUT_INTERVAL
-    key = decision_key(scene, tolerance, max_dt)
-    started = time.perf_counter()
-    decision = _DECISIONS.get(key)
-    cached = decision is not None
-    if cached:
-        choice = decision.choice
-        n_steps = scene.t_end / choice.dt
-        spec = should_specialize(choice, scene.support, n_steps) if specialize is None else specialize
-        choice = replace(choice, specialize=bool(spec))
-        stride = _stride(choice.dt, DEFAULT_OUTPUT_INTERVAL)
-        main = _run(scene, choice, stride)
-        coarse = _run(scene, replace(choice, dt=2 * choice.dt), max(1, stride // 2))
-        modes_source = "decision cache (shadow run of a scene with the same numbers)"
-        decision_cost = time.perf_counter() - started - main.attrs["wall_time"]
-    else:
-        decision, main, coarse = decide(scene, tolerance, max_dt, DEFAULT_OUTPUT_INTERVAL)
-        _DECISIONS[key] = decision
-        choice = decision.choice
-        modes_source = "shadow run"
-        decision_cost = decision.cost
-    est = estimate(scene, main, coarse, decision.modes_error, modes_source)
-    ds = main
-    ds.attrs.update(auto_attrs(choice, est, tolerance, decision_cost, cached))
+    choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, DEFAULT_OUTPUT_INTERVAL,
+                                           specialize)
+    ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached))
     ds.attrs["formulation_requested"] = "auto"
     return ds
 

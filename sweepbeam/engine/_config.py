@@ -3,7 +3,9 @@
 A config is a small nested mapping (the same keys in a TOML file and in ``sweep(...)``)::
 
     support = "cantilever"                      # required: "cantilever" | "pinned"
-    formulations = ["proposed", "hdv"]          # default ["proposed"]
+    formulations = ["proposed", "hdv"]          # default ["proposed"]; "auto" chooses the
+                                                # model per scene (sweepbeam/auto.py)
+    tolerance = 0.01                            # relative error auto aims at (auto only)
     integrator = "rk4"                          # "rk4" | "newmark"
     dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
     t_end = 20.0                                # s
@@ -34,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
 from ..formulations import AXIAL_MODELS, FORMULATIONS
 from ..modes import SUPPORTS
 from ..scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
@@ -42,7 +45,7 @@ from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import one_of, positive_finite
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "axial", "specialize", "history_interval", "grid", "material")
+            "axial", "specialize", "history_interval", "grid", "material", "tolerance")
 GRID_AXES = ("omega_s", "T_s", "L")
 GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 # omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
@@ -71,6 +74,7 @@ class SweepConfig:
     axial: str = "dynamic"
     # How the scenes are run, not what they give (bit-identical results): not in the hash.
     specialize: bool = False
+    tolerance: float = DEFAULT_TOLERANCE  # of the "auto" formulation
 
     @property
     def shape(self):
@@ -96,7 +100,8 @@ class SweepConfig:
             material=dict(self.material),
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
-            **({} if self.axial == "dynamic" else {"axial": self.axial}))
+            **({} if self.axial == "dynamic" else {"axial": self.axial}),
+            **({"tolerance": self.tolerance} if AUTO in self.formulations else {}))
 
     def to_json(self):
         return json.dumps(self.canonical(), sort_keys=True)
@@ -192,10 +197,11 @@ def _paper_grid(support):
 def _formulations(value):
     names = [value] if isinstance(value, str) else value
     if not isinstance(names, (list, tuple)) or not names:
-        raise ValueError(f"formulations must be a non-empty list of {', '.join(FORMULATIONS)}; "
+        raise ValueError(f"formulations must be a non-empty list of "
+                         f"{', '.join(FORMULATIONS + (AUTO,))}; "
                          f"got {value!r}")
     for name in names:
-        one_of("formulations", name, FORMULATIONS)
+        one_of("formulations", name, FORMULATIONS + (AUTO,))
     if len(set(names)) != len(names):
         raise ValueError(f"formulations lists a formulation twice: {names!r}")
     return tuple(names)
@@ -254,9 +260,20 @@ def parse_config(mapping):
     material = _material(mapping.get("material", {}))
     for length in axes["L"]:
         Beam(L=length, **material)  # the scene-level check, once per length
+    try:
+        tolerance = check_tolerance(mapping.get("tolerance", DEFAULT_TOLERANCE))
+    except ValueError as err:
+        raise ValueError(f"{err} (the config's tolerance key)") from None
+    if AUTO in formulations:
+        if dt != "auto":
+            raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
+                             f"each scene's step); got {dt!r}")
+        if not constant_strain:
+            raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
+                             "formulation 'auto'")
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
                          history_interval, material=material, axial=axial,
-                         specialize=specialize, **axes)
+                         specialize=specialize, tolerance=tolerance, **axes)
     if history_interval is not None:
         n_bytes = 2 * 8 * config.n_scenes * (int(round(t_end / history_interval)) + 1)
         if n_bytes > MAX_HISTORY_BYTES:

@@ -7,6 +7,7 @@ import xarray as xr
 from ..kernels.batch import (N_SUMMARY, STATUS_DIVERGED, STEADY_MEAN, STEADY_STD, T_U2_MIN,
                             U2_MAX, U2_MIN)
 from ..modes import SUPPORTS
+from ..auto import AUTO
 from ..simulate import STATUS_NAMES
 from .._version import __version__
 
@@ -38,18 +39,20 @@ class SceneResults:
         self.u1_probe = np.full((n, n_hist), np.nan)
 
     def store(self, out):
-        """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint)."""
+        """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint).
+        start..stop are positions in the plan's order (grouped by model)."""
         start, stop = out["start"], out["stop"]
         if not 0 <= start < stop <= self.done.size:
             raise ValueError(f"batch {start}..{stop} is outside the sweep's "
                              f"{self.done.size} scenes")
+        index = self.plan.order[start:stop]
         for name in ("summary", "status", "steps", "wall_time", "u2_probe", "u1_probe"):
-            target = getattr(self, name)[start:stop]
-            if out[name].shape != target.shape:
+            target = getattr(self, name)
+            if out[name].shape != target[index].shape:
                 raise ValueError(f"batch {start}..{stop}: {name} has shape {out[name].shape}, "
-                                 f"expected {target.shape}")
-            target[...] = out[name]
-        self.done[start:stop] = True
+                                 f"expected {target[index].shape}")
+            target[index] = out[name]
+        self.done[index] = True
 
     @property
     def n_diverged(self):
@@ -61,8 +64,9 @@ class SceneResults:
         grid = lambda a: a.reshape(shape)  # noqa: E731
         variables = {name: (DIMS, grid(self.summary[:, col]), {"units": units, "long_name": long})
                      for name, (col, units, long) in SUMMARIES.items()}
-        step_dt = plan.dt[:, :, None, :]  # broadcast over T_s
+        step_dt = grid(plan.scene_dt)
         diverged = grid(self.status) == STATUS_DIVERGED
+        has_auto = AUTO in cfg.formulations
         variables.update(
             status=(DIMS, grid(self.status), {
                 "units": "1", "long_name": "outcome of the scene",
@@ -77,7 +81,8 @@ class SceneResults:
             wall_time=(DIMS, grid(self.wall_time), {
                 "units": "s", "long_name": "wall time of the scene's integration (measured: "
                                            "differs between runs)"}),
-            dt=(STEP_DIMS, plan.dt, {"units": "s", "long_name": "time step"}),
+            dt=((DIMS, grid(plan.scene_dt)) if has_auto else (STEP_DIMS, plan.dt))
+            + ({"units": "s", "long_name": "time step"},),
             omega_axial_max=(STEP_DIMS, plan.omega_axial_max, {
                 "units": "rad/s", "long_name": "upper estimate of the highest axial frequency "
                                            "(0 with condensed axial modes)"}),
@@ -85,6 +90,21 @@ class SceneResults:
                 "units": "rad/s", "long_name": "upper estimate of the highest bending frequency "
                                                "at omega_s"}),
         )
+        if has_auto:
+            variables.update(
+                model=(DIMS, grid(plan.model_names()).astype(str), {
+                    "long_name": "the model each scene ran (formulation, modes, axial model, "
+                                 "integrator, dt); auto's choice at the tolerance"}),
+                error_estimate=(DIMS, grid(plan.error_estimate), {
+                    "units": "1", "long_name": "a posteriori estimate of the relative error of "
+                    "the probe history (auto only; NaN for fixed formulations)",
+                    "comment": "step + mode truncation + axial condensation + strain model "
+                               "(the strain part uncalibrated, pending the exact formulation)",
+                    "tolerance": cfg.tolerance}),
+                error_estimate_strain=(DIMS, grid(plan.error_estimate_strain), {
+                    "units": "1", "long_name": "strain-model part of error_estimate (rotation "
+                    "measure, pending calibration against the exact formulation)"}),
+            )
         coords = {
             "formulation": ("formulation", list(cfg.formulations),
                             {"long_name": "elastic formulation"}),
@@ -123,6 +143,7 @@ def settings_attrs(cfg):
         constant_strain=int(cfg.constant_strain), axial=cfg.axial,
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
+        **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),
         **{name: value for name, value in cfg.material.items()},
         spin="spin-up of eq. 42 for T_s > 0; constant spin at omega_s from t = 0 for T_s = 0 "
              "(steady_* then cover the whole run)",

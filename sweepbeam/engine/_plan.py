@@ -4,11 +4,20 @@ Scenes are numbered in C order over (formulation, omega_s, T_s, L).  Per-scene i
 from that number when a batch is made, so a sweep of any size holds only per-axis tables here.
 The step of a scene depends on its formulation, omega_s and L (not on T_s): it is computed once
 per such triple, with the same rules as ``simulate``.
+
+``formulations = ["auto"]``: every scene of that formulation is decided here (sweepbeam/auto.py,
+at the config's tolerance, steps dividing the output interval), and its scenes are ordered by
+the model they end with, so that each batch runs one model in one compiled loop.  Batches are
+ranges of positions in that order (:attr:`ScenePlan.order`); a job carries the flat indices of
+its scenes.
 """
+from dataclasses import replace
+
 import numpy as np
 
+from .. import auto
 from ..formulations import build_model
-from ..scenes import Beam
+from ..scenes import Beam, ConstantSpin, Scene, SpinUp
 from ..steps import step_and_stride, step_frequencies
 
 
@@ -25,6 +34,8 @@ class ScenePlan:
         self.omega_axial_max = np.empty((n_f, n_om, n_l))
         self.omega_bending_max = np.empty((n_f, n_om, n_l))
         for f, formulation in enumerate(config.formulations):
+            if formulation == auto.AUTO:
+                continue  # its steps are per scene (_decide)
             model = build_model(config.support, formulation, *config.modes,
                                 config.constant_strain, axial=config.axial)
             for i, omega in enumerate(config.omega_s):
@@ -44,6 +55,64 @@ class ScenePlan:
         if self.n_out < 2:
             raise ValueError(f"t_end = {config.t_end} s is shorter than one output interval "
                              f"({self.sample_interval} s)")
+        self._decide(beams)
+
+    def _decide(self, beams):
+        """Per-scene models of the "auto" formulations, and the order that groups them."""
+        cfg = self.config
+        n = self.n_scenes
+        # Every scene's step, stride and model (fixed formulations: their config's).
+        self.scene_dt = np.broadcast_to(self.dt[:, :, None, :], self.shape).reshape(-1).copy()
+        self.scene_stride = np.broadcast_to(self.stride[:, :, None, :],
+                                            self.shape).reshape(-1).copy()
+        self.error_estimate = np.full(n, np.nan)
+        self.error_estimate_strain = np.full(n, np.nan)
+        self.models = []  # distinct ModelChoice of the scenes, indexed by scene_model
+        fixed = {f: auto.ModelChoice(name, tuple(cfg.modes), cfg.axial, cfg.integrator, np.nan,
+                                     cfg.specialize)
+                 for f, name in enumerate(cfg.formulations) if name != auto.AUTO}
+        self.scene_model = np.empty(n, np.int64)
+        index_of = {}
+        steps_of = {}
+        for flat in range(n):
+            f, i, j, k = np.unravel_index(flat, self.shape)
+            if f in fixed:
+                choice = fixed[f]
+            else:
+                omega, t_s = cfg.omega_s[i], cfg.T_s[j]
+                spin = SpinUp(omega, t_s) if omega > 0 and t_s > 0 else ConstantSpin(omega)
+                scene = Scene(beams[k], cfg.support, spin, cfg.t_end)
+                choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
+                                                   cfg.output_interval, specialize=False)
+                self.scene_dt[flat] = choice.dt
+                self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
+                self.error_estimate[flat] = est.total
+                self.error_estimate_strain[flat] = est.strain
+            key = (f, choice)
+            if key not in index_of:
+                index_of[key] = len(self.models)
+                self.models.append(choice)
+            self.scene_model[flat] = index_of[key]
+            steps_of[key] = steps_of.get(key, 0) + cfg.t_end / self.scene_dt[flat]
+        # A model of the auto formulation runs specialized when its scenes' steps pay for the
+        # compilation (or it is compiled already): the group is the workload.
+        for (f, choice), steps in steps_of.items():
+            if f not in fixed:
+                m = index_of[f, choice]
+                self.models[m] = replace(choice, specialize=auto.should_specialize(
+                    choice, cfg.support, steps))
+        # Positions: scenes of one formulation stay together (C order of the formulation axis);
+        # within an auto formulation they are ordered by model (stable, so by flat index next).
+        self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
+            np.arange(n), self.shape)[0]))
+
+    def model_names(self):
+        """The model string of every scene (flat order); a fixed formulation's step is the
+        config's (or steps.py's default, per omega_s and L)."""
+        dt = "default" if self.config.dt == "auto" else f"{self.config.dt:.6g}"
+        names = np.array([m.name if not np.isnan(m.dt) else
+                          m.name.replace("dt=nan", f"dt={dt}") for m in self.models], dtype=object)
+        return names[self.scene_model]
 
     @property
     def n_scenes(self):
@@ -54,39 +123,41 @@ class ScenePlan:
         return np.arange(self.n_out) * self.sample_interval
 
     def job(self, start, stop):
-        """The integration job of scenes start..stop-1 (all of one formulation)."""
-        f, i, j, k = np.unravel_index(np.arange(start, stop), self.shape)
-        if f[0] != f[-1]:
-            raise ValueError(f"batch {start}..{stop} spans two formulations")
+        """The integration job of the scenes at positions start..stop-1 (one model)."""
+        index = self.order[start:stop]
+        f, i, j, k = np.unravel_index(index, self.shape)
+        models = np.unique(self.scene_model[index])
+        if models.size != 1:
+            raise ValueError(f"batch {start}..{stop} spans {models.size} models")
+        model = self.models[models[0]]
         cfg = self.config
         return dict(
-            support=cfg.support, formulation=cfg.formulations[f[0]], modes=cfg.modes,
-            constant_strain=cfg.constant_strain, axial=cfg.axial, specialize=cfg.specialize,
-            integrator=cfg.integrator,
-            start=int(start), stop=int(stop),
+            support=cfg.support, formulation=model.formulation, modes=model.modes,
+            constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
+            integrator=model.integrator,
+            start=int(start), stop=int(stop), index=index,
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],
-            dt=self.dt[f, i, k], stride=self.stride[f, i, k], L=np.asarray(cfg.L)[k],
+            dt=self.scene_dt[index], stride=self.scene_stride[index], L=np.asarray(cfg.L)[k],
             n_out=self.n_out, record=cfg.history_interval is not None)
 
     def scene_labels(self, start, stop):
-        """(formulation, omega_s, T_s, L) of scenes start..stop-1, for error reports."""
+        """(formulation, omega_s, T_s, L) of the scenes at positions start..stop-1."""
         cfg = self.config
         return [(cfg.formulations[f], cfg.omega_s[i], cfg.T_s[j], cfg.L[k])
-                for f, i, j, k in zip(*np.unravel_index(np.arange(start, stop), self.shape))]
+                for f, i, j, k in zip(*np.unravel_index(self.order[start:stop], self.shape))]
 
     def batches(self, done, batch_size):
-        """(start, stop) ranges of at most batch_size scenes covering every scene not yet done;
-        a batch never crosses a formulation (one batch, one modal model)."""
-        per_formulation = self.n_scenes // self.shape[0]
-        for f in range(self.shape[0]):
-            base = f * per_formulation
-            todo = np.flatnonzero(~done[base:base + per_formulation]) + base
-            if todo.size == 0:
-                continue
-            # Split into runs of consecutive scenes, then into pieces of batch_size.
-            breaks = np.flatnonzero(np.diff(todo) != 1) + 1
-            for run in np.split(todo, breaks):
-                for first in range(0, run.size, batch_size):
-                    piece = run[first:first + batch_size]
-                    yield int(piece[0]), int(piece[-1]) + 1
+        """(start, stop) position ranges of at most batch_size scenes covering every scene not
+        yet done (``done`` by flat index); a batch never crosses a model (one compiled loop)."""
+        done = done[self.order]
+        group = self.scene_model[self.order]
+        todo = np.flatnonzero(~done)
+        if todo.size == 0:
+            return
+        # Split into runs of consecutive positions of one model, then into pieces of batch_size.
+        breaks = np.flatnonzero((np.diff(todo) != 1) | (np.diff(group[todo]) != 0)) + 1
+        for run in np.split(todo, breaks):
+            for first in range(0, run.size, batch_size):
+                piece = run[first:first + batch_size]
+                yield int(piece[0]), int(piece[-1]) + 1
