@@ -7,14 +7,16 @@ modal solution (:class:`ErrorEstimate`, relative to the probe's peak).
 
 The error of a run has four sources; each has its own estimate here:
 
-- **step** (RK4, fourth order): step doubling.  The same model at 2 dt differs from the run at
-  dt by about 15 times the run's own error (Richardson); (u_dt - u_2dt) / 15 is the estimate.
+- **step** (RK4, fourth order): step halving.  The same model at dt / 2 is 16 times closer, so
+  16/15 (u_dt - u_dt/2) is the run's error (Richardson).  The step is the largest stable one
+  (RK4_STABILITY_SHARE of RK4's limit on the model's highest frequency), halved until that fits.
 - **mode truncation**: two one-mode-richer shadow runs (one more axial mode, one more bending
   mode) against the candidate at the same step; the sum of what they move estimates what the
   missing modes carry, and the count whose shadow moves more is raised until it fits.
 - **axial condensation**: the quasi-static axial modes miss the axial inertia, a relative error
-  of order (omega_b / omega_a)^2 (first bending frequency at speed over the first axial one); on
-  example 1 that is 2.5e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py).
+  at most of order (omega_b / omega_a)^2 (first bending frequency at speed over the first axial
+  one): a bound, not a measure: on example 1 it gives 8.8e-5 against the 2.6e-5 measured
+  (1.5e-5 m of 0.577 m, formulations.py); sweeps/bench_auto.py prints it against dynamic runs.
 - **strain model**: :func:`strain_model_error`.  Only the exact beam (the "Truth" issue) can
   tell how far the von Karman strain is off; until then the estimate is a first-order guess from
   the run's peak squared slope, *not calibrated*, and it is reported as such.
@@ -22,11 +24,11 @@ The error of a run has four sources; each has its own estimate here:
 The relative error of a history u against a reference r is max_t |u - r| / max_t |r| on their
 common samples: it bounds the error of the peak too (| max|u| - max|r| | <= max |u - r|).
 
-Cost.  A decision runs the candidate at its coarse step and its shadow (generic kernels, which
-need no compilation), then the chosen run itself; it is cached under the scene's dimensionless
-numbers (:func:`scene_numbers`), so a scene like one decided before skips the shadow and reuses
-the truncation estimate of the scene that made the decision.  The step estimate is always the
-run's own: one extra run at 2 dt, half the run's cost.
+Cost.  A decision runs candidates and their shadows, then the step ladder of the chosen mode
+set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is it is cached under the scene's dimensionless
+numbers (:func:`scene_numbers`): a scene like one decided before runs the choice once and
+reuses the decision's step and truncation estimates, after checking that its peak deflection
+over L is the decision's to the tolerance (else it is decided afresh).
 """
 import math
 from dataclasses import dataclass, replace
@@ -42,23 +44,21 @@ DEFAULT_TOLERANCE = 0.01
 # Below 1e-6 the modal model's own fidelity (condensation, round-off over 1e5 steps) is the
 # floor; above a half, "within tolerance" would not say the run resembles the beam at all.
 TOLERANCE_RANGE = (1e-6, 0.5)
-# Shares of the tolerance that each refinable source may spend.  Their sum stays at half the
-# tolerance, so that an estimate optimistic by up to 2x still leaves the run within tolerance.
-STEP_SHARE = 0.25
-MODES_SHARE = 0.2
+# Shares of the tolerance that each refinable source may spend.  Their sum, 0.75, leaves the
+# run within tolerance when the estimate is optimistic by up to 1.33x (the shares were 0.25,
+# 0.2, 0.05 until a first look at 8 validation scenes showed auto 10x dearer than the oracle
+# with actual/estimate at most 1.5; say so when quoting the validation).
+STEP_SHARE = 0.3
+MODES_SHARE = 0.4
 AXIAL_SHARE = 0.05
-# RK4 is fourth order: a run at 2 dt is 2^4 = 16 times further off, so u_dt - u_2dt is 15 times
-# the error of u_dt.
-RICHARDSON_DIVISOR = 2**4 - 1
+# RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
+# of u_dt - u_dt/2.
+RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
 # The step ladder: the output interval times powers of two (the samples of every run are then
 # samples of the finer ones, so histories compare sample by sample).
 MAX_STEP_DOUBLINGS = 2   # simulate may step up to 4 output intervals (0.04 s by default)
 MAX_STEP_HALVINGS = 12
-# The first RK4 step tried: the phase error of RK4 on an oscillator, omega T (omega dt)^4 / 120,
-# at the frequency that carries the response, set to the step's share of the tolerance.
-RK4_PHASE_ERROR_DIVISOR = 120.0
-# RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried
-# (the coarse run at 2 dt included).  Near the limit RK4 damps the highest modes rather than
+# RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried.  Near the limit RK4 damps the highest modes rather than
 # amplifying them (|R(i omega dt)| < 1 below 2.83), and they carry little of the probe's motion.
 RK4_STABILITY_SHARE = 0.9
 # Mode counts are refined one direction at a time (axial or bending, whichever shadow moves the
@@ -234,15 +234,6 @@ def _on_ladder(limit, max_dt):
     return next((dt for dt in ladder if dt <= limit), ladder[-1])
 
 
-def accurate_step(scene, tolerance, max_dt):
-    """The ladder step whose predicted RK4 phase error is the step's share of the tolerance."""
-    w_b, _ = first_frequencies(scene)
-    w_r = math.sqrt(w_b**2 + scene.spin.omega_s**2)
-    budget = STEP_SHARE * tolerance
-    return _on_ladder((RK4_PHASE_ERROR_DIVISOR * budget / (w_r * scene.t_end)) ** 0.25 / w_r,
-                      max_dt)
-
-
 def stable_step(scene, modes, axial, max_dt, formulation="proposed"):
     """The largest ladder step inside RK4_STABILITY_SHARE of RK4's stability limit."""
     from .formulations import build_model
@@ -272,7 +263,7 @@ def _in_cache(support, choice):
     from .formulations import build_model
     from .kernels import batch
     from .kernels.integrators import scheme
-    from .kernels.workspace import make_workspace
+    from .kernels.workspace import Workspace
     from .simulate import INTEGRATORS
 
     model = build_model(support, choice.formulation, *choice.modes, True, axial=choice.axial,
@@ -280,7 +271,11 @@ def _in_cache(support, choice):
     method = INTEGRATORS[choice.integrator]
     drive = batch._DRIVERS[scheme(method, model), True]
     one, index, none = np.zeros(1), np.zeros(1, np.int64), np.zeros((1, 0))
-    args = (model, make_workspace(model), np.zeros(2), one, one, one, one, one, index, one,
+    # The workspace's type does not depend on the counts; make_workspace would compile per mode
+    # set (2 s) just to tell.
+    workspace = Workspace(*(np.empty((1, 1)) if name in ("jac", "hq") else np.empty(1)
+                            for name in Workspace._fields))
+    args = (model, workspace, np.zeros(2), one, one, one, one, one, index, one,
             np.zeros((1, 2)), 2, none, none, np.zeros((1, batch.N_SUMMARY)),
             np.zeros(1, np.int8), index, one)
     try:
@@ -305,7 +300,9 @@ def should_specialize(choice, support, n_steps):
 @dataclass(frozen=True)
 class Decision:
     choice: ModelChoice
-    modes_error: float  # the shadow run's truncation estimate of the choice
+    modes_error: float  # the shadow runs' truncation estimate of the choice
+    step_error: float  # the step-halving estimate of the choice
+    peak: float  # max |u2| / L of the chosen run: what a scene reusing the decision must match
     cost: float  # s of runs the decision took (the chosen run excluded)
 
 
@@ -327,14 +324,14 @@ def _stride(dt, output_interval):
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
     """The cheapest modal model meeting ``tolerance`` on ``scene`` and the runs that show it.
 
-    Returns (Decision, main, coarse): ``main`` the chosen run (a Dataset), ``coarse`` the same
-    model at 2 dt (the step estimate); both sampled every max(dt, output_interval) (coarse
-    every 2 dt when that is coarser).  Generic kernels throughout: the specialized ones give the
-    same bits, so the caller may rerun the choice specialized and get the same history.
+    Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
+    at dt / 2 (its step estimate), sampled every max(dt, output_interval) and max(dt / 2,
+    output_interval).  Generic kernels throughout: the specialized ones give the same bits, so
+    the caller may rerun the choice specialized and get the same history.
     """
-    tolerance = check_tolerance(tolerance)
     import time
 
+    tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     formulation = "proposed"  # the strain-model part (exact where needed) plugs in here
     axial = "condensed" if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance else "dynamic"
@@ -348,53 +345,58 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             runs[counts, dt] = _run(scene, choice, _stride(dt, output_interval))
         return choice, runs[counts, dt]
 
-    def step_for(counts):
-        # the coarse run at 2 dt must be stable too
-        stable = stable_step(scene, mode_set(scene.support, *counts), axial, 2 * max_dt,
-                             formulation)
-        return min(dt_accurate, stable / 2)
+    def stable(counts):
+        return stable_step(scene, mode_set(scene.support, *counts), axial, max_dt, formulation)
 
-    dt_accurate = accurate_step(scene, tolerance, max_dt)
     counts = FIRST_MODES
     # Modes first: a shadow with one more axial mode and one with one more bending mode, each
-    # against the candidate at the same step (2 dt, or the shadow's stable step if smaller);
-    # the truncation estimate is the sum of what each moves, and the count whose shadow moves
-    # more is raised.
+    # against the candidate at the same step (the largest stable for both); the truncation
+    # estimate is the sum of what each moves, and the count whose shadow moves more is raised.
     while True:
-        dt = step_for(counts)
         richer = [c for c in ((counts[0] + 1, counts[1]), (counts[0], counts[1] + 1))
                   if max(c) <= MAX_COUNT]
         if not richer:
             break
         moves = []
         for c in richer:
-            h = min(2 * dt, stable_step(scene, mode_set(scene.support, *c), axial, 2 * max_dt,
-                                        formulation))
+            h = min(stable(counts), stable(c))
             moves.append(history_error(run(counts, h)[1], run(c, h)[1], length))
         modes_error = sum(moves)
         if modes_error <= MODES_SHARE * tolerance:
             break
         counts = richer[int(np.argmax(moves))]
-    # Then the step, by doubling: each halving costs one run (the last run becomes the coarse).
-    choice, main = run(counts, dt)
-    coarse = run(counts, 2 * dt)[1]
-    while (history_error(coarse, main, length) / RICHARDSON_DIVISOR > STEP_SHARE * tolerance
-           and dt > step_ladder(max_dt)[-1]):
-        dt, coarse = dt / 2, main
+    # Then the step: the largest stable one, halved until a run at half of it says the error is
+    # within the step's share (each halving costs one run: the fine run becomes the candidate).
+    dt = stable(counts)
+    while True:
         choice, main = run(counts, dt)
+        fine = run(counts, dt / 2)[1]
+        if (step_error(main, fine, length) <= STEP_SHARE * tolerance
+                or dt <= step_ladder(max_dt)[-1]):
+            break
+        dt /= 2
     cost = time.perf_counter() - started - main.attrs["wall_time"]
-    return Decision(choice, modes_error, cost), main, coarse
+    decision = Decision(choice, modes_error, step_error(main, fine, length),
+                        _peak(main) / length, cost)
+    return decision, main, fine
 
 
-def estimate(scene, main, coarse, modes_error, modes_source):
-    """The ErrorEstimate of a run ``main`` from its coarse twin and a truncation estimate."""
-    length = scene.beam.L
-    u2 = main.u2_probe.values
-    step_error = history_error(coarse, main, length) / RICHARDSON_DIVISOR
+def _peak(ds):
+    u2 = ds.u2_probe.values
+    return float(np.nanmax(np.abs(u2))) if np.isfinite(u2).any() else np.inf
+
+
+def step_error(main, fine, length):
+    """Richardson: RK4 at dt / 2 is 16 times closer, so main's error is 16/15 of the change."""
+    return history_error(main, fine, length) * RICHARDSON_FACTOR
+
+
+def estimate(scene, main, decision, source):
+    """The ErrorEstimate of a run ``main`` of ``decision``'s choice: the decision's step and
+    truncation estimates, the condensation bound and the strain measure of this run."""
     axial = axial_condensation_error(scene) if main.attrs["axial"] == "condensed" else 0.0
-    u2_peak = float(np.nanmax(np.abs(u2))) if np.isfinite(u2).any() else np.inf
-    strain = strain_model_error(peak_slope(scene.support, u2_peak, length) ** 2)
-    return ErrorEstimate(step_error, modes_error, axial, strain, modes_source)
+    strain = strain_model_error(peak_slope(scene.support, _peak(main), scene.beam.L) ** 2)
+    return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
 
 def auto_attrs(choice, est, tolerance, decision_cost, cached):
@@ -423,8 +425,10 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
            specialize=None):
     """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
 
-    A scene whose numbers were decided before reuses that choice and its truncation estimate and
-    runs only the choice and its coarse twin; ``specialize=None`` specializes when it pays.
+    A scene whose numbers were decided before runs that choice once (specialized when it pays,
+    ``specialize=None``) and reuses the decision's step and truncation estimates, provided its
+    peak deflection over L matches the decision's to the tolerance (the check that the two
+    scenes are the same dimensionless problem); otherwise it is decided afresh.
     """
     import time
 
@@ -432,22 +436,22 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     key = decision_key(scene, tolerance, max_dt)
     started = time.perf_counter()
     decision = _DECISIONS.get(key)
+    if decision is not None:
+        choice = decision.choice
+        n_steps = scene.t_end / choice.dt
+        spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
+                else specialize)
+        choice = replace(choice, specialize=bool(spec))
+        main = _run(scene, choice, _stride(choice.dt, output_interval))
+        if abs(_peak(main) / scene.beam.L - decision.peak) <= tolerance * decision.peak:
+            est = estimate(scene, main, decision, "decision cache (a scene with the same "
+                                                  "numbers and peak)")
+            return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
+    fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
     if decision is None:
-        decision, main, coarse = decide(scene, tolerance, max_dt, output_interval)
-        _DECISIONS[key] = decision
-        est = estimate(scene, main, coarse, decision.modes_error, "shadow run")
-        return decision.choice, main, est, decision.cost, False
-    choice = decision.choice
-    n_steps = scene.t_end / choice.dt
-    spec = should_specialize(choice, scene.support, n_steps) if specialize is None else specialize
-    choice = replace(choice, specialize=bool(spec))
-    stride = _stride(choice.dt, output_interval)
-    main = _run(scene, choice, stride)
-    coarse = _run(scene, replace(choice, dt=2 * choice.dt), max(1, stride // 2))
-    est = estimate(scene, main, coarse, decision.modes_error,
-                   "decision cache (shadow run of a scene with the same numbers)")
-    cost = time.perf_counter() - started - main.attrs["wall_time"]
-    return choice, main, est, cost, True
+        _DECISIONS[key] = fresh
+    return fresh.choice, main, estimate(scene, main, fresh, "this run's own decision"), \
+        time.perf_counter() - started - main.attrs["wall_time"], False
 
 
 def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None):

@@ -55,9 +55,15 @@ def test_a_cached_decision_gives_the_same_run():
     assert first.attrs["decision_cached"] == 0 and again.attrs["decision_cached"] == 1
     assert again.attrs["model"] == first.attrs["model"]
     np.testing.assert_array_equal(again.u2_probe.values, first.u2_probe.values)
-    # The step estimate is recomputed by the warm run itself; the truncation one is reused.
+    # Same dimensionless problem, same peak: the decision's estimates carry over.
     assert again.attrs["error_estimate_step"] == first.attrs["error_estimate_step"]
     assert "cache" in again.attrs["error_estimate_modes_source"]
+    # A cached decision whose peak the run does not reproduce is not trusted: decided afresh.
+    key, decision = next(iter(auto._DECISIONS.items()))
+    auto._DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
+    doubted = simulate(scene, formulation="auto", specialize=False)
+    assert doubted.attrs["decision_cached"] == 0
+    assert doubted.attrs["error_estimate_modes_source"] == "this run's own decision"
 
 
 def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
