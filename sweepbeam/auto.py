@@ -14,9 +14,10 @@ The error of a run has four sources; each has its own estimate here:
   mode) against the candidate at the same step; the sum of what they move estimates what the
   missing modes carry, and the count whose shadow moves more is raised until it fits.
 - **axial condensation**: the quasi-static axial modes miss the axial inertia, a relative error
-  at most of order (omega_b / omega_a)^2 (first bending frequency at speed over the first axial
-  one): a bound, not a measure: on example 1 it gives 8.8e-5 against the 2.6e-5 measured
-  (1.5e-5 m of 0.577 m, formulations.py); sweeps/bench_auto.py prints it against dynamic runs.
+  bounded by :func:`axial_condensation_error`: (omega_b / omega_a)^2 plus the spin-up's share,
+  and all of it for a spin started at t = 0.  A bound, not a measure: on example 1 it gives
+  8.8e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py);
+  sweeps/bench_auto.py prints it against dynamic runs.
 - **strain model**: :func:`strain_model_error`.  Only the exact beam (the "Truth" issue) can
   tell how far the von Karman strain is off; until then the estimate is a first-order guess from
   the run's peak squared slope, *not calibrated*, and it is reported as such.
@@ -195,10 +196,21 @@ def _sample_interval(ds):
 
 
 def axial_condensation_error(scene):
-    """Relative error of condensed axial modes: (omega_b / omega_a)^2, omega_b the first bending
-    frequency at speed (at most sqrt(omega_1^2 + Omega_s^2): centrifugal stiffening)."""
+    """Relative error bound of condensed axial modes (quasi-static: no axial inertia).
+
+    Two ways the axial modes leave the quasi-static state: the bending motion drives them at
+    its own frequency, (omega_b / omega_a)^2 of their static response (omega_b the first bending
+    frequency at speed, at most sqrt(omega_1^2 + Omega_s^2)); and the spin-up loads them at
+    its own rate, a smooth ramp of duration T_s that leaves (2 pi / (omega_a T_s))^2 of it as
+    vibration.  A spin at Omega_s from t = 0 (T_s = 0) is a step load: the axial vibration it
+    starts, through the Coriolis force, is the whole lateral motion of a beam started at rest,
+    which condensed modes cannot carry at all (error 1).
+    """
     w_b, w_a = first_frequencies(scene)
-    return (w_b**2 + scene.spin.omega_s**2) / w_a**2
+    driven = (w_b**2 + scene.spin.omega_s**2) / w_a**2
+    if scene.spin.T_s <= 0:
+        return 1.0 if scene.spin.omega_s > 0 else driven
+    return driven + (2 * math.pi / (w_a * scene.spin.T_s)) ** 2
 
 
 def peak_slope(support, u2_peak, length):

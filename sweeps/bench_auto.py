@@ -5,15 +5,18 @@ Grid (not used to set any of auto's rules, which come from RK4's phase error, it
 limit and the paper's two examples): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in
 {0, 12, 30} s, L in {4, 9, 16} m, t_end = T_s + 10 s, paper material.
 
-- reference: the proposed method with (8, 9) modes (nu as the support needs), condensed axial
-  modes, RK4 at its default (stability-limited) step; the axial condensation itself is checked
-  separately against dynamic axial modes on the shortest beams (where (omega_b/omega_a)^2 is
-  largest), since a dynamic reference with 8 axial modes costs minutes per scene;
+- reference: the proposed method with (8, 9) modes (nu as the support needs), RK4 at its
+  default (stability-limited) step; dynamic axial modes for T_s = 0 (a spin started at t = 0
+  sets them vibrating: condensed modes miss that motion entirely), condensed ones for T_s > 0,
+  where their error is checked separately against dynamic axial modes on the shortest beams
+  (where (omega_b/omega_a)^2 is largest), since a dynamic reference with 8 axial modes and a
+  smooth spin-up costs minutes per scene;
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
   its cost is the decision (the runs that are not the result) plus the chosen run;
 - default: today's ``simulate(scene)`` (paper's modes, dynamic axial, RK4 default step);
-- oracle: the cheapest of a small candidate set (mode counts x steps, condensed RK4) whose
-  actual error meets the tolerance, found by running them all.
+- oracle: the cheapest of a small candidate set (mode counts x steps with condensed RK4, and
+  mode counts with dynamic RK4 at its default step) whose actual error meets the tolerance,
+  found by running them all.
 
 Costs are the compiled loop's wall time per run (generic kernels everywhere, so no compilation
 is counted): noisy on a shared machine.  Errors are relative to the reference's peak
@@ -56,15 +59,24 @@ def run_cost(ds):
 
 def oracle(scene, reference, tolerance):
     best = None
+
+    def consider(ds, label):
+        nonlocal best
+        if auto.history_error(ds, reference, scene.beam.L) > tolerance:
+            return False
+        if best is None or run_cost(ds) < best[1]:
+            best = (label, run_cost(ds))
+        return True
+
     for counts in ORACLE_COUNTS:
         modes = auto.mode_set(scene.support, *counts)
         for dt in ORACLE_STEPS:
             ds = simulate(scene, modes=modes, axial="condensed", dt=dt,
                           output_every=max(1, int(round(0.01 / dt))))
-            if auto.history_error(ds, reference, scene.beam.L) <= tolerance:
-                if best is None or run_cost(ds) < best[1]:
-                    best = (f"{modes} dt={dt}", run_cost(ds))
+            if consider(ds, f"{modes} cond dt={dt}"):
                 break  # smaller steps of these modes only cost more
+        if scene.spin.T_s == 0:  # a dynamic run costs 20-100x a condensed one: only here
+            consider(simulate(scene, modes=modes), f"{modes} dyn")
     return best
 
 
@@ -107,7 +119,7 @@ def main():
           f"{'orc ms':>7}")
     for scene in scenes(args.quick):
         reference = simulate(scene, modes=auto.mode_set(scene.support, *REFERENCE_COUNTS),
-                             axial="condensed")
+                             axial="dynamic" if scene.spin.T_s == 0 else "condensed")
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
         actual = auto.history_error(ds, reference, scene.beam.L)
@@ -121,7 +133,7 @@ def main():
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
                    default_error=default_error, oracle=best[1] if best else np.nan)
         rows.append(row)
-        model = ds.attrs["model"].replace("proposed ", "").replace("axial=condensed", "cond")
+        model = ds.attrs["model"].replace("proposed ", "").replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
         print(f"{label:>34} {model:>44} {actual:8.1e} {row['estimate']:8.1e} {row['strain']:8.1e} "
               f"{row['run'] * 1e3:8.2f} {row['decision'] * 1e3:8.1f} {row['default'] * 1e3:8.2f} "
               f"{default_error:8.1e} {best[0] if best else 'none':>24} "

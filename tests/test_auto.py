@@ -116,3 +116,17 @@ def test_strain_model_out_of_its_depth_is_said_not_hidden():
     assert attrs["error_estimate"] >= strain
     assert "OUT OF ITS DEPTH" in attrs["strain_model_check"]
     assert "pending" in attrs["strain_model_check"]
+
+
+def test_cli_runs_auto_and_refuses_a_stray_tolerance(tmp_path, capsys):
+    from sweepbeam.cli import main
+
+    out = str(tmp_path / "auto.nc")
+    assert main(["simulate", "--example", "1", "--t-end", "3", "--formulation", "auto",
+                 "--tolerance", "0.02", "--out", out]) == 0
+    printed = capsys.readouterr().out
+    assert "model proposed modes=" in printed and "error estimate" in printed
+    with pytest.raises(SystemExit) as exit_:  # parser.exit(2, message): no traceback
+        main(["simulate", "--example", "1", "--t-end", "3", "--tolerance", "0.02", "--out", out])
+    assert exit_.value.code == 2
+    assert "--tolerance applies to --formulation auto only" in capsys.readouterr().err

@@ -1,6 +1,7 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
 import argparse
 
+from ..auto import AUTO, DEFAULT_TOLERANCE
 from ..formulations import AXIAL_MODELS, FORMULATIONS
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
@@ -29,9 +30,14 @@ def add_parser(sub):
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
-    p.add_argument("--formulation", choices=FORMULATIONS, action="append", dest="formulations",
+    p.add_argument("--formulation", choices=FORMULATIONS + (AUTO,), action="append",
+                   dest="formulations",
                    help="elastic model, default proposed; repeat the option to run several "
-                        "(all on one plot)")
+                        "(all on one plot); auto chooses modes, axial model, integrator and "
+                        "step per scene to meet --tolerance")
+    p.add_argument("--tolerance", type=float, default=None,
+                   help="relative error of the probe's peak and history that auto aims at "
+                        f"(default {DEFAULT_TOLERANCE:g}); auto only")
     p.add_argument("--modes", type=int, nargs=4, metavar=("MU1", "MU2", "NU1", "NU2"),
                    help="axial modes, bending modes, axial strain and curvature functions; "
                         "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
@@ -74,16 +80,27 @@ def run(args):
     scene = scene_from_args(args)
     formulations = list(dict.fromkeys(args.formulations or ["proposed"]))
     results = []
+    if args.tolerance is not None and AUTO not in formulations:
+        raise ValueError("--tolerance applies to --formulation auto only")
     for formulation in formulations:
-        ds = simulate(scene, formulation=formulation, modes=args.modes,
-                      integrator=args.integrator, dt=args.dt, output_every=args.output_every,
-                      constant_strain=not args.no_constant_strain, axial=args.axial,
-                      specialize=args.specialize)
+        if formulation == AUTO:
+            # auto chooses modes, step and axial model itself: the fixed models' options stay out
+            ds = simulate(scene, formulation=AUTO, tolerance=args.tolerance,
+                          specialize=True if args.specialize else None)
+        else:
+            ds = simulate(scene, formulation=formulation, modes=args.modes,
+                          integrator=args.integrator, dt=args.dt, output_every=args.output_every,
+                          constant_strain=not args.no_constant_strain, axial=args.axial,
+                          specialize=args.specialize)
         out = args.out if len(formulations) == 1 else args.out.replace(".nc", "") + f"-{formulation}.nc"
         write_netcdf(ds, out)
         results.append(ds)
         print(f"{formulation:9s} {ds.attrs['status']:9s} min u2 = {float(ds.u2_probe.min()):+.5f} m"
               f"  dt = {ds.attrs['dt']:.3g} s  kernel {ds.attrs['kernel_time'] * 1e3:.1f} ms  -> {out}")
+        if formulation == AUTO:
+            print(f"{'':9s} model {ds.attrs['model']}, error estimate "
+                  f"{ds.attrs['error_estimate']:.2g} (tolerance {ds.attrs['tolerance']:g}); "
+                  f"{ds.attrs['strain_model_check']}")
     plot = args.plot or args.out.replace(".nc", "") + ".png"
     plot_histories(results, plot)
     print(f"plot -> {plot}")
