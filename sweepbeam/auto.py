@@ -45,13 +45,15 @@ DEFAULT_TOLERANCE = 0.01
 # Below 1e-6 the modal model's own fidelity (condensation, round-off over 1e5 steps) is the
 # floor; above a half, "within tolerance" would not say the run resembles the beam at all.
 TOLERANCE_RANGE = (1e-6, 0.5)
-# Shares of the tolerance that each refinable source may spend.  Their sum, 0.75, leaves the
-# run within tolerance when the estimate is optimistic by up to 1.33x (the shares were 0.25,
-# 0.2, 0.05 until a first look at 8 validation scenes showed auto 10x dearer than the oracle
-# with actual/estimate at most 1.5; say so when quoting the validation).
+# Shares of the tolerance that each refinable source may spend.  Their sum, 0.8, leaves the
+# run within tolerance when the estimate is optimistic by up to 1.25x.  (They were 0.25, 0.2,
+# 0.05 until a first look at 8 validation scenes showed auto 10x dearer than the oracle with
+# actual/estimate at most 1.5, and the axial share went to 0.1 when the condensation bound,
+# 1e5-1e6 times the condensation error measured on smooth spin-ups, sent a 16 m beam at
+# 12 rad/s to dynamic axial modes: say so when quoting the validation.)
 STEP_SHARE = 0.3
 MODES_SHARE = 0.4
-AXIAL_SHARE = 0.05
+AXIAL_SHARE = 0.1
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
 # of u_dt - u_dt/2.
 RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
@@ -372,9 +374,12 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         moves = []
         for c in richer:
             h = min(stable(counts), stable(c))
-            moves.append(history_error(run(counts, h)[1], run(c, h)[1], length))
-        modes_error = sum(moves)
-        if modes_error <= MODES_SHARE * tolerance:
+            candidate = run(counts, h)[1]
+            if candidate.attrs["status"] != "ok":
+                break  # diverged at a stable step: the scene itself runs away
+            moves.append(history_error(candidate, run(c, h)[1], length))
+        modes_error = sum(moves) if len(moves) == len(richer) else np.inf
+        if modes_error <= MODES_SHARE * tolerance or not np.isfinite(modes_error):
             break
         counts = richer[int(np.argmax(moves))]
     # Then the step: the largest stable one, halved until a run at half of it says the error is

@@ -38,7 +38,9 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     scene : Scene
     formulation : "linear" | "hdv" | "naive" | "proposed" | "auto" (sweepbeam/auto.py: the
         cheapest modal model meeting ``tolerance``; it chooses modes, axial, integrator, dt and
-        specialize itself, and says what it chose in the attrs ``model`` and ``error_estimate``)
+        specialize itself (``integrator`` and ``axial`` are then not read; ``modes``, ``dt``,
+        ``output_every``, ``initial_state`` are refused), and says what it chose in the attrs
+        ``model`` and ``error_estimate``)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
@@ -51,10 +53,11 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         quasi-statically: q1 solves the axial equation without inertia and q1' is its rate, so
         the default RK4 step is set by the bending frequencies alone; q1, q1' of
         ``initial_state`` are then ignored)
-    specialize : (default False; for "auto": when the compilation pays) compile the step loop for this model's mode counts (kernels/model.py): the same
+    specialize : compile the step loop for this model's mode counts (kernels/model.py): the same
         results to the last bit, a scene 2.6-5.9 times cheaper on the paper's examples
         (docs/speed.md), and one compilation (about a minute, then cached on disk) per mode
-        set, axial model and integrator
+        set, axial model and integrator.  None (the default) is False, or for "auto": when
+        the compilation pays (sweepbeam.auto.should_specialize)
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made and ``status`` ("ok" or "diverged").
@@ -67,7 +70,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if tolerance is not None:
         raise ValueError("tolerance applies to formulation='auto' only")
     specialize = False if specialize is None else specialize
-    one_of("formulation", formulation, FORMULATIONS)
+    one_of("formulation", formulation, FORMULATIONS + ("auto",))
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
     if not isinstance(specialize, (bool, np.bool_)):

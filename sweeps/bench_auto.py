@@ -5,7 +5,8 @@ Grid (not used to set any of auto's rules, which come from RK4's phase error, it
 limit and the paper's two examples): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in
 {0, 12, 30} s, L in {4, 9, 16} m, t_end = T_s + 10 s, paper material.
 
-- reference: the proposed method with (8, 9) modes (nu as the support needs), RK4 at its
+- reference: the proposed method with (8, 9) modes, or two more of each than auto chose if that
+  is more (nu as the support needs), RK4 at its
   default (stability-limited) step; dynamic axial modes for T_s = 0 (a spin started at t = 0
   sets them vibrating: condensed modes miss that motion entirely), condensed ones for T_s > 0,
   where their error is checked separately against dynamic axial modes on the shortest beams
@@ -118,10 +119,11 @@ def main():
           f"{'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} {'oracle':>24} "
           f"{'orc ms':>7}")
     for scene in scenes(args.quick):
-        reference = simulate(scene, modes=auto.mode_set(scene.support, *REFERENCE_COUNTS),
-                             axial="dynamic" if scene.spin.T_s == 0 else "condensed")
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
+        counts = [min(max(r, int(c) + 2), 15) for r, c in zip(REFERENCE_COUNTS, ds.attrs["modes"])]
+        reference = simulate(scene, modes=auto.mode_set(scene.support, *counts),
+                             axial="dynamic" if scene.spin.T_s == 0 else "condensed")
         actual = auto.history_error(ds, reference, scene.beam.L)
         default = simulate(scene)
         default_error = auto.history_error(default, reference, scene.beam.L)
