@@ -439,20 +439,23 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached):
 
 
 def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
-           specialize=None):
+           specialize=None, decisions=None):
     """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
 
     A scene whose numbers were decided before runs that choice once (specialized when it pays,
     ``specialize=None``) and reuses the decision's step and truncation estimates, provided its
     peak deflection over L matches the decision's to the tolerance (the check that the two
-    scenes are the same dimensionless problem); otherwise it is decided afresh.
+    scenes are the same dimensionless problem); otherwise it is decided afresh.  ``decisions``
+    is the cache to use (default the process's; a sweep passes its own, so that its results
+    depend on its config only, not on what the process decided before).
     """
     import time
 
     tolerance = check_tolerance(tolerance)
     key = decision_key(scene, tolerance, max_dt)
     started = time.perf_counter()
-    decision = _DECISIONS.get(key)
+    decisions = _DECISIONS if decisions is None else decisions
+    decision = decisions.get(key)
     if decision is not None:
         choice = decision.choice
         n_steps = scene.t_end / choice.dt
@@ -466,7 +469,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
     fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
     if decision is None:
-        _DECISIONS[key] = fresh
+        decisions[key] = fresh
     return fresh.choice, main, estimate(scene, main, fresh, "this run's own decision"), \
         time.perf_counter() - started - main.attrs["wall_time"], False
 

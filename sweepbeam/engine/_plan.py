@@ -74,6 +74,7 @@ class ScenePlan:
         self.scene_model = np.empty(n, np.int64)
         index_of = {}
         steps_of = {}
+        decisions = {}  # this plan's own: results depend on the config only
         for flat in range(n):
             f, i, j, k = np.unravel_index(flat, self.shape)
             if f in fixed:
@@ -83,7 +84,8 @@ class ScenePlan:
                 spin = SpinUp(omega, t_s) if omega > 0 and t_s > 0 else ConstantSpin(omega)
                 scene = Scene(beams[k], cfg.support, spin, cfg.t_end)
                 choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
-                                                   cfg.output_interval, specialize=False)
+                                                   cfg.output_interval, specialize=False,
+                                                   decisions=decisions)
                 self.scene_dt[flat] = choice.dt
                 self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
                 self.error_estimate[flat] = est.total
