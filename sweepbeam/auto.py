@@ -69,6 +69,9 @@ RK4_STABILITY_SHARE = 0.9
 # (4,3,4,3) is 5.8e-4 from a 7,8,7,8 run and (2,5,2,5) 4.4e-3), on example 2 both do.
 FIRST_MODES = (1, 2)
 MAX_COUNT = 10
+# The largest ratio of successive truncation moves trusted as a convergence rate: the tail
+# bound move / (1 - r) is then at most 10 moves.
+MAX_MODE_RATIO = 0.9
 # A history smaller than this (times L) counts as zero: relative errors of a beam that barely
 # moves are measured against this scale instead (1e-6 L is 10 um on a 10 m beam).
 ZERO_DEFLECTION = 1e-6
@@ -364,13 +367,17 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
 
     counts = FIRST_MODES
     # Modes first: a shadow with one more axial mode and one with one more bending mode, each
-    # against the candidate at the same step (the largest stable for both); the truncation
-    # estimate is the sum of what each moves, and the count whose shadow moves more is raised.
+    # against the candidate at the same step (the largest stable for both); what they move,
+    # summed, is the next refinement's share of the truncation error, and the count whose
+    # shadow moves more is raised.  The whole tail of refinements is bounded as a geometric
+    # series from the ratio of successive moves: move / (1 - r), r clamped to MAX_MODE_RATIO
+    # (a move that does not shrink is not trusted to be the whole error).
+    modes_error, previous = np.inf, None
     while True:
         richer = [c for c in ((counts[0] + 1, counts[1]), (counts[0], counts[1] + 1))
                   if max(c) <= MAX_COUNT]
         if not richer:
-            break
+            break  # the counts are exhausted: the last estimate stands
         moves = []
         for c in richer:
             h = min(stable(counts), stable(c))
@@ -378,9 +385,19 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             if candidate.attrs["status"] != "ok":
                 break  # diverged at a stable step: the scene itself runs away
             moves.append(history_error(candidate, run(c, h)[1], length))
-        modes_error = sum(moves) if len(moves) == len(richer) else np.inf
-        if modes_error <= MODES_SHARE * tolerance or not np.isfinite(modes_error):
+        if len(moves) < len(richer):
+            modes_error = np.inf
             break
+        move = sum(moves)
+        # the first move has no rate yet: it is given the slowest trusted one
+        ratio = MAX_MODE_RATIO if not previous else min(move / previous, MAX_MODE_RATIO)
+        modes_error = move / (1 - ratio)
+        if modes_error <= MODES_SHARE * tolerance:
+            break
+        if move == 0.0:  # nothing moves (a beam at rest): no refinement can matter
+            modes_error = 0.0
+            break
+        previous = move
         counts = richer[int(np.argmax(moves))]
     # Then the step: the largest stable one, halved until a run at half of it says the error is
     # within the step's share (each halving costs one run: the fine run becomes the candidate).

@@ -82,9 +82,14 @@ def oracle(scene, reference, tolerance):
 
 
 def example_1_warm(repeats=20):
-    """Example 1 (t_end 30 s) decided and run by auto, warm (decision cached): best wall time."""
+    """Example 1 (t_end 30 s) decided and run by auto, warm: the decision cached and the chosen
+    model's specialized loop compiled (once, then on disk: its cost is printed); best and
+    median wall time of the whole simulate call."""
     scene = paper_example(1, t_end=30.0)
-    simulate(scene, formulation="auto")
+    started = time.perf_counter()
+    simulate(scene, formulation="auto", specialize=True)
+    print(f"\nexample 1: first call (decision, and the compilation if not on disk yet) "
+          f"{time.perf_counter() - started:.1f} s")
     times = []
     for _ in range(repeats):
         started = time.perf_counter()
