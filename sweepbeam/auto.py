@@ -26,10 +26,11 @@ The relative error of a history u against a reference r is max_t |u - r| / max_t
 common samples: it bounds the error of the peak too (| max|u| - max|r| | <= max |u - r|).
 
 Cost.  A decision runs candidates and their shadows, then the step ladder of the chosen mode
-set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is it is cached under the scene's dimensionless
-numbers (:func:`scene_numbers`): a scene like one decided before runs the choice once and
-reuses the decision's step and truncation estimates, after checking that its peak deflection
-over L is the decision's to the tolerance (else it is decided afresh).
+set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is
+cached under the scene's dimensionless numbers (:func:`scene_numbers`): a scene like one
+decided before runs the choice once and reuses the decision's step and truncation estimates,
+after checking that its peak deflection over L is the decision's to the tolerance (else it is
+decided afresh).
 """
 import math
 from dataclasses import dataclass, replace
@@ -41,6 +42,12 @@ from .steps import RK4_STABILITY_LIMIT, highest_frequencies
 from ._validation import positive_finite
 
 AUTO = "auto"  # the formulation name that asks for a choice
+# The integrator is RK4 throughout.  At a tolerance tau over N periods of the response, RK4's
+# phase error N (omega dt)^4 / 120 allows omega dt ~ (120 tau / N)^(1/4), Newmark's
+# N (omega dt)^2 / 12 only (12 tau / N)^(1/2): 0.3 against 0.035 at 1 % over 100 periods, and
+# a Newmark step costs more (Newton iterations).  Newmark would win only where RK4's stability
+# limit sits far below that accuracy step, i.e. with dynamic axial modes, whose vibration is
+# then the motion to resolve (spins started at t = 0): not tried yet.
 DEFAULT_TOLERANCE = 0.01
 # Below 1e-6 the modal model's own fidelity (condensation, round-off over 1e5 steps) is the
 # floor; above a half, "within tolerance" would not say the run resembles the beam at all.
@@ -61,12 +68,13 @@ RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
 # samples of the finer ones, so histories compare sample by sample).
 MAX_STEP_DOUBLINGS = 2   # simulate may step up to 4 output intervals (0.04 s by default)
 MAX_STEP_HALVINGS = 12
-# RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried.  Near the limit RK4 damps the highest modes rather than
-# amplifying them (|R(i omega dt)| < 1 below 2.83), and they carry little of the probe's motion.
+# RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried.
+# Near the limit RK4 damps the highest modes rather than amplifying them (|R(i omega dt)| < 1
+# below 2.83), and they carry little of the probe's motion; step halving checks the rest.
 RK4_STABILITY_SHARE = 0.9
 # Mode counts are refined one direction at a time (axial or bending, whichever shadow moves the
 # probe more), from FIRST_MODES up to MAX_COUNT each: on example 1 the axial count decides
-# (4,3,4,3) is 5.8e-4 from a 7,8,7,8 run and (2,5,2,5) 4.4e-3), on example 2 both do.
+# ((4,3,4,3) is 5.8e-4 from a 7,8,7,8 run, (2,5,2,5) 4.4e-3), on example 2 both do.
 FIRST_MODES = (1, 2)
 MAX_COUNT = 10
 # The largest ratio of successive truncation moves trusted as a convergence rate: the tail

@@ -140,7 +140,8 @@ def main():
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
                    default_error=default_error, oracle=best[1] if best else np.nan)
         rows.append(row)
-        model = ds.attrs["model"].replace("proposed ", "").replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
+        model = ds.attrs["model"].replace("proposed ", "")
+        model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
         print(f"{label:>34} {model:>44} {actual:8.1e} {row['estimate']:8.1e} {row['strain']:8.1e} "
               f"{row['run'] * 1e3:8.2f} {row['decision'] * 1e3:8.1f} {row['default'] * 1e3:8.2f} "
               f"{default_error:8.1e} {best[0] if best else 'none':>24} "

@@ -1,4 +1,5 @@
-"""formulation="auto": the chooser meets its tolerance, its estimate is honest, sweeps group by model.
+"""formulation="auto": the chooser meets its tolerance, its estimate is honest, sweeps group by
+model.
 
 The reference of every check is the proposed method converged far beyond the choice: dynamic
 (not condensed) axial modes, several more modes of each kind than auto ever picks on these scenes,
