@@ -173,8 +173,12 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags ok,
     diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``wall_time``, the step
     ``dt`` and frequency bounds over (formulation, omega_s, L), and with ``history_interval`` the
-    probe histories ``u2_probe``, ``u1_probe`` over an extra ``time`` dim.  Raises ValueError for
-    a bad config (before computing anything) and :class:`SweepFailed` if some batch raised.
+    probe histories ``u2_probe``, ``u1_probe`` over an extra ``time`` dim.  With the formulation
+    "auto" (sweepbeam/auto.py, at the config's ``tolerance``) every scene of it is decided before
+    the sweep runs (in this process, a few runs of generic kernels each), scenes that end with
+    the same model run in the same batches, and ``model``, ``error_estimate`` and
+    ``error_estimate_strain`` are variables over all four dims (``dt`` too).  Raises ValueError
+    for a bad config (before computing anything) and :class:`SweepFailed` if some batch raised.
     """
     cfg = resolve_config(config, **settings)
     one_of("executor", executor, EXECUTORS)
