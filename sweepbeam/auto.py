@@ -34,6 +34,7 @@ decided afresh).
 """
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -228,11 +229,16 @@ def axial_condensation_error(scene):
 
 def peak_slope(support, u2_peak, length):
     """The largest slope of the beam when its first bending mode puts u2_peak at the probe."""
+    return _slope_per_probe_deflection(support) * abs(u2_peak) / length
+
+
+@lru_cache(maxsize=None)
+def _slope_per_probe_deflection(support):
+    """max |phi_1,xi| / |phi_1(probe)| of the first bending mode (1.38 cantilever, pi pinned)."""
     xi = np.linspace(0.0, 1.0, 401)
     shape = SUPPORTS[support]
     slope = np.abs(shape.bending(xi, 1, derivative=1)[:, 0]).max()
-    at_probe = abs(float(shape.bending(np.array([shape.probe_xi]), 1)[0, 0]))
-    return slope / at_probe * abs(u2_peak) / length
+    return slope / abs(float(shape.bending(np.array([shape.probe_xi]), 1)[0, 0]))
 
 
 def strain_model_error(peak_squared_slope):
@@ -382,10 +388,8 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     # (a move that does not shrink is not trusted to be the whole error).
     modes_error, previous = np.inf, None
     while True:
-        richer = [c for c in ((counts[0] + 1, counts[1]), (counts[0], counts[1] + 1))
-                  if max(c) <= MAX_COUNT]
-        if not richer:
-            break  # the counts are exhausted: the last estimate stands
+        # Shadows may reach MAX_COUNT + 1: a direction left unchecked would be a blind spot.
+        richer = [(counts[0] + 1, counts[1]), (counts[0], counts[1] + 1)]
         moves = []
         for c in richer:
             h = min(stable(counts), stable(c))
@@ -406,7 +410,10 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             modes_error = 0.0
             break
         previous = move
-        counts = richer[int(np.argmax(moves))]
+        best = richer[int(np.argmax(moves))]
+        if max(best) > MAX_COUNT:
+            break  # the counts are exhausted: the estimate stands, above its share
+        counts = best
     # Then the step: the largest stable one, halved until a run at half of it says the error is
     # within the step's share (each halving costs one run: the fine run becomes the candidate).
     dt = stable(counts)
@@ -495,7 +502,13 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
     if decision is None:
         decisions[key] = fresh
-    return fresh.choice, main, estimate(scene, main, fresh, "this run's own decision"), \
+    choice = fresh.choice
+    if specialize:
+        # asked for: the chosen run again, specialized (the same bits; compiled once per mode
+        # set, then on disk), so that the next scene like it finds the loop ready
+        choice = replace(choice, specialize=True)
+        main = _run(scene, choice, _stride(choice.dt, output_interval))
+    return choice, main, estimate(scene, main, fresh, "this run's own decision"), \
         time.perf_counter() - started - main.attrs["wall_time"], False
 
 
