@@ -136,6 +136,7 @@ def main():
         label = (f"{scene.support[:4]} W={scene.spin.omega_s:g} Ts={scene.spin.T_s:g} "
                  f"L={scene.beam.L:g}")
         row = dict(actual=actual, estimate=ds.attrs["error_estimate_modal"],
+                   claimed=ds.attrs["within_tolerance"],
                    strain=ds.attrs["error_estimate_strain"], run=run_cost(ds),
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
                    default_error=default_error, oracle=best[1] if best else np.nan)
@@ -156,6 +157,9 @@ def main():
     print(f"within tolerance of the reference: {within:.0%} (target >= 95 %)")
     print(f"estimate not optimistic by > {OPTIMISM:g}x: {honest:.0%}; actual/estimate median "
           f"{np.median(ratio):.2f}, max {ratio.max():.2f}")
+    silent = (col["actual"] > tol) & (col["claimed"] == 1)
+    print(f"outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} of "
+          f"{(col['actual'] > tol).sum()} outside")
     print(f"default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
     print(f"auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
           f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
