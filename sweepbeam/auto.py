@@ -65,10 +65,11 @@ AXIAL_SHARE = 0.1
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
 # of u_dt - u_dt/2.
 RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
-# The step ladder: the output interval times powers of two (the samples of every run are then
-# samples of the finer ones, so histories compare sample by sample).
+# The step ladder: the output interval times 2, 4 ... above it, divided by 1, 2, 3 ... below it
+# (so the samples of every run are samples of the runs at half its step, and histories compare
+# sample by sample).
 MAX_STEP_DOUBLINGS = 2   # simulate may step up to 4 output intervals (0.04 s by default)
-MAX_STEP_HALVINGS = 12
+MAX_STEP_DIVISIONS = 4096
 # RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried.
 # Near the limit RK4 damps the highest modes rather than amplifying them (|R(i omega dt)| < 1
 # below 2.83), and they carry little of the probe's motion; step halving checks the rest.
@@ -81,6 +82,8 @@ MAX_COUNT = 10
 # The largest ratio of successive truncation moves trusted as a convergence rate: the tail
 # bound move / (1 - r) is then at most 10 moves.
 MAX_MODE_RATIO = 0.9
+# The rate given to the first move (no previous one to measure it against).
+FIRST_MODE_RATIO = 0.9
 # A history smaller than this (times L) counts as zero: relative errors of a beam that barely
 # moves are measured against this scale instead (1e-6 L is 10 um on a 10 m beam).
 ZERO_DEFLECTION = 1e-6
@@ -254,18 +257,20 @@ def strain_model_error(peak_squared_slope):
 
 # --- the step and the specialisation -----------------------------------------------------------
 
-def step_ladder(max_dt):
-    """Candidate steps, largest first: max_dt / 2^k."""
-    return [max_dt / 2**k for k in range(MAX_STEP_HALVINGS + 1)]
+def on_ladder(limit, max_dt, output_interval):
+    """The largest step <= limit that keeps samples on the output interval's grid: max_dt / 2^j
+    above the interval, the interval / k (k = 1, 2, 3 ...) below it; never below the smallest,
+    output_interval / MAX_STEP_DIVISIONS."""
+    if limit >= output_interval:
+        dt = max_dt
+        while dt > limit and dt > output_interval:
+            dt /= 2
+        return max(dt, output_interval)
+    k = min(math.ceil(output_interval / limit * (1 - 1e-12)), MAX_STEP_DIVISIONS)
+    return output_interval / k
 
 
-def _on_ladder(limit, max_dt):
-    """The largest ladder step <= limit (the smallest one if none is)."""
-    ladder = step_ladder(max_dt)
-    return next((dt for dt in ladder if dt <= limit), ladder[-1])
-
-
-def stable_step(scene, modes, axial, max_dt, formulation="proposed"):
+def stable_step(scene, modes, axial, max_dt, output_interval, formulation="proposed"):
     """The largest ladder step inside RK4_STABILITY_SHARE of RK4's stability limit."""
     from .formulations import build_model
 
@@ -273,7 +278,7 @@ def stable_step(scene, modes, axial, max_dt, formulation="proposed"):
     w_axial, w_bend = highest_frequencies(model, scene.beam.c_axial, scene.beam.c_bending,
                                           scene.spin.omega_s, scene.support, modes, True)
     w_max = w_bend if axial == "condensed" else max(w_bend, w_axial)
-    return _on_ladder(RK4_STABILITY_SHARE * RK4_STABILITY_LIMIT / w_max, max_dt)
+    return on_ladder(RK4_STABILITY_SHARE * RK4_STABILITY_LIMIT / w_max, max_dt, output_interval)
 
 
 _COMPILED = {}
@@ -377,7 +382,8 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         return choice, runs[counts, dt]
 
     def stable(counts):
-        return stable_step(scene, mode_set(scene.support, *counts), axial, max_dt, formulation)
+        return stable_step(scene, mode_set(scene.support, *counts), axial, max_dt,
+                           output_interval, formulation)
 
     counts = FIRST_MODES
     # Modes first: a shadow with one more axial mode and one with one more bending mode, each
@@ -401,8 +407,8 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             modes_error = np.inf
             break
         move = sum(moves)
-        # the first move has no rate yet: it is given the slowest trusted one
-        ratio = MAX_MODE_RATIO if not previous else min(move / previous, MAX_MODE_RATIO)
+        # the first move has no rate yet: it is given FIRST_MODE_RATIO
+        ratio = FIRST_MODE_RATIO if not previous else min(move / previous, MAX_MODE_RATIO)
         modes_error = move / (1 - ratio)
         if modes_error <= MODES_SHARE * tolerance:
             break
@@ -421,7 +427,7 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         choice, main = run(counts, dt)
         fine = run(counts, dt / 2)[1]
         if (step_error(main, fine, length) <= STEP_SHARE * tolerance
-                or dt <= step_ladder(max_dt)[-1]):
+                or dt <= output_interval / MAX_STEP_DIVISIONS):
             break
         dt /= 2
     cost = time.perf_counter() - started - main.attrs["wall_time"]

@@ -23,8 +23,9 @@ Costs are the compiled loop's wall time per run (generic kernels everywhere, so 
 is counted): noisy on a shared machine.  Errors are relative to the reference's peak
 (sweepbeam.auto.relative_error).  The strain-model error is not measured (no exact beam yet).
 
-    python sweeps/bench_auto.py            # 54 scenes, a few minutes
-    python sweeps/bench_auto.py --quick    # 8 scenes
+    python sweeps/bench_auto.py                  # 54 scenes, a few minutes
+    python sweeps/bench_auto.py --quick          # 8 scenes
+    python sweeps/bench_auto.py --calibration    # the 24 scenes auto's constants are set on
 """
 import argparse
 import time
@@ -37,6 +38,8 @@ from sweepbeam.scenes import PAPER_MATERIAL
 OMEGAS = (0.5, 4.0, 12.0)
 T_SS = (0.0, 12.0, 30.0)
 LENGTHS = (4.0, 9.0, 16.0)
+# A grid of other values to set auto's constants on (--calibration), never the validation one.
+CALIBRATION = dict(omegas=(2.0, 7.0), t_ss=(0.0, 6.0, 20.0), lengths=(6.0, 12.0))
 AFTER_SPIN_UP = 10.0
 REFERENCE_COUNTS = (8, 9)
 ORACLE_COUNTS = [(1, 2), (2, 2), (2, 3), (3, 3), (4, 3), (3, 4), (4, 5), (5, 6), (6, 7)]
@@ -44,9 +47,11 @@ ORACLE_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025]
 OPTIMISM = 3.0
 
 
-def scenes(quick):
+def scenes(quick, calibration=False):
     supports = ("cantilever", "pinned")
-    grid = [(s, w, t, length) for s in supports for w in OMEGAS for t in T_SS for length in LENGTHS]
+    omegas, t_ss, lengths = ((CALIBRATION["omegas"], CALIBRATION["t_ss"], CALIBRATION["lengths"])
+                             if calibration else (OMEGAS, T_SS, LENGTHS))
+    grid = [(s, w, t, length) for s in supports for w in omegas for t in t_ss for length in lengths]
     if quick:
         grid = grid[::7]
     for support, omega, t_s, length in grid:
@@ -117,13 +122,19 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
+    parser.add_argument("--calibration", action="store_true",
+                        help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12)")
+    parser.add_argument("--first-mode-ratio", type=float, default=None,
+                        help="try another auto.FIRST_MODE_RATIO (calibration only)")
     args = parser.parse_args()
+    if args.first_mode_ratio is not None:
+        auto.FIRST_MODE_RATIO = args.first_mode_ratio
     tol = args.tolerance
     rows = []
     print(f"{'scene':>34} {'auto model':>44} {'actual':>8} {'estim.':>8} {'strain':>8} "
           f"{'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} {'oracle':>24} "
           f"{'orc ms':>7}")
-    for scene in scenes(args.quick):
+    for scene in scenes(args.quick, args.calibration):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
         counts = [min(max(r, int(c) + 2), 15) for r, c in zip(REFERENCE_COUNTS, ds.attrs["modes"])]
