@@ -422,14 +422,18 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         counts = best
     # Then the step: the largest stable one, halved until a run at half of it says the error is
     # within the step's share (each halving costs one run: the fine run becomes the candidate).
-    dt = stable(counts)
+    # A halving that does not at least halve the estimate (RK4 should cut it 16x) says the
+    # step is not what limits the history (the motion is too sensitive to be followed): the
+    # halvings stop there and the estimate stands, above its share.
+    dt, last = stable(counts), np.inf
     while True:
         choice, main = run(counts, dt)
         fine = run(counts, dt / 2)[1]
-        if (step_error(main, fine, length) <= STEP_SHARE * tolerance
+        error = step_error(main, fine, length)
+        if (error <= STEP_SHARE * tolerance or error > last / 2
                 or dt <= output_interval / MAX_STEP_DIVISIONS):
             break
-        dt /= 2
+        dt, last = dt / 2, error
     cost = time.perf_counter() - started - main.attrs["wall_time"]
     decision = Decision(choice, modes_error, step_error(main, fine, length),
                         _peak(main) / length, cost)
