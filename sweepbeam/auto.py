@@ -422,18 +422,20 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         counts = best
     # Then the step: the largest stable one, halved until a run at half of it says the error is
     # within the step's share (each halving costs one run: the fine run becomes the candidate).
-    # A halving that does not at least halve the estimate (RK4 should cut it 16x) says the
-    # step is not what limits the history (the motion is too sensitive to be followed): the
-    # halvings stop there and the estimate stands, above its share.
-    dt, last = stable(counts), np.inf
+    # Two halvings that do not cut the estimate 4x (RK4 should cut it 256x) say the step is
+    # not what limits the history (the motion is too sensitive to be followed): the halvings
+    # stop there and the estimate stands, above its share.  (One halving is too few to judge:
+    # before the asymptotic range an estimate may even grow.)
+    dt, errors = stable(counts), []
     while True:
         choice, main = run(counts, dt)
         fine = run(counts, dt / 2)[1]
-        error = step_error(main, fine, length)
-        if (error <= STEP_SHARE * tolerance or error > last / 2
+        errors.append(step_error(main, fine, length))
+        if (errors[-1] <= STEP_SHARE * tolerance
+                or (len(errors) >= 3 and errors[-1] > errors[-3] / 4)
                 or dt <= output_interval / MAX_STEP_DIVISIONS):
             break
-        dt, last = dt / 2, error
+        dt /= 2
     cost = time.perf_counter() - started - main.attrs["wall_time"]
     decision = Decision(choice, modes_error, step_error(main, fine, length),
                         _peak(main) / length, cost)
