@@ -78,6 +78,16 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
+    # the choice of formulation "auto" (sweepbeam/auto.py), per scene
+    "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
+                            "integrator, dt): auto's choice at the tolerance"),
+    "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
+                                    "history (auto only; NaN for fixed formulations)", "1",
+                           comment="step + mode truncation + axial condensation + strain model "
+                                   "(the strain part uncalibrated, pending the exact formulation)"),
+    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (a rotation "
+                                           "measure, pending calibration against the exact "
+                                           "formulation)", "1"),
     # added by classify
     "omega_max": Spec((), _F8, "highest frequency of the linearized modal model", "rad/s"),
     "stable_physics": Spec((), _I1, "the steady state at omega_s is stable (linearized)", "1",

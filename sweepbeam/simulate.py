@@ -36,7 +36,7 @@ def _initial_state(initial_state, n_state):
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=False, max_steps=None, elements=None):
+             specialize=None, max_steps=None, elements=None, tolerance=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
@@ -44,7 +44,12 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     scene : Scene
     formulation : "linear" | "hdv" | "naive" | "proposed" | "exact" (the fully nonlinear beam
         of cable elements, sweepbeam/exact.py: modes, integrator, axial, specialize and
-        constant_strain do not apply to it)
+        constant_strain do not apply to it) | "auto" (sweepbeam/auto.py: the cheapest modal
+        model meeting ``tolerance``; it chooses modes, axial, integrator, dt and specialize
+        itself (``integrator`` and ``axial`` are then not read; ``modes``, ``dt``,
+        ``initial_state`` are refused), and says what it chose in the attrs ``model`` and
+        ``error_estimate``)
+    tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
     dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
@@ -60,17 +65,18 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     specialize : compile the step loop for this model's mode counts (kernels/model.py): the same
         results to the last bit, a cheaper scene (constant loop lengths, unrolled small
         loops; measured gain in docs/speed.md), and one compilation (then cached on disk) per
-        mode set, axial model and integrator
+        mode set, axial model and integrator.  None (the default) is False, or for "auto": when
+        the compilation pays (sweepbeam.auto.should_specialize)
     max_steps : refuse a run of more integration steps than this (default
         ``DEFAULT_MAX_STEPS``, hours of computing: a typo in t_end, dt or L should cost a
         message, not days)
+    elements : number of cable elements of the exact beam (formulation "exact" only); default
+        converged (sweepbeam/exact.py)
 
     t_end must be a whole number of output intervals (dt * output_every): the run ends exactly
     at t_end or is refused, never rounded to a nearby end time.  A fixed RK4 step past the
     stability limit of the model's highest frequency is warned about, and a run that then
     diverges has status "unstable_step" (the integrator, not the physics, blew up).
-    elements : number of cable elements of the exact beam (formulation "exact" only); default
-        converged (sweepbeam/exact.py)
 
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
     (rad/s); attrs record how it was made (with the kernel digest and Numba version), the
@@ -80,13 +86,20 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     started = time.perf_counter()
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
-    one_of("formulation", formulation, ALL_FORMULATIONS)
+    one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
+    if elements is not None and formulation != EXACT:
+        raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
+                         f"{elements!r} with formulation {formulation!r}")
+    if formulation == "auto":
+        max_steps_setting(max_steps)
+        return _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state,
+                              specialize, tolerance)
+    if tolerance is not None:
+        raise ValueError("tolerance applies to formulation='auto' only")
     if formulation == EXACT:
         return simulate_exact(scene, elements=elements, dt=dt, output_every=output_every,
                               initial_state=initial_state, max_steps=max_steps)
-    if elements is not None:
-        raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
-                         f"{elements!r} with formulation {formulation!r}")
+    specialize = False if specialize is None else specialize
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
     specialize = boolean("specialize", specialize)
@@ -153,3 +166,19 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         wall_time=time.perf_counter() - started,
     )
     return ds
+
+
+def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state, specialize,
+                   tolerance):
+    from . import auto
+
+    for name, value in (("modes", modes), ("dt", dt), ("initial_state", initial_state)):
+        if value is not None:
+            raise ValueError(f"{name} cannot be set with formulation='auto' (it chooses the "
+                             f"model and runs from rest); got {value!r}")
+    if constant_strain is not True:
+        raise ValueError("constant_strain=False is an ablation of a fixed model, not for 'auto'")
+    if specialize is not None and not isinstance(specialize, (bool, np.bool_)):
+        raise ValueError(f"specialize must be True, False or None (decide); got {specialize!r}")
+    return auto.simulate_auto(scene, auto.DEFAULT_TOLERANCE if tolerance is None else tolerance,
+                              output_every, specialize)

@@ -3,7 +3,9 @@
 A config is a small nested mapping (the same keys in a TOML file and in ``sweep(...)``)::
 
     support = "cantilever"                      # required: "cantilever" | "pinned"
-    formulations = ["proposed", "hdv"]          # default ["proposed"]
+    formulations = ["proposed", "hdv"]          # default ["proposed"]; "auto" chooses the
+                                                # model per scene (sweepbeam/auto.py)
+    tolerance = 0.01                            # relative error auto aims at (auto only)
     integrator = "rk4"                          # "rk4" | "newmark"
     dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
     t_end = 20.0                                # s
@@ -38,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
 from ..exact import check_elements
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
@@ -47,7 +50,8 @@ from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "axial", "specialize", "history_interval", "grid", "material", "elements")
+            "axial", "specialize", "history_interval", "grid", "material", "elements",
+            "tolerance")
 GRID_AXES = ("omega_s", "T_s", "L")
 GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
 # omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
@@ -75,6 +79,7 @@ class SweepConfig:
     specialize: bool = False
     # Cable elements of the exact formulation (None: its converged default).
     elements: object = None
+    tolerance: float = DEFAULT_TOLERANCE  # of the "auto" formulation
 
     @property
     def shape(self):
@@ -101,7 +106,8 @@ class SweepConfig:
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
             **({} if self.axial == "dynamic" else {"axial": self.axial}),
-            **({} if self.elements is None else {"elements": self.elements}))
+            **({} if self.elements is None else {"elements": self.elements}),
+            **({"tolerance": self.tolerance} if AUTO in self.formulations else {}))
 
     def to_json(self):
         return json.dumps(self.canonical(), sort_keys=True)
@@ -215,9 +221,9 @@ def _formulations(value):
     names = [value] if isinstance(value, str) else value
     if not isinstance(names, (list, tuple)) or not names:
         raise ValueError(f"formulations must be a non-empty list of "
-                         f"{', '.join(ALL_FORMULATIONS)}; got {value!r}")
+                         f"{', '.join(ALL_FORMULATIONS + (AUTO,))}; got {value!r}")
     for name in names:
-        one_of("formulations", name, ALL_FORMULATIONS)
+        one_of("formulations", name, ALL_FORMULATIONS + (AUTO,))
     if len(set(names)) != len(names):
         raise ValueError(f"formulations lists a formulation twice: {names!r}")
     return tuple(names)
@@ -285,9 +291,20 @@ def parse_config(mapping):
     material = _material(mapping.get("material", {}))
     for length in axes["L"]:
         Beam(L=length, **material)  # the scene-level check, once per length
+    try:
+        tolerance = check_tolerance(mapping.get("tolerance", DEFAULT_TOLERANCE))
+    except ValueError as err:
+        raise ValueError(f"{err} (the config's tolerance key)") from None
+    if AUTO in formulations:
+        if dt != "auto":
+            raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
+                             f"each scene's step); got {dt!r}")
+        if not constant_strain:
+            raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
+                             "formulation 'auto'")
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
                          history_interval, material=material, axial=axial,
-                         specialize=specialize, elements=elements, **axes)
+                         specialize=specialize, elements=elements, tolerance=tolerance, **axes)
     n_history = 0 if history_interval is None else int(round(t_end / history_interval)) + 1
     # Per scene: the summaries, status, steps and wall time (~60 bytes), two histories; the
     # Dataset made at the end holds a second copy.

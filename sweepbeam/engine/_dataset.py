@@ -3,6 +3,7 @@ import numpy as np
 
 from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN
 from ..modes import SUPPORTS
+from ..auto import AUTO
 from ..status import Status
 from .._variables import dataset_attrs, make_dataset, variable
 
@@ -29,18 +30,20 @@ class SceneResults:
         self.u1_probe = np.full((n, n_hist), np.nan)
 
     def store(self, out):
-        """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint)."""
+        """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint).
+        start..stop are positions in the plan's order (grouped by model)."""
         start, stop = out["start"], out["stop"]
         if not 0 <= start < stop <= self.done.size:
             raise ValueError(f"batch {start}..{stop} is outside the sweep's "
                              f"{self.done.size} scenes")
+        index = self.plan.order[start:stop]
         for name in ("summary", "status", "steps", "kernel_time", "u2_probe", "u1_probe"):
-            target = getattr(self, name)[start:stop]
-            if out[name].shape != target.shape:
+            target = getattr(self, name)
+            if out[name].shape != target[index].shape:
                 raise ValueError(f"batch {start}..{stop}: {name} has shape {out[name].shape}, "
-                                 f"expected {target.shape}")
-            target[...] = out[name]
-        self.done[start:stop] = True
+                                 f"expected {target[index].shape}")
+            target[index] = out[name]
+        self.done[index] = True
 
     @property
     def n_diverged(self):
@@ -52,8 +55,9 @@ class SceneResults:
         grid = lambda a: a.reshape(shape)  # noqa: E731
         over_grid = lambda name, a: variable(name, grid(a), over=DIMS)  # noqa: E731
         over_step = lambda name, a: variable(name, a, over=STEP_DIMS)  # noqa: E731
-        step_dt = plan.dt[:, :, None, :]  # broadcast over T_s
+        step_dt = grid(plan.scene_dt)
         diverged = grid(self.status) == Status.DIVERGED
+        has_auto = AUTO in cfg.formulations
         variables = {name: over_grid(name, self.summary[:, col]) for name, col in SUMMARIES.items()}
         variables.update(
             status=over_grid("status", self.status),
@@ -61,10 +65,17 @@ class SceneResults:
                                                         np.nan)),
             steps=over_grid("steps", self.steps),
             kernel_time=over_grid("kernel_time", self.kernel_time),
-            dt=over_step("dt", plan.dt),
+            # auto chooses a step per scene; fixed formulations' steps do not depend on T_s
+            dt=over_grid("dt", plan.scene_dt) if has_auto else over_step("dt", plan.dt),
             omega_axial_max=over_step("omega_axial_max", plan.omega_axial_max),
             omega_bending_max=over_step("omega_bending_max", plan.omega_bending_max),
         )
+        if has_auto:
+            variables.update(
+                model=over_grid("model", plan.model_names().astype(str)),
+                error_estimate=over_grid("error_estimate", plan.error_estimate),
+                error_estimate_strain=over_grid("error_estimate_strain",
+                                                plan.error_estimate_strain))
         coords = {"formulation": list(cfg.formulations), "omega_s": np.array(cfg.omega_s),
                   "T_s": np.array(cfg.T_s), "L": np.array(cfg.L)}
         if cfg.history_interval is not None:
@@ -89,6 +100,7 @@ def settings_attrs(cfg):
         constant_strain=int(cfg.constant_strain), axial=cfg.axial,
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
+        **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),
         **{name: value for name, value in cfg.material.items()},
         spin="spin-up of eq. 42 for T_s > 0; constant spin at omega_s from t = 0 for T_s = 0 "
              "(steady_* then cover the whole run)",

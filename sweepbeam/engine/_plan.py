@@ -4,12 +4,20 @@ Scenes are numbered in C order over (formulation, omega_s, T_s, L).  Per-scene i
 from that number when a batch is made, so a sweep of any size holds only per-axis tables here.
 The step of a scene depends on its formulation, omega_s and L (not on T_s): it is computed once
 per such triple, with the same rules as ``simulate``.
+
+``formulations = ["auto"]``: every scene of that formulation is decided here (sweepbeam/auto.py,
+at the config's tolerance, steps dividing the output interval), and its scenes are ordered by
+the model they end with, so that each batch runs one model in one compiled loop.  Batches are
+ranges of positions in that order (:attr:`ScenePlan.order`); a job carries the flat indices of
+its scenes.
 """
+from dataclasses import replace
+
 import numpy as np
 
-from .. import exact
+from .. import auto, exact
 from ..formulations import EXACT, build_model
-from ..scenes import Beam
+from ..scenes import Beam, ConstantSpin, Scene, SpinUp
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
 from .._validation import check_work, whole_intervals
 
@@ -44,6 +52,11 @@ class ScenePlan:
         self.omega_axial_max = np.empty((n_f, n_om, n_l))
         self.omega_bending_max = np.empty((n_f, n_om, n_l))
         for f, formulation in enumerate(config.formulations):
+            if formulation == auto.AUTO:
+                # its steps are per scene (_decide); nothing here applies to it
+                self.dt[f] = self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
+                self.stride[f] = 0
+                continue
             if formulation == EXACT:
                 self._exact_steps(f, beams)
                 continue
@@ -63,7 +76,9 @@ class ScenePlan:
                                      f"{config.L[k]:g} m: dt = {dt:.3g} s", at_least=True)
                     self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
                     self.dt[f, i, k], self.stride[f, i, k] = dt, stride
-        self._check_work(self.n_steps, max_steps, f"dt down to {float(self.dt.min()):.3g} s")
+        self._decide(beams)
+        self._check_work(self.n_steps, max_steps,
+                         f"dt down to {float(self.scene_dt.min()):.3g} s")
 
     def _check_work(self, n_steps, max_steps, steps, at_least=False):
         auto = self.config.dt == "auto"
@@ -74,9 +89,8 @@ class ScenePlan:
 
     @property
     def n_steps(self):
-        """Integration steps of the whole sweep (a T_s does not change a scene's step)."""
-        n_t = self.shape[2]
-        return int(n_t * (self.n_out - 1) * self.stride.astype(object).sum())
+        """Integration steps of the whole sweep."""
+        return int((self.n_out - 1) * self.scene_stride.astype(object).sum())
 
     def warnings(self):
         """What the user should know before the run: messages, one per concern."""
@@ -109,13 +123,72 @@ class ScenePlan:
                     cfg.output_interval)
 
     def first_jobs(self, done):
-        """One single-scene job of each formulation with scenes left: what warms the kernels."""
-        per_formulation = self.n_scenes // self.shape[0]
-        for f in range(self.shape[0]):
-            todo = np.flatnonzero(~done[f * per_formulation:(f + 1) * per_formulation])
-            if todo.size:
-                start = f * per_formulation + int(todo[0])
-                yield self.job(start, start + 1)
+        """One single-scene job of each model with scenes left (``done`` by flat index): what
+        warms every compiled loop the sweep will run before any worker starts."""
+        left = ~done[self.order]
+        group = self.scene_model[self.order]
+        for m in np.unique(group[left]):
+            position = int(np.flatnonzero(left & (group == m))[0])
+            yield self.job(position, position + 1)
+
+    def _decide(self, beams):
+        """Per-scene models of the "auto" formulations, and the order that groups them."""
+        cfg = self.config
+        n = self.n_scenes
+        # Every scene's step, stride and model (fixed formulations: their config's).
+        self.scene_dt = np.broadcast_to(self.dt[:, :, None, :], self.shape).reshape(-1).copy()
+        self.scene_stride = np.broadcast_to(self.stride[:, :, None, :],
+                                            self.shape).reshape(-1).copy()
+        self.error_estimate = np.full(n, np.nan)
+        self.error_estimate_strain = np.full(n, np.nan)
+        self.models = []  # distinct ModelChoice of the scenes, indexed by scene_model
+        fixed = {f: auto.ModelChoice(name, tuple(cfg.modes), cfg.axial, cfg.integrator, np.nan,
+                                     cfg.specialize)
+                 for f, name in enumerate(cfg.formulations) if name != auto.AUTO}
+        self.scene_model = np.empty(n, np.int64)
+        index_of = {}
+        steps_of = {}
+        decisions = {}  # this plan's own: results depend on the config only
+        for flat in range(n):
+            f, i, j, k = np.unravel_index(flat, self.shape)
+            if f in fixed:
+                choice = fixed[f]
+            else:
+                omega, t_s = cfg.omega_s[i], cfg.T_s[j]
+                spin = SpinUp(omega, t_s) if omega > 0 and t_s > 0 else ConstantSpin(omega)
+                scene = Scene(beams[k], cfg.support, spin, cfg.t_end)
+                choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
+                                                   cfg.output_interval, specialize=False,
+                                                   decisions=decisions)
+                self.scene_dt[flat] = choice.dt
+                self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
+                self.error_estimate[flat] = est.total
+                self.error_estimate_strain[flat] = est.strain
+            key = (f, choice)
+            if key not in index_of:
+                index_of[key] = len(self.models)
+                self.models.append(choice)
+            self.scene_model[flat] = index_of[key]
+            steps_of[key] = steps_of.get(key, 0) + cfg.t_end / self.scene_dt[flat]
+        # A model of the auto formulation runs specialized when its scenes' steps pay for the
+        # compilation (or it is compiled already): the group is the workload.
+        for (f, choice), steps in steps_of.items():
+            if f not in fixed:
+                m = index_of[f, choice]
+                self.models[m] = replace(choice, specialize=auto.should_specialize(
+                    choice, cfg.support, steps))
+        # Positions: scenes of one formulation stay together (C order of the formulation axis);
+        # within an auto formulation they are ordered by model (stable, so by flat index next).
+        self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
+            np.arange(n), self.shape)[0]))
+
+    def model_names(self):
+        """The model string of every scene (flat order); a fixed formulation's step is the
+        config's (or steps.py's default, per omega_s and L)."""
+        dt = "default" if self.config.dt == "auto" else f"{self.config.dt:.6g}"
+        names = np.array([m.name if not np.isnan(m.dt) else
+                          m.name.replace("dt=nan", f"dt={dt}") for m in self.models], dtype=object)
+        return names[self.scene_model]
 
     @property
     def n_scenes(self):
@@ -126,39 +199,41 @@ class ScenePlan:
         return np.arange(self.n_out) * self.sample_interval
 
     def job(self, start, stop):
-        """The integration job of scenes start..stop-1 (all of one formulation)."""
-        f, i, j, k = np.unravel_index(np.arange(start, stop), self.shape)
-        if f[0] != f[-1]:
-            raise ValueError(f"batch {start}..{stop} spans two formulations")
+        """The integration job of the scenes at positions start..stop-1 (one model)."""
+        index = self.order[start:stop]
+        f, i, j, k = np.unravel_index(index, self.shape)
+        models = np.unique(self.scene_model[index])
+        if models.size != 1:
+            raise ValueError(f"batch {start}..{stop} spans {models.size} models")
+        model = self.models[models[0]]
         cfg = self.config
         return dict(
-            support=cfg.support, formulation=cfg.formulations[f[0]], modes=cfg.modes,
-            constant_strain=cfg.constant_strain, axial=cfg.axial, specialize=cfg.specialize,
-            integrator=cfg.integrator, elements=cfg.elements,
-            start=int(start), stop=int(stop),
+            support=cfg.support, formulation=model.formulation, modes=model.modes,
+            constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
+            integrator=model.integrator, elements=cfg.elements,
+            start=int(start), stop=int(stop), index=index,
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],
-            dt=self.dt[f, i, k], stride=self.stride[f, i, k], L=np.asarray(cfg.L)[k],
+            dt=self.scene_dt[index], stride=self.scene_stride[index], L=np.asarray(cfg.L)[k],
             n_out=self.n_out, record=cfg.history_interval is not None)
 
     def scene_labels(self, start, stop):
-        """(formulation, omega_s, T_s, L) of scenes start..stop-1, for error reports."""
+        """(formulation, omega_s, T_s, L) of the scenes at positions start..stop-1."""
         cfg = self.config
         return [(cfg.formulations[f], cfg.omega_s[i], cfg.T_s[j], cfg.L[k])
-                for f, i, j, k in zip(*np.unravel_index(np.arange(start, stop), self.shape))]
+                for f, i, j, k in zip(*np.unravel_index(self.order[start:stop], self.shape))]
 
     def batches(self, done, batch_size):
-        """(start, stop) ranges of at most batch_size scenes covering every scene not yet done;
-        a batch never crosses a formulation (one batch, one modal model)."""
-        per_formulation = self.n_scenes // self.shape[0]
-        for f in range(self.shape[0]):
-            base = f * per_formulation
-            todo = np.flatnonzero(~done[base:base + per_formulation]) + base
-            if todo.size == 0:
-                continue
-            # Split into runs of consecutive scenes, then into pieces of batch_size.
-            breaks = np.flatnonzero(np.diff(todo) != 1) + 1
-            for run in np.split(todo, breaks):
-                for first in range(0, run.size, batch_size):
-                    piece = run[first:first + batch_size]
-                    yield int(piece[0]), int(piece[-1]) + 1
+        """(start, stop) position ranges of at most batch_size scenes covering every scene not
+        yet done (``done`` by flat index); a batch never crosses a model (one compiled loop)."""
+        done = done[self.order]
+        group = self.scene_model[self.order]
+        todo = np.flatnonzero(~done)
+        if todo.size == 0:
+            return
+        # Split into runs of consecutive positions of one model, then into pieces of batch_size.
+        breaks = np.flatnonzero((np.diff(todo) != 1) | (np.diff(group[todo]) != 0)) + 1
+        for run in np.split(todo, breaks):
+            for first in range(0, run.size, batch_size):
+                piece = run[first:first + batch_size]
+                yield int(piece[0]), int(piece[-1]) + 1
