@@ -9,7 +9,7 @@ from ._validation import check_memory, check_work, whole_intervals
 
 def rk4_step_too_long(integrator, dt, omega_max):
     """Whether a fixed RK4 step is past the stability limit of the model's highest frequency
-    (MODEL.md: dt * omega_max < 2.785); Newmark's rule has no such limit."""
+    (docs/model.md: dt * omega_max < 2.785); Newmark's rule has no such limit."""
     return integrator == "rk4" and dt * omega_max > RK4_STABILITY_LIMIT
 
 

@@ -308,7 +308,7 @@ def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
     late, step = plan.warnings()
     assert late.startswith("T_s = 5, 8 s > t_end = 4 s") and "steady_mean" in late
     # dt * omega_max = 0.01 s * 2280 rad/s, the upper estimate of the second axial frequency
-    # of the 10 m cantilever (2277 rad/s, MODEL.md).
+    # of the 10 m cantilever (2277 rad/s, docs/model.md).
     assert "past RK4's stability limit" in step and "up to 22.8" in step
     assert "3 of 3 scenes" in step
     assert ScenePlan(resolve_config({"support": "cantilever", "t_end": 20.0})).warnings() == []
