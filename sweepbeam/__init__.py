@@ -1,6 +1,6 @@
 """sweepbeam: flexible beams on a spinning base, by the mode approximation method and the three
 formulations it is compared with, swept over whole grids of scenes."""
-from .boundaries import boundaries
+from .boundaries import trace_boundaries
 from .campbell import campbell, critical_speeds
 from .classify import classify
 from .formulations import FORMULATIONS, build_model
@@ -12,6 +12,6 @@ from ._version import __version__
 
 __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp",
-    "SweepFailed", "__version__", "boundaries", "build_model", "campbell", "classify", "critical_speeds",
-    "modal_integrals", "paper_example", "simulate", "sweep",
+    "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
+    "modal_integrals", "paper_example", "simulate", "sweep", "trace_boundaries",
 ]

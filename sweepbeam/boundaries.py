@@ -181,7 +181,7 @@ def _check(cfg, along, status, resolution, perturbation, deflection):
     return np.sort(scan.astype(float)), resolution, float(perturbation), deflection
 
 
-def boundaries(config, along="omega_s", status="diverged", resolution=1e-3, perturbation=0.0,
+def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3, perturbation=0.0,
                deflection=None, workers=None):
     """Trace where ``status`` sets in along the axis ``along``, for every formulation and every
     value of the other two grid axes.

@@ -4,7 +4,8 @@ One figure per beam length over (Omega_s, T_s) and one per spin-up time over (Om
 panel per formulation: the status of every scene as colours, contours of the peak deflection
 (solid) and of the error against the reference (dashed), and the critical speeds of the linear
 analysis overlaid (the linear model's loss of stability; on the pinned beam also the proposed
-formulation's buckling speed).
+formulation's buckling speed).  A traced boundary (:func:`sweepbeam.trace_boundaries`) can be
+drawn over the pixels: the status change bisected to its resolution, not to the grid's spacing.
 """
 import os
 
@@ -26,6 +27,7 @@ STEP_LIMIT_STYLE = dict(color="#2d004b", ls="--", lw=1.8)
 # interpolating log(speed) against log(L): they are close to speed ~ 1/L^2 (the bending scale).
 CURVE_POINTS = 6
 DRAWN_POINTS = 60
+BOUNDARY_STYLE = dict(color="#08519c", lw=2.0, marker="o", ms=2.5)
 
 
 def _critical_curve(ds, formulation, lengths):
@@ -63,7 +65,31 @@ def _panel(ax, status, x, y, peak, error):
                 ax.clabel(ce, fmt=lambda v: f"{100 * v:.0f} %", fontsize=7)
 
 
-def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
+def draw_boundary(ax, bounds, formulation, x="omega_s", y="L", **selection):
+    """Draw the traced boundary of ``formulation`` on a map panel over (x, y).
+
+    ``bounds``: a Dataset of :func:`sweepbeam.trace_boundaries` traced along x or y; ``selection``
+    gives the value of its third axis (e.g. ``T_s=15``: a boundary traced at another T_s is not this
+    map's).  Lines without a boundary leave a gap.  Returns the drawn line, or None when the
+    formulation, the axes or the third axis's value do not match.
+    """
+    along = bounds.attrs["along"]
+    if formulation not in bounds.formulation.values or along not in (x, y):
+        return None
+    other = y if along == x else x
+    line = bounds.boundary.sel(formulation=formulation)
+    try:
+        line = line.sel(selection)
+    except KeyError:
+        return None
+    if set(line.dims) != {other}:
+        return None
+    values = line[other].values
+    xs, ys = (line.values, values) if along == x else (values, line.values)
+    return ax.plot(xs, ys, **BOUNDARY_STYLE)[0]
+
+
+def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay, boundary_label=None):
     n = len(panels)
     cols = min(n, 2 if n == 4 else n)
     rows = int(np.ceil(n / cols))
@@ -87,6 +113,8 @@ def _figure(ds, panels, x, y, xlabel, ylabel, title, path, overlay):
     handles += [Line2D([], [], label=label, **style) for label, style, _ in _overlays(ds)]
     if _step_limited(ds):
         handles.append(Line2D([], [], label="RK4 step limit", **STEP_LIMIT_STYLE))
+    if boundary_label:
+        handles.append(Line2D([], [], label=boundary_label, **BOUNDARY_STYLE))
     fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
     fig.savefig(path, dpi=100)
@@ -118,12 +146,21 @@ def _title(ds, what):
     return f"{a['support']} beam, {what}: {a['integrator']}, {step}, modes ({modes})"
 
 
-def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
+def _boundary_label(bounds):
+    if bounds is None:
+        return None
+    a = bounds.attrs
+    return f"traced {a['traced_status']} boundary (+- {0.5 * a['resolution']:.1g})"
+
+
+def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None):
     """Write the stability maps of the (classified) sweep ``ds``; returns the PNG paths.
 
     ``prefix``: path prefix; files are PREFIX-L{L}.png over (Omega_s, T_s) for each L (when
     T_s has several values) and PREFIX-Ts{T_s}.png over (Omega_s, L) for each T_s (when L has
     several values).  ``lengths``, ``spin_up_times``: draw only these of the maps (default all).
+    ``boundaries``: a Dataset of :func:`sweepbeam.trace_boundaries` to draw on every panel whose
+    formulation, axes and third-axis value it covers (:func:`draw_boundary`).
     """
     folder = os.path.dirname(os.path.abspath(prefix))
     os.makedirs(folder, exist_ok=True)
@@ -133,15 +170,17 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
         for length in (ds.L.values if lengths is None else lengths):
             speeds = {f: _critical_curve(ds, f, [length])[0] for _, _, f in _overlays(ds)}
 
-            def overlay(ax, formulation, speeds=speeds):
+            def overlay(ax, formulation, speeds=speeds, length=length):
                 for _, style, f in _overlays(ds):
                     if np.isfinite(speeds[f]):
                         ax.axvline(speeds[f], **style)
+                if boundaries is not None:
+                    draw_boundary(ax, boundaries, formulation, "omega_s", "T_s", L=length)
 
             paths.append(_figure(ds, _panels(ds, L=length), omega, ds.T_s.values,
                                  "final spin speed Omega_s (rad/s)", "spin-up time T_s (s)",
                                  _title(ds, f"L = {length:g} m"), f"{prefix}-L{length:g}.png",
-                                 overlay))
+                                 overlay, _boundary_label(boundaries)))
     if ds.L.size > 1:
         low, high = ds.L.values.min(), ds.L.values.max()
         computed = np.geomspace(low, high, CURVE_POINTS)
@@ -152,7 +191,9 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
             with np.errstate(divide="ignore", invalid="ignore"):
                 curves[f] = np.exp(np.interp(np.log(drawn), np.log(computed), np.log(speeds)))
 
-        def overlay(ax, formulation):
+        def overlay(ax, formulation, t_s):
+            if boundaries is not None:
+                draw_boundary(ax, boundaries, formulation, "omega_s", "L", T_s=t_s)
             for _, style, f in _overlays(ds):
                 ax.plot(curves[f], drawn, **style)
             if _step_limited(ds):
@@ -166,7 +207,9 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None):
             what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"
             paths.append(_figure(ds, _panels(ds, T_s=t_s), omega, ds.L.values,
                                  "final spin speed Omega_s (rad/s)", "beam length L (m)",
-                                 _title(ds, what), f"{prefix}-Ts{t_s:g}.png", overlay))
+                                 _title(ds, what), f"{prefix}-Ts{t_s:g}.png",
+                                 lambda ax, f, t_s=t_s: overlay(ax, f, t_s),
+                                 _boundary_label(boundaries)))
     if not paths:
         raise ValueError("the sweep needs several values of T_s or of L (and of omega_s) to map")
     return paths

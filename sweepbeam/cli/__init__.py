@@ -1,10 +1,10 @@
 """The ``sweepbeam`` command: one subcommand per job, each defined next to what it runs."""
 import argparse
 
-from . import _plot, _simulate, _sweep
+from . import _boundary, _plot, _simulate, _sweep
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
-COMMANDS = [_simulate, _sweep, _plot]
+COMMANDS = [_simulate, _sweep, _plot, _boundary]
 
 
 def build_parser():
