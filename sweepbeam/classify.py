@@ -175,7 +175,7 @@ def probe_error(result, reference):
 
 
 def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
-             **sweep_options):
+             dynamics=None, **sweep_options):
     """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
     unstable_step / unverified, and the variables that decided it.
 
@@ -184,6 +184,8 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
         formulation in ``result``, or a sweep Dataset on the same grid.
     tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.
     rk4_limit : dt * omega_max beyond which RK4 is unstable.
+    dynamics : :func:`linearized_dynamics` of ``result`` if already at hand (e.g. computed on a
+        coarser grid and interpolated, for a map of 10^4-10^5 scenes); default computed here.
 
     Adds ``error``, ``error_spin_up``, ``error_steady`` (see :func:`probe_error`),
     ``peak_deflection`` (m), ``omega_max`` (rad/s),
@@ -193,7 +195,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
         raise ValueError(f"tolerance must be a number > 0 (fraction of the peak); got {tolerance!r}")
     ref = _reference(result, reference, sweep_options)
     out = result.copy()
-    dynamics = linearized_dynamics(result)
+    dynamics = linearized_dynamics(result) if dynamics is None else dynamics
     out.update(dynamics)
     out["dt_omega_max"] = (result.dt * dynamics.omega_max).assign_attrs(
         units="1", long_name="time step times the highest frequency")

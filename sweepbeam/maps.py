@@ -27,7 +27,7 @@ STEP_LIMIT_STYLE = dict(color="#2d004b", ls="--", lw=1.8)
 # interpolating log(speed) against log(L): they are close to speed ~ 1/L^2 (the bending scale).
 CURVE_POINTS = 6
 DRAWN_POINTS = 60
-BOUNDARY_STYLE = dict(color="#08519c", lw=2.0, marker="o", ms=2.5)
+BOUNDARY_STYLE = dict(color="#1f78b4", lw=1.4, marker="o", ms=3.0, mfc="white")
 
 
 def _critical_curve(ds, formulation, lengths):
@@ -192,8 +192,6 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None):
                 curves[f] = np.exp(np.interp(np.log(drawn), np.log(computed), np.log(speeds)))
 
         def overlay(ax, formulation, t_s):
-            if boundaries is not None:
-                draw_boundary(ax, boundaries, formulation, "omega_s", "L", T_s=t_s)
             for _, style, f in _overlays(ds):
                 ax.plot(curves[f], drawn, **style)
             if _step_limited(ds):
@@ -202,6 +200,8 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None):
                 if float(ratio.min()) < ds.attrs["rk4_step_limit"] < float(ratio.max()):
                     ax.contour(omega, ds.L.values, ratio.values.T, levels=[ds.attrs["rk4_step_limit"]],
                                colors=STEP_LIMIT_STYLE["color"], linewidths=STEP_LIMIT_STYLE["lw"])
+            if boundaries is not None:  # on top: it refines the pixels and the linear curve
+                draw_boundary(ax, boundaries, formulation, "omega_s", "L", T_s=t_s)
 
         for t_s in (ds.T_s.values if spin_up_times is None else spin_up_times):
             what = f"T_s = {t_s:g} s" if t_s > 0 else "constant spin"

@@ -1,60 +1,171 @@
-"""Stability maps of both supports: sweep all four formulations, classify, draw.
+"""Stability maps of both supports at full resolution: sweep all four formulations, classify,
+trace the divergence boundaries, draw.
 
-    python sweeps/stability_maps.py                 # ~3 min on 2 cores; PNGs into docs/
-    python sweeps/stability_maps.py --all-maps      # every L and T_s map, not only the docs' ones
+    python sweeps/stability_maps.py                  # 200 x 200 (Omega_s x L) per formulation
+    python sweeps/stability_maps.py --resolution 40  # a quick look (40 x 40)
 
-Each support is swept over (Omega_s, T_s, L) with RK4 at its default step, classified against
-the proposed formulation with converged modes (sweepbeam.classify), and mapped (sweepbeam.maps).
-The classified datasets are kept in --work (resumable: rerunning reuses finished sweeps); the
-same maps come from `sweepbeam plot WORK/<support>.nc --reference WORK/<support>-reference.nc`.
+Each support is swept over 200 x 200 (Omega_s, L) at the paper's spin-up time T_s = 15 s (40 000
+scenes per formulation) and over 200 x 50 (Omega_s, T_s) at the paper's beam length, with RK4
+at its default step, axial modes condensed (their frequencies sit two decades above the
+bending ones: condensing them lets the step follow the bending modes) and the step loops
+compiled for the mode counts.  Every scene is classified against the proposed formulation with
+converged modes, swept the same way (sweepbeam.classify); the linearized dynamics that classify
+needs per (Omega_s, L) come from a coarser grid, interpolated (they are smooth there and only
+decide unstable_step, which the default step never reaches).  On each (Omega_s, L) map the
+divergence boundary of each formulation is traced by bisection (sweepbeam.trace_boundaries, the
+same scenes as the pixels) to 1e-3 rad/s on a subset of the lengths.  The script prints the time
+of every stage and the fractions of scenes by status.
+
+The classified datasets (summaries, no histories) are written to --work; with --keep the sweeps
+too, with their histories (resumable: rerunning reuses finished sweeps).  The same maps come from
+`sweepbeam plot WORK/<support>-Ts200-classified.nc --no-classify` (and -L200- for T_s).
 """
 import argparse
 import pathlib
+import time
 
 import numpy as np
+import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.classify import REFERENCE_MODES, classify, reference_sweep, status_fractions
+from sweepbeam.classify import (REFERENCE_MODES, classify, linearized_dynamics, reference_sweep,
+                                status_fractions)
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
 
 MATERIAL = dict(rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)  # Table 1 of the paper
-# Grids sized for a few minutes here: Omega_s spans both sides of every critical speed, L spans
-# a factor ~2.5 (critical speeds ~ 1/L^2 then move by ~6x), T_s from fast to the paper's 15 s.
-GRIDS = {
-    "cantilever": dict(omega_s=list(np.arange(1.0, 11.0)), T_s=[5.0, 10.0, 15.0, 20.0],
-                       L=[6.0, 8.0, 10.0, 12.0, 14.0]),
-    "pinned": dict(omega_s=list(np.arange(1.0, 11.0)), T_s=[5.0, 10.0, 15.0, 20.0],
-                   L=[10.0, 15.0, 20.0, 25.0, 30.0]),
-}
+# Omega_s spans both sides of every critical speed; L spans a factor ~2.5 (critical speeds
+# ~ 1/L^2 then move by ~6x); T_s runs from fast spin-ups to slower than the paper's 15 s.
+RANGES = {"cantilever": dict(omega_s=(1.0, 10.0), L=(6.0, 14.0)),
+          "pinned": dict(omega_s=(1.0, 10.0), L=(10.0, 30.0))}
+SPIN_UP_TIMES = (5.0, 20.0)
+PAPER = {"cantilever": dict(L=10.0, T_s=15.0), "pinned": dict(L=20.0, T_s=15.0)}
 T_END = 25.0  # s: at least 5 s of steady spin after the slowest spin-up
-# The maps shown in docs/stability.md: the paper's beam length and spin-up time.
-DOC_MAPS = {"cantilever": dict(lengths=[10.0], spin_up_times=[15.0]),
-            "pinned": dict(lengths=[20.0], spin_up_times=[15.0])}
+HISTORY_INTERVAL = 0.05  # s: the spin-up histories classify compares
+RUN = dict(integrator="rk4", dt="auto", axial="condensed", specialize=True)
+# The naive formulation locks: deflected, its condensed axial stiffness acts laterally, far above
+# the straight beam's bending frequencies that set the default step.  Measured: the 13.6 m
+# cantilever spun up to 6.2 rad/s in 15 s diverges at t = 6 s with RK4 at 25 ms (the default
+# step at a 0.05 s output interval, dt * omega_bending = 1.1) and runs at 12.5 ms, like the
+# dynamic-axial run at 0.77 ms (the same peak |u2| to 1e-5 m).  Its steps are fitted to a
+# quarter of the interval (a step of at most 12.5 ms), its histories decimated back.
+STEP_GROUPS = ((("linear", "hdv", "proposed"), 1), (("naive",), 4))
+# The (Omega_s, T_s) maps use a quarter of the T_s resolution: T_s moves the picture less.
+T_S_SHARE = 4
+# Linearized dynamics on this many values of each axis (ends included), interpolated between.
+DYNAMICS_POINTS = 11
+# Traced boundaries: this many lengths, a scan of BOUNDARY_SCAN speeds, then bisection.
+BOUNDARY_LINES = 25
+BOUNDARY_SCAN = 12
+BOUNDARY_RESOLUTION = 1e-3  # rad/s
 
 
-def config(support):
-    return dict(support=support, formulations=list(sb.FORMULATIONS), integrator="rk4",
-                dt="auto", t_end=T_END, history_interval=0.05, grid=GRIDS[support],
-                material=MATERIAL)
+def config(support, n, over, formulations=sb.FORMULATIONS, finer=1):
+    """(Omega_s x L) at the paper's T_s, or (Omega_s x T_s) at the paper's L."""
+    omega = RANGES[support]["omega_s"]
+    grid = dict(omega_s={"start": omega[0], "stop": omega[1], "num": n})
+    if over == "L":
+        length = RANGES[support]["L"]
+        grid.update(L={"start": length[0], "stop": length[1], "num": n}, T_s=PAPER[support]["T_s"])
+    else:
+        grid.update(T_s={"start": SPIN_UP_TIMES[0], "stop": SPIN_UP_TIMES[1],
+                         "num": max(2, n // T_S_SHARE)}, L=PAPER[support]["L"])
+    return dict(support=support, formulations=list(formulations), t_end=T_END,
+                history_interval=HISTORY_INTERVAL / finer, grid=grid, material=MATERIAL, **RUN)
 
 
-def classified(support, work, workers):
-    results = work / f"{support}.nc"
-    ds = sb.sweep(config(support), out=results, workers=workers)
-    ref_path = work / f"{support}-reference.nc"
-    reference = reference_sweep(ds, out=ref_path, workers=workers)
-    out = classify(ds, reference=reference)
-    out.attrs["reference"] = f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}"
-    write_netcdf(out, work / f"{support}-classified.nc")
+def grouped(run, support, n, over):
+    """``run(config, tag)`` for each step group, joined over formulation in FORMULATIONS order;
+    histories of the finer groups are decimated to HISTORY_INTERVAL."""
+    parts = []
+    for formulations, finer in STEP_GROUPS:
+        part = run(config(support, n, over, formulations, finer), "-".join(formulations))
+        if finer > 1 and "time" in part.dims:
+            part = part.isel(time=slice(None, None, finer))
+            part.attrs["history_interval"] = HISTORY_INTERVAL
+        parts.append(part)
+    joined = xr.concat(parts, dim="formulation", combine_attrs="override", data_vars="minimal",
+                       coords="minimal", compat="override")
+    return joined.sel(formulation=[f for f in sb.FORMULATIONS if f in joined.formulation])
+
+
+def coarse_dynamics(ds):
+    """classify's linearized dynamics on a coarse (Omega_s, L) grid, interpolated onto ds's."""
+    pick = {axis: np.unique(np.linspace(0, ds[axis].size - 1, min(DYNAMICS_POINTS, ds[axis].size))
+                            .round().astype(int)) for axis in ("omega_s", "L")}
+    coarse = linearized_dynamics(ds.isel(**pick))
+    if ds.L.size == 1:
+        omega_max = coarse.omega_max.interp(omega_s=ds.omega_s)
+    else:
+        omega_max = coarse.omega_max.interp(omega_s=ds.omega_s, L=ds.L)
+    stable = coarse.stable_physics.sel(omega_s=ds.omega_s, L=ds.L, method="nearest")
+    stable = stable.assign_coords(omega_s=ds.omega_s, L=ds.L)
+    return xr.Dataset({"omega_max": omega_max.assign_attrs(coarse.omega_max.attrs),
+                       "stable_physics": stable.assign_attrs(coarse.stable_physics.attrs)})
+
+
+def traced(support, n, work, workers):
+    """Divergence boundaries along Omega_s on BOUNDARY_LINES lengths of the (Omega_s, L) map."""
+    length = RANGES[support]["L"]
+    grid = dict(omega_s={"start": RANGES[support]["omega_s"][0],
+                         "stop": RANGES[support]["omega_s"][1], "num": BOUNDARY_SCAN},
+                L={"start": length[0], "stop": length[1], "num": min(n, BOUNDARY_LINES)},
+                T_s=PAPER[support]["T_s"])
+
+    def trace(cfg, _tag):
+        return sb.trace_boundaries({**cfg, "grid": grid}, status="diverged",
+                                   resolution=BOUNDARY_RESOLUTION, workers=workers)
+
+    bounds = grouped(trace, support, n, "L")
+    write_netcdf(bounds, work / f"{support}-boundaries.nc")
+    return bounds
+
+
+def classified(support, over, n, work, workers, keep, clock):
+    name = f"{support}-{'Ts' if over == 'L' else 'L'}{n}"
+
+    def kept(tag):
+        return work / f"{name}-{tag}.nc" if keep else None
+
+    ds = grouped(lambda cfg, tag: sb.sweep(cfg, out=kept(tag), workers=workers, progress=False),
+                 support, n, over)
+    clock(f"{name}: sweep of {ds.status.size} scenes")
+    reference = reference_sweep(ds, out=kept("reference"), workers=workers, **RUN)
+    clock(f"{name}: reference sweep of {reference.status.size} scenes")
+    dynamics = coarse_dynamics(ds)
+    clock(f"{name}: linearized dynamics on {DYNAMICS_POINTS} x {min(DYNAMICS_POINTS, ds.L.size)} points")
+    out = classify(ds, reference=reference, dynamics=dynamics)
+    out.attrs["reference"] = (f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}, "
+                              "condensed axial")
+    # The histories have served the classification; the maps need the summaries only.
+    write_netcdf(out.drop_vars(["u2_probe", "u1_probe"], errors="ignore"),
+                 work / f"{name}-classified.nc")
+    clock(f"{name}: classification")
     return out
 
 
 def report(support, ds):
-    print(f"\n{support}: fractions of scenes by status")
+    print(f"{support}: fractions of the {ds.status.sel(formulation='linear').size} scenes per "
+          f"formulation by status")
     for formulation in ds.formulation.values:
         fractions = status_fractions(ds, formulation=formulation)
         print(f"  {formulation:9s} " + "  ".join(f"{k} {v:5.1%}" for k, v in fractions.items()))
+
+
+class Clock:
+    """Prints the time of each stage and keeps the total."""
+
+    def __init__(self):
+        self.start = self.last = time.perf_counter()
+
+    def __call__(self, what):
+        now = time.perf_counter()
+        print(f"  {now - self.last:7.1f} s  {what}", flush=True)
+        self.last = now
+
+    @property
+    def total(self):
+        return time.perf_counter() - self.start
 
 
 def main(argv=None):
@@ -62,17 +173,35 @@ def main(argv=None):
     parser.add_argument("--docs", default="docs", help="folder of the PNG maps")
     parser.add_argument("--work", default="scratch/stability", help="folder of the netCDF results")
     parser.add_argument("--workers", type=int, default=None, help="worker threads")
-    parser.add_argument("--all-maps", action="store_true", help="every L and T_s map")
+    parser.add_argument("--resolution", type=int, default=200,
+                        help="scenes along Omega_s and along L (T_s: a quarter of it)")
     parser.add_argument("--support", choices=("cantilever", "pinned"), action="append")
+    parser.add_argument("--keep", action="store_true",
+                        help="write every sweep with its histories to --work (resumable; "
+                             "~1 GB per support at full resolution, and the writing takes time)")
     args = parser.parse_args(argv)
+    if args.resolution < 4:
+        parser.error("--resolution must be at least 4")
     work, docs = pathlib.Path(args.work), pathlib.Path(args.docs)
     work.mkdir(parents=True, exist_ok=True)
+    clock = Clock()
+    scenes = 0
     for support in args.support or ("cantilever", "pinned"):
-        ds = classified(support, work, args.workers)
-        report(support, ds)
-        which = {} if args.all_maps else DOC_MAPS[support]
-        for path in plot_maps(ds, str(docs / f"stability-map-{support}"), **which):
-            print(f"  map -> {path}")
+        over_length = classified(support, "L", args.resolution, work, args.workers, args.keep,
+                                 clock)
+        bounds = traced(support, args.resolution, work, args.workers)
+        clock(f"{support}: {int(bounds.scenes.sum())} scenes to trace {bounds.L.size} x "
+              f"{bounds.formulation.size} divergence boundaries")
+        over_spin_up = classified(support, "T_s", args.resolution, work, args.workers,
+                                  args.keep, clock)
+        scenes += 2 * (over_length.status.size + over_spin_up.status.size) + int(bounds.scenes.sum())
+        prefix = str(docs / f"stability-map-{support}")
+        paths = plot_maps(over_length, prefix, boundaries=bounds)
+        paths += plot_maps(over_spin_up, prefix)
+        clock(f"{support}: maps " + ", ".join(paths))
+        report(support, over_length)
+    print(f"total {clock.total:.1f} s for {scenes} scenes (with the references), "
+          f"{1e3 * clock.total / scenes:.3f} ms a scene")
 
 
 if __name__ == "__main__":

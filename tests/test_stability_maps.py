@@ -101,3 +101,42 @@ def test_classifying_twice_changes_nothing(classified):
     once = sb.classify(classified, reference="proposed")
     twice = sb.classify(once, reference="proposed")
     assert (once.status == twice.status).all()
+
+
+def _maps_script():
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).parent.parent / "sweeps" / "stability_maps.py"
+    spec = importlib.util.spec_from_file_location("stability_maps", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_classify_takes_given_dynamics_unchanged(classified):
+    from sweepbeam.classify import linearized_dynamics
+
+    dynamics = linearized_dynamics(classified)
+    again = sb.classify(classified, reference="proposed", dynamics=dynamics)
+    assert (again.status == sb.classify(classified, reference="proposed").status).all()
+    # What classify is given is what it uses (here: a step limit no scene can reach).
+    scaled = dynamics.assign(omega_max=dynamics.omega_max * 0.0)
+    assert float(sb.classify(classified, reference="proposed", dynamics=scaled).dt_omega_max.max()) == 0.0
+
+
+def test_interpolated_dynamics_of_the_full_maps_stay_far_from_the_step_limit(classified, monkeypatch):
+    from sweepbeam.classify import RK4_STEP_LIMIT, linearized_dynamics
+
+    script = _maps_script()
+    monkeypatch.setattr(script, "DYNAMICS_POINTS", 2)  # the grid's corners only
+    coarse = script.coarse_dynamics(classified)
+    exact = linearized_dynamics(classified)
+    # omega_max only decides unstable_step (dt * omega_max > 2.83) and the default RK4 step puts
+    # dt * omega_max at half of that: an interpolation error of a few per cent cannot flip a
+    # status.  Between the corners omega_max moves by ~1/L (axial) and with Omega_s^2 (bending):
+    # linear interpolation over this grid errs by < 15 % (seen: up to ~8 %).
+    relative = abs(coarse.omega_max - exact.omega_max) / exact.omega_max
+    assert float(relative.max()) < 0.15
+    assert float((classified.dt * coarse.omega_max).max()) < 0.6 * RK4_STEP_LIMIT
+    assert coarse.stable_physics.dims == exact.stable_physics.dims
