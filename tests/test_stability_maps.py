@@ -129,14 +129,18 @@ def test_interpolated_dynamics_of_the_full_maps_stay_far_from_the_step_limit(cla
     from sweepbeam.classify import RK4_STEP_LIMIT, linearized_dynamics
 
     script = _maps_script()
-    monkeypatch.setattr(script, "DYNAMICS_POINTS", 2)  # the grid's corners only
-    coarse = script.coarse_dynamics(classified)
-    exact = linearized_dynamics(classified)
+    monkeypatch.setattr(script, "DYNAMICS_POINTS", 2)  # the grid's corners only: the worst case
     # omega_max only decides unstable_step (dt * omega_max > 2.83) and the default RK4 step puts
-    # dt * omega_max at half of that: an interpolation error of a few per cent cannot flip a
-    # status.  Between the corners omega_max moves by ~1/L (axial) and with Omega_s^2 (bending):
-    # linear interpolation over this grid errs by < 15 % (seen: up to ~8 %).
-    relative = abs(coarse.omega_max - exact.omega_max) / exact.omega_max
-    assert float(relative.max()) < 0.15
-    assert float((classified.dt * coarse.omega_max).max()) < 0.6 * RK4_STEP_LIMIT
-    assert coarse.stable_physics.dims == exact.stable_physics.dims
+    # dt * omega_max at half of that: an interpolation error of a few tens of per cent cannot
+    # flip a status.  Dynamic axial modes: omega_max is the top axial frequency, ~1/L (seen:
+    # 4e-5 between the corners); condensed (the maps' setting): the top bending frequency of the
+    # settled state, stiffened ~Omega_s^2 and changed by buckling (seen: 1.4 % cantilever, 13 %
+    # pinned between the corners; the maps interpolate between 11 x 11 points).
+    for axial in ("dynamic", "condensed"):
+        sweep = classified.assign_attrs(axial=axial)  # linearized_dynamics reads only the grid
+        coarse, exact = script.coarse_dynamics(sweep), linearized_dynamics(sweep)
+        relative = abs(coarse.omega_max - exact.omega_max) / exact.omega_max
+        assert float(relative.max()) < 0.25, axial
+        assert coarse.stable_physics.dims == exact.stable_physics.dims
+        if axial == "dynamic":  # the fixture's own steps
+            assert float((classified.dt * coarse.omega_max).max()) < 0.6 * RK4_STEP_LIMIT
