@@ -6,9 +6,9 @@ trace the divergence boundaries, draw.
 
 Each support is swept over 200 x 200 (Omega_s, L) at the paper's spin-up time T_s = 15 s (40 000
 scenes per formulation) and over 200 x 50 (Omega_s, T_s) at the paper's beam length, with RK4
-at its default step, axial modes condensed (their frequencies sit two decades above the
-bending ones: condensing them lets the step follow the bending modes) and the step loops
-compiled for the mode counts.  Every scene is classified against the proposed formulation with
+at its default step (the naive formulation at a fixed, smaller one: NAIVE_DT says why), axial
+modes condensed (their frequencies sit two decades above the bending ones: condensing them lets
+the step follow the bending modes) and the step loops compiled for the mode counts.  Every scene is classified against the proposed formulation with
 converged modes, swept the same way (sweepbeam.classify); the linearized dynamics that classify
 needs per (Omega_s, L) come from a coarser grid, interpolated (they are smooth there and only
 decide unstable_step, which the default step never reaches).  On each (Omega_s, L) map the
@@ -44,12 +44,15 @@ T_END = 25.0  # s: at least 5 s of steady spin after the slowest spin-up
 HISTORY_INTERVAL = 0.05  # s: the spin-up histories classify compares
 RUN = dict(integrator="rk4", dt="auto", axial="condensed", specialize=True)
 # The naive formulation locks: deflected, its condensed axial stiffness acts laterally, far above
-# the straight beam's bending frequencies that set the default step.  Measured: the 13.6 m
-# cantilever spun up to 6.2 rad/s in 15 s diverges at t = 6 s with RK4 at 25 ms (the default
-# step at a 0.05 s output interval, dt * omega_bending = 1.1) and runs at 12.5 ms, like the
-# dynamic-axial run at 0.77 ms (the same peak |u2| to 1e-5 m).  Its steps are fitted to a
-# quarter of the interval (a step of at most 12.5 ms), its histories decimated back.
-STEP_GROUPS = ((("linear", "hdv", "proposed"), 1), (("naive",), 4))
+# the straight beam's bending frequencies that set the default step.  Measured (cantilever): at
+# the default step (25 ms for 13.6 m at a 0.05 s output interval, dt * omega_bending = 1.1) the
+# 13.6 m beam spun up to 6.2 rad/s in 15 s diverges at t = 6 s; at 12.5 ms it runs (the peak
+# |u2| of the dynamic-axial run at 0.77 ms to 1e-5 m), but fast spin-ups still diverge there
+# (10 m, 10 rad/s in 5 s, at t = 2.4 s); at 6.25 ms every corner of the grid runs (8-14 m,
+# T_s = 5-20 s, 10 rad/s).  The naive scenes take that fixed step: it is below the default
+# step of the other formulations' shortest beams (7.1 ms at 6 m), so it is stable for bending.
+NAIVE_DT = HISTORY_INTERVAL / 8
+STEP_GROUPS = ((("linear", "hdv", "proposed"), "auto"), (("naive",), NAIVE_DT))
 # The (Omega_s, T_s) maps use a quarter of the T_s resolution: T_s moves the picture less.
 T_S_SHARE = 4
 # Linearized dynamics on this many values of each axis (ends included), interpolated between.
@@ -60,7 +63,7 @@ BOUNDARY_SCAN = 12
 BOUNDARY_RESOLUTION = 1e-3  # rad/s
 
 
-def config(support, n, over, formulations=sb.FORMULATIONS, finer=1):
+def config(support, n, over, formulations=sb.FORMULATIONS, dt="auto"):
     """(Omega_s x L) at the paper's T_s, or (Omega_s x T_s) at the paper's L."""
     omega = RANGES[support]["omega_s"]
     grid = dict(omega_s={"start": omega[0], "stop": omega[1], "num": n})
@@ -71,19 +74,14 @@ def config(support, n, over, formulations=sb.FORMULATIONS, finer=1):
         grid.update(T_s={"start": SPIN_UP_TIMES[0], "stop": SPIN_UP_TIMES[1],
                          "num": max(2, n // T_S_SHARE)}, L=PAPER[support]["L"])
     return dict(support=support, formulations=list(formulations), t_end=T_END,
-                history_interval=HISTORY_INTERVAL / finer, grid=grid, material=MATERIAL, **RUN)
+                history_interval=HISTORY_INTERVAL, grid=grid, material=MATERIAL, **{**RUN, "dt": dt})
 
 
 def grouped(run, support, n, over):
-    """``run(config, tag)`` for each step group, joined over formulation in FORMULATIONS order;
-    histories of the finer groups are decimated to HISTORY_INTERVAL."""
-    parts = []
-    for formulations, finer in STEP_GROUPS:
-        part = run(config(support, n, over, formulations, finer), "-".join(formulations))
-        if finer > 1 and "time" in part.dims:
-            part = part.isel(time=slice(None, None, finer))
-            part.attrs["history_interval"] = HISTORY_INTERVAL
-        parts.append(part)
+    """``run(config, tag)`` for each step group, joined over formulation in FORMULATIONS order
+    (the attrs are the first group's: the default step)."""
+    parts = [run(config(support, n, over, formulations, dt), "-".join(formulations))
+             for formulations, dt in STEP_GROUPS]
     joined = xr.concat(parts, dim="formulation", combine_attrs="override", data_vars="minimal",
                        coords="minimal", compat="override")
     return joined.sel(formulation=[f for f in sb.FORMULATIONS if f in joined.formulation])
@@ -141,7 +139,7 @@ def classified(support, over, n, work, workers, keep, clock):
     write_netcdf(out.drop_vars(["u2_probe", "u1_probe"], errors="ignore"),
                  work / f"{name}-classified.nc")
     clock(f"{name}: classification")
-    return out
+    return out, ds.status.size + reference.status.size
 
 
 def report(support, ds):
@@ -187,14 +185,14 @@ def main(argv=None):
     clock = Clock()
     scenes = 0
     for support in args.support or ("cantilever", "pinned"):
-        over_length = classified(support, "L", args.resolution, work, args.workers, args.keep,
-                                 clock)
+        over_length, n_length = classified(support, "L", args.resolution, work, args.workers,
+                                           args.keep, clock)
         bounds = traced(support, args.resolution, work, args.workers)
         clock(f"{support}: {int(bounds.scenes.sum())} scenes to trace {bounds.L.size} x "
               f"{bounds.formulation.size} divergence boundaries")
-        over_spin_up = classified(support, "T_s", args.resolution, work, args.workers,
-                                  args.keep, clock)
-        scenes += 2 * (over_length.status.size + over_spin_up.status.size) + int(bounds.scenes.sum())
+        over_spin_up, n_spin_up = classified(support, "T_s", args.resolution, work,
+                                             args.workers, args.keep, clock)
+        scenes += n_length + n_spin_up + int(bounds.scenes.sum())
         prefix = str(docs / f"stability-map-{support}")
         paths = plot_maps(over_length, prefix, boundaries=bounds)
         paths += plot_maps(over_spin_up, prefix)
