@@ -93,7 +93,7 @@ class _Lines:
             self._steps[key] = (beam.c_axial, beam.c_bending, dt, stride)
         return self._steps[key]
 
-    def _integrate(self, omega, t_s, length, out_peak, out_status):
+    def _integrate(self, omega, t_s, length, out_peak, out_status, n_out=None):
         n = omega.size
         table = np.array([self._step(float(w), float(x)) for w, x in zip(omega, length)])
         y0 = np.zeros((n, 2 * (self.n1 + self.n2)))
@@ -105,7 +105,7 @@ class _Lines:
                         np.ascontiguousarray(table[:, 0]), np.ascontiguousarray(table[:, 1]),
                         np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(t_s, dtype=float),
                         np.ascontiguousarray(table[:, 2]), table[:, 3].astype(np.int64),
-                        np.ascontiguousarray(length, dtype=float), y0, self.n_out, empty,
+                        np.ascontiguousarray(length, dtype=float), y0, n_out or self.n_out, empty,
                         empty.copy(), summary, status, np.empty(n, np.int64), np.empty(n))
         out_peak[:] = np.maximum(abs(summary[:, U2_MIN]), abs(summary[:, U2_MAX]))
         out_status[:] = status
@@ -120,8 +120,9 @@ class _Lines:
         n = omega.size
         peak, status = np.empty(n), np.empty(n, np.int8)
         if self.calls == 0:
-            # Compile (or load from the disk cache) in this thread before others call the kernel.
-            self._run_piece(np.arange(1), omega, t_s, length, peak, status)
+            # Compile (or load from the disk cache) in this thread before others call the kernel:
+            # the first scene for one output interval.
+            self._integrate(omega[:1], t_s[:1], length[:1], peak[:1], status[:1], n_out=2)
         self.calls += 1
         pieces = np.array_split(np.arange(n), min(self.workers, n))
         with ThreadPoolExecutor(len(pieces)) as pool:
