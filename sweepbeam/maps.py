@@ -150,7 +150,8 @@ def _boundary_label(bounds):
     if bounds is None:
         return None
     a = bounds.attrs
-    return f"traced {a['traced_status']} boundary (+- {0.5 * a['resolution']:.1g})"
+    return (f"traced {a['traced_status']} boundary "
+            f"(\u00b1{0.5 * a['resolution']:.1g} {bounds.boundary.attrs['units']})")
 
 
 def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None):

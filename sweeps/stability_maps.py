@@ -8,10 +8,11 @@ Each support is swept over 200 x 200 (Omega_s, L) at the paper's spin-up time T_
 scenes per formulation) and over 200 x 50 (Omega_s, T_s) at the paper's beam length, with RK4
 at its default step (the naive formulation at a fixed, smaller one: NAIVE_DT says why), axial
 modes condensed (their frequencies sit two decades above the bending ones: condensing them lets
-the step follow the bending modes) and the step loops compiled for the mode counts.  Every scene is classified against the proposed formulation with
-converged modes, swept the same way (sweepbeam.classify); the linearized dynamics that classify
-needs per (Omega_s, L) come from a coarser grid, interpolated (they are smooth there and only
-decide unstable_step, which the default step never reaches).  On each (Omega_s, L) map the
+the step follow the bending modes) and the step loops compiled for the mode counts.  Every
+scene is classified against the proposed formulation with converged modes, swept the same way
+(sweepbeam.classify); the linearized dynamics that classify needs per (Omega_s, L) come from a
+coarser grid, interpolated (they are smooth there and only decide unstable_step, which the
+default step never reaches).  On each (Omega_s, L) map the
 divergence boundary of each formulation is traced by bisection (sweepbeam.trace_boundaries, the
 same scenes as the pixels) to 1e-3 rad/s on a subset of the lengths.  The script prints the time
 of every stage and the fractions of scenes by status.
