@@ -35,7 +35,7 @@ import xarray as xr
 from .engine import resolve_config
 from .engine._config import GRID_AXES, GRID_UNITS
 from .formulations import build_model
-from .kernels.batch import N_SUMMARY, U2_MAX, U2_MIN, integrate_batch
+from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .scenes import Beam
 from .simulate import INTEGRATORS, STATUS_NAMES
 from .stability import NONE, straight_state
@@ -57,8 +57,8 @@ LONG_NAMES = {"omega_s": "final spin speed", "T_s": "spin-up time", "L": "beam l
 
 def _workers(workers):
     if workers is None:
-
-        return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count())
+        usable = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else range(os.cpu_count())
+        return max(1, len(usable))
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
     return workers
@@ -145,9 +145,10 @@ def _classifier(cfg, formulation, status, perturbation, deflection, workers):
     def integrated(omega, t_s, length):
         ran, peak = lines.run(omega, t_s, length)
         if status == "diverged":
-            return np.where(ran == 1, DIVERGED, OK).astype(np.int8)
+            return np.where(ran == STATUS_DIVERGED, DIVERGED, OK).astype(np.int8)
         # A diverged scene is far beyond any deflection: it counts as having left straight.
-        return np.where((ran == 1) | (peak > deflection), BUCKLED, STRAIGHT).astype(np.int8)
+        return np.where((ran == STATUS_DIVERGED) | (peak > deflection), BUCKLED,
+                        STRAIGHT).astype(np.int8)
     return integrated, lines
 
 
