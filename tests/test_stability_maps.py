@@ -2,6 +2,7 @@
 import os
 
 import pytest
+import xarray as xr
 
 import sweepbeam as sb
 from sweepbeam.campbell import first_bending_frequency
@@ -144,3 +145,21 @@ def test_interpolated_dynamics_of_the_full_maps_stay_far_from_the_step_limit(cla
         assert coarse.stable_physics.dims == exact.stable_physics.dims
         if axial == "dynamic":  # the fixture's own steps
             assert float((classified.dt * coarse.omega_max).max()) < 0.6 * RK4_STEP_LIMIT
+
+
+@pytest.mark.compile_heavy
+def test_the_maps_script_runs_end_to_end(tmp_path, capsys):
+    # Specialized, condensed loops for every formulation of both supports and both references:
+    # ~8 compilations from a cold cache; a 4 x 4 grid once they are cached.
+    script = _maps_script()
+    script.main(["--resolution", "4", "--work", str(tmp_path / "work"), "--docs",
+                 str(tmp_path / "docs"), "--workers", "2"])
+    printed = capsys.readouterr().out
+    assert "total" in printed and "ms a scene" in printed
+    names = sorted(p.name for p in (tmp_path / "docs").glob("*.png"))
+    assert names == ["stability-map-cantilever-L10.png", "stability-map-cantilever-Ts15.png",
+                     "stability-map-pinned-L20.png", "stability-map-pinned-Ts15.png"]
+    # The naive scenes take the script's fixed step; the others the default one.
+    classified = xr.open_dataset(tmp_path / "work" / "cantilever-Ts4-classified.nc")
+    assert float(classified.dt.sel(formulation="naive").max()) == script.NAIVE_DT
+    assert float(classified.dt.sel(formulation="linear").max()) > script.NAIVE_DT
