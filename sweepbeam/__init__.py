@@ -1,5 +1,6 @@
 """sweepbeam: flexible beams on a spinning base, by the mode approximation method and the three
 formulations it is compared with, swept over whole grids of scenes."""
+from .boundaries import trace_boundaries
 from .campbell import campbell, critical_speeds
 from .classify import classify
 from .formulations import FORMULATIONS, build_model
@@ -14,5 +15,5 @@ from ._version import __version__
 __all__ = [
     "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp", "Status",
     "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
-    "modal_integrals", "open_dataset", "paper_example", "simulate", "sweep",
+    "modal_integrals", "open_dataset", "paper_example", "simulate", "sweep", "trace_boundaries",
 ]

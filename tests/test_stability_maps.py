@@ -2,6 +2,7 @@
 import os
 
 import pytest
+import xarray as xr
 
 import sweepbeam as sb
 from sweepbeam.campbell import first_bending_frequency
@@ -110,3 +111,64 @@ def test_classifying_twice_changes_nothing(classified):
     once = sb.classify(classified, reference="proposed")
     twice = sb.classify(once, reference="proposed")
     assert (once.status == twice.status).all()
+
+
+def _maps_script():
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).parent.parent / "sweeps" / "stability_maps.py"
+    spec = importlib.util.spec_from_file_location("stability_maps", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_classify_takes_given_dynamics_unchanged(classified):
+    from sweepbeam.classify import linearized_dynamics
+
+    dynamics = linearized_dynamics(classified)
+    again = sb.classify(classified, reference="proposed", dynamics=dynamics)
+    assert (again.status == sb.classify(classified, reference="proposed").status).all()
+    # What classify is given is what it uses (here: a step limit no scene can reach).
+    scaled = dynamics.assign(omega_max=dynamics.omega_max * 0.0)
+    assert float(sb.classify(classified, reference="proposed", dynamics=scaled).dt_omega_max.max()) == 0.0
+
+
+def test_interpolated_dynamics_of_the_full_maps_stay_far_from_the_step_limit(classified, monkeypatch):
+    from sweepbeam.classify import RK4_STEP_LIMIT, linearized_dynamics
+
+    script = _maps_script()
+    monkeypatch.setattr(script, "DYNAMICS_POINTS", 2)  # the grid's corners only: the worst case
+    # omega_max only decides unstable_step (dt * omega_max > 2.83) and the default RK4 step puts
+    # dt * omega_max at half of that: an interpolation error of a few tens of per cent cannot
+    # flip a status.  Dynamic axial modes: omega_max is the top axial frequency, ~1/L (seen:
+    # 4e-5 between the corners); condensed (the maps' setting): the top bending frequency of the
+    # settled state, stiffened ~Omega_s^2 and changed by buckling (seen: 1.4 % cantilever, 13 %
+    # pinned between the corners; the maps interpolate between 11 x 11 points).
+    for axial in ("dynamic", "condensed"):
+        sweep = classified.assign_attrs(axial=axial)  # linearized_dynamics reads only the grid
+        coarse, exact = script.coarse_dynamics(sweep), linearized_dynamics(sweep)
+        relative = abs(coarse.omega_max - exact.omega_max) / exact.omega_max
+        assert float(relative.max()) < 0.25, axial
+        assert coarse.stable_physics.dims == exact.stable_physics.dims
+        if axial == "dynamic":  # the fixture's own steps
+            assert float((classified.dt * coarse.omega_max).max()) < 0.6 * RK4_STEP_LIMIT
+
+
+@pytest.mark.compile_heavy
+def test_the_maps_script_runs_end_to_end(tmp_path, capsys):
+    # Specialized, condensed loops for every formulation of both supports and both references:
+    # ~8 compilations from a cold cache; a 4 x 4 grid once they are cached.
+    script = _maps_script()
+    script.main(["--resolution", "4", "--work", str(tmp_path / "work"), "--docs",
+                 str(tmp_path / "docs"), "--workers", "2"])
+    printed = capsys.readouterr().out
+    assert "total" in printed and "ms a scene" in printed
+    names = sorted(p.name for p in (tmp_path / "docs").glob("*.png"))
+    assert names == ["stability-map-cantilever-L10.png", "stability-map-cantilever-Ts15.png",
+                     "stability-map-pinned-L20.png", "stability-map-pinned-Ts15.png"]
+    # The naive scenes take the script's fixed step; the others the default one.
+    classified = xr.open_dataset(tmp_path / "work" / "cantilever-Ts4-classified.nc")
+    assert float(classified.dt.sel(formulation="naive").max()) == script.NAIVE_DT
+    assert float(classified.dt.sel(formulation="linear").max()) > script.NAIVE_DT

@@ -3,11 +3,11 @@ import argparse
 import sys
 import warnings
 
-from . import _plot, _simulate, _sweep
+from . import _boundary, _plot, _simulate, _sweep
 from .._version import __version__
 
 # Each module adds its subcommand with ``add_parser(subparsers)`` and sets ``func``.
-COMMANDS = [_simulate, _sweep, _plot]
+COMMANDS = [_simulate, _sweep, _plot, _boundary]
 
 
 def build_parser():
