@@ -37,7 +37,8 @@ from .engine._config import GRID_AXES, GRID_UNITS
 from .formulations import build_model
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .scenes import Beam
-from .simulate import INTEGRATORS, STATUS_NAMES
+from .simulate import INTEGRATORS
+from .status import STATUS_NAMES
 from .stability import NONE, straight_state
 from .steps import step_and_stride, step_frequencies
 from ._validation import one_of, positive_finite

@@ -1,5 +1,4 @@
 """``sweepbeam boundary CONFIG.toml``: trace where a status sets in along one axis (netCDF)."""
-import argparse
 import os
 import time
 
@@ -8,11 +7,12 @@ import numpy as np
 from ..boundaries import BOUNDARY_STATUS_NAMES, TRACED, trace_boundaries
 from ..engine._config import GRID_AXES, GRID_UNITS
 from ..netcdf import write_netcdf
+from ._options import HelpFormatter
 
 
 def add_parser(sub):
     p = sub.add_parser(
-        "boundary", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        "boundary", formatter_class=HelpFormatter,
         help="trace where a status (diverged, buckled, unstable) sets in along one grid axis",
         description="For each formulation of CONFIG (a sweep config, TOML) and each value of the "
                     "two grid axes other than ALONG, scan ALONG over the config's values, bracket "
