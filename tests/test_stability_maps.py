@@ -157,10 +157,13 @@ def test_interpolated_dynamics_of_the_full_maps_stay_far_from_the_step_limit(cla
 
 
 @pytest.mark.compile_heavy
-def test_the_maps_script_runs_end_to_end(tmp_path, capsys):
-    # Specialized, condensed loops for every formulation of both supports and both references:
-    # ~8 compilations from a cold cache; a 4 x 4 grid once they are cached.
+def test_the_maps_script_runs_end_to_end(tmp_path, capsys, monkeypatch):
+    # The script runs loops specialized for every formulation's mode counts: ~8 compilations of
+    # a minute each from a cold cache.  Specialized loops give the generic loop's bits
+    # (tests/test_specialize.py), so the generic condensed loop (one compilation, shared by every
+    # formulation) runs the same script here.
     script = _maps_script()
+    monkeypatch.setitem(script.RUN, "specialize", False)
     script.main(["--resolution", "4", "--work", str(tmp_path / "work"), "--docs",
                  str(tmp_path / "docs"), "--workers", "2"])
     printed = capsys.readouterr().out
