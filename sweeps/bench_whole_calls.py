@@ -10,8 +10,8 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
 - SciPy: the whole ``solve_scene`` call (``solve_ivp`` with the analytic Jacobian), the fastest
   solver and rtol that meets the target;
 - JAX + diffrax (when installed: ``pip install -e '.[peers]'``): Tsit5 (explicit) and Kvaerno5
-  (implicit) over rtol, one scene (compiled, warm) and vmapped batches of 256 scenes, time per
-  scene; what a Python user who wants batched ODE sweeps would reach for;
+  (implicit) over rtol, one scene (compiled, warm) and vmapped batches (256 scenes for Tsit5,
+  16 for Kvaerno5), time per scene; what a Python user who wants batched ODE sweeps would reach for;
 - a whole ``sweep`` of 4096 scenes around example 1 (Omega_s x T_s, 64 x 64) with one worker, time
   per scene including the cluster's start; then with two workers, reported separately (the two
   vCPUs of this machine share one physical core).
@@ -47,8 +47,9 @@ SWEEPBEAM_SETTINGS = [
 ]
 SCIPY_SETTINGS = [("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-4),
                   ("LSODA", 1e-5)]
-DIFFRAX_SETTINGS = [("Tsit5", 1e-4), ("Tsit5", 1e-6), ("Kvaerno5", 1e-4), ("Kvaerno5", 1e-6)]
-VMAP_BATCH = 256
+# (solver, rtol, scenes per vmapped batch): the implicit solver's batches are kept small, since a
+# batch of 256 did not finish in 4 minutes here.
+DIFFRAX_SETTINGS = [("Tsit5", 1e-4, 256), ("Tsit5", 1e-6, 256), ("Kvaerno5", 1e-4, 16)]
 SWEEP_SIDE = 64
 
 
@@ -209,21 +210,21 @@ def time_diffrax(ref):
             return sol.ys[:, n1:n] @ m["probe_u2"] * sc.beam.L
         return solve
 
-    print("\n-- JAX + diffrax: one scene (compiled, warm) and vmapped batches of", VMAP_BATCH)
+    print("\n-- JAX + diffrax: one scene (compiled, warm) and vmapped batches")
     rows = []
-    for name, rtol in DIFFRAX_SETTINGS:
+    for name, rtol, batch in DIFFRAX_SETTINGS:
         solve = jax.jit(solver_for(name, rtol))
         u2 = np.asarray(solve(sc.spin.omega_s))  # compile
         seconds, _ = best_of(lambda: solve(sc.spin.omega_s).block_until_ready(), repeats=2)
         err = history_error(times, u2, ref)
         batched = jax.jit(jax.vmap(solver_for(name, rtol)))
-        omegas = jnp.linspace(5.5, 6.5, VMAP_BATCH).at[0].set(sc.spin.omega_s)
+        omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(sc.spin.omega_s)
         batched(omegas).block_until_ready()  # compile
         per_scene, out = best_of(lambda: batched(omegas).block_until_ready(), repeats=1)
-        per_scene /= VMAP_BATCH
+        per_scene /= batch
         err_batched = history_error(times, np.asarray(out[0]), ref)
         rows.append(((name, rtol), per_scene, max(err, err_batched)))
-        print(f"  {name:9s} rtol {rtol:7.0e}  one scene {seconds:7.3f} s  vmapped "
+        print(f"  {name:9s} rtol {rtol:7.0e}  one scene {seconds:7.3f} s  vmapped x{batch} "
               f"{per_scene * 1e3:8.2f} ms a scene  err {err:8.1e} m", flush=True)
     return rows
 
