@@ -26,7 +26,6 @@ exceeds acosh(bound / perturbation): the traced boundary sits above the lineariz
 speed at which sigma reaches that value (tests/test_boundaries.py derives it).
 """
 import math
-import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -34,6 +33,7 @@ import xarray as xr
 
 from .engine import resolve_config
 from .engine._config import GRID_AXES, GRID_UNITS
+from .engine._executor import local_cores
 from .formulations import build_model
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .scenes import Beam
@@ -41,7 +41,7 @@ from .simulate import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state
 from .steps import step_and_stride, step_frequencies
-from ._validation import one_of, positive_finite
+from ._validation import integer_in_range, one_of, positive_finite
 from ._version import __version__
 
 TRACED = ("diverged", "buckled", "unstable")
@@ -57,12 +57,8 @@ LONG_NAMES = {"omega_s": "final spin speed", "T_s": "spin-up time", "L": "beam l
 
 
 def _workers(workers):
-    if workers is None:
-        usable = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else range(os.cpu_count())
-        return max(1, len(usable))
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
-    return workers
+    # The sweep's own rule: all usable cores by default, and the same accepted range.
+    return local_cores() if workers is None else integer_in_range("workers", workers, 1, 4096)
 
 
 class _Lines:
