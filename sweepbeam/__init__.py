@@ -6,14 +6,16 @@ from .classify import classify
 from .formulations import FORMULATIONS, build_model
 from .integrals import modal_integrals
 from .netcdf import open_dataset
-from .scenes import Beam, ConstantSpin, Modes, Scene, SpinUp, paper_example
+from .scenes import (BaseAcceleration, Beam, ConstantSpin, Modes, Ripple, Scene, Slew, SpinUp,
+                     TabulatedSpin, paper_example)
 from .simulate import INTEGRATORS, simulate
 from .status import Status
 from .engine import SweepFailed, sweep
 from ._version import __version__
 
 __all__ = [
-    "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes", "Scene", "SpinUp", "Status",
+    "BaseAcceleration", "Beam", "ConstantSpin", "FORMULATIONS", "INTEGRATORS", "Modes",
+    "Ripple", "Scene", "Slew", "SpinUp", "Status", "TabulatedSpin",
     "SweepFailed", "__version__", "build_model", "campbell", "classify", "critical_speeds",
     "modal_integrals", "open_dataset", "paper_example", "simulate", "sweep", "trace_boundaries",
 ]

@@ -1,11 +1,17 @@
-"""Scenes: a beam, its support, the spin of the base and the end time (SI units throughout).
+"""Scenes: a beam, its support, the motion of the base and the end time (SI units throughout).
 
-Everything is validated where it is made, so a bad value is reported by name before any work.
+A scene is the paper's (beam, support, spin-up, t_end) plus what the people this tool is for
+have: a hub radius, a tip body, material damping, flapwise bending, any spin history (constant,
+spin-up, slew, ripple, tabulated) and a prescribed translation of the base.  The defaults are the
+paper's scene.  Everything is validated where it is made, so a bad value is reported by name
+before any work.
 """
 import math
 import sys
 from dataclasses import dataclass
-from typing import Union
+from typing import Optional, Union
+
+import numpy as np
 
 from .modes import SUPPORTS
 from ._validation import integer_in_range, non_negative_finite, one_of, positive_finite
@@ -82,6 +88,13 @@ class SpinUp:
         object.__setattr__(self, "omega_s", positive_finite("omega_s", self.omega_s, "rad/s"))
         object.__setattr__(self, "T_s", positive_finite("T_s", self.T_s, "s"))
 
+    kind = "spin_up"
+
+    @property
+    def omega_max(self):
+        """The highest spin speed of the history (the step rules use it)."""
+        return self.omega_s
+
 
 @dataclass(frozen=True)
 class ConstantSpin:
@@ -100,8 +113,200 @@ class ConstantSpin:
     def T_s(self):
         return 0.0
 
+    kind = "constant"
 
-Spin = Union[SpinUp, ConstantSpin]
+    @property
+    def omega_max(self):
+        return self.omega
+
+
+@dataclass(frozen=True)
+class Slew:
+    """Accelerate-coast-brake, a spacecraft's slew: the spin-up of eq. 42 to omega_s over T_s,
+    omega_s for T_coast, then the mirror image of the spin-up down to rest over T_s (and rest
+    after).  The acceleration is smooth (1 - cos) in both ramps, as in the paper's spin-up."""
+
+    omega_s: float
+    T_s: float
+    T_coast: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "omega_s", positive_finite("omega_s", self.omega_s, "rad/s"))
+        object.__setattr__(self, "T_s", positive_finite("T_s", self.T_s, "s"))
+        object.__setattr__(self, "T_coast", non_negative_finite("T_coast", self.T_coast, "s"))
+
+    kind = "slew"
+
+    @property
+    def omega_max(self):
+        return self.omega_s
+
+    @property
+    def T_stop(self):
+        """The time the base comes to rest."""
+        return 2.0 * self.T_s + self.T_coast
+
+
+# A ripple's relative amplitude below 1 keeps the spin one-signed: the step rules and the
+# dimensionless numbers take the peak omega_s (1 + amplitude) as the spin's scale, and a spin
+# that reverses is a different scene (a slew), not a ripple.
+MAX_RIPPLE_AMPLITUDE = 1.0
+
+
+@dataclass(frozen=True)
+class Ripple:
+    """A rotor's speed ripple: omega(t) = s(t) [1 + amplitude sin(frequency t)], where s(t) is
+    the spin-up of eq. 42 to omega_s over T_s (T_s = 0: omega_s from t = 0).  The spin-up
+    factor starts the ripple from rest without a shock; the steady state is the ripple about
+    omega_s that excites parametric resonance near frequency = 2 omega_n / k."""
+
+    omega_s: float
+    amplitude: float
+    frequency: float
+    T_s: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "omega_s", positive_finite("omega_s", self.omega_s, "rad/s"))
+        amplitude = non_negative_finite("amplitude", self.amplitude)
+        if not amplitude < MAX_RIPPLE_AMPLITUDE:
+            raise ValueError(f"amplitude must be a finite number in [0, {MAX_RIPPLE_AMPLITUDE:g})"
+                             f" (a relative ripple of 1 or more reverses the spin); got "
+                             f"{self.amplitude!r}")
+        object.__setattr__(self, "amplitude", amplitude)
+        object.__setattr__(self, "frequency",
+                           non_negative_finite("frequency", self.frequency, "rad/s"))
+        object.__setattr__(self, "T_s", non_negative_finite("T_s", self.T_s, "s"))
+
+    kind = "ripple"
+
+    @property
+    def omega_max(self):
+        return self.omega_s * (1.0 + self.amplitude)
+
+
+@dataclass(frozen=True, eq=False)
+class TabulatedSpin:
+    """omega(t) from a table (times strictly increasing from 0, omega in rad/s, >= 0), by the
+    not-a-knot cubic spline through it: omega, omega' and the angle are that one spline, its
+    derivative and its integral, so they are consistent.  After the last time, omega stays at
+    its last value.  :meth:`from_csv` reads two columns (t in s, omega in rad/s)."""
+
+    times: np.ndarray
+    omega: np.ndarray
+
+    def __post_init__(self):
+        times = _table("times", self.times)
+        omega = _table("omega", self.omega)
+        if times.shape != omega.shape:
+            raise ValueError(f"times and omega must be of one length; got {times.size} and "
+                             f"{omega.size}")
+        if times.size < 4:
+            raise ValueError(f"a tabulated spin needs at least 4 points (a cubic spline); got "
+                             f"{times.size}")
+        if times[0] != 0.0:
+            raise ValueError(f"times must start at 0 s; got {times[0]!r}")
+        if not np.all(np.diff(times) > 0.0):
+            bad = int(np.argmin(np.diff(times) > 0.0))
+            raise ValueError(f"times must be strictly increasing; times[{bad + 1}] = "
+                             f"{float(times[bad + 1])!r} s follows {float(times[bad])!r} s")
+        if np.any(omega < 0.0):
+            raise ValueError(f"omega must be >= 0 rad/s at every time; got {float(omega.min())!r}")
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "omega", omega)
+
+    kind = "tabulated"
+
+    @classmethod
+    def from_csv(cls, path):
+        """Two columns, t (s) and omega (rad/s); a header line is skipped."""
+        try:
+            table = np.loadtxt(path, delimiter=",", ndmin=2,
+                               skiprows=_header_lines(path))
+        except (OSError, ValueError) as err:
+            raise ValueError(f"spin table {path}: {err}") from None
+        if table.shape[1] != 2:
+            raise ValueError(f"spin table {path} must have two columns (t in s, omega in "
+                             f"rad/s); got {table.shape[1]}")
+        return cls(table[:, 0], table[:, 1])
+
+    @property
+    def omega_s(self):
+        """The final speed: the table's steady value."""
+        return float(self.omega[-1])
+
+    @property
+    def T_s(self):
+        """The table's end: the spin is steady after it."""
+        return float(self.times[-1])
+
+    @property
+    def omega_max(self):
+        # A spline can overshoot its data between points; 1.5x bounds any overshoot of a
+        # monotone-ish table and only lowers the step a little.
+        return 1.5 * float(self.omega.max())
+
+    def __eq__(self, other):
+        return (isinstance(other, TabulatedSpin) and np.array_equal(self.times, other.times)
+                and np.array_equal(self.omega, other.omega))
+
+    def __hash__(self):
+        return hash((self.times.tobytes(), self.omega.tobytes()))
+
+
+def _table(name, values):
+    try:
+        array = np.array(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a sequence of finite numbers; got {values!r}") from None
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must hold finite numbers only")
+    return array
+
+
+def _header_lines(path):
+    with open(path) as f:
+        first = f.readline()
+    try:
+        [float(v) for v in first.split(",")]
+        return 0
+    except ValueError:
+        return 1
+
+
+Spin = Union[SpinUp, ConstantSpin, Slew, Ripple, TabulatedSpin]
+SPINS = (SpinUp, ConstantSpin, Slew, Ripple, TabulatedSpin)
+
+
+@dataclass(frozen=True)
+class BaseAcceleration:
+    """A prescribed translation of the base: its acceleration in the inertial frame,
+    a(t) = (ax, ay, az) cos(frequency t) (frequency = 0: constant from t = 0), in m/s^2.
+
+    (ax, ay) lie in the spin plane; az is along the spin axis and loads only flapwise bending
+    (gravity on a horizontal rotor is az = -9.81).  Chordwise bending (the paper's, in the spin
+    plane) carries ax, ay; flapwise bending carries az and the radial part of (ax, ay) through
+    the axial modes, its chordwise part taken rigid."""
+
+    ax: float = 0.0
+    ay: float = 0.0
+    az: float = 0.0
+    frequency: float = 0.0
+
+    def __post_init__(self):
+        for name in ("ax", "ay", "az"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name), "m/s^2"))
+        object.__setattr__(self, "frequency",
+                           non_negative_finite("frequency", self.frequency, "rad/s"))
+
+    @property
+    def is_rest(self):
+        return self.ax == 0.0 and self.ay == 0.0 and self.az == 0.0
+
+
+def _finite(name, value, unit):
+    from ._validation import _finite_real
+
+    return _finite_real(name, value, unit, "", lambda v: True)
 
 
 @dataclass(frozen=True)
@@ -154,25 +359,100 @@ def as_modes(modes, support, constant_strain=True):
     return modes.check_for(support, constant_strain)
 
 
+BENDING_PLANES = ("chordwise", "flapwise")
+
+
 @dataclass(frozen=True)
 class Scene:
+    """A beam on a moving base.
+
+    hub_radius : R (m), the root clamped (or pinned) at distance R from the spin axis; probe
+        displacements stay relative to the undeformed position in the spinning frame
+    tip_mass, tip_inertia : a rigid body at the free end of a cantilever, m_t (kg) and its
+        moment of inertia J_t (kg m^2) about the tip, for rotation in the bending plane
+    damping_ratio : zeta of the first bending mode at rest; the damping is stiffness
+        proportional (Kelvin-Voigt on the curvature rate, zeta_n = zeta omega_n / omega_1),
+        so that a rigid rotation dissipates nothing and the exact beam can carry it too
+    bending : "chordwise" (in the spin plane, the paper's) | "flapwise" (along the spin axis:
+        centrifugal stiffening without the in-plane -Omega^2 softening, no Coriolis coupling)
+    base : a prescribed translation of the base (BaseAcceleration); None is a fixed axis
+    """
+
     beam: Beam
     support: str
     spin: Spin
     t_end: float
+    hub_radius: float = 0.0
+    tip_mass: float = 0.0
+    tip_inertia: float = 0.0
+    damping_ratio: float = 0.0
+    bending: str = "chordwise"
+    base: Optional[BaseAcceleration] = None
 
     def __post_init__(self):
         if not isinstance(self.beam, Beam):
             raise ValueError(f"beam must be a sweepbeam.Beam; got {self.beam!r}")
         one_of("support", self.support, tuple(SUPPORTS))
-        if not isinstance(self.spin, (SpinUp, ConstantSpin)):
-            raise ValueError(f"spin must be SpinUp(omega_s, T_s) or ConstantSpin(omega); "
-                             f"got {self.spin!r}")
+        if not isinstance(self.spin, SPINS):
+            raise ValueError(f"spin must be SpinUp(omega_s, T_s), ConstantSpin(omega), "
+                             f"Slew(omega_s, T_s, T_coast), Ripple(omega_s, amplitude, "
+                             f"frequency, T_s) or TabulatedSpin(times, omega); got {self.spin!r}")
         object.__setattr__(self, "t_end", positive_finite("t_end", self.t_end, "s"))
+        object.__setattr__(self, "hub_radius",
+                           non_negative_finite("hub_radius", self.hub_radius, "m"))
+        object.__setattr__(self, "tip_mass", non_negative_finite("tip_mass", self.tip_mass, "kg"))
+        object.__setattr__(self, "tip_inertia",
+                           non_negative_finite("tip_inertia", self.tip_inertia, "kg m^2"))
+        if (self.tip_mass or self.tip_inertia) and self.support != "cantilever":
+            raise ValueError(f"tip_mass and tip_inertia need a free end (support "
+                             f"'cantilever'); got tip_mass = {self.tip_mass!r} kg, tip_inertia "
+                             f"= {self.tip_inertia!r} kg m^2 on a {self.support} beam")
+        object.__setattr__(self, "damping_ratio",
+                           non_negative_finite("damping_ratio", self.damping_ratio))
+        if not self.damping_ratio < MAX_DAMPING_RATIO:
+            raise ValueError(f"damping_ratio must be a finite number in [0, "
+                             f"{MAX_DAMPING_RATIO:g}); got {self.damping_ratio!r}")
+        one_of("bending", self.bending, BENDING_PLANES)
+        if self.base is not None:
+            if not isinstance(self.base, BaseAcceleration):
+                raise ValueError(f"base must be a sweepbeam.BaseAcceleration or None; got "
+                                 f"{self.base!r}")
+            if self.bending == "chordwise" and self.base.az != 0.0:
+                raise ValueError(f"base.az = {self.base.az!r} m/s^2 loads the beam along the "
+                                 f"spin axis, which chordwise bending does not carry; use "
+                                 f"bending='flapwise' or az = 0")
 
     @property
     def probe_xi(self):
         return SUPPORTS[self.support].probe_xi
+
+    @property
+    def hub_ratio(self):
+        """delta = R / L, the rotating-beam literature's hub radius ratio."""
+        return self.hub_radius / self.beam.L
+
+    @property
+    def tip_mass_ratio(self):
+        """m_t / (rho L): the tip body's mass per the beam's."""
+        return self.tip_mass / (self.beam.rho * self.beam.L)
+
+    @property
+    def tip_inertia_ratio(self):
+        """J_t / (rho L^3): the tip body's inertia per the beam's about its root."""
+        return self.tip_inertia / (self.beam.rho * self.beam.L**3)
+
+    @property
+    def is_paper_scene(self):
+        """True when nothing beyond the paper's scene is set (the kernels' fast paths)."""
+        return (self.hub_radius == 0.0 and self.tip_mass == 0.0 and self.tip_inertia == 0.0
+                and self.damping_ratio == 0.0 and self.bending == "chordwise"
+                and (self.base is None or self.base.is_rest)
+                and isinstance(self.spin, (SpinUp, ConstantSpin)))
+
+
+# Above critical damping of the first mode the response is a creep, not a vibration; the
+# stiffness-proportional higher modes are then overdamped many times over.
+MAX_DAMPING_RATIO = 1.0
 
 
 # Table 1 of the seed paper.

@@ -87,6 +87,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
+    if not scene.is_paper_scene:  # issue 15: the kernels do not carry these yet
+        raise NotImplementedError("hub_radius, tip bodies, damping, flapwise bending, base "
+                                  "translation and spins other than SpinUp/ConstantSpin are "
+                                  "not threaded through the kernels yet")
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
