@@ -12,7 +12,10 @@ import datetime as _dt
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 import xarray as xr
+from xarray.core.indexes import PandasIndex
+from xarray.core.indexing import PandasIndexingAdapter
 
 from .stability import INSTABILITY_NAMES
 from .status import STATUS_NAMES, flag_attrs
@@ -161,6 +164,70 @@ def make_dataset(data_vars, coords, attrs=None):
                 else variable(name, value) for name, value in items.items()}
 
     return xr.Dataset(made(data_vars), coords=made(coords), attrs=dict(attrs or {}))
+
+
+# Every variable's attrs, formed once: a history Dataset copies them instead of building them.
+_ATTRS = {name: spec.attrs() for name, spec in VARIABLES.items()}
+
+
+def history_dataset(histories, times, attrs):
+    """One scene's histories over ``time``: the same Dataset as ``make_dataset(histories,
+    {"time": times}, attrs)`` (values, dims, dtypes, index, attrs and empty encodings;
+    tests/test_schema.py compares the two), built directly for the one case of ``simulate``.
+
+    xarray's constructor aligns, merges and re-checks every variable, which for three
+    histories over one index cost ten times the arithmetic of building them (docs/speed.md,
+    "The whole call").  Here each variable is made with ``fastpath`` (the data are already
+    arrays of the table's dtype), the time index comes from :func:`_time_index`, and the
+    Dataset from ``Dataset._construct_direct``: xarray's own private route, so an xarray that
+    changes it falls back to :func:`make_dataset` rather than fail.
+    """
+    try:
+        return _direct_history_dataset(histories, times, attrs)
+    except (AttributeError, TypeError):  # xarray's private constructors moved
+        return make_dataset(histories, {"time": times}, attrs)
+
+
+def _direct_history_dataset(histories, times, attrs):
+    dims = ("time",)
+
+    def made(name, data):
+        spec = VARIABLES[name]
+        if spec.dims != dims:
+            raise ValueError(f"{name} is over {spec.dims}, not a history over time")
+        return xr.Variable(dims, _cast(name, data, spec.dtype), _ATTRS[name], fastpath=True)
+
+    index, data = _time_index(_cast("time", times, VARIABLES["time"].dtype))
+    variables = {name: made(name, data) for name, data in histories.items()}
+    variables["time"] = xr.IndexVariable(dims, data, _ATTRS["time"], fastpath=True)
+    return xr.Dataset._construct_direct(variables, {"time"}, {"time": len(index.index)},
+                                        dict(attrs or {}), {"time": index})
+
+
+# The time indexes of the last few histories, by (samples, last time).  pandas and xarray
+# treat an index as immutable (its values read back read-only, as make_dataset's do), so
+# Datasets may share one: a warm simulate of a scene seen before makes no index.  Only
+# indexes up to _CACHED_SAMPLES long are kept, so the cache holds at most a few MB.
+_TIME_INDEXES = {}
+_CACHED_INDEXES = 8
+_CACHED_SAMPLES = 100_000
+
+
+def _time_index(times):
+    """(PandasIndex over ``time``, the IndexVariable's data) of ``times``; a remembered index
+    is used only when its values equal ``times`` exactly (checked on every use)."""
+    key = (times.shape[0], float(times[-1]) if times.shape[0] else 0.0)
+    hit = _TIME_INDEXES.get(key)
+    if hit is not None and np.array_equal(hit[0].index.values, times):
+        return hit
+    index = PandasIndex(pd.Index(times, name="time"), "time", coord_dtype=times.dtype,
+                        fastpath=True)
+    made = index, PandasIndexingAdapter(index.index, dtype=times.dtype)
+    if times.shape[0] <= _CACHED_SAMPLES:
+        if len(_TIME_INDEXES) >= _CACHED_INDEXES:
+            del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
+        _TIME_INDEXES[key] = made
+    return made
 
 
 def now():

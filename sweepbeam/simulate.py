@@ -11,9 +11,9 @@ from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
 from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
-from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
+from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies, step_and_stride
 from ._validation import boolean, integer_in_range, max_steps_setting, one_of, positive_finite
-from ._variables import dataset_attrs, make_dataset
+from ._variables import dataset_attrs, history_dataset
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
 
@@ -118,8 +118,9 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
     model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
                         axial=axial, specialize=specialize)
-    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
-                                       scene.support, modes.as_tuple(), constant_strain, axial)
+    w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes.as_tuple(),
+                                             constant_strain, axial, beam.c_axial,
+                                             beam.c_bending, spin.omega_s)
     dt_given = dt is not None
     if output_every is None:
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
@@ -143,13 +144,12 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall)
     times = np.arange(n_out) * (dt * stride)
-    ds = make_dataset(
+    ds = history_dataset(
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0],
-         "omega": spin_history(times, spin.omega_s, spin.T_s)},
-        coords={"time": times},
-        attrs=dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
-                            f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
-                            f"integrator={integrator!r}, axial={axial!r})"))
+         "omega": spin_history(times, spin.omega_s, spin.T_s)}, times,
+        dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
+                      f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
+                      f"integrator={integrator!r}, axial={axial!r})"))
     code = Status(int(status[0]))
     if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, max(w_axial, w_bend)):
         code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up

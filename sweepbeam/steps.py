@@ -1,9 +1,11 @@
 """Step sizes from the modal model's frequencies (docs/model.md, "Facts that shape the numerics")."""
 import math
+from functools import lru_cache
 
 import numpy as np
 from scipy.linalg import eigh
 
+from .formulations import build_model
 from .integrals import modal_integrals
 
 # Classical RK4 on an undamped oscillator is stable for dt * omega < 2 sqrt(2) = 2.83 (2.785 on
@@ -50,6 +52,32 @@ def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, const
     w_axial, w_bend = highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
                                           constant_strain)
     return (0.0 if axial == "condensed" else w_axial), w_bend
+
+
+def scene_step_frequencies(support, formulation, modes, constant_strain, axial, c_axial,
+                           c_bending, omega_max):
+    """:func:`step_frequencies` of the model ``build_model(support, formulation, *modes,
+    constant_strain)``, remembered: a warm ``simulate`` of a scene seen before skips its two
+    small eigenproblems (a tenth of a millisecond, docs/speed.md "The whole call").
+
+    The key is everything the eigenproblems read and nothing else: the model's identity
+    (support, formulation, the four mode counts, constant_strain; neither the axial model nor
+    specialize changes k1, g, m11, k2, m22 or KG) and the three floats c_axial, c_bending and
+    omega_max exactly as given.  Not their ratios: the frequencies scale with sqrt(c_axial)
+    and depend on omega_max^2 / c_bending only in exact arithmetic, and a key on ratios would
+    hand a scene the rounding of another, which breaks "the same scene gives the same bits".
+    The axial model only decides afterwards whether the axial frequency bounds the step.
+    """
+    w_axial, w_bend = _frequencies(support, formulation, tuple(modes), bool(constant_strain),
+                                   float(c_axial), float(c_bending), float(omega_max))
+    return (0.0 if axial == "condensed" else w_axial), w_bend
+
+
+@lru_cache(maxsize=4096)  # a few hundred bytes an entry
+def _frequencies(support, formulation, modes, constant_strain, c_axial, c_bending, omega_max):
+    model = build_model(support, formulation, *modes, constant_strain)
+    return highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
+                               constant_strain)
 
 
 def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):
