@@ -6,7 +6,14 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
 
 - sweepbeam: the whole ``simulate`` call (model, plan, kernel and Dataset), warm, best of several;
   the fastest of a few settings that meets the target; and the overhead outside the kernel
-  (the call's time minus the kernel's own clock);
+  (the call's time minus the kernel's own clock), split into its parts, each timed alone: the
+  model (``build_model``), the plan (step frequencies and step), the Dataset (the omega history,
+  the attrs and the Dataset itself) and the rest (validation, arrays, the kernel's dispatch);
+- the step's cost against the arithmetic bounds: the floating-point instructions of the compiled
+  loop (counted in its machine code with objdump; scalar, no FMA: the kernels are compiled
+  without fastmath) at the machine's measured scalar rate (sweeps/machine_limits.py), and at that
+  rate times the doubles a vector register holds (what scenes in SIMD lanes could reach at
+  best: issue 13 item 1);
 - SciPy: the whole ``solve_scene`` call (``solve_ivp`` with the analytic Jacobian), the fastest
   solver and rtol that meets the target;
 - JAX + diffrax (when installed: ``pip install -e '.[peers]'``): Tsit5 (explicit) and Kvaerno5
@@ -16,23 +23,33 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
   per scene including the cluster's start; then with two workers, reported separately (the two
   vCPUs of this machine share one physical core).
 
-JAX is held to one thread (XLA flags set before it is imported) so that every peer uses one core.
+JAX is held to one thread (sweeps/peers.py) so that every peer uses one core.
 
     python sweeps/bench_whole_calls.py            # about 10 min (diffrax's stiff runs dominate)
     python sweeps/bench_whole_calls.py --no-jax   # sweepbeam and SciPy only
 """
 import argparse
+import glob
 import os
+import re
+import subprocess
+import sys
+import tempfile
 import time
 
-os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
-                                   "intra_op_parallelism_threads=1")
+import numpy as np
 
-import numpy as np  # noqa: E402
+import sweepbeam as sb
+from sweepbeam._variables import dataset_attrs, history_dataset
+from sweepbeam.baseline import solve_scene
+from sweepbeam.kernels.spin import spin_history
+from sweepbeam.reference import max_change, step_converged
+from sweepbeam.scenes import as_modes
+from sweepbeam.steps import DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride
 
-import sweepbeam as sb  # noqa: E402
-from sweepbeam.baseline import solve_scene  # noqa: E402
-from sweepbeam.reference import max_change, step_converged  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import machine_limits  # noqa: E402 (a sibling script)
+import peers  # noqa: E402 (a sibling script)
 
 T_END = 30.0
 TARGET = 1e-4  # m
@@ -51,6 +68,8 @@ SCIPY_SETTINGS = [("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-
 # batch of 256 did not finish in 4 minutes here.
 DIFFRAX_SETTINGS = [("Tsit5", 1e-4, 256), ("Tsit5", 1e-6, 256), ("Kvaerno5", 1e-4, 16)]
 SWEEP_SIDE = 64
+# The setting whose whole call is split into its parts (issue 13: <= 0.1 ms outside the kernel).
+SPLIT_SETTING = dict(axial="condensed", specialize=True, dt=0.02)
 
 
 def scene():
@@ -74,18 +93,159 @@ def best_of(call, repeats=REPEATS):
     return best, out
 
 
+# The parts of simulate's work outside the kernel, each timed alone by overhead_split.
+SPLIT_PARTS = ("model", "plan", "kernel", "dataset")
+# The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
+# code step_flops counts.
+CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
+
+
+def _best(call, repeats):
+    return best_of(call, repeats)[0]
+
+
+def overhead_split(sc, setting, repeats=REPEATS):
+    """Best times (s) of a warm ``simulate(sc, **setting)``: "whole", its "kernel" (the loop's
+    own clock), and the parts outside it, each timed alone as simulate does them: "model"
+    (build_model), "plan" (step frequencies and the step), "dataset" (the omega history, the
+    attrs and the Dataset); "rest" is what the whole call spends beyond these (validation, the
+    kernel's arrays and its dispatch).  The parts are bests of separate runs, so "rest" is an
+    estimate, not a measurement."""
+    sb.simulate(sc, **setting)  # compile or load, and warm every cache
+    whole, kernel = np.inf, np.inf
+    for _ in range(repeats):
+        started = time.perf_counter()
+        ds = sb.simulate(sc, **setting)
+        whole = min(whole, time.perf_counter() - started)
+        kernel = min(kernel, ds.attrs["kernel_time"])
+    modes = as_modes(setting.get("modes"), sc.support)
+    axial = setting.get("axial", "dynamic")
+    beam, spin = sc.beam, sc.spin
+    times = ds.time.values.copy()
+    u2, u1 = ds.u2_probe.values, ds.u1_probe.values
+
+    def plan():
+        w_a, w_b = scene_step_frequencies(sc.support, "proposed", modes.as_tuple(), True, axial,
+                                          beam.c_axial, beam.c_bending, spin.omega_s)
+        return step_and_stride(setting.get("integrator", "rk4"), setting.get("dt"), w_a, w_b,
+                               DEFAULT_OUTPUT_INTERVAL)
+
+    def dataset():
+        omega = spin_history(times, spin.omega_s, spin.T_s)
+        return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega}, times,
+                               dataset_attrs("title", "action"))
+
+    parts = dict(
+        model=_best(lambda: sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
+                                           axial=axial,
+                                           specialize=setting.get("specialize", False)),
+                    repeats),
+        plan=_best(plan, repeats), kernel=kernel, dataset=_best(dataset, repeats))
+    return dict(parts, whole=whole, rest=whole - sum(parts.values()))
+
+
+def vector_lanes():
+    """Doubles a vector register of this CPU holds: 8 with AVX-512, 4 with AVX2, else 2."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            flags = set(next(line for line in f if line.startswith("flags")).split())
+    except (OSError, StopIteration):
+        return 2
+    return 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
+
+
+def step_flops(loop=CONDENSED_LOOP):
+    """Floating-point operations in the machine code of the compiled batch loop ``loop``, read
+    from Numba's disk cache with objdump (Numba does not disassemble cached code): (flops, counts
+    by instruction), or None where the cache file or objdump is missing.
+
+    A static count of the whole loop: the step (inlined, its small loops unrolled for the mode
+    counts) and the once-a-scene and once-a-sample code around it, so an upper estimate of one
+    step's.  An FMA would count twice and a packed instruction once per lane; the kernels have
+    neither (no fastmath, so LLVM neither contracts nor vectorizes)."""
+    folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.path.dirname(sb.kernels.batch.__file__), "__pycache__")
+    files = sorted(glob.glob(os.path.join(folder, "**", f"batch.{loop}-*.nbc"), recursive=True),
+                   key=os.path.getmtime)
+    if not files:
+        return None
+    with open(files[-1], "rb") as f:
+        raw = f.read()
+    start = raw.find(b"\x7fELF")  # the object code inside the pickled cache entry
+    if start < 0:
+        return None
+    with tempfile.NamedTemporaryFile(suffix=".o") as obj:
+        obj.write(raw[start:])
+        obj.flush()
+        try:
+            listing = subprocess.run(["objdump", "-d", "--no-show-raw-insn", obj.name],
+                                     capture_output=True, text=True, check=True).stdout
+        except (OSError, subprocess.CalledProcessError):
+            return None
+    body = next((part for part in re.split(r"\n(?=[0-9a-f]+ <)", listing)
+                 if loop in part.split("\n", 1)[0]), "")
+    counts, flops = {}, 0
+    for name, kind, operand in re.findall(r"^\s+[0-9a-f]+:\s+(v?(?:fn?m(?:add|sub)\d+|add|"
+                                          r"sub|mul|div|sqrt)([sp])d)\s+(\S+)", body, re.M):
+        counts[name] = counts.get(name, 0) + 1
+        lanes = 1 if kind == "s" else 8 if "zmm" in operand else 4 if "ymm" in operand else 2
+        flops += lanes * (2 if name.lstrip("v").startswith("f") else 1)  # an FMA is two
+    return (flops, counts) if flops else None
+
+
+def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
+    """One step's measured cost (s, the kernel's clock per step, best of ``repeats``) against
+    ``flops`` at ``scalar_rate`` (flop/s) and at that rate on every lane of a vector register
+    (the same instructions issue at the same rate on full registers on AVX2 and AVX-512
+    machines; lanes work, issue 13 item 1, keeps the arithmetic and its order, so no FMA)."""
+    step = np.inf
+    for _ in range(repeats):
+        ds = sb.simulate(sc, **setting)
+        step = min(step, ds.attrs["kernel_time"] / ds.attrs["steps"])
+    lanes = vector_lanes()
+    scalar_bound = flops / scalar_rate
+    return dict(step=step, flops=flops, lanes=lanes, scalar_bound=scalar_bound,
+                vector_bound=scalar_bound / lanes, scalar_ratio=step / scalar_bound,
+                vector_ratio=step * lanes / scalar_bound)
+
+
 def time_sweepbeam(ref):
     print("\n-- sweepbeam: whole simulate() call, warm, best of", REPEATS)
     rows = []
+    sc = scene()
     for setting in SWEEPBEAM_SETTINGS:
-        sb.simulate(scene(), **setting)  # compile or load from the disk cache
-        seconds, ds = best_of(lambda: sb.simulate(scene(), **setting))
+        sb.simulate(sc, **setting)  # compile or load from the disk cache
+        seconds, ds = best_of(lambda: sb.simulate(sc, **setting))
         err = history_error(ds.time.values, ds.u2_probe.values, ref)
         overhead = seconds - ds.attrs["kernel_time"]
         rows.append((setting, seconds, err, overhead))
         print(f"  {str(setting):60s} {seconds * 1e3:8.3f} ms  err {err:8.1e} m  "
               f"outside the kernel {overhead * 1e3:6.3f} ms")
     return rows
+
+
+def print_split(setting):
+    split = overhead_split(scene(), setting, repeats=5 * REPEATS)
+    print(f"\n-- simulate {setting}: where the whole call goes (best of {5 * REPEATS} each)")
+    for part in SPLIT_PARTS + ("rest", "whole"):
+        print(f"  {part:8s} {split[part] * 1e3:7.3f} ms")
+    print(f"  outside the kernel {(split['whole'] - split['kernel']) * 1e3:.3f} ms "
+          "(target <= 0.1 ms)")
+
+
+def print_bounds(setting):
+    counted = step_flops()
+    if counted is None:
+        print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
+        return
+    flops, counts = counted
+    scalar_rate, _ = machine_limits.scalar_rates()
+    b = step_bounds(scene(), setting, flops, scalar_rate)
+    print(f"\n-- the condensed specialized RK4 step against the arithmetic bounds")
+    print(f"  compiled loop: {flops} flops ({', '.join(f'{k} {v}' for k, v in counts.items())})")
+    print(f"  measured step {b['step'] * 1e9:.0f} ns; scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
+          f"at {scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
+          f"{b['vector_bound'] * 1e9:.0f} ns on {b['lanes']} lanes ({b['vector_ratio']:.1f}x)")
 
 
 def time_scipy(ref):
@@ -128,6 +288,8 @@ def main():
     ref, _ = step_converged(scene())
 
     ours = time_sweepbeam(ref)
+    print_split(SPLIT_SETTING)
+    print_bounds(SPLIT_SETTING)
     scipy = time_scipy(ref)
     peers = [] if args.no_jax else time_diffrax(ref)
 
@@ -161,71 +323,19 @@ def main():
 
 def time_diffrax(ref):
     """Tsit5 and Kvaerno5 on the same modal model, one scene and vmapped batches."""
-    try:
-        import jax
-        import jax.numpy as jnp
-        import diffrax
-    except ImportError:
-        print("\n-- JAX + diffrax not installed (pip install -e '.[peers]'): peer skipped")
+    libs = peers.load()
+    if libs is None:
         return []
-    jax.config.update("jax_enable_x64", True)
-    sc = scene()
-    model = sb.build_model("cantilever", "proposed", 2, 3, 2, 3, True)
-    m = {k: jnp.asarray(getattr(model, k)) for k in
-         ("m11", "m12", "minv11", "minv22", "s1", "s2", "k1", "k2", "kg", "g", "h", "m22",
-          "probe_u2")}
-    n1, n2 = model.m11.shape[0], model.m22.shape[0]
-    n = n1 + n2
-    c_a, c_b = sc.beam.c_axial, sc.beam.c_bending
-    t_s = sc.spin.T_s
-
-    def rhs(t, y, omega_s):
-        # The same equations as sweepbeam.baseline.ModalEquations, in jax.numpy.
-        q1, q2, v1, v2 = y[:n1], y[n1:n], y[n:n + n1], y[n + n1:]
-        phase = 2.0 * jnp.pi * t / t_s
-        rate = omega_s / t_s
-        spinning_up = t < t_s
-        w = jnp.where(spinning_up, rate * (t - t_s / (2.0 * jnp.pi) * jnp.sin(phase)), omega_s)
-        wd = jnp.where(spinning_up, rate * (1.0 - jnp.cos(phase)), 0.0)
-        hq = jnp.einsum("kjm,m->kj", m["h"], q2)
-        e = m["g"] @ q1 + 0.5 * (hq @ q2)
-        f1 = c_a * (m["k1"] @ q1 + m["g"].T @ e)
-        f2 = c_b * (m["k2"] @ q2) + w**2 * (m["kg"] @ q2) + c_a * (hq.T @ e)
-        r1 = w * w * (m["s1"] + m["m11"] @ q1) + m["m12"] @ (2.0 * w * v2 + wd * q2) - f1
-        r2 = -wd * m["s2"] + w * w * (m["m22"] @ q2) - m["m12"].T @ (2.0 * w * v1 + wd * q1) - f2
-        return jnp.concatenate([y[n:], m["minv11"] @ r1, m["minv22"] @ r2])
-
-    times = ref.time.values
-    ts = jnp.asarray(times)
-
-    def solver_for(name, rtol):
-        solver = getattr(diffrax, name)()
-        controller = diffrax.PIDController(rtol=rtol, atol=1e-5 * rtol)
-
-        def solve(omega_s):
-            sol = diffrax.diffeqsolve(diffrax.ODETerm(rhs), solver, 0.0, float(times[-1]), 1e-4,
-                                      jnp.zeros(2 * n), args=omega_s,
-                                      saveat=diffrax.SaveAt(ts=ts),
-                                      stepsize_controller=controller, max_steps=2_000_000)
-            return sol.ys[:, n1:n] @ m["probe_u2"] * sc.beam.L
-        return solve
-
     print("\n-- JAX + diffrax: one scene (compiled, warm) and vmapped batches")
     rows = []
+    times = ref.time.values
     for name, rtol, batch in DIFFRAX_SETTINGS:
-        solve = jax.jit(solver_for(name, rtol))
-        u2 = np.asarray(solve(sc.spin.omega_s))  # compile
-        seconds, _ = best_of(lambda: solve(sc.spin.omega_s).block_until_ready(), repeats=2)
-        err = history_error(times, u2, ref)
-        batched = jax.jit(jax.vmap(solver_for(name, rtol)))
-        omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(sc.spin.omega_s)
-        batched(omegas).block_until_ready()  # compile
-        per_scene, out = best_of(lambda: batched(omegas).block_until_ready(), repeats=1)
-        per_scene /= batch
-        err_batched = history_error(times, np.asarray(out[0]), ref)
-        rows.append(((name, rtol), per_scene, max(err, err_batched)))
-        print(f"  {name:9s} rtol {rtol:7.0e}  one scene {seconds:7.3f} s  vmapped x{batch} "
-              f"{per_scene * 1e3:8.2f} ms a scene  err {err:8.1e} m", flush=True)
+        out = peers.run(libs, scene(), times, name, rtol, batch)
+        err = history_error(times, out["u2"], ref)
+        err_batched = history_error(times, out["u2_batched"], ref)
+        rows.append(((name, rtol), out["batched"], max(err, err_batched)))
+        print(f"  {name:9s} rtol {rtol:7.0e}  one scene {out['one']:7.3f} s  vmapped x{batch} "
+              f"{out['batched'] * 1e3:8.2f} ms a scene  err {err:8.1e} m", flush=True)
     return rows
 
 

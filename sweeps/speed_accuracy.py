@@ -10,13 +10,17 @@ over the 20 s run and the error of the peak deflection, against the wall time pe
 - cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes;
 - the same runs with kernels compiled for the mode counts ("specialized": the same results to
   the last bit, faster steps; the one-time compilation is not in the time per scene, and
-  machine_limits prints it).
+  machine_limits prints it);
+- JAX + diffrax (when installed: ``pip install -e '.[peers]'``; sweeps/peers.py): Tsit5 and
+  Kvaerno5 over rtol, time = one jitted solve (compiled, warm), and the same in vmapped batches
+  of scenes (time per scene); without jax the peer is skipped with a message.
 
 Writes <out>/speed_accuracy.nc (one row per run) and <out>/speed_accuracy.png, prints the
 reference convergence tables, the work-precision table and the machine-limit figures.
 
     python sweeps/speed_accuracy.py                 # everything (run time: docs/speed.md)
     python sweeps/speed_accuracy.py --quick         # rtol 1e-3, 1e-6, 1e-9 and fewer steps
+    python sweeps/speed_accuracy.py --no-jax        # without the diffrax peer
 """
 import argparse
 import os
@@ -32,6 +36,7 @@ from sweepbeam.reference import format_rows, max_change, mode_convergence, peak,
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
+import peers  # noqa: E402 (a sibling script)
 
 TARGET_ERROR = 1e-4  # m, the accuracy at which the issue's speed target is quoted
 RTOLS = [10.0**-k for k in range(3, 11)]
@@ -52,15 +57,28 @@ SPECIALIZED = ("sweepbeam RK4", "sweepbeam RK4, axial condensed",
 REPEATS = 7
 SCIPY_REPEATS = 3
 SCIPY_REPEAT_BUDGET = 2.0
+# diffrax: rtols, and scenes per vmapped batch.  The explicit Tsit5 is held by the axial modes'
+# stability at any rtol (its cost hardly moves with it); the implicit Kvaerno5 costs more in
+# a vmapped batch than alone (issue 13), so its batches are small.
+DIFFRAX_RTOLS = [1e-3, 1e-5, 1e-7]
+QUICK_DIFFRAX_RTOLS = [1e-3, 1e-6]
+DIFFRAX_BATCH = {"Tsit5": 64, "Kvaerno5": 8}
+QUICK_DIFFRAX_BATCH = {"Tsit5": 8, "Kvaerno5": 2}
 
 
 def errors(ds, ref):
     """(max |u2 - u2_ref|, |peak - peak_ref|) in m on the run's samples; inf if it diverged."""
-    u2 = ds.u2_probe.values
-    if ds.attrs.get("status") not in ("ok",) or np.isnan(u2).any():
+    if ds.attrs.get("status") not in ("ok",):
         return np.inf, np.inf
-    inside = ds.time.values <= ref.time.values[-1] + 1e-9
-    ref_u2 = ref.u2_probe.sel(time=ds.time.values[inside], method="nearest", tolerance=1e-9)
+    return history_errors(ds.time.values, ds.u2_probe.values, ref)
+
+
+def history_errors(times, u2, ref):
+    """:func:`errors` of a probe history u2 at ``times``."""
+    if np.isnan(u2).any():
+        return np.inf, np.inf
+    inside = times <= ref.time.values[-1] + 1e-9
+    ref_u2 = ref.u2_probe.sel(time=times[inside], method="nearest", tolerance=1e-9)
     return max_change(u2[inside], ref_u2.values), abs(peak(u2) - peak(ref.u2_probe.values))
 
 
@@ -130,6 +148,33 @@ def run_example(example, rtols, solvers, quick):
     return records
 
 
+def diffrax_runs(example, ref, rtols, batch):
+    """Records of the diffrax peer on ``example`` against ``ref``: each solver of sweeps/peers.py
+    at each rtol, one scene ("diffrax <solver>") and vmapped batches of ``batch`` scenes (an int,
+    or a dict by solver; "diffrax <solver>, vmapped xN", time per scene); [] without jax."""
+    libs = peers.load()
+    if libs is None:
+        return []
+    scene = paper_example(example)
+    times = ref.time.values
+    records = []
+    for name in peers.SOLVERS:
+        size = batch[name] if isinstance(batch, dict) else batch
+        for rtol in rtols:
+            out = peers.run(libs, scene, times, name, rtol, size)
+            runs = [(f"diffrax {name}", out["one"], out["u2"])]
+            if out["batched"] is not None:
+                runs.append((f"diffrax {name}, vmapped x{size}", out["batched"],
+                             out["u2_batched"]))
+            for label, seconds, u2 in runs:
+                errs = history_errors(times, u2, ref)
+                records.append((example, label, "rtol", rtol, seconds, *errs,
+                                "ok" if np.isfinite(errs[0]) else "diverged", out["steps"]))
+                print(f"  {label:44s} rtol={rtol:7.0e}  {seconds:9.3f} s   "
+                      f"max err {errs[0]:9.2e}  steps {out['steps']}", flush=True)
+    return records
+
+
 def as_dataset(records, limits):
     cols = list(zip(*records))
     ds = xr.Dataset(
@@ -147,7 +192,7 @@ def as_dataset(records, limits):
                 "units": "m", "long_name": "|peak u2 - peak u2_ref| (peak = largest |u2|)"}),
             "status": ("run", np.array(cols[7], dtype=str)),
             "work": ("run", np.array(cols[8], np.int64),
-                     {"long_name": "steps (sweepbeam) or RHS evaluations (SciPy)"}),
+                     {"long_name": "steps (sweepbeam, diffrax) or RHS evaluations (SciPy)"}),
         },
         attrs={"title": "sweepbeam speed-accuracy benchmark, paper examples 1 and 2",
                "reference": "RK4, proposed, paper modes, step-converged to 1e-7 m",
@@ -252,7 +297,8 @@ def chart(ds, path, truncation):
                 if not ok.any():
                     continue
                 order = np.argsort(runs.time_per_scene.values[ok])
-                style = "o-" if method.startswith("sweepbeam") else "s--"
+                style = ("o-" if method.startswith("sweepbeam") else
+                         "^:" if method.startswith("diffrax") else "s--")
                 ax.loglog(runs.time_per_scene.values[ok][order],
                           np.maximum(runs[var].values[ok][order], 1e-15), style, color=color,
                           label=method, ms=4, lw=1.2)
@@ -267,7 +313,7 @@ def chart(ds, path, truncation):
             ax.grid(True, which="both", alpha=0.25)
     for row in range(len(examples)):
         axes[row, 1].legend(fontsize=7, loc="upper right", ncol=1)
-    fig.suptitle("sweepbeam vs SciPy solve_ivp: error against the converged reference "
+    fig.suptitle("sweepbeam vs SciPy solve_ivp and diffrax: error against the converged reference "
                  "(proposed formulation, paper modes unless noted)", fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -283,6 +329,7 @@ def main(argv=None):
                         help="folder for speed_accuracy.nc and .png (default docs/)")
     parser.add_argument("--no-limits", action="store_true",
                         help="skip the machine-limit figures (scalar rate, first scene, memory)")
+    parser.add_argument("--no-jax", action="store_true", help="skip the JAX + diffrax peer")
     parser.add_argument("--no-modes", action="store_true",
                         help="skip the mode-convergence table")
     parser.add_argument("--replot", metavar="NC", help="redraw the chart and table of a "
@@ -321,6 +368,10 @@ def main(argv=None):
             truncation[example] = max_change(paper, richest.u2_probe.values)
             print(f"paper modes against {rows[-1].modes}: {truncation[example]:.2e} m")
         records += run_example(example, rtols, args.solvers, args.quick)
+        if not args.no_jax:
+            records += diffrax_runs(example, reference_solution(example)[0],
+                                    QUICK_DIFFRAX_RTOLS if args.quick else DIFFRAX_RTOLS,
+                                    QUICK_DIFFRAX_BATCH if args.quick else DIFFRAX_BATCH)
     limits = {}
     limit_lines = []
     if not args.no_limits:

@@ -1,0 +1,108 @@
+"""The JAX + diffrax peer: the modal model of one scene through diffrax's adaptive solvers, one
+scene at a time and in vmapped batches, as a Python user who wants batched ODE sweeps would
+write it.  Used by sweeps/bench_whole_calls.py and sweeps/speed_accuracy.py.
+
+An optional benchmark extra (``pip install -e '.[peers]'``), never a dependency: without jax or
+diffrax, :func:`load` says so and returns None, and the scripts skip the peer.  JAX is held to
+one thread (XLA flags set before it is imported) so that it uses one core like every other run.
+"""
+import os
+import time
+
+import numpy as np
+
+import sweepbeam as sb
+from sweepbeam.baseline import ATOL_PER_RTOL
+from sweepbeam.scenes import as_modes
+
+os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
+                                   "intra_op_parallelism_threads=1")
+
+# The model arrays the right-hand side reads (sweepbeam.baseline.ModalEquations, in jax.numpy).
+_ARRAYS = ("m11", "m12", "minv11", "minv22", "s1", "s2", "k1", "k2", "kg", "g", "h", "m22",
+           "probe_u2")
+SOLVERS = ("Tsit5", "Kvaerno5")  # explicit (5th order Runge-Kutta) and implicit (ESDIRK)
+
+
+def load():
+    """(jax, jax.numpy, diffrax) with 64-bit floats on, or None after saying they are missing."""
+    try:
+        import jax
+        import jax.numpy as jnp
+        import diffrax
+    except ImportError:
+        print("\n-- JAX + diffrax not installed (pip install -e '.[peers]'): peer skipped")
+        return None
+    jax.config.update("jax_enable_x64", True)
+    return jax, jnp, diffrax
+
+
+def solver(libs, scene, times, name, rtol):
+    """A function omega_s -> (u2 of the probe in m at ``times``, steps taken) that integrates
+    ``scene`` (proposed formulation, paper modes, from rest) with diffrax's ``name`` at ``rtol``
+    (atol the same per rtol as sweepbeam.baseline's); jit it, or vmap and jit it."""
+    jax, jnp, diffrax = libs
+    modes = as_modes(None, scene.support)
+    model = sb.build_model(scene.support, "proposed", *modes.as_tuple(), True)
+    m = {k: jnp.asarray(getattr(model, k)) for k in _ARRAYS}
+    n1, n2 = model.m11.shape[0], model.m22.shape[0]
+    n = n1 + n2
+    c_a, c_b = scene.beam.c_axial, scene.beam.c_bending
+    t_s = scene.spin.T_s
+
+    def rhs(t, y, omega_s):
+        # The same equations as sweepbeam.baseline.ModalEquations, in jax.numpy.
+        q1, q2, v1, v2 = y[:n1], y[n1:n], y[n:n + n1], y[n + n1:]
+        phase = 2.0 * jnp.pi * t / t_s
+        rate = omega_s / t_s
+        spinning_up = t < t_s
+        w = jnp.where(spinning_up, rate * (t - t_s / (2.0 * jnp.pi) * jnp.sin(phase)), omega_s)
+        wd = jnp.where(spinning_up, rate * (1.0 - jnp.cos(phase)), 0.0)
+        hq = jnp.einsum("kjm,m->kj", m["h"], q2)
+        e = m["g"] @ q1 + 0.5 * (hq @ q2)
+        f1 = c_a * (m["k1"] @ q1 + m["g"].T @ e)
+        f2 = c_b * (m["k2"] @ q2) + w**2 * (m["kg"] @ q2) + c_a * (hq.T @ e)
+        r1 = w * w * (m["s1"] + m["m11"] @ q1) + m["m12"] @ (2.0 * w * v2 + wd * q2) - f1
+        r2 = -wd * m["s2"] + w * w * (m["m22"] @ q2) - m["m12"].T @ (2.0 * w * v1 + wd * q1) - f2
+        return jnp.concatenate([y[n:], m["minv11"] @ r1, m["minv22"] @ r2])
+
+    ts = jnp.asarray(times)
+    method = getattr(diffrax, name)()
+    controller = diffrax.PIDController(rtol=rtol, atol=ATOL_PER_RTOL * rtol)
+
+    def solve(omega_s):
+        sol = diffrax.diffeqsolve(diffrax.ODETerm(rhs), method, 0.0, float(times[-1]), 1e-4,
+                                  jnp.zeros(2 * n), args=omega_s, saveat=diffrax.SaveAt(ts=ts),
+                                  stepsize_controller=controller, max_steps=2_000_000)
+        return sol.ys[:, n1:n] @ m["probe_u2"] * scene.beam.L, sol.stats["num_steps"]
+    return solve
+
+
+def _best(call, repeats):
+    best, out = np.inf, None
+    for _ in range(repeats):
+        started = time.perf_counter()
+        out = call()
+        best = min(best, time.perf_counter() - started)
+    return best, out
+
+
+def run(libs, scene, times, name, rtol, batch, repeats=2):
+    """One setting, warm (compiled first): dict of the time of one scene ("one", s), the time
+    per scene of a vmapped batch of ``batch`` scenes over omega_s in [5.5, 6.5] with the
+    scene's own first ("batched", s; None when batch < 2), the probe history of the scene
+    ("u2", m) and of the batch's first ("u2_batched"), and the steps taken ("steps")."""
+    jax, jnp, _ = libs
+    one = jax.jit(solver(libs, scene, times, name, rtol))
+    omega_s = scene.spin.omega_s
+    jax.block_until_ready(one(omega_s))  # compile
+    seconds, (u2, n_steps) = _best(lambda: jax.block_until_ready(one(omega_s)), repeats)
+    out = dict(one=seconds, u2=np.asarray(u2), steps=int(n_steps), batched=None,
+               u2_batched=None)
+    if batch >= 2:
+        batched = jax.jit(jax.vmap(solver(libs, scene, times, name, rtol)))
+        omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(omega_s)
+        jax.block_until_ready(batched(omegas))  # compile
+        seconds, (u2s, _) = _best(lambda: jax.block_until_ready(batched(omegas)), 1)
+        out.update(batched=seconds / batch, u2_batched=np.asarray(u2s[0]))
+    return out
