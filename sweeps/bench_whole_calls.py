@@ -94,7 +94,7 @@ def best_of(call, repeats=REPEATS):
 
 
 # The parts of simulate's work outside the kernel, each timed alone by overhead_split.
-SPLIT_PARTS = ("model", "plan", "kernel", "dataset")
+SPLIT_PARTS = ("model", "plan", "dataset", "kernel")
 # The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
 # code step_flops counts.
 CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
@@ -106,18 +106,20 @@ def _best(call, repeats):
 
 def overhead_split(sc, setting, repeats=REPEATS):
     """Best times (s) of a warm ``simulate(sc, **setting)``: "whole", its "kernel" (the loop's
-    own clock), and the parts outside it, each timed alone as simulate does them: "model"
-    (build_model), "plan" (step frequencies and the step), "dataset" (the omega history, the
-    attrs and the Dataset); "rest" is what the whole call spends beyond these (validation, the
-    kernel's arrays and its dispatch).  The parts are bests of separate runs, so "rest" is an
-    estimate, not a measurement."""
+    own clock), "outside" the kernel (the whole call less its kernel's clock, per call), and
+    the parts outside it, each timed alone as simulate does them: "model" (build_model), "plan"
+    (step frequencies and the step), "dataset" (the omega history, the attrs and the Dataset);
+    "rest" is what "outside" holds beyond these (validation, the kernel's arrays and its
+    dispatch).  The parts are bests of separate runs, so "rest" is an estimate."""
     sb.simulate(sc, **setting)  # compile or load, and warm every cache
-    whole, kernel = np.inf, np.inf
+    whole, kernel, outside = np.inf, np.inf, np.inf
     for _ in range(repeats):
         started = time.perf_counter()
         ds = sb.simulate(sc, **setting)
-        whole = min(whole, time.perf_counter() - started)
+        seconds = time.perf_counter() - started
+        whole = min(whole, seconds)
         kernel = min(kernel, ds.attrs["kernel_time"])
+        outside = min(outside, seconds - ds.attrs["kernel_time"])  # of one and the same call
     modes = as_modes(setting.get("modes"), sc.support)
     axial = setting.get("axial", "dynamic")
     beam, spin = sc.beam, sc.spin
@@ -140,8 +142,9 @@ def overhead_split(sc, setting, repeats=REPEATS):
                                            axial=axial,
                                            specialize=setting.get("specialize", False)),
                     repeats),
-        plan=_best(plan, repeats), kernel=kernel, dataset=_best(dataset, repeats))
-    return dict(parts, whole=whole, rest=whole - sum(parts.values()))
+        plan=_best(plan, repeats), dataset=_best(dataset, repeats))
+    return dict(parts, kernel=kernel, whole=whole, outside=outside,
+                rest=outside - sum(parts.values()))
 
 
 def vector_lanes():
@@ -229,8 +232,7 @@ def print_split(setting):
     print(f"\n-- simulate {setting}: where the whole call goes (best of {5 * REPEATS} each)")
     for part in SPLIT_PARTS + ("rest", "whole"):
         print(f"  {part:8s} {split[part] * 1e3:7.3f} ms")
-    print(f"  outside the kernel {(split['whole'] - split['kernel']) * 1e3:.3f} ms "
-          "(target <= 0.1 ms)")
+    print(f"  outside the kernel {split['outside'] * 1e3:.3f} ms (target <= 0.1 ms)")
 
 
 def print_bounds(setting):

@@ -208,9 +208,9 @@ def test_the_whole_call_benchmark_helpers_run_tiny():
     bench = _sweeps_module("bench_whole_calls")
     scene = sb.paper_example(1, t_end=0.2)
     split = bench.overhead_split(scene, {}, repeats=2)
-    assert set(split) == set(bench.SPLIT_PARTS) | {"whole", "rest"}
+    assert set(split) == set(bench.SPLIT_PARTS) | {"whole", "outside", "rest"}
     assert all(np.isfinite(v) for v in split.values())
-    assert split["whole"] >= split["kernel"] > 0
+    assert split["whole"] >= split["outside"] > 0 and split["whole"] > split["kernel"] > 0
     bounds = bench.step_bounds(scene, {}, flops=1000, scalar_rate=1e9, repeats=1)
     assert bounds["vector_bound"] == pytest.approx(bounds["scalar_bound"] / bounds["lanes"])
     assert bounds["lanes"] in (2, 4, 8)
