@@ -50,6 +50,7 @@ from sweepbeam.steps import DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, ste
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
 import peers  # noqa: E402 (a sibling script)
+from peers import best_of  # noqa: E402
 
 T_END = 30.0
 TARGET = 1e-4  # m
@@ -83,16 +84,6 @@ def history_error(times, u2, ref):
     return max_change(u2, ref_u2.values)
 
 
-def best_of(call, repeats=REPEATS):
-    """(best wall time of the whole call, its last result)."""
-    best, out = np.inf, None
-    for _ in range(repeats):
-        started = time.perf_counter()
-        out = call()
-        best = min(best, time.perf_counter() - started)
-    return best, out
-
-
 # The parts of simulate's work outside the kernel, each timed alone by overhead_split.
 SPLIT_PARTS = ("model", "plan", "dataset", "kernel")
 # The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
@@ -100,7 +91,7 @@ SPLIT_PARTS = ("model", "plan", "dataset", "kernel")
 CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
 
 
-def _best(call, repeats):
+def _best(call, repeats=REPEATS):
     return best_of(call, repeats)[0]
 
 
@@ -185,14 +176,21 @@ def step_flops(loop=CONDENSED_LOOP):
                                      capture_output=True, text=True, check=True).stdout
         except (OSError, subprocess.CalledProcessError):
             return None
+    return count_flops(listing, loop)
+
+
+def count_flops(listing, function):
+    """(flops, counts by instruction) of ``function`` in an objdump listing, or None if it has
+    none: a scalar instruction is one flop a lane, a packed one one per lane of its register
+    (xmm 2, ymm 4, zmm 8), a fused multiply-add two."""
     body = next((part for part in re.split(r"\n(?=[0-9a-f]+ <)", listing)
-                 if loop in part.split("\n", 1)[0]), "")
+                 if function in part.split("\n", 1)[0]), "")
     counts, flops = {}, 0
     for name, kind, operand in re.findall(r"^\s+[0-9a-f]+:\s+(v?(?:fn?m(?:add|sub)\d+|add|"
                                           r"sub|mul|div|sqrt)([sp])d)\s+(\S+)", body, re.M):
         counts[name] = counts.get(name, 0) + 1
         lanes = 1 if kind == "s" else 8 if "zmm" in operand else 4 if "ymm" in operand else 2
-        flops += lanes * (2 if name.lstrip("v").startswith("f") else 1)  # an FMA is two
+        flops += lanes * (2 if name.lstrip("v").startswith("f") else 1)
     return (flops, counts) if flops else None
 
 
@@ -218,7 +216,7 @@ def time_sweepbeam(ref):
     sc = scene()
     for setting in SWEEPBEAM_SETTINGS:
         sb.simulate(sc, **setting)  # compile or load from the disk cache
-        seconds, ds = best_of(lambda: sb.simulate(sc, **setting))
+        seconds, ds = best_of(lambda: sb.simulate(sc, **setting), REPEATS)
         err = history_error(ds.time.values, ds.u2_probe.values, ref)
         overhead = seconds - ds.attrs["kernel_time"]
         rows.append((setting, seconds, err, overhead))

@@ -78,7 +78,8 @@ def solver(libs, scene, times, name, rtol):
     return solve
 
 
-def _best(call, repeats):
+def best_of(call, repeats):
+    """(best wall time of ``repeats`` calls, the last call's result)."""
     best, out = np.inf, None
     for _ in range(repeats):
         started = time.perf_counter()
@@ -96,13 +97,13 @@ def run(libs, scene, times, name, rtol, batch, repeats=2):
     one = jax.jit(solver(libs, scene, times, name, rtol))
     omega_s = scene.spin.omega_s
     jax.block_until_ready(one(omega_s))  # compile
-    seconds, (u2, n_steps) = _best(lambda: jax.block_until_ready(one(omega_s)), repeats)
+    seconds, (u2, n_steps) = best_of(lambda: jax.block_until_ready(one(omega_s)), repeats)
     out = dict(one=seconds, u2=np.asarray(u2), steps=int(n_steps), batched=None,
                u2_batched=None)
     if batch >= 2:
         batched = jax.jit(jax.vmap(solver(libs, scene, times, name, rtol)))
         omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(omega_s)
         jax.block_until_ready(batched(omegas))  # compile
-        seconds, (u2s, _) = _best(lambda: jax.block_until_ready(batched(omegas)), 1)
+        seconds, (u2s, _) = best_of(lambda: jax.block_until_ready(batched(omegas)), 1)
         out.update(batched=seconds / batch, u2_batched=np.asarray(u2s[0]))
     return out

@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-import xarray as xr
 
 import sweepbeam as sb
 from sweepbeam import steps
@@ -214,6 +213,29 @@ def test_the_whole_call_benchmark_helpers_run_tiny():
     bounds = bench.step_bounds(scene, {}, flops=1000, scalar_rate=1e9, repeats=1)
     assert bounds["vector_bound"] == pytest.approx(bounds["scalar_bound"] / bounds["lanes"])
     assert bounds["lanes"] in (2, 4, 8)
+
+
+def test_flops_are_counted_by_lanes_and_fused_pairs():
+    bench = _sweeps_module("bench_whole_calls")
+    listing = """
+0000000000000000 <_ZN4loop>:
+   0:\tvmulsd %xmm1,%xmm2,%xmm3
+   4:\tvaddsd (%rax),%xmm3,%xmm3
+   8:\tvfmadd231sd %xmm1,%xmm2,%xmm3
+   c:\tvmulpd %ymm1,%ymm2,%ymm3
+  10:\tvfnmadd213pd %xmm1,%xmm2,%xmm3
+  14:\tvmovsd %xmm3,(%rax)
+  18:\tvsqrtsd %xmm1,%xmm1,%xmm1
+
+0000000000000100 <_ZN5other>:
+ 100:\tvmulsd %xmm1,%xmm2,%xmm3
+"""
+    flops, counts = bench.count_flops(listing, "loop")
+    # 1 + 1 + 2 (FMA) + 4 (ymm) + 2 * 2 (fused, xmm) + 1; moves and the other function do not count
+    assert flops == 13
+    assert counts == {"vmulsd": 1, "vaddsd": 1, "vfmadd231sd": 1, "vmulpd": 1,
+                      "vfnmadd213pd": 1, "vsqrtsd": 1}
+    assert bench.count_flops(listing, "absent") is None
 
 
 def test_the_chart_runs_without_jax_and_names_the_peer(monkeypatch, capsys):
