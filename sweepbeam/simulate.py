@@ -120,7 +120,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
                         axial=axial, specialize=specialize)
     w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes.as_tuple(),
                                              constant_strain, axial, beam.c_axial,
-                                             beam.c_bending, spin.omega_s)
+                                             beam.c_bending, spin.omega_max)
     dt_given = dt is not None
     if output_every is None:
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)

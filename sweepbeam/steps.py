@@ -67,6 +67,9 @@ def scene_step_frequencies(support, formulation, modes, constant_strain, axial, 
     and depend on omega_max^2 / c_bending only in exact arithmetic, and a key on ratios would
     hand a scene the rounding of another, which breaks "the same scene gives the same bits".
     The axial model only decides afterwards whether the axial frequency bounds the step.
+    Whatever else comes to change the model or :func:`highest_frequencies` (a scene's body,
+    say) must join the key, or a remembered answer would belong to another scene
+    (tests/test_whole_call.py changes each field alone).
     """
     w_axial, w_bend = _frequencies(support, formulation, tuple(modes), bool(constant_strain),
                                    float(c_axial), float(c_bending), float(omega_max))

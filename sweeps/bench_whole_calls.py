@@ -119,7 +119,7 @@ def overhead_split(sc, setting, repeats=REPEATS):
 
     def plan():
         w_a, w_b = scene_step_frequencies(sc.support, "proposed", modes.as_tuple(), True, axial,
-                                          beam.c_axial, beam.c_bending, spin.omega_s)
+                                          beam.c_axial, beam.c_bending, spin.omega_max)
         return step_and_stride(setting.get("integrator", "rk4"), setting.get("dt"), w_a, w_b,
                                DEFAULT_OUTPUT_INTERVAL)
 
