@@ -9,6 +9,7 @@ its grid dims in front (``over=``).  dtypes are the netCDF types CF 1.8 allows (
 data are cast on the way in, and an integer that does not fit is an error, not a wrap-around.
 """
 import datetime as _dt
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,11 +174,12 @@ _ATTRS = {name: spec.attrs() for name, spec in VARIABLES.items()}
 def history_dataset(histories, times, attrs):
     """One scene's histories over ``time``: the same Dataset as ``make_dataset(histories,
     {"time": times}, attrs)`` (values, dims, dtypes, index, attrs and empty encodings;
-    tests/test_schema.py compares the two), built directly for the one case of ``simulate``.
+    tests/test_whole_call.py compares the two), built directly for the one case of
+    ``simulate``.
 
     xarray's constructor aligns, merges and re-checks every variable, which for three
-    histories over one index cost ten times the arithmetic of building them (docs/speed.md,
-    "The whole call").  Here each variable is made with ``fastpath`` (the data are already
+    histories over one index cost some 0.25 ms a call, more than half of simulate's work
+    outside its kernel (docs/speed.md, "The whole call").  Here each variable is made with ``fastpath`` (the data are already
     arrays of the table's dtype), the time index comes from :func:`_time_index`, and the
     Dataset from ``Dataset._construct_direct``: xarray's own private route, so an xarray that
     changes it falls back to :func:`make_dataset` rather than fail.
@@ -209,6 +211,7 @@ def _direct_history_dataset(histories, times, attrs):
 # Datasets may share one: a warm simulate of a scene seen before makes no index.  Only
 # indexes up to _CACHED_SAMPLES long are kept, so the cache holds at most a few MB.
 _TIME_INDEXES = {}
+_TIME_INDEXES_LOCK = threading.Lock()
 _CACHED_INDEXES = 8
 _CACHED_SAMPLES = 100_000
 
@@ -220,13 +223,17 @@ def _time_index(times):
     hit = _TIME_INDEXES.get(key)
     if hit is not None and np.array_equal(hit[0].index.values, times):
         return hit
-    index = PandasIndex(pd.Index(times, name="time"), "time", coord_dtype=times.dtype,
-                        fastpath=True)
+    # An index of its own, read-only whatever pandas' copy rules: Datasets share it.
+    values = times.copy()
+    values.flags.writeable = False
+    index = PandasIndex(pd.Index(values, name="time", copy=False), "time",
+                        coord_dtype=times.dtype, fastpath=True)
     made = index, PandasIndexingAdapter(index.index, dtype=times.dtype)
     if times.shape[0] <= _CACHED_SAMPLES:
-        if len(_TIME_INDEXES) >= _CACHED_INDEXES:
-            del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
-        _TIME_INDEXES[key] = made
+        with _TIME_INDEXES_LOCK:  # simulate may run on several threads
+            while len(_TIME_INDEXES) >= _CACHED_INDEXES:
+                del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
+            _TIME_INDEXES[key] = made
     return made
 
 
