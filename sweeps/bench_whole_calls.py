@@ -95,14 +95,11 @@ def _best(call, repeats=REPEATS):
     return best_of(call, repeats)[0]
 
 
-def overhead_split(sc, setting, repeats=REPEATS):
-    """Best times (s) of a warm ``simulate(sc, **setting)``: "whole", its "kernel" (the loop's
-    own clock), "outside" the kernel (the whole call less its kernel's clock, per call), and
-    the parts outside it, each timed alone as simulate does them: "model" (build_model), "plan"
-    (step frequencies and the step), "dataset" (the omega history, the attrs and the Dataset);
-    "rest" is what "outside" holds beyond these (validation, the kernel's arrays and its
-    dispatch).  The parts are bests of separate runs, so "rest" is an estimate."""
-    sb.simulate(sc, **setting)  # compile or load, and warm every cache
+def whole_calls(sc, setting, repeats=REPEATS):
+    """Warm ``simulate(sc, **setting)`` calls (after one that compiles or loads the kernels and
+    fills the caches): the best whole call, the best kernel clock, the best of whole call less
+    its own kernel clock (s; each a best of ``repeats``) and the last Dataset."""
+    sb.simulate(sc, **setting)
     whole, kernel, outside = np.inf, np.inf, np.inf
     for _ in range(repeats):
         started = time.perf_counter()
@@ -111,6 +108,17 @@ def overhead_split(sc, setting, repeats=REPEATS):
         whole = min(whole, seconds)
         kernel = min(kernel, ds.attrs["kernel_time"])
         outside = min(outside, seconds - ds.attrs["kernel_time"])  # of one and the same call
+    return whole, kernel, outside, ds
+
+
+def overhead_split(sc, setting, repeats=REPEATS):
+    """Best times (s) of a warm ``simulate(sc, **setting)``: "whole", its "kernel" (the loop's
+    own clock), "outside" the kernel (the whole call less its kernel's clock, per call), and
+    the parts outside it, each timed alone as simulate does them: "model" (build_model), "plan"
+    (step frequencies and the step), "dataset" (the omega history, the attrs and the Dataset);
+    "rest" is what "outside" holds beyond these (validation, the kernel's arrays and its
+    dispatch).  The parts are bests of separate runs, so "rest" is an estimate."""
+    whole, kernel, outside, ds = whole_calls(sc, setting, repeats)
     modes = as_modes(setting.get("modes"), sc.support)
     axial = setting.get("axial", "dynamic")
     beam, spin = sc.beam, sc.spin
@@ -215,10 +223,8 @@ def time_sweepbeam(ref):
     rows = []
     sc = scene()
     for setting in SWEEPBEAM_SETTINGS:
-        sb.simulate(sc, **setting)  # compile or load from the disk cache
-        seconds, ds = best_of(lambda: sb.simulate(sc, **setting), REPEATS)
+        seconds, _, overhead, ds = whole_calls(sc, setting)
         err = history_error(ds.time.values, ds.u2_probe.values, ref)
-        overhead = seconds - ds.attrs["kernel_time"]
         rows.append((setting, seconds, err, overhead))
         print(f"  {str(setting):60s} {seconds * 1e3:8.3f} ms  err {err:8.1e} m  "
               f"outside the kernel {overhead * 1e3:6.3f} ms")
