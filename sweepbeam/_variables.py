@@ -179,10 +179,11 @@ def history_dataset(histories, times, attrs):
 
     xarray's constructor aligns, merges and re-checks every variable, which for three
     histories over one index cost some 0.25 ms a call, more than half of simulate's work
-    outside its kernel (docs/speed.md, "The whole call").  Here each variable is made with ``fastpath`` (the data are already
-    arrays of the table's dtype), the time index comes from :func:`_time_index`, and the
-    Dataset from ``Dataset._construct_direct``: xarray's own private route, so an xarray that
-    changes it falls back to :func:`make_dataset` rather than fail.
+    outside its kernel (docs/speed.md, "The whole call").  Here each variable is made with
+    ``fastpath`` (the data are already arrays of the table's dtype), the time index comes from
+    :func:`_time_index`, and the Dataset from ``Dataset._construct_direct``: xarray's own
+    private route, so an xarray that changes it falls back to :func:`make_dataset` rather
+    than fail.
     """
     try:
         return _direct_history_dataset(histories, times, attrs)

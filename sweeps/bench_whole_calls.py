@@ -31,12 +31,14 @@ JAX is held to one thread (sweeps/peers.py) so that every peer uses one core.
 import argparse
 import glob
 import os
+import pickle
 import re
 import subprocess
 import sys
 import tempfile
 import time
 
+import numba
 import numpy as np
 
 import sweepbeam as sb
@@ -156,10 +158,11 @@ def vector_lanes():
     return 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
 
 
-def step_flops(loop=CONDENSED_LOOP):
-    """Floating-point operations in the machine code of the compiled batch loop ``loop``, read
-    from Numba's disk cache with objdump (Numba does not disassemble cached code): (flops, counts
-    by instruction), or None where the cache file or objdump is missing.
+def step_flops(model, loop=CONDENSED_LOOP):
+    """Floating-point operations in the machine code of the compiled batch loop ``loop`` for
+    ``model`` (its Numba type picks the entry of the loop's cache index), read from Numba's disk
+    cache with objdump (Numba does not disassemble cached code): (flops, counts by
+    instruction), or None where the cache entry or objdump is missing.
 
     A static count of the whole loop: the step (inlined, its small loops unrolled for the mode
     counts) and the once-a-scene and once-a-sample code around it, so an upper estimate of one
@@ -167,12 +170,19 @@ def step_flops(loop=CONDENSED_LOOP):
     neither (no fastmath, so LLVM neither contracts nor vectorizes)."""
     folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.path.dirname(sb.kernels.batch.__file__), "__pycache__")
-    files = sorted(glob.glob(os.path.join(folder, "**", f"batch.{loop}-*.nbc"), recursive=True),
-                   key=os.path.getmtime)
-    if not files:
+    model_type = numba.typeof(model)
+    raw = None
+    for index in glob.glob(os.path.join(folder, "**", f"batch.{loop}-*.nbi"), recursive=True):
+        with open(index, "rb") as f:
+            pickle.load(f)  # Numba's version
+            overloads = pickle.loads(f.read())[1]
+        for key, name in overloads.items():
+            owned = key[0][0]  # the driver's first argument: (model, workspace, state)
+            if owned.types[0] == model_type:
+                with open(os.path.join(os.path.dirname(index), name), "rb") as f:
+                    raw = f.read()
+    if raw is None:
         return None
-    with open(files[-1], "rb") as f:
-        raw = f.read()
     start = raw.find(b"\x7fELF")  # the object code inside the pickled cache entry
     if start < 0:
         return None
@@ -240,16 +250,20 @@ def print_split(setting):
 
 
 def print_bounds(setting):
-    counted = step_flops()
+    sc = scene()
+    modes = as_modes(setting.get("modes"), sc.support)
+    counted = step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
+                                        axial="condensed", specialize=True))
     if counted is None:
         print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
         return
     flops, counts = counted
     scalar_rate, _ = machine_limits.scalar_rates()
-    b = step_bounds(scene(), setting, flops, scalar_rate)
-    print(f"\n-- the condensed specialized RK4 step against the arithmetic bounds")
+    b = step_bounds(sc, setting, flops, scalar_rate)
+    print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
     print(f"  compiled loop: {flops} flops ({', '.join(f'{k} {v}' for k, v in counts.items())})")
-    print(f"  measured step {b['step'] * 1e9:.0f} ns; scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
+    print(f"  measured step {b['step'] * 1e9:.0f} ns; "
+          f"scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
           f"at {scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
           f"{b['vector_bound'] * 1e9:.0f} ns on {b['lanes']} lanes ({b['vector_ratio']:.1f}x)")
 

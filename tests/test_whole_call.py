@@ -213,6 +213,8 @@ def test_the_whole_call_benchmark_helpers_run_tiny():
     bounds = bench.step_bounds(scene, {}, flops=1000, scalar_rate=1e9, repeats=1)
     assert bounds["vector_bound"] == pytest.approx(bounds["scalar_bound"] / bounds["lanes"])
     assert bounds["lanes"] in (2, 4, 8)
+    # A generic model has no entry in the specialized loop's cache: nothing to count, no error.
+    assert bench.step_flops(build_model("cantilever", "proposed", 2, 3, 2, 3)) is None
 
 
 def test_flops_are_counted_by_lanes_and_fused_pairs():
