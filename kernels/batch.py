@@ -1,7 +1,7 @@
 """Integrate a batch of scenes that share one modal model in one compiled loop.
 
-A batch is what one dask task runs: hundreds of scenes (different spin profiles, lengths or
-materials, all entering through per-scene scalars) so that the per-task overhead of the
+A batch is what one dask task runs: hundreds of scenes (different drives, lengths or materials,
+all entering through per-scene scalars and drive rows) so that the per-task overhead of the
 scheduler is paid once per batch.  Each scene's probe statistics are accumulated on the fly, so
 a sweep without histories keeps no time series at all.
 """
@@ -11,6 +11,7 @@ import numpy as np
 from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
+from .drive import T_STEADY
 from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
                           RK4_CONDENSED, RK4_SCHEME, condensed_settle, newmark_advance,
                           newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
@@ -29,13 +30,14 @@ DIVERGENCE_BOUND = 10.0
 
 
 
-def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride, length, y0,
+def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride, length, y0,
                     n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
     Per-scene inputs (arrays over the batch): the frequency scales ``c_axial = EA/(rho L^2)`` and
-    ``c_bending = EI/(rho L^4)``, the spin profile (``omega_s``, ``t_s``; t_s <= 0 is constant
-    spin), the step ``dt``, the output ``stride`` in steps, the beam ``length`` (to turn
+    ``c_bending = EI/(rho L^4)``, the motion of the base (``drives``, one row of
+    kernels/drive.py per scene, and ``table``, the batch's spline pieces that rows index into),
+    the step ``dt``, the output ``stride`` in steps, the beam ``length`` (to turn
     dimensionless deflections into metres) and the initial state ``y0`` (rows of q/L, q'/L).
     Outputs: probe histories every stride steps (``hist_u2``/``hist_u1`` may have zero columns to
     record none), the probe summary columns (U2_MIN ...), ``status``, ``steps_done`` and
@@ -48,7 +50,7 @@ def integrate_batch(model, method, c_axial, c_bending, omega_s, t_s, dt, stride,
     # The scratch and the state are allocated here, so that the compiled loop can borrow them
     # (kernels/borrow.py).
     owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
-    scenes = (c_axial, c_bending, omega_s, t_s, dt, stride, length, y0)
+    scenes = (c_axial, c_bending, drives, table, dt, stride, length, y0)
     results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
     drive(owned, scenes, int(n_out), results)
 
@@ -60,7 +62,7 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
     # The workspace's views share the buffer's empty reference-count slots; borrowing them again
     # lets the compiler see it through the reshapes (it cannot see through their helper call).
     ws = borrowed(workspace_views(buffer, model))
-    c_axial, c_bending, omega_s, t_s, dt, stride, length, y0 = scenes
+    c_axial, c_bending, drives, table, dt, stride, length, y0 = scenes
     hist_u2, hist_u1, summary, status, steps_done, wall_time = results
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
@@ -72,7 +74,8 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
         n_steps = stride[s] * (n_out - 1)
         for i in range(2 * n):
             y[i] = y0[s, i]
-        begin(model, y, 0.0, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws)
+        drive = drives[s]
+        begin(model, y, 0.0, drive, table, c_axial[s], c_bending[s], ws)
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
         step = 0
@@ -98,7 +101,7 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
                 u2 += pu2[j] * y[n1 + j]
             u2 *= length[s]
             u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
-                u2, t, t_s[s], u2_min, u2_max, t_min, n_steady, mean, m2)
+                u2, t, drive[T_STEADY], u2_min, u2_max, t_min, n_steady, mean, m2)
             if sample:
                 u1 = 0.0
                 for j in range(n1):
@@ -110,7 +113,7 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
                 hist_u1[s, step // stride[s]] = u1 * length[s]
             if step == n_steps:
                 break
-            if not advance(model, y, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], ws):
+            if not advance(model, y, t, h, drive, table, c_axial[s], c_bending[s], ws):
                 step += 1
                 diverged = True
                 break

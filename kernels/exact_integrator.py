@@ -3,10 +3,14 @@
 Equations of motion in the frame spinning with the base (angle theta, Omega = theta', a3 x . = J),
 per rho L, for the nodal coordinates q (kernels/exact_beam.py):
 
-    M (q'' + 2 Omega J q' + Omega' J q - Omega^2 q) + f(q) = 0,   M = Ms (x) I2 constant.
+    M (q'' + 2 Omega J q' + Omega' J q - Omega^2 q + a_b) + f(q) = 0,   M = Ms (x) I2 constant.
 
 The centrifugal load is the -Omega^2 M q term itself (q is the position, not a displacement), so
-there is no load vector; M commutes with J, and every term is banded.
+there is no load vector; M commutes with J, and every term is banded.  A translating base adds
+the body force -rho a of its acceleration (a1, a2) per L in the spinning frame
+(kernels/drive.base_load): a uniform field is interpolated exactly by the Hermite functions with
+the nodal positions at (a1, a2) and the slopes at zero, so a_b is that vector, and M a_b is the
+consistent load of the field.
 
 Why generalized-alpha (Chung & Hulbert 1993) with rho_inf ~ 0.9: the mesh has axial frequencies
 of order 10^4-10^5 rad/s (c_a^(1/2) N) and bending ones of order c_b^(1/2) N^2, none of which the
@@ -36,9 +40,9 @@ from .accelerate import jit
 from .clock import wall_clock
 from .exact_beam import (WIDTH, add_mass_block, band_factor, band_solve, constrain,
                          elastic_force_and_tangent, mass_times)
+from .drive import T_STEADY, base_load, drive_rates
 from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK,  # noqa: F401
                             add_sample, close_scene, summary_start)
-from .spin import spin_rate
 
 # A run is called diverged when any coordinate exceeds ten beam lengths (as the modal models),
 # or when Newton fails to converge within a step.
@@ -79,8 +83,9 @@ def _n_elements(mesh):
 
 
 @jit(inline="always")
-def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
-    """The consistent initial acceleration from the equations of motion at t = 0."""
+def _begin(mesh, ws, omega, omega_dot, c_a, c_b, base1, base2):
+    """The consistent initial acceleration from the equations of motion at t = 0, under the
+    base's acceleration (base1, base2) per L."""
     n = ws.q.shape[0]
     ws.r[:] = 0.0
     ws.band[:, :] = 0.0
@@ -97,18 +102,22 @@ def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
         # -(2 Omega J v + Omega' J q - Omega^2 q), J (x, y) = (-y, x)
         ax = 2.0 * omega * ws.v[i + 1] + omega_dot * ws.q[i + 1] + omega * omega * ws.q[i]
         ay = -2.0 * omega * ws.v[i] - omega_dot * ws.q[i] + omega * omega * ws.q[i + 1]
+        if i % 4 == 0:  # a node's position (not its slope) takes the base's acceleration
+            ax -= base1
+            ay -= base2
         ws.a[i] = 0.0 if mesh.fixed[i] else ws.r[i] + ax
         ws.a[i + 1] = 0.0 if mesh.fixed[i + 1] else ws.r[i + 1] + ay
     return True
 
 
 @jit(inline="always")
-def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
+def _advance(mesh, ws, t, h, drive, table, c_a, c_b, alpha, tol, max_iter):
     """One generalized-alpha step from (q, v, a) at t; returns the Newton iterations used, or -1
     if Newton failed (no convergence in max_iter, a bad pivot, or a non-finite increment)."""
     alpha_m, alpha_f, beta, gamma = alpha[0], alpha[1], alpha[2], alpha[3]
     n = ws.q.shape[0]
-    omega, omega_dot = spin_rate(t + (1.0 - alpha_f) * h, omega_s, t_s)
+    omega, omega_dot = drive_rates(drive, table, t + (1.0 - alpha_f) * h)
+    base1, base2 = base_load(drive, table, t + (1.0 - alpha_f) * h)
     c_m = (1.0 - alpha_m) / (beta * h * h) - (1.0 - alpha_f) * omega * omega
     c_g = (1.0 - alpha_f) * (2.0 * gamma * omega / (beta * h) + omega_dot)
     ne = _n_elements(mesh)
@@ -127,6 +136,10 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
             ws.w[i + 1] = ((1.0 - alpha_m) * ws.a1[i + 1] + alpha_m * ws.a[i + 1]
                            + 2.0 * omega * ws.vf[i] + omega_dot * ws.qf[i]
                            - omega * omega * ws.qf[i + 1])
+        if base1 != 0.0 or base2 != 0.0:
+            for i in range(0, n, 4):
+                ws.w[i] += base1
+                ws.w[i + 1] += base2
         mass_times(mesh.ms, ws.w, ws.r)
         # The tangent of the step's first iteration serves the next ones (modified Newton): the
         # predictor is so close that the tangent hardly changes, and an iteration then costs a
@@ -162,15 +175,15 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
 
 
 @jit
-def begin(mesh, ws, omega, omega_dot, c_a, c_b):
+def begin(mesh, ws, omega, omega_dot, c_a, c_b, base1=0.0, base2=0.0):
     """:func:`_begin` for Python callers (tests that follow the whole state)."""
-    return _begin(mesh, ws, omega, omega_dot, c_a, c_b)
+    return _begin(mesh, ws, omega, omega_dot, c_a, c_b, base1, base2)
 
 
 @jit
-def advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
+def advance(mesh, ws, t, h, drive, table, c_a, c_b, alpha, tol, max_iter):
     """:func:`_advance` for Python callers (tests that follow the whole state)."""
-    return _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter)
+    return _advance(mesh, ws, t, h, drive, table, c_a, c_b, alpha, tol, max_iter)
 
 
 @jit(inline="always")
@@ -199,12 +212,13 @@ def _probe_rotation(mesh, q):
 
 
 @jit
-def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, omega_s, t_s, dt,
+def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, drives, table, dt,
                           stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                           steps_done, wall_time, iterations, rotation_peak):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
-    The same per-scene inputs and outputs as kernels/batch.integrate_batch (``y0`` rows hold the
+    The same per-scene inputs (``drives`` rows and their ``table``, kernels/drive.py) and
+    outputs as kernels/batch.integrate_batch (``y0`` rows hold the
     nodal q then q' per L, a scene at rest being q_rest, 0), plus ``iterations``: the Newton
     iterations each scene took in all, and ``rotation_peak``: the largest |rotation| of the
     section at the probe (rad; NaN if diverged).  A diverged scene keeps NaN for the rest of its history
@@ -219,8 +233,11 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
         for i in range(n):
             ws.q[i] = y0[s, i]
             ws.v[i] = 0.0 if mesh.fixed[i] else y0[s, n + i]
-        omega0, omega_dot0 = spin_rate(0.0, omega_s[s], t_s[s])
-        diverged = not _begin(mesh, ws, omega0, omega_dot0, c_axial[s], c_bending[s])
+        drive = drives[s]
+        omega0, omega_dot0 = drive_rates(drive, table, 0.0)
+        base1, base2 = base_load(drive, table, 0.0)
+        diverged = not _begin(mesh, ws, omega0, omega_dot0, c_axial[s], c_bending[s], base1,
+                              base2)
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         step = 0
         total = 0
@@ -237,14 +254,14 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, om
             turn = max(turn, abs(_probe_rotation(mesh, ws.q)))
             u2 *= length[s]
             u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
-                u2, t, t_s[s], u2_min, u2_max, t_min, n_steady, mean, m2)
+                u2, t, drive[T_STEADY], u2_min, u2_max, t_min, n_steady, mean, m2)
             if record and step % stride[s] == 0:
                 hist_u2[s, step // stride[s]] = u2
                 hist_u1[s, step // stride[s]] = u1 * length[s]
             if step == n_steps:
                 break
-            used = _advance(mesh, ws, t, h, omega_s[s], t_s[s], c_axial[s], c_bending[s], alpha,
-                            tol, max_iter)
+            used = _advance(mesh, ws, t, h, drive, table, c_axial[s], c_bending[s], alpha, tol,
+                            max_iter)
             step += 1
             if used < 0:
                 diverged = True

@@ -12,7 +12,7 @@ from .linalg import solve_in_place
 from .model import is_condensed, mode_counts
 from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
                      state_derivative)
-from .spin import spin_rate, spin_rates_of_step
+from .drive import base_load, drive_of_step, drive_rates
 
 NEWTON_MAX_ITERATIONS = 30
 # The Newton correction is accepted at a relative size near round-off of the coordinates; the
@@ -26,40 +26,42 @@ NEWMARK = 1
 
 
 @jit(inline="always")
-def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
+def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy, base1, base2):
     """state_derivative with its forces in the Workspace ``ws``, called as
     condensed_state_derivative is."""
     state_derivative(model, y, omega, omega_dot, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, ws.r1,
-                     ws.r2, dy)
+                     ws.r2, dy, base1, base2)
 
 
 @jit(inline="always")
-def rk4_step(derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    """One RK4 step; ``derivative`` is dynamic_state_derivative or condensed_state_derivative."""
+def rk4_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
+    """One RK4 step; ``derivative`` is dynamic_state_derivative or condensed_state_derivative;
+    ``drive`` the scene's row and ``table`` the batch's spline pieces (kernels/drive.py)."""
     d1, d2, d3, d4, stage = ws.stage1, ws.stage2, ws.stage3, ws.stage4, ws.stage_state
     n1, n2, _ = mode_counts(model)
     n = 2 * (n1 + n2)
     spin = ws.spin
-    spin_rates_of_step(t, dt, omega_s, t_s, spin)
-    derivative(model, y, spin[3], spin[4], c_a, c_b, ws, d1)
+    drive_of_step(drive, table, t, dt, spin)
+    derivative(model, y, spin[3], spin[4], c_a, c_b, ws, d1, spin[9], spin[10])
     for i in range(n):
         stage[i] = y[i] + 0.5 * dt * d1[i]
-    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d2)
+    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d2, spin[11], spin[12])
     for i in range(n):
         stage[i] = y[i] + 0.5 * dt * d2[i]
-    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d3)
+    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d3, spin[11], spin[12])
     for i in range(n):
         stage[i] = y[i] + dt * d3[i]
-    derivative(model, stage, spin[7], spin[8], c_a, c_b, ws, d4)
+    derivative(model, stage, spin[7], spin[8], c_a, c_b, ws, d4, spin[13], spin[14])
     for i in range(n):
         y[i] += dt / 6.0 * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i])
 
 
 @jit(inline="always")
-def newmark_acceleration(derivative, model, y, t, omega_s, t_s, c_a, c_b, ws):
+def newmark_acceleration(derivative, model, y, t, drive, table, c_a, c_b, ws):
     """The acceleration that the equations of motion give at (t, y): Newmark's starting value."""
-    w, wd = spin_rate(t, omega_s, t_s)
-    derivative(model, y, w, wd, c_a, c_b, ws, ws.rates)
+    w, wd = drive_rates(drive, table, t)
+    b1, b2 = base_load(drive, table, t)
+    derivative(model, y, w, wd, c_a, c_b, ws, ws.rates, b1, b2)
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
     for i in range(n):
@@ -81,7 +83,7 @@ def newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc):
 
 
 @jit(inline="always")
-def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
+def newmark_step(model, y, t, dt, drive, table, c_a, c_b, ws):
     """Advance (y, ws.acc) by dt; False if Newton fails to converge or the tangent is singular."""
     acc, qn, vn, an, jac, res = ws.acc, ws.qn, ws.vn, ws.an, ws.jac, ws.res
     e, hq, f1, f2, r1, r2 = ws.e, ws.hq, ws.f1, ws.f2, ws.r1, ws.r2
@@ -95,7 +97,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     # unchanged.
     condensed = is_condensed(model)
     axial_inertia = 0.0 if condensed else 1.0
-    w, wd = spin_rate(t + dt, omega_s, t_s)
+    w, wd = drive_rates(drive, table, t + dt)
+    b1, b2 = base_load(drive, table, t + dt)
     c_mass = 4.0 / (dt * dt)
     c_gyro = wd + 4.0 * w / dt
     for i in range(n):
@@ -110,7 +113,8 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
     inertia = ws.foreshortening_inertia
     for _ in range(NEWTON_MAX_ITERATIONS):
         newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
-        generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
+        generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2, b1,
+                           b2)
         tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
         if condensed:
             # The axial inertia of the foreshortening (kernels/motion.condense_axial), with q2'
@@ -166,44 +170,45 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
 
 
 @jit
-def skip(model, y, t, omega_s, t_s, c_a, c_b, ws):
+def skip(model, y, t, drive, table, c_a, c_b, ws):
     """Nothing to prepare or settle."""
 
 
 @jit
-def rk4_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    rk4_step(dynamic_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+def rk4_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    rk4_step(dynamic_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
     return True
 
 
 @jit
-def rk4_condensed_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    rk4_step(condensed_state_derivative, model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+def rk4_condensed_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    rk4_step(condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
     return True
 
 
 @jit
-def condensed_settle(model, y, t, omega_s, t_s, c_a, c_b, ws):
+def condensed_settle(model, y, t, drive, table, c_a, c_b, ws):
     """RK4 fills the condensed q1, q1' exactly only where it evaluates the state derivative (a
     step's start); after a step they hold an RK4 update of q1 by q1', accurate to the step's
     order.  Newmark's Newton solve satisfies the static axial equation itself."""
-    w, wd = spin_rate(t, omega_s, t_s)
-    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates)
+    w, wd = drive_rates(drive, table, t)
+    b1, b2 = base_load(drive, table, t)
+    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates, b1, b2)
 
 
 @jit
-def newmark_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
-    newmark_acceleration(dynamic_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
+def newmark_begin(model, y, t, drive, table, c_a, c_b, ws):
+    newmark_acceleration(dynamic_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
 
 
 @jit
-def newmark_condensed_begin(model, y, t, omega_s, t_s, c_a, c_b, ws):
-    newmark_acceleration(condensed_state_derivative, model, y, t, omega_s, t_s, c_a, c_b, ws)
+def newmark_condensed_begin(model, y, t, drive, table, c_a, c_b, ws):
+    newmark_acceleration(condensed_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
 
 
 @jit
-def newmark_advance(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
-    return newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws)
+def newmark_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    return newmark_step(model, y, t, dt, drive, table, c_a, c_b, ws)
 
 
 # The same steps inlined into the batch loops of models compiled for their mode counts

@@ -8,12 +8,15 @@ basis made orthonormal in the EA inner product: ``g`` (nu x mu1) and ``h`` (nu x
 that the strain coordinates are ``e = g q1 + 1/2 h(q2, q2)`` and the membrane energy per
 (EA L) is ``|e|^2 / 2``.  The probe vectors turn coordinates into the probe's deflections;
 ``probe_u1_quadratic`` is the axial shortening term of the stretch coordinates (HDV only).
+``translation1, translation2`` (mu1, mu2) are the integrals of the mode shapes, the modal loads
+per unit base acceleration of a translating base (kernels/motion.py).
 
 Axial condensation: a model whose axial modes are condensed quasi-statically carries the
 m11-orthonormal eigenvectors ``condensed_modes`` phi (mu1 x mu1) of its axial stiffness
 ``k1 + g^T g``, their eigenvalues ``condensed_stiffness`` (per c_axial), and the couplings in the
 axial eigen-coordinates p (q1 = phi p): ``condensed_g = g phi``, ``condensed_m12 = phi^T m12``,
-``condensed_s1 = phi^T s1`` (phi^T m11 phi = I, so m11 drops out); a model with axial inertia (the
+``condensed_s1 = phi^T s1``, ``condensed_translation1 = phi^T translation1`` (phi^T m11 phi = I,
+so m11 drops out); a model with axial inertia (the
 default) carries empty arrays there.  See :func:`~sweepbeam.kernels.motion.condense_axial`.
 
 Mode counts: ``counts`` is ``()`` for a model whose kernels read the mode counts (mu1, mu2, nu)
@@ -34,6 +37,7 @@ ModalModel = namedtuple(
         "probe_u1", "probe_u2", "probe_u1_quadratic",
         "condensed_modes", "condensed_stiffness",
         "condensed_g", "condensed_m12", "condensed_s1",
+        "translation1", "translation2", "condensed_translation1",
         "counts",
     ],
 )

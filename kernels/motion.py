@@ -1,7 +1,12 @@
 """Equations of motion in the spinning frame (docs/model.md, corrected eqs. 27-28).
 
-    m11 q1'' = omega^2 S1 + 2 omega m12 q2' + omegadot m12 q2 + omega^2 m11 q1 - f1
-    m22 q2'' = -omegadot S2 - 2 omega m21 q1' - omegadot m21 q1 + omega^2 m22 q2 - f2
+    m11 q1'' = omega^2 S1 + 2 omega m12 q2' + omegadot m12 q2 + omega^2 m11 q1 - f1 - a1 T1
+    m22 q2'' = -omegadot S2 - 2 omega m21 q1' - omegadot m21 q1 + omega^2 m22 q2 - f2 - a2 T2
+
+(a1, a2): the base's acceleration per L in the spinning frame, along a1 and along the bending
+direction (kernels/drive.base_load); T1, T2 the integrals of the mode shapes (model.translation1,
+translation2): the inertial load -rho a of a translating base on every element.  The base terms
+are skipped where they are zero, so a fixed base keeps the arithmetic of the paper's scenes.
 
 :func:`generalized_forces` returns the right-hand sides (everything but the mass times the
 acceleration); RK4 multiplies by the inverse mass blocks, Newmark uses them in its residual.
@@ -21,7 +26,8 @@ from .model import mode_counts
 
 
 @jit(inline="always")
-def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2):
+def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2,
+                       base1=0.0, base2=0.0):
     strain_and_forces(model, q1, q2, omega, c_a, c_b, e, hq, f1, f2)
     n1, n2, _ = mode_counts(model)
     w2 = omega * omega
@@ -33,13 +39,18 @@ def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq,
         for j in range(n2):
             s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
         r1[i] = s
-    lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2)
+    if base1 != 0.0:
+        translation1 = model.translation1
+        for i in range(n1):
+            r1[i] -= base1 * translation1[i]
+    lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, False, base2)
 
 
 @jit(inline="always")
-def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=False):
+def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=False, base2=0.0):
     """The lateral right-hand sides r2, given the elastic forces f2; ``axial_at_rest`` takes
-    q1 = q1' = 0 without reading them (see strain_and_forces)."""
+    q1 = q1' = 0 without reading them (see strain_and_forces); ``base2`` the base's lateral
+    acceleration per L."""
     m22, m12, s2 = model.m22, model.m12, model.s2
     n1, n2, _ = mode_counts(model)
     w2 = omega * omega
@@ -51,10 +62,14 @@ def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=Fa
             for j in range(n1):
                 s -= m12[j, i] * (2.0 * omega * v1[j] + omega_dot * q1[j])
         r2[i] = s
+    if base2 != 0.0:
+        translation2 = model.translation2
+        for i in range(n2):
+            r2[i] -= base2 * translation2[i]
 
 
 @jit(inline="always")
-def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws):
+def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws, base1=0.0):
     """Solve the axial equation for q1 and q1' with the axial inertia to first order, and
     correct the lateral forces.
 
@@ -89,6 +104,9 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws):
     Dropping q1' altogether would remove the gyroscopic coupling that shapes the residual
     vibration after a spin-up (8e-3 m against 1e-4 m on the paper's cantilever).
 
+    A translating base adds its axial load -a1 T1 (``base1`` = a1) to F; its rate, of the order
+    Omega a1 against the other loads' rates, is left out of q1' like omega_ddot.
+
     On exit q1, q1' are filled and r2 is that of (q1, q2, q1', q2'); e and hq stay those of
     q1 = 0.  The condensation's own fields of the Workspace ``ws`` are scratch.
     """
@@ -112,6 +130,10 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws):
             mq += m12[i, j] * q2[j]
         p[i] = compliance[i] * (w2 * s1[i] - c_a * s + 2.0 * omega * mv + omega_dot * mq)
         pv[i] = 2.0 * omega * omega_dot * s1[i] + 3.0 * omega_dot * mv
+    if base1 != 0.0:
+        translation1 = model.condensed_translation1
+        for i in range(n1):
+            p[i] -= compliance[i] * base1 * translation1[i]
     for k in range(nu):
         rate = 0.0
         for j in range(n2):
@@ -248,17 +270,20 @@ def accelerations(model, y, r1, r2, dy, condensed=False):
 
 
 @jit(inline="always")
-def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy):
-    """dy/dt for the first-order state y = (q1, q2, q1', q2') of a model with axial inertia."""
+def state_derivative(model, y, omega, omega_dot, c_a, c_b, e, hq, f1, f2, r1, r2, dy, base1=0.0,
+                     base2=0.0):
+    """dy/dt for the first-order state y = (q1, q2, q1', q2') of a model with axial inertia;
+    (base1, base2) the base's acceleration per L in the spinning frame."""
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
     generalized_forces(model, y[:n1], y[n1:n], y[n:n + n1], y[n + n1:], omega, omega_dot,
-                       c_a, c_b, e, hq, f1, f2, r1, r2)
+                       c_a, c_b, e, hq, f1, f2, r1, r2, base1, base2)
     accelerations(model, y, r1, r2, dy)
 
 
 @jit(inline="always")
-def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
+def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy, base1=0.0,
+                               base2=0.0):
     """dy/dt of a model with condensed axial modes; overwrites the algebraic q1, q1' slots of y.
     ``ws`` is a Workspace (kernels/workspace.py): its force and condensation fields are filled.
 
@@ -274,6 +299,6 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
     v2 = y[n + n1:]
     # The forces at q1 = q1' = 0 (f1 and r1 are not formed), then the axial response on top.
     strain_and_forces(model, q1, q2, omega, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, True)
-    lateral_forces(model, q1, q2, v1, omega, omega_dot, ws.f2, ws.r2, True)
-    condense_axial(model, q2, v2, omega, omega_dot, c_a, ws.e, ws.hq, ws.r2, q1, v1, ws)
+    lateral_forces(model, q1, q2, v1, omega, omega_dot, ws.f2, ws.r2, True, base2)
+    condense_axial(model, q2, v2, omega, omega_dot, c_a, ws.e, ws.hq, ws.r2, q1, v1, ws, base1)
     accelerations(model, y, ws.r1, ws.r2, dy, True)

@@ -2,8 +2,9 @@
 
 Statistics are accumulated on the fly, at every step (so that a sweep without histories keeps no
 time series): the extremes, the time of the minimum, and the mean and standard deviation over the
-steady part t >= T_s by Welford's update.  A scene ends "ok" with its summary, or "diverged" with
-NaN summaries and NaN samples from the first bad step on.
+steady part (t from the drive's T_STEADY on, kernels/drive.py) by Welford's update.  A scene
+ends "ok" with its summary, or "diverged" with NaN summaries and NaN samples from the first bad
+step on.
 """
 import math
 
@@ -26,13 +27,13 @@ def summary_start():
 
 
 @jit(inline="always")
-def add_sample(u2, t, t_s, u2_min, u2_max, t_min, n_steady, mean, m2):
+def add_sample(u2, t, t_steady, u2_min, u2_max, t_min, n_steady, mean, m2):
     """The running statistics with the probe deflection u2 at time t added."""
     if u2 < u2_min:
         u2_min = u2
         t_min = t
     u2_max = max(u2_max, u2)
-    if t >= t_s:
+    if t >= t_steady:
         n_steady += 1
         delta = u2 - mean
         mean += delta / n_steady

@@ -1,7 +1,6 @@
-"""Prescribed spin of the base frame: the smooth spin-up of the seed's eq. 42, or constant spin."""
+"""The smooth spin-up of the seed's eq. 42, or constant spin, with the RK4 step's fast path (one
+sine per step); the other spin histories and the base translation are in kernels/drive.py."""
 import math
-
-import numpy as np
 
 from .accelerate import jit
 
@@ -57,12 +56,3 @@ def spin_rates_of_step(t, dt, omega_s, t_s, memo):
     memo[5], memo[6] = spin_rate_from_phase(t + 0.5 * dt, sm, cm, omega_s, t_s)
     memo[7], memo[8] = spin_rate_from_phase(t + dt, sm * ch + cm * sh, cm * ch - sm * sh,
                                             omega_s, t_s)
-
-
-@jit
-def spin_history(times, omega_s, t_s):
-    """omega at each of ``times`` (for output datasets)."""
-    out = np.empty(times.shape[0])
-    for i in range(times.shape[0]):
-        out[i] = spin_rate(times[i], omega_s, t_s)[0]
-    return out

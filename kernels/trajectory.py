@@ -3,6 +3,7 @@ import numpy as np
 
 from .accelerate import jit
 from .borrow import borrowed
+from .drive import TABLE_WIDTH
 from .integrators import (NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4_CONDENSED, RK4_SCHEME,
                           condensed_settle, newmark_advance, newmark_begin,
                           newmark_condensed_begin, rk4_advance, rk4_condensed_advance, scheme,
@@ -10,31 +11,34 @@ from .integrators import (NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4_CONDENSED, RK4_
 from .workspace import make_workspace
 
 
-def integrate_trajectory(model, method, c_axial, c_bending, omega_s, t_s, dt, n_steps, stride, y0):
-    """States y = (q/L, q'/L) every ``stride`` steps from t = 0; rows after a failed step are NaN."""
-    drive = _DRIVERS[scheme(method, model)]
-    scene = (float(c_axial), float(c_bending), float(omega_s), float(t_s), float(dt))
+def integrate_trajectory(model, method, c_axial, c_bending, drive, table, dt, n_steps, stride,
+                         y0):
+    """States y = (q/L, q'/L) every ``stride`` steps from t = 0; rows after a failed step are NaN.
+    ``drive`` is the scene's row and ``table`` its spline pieces (kernels/drive.py)."""
+    loop = _DRIVERS[scheme(method, model)]
+    scene = (float(c_axial), float(c_bending), np.ascontiguousarray(drive, dtype=np.float64),
+             np.ascontiguousarray(table, dtype=np.float64).reshape(-1, TABLE_WIDTH), float(dt))
     run = (int(n_steps), int(stride), np.ascontiguousarray(y0, dtype=np.float64))
-    return drive(model, scene, run)
+    return loop(model, scene, run)
 
 
 @jit(inline="always")
 def _trajectory(begin, advance, settle, model, scene, run):
     model = borrowed(model)  # owned by the caller for the whole call (kernels/borrow.py)
-    c_axial, c_bending, omega_s, t_s, dt = scene
+    c_axial, c_bending, drive, table, dt = scene
     n_steps, stride, y0 = run
     n_out = n_steps // stride + 1
     states = np.full((n_out, y0.shape[0]), np.nan)
     y = y0.copy()
     ws = make_workspace(model)
-    begin(model, y, 0.0, omega_s, t_s, c_axial, c_bending, ws)
-    settle(model, y, 0.0, omega_s, t_s, c_axial, c_bending, ws)
+    begin(model, y, 0.0, drive, table, c_axial, c_bending, ws)
+    settle(model, y, 0.0, drive, table, c_axial, c_bending, ws)
     states[0] = y
     for step in range(n_steps):
-        if not advance(model, y, step * dt, dt, omega_s, t_s, c_axial, c_bending, ws):
+        if not advance(model, y, step * dt, dt, drive, table, c_axial, c_bending, ws):
             break
         if (step + 1) % stride == 0:
-            settle(model, y, (step + 1) * dt, omega_s, t_s, c_axial, c_bending, ws)
+            settle(model, y, (step + 1) * dt, drive, table, c_axial, c_bending, ws)
             states[(step + 1) // stride] = y
     return states
 

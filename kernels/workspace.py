@@ -23,7 +23,7 @@ Workspace = namedtuple(
         "compliance", "axial_p", "axial_rate", "axial_correction", "first_pass_acc",
         # RK4 (kernels/integrators.rk4_step): the four stage derivatives, the state of the next
         # stage, and the spin rates of the step with the half-step phase they were made with
-        # (kernels/spin.spin_rates_of_step).
+        # (kernels/spin.spin_rates_of_step) and the base loads (kernels/drive.drive_of_step).
         "stage1", "stage2", "stage3", "stage4", "stage_state", "spin",
         # A state derivative taken outside an RK4 step: Newmark's starting acceleration, the
         # condensed slots settled at an output time.
@@ -71,7 +71,7 @@ def workspace_views(buffer, model):
     stage3, at = _view(buffer, at, 2 * n)
     stage4, at = _view(buffer, at, 2 * n)
     stage_state, at = _view(buffer, at, 2 * n)
-    spin, at = _view(buffer, at, 9)
+    spin, at = _view(buffer, at, 15)
     rates, at = _view(buffer, at, 2 * n)
     acc, at = _view(buffer, at, n)
     qn, at = _view(buffer, at, n)
@@ -93,7 +93,7 @@ def workspace_views(buffer, model):
 def _length(n1, n2, nu):
     """The length of a workspace buffer: the sum of workspace_views' field lengths."""
     n = n1 + n2
-    return nu * (1 + n2) + 9 * n1 + 3 * n2 + 17 * n + 9 + n * n
+    return nu * (1 + n2) + 9 * n1 + 3 * n2 + 17 * n + 15 + n * n
 
 
 @jit(inline="always")

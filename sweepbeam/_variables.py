@@ -57,14 +57,19 @@ VARIABLES = {
     # the history of one scene
     "u2_probe": Spec(("time",), _F8, "lateral deflection of the probe", "m"),
     "u1_probe": Spec(("time",), _F8, "axial deflection of the probe", "m"),
-    "omega": Spec(("time",), _F8, "angular speed of the base", "rad/s"),
+    "omega": Spec(("time",), _F8, "angular speed of the base (the scene's spin history)",
+                  "rad/s"),
     # what a sweep keeps of each scene
     "u2_min": Spec((), _F8, "minimum lateral deflection of the probe", "m"),
     "u2_max": Spec((), _F8, "maximum lateral deflection of the probe", "m"),
     "t_u2_min": Spec((), _F8, "time of the minimum lateral deflection of the probe", "s"),
-    "steady_mean": Spec((), _F8, "mean lateral deflection of the probe for t >= T_s", "m"),
-    "steady_std": Spec((), _F8, "standard deviation of the lateral deflection of the probe for "
-                                "t >= T_s", "m"),
+    # The steady part starts once the spin is steady (sweepbeam/drive.steady_time): T_s of a
+    # spin-up or a ripple, the stop of a slew, the end of a table, 0 for constant spin.
+    "steady_mean": Spec((), _F8, "mean lateral deflection of the probe once the spin is steady "
+                                 "(t >= T_s; slew: after its stop; table: after its end)", "m"),
+    "steady_std": Spec((), _F8, "standard deviation of the lateral deflection of the probe once "
+                                "the spin is steady (t >= T_s; slew: after its stop; table: "
+                                "after its end)", "m"),
     "status": Spec((), _I1, "outcome of the scene", "1", flags=STATUS_NAMES,
                    comment="inaccurate, unstable_step and unverified are set by the stability "
                            "classification; a sweep itself sets ok or diverged"),

@@ -311,7 +311,8 @@ def _in_cache(support, choice):
     # set (2 s) just to tell.
     workspace = Workspace(*(np.empty((1, 1)) if name in ("jac", "hq") else np.empty(1)
                             for name in Workspace._fields))
-    args = (model, workspace, np.zeros(2), one, one, one, one, one, index, one,
+    args = (model, workspace, np.zeros(2), one, one, np.zeros((1, 1)), np.zeros((1, 1)), one,
+            index, one,
             np.zeros((1, 2)), 2, none, none, np.zeros((1, batch.N_SUMMARY)),
             np.zeros(1, np.int8), index, one)
     try:

@@ -35,6 +35,7 @@ from .engine import resolve_config
 from .engine._config import GRID_AXES, GRID_UNITS
 from .engine._executor import local_cores
 from .formulations import build_model
+from .drive import EMPTY_TABLE, spin_up_rows
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .scenes import Beam
 from .simulate import INTEGRATORS
@@ -100,7 +101,7 @@ class _Lines:
         empty = np.empty((n, 0))
         integrate_batch(self.model, INTEGRATORS[self.cfg.integrator],
                         np.ascontiguousarray(table[:, 0]), np.ascontiguousarray(table[:, 1]),
-                        np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(t_s, dtype=float),
+                        spin_up_rows(omega, t_s), EMPTY_TABLE,
                         np.ascontiguousarray(table[:, 2]), table[:, 3].astype(np.int64),
                         np.ascontiguousarray(length, dtype=float), y0, n_out or self.n_out, empty,
                         empty.copy(), summary, status, np.empty(n, np.int64), np.empty(n))

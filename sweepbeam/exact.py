@@ -12,10 +12,11 @@ from functools import lru_cache
 
 import numpy as np
 
+from .drive import drive_attrs, drive_history, drive_rows
+from .kernels.drive import WIDTH as WIDTH_DRIVE
 from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
-from .kernels.spin import spin_history
 from .modes import clamped_free_roots
 from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step
 from ._run_limits import check_run
@@ -152,9 +153,10 @@ def check_step(dt, beam, support, omega_s):
     return dt
 
 
-def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, n_out, record=True,
-                    y0=None, rho_inf=RHO_INF):
-    """Run a batch of scenes on one mesh; returns a dict of the kernel's output arrays."""
+def integrate_exact(mesh, c_axial, c_bending, drives, table, dt, stride, length, n_out,
+                    record=True, y0=None, rho_inf=RHO_INF):
+    """Run a batch of scenes on one mesh; returns a dict of the kernel's output arrays.
+    ``drives`` (scenes x kernels/drive.WIDTH) and ``table``: sweepbeam/drive.py."""
     c_axial = np.array(c_axial, dtype=np.float64, ndmin=1)
     n_scenes = c_axial.shape[0]
     as_batch = lambda a, dtype=np.float64: np.array(np.broadcast_to(a, (n_scenes,)),  # noqa: E731
@@ -169,8 +171,11 @@ def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, 
                steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
                iterations=np.empty(n_scenes, np.int64), rotation_peak=np.empty(n_scenes))
     integrate_exact_batch(mesh, make_work(n), alpha_parameters(rho_inf), NEWTON_TOL,
-                          NEWTON_MAX_ITER, c_axial, as_batch(c_bending), as_batch(omega_s),
-                          as_batch(t_s), as_batch(dt), as_batch(stride, np.int64),
+                          NEWTON_MAX_ITER, c_axial, as_batch(c_bending),
+                          np.array(np.broadcast_to(drives, (n_scenes, WIDTH_DRIVE)),
+                                   dtype=np.float64, order="C"),
+                          np.array(table, dtype=np.float64, order="C"), as_batch(dt),
+                          as_batch(stride, np.int64),
                           as_batch(length), np.ascontiguousarray(y0, dtype=np.float64),
                           int(n_out), out["u2_probe"], out["u1_probe"], out["summary"],
                           out["status"], out["steps"], out["kernel_time"], out["iterations"],
@@ -201,20 +206,21 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     beam, spin = scene.beam, scene.spin
     dt_given = dt is not None
     if output_every is None:
-        dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_s)
+        dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_max)
     else:
         stride = integer_in_range("output_every", output_every, 1, 10**9)
-        dt = (default_step(beam, scene.support, spin.omega_s) if dt is None
-              else check_step(dt, beam, scene.support, spin.omega_s))
+        dt = (default_step(beam, scene.support, spin.omega_max) if dt is None
+              else check_step(dt, beam, scene.support, spin.omega_max))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
     n_out = check_run(scene, "generalized_alpha", dt, stride, 0.0, 8, max_steps, dt_given)
     mesh = build_mesh(scene.support, n_el)
-    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, spin.omega_s, spin.T_s, dt, stride,
-                          beam.L, n_out, rho_inf=float(rho_inf))
+    drives, table = drive_rows([scene])
+    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, drives, table, dt, stride, beam.L,
+                          n_out, rho_inf=float(rho_inf))
     times = np.arange(n_out) * (dt * stride)
     ds = make_dataset(
         {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
-         "omega": spin_history(times, spin.omega_s, spin.T_s)},
+         "omega": drive_history(scene, times)[:, 0]},
         coords={"time": times},
         attrs=dataset_attrs(f"sweepbeam simulate: exact, {scene.support} beam, L = {beam.L:g} m",
                             f"simulate(formulation='exact', elements={n_el})"))
@@ -230,7 +236,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         newton_iterations=int(out["iterations"][0]),
         peak_rotation=float(out["rotation_peak"][0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
-        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        **drive_attrs(scene),
         probe_xi=float(mesh.probe_xi[0]),
         # The whole call as a user waits for it: mesh, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,

@@ -61,15 +61,22 @@ def _exact_strain_basis(ints):
     return g, a122(np.ascontiguousarray(u), ints.dphi2, root_w)
 
 
-def _condensed_axial_basis(m11, m12, s1, k1, g):
+def _translation_loads(ints):
+    """The modal loads per unit acceleration of a translating base (kernels/motion.py): the
+    integrals of the mode shapes over xi, R1 and R2 (docs/model.md's modal integrals)."""
+    return dict(translation1=ints.R1, translation2=ints.R2)
+
+
+def _condensed_axial_basis(m11, m12, s1, k1, g, translation1):
     """The axial eigen-coordinates of a condensed model (kernels/model.py): m11-orthonormal
     eigenvectors phi and eigenvalues of the axial stiffness k1 + g^T g (per c_a), and the arrays
-    that couple the axial coordinates p (q1 = phi p) to the rest: g phi, phi^T m12, phi^T s1.
-    In p the axial equation is diagonal, so it is solved without a factorization per step."""
+    that couple the axial coordinates p (q1 = phi p) to the rest: g phi, phi^T m12, phi^T s1,
+    phi^T translation1.  In p the axial equation is diagonal, so it is solved without a
+    factorization per step."""
     stiffness, modes = eigh(k1 + g.T @ g, m11)
     return dict(condensed_modes=modes, condensed_stiffness=stiffness,
                 condensed_g=g @ modes, condensed_m12=modes.T @ m12,
-                condensed_s1=modes.T @ s1)
+                condensed_s1=modes.T @ s1, condensed_translation1=modes.T @ translation1)
 
 
 def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic",
@@ -114,9 +121,11 @@ def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axia
         probe_u1=ints.probe_u1, probe_u2=ints.probe_u2, probe_u1_quadratic=quadratic,
         condensed_modes=np.zeros((0, 0)), condensed_stiffness=np.zeros(0),
         condensed_g=np.zeros((0, 0)), condensed_m12=np.zeros((0, 0)),
-        condensed_s1=np.zeros(0),
+        condensed_s1=np.zeros(0), condensed_translation1=np.zeros(0),
+        **_translation_loads(ints),
     )
     if axial == "condensed":
-        arrays.update(_condensed_axial_basis(ints.m11, ints.m12, ints.S1, k1, g))
+        arrays.update(_condensed_axial_basis(ints.m11, ints.m12, ints.S1, k1, g,
+                                             arrays["translation1"]))
     return ModalModel(counts=(), **{k: np.ascontiguousarray(v, dtype=np.float64)
                                     for k, v in arrays.items()})

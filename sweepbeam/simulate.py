@@ -4,10 +4,10 @@ import time
 
 import numpy as np
 
+from .drive import drive_attrs, drive_history, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
-from .kernels.spin import spin_history
 from .scenes import Scene, as_modes
 from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
@@ -32,6 +32,19 @@ def _initial_state(initial_state, n_state):
     if y0.shape != (n_state,) or not np.all(np.isfinite(y0)):
         raise ValueError(f"{expected}; got shape {np.shape(initial_state)}")
     return y0[None, :]
+
+
+def refuse_uncarried(scene):
+    """What the kernels do not carry yet (issue 15), refused by name: one line per setting."""
+    missing = [name for name, carried in (
+        ("hub_radius", scene.hub_radius == 0.0),
+        ("tip_mass", scene.tip_mass == 0.0),
+        ("tip_inertia", scene.tip_inertia == 0.0),
+        ("damping_ratio", scene.damping_ratio == 0.0),
+        ("bending", scene.bending == "chordwise"),
+    ) if not carried]
+    if missing:
+        raise NotImplementedError(f"{', '.join(missing)} not threaded through the kernels yet")
 
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
@@ -78,8 +91,11 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     stability limit of the model's highest frequency is warned about, and a run that then
     diverges has status "unstable_step" (the integrator, not the physics, blew up).
 
+    The scene's spin history and base translation drive every formulation (kernels/drive.py).
+
     Returns an ``xarray.Dataset`` over ``time`` with ``u2_probe``, ``u1_probe`` (m) and ``omega``
-    (rad/s); attrs record how it was made (with the kernel digest and Numba version), the
+    (rad/s, the spin history); attrs record how it was made (the spin's kind and parameters,
+    ``t_steady`` the time the spin is steady from, the base acceleration) (with the kernel digest and Numba version), the
     outcome by the names a sweep uses (``status`` "ok", "diverged" or "unstable_step", ``steps``,
     ``t_diverged``, ``kernel_time`` the compiled loop's clock) and ``wall_time``, the whole call.
     """
@@ -87,10 +103,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
-    if not scene.is_paper_scene:  # issue 15: the kernels do not carry these yet
-        raise NotImplementedError("hub_radius, tip bodies, damping, flapwise bending, base "
-                                  "translation and spins other than SpinUp/ConstantSpin are "
-                                  "not threaded through the kernels yet")
+    refuse_uncarried(scene)
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
@@ -118,7 +131,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
     model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
                         axial=axial, specialize=specialize)
-    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
+    w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_max,
                                        scene.support, modes.as_tuple(), constant_strain, axial)
     dt_given = dt is not None
     if output_every is None:
@@ -138,14 +151,14 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     status = np.empty(1, np.int8)
     steps_done = np.empty(1, np.int64)
     wall = np.empty(1)
+    drives, table = drive_rows([scene])
     integrate_batch(model, INTEGRATORS[integrator], np.array([beam.c_axial]),
-                    np.array([beam.c_bending]), np.array([spin.omega_s]), np.array([spin.T_s]),
-                    np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
+                    np.array([beam.c_bending]), drives, table, np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall)
     times = np.arange(n_out) * (dt * stride)
     ds = make_dataset(
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0],
-         "omega": spin_history(times, spin.omega_s, spin.T_s)},
+         "omega": drive_history(scene, times)[:, 0]},
         coords={"time": times},
         attrs=dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
                             f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
@@ -164,7 +177,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         t_diverged=float(steps_done[0] * dt) if code != Status.OK else np.nan,
         kernel_time=float(wall[0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
-        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,

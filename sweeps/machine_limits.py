@@ -121,6 +121,7 @@ _BATCH_MEMORY = """
 import json, resource, time
 import numpy as np
 from sweepbeam import build_model, paper_example
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
 
 
@@ -157,7 +158,8 @@ for lo in range(0, n_scenes, batch):
     m = hi - lo
     summary = np.empty((m, N_SUMMARY)); status = np.empty(m, np.int8)
     steps = np.empty(m, np.int64); wall = np.empty(m)
-    integrate_batch(model, RK4, c_axial[lo:hi], c_bending[lo:hi], omega_s[lo:hi], t_s[lo:hi],
+    integrate_batch(model, RK4, c_axial[lo:hi], c_bending[lo:hi],
+                    spin_up_rows(omega_s[lo:hi], t_s[lo:hi]), EMPTY_TABLE,
                     np.full(m, dt), np.ones(m, np.int64), length[lo:hi], np.zeros((m, 10)), n_out,
                     np.empty((m, 0)), np.empty((m, 0)), summary, status, steps, wall)
     worst += int(status.sum())

@@ -21,6 +21,7 @@ import numpy as np
 import sweepbeam as sb
 from sweepbeam import exact
 from sweepbeam.classify import probe_error, validity_limit
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.engine import resolve_config
 from sweepbeam.engine._plan import ScenePlan
 from sweepbeam.plots import new_figure
@@ -53,7 +54,8 @@ def peak_rotations():
     start = (plan.shape[0] - 1) * per_formulation  # exact is the last formulation
     job = plan.job(start, start + per_formulation)
     out = exact.integrate_exact(exact.build_mesh("cantilever", None), job["c_axial"],
-                                job["c_bending"], job["omega_s"], job["T_s"], job["dt"],
+                                job["c_bending"], spin_up_rows(job["omega_s"], job["T_s"]),
+                                EMPTY_TABLE, job["dt"],
                                 job["stride"], job["L"], job["n_out"], record=False)
     return np.degrees(out["rotation_peak"])
 

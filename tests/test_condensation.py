@@ -13,6 +13,7 @@ from sweepbeam.baseline import ModalEquations
 from sweepbeam.kernels.batch import RK4
 from sweepbeam.kernels.motion import condensed_state_derivative
 from sweepbeam.kernels.spin import spin_rate
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.kernels.trajectory import integrate_trajectory
 from sweepbeam.kernels.workspace import make_workspace
 from sweepbeam.reference import max_change, peak, reference_solution
@@ -87,7 +88,8 @@ def test_condensed_axial_rate_is_the_time_derivative_of_q1():
     y0 = np.zeros(10)
     y0[2], y0[7] = 0.02, 0.1  # a deflected, moving first bending mode
     dt, n_steps = 1e-4, 4000
-    states = integrate_trajectory(model, RK4, C_AXIAL, C_BENDING, 6.0, 0.0, dt, n_steps, 1, y0)
+    states = integrate_trajectory(model, RK4, C_AXIAL, C_BENDING, spin_up_rows(6.0, 0.0),
+                                  EMPTY_TABLE, dt, n_steps, 1, y0)
     q1, v1 = states[:, :2], states[:, 5:7]
     rate = (q1[2:] - q1[:-2]) / (2 * dt)
     np.testing.assert_allclose(v1[1:-1], rate, rtol=0, atol=1e-3 * np.abs(v1).max())

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import sweepbeam as sb
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.energy import jacobi_integral
 from sweepbeam.formulations import build_model
 from sweepbeam.kernels.batch import NEWMARK, RK4
@@ -22,7 +23,8 @@ def energy_drift(formulation, method, dt, support="cantilever", modes=(2, 3, 2, 
     y0[modes[0]] = 0.05
     y0[n + modes[0] + 1] = 0.02
     n_steps = int(round(T_END / dt))
-    states = integrate_trajectory(model, method, BEAM.c_axial, BEAM.c_bending, OMEGA, 0.0, dt,
+    states = integrate_trajectory(model, method, BEAM.c_axial, BEAM.c_bending,
+                                  spin_up_rows(OMEGA, 0.0), EMPTY_TABLE, dt,
                                   n_steps, 10, y0)
     h = jacobi_integral(model, states, OMEGA, BEAM.c_axial, BEAM.c_bending)
     assert np.all(np.isfinite(h))

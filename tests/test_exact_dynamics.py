@@ -6,6 +6,7 @@ import pytest
 
 import sweepbeam as sb
 from sweepbeam import exact
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.kernels.exact_beam import strain_energy
 from sweepbeam.kernels.exact_integrator import advance, alpha_parameters, begin, make_work
 from sweepbeam.modes import clamped_free_modes
@@ -24,6 +25,7 @@ def jacobi_integral_spread(dt, elements=8, omega=6.0, t_s=3.0, t_end=8.0):
     ws.v[:] = 0.0
     assert begin(mesh, ws, 0.0, 0.0, BEAM.c_axial, BEAM.c_bending)
     alpha = alpha_parameters(exact.RHO_INF)
+    drive = spin_up_rows(omega, t_s)
     jacobi, elastic = [], []
     for k in range(int(round(t_end / dt)) + 1):
         t = k * dt
@@ -33,7 +35,7 @@ def jacobi_integral_spread(dt, elements=8, omega=6.0, t_s=3.0, t_end=8.0):
             t2 = 0.5 * ws.v @ mass @ ws.v
             jacobi.append(t2 - 0.5 * omega**2 * ws.q @ mass @ ws.q + v)
             elastic.append(t2 + v)
-        assert advance(mesh, ws, t, dt, omega, t_s, BEAM.c_axial, BEAM.c_bending, alpha,
+        assert advance(mesh, ws, t, dt, drive, EMPTY_TABLE, BEAM.c_axial, BEAM.c_bending, alpha,
                        exact.NEWTON_TOL, exact.NEWTON_MAX_ITER) > 0
     return np.ptp(jacobi), np.max(elastic)
 

@@ -5,7 +5,8 @@ from ..auto import AUTO, DEFAULT_TOLERANCE
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
-from ..scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
+from ..scenes import (PAPER_MATERIAL, PAPER_T_END, BaseAcceleration, Beam, ConstantSpin, Ripple,
+                      Scene, Slew, SpinUp, TabulatedSpin, paper_example)
 from ..simulate import INTEGRATORS, simulate
 from .._validation import output_path
 from ._options import HelpFormatter, add_max_steps
@@ -31,6 +32,24 @@ def add_parser(sub):
                    help="final spin speed Omega_s (rad/s); default 6 (the paper's)")
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
+    p.add_argument("--spin", choices=SPIN_KINDS, default=None,
+                   help="spin history: spin_up (eq. 42 over --t-s), constant (Omega_s from "
+                        "t = 0), slew (spin-up, --t-coast at Omega_s, spin-down to rest), ripple "
+                        "(Omega_s (1 + --ripple-amplitude sin(--ripple-frequency t)) after a "
+                        "spin-up over --t-s, default 0), tabulated (--spin-table); default "
+                        "spin_up, or constant with --t-s 0")
+    p.add_argument("--t-coast", type=float, default=None, help="slew: coast time (s), default 0")
+    p.add_argument("--ripple-amplitude", type=float, default=None,
+                   help="ripple: relative amplitude, in [0, 1)")
+    p.add_argument("--ripple-frequency", type=float, default=None,
+                   help="ripple: angular frequency (rad/s)")
+    p.add_argument("--spin-table", default=None,
+                   help="tabulated: CSV of t (s), omega (rad/s), times from 0 increasing")
+    p.add_argument("--base-acceleration", type=float, nargs=3, metavar=("AX", "AY", "AZ"),
+                   default=None, help="the base's acceleration (m/s^2, inertial frame; AZ along "
+                                      "the spin axis, flapwise only), times cos(--base-frequency t)")
+    p.add_argument("--base-frequency", type=float, default=0.0,
+                   help="angular frequency of the base acceleration (rad/s); 0 is constant")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
@@ -81,11 +100,50 @@ def scene_from_args(args):
         if args.support is None or args.length is None:
             raise ValueError("--support and --length are required without --example")
         support, length = args.support, args.length
-    omega_s = 6.0 if args.omega_s is None else args.omega_s
-    t_s = 15.0 if args.t_s is None else args.t_s
-    spin = ConstantSpin(omega_s) if t_s == 0 else SpinUp(omega_s, t_s)
     beam = Beam(rho=args.rho, E=args.E, A=args.A, I=args.I, L=length)
-    return Scene(beam, support, spin, args.t_end)
+    base = None
+    if args.base_acceleration is not None:
+        base = BaseAcceleration(*args.base_acceleration, frequency=args.base_frequency)
+    elif args.base_frequency != 0.0:
+        raise ValueError("--base-frequency needs --base-acceleration")
+    return Scene(beam, support, spin_from_args(args), args.t_end, base=base)
+
+
+SPIN_KINDS = ("spin_up", "constant", "slew", "ripple", "tabulated")
+# The options of each spin kind beyond --omega-s and --t-s.
+_SPIN_OPTIONS = {"slew": ("t_coast",), "ripple": ("ripple_amplitude", "ripple_frequency"),
+                 "tabulated": ("spin_table",)}
+
+
+def spin_from_args(args):
+    kind = args.spin or ("constant" if args.t_s == 0 else "spin_up")
+    for other, names in _SPIN_OPTIONS.items():
+        for name in names:
+            if other != kind and getattr(args, name) is not None:
+                raise ValueError(f"--{name.replace('_', '-')} applies to --spin {other} only; "
+                                 f"got --spin {kind}")
+    if kind == "tabulated":
+        if args.spin_table is None:
+            raise ValueError("--spin tabulated needs --spin-table CSV")
+        if args.omega_s is not None or args.t_s is not None:
+            raise ValueError("--omega-s and --t-s do not apply to --spin tabulated (the table "
+                             "sets the speed)")
+        return TabulatedSpin.from_csv(args.spin_table)
+    omega_s = 6.0 if args.omega_s is None else args.omega_s
+    if kind == "constant":
+        if args.t_s not in (None, 0.0):
+            raise ValueError(f"--t-s does not apply to --spin constant; got {args.t_s!r}")
+        return ConstantSpin(omega_s)
+    if kind == "ripple":
+        for name in _SPIN_OPTIONS["ripple"]:
+            if getattr(args, name) is None:
+                raise ValueError(f"--spin ripple needs --{name.replace('_', '-')}")
+        return Ripple(omega_s, args.ripple_amplitude, args.ripple_frequency,
+                      0.0 if args.t_s is None else args.t_s)
+    t_s = 15.0 if args.t_s is None else args.t_s
+    if kind == "slew":
+        return Slew(omega_s, t_s, 0.0 if args.t_coast is None else args.t_coast)
+    return SpinUp(omega_s, t_s)
 
 
 def output_paths(out, formulations, plot):

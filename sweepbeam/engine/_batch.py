@@ -6,6 +6,7 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
+from ..drive import EMPTY_TABLE, spin_up_rows
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
 from ..kernels.batch import N_SUMMARY, integrate_batch
@@ -17,8 +18,9 @@ def integrate_job(job):
     """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
 
     ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, start, stop (the
-    scenes' flat indices), c_axial, c_bending, omega_s, T_s, dt, stride, L (arrays), n_out and
-    record (keep histories); elements (the exact formulation's mesh, None for its default).
+    scenes' flat indices), c_axial, c_bending, omega_s, T_s (the spin-ups, sweepbeam/drive.py's
+    spin_up_rows), dt, stride, L (arrays), n_out and record (keep histories); elements (the
+    exact formulation's mesh, None for its default).
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
@@ -37,7 +39,7 @@ def integrate_job(job):
     # read-only array (as deserialisation may deliver) differently and would compile again.
     f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
-                    f64("omega_s"), f64("T_s"), f64("dt"),
+                    spin_up_rows(f64("omega_s"), f64("T_s")), EMPTY_TABLE.copy(), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["kernel_time"])
@@ -46,8 +48,9 @@ def integrate_job(job):
 
 def _integrate_exact_job(job):
     mesh = build_mesh(job["support"], check_elements(job.get("elements")))
-    out = integrate_exact(mesh, job["c_axial"], job["c_bending"], job["omega_s"], job["T_s"],
-                          job["dt"], job["stride"], job["L"], int(job["n_out"]),
+    out = integrate_exact(mesh, job["c_axial"], job["c_bending"],
+                          spin_up_rows(job["omega_s"], job["T_s"]), EMPTY_TABLE, job["dt"],
+                          job["stride"], job["L"], int(job["n_out"]),
                           record=bool(job["record"]))
     for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
         out.pop(extra)
