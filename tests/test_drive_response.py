@@ -17,7 +17,7 @@ from scipy.linalg import eigh
 
 import sweepbeam as sb
 from sweepbeam import exact
-from sweepbeam.drive import drive_row
+from sweepbeam.drive import drive_history, drive_row
 from sweepbeam.energy import jacobi_integral
 from sweepbeam.formulations import build_model
 from sweepbeam.kernels import drive as k
@@ -54,22 +54,29 @@ def test_tabulated_spin_up_converges_to_the_spin_up_at_the_splines_order():
     scene = sb.paper_example(1)
     spin = scene.spin
     reference = sb.simulate(scene, axial="condensed")
-    dt = reference.attrs["dt"]
-    errors = []
-    pieces = (15, 30, 60)
-    for n in pieces:
+    dt = reference.attrs["dt"]  # one step for all: only the drive differs
+    fine = np.linspace(0.0, spin.T_s, 3001)
+    exact_rates = np.array([_spin_up(fine, spin), spin.omega_s / spin.T_s
+                            * (1 - np.cos(2 * np.pi * fine / spin.T_s))]).T
+    drive_errors, errors = [], []
+    for n in (15, 30, 60):
         times = np.linspace(0.0, spin.T_s, n + 1)
-        omega = _spin_up(times, spin)
-        tabulated = sb.Scene(scene.beam, scene.support, sb.TabulatedSpin(times, omega),
-                             scene.t_end)
+        tabulated = sb.Scene(scene.beam, scene.support,
+                             sb.TabulatedSpin(times, _spin_up(times, spin)), scene.t_end)
+        drive_errors.append(np.abs(drive_history(tabulated, fine)[:, :2] - exact_rates).max(0))
         run = sb.simulate(tabulated, axial="condensed", dt=dt)
         errors.append(float(np.max(np.abs(run.u2_probe.values - reference.u2_probe.values))))
+    # The not-a-knot spline interpolates Omega at O(h^4) and Omega' (the Euler load) at O(h^3)
+    # at least; on this profile faster at these tables, 5.0 and 4.0 (SciPy's spline alone gives
+    # the same, and 4.2 for Omega at 120 pieces: still short of the asymptotic range).
+    drive_rates = np.log2(np.array(drive_errors[:-1]) / np.array(drive_errors[1:]))
+    assert np.all(drive_rates > [3.8, 2.8]), drive_rates
+    # The response converges at least at the load's order: faster here (measured 4.9 and 6.2),
+    # as the load's error oscillates at the knot spacing, far above omega_1, where the beam
+    # responds by (omega_1 h / 2 pi)^2 less.
     rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    # The not-a-knot spline interpolates Omega to O(h^4) and Omega' (the Euler load) to O(h^3)
-    # with an error that changes sign within each piece, so the response, an integral of the
-    # load, converges at 3 to 4 (measured: see the assertion message).
-    assert np.all((rates > 2.8) & (rates < 4.6)), (errors, rates)
-    assert errors[-1] < 1e-4 * float(np.max(np.abs(reference.u2_probe.values))), errors
+    assert np.all(rates > 2.8), (errors, rates)
+    assert errors[-1] < 1e-5 * float(np.max(np.abs(reference.u2_probe.values))), errors
 
 
 def _spin_up(t, spin):
@@ -107,13 +114,15 @@ def test_slew_residual_vibration_is_the_duhamel_integral_of_its_euler_load():
     discrepancy = []
     for omega_s in (0.4, 0.2):
         simulated, duhamel = slew_residual(omega_s)
-        discrepancy.append(abs(simulated / duhamel - 1.0))
+        discrepancy.append(simulated / duhamel - 1.0)
     # What the one-mode solution leaves out, the centrifugal softening -Omega^2 m22 and the
-    # Coriolis and Euler coupling to the axial modes, is of relative size (Omega / w1)^2
-    # (1.1e-2 at 0.4 rad/s): the discrepancy must be below it and fall by about 4 as Omega
-    # halves (the higher modes' share is removed by the fit).
-    assert discrepancy[0] < (0.4 / OMEGA_N[0]) ** 2, discrepancy
-    assert 3.0 < discrepancy[0] / discrepancy[1] < 5.0, discrepancy
+    # Coriolis and Euler coupling to the axial modes, is of relative size (Omega / w1)^2: the
+    # discrepancy must fall by 4 as Omega halves (measured 4.0; it is 4.3 (Omega / w1)^2 here,
+    # the slew's spectrum being steep at w1), and its extrapolation to Omega = 0 must vanish:
+    # (4 d(0.2) - d(0.4)) / 3 is what is left at O(Omega^4) and of the fit and the
+    # quadrature, measured below 1e-4.
+    assert 3.5 < discrepancy[0] / discrepancy[1] < 4.5, discrepancy
+    assert abs(4 * discrepancy[1] - discrepancy[0]) / 3 < 5e-4, discrepancy
 
 
 def static_tip_series(count):
@@ -180,3 +189,33 @@ def test_energy_changes_by_the_work_of_the_translating_base():
     # RK4 and Simpson's rule are both fourth order (measured rates in the message).
     assert np.all(rates > 3.5), (residuals, rates)
     assert residuals[-1] < 1e-6, residuals
+
+
+def test_a_speed_ripple_pumps_the_linear_model_at_mathieus_rate():
+    """Omega = s(t) (1 + eps sin w_p t) at w_p = 2 w0: the linear model's first mode,
+    q'' + (w1^2 - Omega^2) q = ..., is a Mathieu oscillator in its principal tongue, growing at
+    sigma = eps Omega_0^2 / (2 w0) (first order in eps), w0^2 = w1^2 - Omega_0^2
+    (sweeps/parametric_resonance.py draws the tongues)."""
+    omega_0, eps = 2.0, 0.1
+    w0 = math.sqrt(OMEGA_N[0] ** 2 - omega_0**2)
+    sigma = eps * omega_0**2 / (2 * w0)
+    scene = sb.Scene(BEAM, "cantilever", sb.Ripple(omega_0, eps, 2 * w0, 15.0), 135.0)
+    run = sb.simulate(scene, formulation="linear", axial="condensed")
+
+    def subharmonic(run, start):
+        """The amplitude (m) of the tip's w0 = w_p / 2 component over [start, start + 10 s],
+        separated from the Euler load's forced response at w_p (0.5 m here) by a fit."""
+        t, u = run.time.values, run.u2_probe.values
+        window = (t >= start) & (t < start + 10.0)
+        _, a, b = modal_fit(t[window] - start, u[window], [w0, 2 * w0, 3 * w0])
+        return math.hypot(a[0], b[0])
+
+    rate = math.log(subharmonic(run, 125.0) / subharmonic(run, 45.0)) / 80.0
+    # The first-order rate is off by O(eps Omega_0^2 / w0^2)^2 ~ 1e-3 relative, the fit of a
+    # growing wave with a constant one by the same factor in both windows; measured 0.3 % here
+    # (0.6 % between 20 s windows).
+    assert rate == pytest.approx(sigma, rel=0.02), (rate, sigma)
+    # The proposed model's stiffening moves its tongue away (+1.19 Omega^2 against -Omega^2):
+    # the same ripple leaves its w0 component at the spin-up's residual (measured 5e-5 m, where
+    # the linear model's has grown to 5 m).
+    assert subharmonic(sb.simulate(scene, axial="condensed"), 125.0) < 1e-3
