@@ -92,7 +92,8 @@ def test_the_workspace_fields_tile_one_buffer():
     n1, n2, nu = model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
     n = n1 + n2
     ws = make_workspace(model)
-    lengths = dict(e=nu, hq=nu * n2, f2=n2, r2=n2, first_pass_acc=n2, spin=9, jac=n * n,
+    # spin: the spin-up memo (3), the rates (6) and base loads (6) of a step (kernels/drive.py)
+    lengths = dict(e=nu, hq=nu * n2, f2=n2, r2=n2, first_pass_acc=n2, spin=15, jac=n * n,
                    acc=n, qn=n, vn=n, an=n, res=n)
     lengths.update({name: n1 for name in ("f1", "r1", "compliance", "axial_p", "axial_rate",
                                           "axial_correction", "foreshortening_inertia",

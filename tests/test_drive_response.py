@@ -53,7 +53,7 @@ def modal_fit(times, u, frequencies):
 def test_tabulated_spin_up_converges_to_the_spin_up_at_the_splines_order():
     scene = sb.paper_example(1)
     spin = scene.spin
-    reference = sb.simulate(scene, axial="condensed")
+    reference = sb.simulate(scene, formulation="proposed", axial="condensed")
     dt = reference.attrs["dt"]  # one step for all: only the drive differs
     fine = np.linspace(0.0, spin.T_s, 3001)
     exact_rates = np.array([_spin_up(fine, spin), spin.omega_s / spin.T_s
@@ -64,7 +64,7 @@ def test_tabulated_spin_up_converges_to_the_spin_up_at_the_splines_order():
         tabulated = sb.Scene(scene.beam, scene.support,
                              sb.TabulatedSpin(times, _spin_up(times, spin)), scene.t_end)
         drive_errors.append(np.abs(drive_history(tabulated, fine)[:, :2] - exact_rates).max(0))
-        run = sb.simulate(tabulated, axial="condensed", dt=dt)
+        run = sb.simulate(tabulated, formulation="proposed", axial="condensed", dt=dt)
         errors.append(float(np.max(np.abs(run.u2_probe.values - reference.u2_probe.values))))
     # The not-a-knot spline interpolates Omega at O(h^4) and Omega' (the Euler load) at O(h^3)
     # at least; on this profile faster at these tables, 5.0 and 4.0 (SciPy's spline alone gives
@@ -218,4 +218,5 @@ def test_a_speed_ripple_pumps_the_linear_model_at_mathieus_rate():
     # The proposed model's stiffening moves its tongue away (+1.19 Omega^2 against -Omega^2):
     # the same ripple leaves its w0 component at the spin-up's residual (measured 5e-5 m, where
     # the linear model's has grown to 5 m).
-    assert subharmonic(sb.simulate(scene, axial="condensed"), 125.0) < 1e-3
+    assert subharmonic(sb.simulate(scene, formulation="proposed", axial="condensed"),
+                       125.0) < 1e-3
