@@ -8,11 +8,13 @@ pumped at omega_p by -2 eps Omega_0^2 sin(omega_p t): its principal tongue is
 |omega_p - 2 w0| < eps Omega_0^2 / w0 (first order in eps), w0^2 = omega_1^2 - Omega_0^2, with
 growth rate sigma = eps Omega_0^2 / (2 w0) at its centre.  The proposed model's centrifugal
 stiffening (+1.19 Omega^2 of the first mode, against the -Omega^2 softening) leaves a pumping of
-only ~0.19 of that about a higher frequency, and its nonlinear stiffening bounds what grows.
+only ~0.19 of that about a higher frequency.  Both models also resonate, undamped, with the
+Euler load -Omega' S2 at omega_p = w0: the linear one without bound, the proposed one until the
+tip swings past L, out of the model's range (docs/stability.md).
 
 Every scene runs through integrate_batch, one batch per formulation (not the sweep engine).
 
-    python sweeps/parametric_resonance.py     # writes docs/parametric-resonance.png (~1 min)
+    python sweeps/parametric_resonance.py     # writes docs/parametric-resonance.png (~8 min loaded)
 """
 import argparse
 import math
