@@ -128,6 +128,11 @@ def solve_scene(scene, formulation="proposed", modes=None, method="RK45", rtol=1
     """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
+    if not scene.is_paper_scene:
+        # The peer solves the paper's equations with its own spin-up (spin_rate above).
+        raise ValueError(f"the SciPy baseline takes the paper's scenes only (a SpinUp or "
+                         f"ConstantSpin, a fixed base, no hub, tip body, damping or flapwise "
+                         f"bending); got spin {scene.spin.kind!r}, base {scene.base!r}")
     one_of("formulation", formulation, FORMULATIONS)
     one_of("method", method, SOLVERS)
     rtol = positive_finite("rtol", rtol)

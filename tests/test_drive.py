@@ -214,3 +214,11 @@ def test_simulate_command_builds_every_spin_and_the_base(tmp_path):
 def test_simulate_command_refuses_bad_drives_by_name(options, named):
     with pytest.raises(ValueError, match=named):
         _cli_scene(*options)
+
+
+def test_the_scipy_baseline_refuses_what_it_does_not_solve():
+    from sweepbeam.baseline import solve_scene
+
+    for spin, base in ((SPINS["slew"], None), (SPINS["spin_up"], BaseAcceleration(ay=1.0))):
+        with pytest.raises(ValueError, match="paper's scenes only"):
+            solve_scene(scene(spin, base))

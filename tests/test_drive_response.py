@@ -212,7 +212,7 @@ def test_a_speed_ripple_pumps_the_linear_model_at_mathieus_rate():
 
     rate = math.log(subharmonic(run, 125.0) / subharmonic(run, 45.0)) / 80.0
     # The first-order rate is off by O(eps Omega_0^2 / w0^2)^2 ~ 1e-3 relative, the fit of a
-    # growing wave with a constant one by the same factor in both windows; measured 0.3 % here
+    # growing wave with a constant one by the same factor in both windows; measured 0.05 % here
     # (0.6 % between 20 s windows).
     assert rate == pytest.approx(sigma, rel=0.02), (rate, sigma)
     # The proposed model's stiffening moves its tongue away (+1.19 Omega^2 against -Omega^2):
