@@ -220,3 +220,20 @@ def test_a_speed_ripple_pumps_the_linear_model_at_mathieus_rate():
     # the linear model's has grown to 5 m).
     assert subharmonic(sb.simulate(scene, formulation="proposed", axial="condensed"),
                        125.0) < 1e-3
+
+
+@pytest.mark.parametrize("spin, base", [
+    (sb.Slew(0.4, 3.0, 1.0), None),
+    (sb.Ripple(0.5, 0.1, 5.0, 5.0), None),
+    (sb.TabulatedSpin([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 0.2, 0.5, 0.6, 0.6]), None),
+    (sb.ConstantSpin(1.0), BaseAcceleration(ax=0.5, ay=0.5, frequency=2.0)),
+], ids=["slew", "ripple", "tabulated", "base"])
+def test_the_exact_beam_and_the_proposed_method_agree_under_every_drive(spin, base):
+    """The two kernels read the drive each in its own way (the modal loads R1, R2 and the
+    exact beam's nodal body force); at tip swings of 2-4 % of L the von Karman strain is
+    within 1 % of the exact beam (docs/model.md), so their histories must agree to 1 % of the
+    peak (measured 0.2-0.6 %)."""
+    scene = sb.Scene(BEAM, "cantilever", spin, 12.0, base=base)
+    truth = sb.simulate(scene, formulation="exact").u2_probe.values
+    modal = sb.simulate(scene, formulation="proposed").u2_probe.values
+    assert np.abs(truth - modal).max() < 0.01 * np.abs(truth).max()
