@@ -44,7 +44,7 @@ import numpy as np
 import sweepbeam as sb
 from sweepbeam._variables import dataset_attrs, history_dataset
 from sweepbeam.baseline import solve_scene
-from sweepbeam.kernels.spin import spin_history
+from sweepbeam.drive import drive_history
 from sweepbeam.reference import max_change, step_converged
 from sweepbeam.scenes import as_modes
 from sweepbeam.steps import DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride
@@ -134,7 +134,7 @@ def overhead_split(sc, setting, repeats=REPEATS):
                                DEFAULT_OUTPUT_INTERVAL)
 
     def dataset():
-        omega = spin_history(times, spin.omega_s, spin.T_s)
+        omega = drive_history(sc, times)[:, 0]
         return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega}, times,
                                dataset_attrs("title", "action"))
 
