@@ -140,6 +140,54 @@ def elastic_force_and_tangent(q, n_elements, dn, d2n, wa, wb, c_a, c_b, force, b
 
 
 @jit(inline="always")
+def curvature_rate_damping(q, v, n_elements, dn, d2n, wb, coefficient, force, band, scale):
+    """Add the Kelvin-Voigt force coefficient int kappa' grad kappa (kappa' = grad kappa . v, the
+    curvature rate; coefficient = beta c_b) into ``force``, and ``scale`` times its derivative in
+    the velocity, coefficient int grad kappa grad kappa^T, into the band (the derivative in q,
+    kappa' times the Hessian of kappa, is left to Newton's iterations: it is of the size of the
+    curvature rate and only slows convergence, not the converged step)."""
+    for e in range(n_elements):
+        first = 4 * e
+        for g in range(wb.shape[0]):
+            if wb[g] == 0.0:
+                continue
+            ax, ay, bx, by = _point_derivatives(q, first, dn, d2n, g)
+            gg = ax * ax + ay * ay
+            sq = math.sqrt(gg)
+            c = ax * by - ay * bx
+            g32 = 1.0 / (gg * sq)
+            g52 = g32 / gg
+            kk = (g32 * by - 3.0 * c * g52 * ax, -g32 * bx - 3.0 * c * g52 * ay,
+                  -g32 * ay, g32 * ax)
+            # grad_q kappa over the element's 8 coordinates, and the curvature rate.
+            rate = 0.0
+            for k in range(4):
+                for cc in range(2):
+                    rate += (dn[g, k] * kk[cc] + d2n[g, k] * kk[2 + cc]) * v[first + 2 * k + cc]
+            w = coefficient * wb[g]
+            for k in range(4):
+                for cc in range(2):
+                    gk = dn[g, k] * kk[cc] + d2n[g, k] * kk[2 + cc]
+                    force[first + 2 * k + cc] += w * rate * gk
+                    if scale == 0.0:
+                        continue
+                    row = 2 * k + cc
+                    for m in range(4):
+                        for d in range(2):
+                            gm = dn[g, m] * kk[d] + d2n[g, m] * kk[2 + d]
+                            band[first + row, 2 * m + d - row + BAND] += scale * w * gk * gm
+
+
+@jit(inline="always")
+def add_lateral_mass(ms, value, band):
+    """band += Ms (x) diag(0, value): a term on the lateral (y) components alone."""
+    n_shape = ms.shape[0]
+    for p in range(n_shape):
+        for j in range(max(0, p - MASS_BAND), min(n_shape, p + MASS_BAND + 1)):
+            band[2 * p + 1, 2 * (j - p) + BAND] += ms[p, j - p + MASS_BAND] * value
+
+
+@jit(inline="always")
 def mass_times(ms, x, out):
     """out = (Ms (x) I2) x."""
     n_shape = ms.shape[0]

@@ -34,8 +34,8 @@ import numpy as np
 
 from .accelerate import jit
 from .clock import wall_clock
-from .exact_beam import (WIDTH, add_mass_block, band_factor, band_solve, constrain,
-                         elastic_force_and_tangent, mass_times)
+from .exact_beam import (BAND, WIDTH, add_lateral_mass, add_mass_block, band_factor, band_solve,
+                         constrain, curvature_rate_damping, elastic_force_and_tangent, mass_times)
 from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK,  # noqa: F401
                             add_sample, close_scene, summary_start)
 from .spin import spin_rate
@@ -50,9 +50,16 @@ FROZEN_ITERATIONS = 4
 # ms the scalar mass band, dn/d2n/wa/wb the quadrature tables, fixed the held coordinates (int8),
 # probe_index the q indices of the x components of the 4 Hermite quantities at the probe,
 # probe_weight their weights, probe_slope_weight those of the slope r' there, probe_xi (1,) the
-# probe's undeformed xi, q_rest the straight beam.
+# probe's undeformed xi, q_rest the straight beam.  The beam's body (sweepbeam/exact.py,
+# build_mesh): a tip mass is in ms; ``hub_shift`` is delta = R / L on the x components of the
+# nodal positions (a point's radius is R + x: the centrifugal and Euler loads act on q +
+# hub_shift); ``body`` = (j, d, c): the tip inertia J_t / (rho L^3) on the coordinate
+# ``rotary_index`` (the tip's lateral slope r'_y, its rotation to first order), the damping d
+# (beta c_b = d sqrt(c_b)) and c = 1 for chordwise, 0 for flapwise bending (then the lateral
+# component is along the spin axis: no Coriolis, Euler or centrifugal term on it).
 ExactMesh = namedtuple("ExactMesh", ["ms", "dn", "d2n", "wa", "wb", "fixed", "probe_index",
-                                     "probe_weight", "probe_slope_weight", "probe_xi", "q_rest"])
+                                     "probe_weight", "probe_slope_weight", "probe_xi", "q_rest",
+                                     "hub_shift", "body", "rotary_index"])
 ExactWork = namedtuple("ExactWork", ["q", "v", "a", "q1", "v1", "a1", "qf", "vf", "w", "r",
                                      "band", "grad", "hess"])
 
@@ -87,6 +94,13 @@ def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
     elastic_force_and_tangent(ws.q, _n_elements(mesh), mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b,
                               ws.r, ws.band, 0.0, ws.grad, ws.hess)
     add_mass_block(mesh.ms, 1.0, 0.0, ws.band)
+    j_tip, c = mesh.body[0], mesh.body[2]
+    k = mesh.rotary_index[0]
+    if j_tip != 0.0:
+        # The tip body's rotary inertia, and the Euler load of its spin (chordwise) on r'_y; the
+        # other inertia terms below are accelerations of the whole beam, which it does not share.
+        ws.band[k, BAND] += j_tip
+        ws.r[k] += c * j_tip * omega_dot + (1.0 - c) * j_tip * omega * omega * ws.q[k]
     for i in range(n):
         ws.r[i] = -ws.r[i]
     constrain(ws.band, ws.r, mesh.fixed)
@@ -94,9 +108,10 @@ def _begin(mesh, ws, omega, omega_dot, c_a, c_b):
         return False
     band_solve(ws.band, ws.r)
     for i in range(0, n, 2):
-        # -(2 Omega J v + Omega' J q - Omega^2 q), J (x, y) = (-y, x)
-        ax = 2.0 * omega * ws.v[i + 1] + omega_dot * ws.q[i + 1] + omega * omega * ws.q[i]
-        ay = -2.0 * omega * ws.v[i] - omega_dot * ws.q[i] + omega * omega * ws.q[i + 1]
+        # -(2 Omega J v + Omega' J (q + s) - Omega^2 (q + s)), J (x, y) = (-y, x), s the hub
+        x = ws.q[i] + mesh.hub_shift[i]
+        ax = c * 2.0 * omega * ws.v[i + 1] + c * omega_dot * ws.q[i + 1] + omega * omega * x
+        ay = c * -2.0 * omega * ws.v[i] - c * omega_dot * x + c * omega * omega * ws.q[i + 1]
         ws.a[i] = 0.0 if mesh.fixed[i] else ws.r[i] + ax
         ws.a[i + 1] = 0.0 if mesh.fixed[i + 1] else ws.r[i + 1] + ay
     return True
@@ -110,7 +125,12 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
     n = ws.q.shape[0]
     omega, omega_dot = spin_rate(t + (1.0 - alpha_f) * h, omega_s, t_s)
     c_m = (1.0 - alpha_m) / (beta * h * h) - (1.0 - alpha_f) * omega * omega
-    c_g = (1.0 - alpha_f) * (2.0 * gamma * omega / (beta * h) + omega_dot)
+    j_tip, c = mesh.body[0], mesh.body[2]
+    k = mesh.rotary_index[0]
+    c_g = c * (1.0 - alpha_f) * (2.0 * gamma * omega / (beta * h) + omega_dot)
+    # Kelvin-Voigt damping beta c_b = d sqrt(c_b), and d vf / d q1 = (1 - alpha_f) gamma / (beta h).
+    damping = mesh.body[1] * math.sqrt(c_b)
+    rate_scale = (1.0 - alpha_f) * gamma / (beta * h)
     ne = _n_elements(mesh)
     for i in range(n):
         ws.q1[i] = ws.q[i] + h * ws.v[i] + 0.5 * h * h * ws.a[i]
@@ -121,13 +141,18 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
             ws.qf[i] = (1.0 - alpha_f) * ws.q1[i] + alpha_f * ws.q[i]
             ws.vf[i] = (1.0 - alpha_f) * ws.v1[i] + alpha_f * ws.v[i]
         for i in range(0, n, 2):
+            x = ws.qf[i] + mesh.hub_shift[i]
+            # c = 1 exactly for chordwise bending: the same arithmetic as without the factor.
             ws.w[i] = ((1.0 - alpha_m) * ws.a1[i] + alpha_m * ws.a[i]
-                       - 2.0 * omega * ws.vf[i + 1] - omega_dot * ws.qf[i + 1]
-                       - omega * omega * ws.qf[i])
+                       - c * 2.0 * omega * ws.vf[i + 1] - c * omega_dot * ws.qf[i + 1]
+                       - omega * omega * x)
             ws.w[i + 1] = ((1.0 - alpha_m) * ws.a1[i + 1] + alpha_m * ws.a[i + 1]
-                           + 2.0 * omega * ws.vf[i] + omega_dot * ws.qf[i]
-                           - omega * omega * ws.qf[i + 1])
+                           + c * 2.0 * omega * ws.vf[i] + c * omega_dot * x
+                           - c * omega * omega * ws.qf[i + 1])
         mass_times(mesh.ms, ws.w, ws.r)
+        if j_tip != 0.0:
+            ws.r[k] += j_tip * ((1.0 - alpha_m) * ws.a1[k] + alpha_m * ws.a[k] + c * omega_dot
+                                + (1.0 - c) * omega * omega * ws.qf[k])
         # The tangent of the step's first iteration serves the next ones (modified Newton): the
         # predictor is so close that the tangent hardly changes, and an iteration then costs a
         # residual and a back-substitution.  Past FROZEN_ITERATIONS it is rebuilt every time.
@@ -137,10 +162,18 @@ def _advance(mesh, ws, t, h, omega_s, t_s, c_a, c_b, alpha, tol, max_iter):
         elastic_force_and_tangent(ws.qf, ne, mesh.dn, mesh.d2n, mesh.wa, mesh.wb, c_a, c_b,
                                   ws.r, ws.band, (1.0 - alpha_f) if fresh else 0.0, ws.grad,
                                   ws.hess)
+        if damping != 0.0:
+            curvature_rate_damping(ws.qf, ws.vf, ne, mesh.dn, mesh.d2n, mesh.wb, damping, ws.r,
+                                   ws.band, rate_scale if fresh else 0.0)
         for i in range(n):
             ws.r[i] = 0.0 if mesh.fixed[i] else -ws.r[i]
         if fresh:
             add_mass_block(mesh.ms, c_m, c_g, ws.band)
+            if c != 1.0:  # flapwise: the lateral component has no centrifugal softening
+                add_lateral_mass(mesh.ms, (1.0 - alpha_f) * omega * omega, ws.band)
+            if j_tip != 0.0:
+                ws.band[k, BAND] += j_tip * ((1.0 - alpha_m) / (beta * h * h)
+                                             + (1.0 - c) * (1.0 - alpha_f) * omega * omega)
             constrain(ws.band, ws.r, mesh.fixed)
             if not band_factor(ws.band):
                 return -1

@@ -10,8 +10,8 @@ from .accelerate import jit
 from .elastic import tangent_stiffness
 from .linalg import solve_in_place
 from .model import is_condensed, mode_counts
-from .motion import (axial_inertia_of_bending, condensed_state_derivative, generalized_forces,
-                     state_derivative)
+from .motion import (axial_inertia_of_bending, condensed_state_derivative, damping_tangent,
+                     generalized_forces, state_derivative)
 from .spin import spin_rate, spin_rates_of_step
 
 NEWTON_MAX_ITERATIONS = 30
@@ -112,6 +112,7 @@ def newmark_step(model, y, t, dt, omega_s, t_s, c_a, c_b, ws):
         newmark_rates(model, y, qn, vn, an, dt, c_mass, condensed, acc)
         generalized_forces(model, q1, q2, v1, v2, w, wd, c_a, c_b, e, hq, f1, f2, r1, r2)
         tangent_stiffness(model, w, c_a, c_b, e, hq, jac)
+        damping_tangent(model, c_b, 2.0 / dt, jac, n1)
         if condensed:
             # The axial inertia of the foreshortening (kernels/motion.condense_axial), with q2'
             # and q2'' of the step's start.  Taken at the iterate's, it feeds q2'' = c_mass (...)

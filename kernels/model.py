@@ -8,6 +8,10 @@ basis made orthonormal in the EA inner product: ``g`` (nu x mu1) and ``h`` (nu x
 that the strain coordinates are ``e = g q1 + 1/2 h(q2, q2)`` and the membrane energy per
 (EA L) is ``|e|^2 / 2``.  The probe vectors turn coordinates into the probe's deflections;
 ``probe_u1_quadratic`` is the axial shortening term of the stretch coordinates (HDV only).
+``damping`` is D = 2 zeta / sqrt(lambda_1) k2 of a damped model (the lateral damping force is
+sqrt(c_bending) D q2', Kelvin-Voigt on the curvature rate: sweepbeam/body.py), empty (0 x 0) when
+undamped, and the kernels then skip it.  A hub, a tip body and flapwise bending are folded into
+m, s and kg (sweepbeam/body.py), so the kernels do not see them.
 
 Axial condensation: a model whose axial modes are condensed quasi-statically carries the
 m11-orthonormal eigenvectors ``condensed_modes`` phi (mu1 x mu1) of its axial stiffness
@@ -30,7 +34,7 @@ ModalModel = namedtuple(
     "ModalModel",
     [
         "m11", "m22", "m12", "minv11", "minv22", "s1", "s2",
-        "k1", "k2", "kg", "g", "h",
+        "k1", "k2", "kg", "g", "h", "damping",
         "probe_u1", "probe_u2", "probe_u1_quadratic",
         "condensed_modes", "condensed_stiffness",
         "condensed_g", "condensed_m12", "condensed_s1",

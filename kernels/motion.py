@@ -15,6 +15,8 @@ hold algebraic values:
 condensed_state_derivative overwrites them with the condensed q1 and q1', and q1' has zero
 derivative.
 """
+import math
+
 from .accelerate import jit
 from .elastic import strain_and_forces
 from .model import mode_counts
@@ -34,6 +36,35 @@ def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq,
             s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
         r1[i] = s
     lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2)
+    damping_forces(model, v2, c_b, r2)
+
+
+@jit(inline="always")
+def damping_forces(model, v2, c_b, r2):
+    """r2 -= sqrt(c_b) D q2', the Kelvin-Voigt force beta c_b k2 q2' (kernels/model.py); an
+    undamped model (D empty) leaves r2 and its arithmetic untouched."""
+    d = model.damping
+    if d.shape[0] > 0:
+        _, n2, _ = mode_counts(model)
+        scale = math.sqrt(c_b)
+        for i in range(n2):
+            s = 0.0
+            for j in range(n2):
+                s += d[i, j] * v2[j]
+            r2[i] -= scale * s
+
+
+@jit(inline="always")
+def damping_tangent(model, c_b, rate, jac, offset):
+    """jac[offset + i, offset + j] += rate sqrt(c_b) D: the damping force's derivative through
+    q2' = rate q2 + ... (Newmark's rate is 2 / dt); nothing for an undamped model."""
+    d = model.damping
+    if d.shape[0] > 0:
+        _, n2, _ = mode_counts(model)
+        scale = rate * math.sqrt(c_b)
+        for i in range(n2):
+            for j in range(n2):
+                jac[offset + i, offset + j] += scale * d[i, j]
 
 
 @jit(inline="always")
@@ -275,5 +306,6 @@ def condensed_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy):
     # The forces at q1 = q1' = 0 (f1 and r1 are not formed), then the axial response on top.
     strain_and_forces(model, q1, q2, omega, c_a, c_b, ws.e, ws.hq, ws.f1, ws.f2, True)
     lateral_forces(model, q1, q2, v1, omega, omega_dot, ws.f2, ws.r2, True)
+    damping_forces(model, v2, c_b, ws.r2)
     condense_axial(model, q2, v2, omega, omega_dot, c_a, ws.e, ws.hq, ws.r2, q1, v1, ws)
     accelerations(model, y, ws.r1, ws.r2, dy, True)

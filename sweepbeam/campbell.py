@@ -6,6 +6,7 @@ puts each formulation's loss of stability of the straight state side by side ove
 """
 import numpy as np
 
+from .body import as_body
 from .formulations import FORMULATIONS
 from .modes import SUPPORTS, clamped_free_roots
 from .scenes import PAPER_MATERIAL, Beam, as_modes
@@ -30,7 +31,7 @@ def _beam(beam, support):
 
 
 def campbell(formulation="proposed", support="cantilever", omega=None, beam=None, modes=None,
-             constant_strain=True, path=None):
+             constant_strain=True, path=None, body=None):
     """Rotating-frame frequencies of ``formulation`` against constant spin speed.
 
     Parameters
@@ -40,6 +41,8 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
     beam : a :class:`~sweepbeam.Beam`; default the paper's beam of this support (L = 10 m
         cantilever, 20 m pinned)
     modes, constant_strain : as for :func:`~sweepbeam.simulate`
+    body : the beam's :class:`~sweepbeam.body.Body` (hub, tip body, damping, bending plane;
+        ``sweepbeam.body.body_of(scene)``); default the paper's
     path : if given, a PNG Campbell diagram is written there
 
     Returns a Dataset over (omega, mode) with ``frequency`` (rad/s), ``growth_rate`` (1/s),
@@ -54,9 +57,9 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
              else np.sort(np.asarray(omega, dtype=float)))
     if omega.ndim != 1 or omega.size < 1 or not np.all(np.isfinite(omega)) or omega[0] < 0:
         raise ValueError("omega must be a 1-d array of finite spin speeds >= 0 (rad/s)")
-    states = settled_branch(beam, support, formulation, omega, modes, constant_strain)
+    states = settled_branch(beam, support, formulation, omega, modes, constant_strain, body)
     w_max = float(omega[-1]) if omega[-1] > 0 else omega_1
-    w_crit, kind = critical_speed(beam, support, formulation, w_max, modes, constant_strain)
+    w_crit, kind = critical_speed(beam, support, formulation, w_max, modes, constant_strain, body)
     per_mode = {name: np.array([getattr(s.modes, name) for s in states])
                 for name in ("frequency", "growth_rate", "bending_share")}
     ds = make_dataset(
@@ -74,6 +77,7 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
         formulation=formulation, support=support, modes=np.array(modes.as_tuple(), np.int32),
         constant_strain=int(bool(constant_strain)), rho=beam.rho, E=beam.E, A=beam.A, I=beam.I,
         L=beam.L, omega_1=omega_1, critical_speed=w_crit, critical_instability=INSTABILITY_NAMES[kind],
+        **as_body(body)._asdict(),
     )
     if path is not None:
         plot_campbell(ds, path)
@@ -125,13 +129,14 @@ def plot_campbell(ds, path):
 
 
 def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulations=FORMULATIONS,
-                    modes=None, material=None, constant_strain=True, search_up_to=4.0):
+                    modes=None, material=None, constant_strain=True, search_up_to=4.0,
+                    body=None):
     """Each formulation's critical speed of the straight state, side by side over beam lengths.
 
     ``search_up_to``: the search range in multiples of omega_1(L), the first bending frequency at
     rest.  Returns a Dataset over (formulation, L) with ``critical_speed`` (rad/s, NaN where the
     straight state stays stable), its ``instability`` kind and ``ratio`` = critical_speed / omega_1,
-    plus ``omega_1`` over L.
+    plus ``omega_1`` over L (of the bare beam: ``body``'s tip body lowers the frequencies).
     """
     material = dict(PAPER_MATERIAL if material is None else material)
     if support not in SUPPORTS:
@@ -145,7 +150,7 @@ def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulation
         for j, beam in enumerate(beams):
             speed[i, j], kind[i, j] = critical_speed(beam, support, formulation,
                                                      search_up_to * omega_1[j], modes,
-                                                     constant_strain)
+                                                     constant_strain, body)
     over = lambda name, data: variable(name, data, over=("formulation",))  # noqa: E731
     ds = make_dataset(
         {"critical_speed": over("critical_speed", speed),

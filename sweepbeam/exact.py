@@ -11,7 +11,9 @@ import time
 from functools import lru_cache
 
 import numpy as np
+from scipy.linalg import eigh
 
+from .body import as_body, body_of
 from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
@@ -81,8 +83,15 @@ def check_elements(elements):
 
 
 @lru_cache(maxsize=32)
-def build_mesh(support, elements, axial_points=None, bending_points=None):
-    """The :class:`~sweepbeam.kernels.exact_integrator.ExactMesh` of ``elements`` equal elements."""
+def build_mesh(support, elements, axial_points=None, bending_points=None, body=None):
+    """The :class:`~sweepbeam.kernels.exact_integrator.ExactMesh` of ``elements`` equal elements,
+    with the beam's ``body`` (:class:`~sweepbeam.body.Body`; None the paper's): a tip mass at the
+    last node (in the mass matrix, which stays Ms (x) I2), the tip inertia on the tip's lateral
+    slope r'_y (its rotation to first order: the rotary energy 1/2 J (Omega + theta')^2 with
+    theta = atan2(r'_y, r'_x) is not quadratic in q, so its consistent linearization about the
+    straight tip, theta = r'_y, keeps the mass matrix constant), the hub as a shift of the
+    positions in the inertial loads, Kelvin-Voigt damping and the bending plane."""
+    body = as_body(body)
     n_el = check_elements(elements)
     h = 1.0 / n_el
     sa, wa = gauss_legendre_unit(axial_points or AXIAL_POINTS)
@@ -99,6 +108,7 @@ def build_mesh(support, elements, axial_points=None, bending_points=None):
         for k in range(4):
             for m in range(4):
                 ms[2 * e + k, m - k + MASS_BAND] += element_mass[k, m]
+    ms[2 * n_el, MASS_BAND] += body.tip_mass_ratio  # the last node's position
     n = 2 * n_shape
     fixed = np.zeros(n, np.int8)
     if support == "cantilever":
@@ -116,10 +126,32 @@ def build_mesh(support, elements, axial_points=None, bending_points=None):
     q_rest[2::4] = 1.0
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     zeros = lambda w: np.zeros_like(w)  # noqa: E731
-    return ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * np.concatenate([wa, zeros(wb)])),
+    hub_shift = np.zeros(n)
+    hub_shift[0::4] = body.hub_ratio
+    rotary = np.array([4 * n_el + 3], np.int64)
+    mesh = ExactMesh(f64(ms), f64(dn), f64(d2n), f64(h * np.concatenate([wa, zeros(wb)])),
                      f64(h * np.concatenate([zeros(wa), wb])), fixed,
                      np.array([4 * e, 4 * e + 2, 4 * e + 4, 4 * e + 6], np.int64),
-                     f64(weights[0]), f64(slope_weights[0]), np.array([probe_xi]), q_rest)
+                     f64(weights[0]), f64(slope_weights[0]), np.array([probe_xi]), q_rest,
+                     hub_shift, np.array([body.tip_inertia_ratio, 0.0,
+                                          0.0 if body.bending == "flapwise" else 1.0]), rotary)
+    if body.damping_ratio:
+        # beta = 2 zeta / omega_1, omega_1 = sqrt(c_b lambda_1) of this mesh at rest with its tip
+        # body: the kernel multiplies d = 2 zeta / sqrt(lambda_1) by sqrt(c_b).
+        mesh.body[1] = 2.0 * body.damping_ratio / math.sqrt(lateral_eigenvalues_at_rest(mesh)[0])
+    return mesh
+
+
+def lateral_eigenvalues_at_rest(mesh):
+    """Eigenvalues lambda (omega^2 per c_b) of the lateral motion of the straight beam at rest,
+    with its tip body: at rest the lateral (y) coordinates decouple from the axial ones."""
+    mass = dense_mass(mesh)
+    j_tip, k = mesh.body[0], mesh.rotary_index[0]
+    mass[k, k] += j_tip
+    _, tangent = elastic_force_and_tangent(mesh, mesh.q_rest, 1.0, 1.0)
+    free = np.flatnonzero((mesh.fixed == 0) & (np.arange(mesh.fixed.size) % 2 == 1))
+    pick = np.ix_(free, free)
+    return eigh(tangent[pick], mass[pick], eigvals_only=True)
 
 
 def first_frequency(beam, support):
@@ -131,6 +163,18 @@ def first_frequency(beam, support):
 def default_step(beam, support, omega_s):
     """The largest default step (s) of a scene: STEP_PHASE / sqrt(omega_1^2 + Omega_s^2)."""
     return STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+
+
+def string_speed(scene):
+    """The spin speed that sets the default step's omega_ref = sqrt(omega_1^2 + Omega^2): Omega_s
+    raised by the body's extra centrifugal tension, a string's with a hub (at most 2 delta times
+    its own) and a tip mass (mu (1 + delta) over the bare beam's peak tension 1/2, per rho Omega^2
+    L^2).  The bare omega_1 stays: a tip body only lowers the frequencies."""
+    body = body_of(scene)
+    if not (body.hub_ratio or body.tip_mass_ratio):
+        return scene.spin.omega_s
+    delta, mu = body.hub_ratio, body.tip_mass_ratio
+    return scene.spin.omega_s * math.sqrt(1.0 + 2.0 * delta + 2.0 * mu * (1.0 + delta))
 
 
 def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL):
@@ -200,15 +244,16 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     n_el = check_elements(elements)
     beam, spin = scene.beam, scene.spin
     dt_given = dt is not None
+    omega_ref = string_speed(scene)
     if output_every is None:
-        dt, stride = step_and_stride(dt, beam, scene.support, spin.omega_s)
+        dt, stride = step_and_stride(dt, beam, scene.support, omega_ref)
     else:
         stride = integer_in_range("output_every", output_every, 1, 10**9)
-        dt = (default_step(beam, scene.support, spin.omega_s) if dt is None
-              else check_step(dt, beam, scene.support, spin.omega_s))
+        dt = (default_step(beam, scene.support, omega_ref) if dt is None
+              else check_step(dt, beam, scene.support, omega_ref))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
     n_out = check_run(scene, "generalized_alpha", dt, stride, 0.0, 8, max_steps, dt_given)
-    mesh = build_mesh(scene.support, n_el)
+    mesh = build_mesh(scene.support, n_el, body=body_of(scene))
     out = integrate_exact(mesh, beam.c_axial, beam.c_bending, spin.omega_s, spin.T_s, dt, stride,
                           beam.L, n_out, rho_inf=float(rho_inf))
     times = np.arange(n_out) * (dt * stride)
@@ -232,6 +277,8 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
         probe_xi=float(mesh.probe_xi[0]),
+        hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
         # The whole call as a user waits for it: mesh, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,
     )
@@ -267,14 +314,15 @@ def elastic_force_and_tangent(mesh, q, c_axial, c_bending):
 
 
 def spinning_straight_state(mesh, c_axial, c_bending, omega, tol=1e-13, max_iter=50):
-    """The steady state at constant spin that stays straight: f(q) = omega^2 M q by Newton from
-    the undeformed beam (the lateral coordinates stay zero by symmetry)."""
+    """The steady state at constant spin that stays straight: f(q) = omega^2 M (q + s) by Newton
+    from the undeformed beam (s the mesh's hub shift; the lateral coordinates stay zero by
+    symmetry, in either bending plane)."""
     mass = dense_mass(mesh)
     free = np.flatnonzero(mesh.fixed == 0)
     q = mesh.q_rest.copy()
     for _ in range(max_iter):
         force, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
-        residual = (force - omega**2 * mass @ q)[free]
+        residual = (force - omega**2 * mass @ (q + mesh.hub_shift))[free]
         step = np.linalg.solve((tangent - omega**2 * mass)[np.ix_(free, free)], -residual)
         q[free] += step
         if np.max(np.abs(step)) <= tol:
@@ -286,16 +334,29 @@ def linearization(mesh, c_axial, c_bending, omega, q):
     """(M, G, K, n_axial) of the motion about the steady state q at constant spin omega:
     M x'' + G x' + K x = 0 over the free coordinates, the axial (x) components first and the
     lateral (y) ones after, as :func:`sweepbeam.stability.eigenanalysis` takes them.
-    G = 2 omega M J (Coriolis), K = K_t(q) - omega^2 M (centrifugal softening)."""
+    G = 2 omega M J (Coriolis), K = K_t(q) - omega^2 M (centrifugal softening).  With the mesh's
+    body: the tip inertia on r'_y (flapwise with its pitch stiffening omega^2 j), the damping
+    beta K_kappa (K_kappa = c_b int grad kappa grad kappa^T, the curvature's Gram matrix) in G,
+    and flapwise no Coriolis term and no softening of the lateral (spin-axis) components."""
     mass = dense_mass(mesh)
     _, tangent = elastic_force_and_tangent(mesh, q, c_axial, c_bending)
     n = q.shape[0]
-    turn = np.kron(np.eye(n // 2), np.array([[0.0, -1.0], [1.0, 0.0]]))
+    chordwise = mesh.body[2]
+    turn = chordwise * np.kron(np.eye(n // 2), np.array([[0.0, -1.0], [1.0, 0.0]]))
+    softened = np.tile([1.0, chordwise], n // 2)
+    gyroscopic = 2.0 * omega * mass @ turn
+    stiffness = tangent - omega**2 * mass * softened[None, :]
+    j_tip, k = mesh.body[0], mesh.rotary_index[0]
+    mass = mass.copy()
+    mass[k, k] += j_tip
+    stiffness[k, k] += (1.0 - chordwise) * omega**2 * j_tip
+    if mesh.body[1]:
+        _, curvature = elastic_force_and_tangent(mesh, q, 0.0, 1.0)  # at a straight state
+        gyroscopic = gyroscopic + mesh.body[1] * math.sqrt(c_bending) * curvature
     free = np.flatnonzero(mesh.fixed == 0)
     order = np.concatenate([free[free % 2 == 0], free[free % 2 == 1]])
     pick = np.ix_(order, order)
-    return (mass[pick], (2.0 * omega * mass @ turn)[pick],
-            (tangent - omega**2 * mass)[pick], int(np.count_nonzero(order % 2 == 0)))
+    return (mass[pick], gyroscopic[pick], stiffness[pick], int(np.count_nonzero(order % 2 == 0)))
 
 
 def static_tip_load(mesh, c_axial, c_bending, load, increments=20, tol=1e-12, max_iter=50):

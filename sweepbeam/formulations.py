@@ -9,6 +9,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve, eigh, solve_triangular
 
+from .body import (as_body, centrifugal_tension_stiffness, damping_matrix, inertia_and_loads,
+                   rotation_correction)
 from .integrals import modal_integrals
 from .kernels.a122 import a122
 from .kernels.model import ModalModel, counts_for
@@ -73,31 +75,35 @@ def _condensed_axial_basis(m11, m12, s1, k1, g):
 
 
 def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic",
-                specialize=False):
+                specialize=False, body=None):
     """The kernel model of one formulation (cached: scenes of a sweep share it).
 
     ``axial="condensed"`` gives the same model with its axial modes condensed quasi-statically.
     ``specialize=True`` gives the same model with its mode counts in its compiled type
     (kernels/model.py): faster steps, bit-identical results, one compilation per mode set.
+    ``body`` is the scene's dimensionless :class:`~sweepbeam.body.Body` (hub, tip body, damping,
+    bending plane; ``sweepbeam.body.body_of(scene)``); None is the paper's.
     """
     if axial not in AXIAL_MODELS:
         raise ValueError(f"axial must be one of {AXIAL_MODELS}; got {axial!r}")
-    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial)
+    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial,
+                           as_body(body))
     if not specialize:
         return generic
     return generic._replace(counts=counts_for(mu1, mu2, generic.g.shape[0]))
 
 
 @lru_cache(maxsize=128)
-def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial):
+def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body):
     ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain)
     zero1, zero2 = np.zeros((mu1, mu1)), np.zeros((mu2, mu2))
     k1, k2, kg, quadratic = ints.K11, ints.K22, zero2, zero2
+    m11, m22, m12, s1, s2 = inertia_and_loads(ints, body)
     if formulation in ("linear", "hdv"):
         g, h = _no_strain_basis(mu1, mu2)
         if formulation == "hdv":
             # q1 are stretch coordinates: u1 = s - 1/2 int_0^x (u2,x)^2 at the probe.
-            kg, quadratic = ints.KG, ints.probe_slope_squares
+            kg, quadratic = centrifugal_tension_stiffness(ints, body), ints.probe_slope_squares
     elif formulation == "proposed":
         g, h = _projected_strain_basis(ints)
         k1 = zero1
@@ -107,16 +113,19 @@ def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axia
         k1 = zero1
     else:
         raise ValueError(f"formulation must be one of {FORMULATIONS}; got {formulation!r}")
+    if body.tip_inertia_ratio or body.bending == "flapwise":
+        kg = kg + rotation_correction(ints, body, m22)
     arrays = dict(
-        m11=ints.m11, m22=ints.m22, m12=ints.m12,
-        minv11=np.linalg.inv(ints.m11), minv22=np.linalg.inv(ints.m22),
-        s1=ints.S1, s2=ints.S2, k1=k1, k2=k2, kg=kg, g=g, h=h,
+        m11=m11, m22=m22, m12=m12,
+        minv11=np.linalg.inv(m11), minv22=np.linalg.inv(m22),
+        s1=s1, s2=s2, k1=k1, k2=k2, kg=kg, g=g, h=h,
+        damping=damping_matrix(k2, m22, body.damping_ratio),
         probe_u1=ints.probe_u1, probe_u2=ints.probe_u2, probe_u1_quadratic=quadratic,
         condensed_modes=np.zeros((0, 0)), condensed_stiffness=np.zeros(0),
         condensed_g=np.zeros((0, 0)), condensed_m12=np.zeros((0, 0)),
         condensed_s1=np.zeros(0),
     )
     if axial == "condensed":
-        arrays.update(_condensed_axial_basis(ints.m11, ints.m12, ints.S1, k1, g))
+        arrays.update(_condensed_axial_basis(m11, m12, s1, k1, g))
     return ModalModel(counts=(), **{k: np.ascontiguousarray(v, dtype=np.float64)
                                     for k, v in arrays.items()})

@@ -57,6 +57,8 @@ class ModalIntegrals:
     K11: np.ndarray
     K22: np.ndarray
     KG: np.ndarray
+    KG_hub: np.ndarray
+    KG_string: np.ndarray
     A11: np.ndarray
     A22: np.ndarray
     A122: np.ndarray
@@ -65,6 +67,9 @@ class ModalIntegrals:
     probe_u1: np.ndarray
     probe_u2: np.ndarray
     probe_slope_squares: np.ndarray
+    tip_u1: np.ndarray
+    tip_u2: np.ndarray
+    tip_slope2: np.ndarray
     xi: np.ndarray
     weights: np.ndarray
     dphi1: np.ndarray
@@ -75,6 +80,7 @@ class ModalIntegrals:
         "R1": (1, 0, 0, 1), "R2": (1, 0, 0, 1), "S1": (1, 0, 0, 2), "S2": (1, 0, 0, 2),
         "m11": (1, 0, 0, 1), "m22": (1, 0, 0, 1), "m12": (1, 0, 0, 1),
         "K11": (0, 1, 0, -1), "K22": (0, 0, 1, -3), "KG": (1, 0, 0, 1),
+        "KG_hub": (1, 0, 0, 0), "KG_string": (1, 0, 0, -1),
         "A11": (0, 1, 0, 0), "A22": (0, 0, 1, -1), "A122": (0, 1, 0, -1),
         "KS": (0, 1, 0, 1), "KB": (0, 0, 1, 1),
     }
@@ -111,9 +117,16 @@ def modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain=True):
         m11=inner(phi1, phi1), m22=inner(phi2, phi2), m12=inner(phi1, phi2),
         K11=inner(dphi1, dphi1), K22=inner(ddphi2, ddphi2),
         KG=inner(dphi2, dphi2, 0.5 * (1.0 - xi**2)),
+        # The geometric stiffness of the hub's share rho Omega^2 R (L - x) of the centrifugal
+        # tension (per Omega^2 R) and of a tip mass's constant tension (per Omega^2 (R + L) m_t /
+        # rho): sweepbeam/body.py.
+        KG_hub=inner(dphi2, dphi2, 1.0 - xi), KG_string=inner(dphi2, dphi2),
         A11=inner(psi1, dphi1), A22=inner(psi2, ddphi2), A122=a122(psi1, dphi2, w),
         KS=inner(psi1, psi1), KB=inner(psi2, psi2),
         probe_u1=basis.axial(probe, mu1)[0], probe_u2=basis.bending(probe, mu2)[0],
         probe_slope_squares=(dphi2_p * wp[:, None]).T @ dphi2_p,
+        # The mode shapes and the bending slope at the free end xi = 1, where a tip body sits.
+        tip_u1=basis.axial(np.ones(1), mu1)[0], tip_u2=basis.bending(np.ones(1), mu2)[0],
+        tip_slope2=basis.bending(np.ones(1), mu2, 1)[0],
         xi=xi, weights=w, dphi1=dphi1, dphi2=dphi2,
     )

@@ -8,7 +8,8 @@ from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.spin import spin_history
-from .scenes import Scene, as_modes
+from .body import PAPER_BODY, body_of
+from .scenes import ConstantSpin, Scene, SpinUp, as_modes
 from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, step_and_stride, step_frequencies
@@ -88,9 +89,14 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
     if not scene.is_paper_scene:  # issue 15: the kernels do not carry these yet
-        raise NotImplementedError("hub_radius, tip bodies, damping, flapwise bending, base "
-                                  "translation and spins other than SpinUp/ConstantSpin are "
-                                  "not threaded through the kernels yet")
+        if ((scene.base is not None and not scene.base.is_rest)
+                or not isinstance(scene.spin, (SpinUp, ConstantSpin))):
+            raise NotImplementedError("base translation and spins other than SpinUp/"
+                                      "ConstantSpin are not threaded through the kernels yet")
+    body = body_of(scene)
+    if body != PAPER_BODY and formulation == "auto":
+        raise NotImplementedError("formulation 'auto' does not carry hub_radius, tip bodies, "
+                                  "damping or flapwise bending yet; choose a formulation")
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
@@ -117,9 +123,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     beam, spin = scene.beam, scene.spin
     y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
     model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
-                        axial=axial, specialize=specialize)
+                        axial=axial, specialize=specialize, body=body)
     w_axial, w_bend = step_frequencies(model, beam.c_axial, beam.c_bending, spin.omega_s,
-                                       scene.support, modes.as_tuple(), constant_strain, axial)
+                                       scene.support, modes.as_tuple(), constant_strain, axial,
+                                       body)
     dt_given = dt is not None
     if output_every is None:
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
@@ -166,6 +173,8 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
+        hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
         # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,
     )

@@ -17,7 +17,8 @@ and the stability: a real positive lambda is divergence (K turned indefinite: bu
 linear model's loss of stiffness above its first bending frequency), a complex lambda with a
 positive real part is flutter.  Everything is in the kernels' units (coordinates per L, forces per
 rho L^2, frequencies in rad/s); this module calls the jitted force kernels and otherwise uses
-NumPy/SciPy only.
+NumPy/SciPy only.  ``body`` (a :class:`~sweepbeam.body.Body`; None the paper's) carries a hub,
+a tip body, damping (added to G: M x'' + (G + C) x' + K x = 0) and flapwise bending.
 """
 from dataclasses import dataclass
 
@@ -57,14 +58,15 @@ INSTABILITY_NAMES = ("stable", "divergence", "flutter")
 class _Formulation:
     """One formulation of one beam: its kernel model, scales and scratch arrays."""
 
-    def __init__(self, beam, support, formulation, modes=None, constant_strain=True):
+    def __init__(self, beam, support, formulation, modes=None, constant_strain=True, body=None):
         if not isinstance(beam, Beam):
             raise ValueError(f"beam must be a sweepbeam.Beam; got {beam!r}")
         one_of("support", support, tuple(SUPPORTS))
         one_of("formulation", formulation, FORMULATIONS)
         self.modes = as_modes(modes, support, constant_strain)
         self.beam, self.support, self.formulation = beam, support, formulation
-        self.model = build_model(support, formulation, *self.modes.as_tuple(), bool(constant_strain))
+        self.model = build_model(support, formulation, *self.modes.as_tuple(), bool(constant_strain),
+                                 body=body)
         self.c_a, self.c_b = beam.c_axial, beam.c_bending
         m = self.model
         self.n1, self.n2 = m.m11.shape[0], m.m22.shape[0]
@@ -111,6 +113,8 @@ class _Formulation:
         g = np.zeros_like(self.mass)
         g[:self.n1, self.n1:] = -2.0 * omega * self.model.m12
         g[self.n1:, :self.n1] = 2.0 * omega * self.model.m12.T
+        if self.model.damping.shape[0]:  # the Kelvin-Voigt damping (sweepbeam/body.py)
+            g[self.n1:, self.n1:] += np.sqrt(self.c_b) * self.model.damping
         return g
 
     def probe(self, q):
@@ -241,24 +245,24 @@ def _buckled(form, straight, omega):
     return found
 
 
-def straight_state(beam, support, formulation, omega, modes=None, constant_strain=True):
+def straight_state(beam, support, formulation, omega, modes=None, constant_strain=True, body=None):
     """The straight (only stretched) steady state at constant spin ``omega`` (rad/s), stable or
     not: the state every spin-up starts from, and the one whose loss of stability is critical."""
-    return _straight(_Formulation(beam, support, formulation, modes, constant_strain), omega)
+    return _straight(_Formulation(beam, support, formulation, modes, constant_strain, body), omega)
 
 
-def steady_states(beam, support, formulation, omega, modes=None, constant_strain=True):
+def steady_states(beam, support, formulation, omega, modes=None, constant_strain=True, body=None):
     """Every steady state found at constant spin ``omega`` (rad/s): the straight (stretched) state
     first, then the buckled states (one of each sign) where the straight one has buckled."""
-    form = _Formulation(beam, support, formulation, modes, constant_strain)
+    form = _Formulation(beam, support, formulation, modes, constant_strain, body)
     straight = _straight(form, omega)
     return [straight] + _buckled(form, straight, omega)
 
 
-def settled_state(beam, support, formulation, omega, modes=None, constant_strain=True):
+def settled_state(beam, support, formulation, omega, modes=None, constant_strain=True, body=None):
     """The state a beam spinning at ``omega`` settles in: the straight one while it is stable,
     else the stable buckled state of the lowest potential, else the (unstable) straight one."""
-    states = steady_states(beam, support, formulation, omega, modes, constant_strain)
+    states = steady_states(beam, support, formulation, omega, modes, constant_strain, body)
     stable = [s for s in states if s.stable]
     return min(stable, key=lambda s: s.potential) if stable else states[0]
 
@@ -270,10 +274,11 @@ CRITICAL_SCAN = 64
 CRITICAL_RTOL = 1e-7
 
 
-def critical_speed(beam, support, formulation, omega_max, modes=None, constant_strain=True):
+def critical_speed(beam, support, formulation, omega_max, modes=None, constant_strain=True,
+                   body=None):
     """The lowest spin speed (rad/s) at which the straight state loses stability, searched in
     (0, omega_max]; returns (speed, instability), or (nan, NONE) if it stays stable."""
-    form = _Formulation(beam, support, formulation, modes, constant_strain)
+    form = _Formulation(beam, support, formulation, modes, constant_strain, body)
 
     def unstable(omega):
         return _straight(form, omega).modes.instability
@@ -294,11 +299,11 @@ def critical_speed(beam, support, formulation, omega_max, modes=None, constant_s
     return 0.5 * (low + high), kind
 
 
-def settled_branch(beam, support, formulation, omegas, modes=None, constant_strain=True):
+def settled_branch(beam, support, formulation, omegas, modes=None, constant_strain=True, body=None):
     """:func:`settled_state` at each of ``omegas`` (increasing), by continuation: a buckled state
     found at one speed is Newton's start at the next, so the post-buckled branch is followed
     without searching for it again; a fresh search runs only where that continuation fails."""
-    form = _Formulation(beam, support, formulation, modes, constant_strain)
+    form = _Formulation(beam, support, formulation, modes, constant_strain, body)
     states, previous = [], None
     for omega in np.asarray(omegas, dtype=float):
         state = None

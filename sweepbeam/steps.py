@@ -4,6 +4,7 @@ import math
 import numpy as np
 from scipy.linalg import eigh
 
+from .body import as_body, centrifugal_tension_stiffness, rotation_correction
 from .integrals import modal_integrals
 
 # Classical RK4 on an undamped oscillator is stable for dt * omega < 2 sqrt(2) = 2.83 (2.785 on
@@ -18,18 +19,40 @@ NEWMARK_OMEGA_DT = 0.1
 DEFAULT_OUTPUT_INTERVAL = 0.01
 
 
-def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain):
+def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain,
+                        body=None):
     """Upper estimates (rad/s) of the highest axial and bending frequency of the linearised model.
 
     Axial: the tangent c_a (k1 + g^T g) at rest against m11.  Bending: c_b k2 plus the free-end
-    centrifugal stiffening omega_max^2 KG (an upper estimate for every formulation) against m22.
+    centrifugal stiffening omega_max^2 KG (an upper estimate for every formulation; with the
+    body's hub and tip mass, and flapwise without the softening) against
+    m22 (with the tip body: lower frequencies).  A damped model's bending "frequency" is the
+    largest |lambda| of its damped modes (sweepbeam/body.py): an overdamped high mode has a real
+    root near -2 zeta_n omega_n, which an explicit step must also hold inside its stability
+    region (RK4's reaches a radius of at least 2.62 in every direction of the left half-plane,
+    above RK4_SAFETY * RK4_STABILITY_LIMIT = 1.39).
     """
     ints = modal_integrals(support, *modes, constant_strain)
+    body = as_body(body)
     k_axial = c_axial * (model.k1 + model.g.T @ model.g)
     w_axial = math.sqrt(max(eigh(k_axial, model.m11, eigvals_only=True)[-1], 0.0))
-    k_bend = c_bending * model.k2 + omega_max**2 * ints.KG
+    tension = centrifugal_tension_stiffness(ints, body)
+    if body.tip_inertia_ratio or body.bending == "flapwise":
+        tension = tension + rotation_correction(ints, body, model.m22)
+    k_bend = c_bending * model.k2 + omega_max**2 * tension
     w_bend = math.sqrt(max(eigh(k_bend, model.m22, eigvals_only=True)[-1], 0.0))
+    if model.damping.shape[0]:
+        w_bend = max(w_bend, damped_highest_rate(k_bend, math.sqrt(c_bending) * model.damping,
+                                                 model.m22))
     return w_axial, w_bend
+
+
+def damped_highest_rate(stiffness, damping, mass):
+    """The largest |lambda| of M x'' + C x' + K x = 0 (its companion eigenvalues)."""
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    companion = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    return float(np.max(np.abs(np.linalg.eigvals(companion))))
 
 
 def default_step(integrator, w_axial, w_bend):
@@ -45,10 +68,11 @@ def dividing_step(dt_max, output_interval):
     return output_interval / stride, stride
 
 
-def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain, axial):
+def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain, axial,
+                     body=None):
     """The (axial, bending) frequencies that bound the step; condensed axial modes bound none."""
     w_axial, w_bend = highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
-                                          constant_strain)
+                                          constant_strain, body)
     return (0.0 if axial == "condensed" else w_axial), w_bend
 
 

@@ -55,6 +55,8 @@ def test_scaled_integrals_equal_quadrature_in_physical_units(support, modes):
         "m12": integral(beam.rho, phi1, phi2),
         "K11": integral(beam.EA, phi1x, phi1x), "K22": integral(beam.EI, phi2xx, phi2xx),
         "KG": integral(beam.rho * (L**2 - x**2) / 2, phi2x, phi2x),
+        "KG_hub": integral(beam.rho * (L - x), phi2x, phi2x),
+        "KG_string": integral(beam.rho, phi2x, phi2x),
         "A11": integral(beam.EA, psi1, phi1x), "A22": integral(beam.EI, psi2, phi2xx),
         "A122": np.einsum("g,gk,gj,gm->kjm", wx * beam.EA, psi1, phi2x, phi2x),
         "KS": integral(beam.EA, psi1, psi1), "KB": integral(beam.EI, psi2, psi2),

@@ -1,0 +1,294 @@
+"""The beam's own additions in the modal models (sweepbeam/body.py): a hub, a tip body, damping
+and flapwise bending, each checked against an independent solution (docs/model.md, "Hub, tip
+body, damping and flapwise bending")."""
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+from scipy.optimize import brentq
+
+import sweepbeam as sb
+from sweepbeam import stability as st
+from sweepbeam.body import PAPER_BODY, Body, body_of
+from sweepbeam.energy import jacobi_integral
+from sweepbeam.formulations import build_model
+from sweepbeam.integrals import gauss_points, modal_integrals
+from sweepbeam.kernels.batch import NEWMARK, RK4
+from sweepbeam.kernels.trajectory import integrate_trajectory
+from sweepbeam.scenes import PAPER_MATERIAL
+
+BEAM = sb.Beam(L=10.0, **PAPER_MATERIAL)
+SCALE = np.sqrt(BEAM.c_bending)  # rad/s per unit of gamma = Omega sqrt(rho L^4 / EI)
+
+
+def body(delta=0.0, mu=0.0, j=0.0, zeta=0.0, bending="chordwise"):
+    return Body(delta, mu, j, zeta, bending)
+
+
+# --- frequencies at rest with a tip body -----------------------------------------------------
+
+def tip_body_determinant(b, mu, j):
+    """The cantilever with a tip mass mu and rotary inertia j (per rho L, rho L^3): w = A (cosh -
+    cos) + B (sinh - sin) in b xi meets w''(1) = j b^4 w'(1) (the body's moment) and
+    w'''(1) = -mu b^4 w(1) (its inertia force), from the boundary terms of the variation of
+    1/2 int w''^2 - b^4/2 (int w^2 + mu w(1)^2 + j w'(1)^2).  Scaled by cosh^2 to stay finite."""
+    ch, c, sh, s = np.cosh(b), np.cos(b), np.sinh(b), np.sin(b)
+    w = np.array([ch - c, sh - s])
+    w1 = b * np.array([sh + s, ch - c])
+    w2 = b**2 * np.array([ch + c, sh + s])
+    w3 = b**3 * np.array([sh - s, ch + c])
+    return np.linalg.det(np.array([w2 - j * b**4 * w1, w3 + mu * b**4 * w])) / ch**2
+
+
+def tip_body_roots(mu, j, count=3):
+    grid = np.linspace(0.3, 12.0, 2000)
+    values = [tip_body_determinant(b, mu, j) for b in grid]
+    roots = [brentq(tip_body_determinant, a, b, args=(mu, j), xtol=1e-14)
+             for a, b, fa, fb in zip(grid[:-1], grid[1:], values[:-1], values[1:]) if fa * fb < 0]
+    return np.array(roots[:count])
+
+
+def test_characteristic_equation_has_the_bare_cantilever_roots():
+    # The test's own equation, checked where the answer is known: 1 + cos b cosh b = 0.
+    np.testing.assert_allclose(tip_body_roots(0.0, 0.0), [1.8751040687, 4.6940911330, 7.8547574382],
+                               rtol=1e-10)
+
+
+@pytest.mark.parametrize("mu,j", [(0.5, 0.0), (1.0, 0.05), (0.2, 0.01)])
+def test_frequencies_at_rest_with_a_tip_body_converge_to_the_characteristic_equation(mu, j):
+    exact = tip_body_roots(mu, j) ** 2
+    errors = []
+    for mu2 in (3, 5, 8, 12):
+        model = build_model("cantilever", "proposed", 2, mu2, 2, mu2, body=body(mu=mu, j=j))
+        errors.append(np.sqrt(eigh(model.k2, model.m22, eigvals_only=True)[:3]) / exact - 1.0)
+    errors = np.array(errors)
+    # Rayleigh-Ritz on the clamped-free modes: an upper bound that falls with the modes.  The
+    # modes have no moment at the tip, which the tip inertia needs (w''(1) = j b^4 w'(1)), so
+    # convergence is algebraic, about 1 / mu2 for the modes the inertia shapes (measured 1.9e-3
+    # -> 2.2e-4 for the first, 0.19 -> 0.044 for the second at mu = 1, j = 0.05).
+    assert np.all(errors > 0.0)
+    assert np.all(np.diff(errors, axis=0) < 0.0)
+    assert np.all(errors[-1] < 0.5 * errors[1])
+    # The first frequency: 5e-6 measured with the tip mass alone, 2.2e-4 with the inertia.
+    assert errors[-1, 0] < (2e-5 if j == 0.0 else 5e-4)
+
+
+# --- frequencies at speed with a hub ----------------------------------------------------------
+
+def ritz_frequencies(gamma, delta, flapwise, count=3, terms=10):
+    """gamma_n of the spinning cantilever by Rayleigh-Ritz on w = sum a_k xi^(k+1): bending
+    stiffness plus the centrifugal tension N / (rho Omega^2 L^2) = delta (1 - xi) + (1 - xi^2)/2,
+    and chordwise the -Omega^2 softening of the in-plane motion."""
+    x, w = gauss_points(60)
+    k = np.arange(2, terms + 2)
+    phi, d1 = x[:, None] ** k, k * x[:, None] ** (k - 1)
+    d2 = k * (k - 1) * x[:, None] ** (k - 2)
+    tension = delta * (1.0 - x) + 0.5 * (1.0 - x**2)
+    stiffness = (d2 * w[:, None]).T @ d2 + gamma**2 * (d1 * (w * tension)[:, None]).T @ d1
+    mass = (phi * w[:, None]).T @ phi
+    if not flapwise:
+        stiffness = stiffness - gamma**2 * mass
+    return np.sqrt(eigh(stiffness, mass, eigvals_only=True)[:count])
+
+
+def test_ritz_reproduces_the_published_flapwise_values():
+    # Yoo & Shin (1998): 11.2024, 33.6406, 74.6499 at gamma = 10 without a hub (docs/model.md).
+    np.testing.assert_allclose(ritz_frequencies(10.0, 0.0, True), [11.2024, 33.6406, 74.6499],
+                               rtol=1e-5)
+
+
+def modal_bending_frequencies(formulation, gamma, b, modes):
+    state = st.straight_state(BEAM, "cantilever", formulation, gamma * SCALE, modes=modes, body=b)
+    return state.modes.frequency[state.modes.bending_share > 0.5][:3] / SCALE
+
+
+@pytest.mark.parametrize("bending", ["flapwise", "chordwise"])
+@pytest.mark.parametrize("gamma,delta", [(5.0, 1.0), (8.0, 2.0)])
+def test_frequencies_at_speed_with_a_hub_match_rayleigh_ritz(bending, gamma, delta):
+    exact = ritz_frequencies(gamma, delta, bending == "flapwise")
+    b = body(delta=delta, bending=bending)
+    hdv = modal_bending_frequencies("hdv", gamma, b, (2, 10, 2, 10))
+    proposed = modal_bending_frequencies("proposed", gamma, b, (8, 10, 8, 10))
+    # HDV carries the free end's centrifugal tension with the hub exactly; 10 clamped-free
+    # modes against the polynomial basis: 1e-5 measured at (5, 1), 1.6e-4 at (8, 2) (the hub's
+    # tension, larger near the root, converges slowest).  The Coriolis coupling to the axial
+    # modes adds (2 Omega / omega_axial)^2 ~ 3e-4 chordwise.
+    np.testing.assert_allclose(hdv, exact, rtol=1e-3)
+    # The proposed method's tension is the axial strain's, projected on 8 strain functions: the
+    # hub's share R (L - x) converges as they do; 2e-3 is what 8 of them reach.
+    np.testing.assert_allclose(proposed, exact, rtol=2e-3)
+    # And the hub matters: the same speed without it is well apart.
+    assert np.all(np.abs(ritz_frequencies(gamma, 0.0, bending == "flapwise") / exact - 1) > 1e-2)
+
+
+# --- damping ---------------------------------------------------------------------------------
+
+def first_mode_state(model, amplitude):
+    n1, n2 = model.m11.shape[0], model.m22.shape[0]
+    _, vectors = eigh(model.k2, model.m22)
+    y0 = np.zeros(2 * (n1 + n2))
+    y0[n1:n1 + n2] = amplitude * vectors[:, 0] / np.max(np.abs(vectors[:, 0]))
+    return y0
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "newmark"])
+def test_free_decay_at_zeta_omega_1_with_a_tip_mass(integrator):
+    zeta, tip = 0.02, 3.0
+    scene = sb.Scene(BEAM, "cantilever", sb.ConstantSpin(0.0), 16.0, tip_mass=tip,
+                     damping_ratio=zeta)
+    mu = scene.tip_mass_ratio
+    omega_1 = tip_body_roots(mu, 0.0)[0] ** 2 * SCALE
+    model = build_model("cantilever", "linear", 2, 8, 2, 8, body=body_of(scene))
+    ds = sb.simulate(scene, formulation="linear", modes=(2, 8, 2, 8), integrator=integrator,
+                     dt=1e-3, initial_state=first_mode_state(model, 1e-3) * BEAM.L)
+    u = ds.u2_probe.values
+    t = ds.time.values
+    peaks = np.flatnonzero((u[1:-1] > u[:-2]) & (u[1:-1] >= u[2:])) + 1
+    rate = -np.polyfit(t[peaks], np.log(u[peaks]), 1)[0]
+    period = np.mean(np.diff(t[peaks]))
+    # The first mode of k2 is a mode of the damping too (D is proportional to k2), so it decays
+    # alone at exactly zeta omega_1; omega_1 has the tip mass (Ritz error 2e-5 at 8 modes).  The
+    # peaks are read off a 10 ms grid: a peak's time is off by up to 5 ms, its value by
+    # (omega_1 * 5 ms)^2 / 2 = 2e-4; over 10 periods the fitted rate is within 1 %.
+    assert rate == pytest.approx(zeta * omega_1, rel=1e-2)
+    assert period == pytest.approx(2 * np.pi / (omega_1 * np.sqrt(1 - zeta**2)), rel=2e-3)
+    # Undamped, the same release keeps its amplitude (the decay is the damping's).
+    assert ds.attrs["damping_ratio"] == zeta and ds.attrs["tip_mass"] == tip
+
+
+def trajectory(model, method, omega, dt, n_steps, stride, y0):
+    return integrate_trajectory(model, method, BEAM.c_axial, BEAM.c_bending, omega, 0.0, dt,
+                                n_steps, stride, y0)
+
+
+def dissipation_power(model, states):
+    n1, n2 = model.m11.shape[0], model.m22.shape[0]
+    v2 = states[:, 2 * n1 + n2:]
+    return np.sqrt(BEAM.c_bending) * np.einsum("ti,ij,tj->t", v2, model.damping, v2)
+
+
+@pytest.mark.parametrize("bending", ["chordwise", "flapwise"])
+def test_energy_balance_with_damping_at_the_integrators_order(bending):
+    """At constant spin the drive does no work on the rotating-frame energy h (the Jacobi
+    integral): h(t) - h(0) = -int_0^t P, P = beta EI int kappa'^2 = sqrt(c_b) q2'^T D q2'.  With
+    a hub, a tip body and flapwise bending, h holds only if every term of body.py derives from
+    one kinetic and potential energy."""
+    b = body(delta=0.5, mu=0.3, j=0.02, zeta=0.05, bending=bending)
+    model = build_model("cantilever", "proposed", 2, 3, 2, 3, body=b)
+    omega = 2.0
+    y0 = first_mode_state(model, 0.03)
+    errors = []
+    for dt in (4e-4, 2e-4):
+        n_steps = int(round(2.0 / dt))
+        states = trajectory(model, RK4, omega, dt, n_steps, 1, y0)
+        h = jacobi_integral(model, states, omega, BEAM.c_axial, BEAM.c_bending)
+        power = dissipation_power(model, states)
+        # Simpson's rule on the step's grid: fourth order, as RK4.
+        work = np.concatenate([[0.0], np.cumsum(dt / 2 * (power[1:] + power[:-1]))])
+        dissipated = work[-1]
+        errors.append(np.max(np.abs(h - h[0] + work)) / dissipated)
+    # The trapezoid of P is second order (dt^2 P'' / 12 per unit time): the balance closes at
+    # that order, 4x per halving (measured 3.99), far below the dissipated energy itself.
+    assert errors[1] < 1e-3
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)
+
+
+@pytest.mark.compile_heavy  # Newmark's trajectory scheme with a damped model
+def test_newmark_energy_balance_with_damping_is_second_order():
+    b = body(mu=0.3, zeta=0.05)
+    model = build_model("cantilever", "linear", 2, 3, 2, 3, body=b)
+    y0 = first_mode_state(model, 0.03)
+    errors = []
+    for dt in (4e-3, 2e-3):
+        n_steps = int(round(2.0 / dt))
+        states = trajectory(model, NEWMARK, 0.0, dt, n_steps, 1, y0)
+        h = jacobi_integral(model, states, 0.0, BEAM.c_axial, BEAM.c_bending)
+        power = dissipation_power(model, states)
+        work = np.concatenate([[0.0], np.cumsum(dt / 2 * (power[1:] + power[:-1]))])
+        errors.append(np.max(np.abs(h - h[0] + work)) / work[-1])
+    # The trapezoidal rule's velocity is exactly the mean of the two ends: on a linear system
+    # the energy balance with the trapezoid of P then holds to second order in dt.
+    assert errors[1] < 1e-3
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.15)
+
+
+# --- critical speeds ---------------------------------------------------------------------------
+
+def test_linear_critical_speed_moves_with_the_tip_mass_not_with_the_hub():
+    """The linear model has no stiffening: it loses stability where c_b K22 - Omega^2 (m22 -
+    rotary) turns indefinite, i.e. at the first frequency at rest of the beam with the tip
+    *mass* (the tip inertia has no centrifugal term, so it does not lower the critical speed),
+    whatever the hub (which only adds loads)."""
+    mu = 0.5
+    expected = tip_body_roots(mu, 0.0)[0] ** 2 * SCALE
+    speeds = [st.critical_speed(BEAM, "cantilever", "linear", 2.0 * SCALE * 3.52,
+                                modes=(2, 8, 2, 8), body=body(delta=d, mu=mu, j=j))[0]
+              for d, j in ((0.0, 0.0), (1.0, 0.0), (0.0, 0.02))]
+    # Ritz error of the tip-mass frequency at 8 modes: 2e-5 (above); bisection 1e-7.
+    np.testing.assert_allclose(speeds, expected, rtol=1e-4)
+    bare = st.critical_speed(BEAM, "cantilever", "linear", 2.0 * SCALE * 3.52, modes=(2, 8, 2, 8))
+    assert bare[0] > 1.3 * speeds[0]
+    # Flapwise, nothing softens: stable at any speed.
+    flap = st.critical_speed(BEAM, "cantilever", "linear", 5.0 * SCALE * 3.52,
+                             body=body(mu=mu, bending="flapwise"))
+    assert np.isnan(flap[0])
+
+
+@pytest.mark.parametrize("side,diverges", [(0.95, False), (1.05, True)])
+def test_linear_model_diverges_beyond_its_critical_speed_with_a_tip_mass(side, diverges):
+    scene = sb.Scene(BEAM, "cantilever", sb.ConstantSpin(1.0), 30.0, hub_radius=5.0,
+                     tip_mass=0.5 * BEAM.rho * BEAM.L)
+    speed = st.critical_speed(BEAM, "cantilever", "linear", 8.0, body=body_of(scene))[0]
+    scene = dataclasses.replace(scene, spin=sb.ConstantSpin(side * speed))
+    y0 = np.zeros(10)
+    y0[2] = 1e-3  # a millimetre's push of the first bending mode
+    ds = sb.simulate(scene, formulation="linear", initial_state=y0)
+    # Above the critical speed the first mode grows as exp(sqrt(Omega^2 - omega^2) t), e-folds
+    # every ~1.6 s at 5 % over it: 30 s take a millimetre past 10 L.  Below, it oscillates.
+    assert (ds.attrs["status"] == "diverged") == diverges
+
+
+# --- defaults and input ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("formulation", sb.FORMULATIONS)
+@pytest.mark.parametrize("axial", ["dynamic", "condensed"])
+def test_the_paper_body_leaves_every_array_of_the_model_as_it_was(formulation, axial):
+    """The paper's body takes the paper's integrals unchanged (bit for bit) and no damping; a
+    model built with the body of a paper scene is the very model built without one."""
+    for number, modes in ((1, (2, 3, 2, 3)), (2, (2, 3, 3, 3))):
+        scene = sb.paper_example(number)
+        assert body_of(scene) == PAPER_BODY
+        plain = build_model(scene.support, formulation, *modes, axial=axial)
+        assert build_model(scene.support, formulation, *modes, axial=axial,
+                           body=body_of(scene)) is plain
+        ints = modal_integrals(scene.support, *modes)
+        for name, value in (("m11", ints.m11), ("m22", ints.m22), ("m12", ints.m12),
+                            ("s1", ints.S1), ("s2", ints.S2)):
+            assert np.array_equal(getattr(plain, name), value), name
+        assert plain.damping.shape == (0, 0)
+        expected_kg = ints.KG if formulation == "hdv" else np.zeros_like(ints.KG)
+        assert np.array_equal(plain.kg, expected_kg)
+
+
+def test_a_body_changes_only_what_it_should():
+    ints = modal_integrals("cantilever", 2, 3, 2, 3)
+    hub = build_model("cantilever", "linear", 2, 3, 2, 3, body=body(delta=1.0))
+    np.testing.assert_array_equal(hub.s1, ints.S1 + ints.R1)
+    np.testing.assert_array_equal(hub.m22, ints.m22)
+    flap = build_model("cantilever", "linear", 2, 3, 2, 3, body=body(bending="flapwise"))
+    assert not flap.m12.any() and not flap.s2.any()
+    np.testing.assert_array_equal(flap.kg, ints.m22)  # cancels the in-plane softening
+
+
+def test_bad_body_input_is_a_value_error_naming_the_parameter():
+    with pytest.raises(ValueError, match="hub_radius"):
+        sb.Scene(BEAM, "cantilever", sb.ConstantSpin(1.0), 1.0, hub_radius=-1.0)
+    with pytest.raises(ValueError, match="tip_mass"):
+        sb.Scene(BEAM, "pinned", sb.ConstantSpin(1.0), 1.0, tip_mass=1.0)
+    with pytest.raises(ValueError, match="damping_ratio"):
+        sb.Scene(BEAM, "cantilever", sb.ConstantSpin(1.0), 1.0, damping_ratio=1.5)
+    with pytest.raises(ValueError, match="bending"):
+        sb.Scene(BEAM, "cantilever", sb.ConstantSpin(1.0), 1.0, bending="edgewise")
+    with pytest.raises(ValueError, match="body"):
+        build_model("cantilever", "linear", 2, 3, 2, 3, body=(0.0, 0.0, 0.0, 0.0, "chordwise"))
