@@ -93,8 +93,12 @@ def ritz_frequencies(gamma, delta, flapwise, count=3, terms=10):
 
 
 def test_ritz_reproduces_the_published_flapwise_values():
-    # Yoo & Shin (1998): 11.2024, 33.6406, 74.6499 at gamma = 10 without a hub (docs/model.md).
+    # Yoo & Shin (1998): 11.2024, 33.6406, 74.6499 at gamma = 10 without a hub (docs/model.md);
+    # the classic gamma = 12 values (Hodges & Rutkowski 1981, Wright et al. 1982): 13.1702,
+    # 37.6031, 79.6145.  Published to 6 digits: 1e-5.
     np.testing.assert_allclose(ritz_frequencies(10.0, 0.0, True), [11.2024, 33.6406, 74.6499],
+                               rtol=1e-5)
+    np.testing.assert_allclose(ritz_frequencies(12.0, 0.0, True), [13.1702, 37.6031, 79.6145],
                                rtol=1e-5)
 
 
@@ -139,21 +143,22 @@ def test_free_decay_at_zeta_omega_1_with_a_tip_mass(integrator):
                      damping_ratio=zeta)
     mu = scene.tip_mass_ratio
     omega_1 = tip_body_roots(mu, 0.0)[0] ** 2 * SCALE
-    model = build_model("cantilever", "linear", 2, 8, 2, 8, body=body_of(scene))
-    ds = sb.simulate(scene, formulation="linear", modes=(2, 8, 2, 8), integrator=integrator,
-                     dt=1e-3, initial_state=first_mode_state(model, 1e-3) * BEAM.L)
+    model = build_model("cantilever", "linear", 2, 5, 2, 5, body=body_of(scene))
+    # The default step: the fifth mode is overdamped (zeta_5 = 1.3), and its fast real root
+    # bounds RK4's step (sweepbeam/steps.py).
+    ds = sb.simulate(scene, formulation="linear", modes=(2, 5, 2, 5), integrator=integrator,
+                     initial_state=first_mode_state(model, 1e-3) * BEAM.L)
     u = ds.u2_probe.values
     t = ds.time.values
     peaks = np.flatnonzero((u[1:-1] > u[:-2]) & (u[1:-1] >= u[2:])) + 1
     rate = -np.polyfit(t[peaks], np.log(u[peaks]), 1)[0]
     period = np.mean(np.diff(t[peaks]))
     # The first mode of k2 is a mode of the damping too (D is proportional to k2), so it decays
-    # alone at exactly zeta omega_1; omega_1 has the tip mass (Ritz error 2e-5 at 8 modes).  The
+    # alone at exactly zeta omega_1; omega_1 has the tip mass (Ritz error 7e-5 at 5 modes).  The
     # peaks are read off a 10 ms grid: a peak's time is off by up to 5 ms, its value by
     # (omega_1 * 5 ms)^2 / 2 = 2e-4; over 10 periods the fitted rate is within 1 %.
     assert rate == pytest.approx(zeta * omega_1, rel=1e-2)
     assert period == pytest.approx(2 * np.pi / (omega_1 * np.sqrt(1 - zeta**2)), rel=2e-3)
-    # Undamped, the same release keeps its amplitude (the decay is the damping's).
     assert ds.attrs["damping_ratio"] == zeta and ds.attrs["tip_mass"] == tip
 
 
@@ -292,3 +297,31 @@ def test_bad_body_input_is_a_value_error_naming_the_parameter():
         sb.Scene(BEAM, "cantilever", sb.ConstantSpin(1.0), 1.0, bending="edgewise")
     with pytest.raises(ValueError, match="body"):
         build_model("cantilever", "linear", 2, 3, 2, 3, body=(0.0, 0.0, 0.0, 0.0, "chordwise"))
+
+
+@pytest.mark.parametrize("factor", [0.9, 1.1])
+def test_held_beam_buckles_where_its_linearization_says_with_a_hub(factor):
+    """The pinned beam held at both ends buckles under the centrifugal compression of its outer
+    part; a hub (R = L) adds to the load and lowers the buckling speed from 0.83 omega_1 to 0.66
+    omega_1 (sweeps/campbell_hub.py).  Simulated from the straight state plus a 1 mm kick, the
+    midpoint stays put below it and swings into the post-buckled well above it, at a speed where
+    the beam without a hub is still stable."""
+    pinned = sb.Beam(L=20.0, **PAPER_MATERIAL)
+    b = body(delta=1.0)
+    omega_cr, kind = st.critical_speed(pinned, "pinned", "proposed", 5.0, body=b)
+    bare, _ = st.critical_speed(pinned, "pinned", "proposed", 5.0)
+    assert kind == st.DIVERGENCE and omega_cr < 0.85 * bare
+    omega = factor * omega_cr
+    states = st.steady_states(pinned, "pinned", "proposed", omega, body=b)
+    q = states[0].q * pinned.L
+    q[2] += 1e-3
+    scene = sb.Scene(pinned, "pinned", sb.ConstantSpin(omega), 30.0, hub_radius=pinned.L)
+    # Newmark at 5 ms, as tests/test_stability.py's bare-beam twin of this check.
+    run = sb.simulate(scene, "proposed", initial_state=np.concatenate([q, np.zeros_like(q)]),
+                      integrator="newmark", dt=5e-3)
+    peak = np.max(np.abs(run.u2_probe.values))
+    if factor < 1:
+        assert len(states) == 1 and peak < 2e-3
+    else:
+        buckled = max(abs(s.u2_probe) for s in states if s.branch == st.BUCKLED)
+        assert 0.9 * buckled < peak < 2.0 * buckled and buckled > 10e-3
