@@ -129,6 +129,9 @@ def solve_scene(scene, formulation="proposed", modes=None, method="RK45", rtol=1
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, FORMULATIONS)
+    if not scene.is_paper_scene:  # its right-hand side has no damping and no drive but eq. 42's
+        raise NotImplementedError("the SciPy baseline runs the paper's scenes only (no hub, tip "
+                                  "body, damping, flapwise bending, base motion or other spins)")
     one_of("method", method, SOLVERS)
     rtol = positive_finite("rtol", rtol)
     atol = ATOL_PER_RTOL * rtol if atol is None else positive_finite("atol", atol)

@@ -76,19 +76,27 @@ def test_frequencies_at_rest_with_a_tip_body_converge_to_the_characteristic_equa
 
 # --- frequencies at speed with a hub ----------------------------------------------------------
 
-def ritz_frequencies(gamma, delta, flapwise, count=3, terms=10):
+def ritz_frequencies(gamma, delta, flapwise, count=3, terms=10, mu=0.0, j=0.0):
     """gamma_n of the spinning cantilever by Rayleigh-Ritz on w = sum a_k xi^(k+1): bending
-    stiffness plus the centrifugal tension N / (rho Omega^2 L^2) = delta (1 - xi) + (1 - xi^2)/2,
-    and chordwise the -Omega^2 softening of the in-plane motion."""
+    stiffness plus the centrifugal tension N / (rho Omega^2 L^2) = delta (1 - xi) + (1 - xi^2)/2
+    + mu (1 + delta) (a tip mass's pull), chordwise the -Omega^2 softening of the in-plane motion
+    (of the beam and the tip mass: a particle at the tip moves with it); a tip body of mass mu and
+    inertia j adds mu w(1)^2 + j w'(1)^2 to the kinetic energy, and flapwise its pitch the
+    stiffening j w'(1)^2 (a slender body, J_t about both lateral axes: sweepbeam/body.py)."""
     x, w = gauss_points(60)
     k = np.arange(2, terms + 2)
     phi, d1 = x[:, None] ** k, k * x[:, None] ** (k - 1)
     d2 = k * (k - 1) * x[:, None] ** (k - 2)
-    tension = delta * (1.0 - x) + 0.5 * (1.0 - x**2)
+    tension = delta * (1.0 - x) + 0.5 * (1.0 - x**2) + mu * (1.0 + delta)
     stiffness = (d2 * w[:, None]).T @ d2 + gamma**2 * (d1 * (w * tension)[:, None]).T @ d1
-    mass = (phi * w[:, None]).T @ phi
-    if not flapwise:
-        stiffness = stiffness - gamma**2 * mass
+    beam_mass = (phi * w[:, None]).T @ phi
+    tip, tip_slope = np.ones(terms), k.astype(float)  # w(1) = sum a_k, w'(1) = sum k a_k
+    particles = beam_mass + mu * np.outer(tip, tip)
+    mass = particles + j * np.outer(tip_slope, tip_slope)
+    if flapwise:
+        stiffness = stiffness + gamma**2 * j * np.outer(tip_slope, tip_slope)
+    else:
+        stiffness = stiffness - gamma**2 * particles
     return np.sqrt(eigh(stiffness, mass, eigvals_only=True)[:count])
 
 
@@ -124,6 +132,22 @@ def test_frequencies_at_speed_with_a_hub_match_rayleigh_ritz(bending, gamma, del
     np.testing.assert_allclose(proposed, exact, rtol=2e-3)
     # And the hub matters: the same speed without it is well apart.
     assert np.all(np.abs(ritz_frequencies(gamma, 0.0, bending == "flapwise") / exact - 1) > 1e-2)
+
+
+@pytest.mark.parametrize("bending", ["flapwise", "chordwise"])
+def test_frequencies_at_speed_with_a_hub_and_a_tip_body_match_rayleigh_ritz(bending):
+    gamma, delta, mu, j = 6.0, 0.5, 0.3, 0.01
+    exact = ritz_frequencies(gamma, delta, bending == "flapwise", count=2, mu=mu, j=j)
+    b = body(delta=delta, mu=mu, j=j, bending=bending)
+    got = modal_bending_frequencies("hdv", gamma, b, (2, 12, 2, 12))[:2]
+    # The clamped-free modes converge slowly on a tip inertia (about 1 / mu2, as at rest):
+    # measured at 12 modes 8e-5 (flapwise) and 1.7e-4 (chordwise) for the first mode, 3.5e-2 and
+    # 3.8e-2 for the second, from above (Ritz upper bounds).  Without the tip body's terms at
+    # speed (its tension, the pitch stiffening, the softening of the particle but not of the
+    # rotation) the first is off by more than 5e-4.
+    np.testing.assert_allclose(got[0], exact[0], rtol=5e-4)
+    assert 0.0 < got[1] / exact[1] - 1.0 < 5e-2
+    assert abs(ritz_frequencies(gamma, delta, bending == "flapwise", count=1)[0] / exact[0] - 1) > 1e-2
 
 
 # --- damping ---------------------------------------------------------------------------------

@@ -42,6 +42,20 @@ def test_exact_frequencies_at_speed_with_a_hub_match_rayleigh_ritz(bending):
                                rtol=5e-4)
 
 
+@pytest.mark.parametrize("bending", ["flapwise", "chordwise"])
+def test_exact_frequencies_at_speed_with_a_hub_and_a_tip_body_match_rayleigh_ritz(bending):
+    gamma, delta, mu, j = 6.0, 0.5, 0.3, 0.01
+    mesh = exact.build_mesh("cantilever", ELEMENTS, body=Body(delta, mu, j, 0.0, bending))
+    omega = gamma * SCALE
+    q = exact.spinning_straight_state(mesh, BEAM.c_axial, BEAM.c_bending, omega)
+    modes = eigenanalysis(*exact.linearization(mesh, BEAM.c_axial, BEAM.c_bending, omega, q))
+    got = modes.frequency[modes.bending_share > 0.5][:3] / SCALE
+    # As with the hub alone (5e-4); the tip body's boundary conditions are natural for the
+    # Hermite elements, so they converge as fast as the bare beam.
+    expected = ritz_frequencies(gamma, delta, bending == "flapwise", mu=mu, j=j)
+    np.testing.assert_allclose(got, expected, rtol=5e-4)
+
+
 @pytest.mark.slow
 def test_exact_residual_vibration_decays_at_zeta_omega_1_as_the_modal_model():
     zeta = 0.05
