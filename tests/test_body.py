@@ -197,6 +197,18 @@ def dissipation_power(model, states):
     return np.sqrt(BEAM.c_bending) * np.einsum("ti,ij,tj->t", v2, model.damping, v2)
 
 
+def energy_balance_errors(model, method, omega, steps, y0, t_end=2.0):
+    """max |h(t) - h(0) + int_0^t P| over the run, per the energy dissipated, for each step."""
+    errors = []
+    for dt in steps:
+        states = trajectory(model, method, omega, dt, int(round(t_end / dt)), 1, y0)
+        h = jacobi_integral(model, states, omega, BEAM.c_axial, BEAM.c_bending)
+        power = dissipation_power(model, states)
+        work = np.concatenate([[0.0], np.cumsum(dt / 2 * (power[1:] + power[:-1]))])
+        errors.append(np.max(np.abs(h - h[0] + work)) / work[-1])
+    return np.array(errors)
+
+
 @pytest.mark.parametrize("bending", ["chordwise", "flapwise"])
 def test_energy_balance_with_damping_at_the_integrators_order(bending):
     """At constant spin the drive does no work on the rotating-frame energy h (the Jacobi
@@ -205,40 +217,26 @@ def test_energy_balance_with_damping_at_the_integrators_order(bending):
     one kinetic and potential energy."""
     b = body(delta=0.5, mu=0.3, j=0.02, zeta=0.05, bending=bending)
     model = build_model("cantilever", "proposed", 2, 3, 2, 3, body=b)
-    omega = 2.0
-    y0 = first_mode_state(model, 0.03)
-    errors = []
-    for dt in (4e-4, 2e-4):
-        n_steps = int(round(2.0 / dt))
-        states = trajectory(model, RK4, omega, dt, n_steps, 1, y0)
-        h = jacobi_integral(model, states, omega, BEAM.c_axial, BEAM.c_bending)
-        power = dissipation_power(model, states)
-        # Simpson's rule on the step's grid: fourth order, as RK4.
-        work = np.concatenate([[0.0], np.cumsum(dt / 2 * (power[1:] + power[:-1]))])
-        dissipated = work[-1]
-        errors.append(np.max(np.abs(h - h[0] + work)) / dissipated)
-    # The trapezoid of P is second order (dt^2 P'' / 12 per unit time): the balance closes at
-    # that order, 4x per halving (measured 3.99), far below the dissipated energy itself.
-    assert errors[1] < 1e-3
-    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.1)
+    errors = energy_balance_errors(model, RK4, 2.0, (1e-4, 5e-5, 2.5e-5),
+                                   first_mode_state(model, 0.01))
+    rates = np.log2(errors[:-1] / errors[1:])
+    # RK4's energy error on oscillations is O(dt^5) per unit time (tests/test_energy.py), set by
+    # the membrane-stiffened axial modes the swing excites (omega dt ~ 0.2 at 1e-4 s); measured
+    # rates 4.9-5.0, and 9e-5 of the dissipated energy at 2.5e-5 s.  The trapezoid of P adds
+    # (2 omega_1 dt)^2 / 12 ~ 1e-9.  Without the damping in h's balance the error would be 1.
+    assert np.all((rates > 4.0) & (rates < 5.5)), (errors, rates)
+    assert errors[-1] < 3e-4
 
 
 @pytest.mark.compile_heavy  # Newmark's trajectory scheme with a damped model
 def test_newmark_energy_balance_with_damping_is_second_order():
-    b = body(mu=0.3, zeta=0.05)
-    model = build_model("cantilever", "linear", 2, 3, 2, 3, body=b)
-    y0 = first_mode_state(model, 0.03)
-    errors = []
-    for dt in (4e-3, 2e-3):
-        n_steps = int(round(2.0 / dt))
-        states = trajectory(model, NEWMARK, 0.0, dt, n_steps, 1, y0)
-        h = jacobi_integral(model, states, 0.0, BEAM.c_axial, BEAM.c_bending)
-        power = dissipation_power(model, states)
-        work = np.concatenate([[0.0], np.cumsum(dt / 2 * (power[1:] + power[:-1]))])
-        errors.append(np.max(np.abs(h - h[0] + work)) / work[-1])
+    model = build_model("cantilever", "linear", 2, 3, 2, 3, body=body(mu=0.3, zeta=0.05))
+    errors = energy_balance_errors(model, NEWMARK, 0.0, (4e-3, 2e-3),
+                                   first_mode_state(model, 0.03))
     # The trapezoidal rule's velocity is exactly the mean of the two ends: on a linear system
-    # the energy balance with the trapezoid of P then holds to second order in dt.
-    assert errors[1] < 1e-3
+    # the energy balance with the trapezoid of P then holds to second order in dt (measured
+    # 2.3e-5 and 5.9e-6 of the dissipated energy, a ratio of 4.000).
+    assert errors[1] < 1e-4
     assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.15)
 
 
