@@ -32,6 +32,16 @@ def add_parser(sub):
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
+    # The beam's body (docs/model.md, "Hub, tip body, damping and flapwise bending"); the
+    # Scene checks each value and names it in its error.
+    p.add_argument("--hub-radius", type=float, default=0.0, help="hub radius R (m)")
+    p.add_argument("--tip-mass", type=float, default=0.0, help="tip mass m_t (kg), cantilever")
+    p.add_argument("--tip-inertia", type=float, default=0.0,
+                   help="tip body's moment of inertia J_t (kg m^2), cantilever")
+    p.add_argument("--damping-ratio", type=float, default=0.0,
+                   help="damping ratio zeta of the first bending mode (Kelvin-Voigt), in [0, 1)")
+    p.add_argument("--bending", choices=("chordwise", "flapwise"), default="chordwise",
+                   help="bending plane: in the spin plane (the paper's) or along the spin axis")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
                    help="elastic model, default proposed; repeat the option to run several "
@@ -85,7 +95,9 @@ def scene_from_args(args):
     t_s = 15.0 if args.t_s is None else args.t_s
     spin = ConstantSpin(omega_s) if t_s == 0 else SpinUp(omega_s, t_s)
     beam = Beam(rho=args.rho, E=args.E, A=args.A, I=args.I, L=length)
-    return Scene(beam, support, spin, args.t_end)
+    return Scene(beam, support, spin, args.t_end, hub_radius=args.hub_radius,
+                 tip_mass=args.tip_mass, tip_inertia=args.tip_inertia,
+                 damping_ratio=args.damping_ratio, bending=args.bending)
 
 
 def output_paths(out, formulations, plot):
