@@ -14,10 +14,11 @@ import numpy as np
 from scipy.linalg import eigh
 
 from .body import as_body, body_of
+from .drive import drive_attrs, drive_history, drive_rows
+from .kernels.drive import WIDTH as WIDTH_DRIVE
 from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
-from .kernels.spin import spin_history
 from .modes import clamped_free_roots
 from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step
 from ._run_limits import check_run
@@ -166,15 +167,15 @@ def default_step(beam, support, omega_s):
 
 
 def string_speed(scene):
-    """The spin speed that sets the default step's omega_ref = sqrt(omega_1^2 + Omega^2): Omega_s
-    raised by the body's extra centrifugal tension, a string's with a hub (at most 2 delta times
+    """The spin speed that sets the default step's omega_ref = sqrt(omega_1^2 + Omega^2): the
+    spin's peak omega_max raised by the body's extra centrifugal tension, a string's with a hub (at most 2 delta times
     its own) and a tip mass (mu (1 + delta) over the bare beam's peak tension 1/2, per rho Omega^2
     L^2).  The bare omega_1 stays: a tip body only lowers the frequencies."""
     body = body_of(scene)
     if not (body.hub_ratio or body.tip_mass_ratio):
-        return scene.spin.omega_s
+        return scene.spin.omega_max
     delta, mu = body.hub_ratio, body.tip_mass_ratio
-    return scene.spin.omega_s * math.sqrt(1.0 + 2.0 * delta + 2.0 * mu * (1.0 + delta))
+    return scene.spin.omega_max * math.sqrt(1.0 + 2.0 * delta + 2.0 * mu * (1.0 + delta))
 
 
 def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL):
@@ -196,9 +197,10 @@ def check_step(dt, beam, support, omega_s):
     return dt
 
 
-def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, n_out, record=True,
-                    y0=None, rho_inf=RHO_INF):
-    """Run a batch of scenes on one mesh; returns a dict of the kernel's output arrays."""
+def integrate_exact(mesh, c_axial, c_bending, drives, table, dt, stride, length, n_out,
+                    record=True, y0=None, rho_inf=RHO_INF):
+    """Run a batch of scenes on one mesh; returns a dict of the kernel's output arrays.
+    ``drives`` (scenes x kernels/drive.WIDTH) and ``table``: sweepbeam/drive.py."""
     c_axial = np.array(c_axial, dtype=np.float64, ndmin=1)
     n_scenes = c_axial.shape[0]
     as_batch = lambda a, dtype=np.float64: np.array(np.broadcast_to(a, (n_scenes,)),  # noqa: E731
@@ -213,8 +215,11 @@ def integrate_exact(mesh, c_axial, c_bending, omega_s, t_s, dt, stride, length, 
                steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
                iterations=np.empty(n_scenes, np.int64), rotation_peak=np.empty(n_scenes))
     integrate_exact_batch(mesh, make_work(n), alpha_parameters(rho_inf), NEWTON_TOL,
-                          NEWTON_MAX_ITER, c_axial, as_batch(c_bending), as_batch(omega_s),
-                          as_batch(t_s), as_batch(dt), as_batch(stride, np.int64),
+                          NEWTON_MAX_ITER, c_axial, as_batch(c_bending),
+                          np.array(np.broadcast_to(drives, (n_scenes, WIDTH_DRIVE)),
+                                   dtype=np.float64, order="C"),
+                          np.array(table, dtype=np.float64, order="C"), as_batch(dt),
+                          as_batch(stride, np.int64),
                           as_batch(length), np.ascontiguousarray(y0, dtype=np.float64),
                           int(n_out), out["u2_probe"], out["u1_probe"], out["summary"],
                           out["status"], out["steps"], out["kernel_time"], out["iterations"],
@@ -254,12 +259,13 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
     n_out = check_run(scene, "generalized_alpha", dt, stride, 0.0, 8, max_steps, dt_given)
     mesh = build_mesh(scene.support, n_el, body=body_of(scene))
-    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, spin.omega_s, spin.T_s, dt, stride,
-                          beam.L, n_out, rho_inf=float(rho_inf))
+    drives, table = drive_rows([scene])
+    out = integrate_exact(mesh, beam.c_axial, beam.c_bending, drives, table, dt, stride, beam.L,
+                          n_out, rho_inf=float(rho_inf))
     times = np.arange(n_out) * (dt * stride)
     ds = make_dataset(
         {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
-         "omega": spin_history(times, spin.omega_s, spin.T_s)},
+         "omega": drive_history(scene, times)[:, 0]},
         coords={"time": times},
         attrs=dataset_attrs(f"sweepbeam simulate: exact, {scene.support} beam, L = {beam.L:g} m",
                             f"simulate(formulation='exact', elements={n_el})"))
@@ -275,7 +281,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         newton_iterations=int(out["iterations"][0]),
         peak_rotation=float(out["rotation_peak"][0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
-        spin="spin_up" if spin.T_s > 0 else "constant", omega_s=spin.omega_s, T_s=spin.T_s,
+        **drive_attrs(scene),
         probe_xi=float(mesh.probe_xi[0]),
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
         damping_ratio=scene.damping_ratio, bending=scene.bending,

@@ -11,6 +11,7 @@ from scipy.optimize import brentq
 import sweepbeam as sb
 from sweepbeam import stability as st
 from sweepbeam.body import PAPER_BODY, Body, body_of
+from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.energy import jacobi_integral
 from sweepbeam.formulations import build_model
 from sweepbeam.integrals import gauss_points, modal_integrals
@@ -187,8 +188,8 @@ def test_free_decay_at_zeta_omega_1_with_a_tip_mass(integrator):
 
 
 def trajectory(model, method, omega, dt, n_steps, stride, y0):
-    return integrate_trajectory(model, method, BEAM.c_axial, BEAM.c_bending, omega, 0.0, dt,
-                                n_steps, stride, y0)
+    return integrate_trajectory(model, method, BEAM.c_axial, BEAM.c_bending,
+                                spin_up_rows(omega, 0.0), EMPTY_TABLE, dt, n_steps, stride, y0)
 
 
 def dissipation_power(model, states):
