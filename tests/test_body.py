@@ -354,15 +354,17 @@ def test_cli_carries_the_body_and_names_bad_values(tmp_path, capsys):
     from sweepbeam.cli import main
 
     out = tmp_path / "body.nc"
-    assert main(["simulate", "--example", "1", "--t-end", "1", "--hub-radius", "2",
-                 "--tip-mass", "3", "--damping-ratio", "0.02", "--out", str(out)]) == 0
+    assert main(["simulate", "--example", "1", "--t-end", "1", "--formulation", "proposed",
+                 "--hub-radius", "2", "--tip-mass", "3", "--damping-ratio", "0.02",
+                 "--out", str(out)]) == 0
     with sb.open_dataset(out) as ds:
         assert (ds.attrs["hub_radius"], ds.attrs["tip_mass"], ds.attrs["damping_ratio"],
                 ds.attrs["bending"]) == (2.0, 3.0, 0.02, "chordwise")
         api = sb.simulate(dataclasses.replace(sb.paper_example(1, t_end=1.0), hub_radius=2.0,
-                                              tip_mass=3.0, damping_ratio=0.02))
+                                              tip_mass=3.0, damping_ratio=0.02),
+                          formulation="proposed")
         np.testing.assert_array_equal(ds.u2_probe.values, api.u2_probe.values)
     with pytest.raises(SystemExit) as exit_info:
-        main(["simulate", "--example", "1", "--tip-inertia", "-1",
+        main(["simulate", "--example", "1", "--formulation", "proposed", "--tip-inertia", "-1",
               "--out", str(tmp_path / "bad.nc")])
     assert exit_info.value.code == 2 and "tip_inertia" in capsys.readouterr().err
