@@ -134,9 +134,6 @@ def solve_scene(scene, formulation="proposed", modes=None, method="RK45", rtol=1
                          f"ConstantSpin, a fixed base, no hub, tip body, damping or flapwise "
                          f"bending); got spin {scene.spin.kind!r}, base {scene.base!r}")
     one_of("formulation", formulation, FORMULATIONS)
-    if not scene.is_paper_scene:  # its right-hand side has no damping and no drive but eq. 42's
-        raise NotImplementedError("the SciPy baseline runs the paper's scenes only (no hub, tip "
-                                  "body, damping, flapwise bending, base motion or other spins)")
     one_of("method", method, SOLVERS)
     rtol = positive_finite("rtol", rtol)
     atol = ATOL_PER_RTOL * rtol if atol is None else positive_finite("atol", atol)
