@@ -8,6 +8,7 @@ from .drive import drive_attrs, drive_history, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
+from .body import PAPER_BODY, body_of
 from .scenes import Scene, as_modes
 from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
@@ -32,19 +33,6 @@ def _initial_state(initial_state, n_state):
     if y0.shape != (n_state,) or not np.all(np.isfinite(y0)):
         raise ValueError(f"{expected}; got shape {np.shape(initial_state)}")
     return y0[None, :]
-
-
-def refuse_uncarried(scene):
-    """What the kernels do not carry yet (issue 15), refused by name: one line per setting."""
-    missing = [name for name, carried in (
-        ("hub_radius", scene.hub_radius == 0.0),
-        ("tip_mass", scene.tip_mass == 0.0),
-        ("tip_inertia", scene.tip_inertia == 0.0),
-        ("damping_ratio", scene.damping_ratio == 0.0),
-        ("bending", scene.bending == "chordwise"),
-    ) if not carried]
-    if missing:
-        raise NotImplementedError(f"{', '.join(missing)} not threaded through the kernels yet")
 
 
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
@@ -103,7 +91,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
-    refuse_uncarried(scene)
+    body = body_of(scene)
+    if body != PAPER_BODY and formulation == "auto":
+        raise NotImplementedError("formulation 'auto' does not carry hub_radius, tip bodies, "
+                                  "damping or flapwise bending yet; choose a formulation")
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
@@ -130,10 +121,10 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     beam, spin = scene.beam, scene.spin
     y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
     model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
-                        axial=axial, specialize=specialize)
+                        axial=axial, specialize=specialize, body=body)
     w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes.as_tuple(),
                                              constant_strain, axial, beam.c_axial,
-                                             beam.c_bending, spin.omega_max)
+                                             beam.c_bending, spin.omega_max, body)
     dt_given = dt is not None
     if output_every is None:
         dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
@@ -179,6 +170,8 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
+        hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
         # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,
     )

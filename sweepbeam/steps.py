@@ -5,6 +5,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import eigh
 
+from .body import as_body, centrifugal_tension_stiffness, rotation_correction
 from .formulations import build_model
 from .integrals import modal_integrals
 
@@ -20,18 +21,40 @@ NEWMARK_OMEGA_DT = 0.1
 DEFAULT_OUTPUT_INTERVAL = 0.01
 
 
-def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain):
+def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain,
+                        body=None):
     """Upper estimates (rad/s) of the highest axial and bending frequency of the linearised model.
 
     Axial: the tangent c_a (k1 + g^T g) at rest against m11.  Bending: c_b k2 plus the free-end
-    centrifugal stiffening omega_max^2 KG (an upper estimate for every formulation) against m22.
+    centrifugal stiffening omega_max^2 KG (an upper estimate for every formulation; with the
+    body's hub and tip mass, and flapwise without the softening) against
+    m22 (with the tip body: lower frequencies).  A damped model's bending "frequency" is the
+    largest |lambda| of its damped modes (sweepbeam/body.py): an overdamped high mode has a real
+    root near -2 zeta_n omega_n, which an explicit step must also hold inside its stability
+    region (RK4's reaches a radius of at least 2.62 in every direction of the left half-plane,
+    above RK4_SAFETY * RK4_STABILITY_LIMIT = 1.39).
     """
     ints = modal_integrals(support, *modes, constant_strain)
+    body = as_body(body)
     k_axial = c_axial * (model.k1 + model.g.T @ model.g)
     w_axial = math.sqrt(max(eigh(k_axial, model.m11, eigvals_only=True)[-1], 0.0))
-    k_bend = c_bending * model.k2 + omega_max**2 * ints.KG
+    tension = centrifugal_tension_stiffness(ints, body)
+    if body.tip_inertia_ratio or body.bending == "flapwise":
+        tension = tension + rotation_correction(ints, body, model.m22)
+    k_bend = c_bending * model.k2 + omega_max**2 * tension
     w_bend = math.sqrt(max(eigh(k_bend, model.m22, eigvals_only=True)[-1], 0.0))
+    if model.damping.shape[0]:
+        w_bend = max(w_bend, damped_highest_rate(k_bend, math.sqrt(c_bending) * model.damping,
+                                                 model.m22))
     return w_axial, w_bend
+
+
+def damped_highest_rate(stiffness, damping, mass):
+    """The largest |lambda| of M x'' + C x' + K x = 0 (its companion eigenvalues)."""
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    companion = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    return float(np.max(np.abs(np.linalg.eigvals(companion))))
 
 
 def default_step(integrator, w_axial, w_bend):
@@ -47,40 +70,44 @@ def dividing_step(dt_max, output_interval):
     return output_interval / stride, stride
 
 
-def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain, axial):
+def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, constant_strain, axial,
+                     body=None):
     """The (axial, bending) frequencies that bound the step; condensed axial modes bound none."""
     w_axial, w_bend = highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
-                                          constant_strain)
+                                          constant_strain, body)
     return (0.0 if axial == "condensed" else w_axial), w_bend
 
 
 def scene_step_frequencies(support, formulation, modes, constant_strain, axial, c_axial,
-                           c_bending, omega_max):
+                           c_bending, omega_max, body=None):
     """:func:`step_frequencies` of the model ``build_model(support, formulation, *modes,
-    constant_strain)``, remembered: a warm ``simulate`` of a scene seen before skips its two
+    constant_strain, body=body)``, remembered: a warm ``simulate`` of a scene seen before skips its two
     small eigenproblems (a tenth of a millisecond, docs/speed.md "The whole call").
 
     The key is everything the eigenproblems read and nothing else: the model's identity
-    (support, formulation, the four mode counts, constant_strain; neither the axial model nor
+    (support, formulation, the four mode counts, constant_strain, the scene's body (a hashable
+    sweepbeam.body.Body: hub, tip body, damping, bending); neither the axial model nor
     specialize changes k1, g, m11, k2, m22 or KG) and the three floats c_axial, c_bending and
     omega_max exactly as given.  Not their ratios: the frequencies scale with sqrt(c_axial)
     and depend on omega_max^2 / c_bending only in exact arithmetic, and a key on ratios would
     hand a scene the rounding of another, which breaks "the same scene gives the same bits".
     The axial model only decides afterwards whether the axial frequency bounds the step.
-    Whatever else comes to change the model or :func:`highest_frequencies` (a scene's body,
-    say) must join the key, or a remembered answer would belong to another scene
-    (tests/test_whole_call.py changes each field alone).
+    Whatever else comes to change the model or :func:`highest_frequencies` must join the key,
+    or a remembered answer would belong to another scene (tests/test_whole_call.py changes
+    each field alone).
     """
     w_axial, w_bend = _frequencies(support, formulation, tuple(modes), bool(constant_strain),
-                                   float(c_axial), float(c_bending), float(omega_max))
+                                   float(c_axial), float(c_bending), float(omega_max),
+                                   as_body(body))
     return (0.0 if axial == "condensed" else w_axial), w_bend
 
 
 @lru_cache(maxsize=4096)  # a few hundred bytes an entry
-def _frequencies(support, formulation, modes, constant_strain, c_axial, c_bending, omega_max):
-    model = build_model(support, formulation, *modes, constant_strain)
+def _frequencies(support, formulation, modes, constant_strain, c_axial, c_bending, omega_max,
+                 body):
+    model = build_model(support, formulation, *modes, constant_strain, body=body)
     return highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
-                               constant_strain)
+                               constant_strain, body)
 
 
 def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):

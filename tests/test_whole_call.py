@@ -9,6 +9,7 @@ import pytest
 
 import sweepbeam as sb
 from sweepbeam import steps
+from sweepbeam.body import Body
 from sweepbeam._variables import (_TIME_INDEXES, _direct_history_dataset, history_dataset,
                                   make_dataset)
 from sweepbeam.formulations import build_model
@@ -27,10 +28,10 @@ def _slow_history_dataset(histories, times, attrs):
 
 
 def _slow_step_frequencies(support, formulation, modes, constant_strain, axial, c_axial,
-                           c_bending, omega_max):
-    model = build_model(support, formulation, *modes, constant_strain)
+                           c_bending, omega_max, body=None):
+    model = build_model(support, formulation, *modes, constant_strain, body=body)
     return steps.step_frequencies(model, c_axial, c_bending, omega_max, support, modes,
-                                  constant_strain, axial)
+                                  constant_strain, axial, body)
 
 
 def assert_same_dataset(fast, slow, skip_attrs=()):
@@ -180,15 +181,19 @@ def test_remembered_step_frequencies_are_the_fresh_ones(support, formulation, mo
 def test_the_frequency_key_tells_models_and_scenes_apart():
     beam = sb.Beam(L=10.0, **sb.scenes.PAPER_MATERIAL)
     base = ("cantilever", "proposed", (2, 3, 2, 3), True, "dynamic", beam.c_axial,
-            beam.c_bending, 6.0)
+            beam.c_bending, 6.0, None)
     steps._frequencies.cache_clear()
     remembered = steps.scene_step_frequencies(*base)
     # Each field of the key changed alone (the support with its own modes) gives that scene's
     # own fresh answer, which differs from the remembered one: a key that missed the field
-    # would hand back the remembered answer and fail here.
+    # would hand back the remembered answer and fail here.  (The damping is heavy enough to
+    # overdamp the highest mode: a lightly damped mode keeps |lambda| = omega.)
     for changes in ({1: "hdv"}, {2: (2, 2, 2, 2)}, {3: False, 0: "pinned", 2: (2, 3, 3, 3)},
                     {0: "pinned", 2: (2, 3, 3, 3)}, {5: beam.c_axial * 1.5},
-                    {6: beam.c_bending * 2.0}, {7: 6.5}):
+                    {6: beam.c_bending * 2.0}, {7: 6.5},
+                    {8: Body(0.0, 0.5, 0.0, 0.0, "chordwise")},
+                    {8: Body(1.0, 0.0, 0.0, 0.0, "flapwise")},
+                    {8: Body(0.0, 0.0, 0.0, 0.5, "chordwise")}):
         args = [changes.get(i, value) for i, value in enumerate(base)]
         fresh = _slow_step_frequencies(*args)
         assert fresh != remembered, changes

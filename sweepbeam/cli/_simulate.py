@@ -51,6 +51,16 @@ def add_parser(sub):
     p.add_argument("--base-frequency", type=float, default=0.0,
                    help="angular frequency of the base acceleration (rad/s); 0 is constant")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
+    # The beam's body (docs/model.md, "Hub, tip body, damping and flapwise bending"); the
+    # Scene checks each value and names it in its error.
+    p.add_argument("--hub-radius", type=float, default=0.0, help="hub radius R (m)")
+    p.add_argument("--tip-mass", type=float, default=0.0, help="tip mass m_t (kg), cantilever")
+    p.add_argument("--tip-inertia", type=float, default=0.0,
+                   help="tip body's moment of inertia J_t (kg m^2), cantilever")
+    p.add_argument("--damping-ratio", type=float, default=0.0,
+                   help="damping ratio zeta of the first bending mode (Kelvin-Voigt), in [0, 1)")
+    p.add_argument("--bending", choices=("chordwise", "flapwise"), default="chordwise",
+                   help="bending plane: in the spin plane (the paper's) or along the spin axis")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
                    help="elastic model, default proposed; repeat the option to run several "
@@ -106,7 +116,10 @@ def scene_from_args(args):
         base = BaseAcceleration(*args.base_acceleration, frequency=args.base_frequency)
     elif args.base_frequency != 0.0:
         raise ValueError("--base-frequency needs --base-acceleration")
-    return Scene(beam, support, spin_from_args(args), args.t_end, base=base)
+    return Scene(beam, support, spin_from_args(args), args.t_end, base=base,
+                 hub_radius=args.hub_radius, tip_mass=args.tip_mass,
+                 tip_inertia=args.tip_inertia, damping_ratio=args.damping_ratio,
+                 bending=args.bending)
 
 
 SPIN_KINDS = ("spin_up", "constant", "slew", "ripple", "tabulated")
