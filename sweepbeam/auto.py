@@ -18,14 +18,21 @@ The error of a run has four sources; each has its own estimate here:
   and all of it for a spin started at t = 0.  A bound, not a measure: on example 1 it gives
   8.8e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py);
   sweeps/bench_auto.py prints it against dynamic runs.
-- **strain model**: :func:`strain_model_error`.  Only the exact beam (the "Truth" issue) can
-  tell how far the von Karman strain is off; until then the estimate is a first-order guess from
-  the run's peak squared slope, *not calibrated*, and it is reported as such.
+- **strain model**: :func:`strain_model_error`, from two measures of the chosen modal run: its
+  peak squared slope (von Karman drops relative terms of that order) and the axial strain scale
+  rho Omega_s^2 L^2 / 2EA over the peak deflection / L (the exact and the von Karman beams differ
+  by terms of that order, which matter where the beam barely bends: spins from t = 0).  Their
+  coefficients are calibrated against the exact beam on the calibration grid of
+  sweeps/bench_auto.py and validated on its validation grid, which they were not fitted on.
+  Where this estimate is over its share of the tolerance (or the modal model diverges), no
+  modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
+  and estimates its error by step halving (generalized-alpha is second order) plus its mesh
+  error at the defaults (docs/exact.md).
 
 The relative error of a history u against a reference r is max_t |u - r| / max_t |r| on their
 common samples: it bounds the error of the peak too (| max|u| - max|r| | <= max |u - r|).
 
-Cost.  A decision runs candidates and their shadows, then the step ladder of the chosen mode
+Cost.  A decision runs modal candidates and their shadows, then the step ladder of the chosen mode
 set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is
 cached under the scene's dimensionless numbers (:func:`scene_numbers`): a scene like one
 decided before runs the choice once and reuses the decision's step and truncation estimates,
@@ -43,6 +50,7 @@ from .steps import RK4_STABILITY_LIMIT, highest_frequencies
 from ._validation import positive_finite
 
 AUTO = "auto"  # the formulation name that asks for a choice
+EXACT = "exact"  # formulations.EXACT (not imported: formulations imports the kernels)
 # The integrator is RK4 throughout.  At a tolerance tau over N periods of the response, RK4's
 # phase error N (omega dt)^4 / 120 allows omega dt ~ (120 tau / N)^(1/4), Newmark's
 # N (omega dt)^2 / 12 only (12 tau / N)^(1/2): 0.3 against 0.035 at 1 % over 100 periods, and
@@ -62,6 +70,9 @@ TOLERANCE_RANGE = (1e-6, 0.5)
 STEP_SHARE = 0.3
 MODES_SHARE = 0.4
 AXIAL_SHARE = 0.1
+# The strain model's share: over it, the exact beam runs instead.  With the three above the
+# shares sum to the tolerance.
+STRAIN_SHARE = 0.2
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
 # of u_dt - u_dt/2.
 RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
@@ -93,11 +104,28 @@ ZERO_DEFLECTION = 1e-6
 # steps of the call save more than the compilation costs, or when it is compiled already.
 COMPILE_COST = 60.0
 SPECIALIZED_SAVING_PER_STEP = 3e-6
-# Strain model (pending the exact formulation): von Karman drops relative terms of order
-# slope^2 in the strain and the curvature (kappa = u2,xx / (1 + u2,x^2)^(3/2)).  The coefficient
-# is a first-order guess awaiting calibration against formulation="exact".
-STRAIN_MODEL_COEFFICIENT = 1.0
-STRAIN_CALIBRATION = "pending the exact formulation (issue 12 item 6): uncalibrated guess"
+# Strain model: relative error of the von Karman model against the exact beam, estimated as
+# SLOPE x (peak slope)^2 + SCALE x (axial strain scale) / (peak deflection / L).  Fitted
+# (`python sweeps/bench_auto.py --calibration`) on the calibration grid only, as the upper
+# envelope of the measured errors of a converged modal model there, so that the validation grid
+# tests them on scenes they never saw.
+STRAIN_SLOPE_COEFFICIENT = 1.0
+STRAIN_SCALE_COEFFICIENT = 0.1
+STRAIN_CALIBRATION = ("fitted against the exact beam on the calibration grid of "
+                      "sweeps/bench_auto.py")
+# The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
+# speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
+# and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
+# EXACT_LARGE_SWING of L it runs EXACT_LARGE_SWING_ELEMENTS, whose order ~5 convergence puts the
+# mesh error near 1e-5 there.  EXACT_MESH_ERROR bounds the mesh's part of the error either way.
+EXACT_LARGE_SWING = 0.5
+EXACT_LARGE_SWING_ELEMENTS = 32
+EXACT_MESH_ERROR = 1e-4
+# generalized-alpha is second order: a run at dt / 2 is 4 times closer, so the error of u_dt is
+# 4/3 of u_dt - u_dt/2.
+EXACT_RICHARDSON_FACTOR = 2**2 / (2**2 - 1)
+# Halvings of the exact beam's default step tried before the estimate stands as it is.
+EXACT_MAX_HALVINGS = 3
 
 
 def check_tolerance(tolerance):
@@ -123,15 +151,21 @@ class ModelChoice:
     integrator: str
     dt: float
     specialize: bool = False
+    elements: object = None  # the exact beam's mesh (None: its default)
 
     @property
     def name(self):
-        """e.g. 'proposed modes=2,3,2,3 axial=condensed rk4 dt=0.02'; specialization is how it
-        runs (same bits), not which model it is, so it is not in the name."""
+        """e.g. 'proposed modes=2,3,2,3 axial=condensed rk4 dt=0.02' or 'exact elements=16
+        generalized_alpha dt=0.00333333'; specialization is how it runs (same bits), not which
+        model it is, so it is not in the name."""
+        if self.formulation == EXACT:
+            return f"exact elements={self.elements} {self.integrator} dt={self.dt:.6g}"
         return (f"{self.formulation} modes={','.join(map(str, self.modes))} axial={self.axial} "
                 f"{self.integrator} dt={self.dt:.6g}")
 
     def simulate_options(self):
+        if self.formulation == EXACT:
+            return dict(formulation=EXACT, elements=self.elements, dt=self.dt)
         return dict(formulation=self.formulation, modes=self.modes, axial=self.axial,
                     integrator=self.integrator, dt=self.dt, specialize=self.specialize)
 
@@ -144,7 +178,9 @@ class ErrorEstimate:
     modes: float
     axial: float
     strain: float
-    modes_source: str  # "shadow run" or "decision cache"
+    modes_source: str  # "shadow run" or "decision cache"; for the exact beam, its mesh
+    # For the exact beam: the modal model's strain estimate that sent the scene to it.
+    modal_strain: float = float("nan")
 
     @property
     def modal(self):
@@ -244,15 +280,26 @@ def _slope_per_probe_deflection(support):
     return slope / abs(float(shape.bending(np.array([shape.probe_xi]), 1)[0, 0]))
 
 
-def strain_model_error(peak_squared_slope):
-    """Relative error of the von Karman strain model at a rotation measure (peak slope^2).
+def axial_strain_scale(scene):
+    """rho Omega_s^2 L^2 / 2EA = Omega_s^2 / (2 c_a): the centrifugal stretch of the spinning
+    beam, the order of the terms in which the exact and the von Karman beams differ."""
+    return scene.spin.omega_s**2 / (2 * scene.beam.c_axial)
 
-    PENDING CALIBRATION against formulation="exact": this is the order of the terms von Karman
-    drops (STRAIN_MODEL_COEFFICIENT x slope^2), not a measured error.  It is the function the
-    exact-beam work replaces with a fitted one; the chooser only reports it, since no modal
-    refinement can reduce it.
-    """
-    return STRAIN_MODEL_COEFFICIENT * float(peak_squared_slope)
+
+def strain_measures(scene, u2_peak):
+    """(peak squared slope, axial strain scale / (peak deflection / L)) of a modal run."""
+    length = scene.beam.L
+    relative_peak = max(abs(u2_peak) / length, ZERO_DEFLECTION)
+    return peak_slope(scene.support, u2_peak, length) ** 2, axial_strain_scale(scene) / relative_peak
+
+
+def strain_model_error(peak_squared_slope, strain_ratio=0.0):
+    """Relative error of the von Karman strain model against the exact beam, from a run's peak
+    squared slope and its axial strain scale over its peak deflection / L (strain_measures), with
+    the coefficients calibrated against the exact beam (STRAIN_CALIBRATION).  No modal
+    refinement reduces it: over its share, the exact beam runs instead."""
+    return (STRAIN_SLOPE_COEFFICIENT * float(peak_squared_slope)
+            + STRAIN_SCALE_COEFFICIENT * float(strain_ratio))
 
 
 # --- the step and the specialisation -----------------------------------------------------------
@@ -325,7 +372,9 @@ def _in_cache(support, choice):
 
 def should_specialize(choice, support, n_steps):
     """Compile for the mode counts when the steps to run save more than a compilation costs, or
-    when the compiled loop is there already."""
+    when the compiled loop is there already (the exact beam has one loop: never)."""
+    if choice.formulation == EXACT:
+        return False
     if n_steps * SPECIALIZED_SAVING_PER_STEP > COMPILE_COST:
         return True
     return specialized_loop_ready(choice, support)
@@ -340,6 +389,9 @@ class Decision:
     step_error: float  # the step-halving estimate of the choice
     peak: float  # max |u2| / L of the chosen run: what a scene reusing the decision must match
     cost: float  # s of runs the decision took (the chosen run excluded)
+    # The strain-model estimate of the best modal run: over its share, the choice is the exact
+    # beam (whose estimates are then step_error and modes_error, the mesh's).
+    modal_strain: float = 0.0
 
 
 _DECISIONS = {}
@@ -357,7 +409,67 @@ def _stride(dt, output_interval):
     return max(1, int(round(output_interval / dt)))
 
 
-def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
+def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
+           allow_exact=True):
+    """The cheapest model meeting ``tolerance`` on ``scene`` and the runs that show it: the
+    cheapest modal one (:func:`decide_modal`), or the exact beam where the modal model's
+    strain-model estimate is over its share or it diverges (``allow_exact=False``: the modal
+    one regardless, as the calibration needs).
+
+    Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
+    at dt / 2 (its step estimate).
+    """
+    import time
+
+    tolerance = check_tolerance(tolerance)
+    started = time.perf_counter()
+    decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
+    strain = strain_model_error(*strain_measures(scene, _peak(main)))
+    modal_fails = not (np.isfinite(decision.modes_error) and np.isfinite(strain)
+                       and main.attrs["status"] == "ok")
+    if not allow_exact or (strain <= STRAIN_SHARE * tolerance and not modal_fails):
+        return replace(decision, modal_strain=strain), main, fine
+    exact_decision, main, fine = decide_exact(scene, tolerance, output_interval,
+                                              decision.peak)
+    cost = time.perf_counter() - started - main.attrs["wall_time"]
+    return replace(exact_decision, cost=cost, modal_strain=strain), main, fine
+
+
+def decide_exact(scene, tolerance, output_interval, modal_peak):
+    """The exact beam at its default step, halved until step halving (generalized-alpha is
+    second order) puts its step error within STEP_SHARE of the tolerance (at most
+    EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
+    beyond EXACT_LARGE_SWING of L (or diverged).  Returns (Decision, main, fine) as decide."""
+    import time
+
+    from . import exact
+
+    started = time.perf_counter()
+    length = scene.beam.L
+    elements = (EXACT_LARGE_SWING_ELEMENTS if not modal_peak <= EXACT_LARGE_SWING
+                else exact.DEFAULT_ELEMENTS)
+    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s,
+                                  output_interval)
+    runs = {}
+
+    def run(h):
+        if h not in runs:
+            choice = ModelChoice(EXACT, (), "exact", "generalized_alpha", h, elements=elements)
+            runs[h] = choice, _run(scene, choice, _stride(h, output_interval))
+        return runs[h]
+
+    for halving in range(EXACT_MAX_HALVINGS + 1):
+        choice, main = run(dt)
+        fine = run(dt / 2)[1]
+        error = history_error(main, fine, length) * EXACT_RICHARDSON_FACTOR
+        if error <= STEP_SHARE * tolerance or halving == EXACT_MAX_HALVINGS:
+            break
+        dt /= 2
+    cost = time.perf_counter() - started - main.attrs["wall_time"]
+    return Decision(choice, EXACT_MESH_ERROR, error, _peak(main) / length, cost), main, fine
+
+
+def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
     """The cheapest modal model meeting ``tolerance`` on ``scene`` and the runs that show it.
 
     Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
@@ -369,7 +481,7 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
 
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
-    formulation = "proposed"  # the strain-model part (exact where needed) plugs in here
+    formulation = "proposed"
     axial = "condensed" if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance else "dynamic"
     length = scene.beam.L
     runs = {}
@@ -454,9 +566,14 @@ def step_error(main, fine, length):
 
 def estimate(scene, main, decision, source):
     """The ErrorEstimate of a run ``main`` of ``decision``'s choice: the decision's step and
-    truncation estimates, the condensation bound and the strain measure of this run."""
+    truncation (for the exact beam: mesh) estimates, the condensation bound and the strain
+    measure of this run (none for the exact beam, which has no strain model to be off)."""
+    if decision.choice.formulation == EXACT:
+        return ErrorEstimate(decision.step_error, decision.modes_error, 0.0, 0.0,
+                             f"the exact beam's mesh at {decision.choice.elements} elements "
+                             f"(docs/exact.md), {source}", decision.modal_strain)
     axial = axial_condensation_error(scene) if main.attrs["axial"] == "condensed" else 0.0
-    strain = strain_model_error(peak_slope(scene.support, _peak(main), scene.beam.L) ** 2)
+    strain = strain_model_error(*strain_measures(scene, _peak(main)))
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
 
@@ -464,14 +581,18 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached):
     """The attrs that say what auto chose and how far off it believes the run is."""
     modal_ok = est.modal <= tolerance
     strain_ok = est.strain <= tolerance
-    if strain_ok:
-        strain_note = (f"von Karman strain within tolerance by the rotation measure "
-                       f"(calibration {STRAIN_CALIBRATION})")
+    if choice.formulation == EXACT:
+        strain_note = (f"exact beam: the von Karman strain was out of its depth here (its "
+                       f"estimate {est.modal_strain:.3g} over its share "
+                       f"{STRAIN_SHARE * tolerance:.3g}, or the modal model diverged; "
+                       f"calibration {STRAIN_CALIBRATION})")
+    elif strain_ok:
+        strain_note = (f"von Karman strain within tolerance by the rotation and stretch "
+                       f"measures (calibration {STRAIN_CALIBRATION})")
     else:
-        strain_note = (f"von Karman strain OUT OF ITS DEPTH: rotation measure gives "
+        strain_note = (f"von Karman strain OUT OF ITS DEPTH: its estimate is "
                        f"{est.strain:.3g} > tolerance {tolerance:g}; only the exact "
-                       f"formulation (not yet available) can meet it (calibration "
-                       f"{STRAIN_CALIBRATION})")
+                       f"formulation can meet it (calibration {STRAIN_CALIBRATION})")
     return dict(
         model=choice.name, tolerance=tolerance, error_estimate=est.total,
         error_estimate_modal=est.modal, error_estimate_step=est.step,
@@ -504,7 +625,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         choice = decision.choice
         n_steps = scene.t_end / choice.dt
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
-                else specialize)
+                else specialize and choice.formulation != EXACT)
         choice = replace(choice, specialize=bool(spec))
         main = _run(scene, choice, _stride(choice.dt, output_interval))
         if abs(_peak(main) / scene.beam.L - decision.peak) <= tolerance * decision.peak:
@@ -515,7 +636,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     if decision is None:
         decisions[key] = fresh
     choice = fresh.choice
-    if specialize:
+    if specialize and choice.formulation != EXACT:
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = replace(choice, specialize=True)

@@ -34,7 +34,7 @@ def _initial_state(initial_state, n_state):
     return y0[None, :]
 
 
-def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
+def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
              specialize=None, max_steps=None, elements=None, tolerance=None):
     """Integrate ``scene`` with one formulation and return its probe history.
@@ -42,13 +42,14 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     Parameters
     ----------
     scene : Scene
-    formulation : "linear" | "hdv" | "naive" | "proposed" | "exact" (the fully nonlinear beam
-        of cable elements, sweepbeam/exact.py: modes, integrator, axial, specialize and
-        constant_strain do not apply to it) | "auto" (sweepbeam/auto.py: the cheapest modal
-        model meeting ``tolerance``; it chooses modes, axial, integrator, dt and specialize
-        itself (``integrator`` and ``axial`` are then not read; ``modes``, ``dt``,
-        ``initial_state`` are refused), and says what it chose in the attrs ``model`` and
-        ``error_estimate``)
+    formulation : "auto" (the default; sweepbeam/auto.py: the cheapest model meeting
+        ``tolerance``, the proposed method with the modes, axial model, step and specialization
+        it chooses, or the exact beam where the von Karman strain cannot meet it; ``modes``,
+        ``dt``, ``output_every``, ``initial_state``, ``elements`` and an ``integrator`` or
+        ``axial`` other than the defaults are refused; it says what it chose in the attrs
+        ``model`` and ``error_estimate``) | "linear" | "hdv" | "naive" | "proposed" | "exact"
+        (the fully nonlinear beam of cable elements, sweepbeam/exact.py: modes, integrator,
+        axial, specialize and constant_strain do not apply to it)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
@@ -97,7 +98,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if formulation == "auto":
         max_steps_setting(max_steps)
         return _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state,
-                              specialize, tolerance)
+                              specialize, tolerance, integrator, axial)
     if tolerance is not None:
         raise ValueError("tolerance applies to formulation='auto' only")
     if formulation == EXACT:
@@ -173,13 +174,19 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
 
 
 def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state, specialize,
-                   tolerance):
+                   tolerance, integrator, axial):
     from . import auto
 
     for name, value in (("modes", modes), ("dt", dt), ("initial_state", initial_state)):
         if value is not None:
             raise ValueError(f"{name} cannot be set with formulation='auto' (it chooses the "
-                             f"model and runs from rest); got {value!r}")
+                             f"model and runs from rest; name a formulation, e.g. "
+                             f"formulation='proposed', to fix it); got {value!r}")
+    for name, value, default in (("integrator", integrator, "rk4"), ("axial", axial, "dynamic")):
+        if value != default:
+            raise ValueError(f"{name} cannot be set with formulation='auto' (it chooses it; name "
+                             f"a formulation, e.g. formulation='proposed', to fix it); got "
+                             f"{value!r}")
     if constant_strain is not True:
         raise ValueError("constant_strain=False is an ablation of a fixed model, not for 'auto'")
     if specialize is not None and not isinstance(specialize, (bool, np.bool_)):

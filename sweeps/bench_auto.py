@@ -1,66 +1,92 @@
-"""formulation="auto" on a validation grid: actual error against its estimate and the tolerance,
-and its cost against today's fixed default and against the oracle.
+"""formulation="auto" against the truth (the exact beam, converged): actual error against its
+estimate and the tolerance, and its cost against today's fixed default and against the oracle;
+and the calibration of auto's strain-model estimate.
 
-Grid (not used to set any of auto's rules, which come from RK4's phase error, its stability
-limit and the paper's two examples): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in
-{0, 12, 30} s, L in {4, 9, 16} m, t_end = T_s + 10 s, paper material.
+Two grids, disjoint in every value (no random draw, so no seed: the grids are the whole record):
 
-- reference: the proposed method with (8, 9) modes, or two more of each than auto chose if that
-  is more (nu as the support needs), RK4 at its
-  default (stability-limited) step; dynamic axial modes for T_s = 0 (a spin started at t = 0
-  sets them vibrating: condensed modes miss that motion entirely), condensed ones for T_s > 0,
-  where their error is checked separately against dynamic axial modes on the shortest beams
-  (where (omega_b/omega_a)^2 is largest), since a dynamic reference with 8 axial modes and a
-  smooth spin-up costs minutes per scene;
+- **validation** (issue 12): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in {0, 12, 30} s,
+  L in {4, 9, 16} m; 54 scenes.  Nothing of auto is fitted on it.
+- **calibration** (``--calibration``): both supports, Omega_s in {2, 7} rad/s, T_s in {0, 6, 20}
+  s, L in {6, 12} m; 24 scenes.  The strain-model coefficients of sweepbeam/auto.py
+  (STRAIN_SLOPE_COEFFICIENT, STRAIN_SCALE_COEFFICIENT) are the ones this mode prints.
+
+t_end = T_s + 10 s, paper material, on both grids.
+
+- truth: formulation="exact", converged: its defaults (within ~5e-5 of a 4x finer mesh and step,
+  docs/exact.md) for T_s > 0, 32 elements where the beam swings beyond half its length; for
+  T_s = 0 (a spin from t = 0, whose step load sets the axial waves ringing) 32 elements and an
+  eighth of the default step, since the defaults are several % off there.  The column ``truth?``
+  is the defaults' distance from the truth: what the truth's own uncertainty is at most about.
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
-  its cost is the decision (the runs that are not the result) plus the chosen run;
-- default: today's ``simulate(scene)`` (paper's modes, dynamic axial, RK4 default step);
-- oracle: the cheapest of a small candidate set (mode counts x steps with condensed RK4, and
-  mode counts with dynamic RK4 at its default step) whose actual error meets the tolerance,
-  found by running them all.
+  its cost is the chosen run's kernel time (the decision is printed apart);
+- default: today's fixed default, ``simulate(scene, formulation="proposed")`` (the paper's
+  modes, dynamic axial, RK4 at its default step);
+- oracle: the cheapest of a candidate set (mode counts x steps with condensed RK4, mode counts
+  with dynamic RK4 at its default step, then, if none of those meets the tolerance, the exact
+  beam at a few meshes and steps) whose actual error meets the tolerance, found by running them.
 
-Costs are the compiled loop's wall time per run (generic kernels everywhere, so no compilation
-is counted): noisy on a shared machine.  Errors are relative to the reference's peak
-(sweepbeam.auto.relative_error).  The strain-model error is not measured (no exact beam yet).
+Costs are kernel times (generic kernels, no compilation counted): noisy on a shared machine.
+Errors are relative to the truth's peak (sweepbeam.auto.relative_error).
 
-    python sweeps/bench_auto.py                  # 54 scenes, a few minutes
-    python sweeps/bench_auto.py --quick          # 8 scenes
-    python sweeps/bench_auto.py --calibration    # the 24 scenes auto's constants are set on
+Calibration: each scene's strain-model error is the error against the truth of the cheapest
+modal model at CALIBRATION_MODAL_TOLERANCE (auto's modal decision, the exact beam not allowed),
+less that model's own modal estimate; the coefficients (C1, C0 >= 0) of C1 slope^2 + C0 ratio
+are the least-overestimating upper envelope of those errors (a linear programme).
+
+    python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
+    python sweeps/bench_auto.py --quick          # 8 of them
+    python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
 """
 import argparse
 import time
 
 import numpy as np
 
-from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, paper_example, simulate
+from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, exact, paper_example, simulate
 from sweepbeam.scenes import PAPER_MATERIAL
 
-OMEGAS = (0.5, 4.0, 12.0)
-T_SS = (0.0, 12.0, 30.0)
-LENGTHS = (4.0, 9.0, 16.0)
-# A grid of other values to set auto's constants on (--calibration), never the validation one.
+VALIDATION = dict(omegas=(0.5, 4.0, 12.0), t_ss=(0.0, 12.0, 30.0), lengths=(4.0, 9.0, 16.0))
 CALIBRATION = dict(omegas=(2.0, 7.0), t_ss=(0.0, 6.0, 20.0), lengths=(6.0, 12.0))
 AFTER_SPIN_UP = 10.0
-REFERENCE_COUNTS = (8, 9)
 ORACLE_COUNTS = [(1, 2), (2, 2), (2, 3), (3, 3), (4, 3), (3, 4), (4, 5), (5, 6), (6, 7)]
 ORACLE_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025]
+# (elements, fraction of the default step) of the exact beam, cheapest first
+ORACLE_EXACT = [(16, 1), (16, 2), (32, 2), (32, 4), (32, 8)]
 OPTIMISM = 3.0
+CALIBRATION_MODAL_TOLERANCE = 1e-3
+# The truth at T_s = 0: 32 elements at an eighth of the default step.
+STEP_LOAD_TRUTH = (32, 8)
 
 
-def scenes(quick, calibration=False):
+def scenes(grid, quick=False):
     supports = ("cantilever", "pinned")
-    omegas, t_ss, lengths = ((CALIBRATION["omegas"], CALIBRATION["t_ss"], CALIBRATION["lengths"])
-                             if calibration else (OMEGAS, T_SS, LENGTHS))
-    grid = [(s, w, t, length) for s in supports for w in omegas for t in t_ss for length in lengths]
+    cells = [(s, w, t, length) for s in supports for w in grid["omegas"] for t in grid["t_ss"]
+             for length in grid["lengths"]]
     if quick:
-        grid = grid[::7]
-    for support, omega, t_s, length in grid:
+        cells = cells[::7]
+    for support, omega, t_s, length in cells:
         spin = SpinUp(omega, t_s) if t_s > 0 else ConstantSpin(omega)
         yield Scene(Beam(L=length, **PAPER_MATERIAL), support, spin, t_s + AFTER_SPIN_UP)
 
 
 def run_cost(ds):
     return ds.attrs["kernel_time"]
+
+
+def exact_run(scene, elements, fraction):
+    dt, stride = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s)
+    return simulate(scene, formulation="exact", elements=elements, dt=dt / fraction,
+                    output_every=stride * fraction)
+
+
+def truth(scene):
+    """(truth, the exact beam at its defaults)."""
+    default = simulate(scene, formulation="exact")
+    if scene.spin.T_s == 0:
+        return exact_run(scene, *STEP_LOAD_TRUTH), default
+    if not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
+        return exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1), default
+    return default, default
 
 
 def oracle(scene, reference, tolerance):
@@ -77,12 +103,17 @@ def oracle(scene, reference, tolerance):
     for counts in ORACLE_COUNTS:
         modes = auto.mode_set(scene.support, *counts)
         for dt in ORACLE_STEPS:
-            ds = simulate(scene, modes=modes, axial="condensed", dt=dt,
+            ds = simulate(scene, formulation="proposed", modes=modes, axial="condensed", dt=dt,
                           output_every=max(1, int(round(0.01 / dt))))
-            if consider(ds, f"{modes} cond dt={dt}"):
+            if consider(ds, f"{','.join(map(str, modes))} cond dt={dt}"):
                 break  # smaller steps of these modes only cost more
         if scene.spin.T_s == 0:  # a dynamic run costs 20-100x a condensed one: only here
-            consider(simulate(scene, modes=modes), f"{modes} dyn")
+            consider(simulate(scene, formulation="proposed", modes=modes),
+                     f"{','.join(map(str, modes))} dyn")
+    if best is None:
+        for elements, fraction in ORACLE_EXACT:
+            if consider(exact_run(scene, elements, fraction), f"exact {elements} dt/{fraction}"):
+                break
     return best
 
 
@@ -103,70 +134,84 @@ def example_1_warm(repeats=20):
     return ds, min(times), float(np.median(times))
 
 
-def axial_check(tolerance, quick):
-    """The condensation estimate against dynamic axial modes on the shortest beams."""
-    rows = []
-    for support in ("cantilever", "pinned"):
-        for omega in (OMEGAS[1:2] if quick else OMEGAS[1:]):
-            scene = Scene(Beam(L=LENGTHS[0], **PAPER_MATERIAL), support, SpinUp(omega, 12.0), 14.0)
-            modes = auto.mode_set(support, 3, 4)
-            dynamic = simulate(scene, modes=modes, axial="dynamic")
-            condensed = simulate(scene, modes=modes, axial="condensed", dt=dynamic.attrs["dt"],
-                                 output_every=dynamic.attrs["output_every"])
-            actual = auto.history_error(condensed, dynamic, scene.beam.L)
-            rows.append((support, omega, actual, auto.axial_condensation_error(scene)))
-    return rows
+def label(scene):
+    return (f"{scene.support[:4]} W={scene.spin.omega_s:g} Ts={scene.spin.T_s:g} "
+            f"L={scene.beam.L:g}")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--quick", action="store_true")
-    parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
-    parser.add_argument("--calibration", action="store_true",
-                        help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12)")
-    parser.add_argument("--first-mode-ratio", type=float, default=None,
-                        help="try another auto.FIRST_MODE_RATIO (calibration only)")
-    args = parser.parse_args()
-    if args.first_mode_ratio is not None:
-        auto.FIRST_MODE_RATIO = args.first_mode_ratio
-    tol = args.tolerance
+def calibrate(quick):
+    """The strain-model errors of the calibration grid and the coefficients they give."""
+    from scipy.optimize import linprog
+
     rows = []
-    print(f"{'scene':>34} {'auto model':>44} {'actual':>8} {'estim.':>8} {'strain':>8} "
-          f"{'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} {'oracle':>24} "
-          f"{'orc ms':>7}")
-    for scene in scenes(args.quick, args.calibration):
+    print(f"{'scene':>30} {'modal model':>44} {'error':>8} {'modal':>8} {'slope^2':>8} "
+          f"{'ratio':>8} {'truth?':>8}")
+    for scene in scenes(CALIBRATION, quick):
+        decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
+        reference, default = truth(scene)
+        error = auto.history_error(main, reference, scene.beam.L)
+        modal = decision.step_error + decision.modes_error
+        if main.attrs["axial"] == "condensed":
+            modal += auto.axial_condensation_error(scene)
+        slope2, ratio = auto.strain_measures(scene, auto._peak(main))
+        uncertainty = auto.history_error(default, reference, scene.beam.L)
+        rows.append((max(error - modal, 0.0), slope2, ratio))
+        print(f"{label(scene):>30} {decision.choice.name.replace('proposed ', ''):>44} "
+              f"{error:8.1e} {modal:8.1e} {slope2:8.1e} {ratio:8.1e} {uncertainty:8.1e}",
+              flush=True)
+    err, a, b = (np.array(c) for c in zip(*rows))
+    finite = np.isfinite(err) & np.isfinite(a) & np.isfinite(b)
+    err, a, b = err[finite], a[finite], b[finite]
+    # Minimize the summed overestimate (relative to each error, floored at 1e-4 so that scenes
+    # without a measurable strain error do not dominate) with the estimate above every error.
+    weight = 1 / np.maximum(err, 1e-4)
+    fit = linprog([np.sum(weight * a), np.sum(weight * b)], A_ub=-np.column_stack([a, b]),
+                  b_ub=-err, bounds=[(0, None), (0, None)])
+    c1, c0 = fit.x
+    estimate = c1 * a + c0 * b
+    print(f"\nstrain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
+          f"{c1:.3g}, STRAIN_SCALE_COEFFICIENT = {c0:.3g} (auto.py has "
+          f"{auto.STRAIN_SLOPE_COEFFICIENT:g}, {auto.STRAIN_SCALE_COEFFICIENT:g})")
+    measurable = err > 1e-4
+    print(f"estimate / error where the error is > 1e-4: median "
+          f"{np.median(estimate[measurable] / err[measurable]):.2f}, min "
+          f"{(estimate[measurable] / err[measurable]).min():.2f}")
+
+
+def validate(tol, quick):
+    rows = []
+    print(f"{'scene':>30} {'auto model':>46} {'actual':>8} {'estim.':>8} {'strain':>8} "
+          f"{'truth?':>8} {'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} "
+          f"{'oracle':>24} {'orc ms':>7}")
+    for scene in scenes(VALIDATION, quick):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
-        counts = [min(max(r, int(c) + 2), 15) for r, c in zip(REFERENCE_COUNTS, ds.attrs["modes"])]
-        reference = simulate(scene, modes=auto.mode_set(scene.support, *counts),
-                             axial="dynamic" if scene.spin.T_s == 0 else "condensed")
+        reference, at_defaults = truth(scene)
         actual = auto.history_error(ds, reference, scene.beam.L)
-        default = simulate(scene)
+        default = simulate(scene, formulation="proposed")
         default_error = auto.history_error(default, reference, scene.beam.L)
         best = oracle(scene, reference, tol)
-        label = (f"{scene.support[:4]} W={scene.spin.omega_s:g} Ts={scene.spin.T_s:g} "
-                 f"L={scene.beam.L:g}")
-        row = dict(actual=actual, estimate=ds.attrs["error_estimate_modal"],
-                   claimed=ds.attrs["within_tolerance"],
+        row = dict(actual=actual, estimate=ds.attrs["error_estimate"],
+                   claimed=ds.attrs["within_tolerance"], exact=ds.attrs["formulation"] == "exact",
                    strain=ds.attrs["error_estimate_strain"], run=run_cost(ds),
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
                    default_error=default_error, oracle=best[1] if best else np.nan)
         rows.append(row)
-        model = ds.attrs["model"].replace("proposed ", "")
+        model = ds.attrs["model"].replace("proposed ", "").replace("generalized_alpha", "g-a")
         model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
-        print(f"{label:>34} {model:>44} {actual:8.1e} {row['estimate']:8.1e} {row['strain']:8.1e} "
+        print(f"{label(scene):>30} {model:>46} {actual:8.1e} {row['estimate']:8.1e} "
+              f"{row['strain']:8.1e} {auto.history_error(at_defaults, reference, scene.beam.L):8.1e} "
               f"{row['run'] * 1e3:8.2f} {row['decision'] * 1e3:8.1f} {row['default'] * 1e3:8.2f} "
               f"{default_error:8.1e} {best[0] if best else 'none':>24} "
               f"{row['oracle'] * 1e3 if best else np.nan:7.2f}", flush=True)
     col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     n = len(rows)
-    within = np.mean(col["actual"] <= tol)
-    honest = np.mean(col["actual"] <= OPTIMISM * col["estimate"])
     ratio = col["actual"] / col["estimate"]
     has_oracle = np.isfinite(col["oracle"])
-    print(f"\n{n} scenes, tolerance {tol:g}")
-    print(f"within tolerance of the reference: {within:.0%} (target >= 95 %)")
-    print(f"estimate not optimistic by > {OPTIMISM:g}x: {honest:.0%}; actual/estimate median "
+    print(f"\n{n} scenes, tolerance {tol:g}; auto ran the exact beam on {col['exact'].sum()}")
+    print(f"within tolerance of the truth: {np.mean(col['actual'] <= tol):.0%} (target >= 95 %)")
+    print(f"estimate not optimistic by > {OPTIMISM:g}x: "
+          f"{np.mean(col['actual'] <= OPTIMISM * col['estimate']):.0%}; actual/estimate median "
           f"{np.median(ratio):.2f}, max {ratio.max():.2f}")
     silent = (col["actual"] > tol) & (col["claimed"] == 1)
     print(f"outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} of "
@@ -178,15 +223,24 @@ def main():
     print(f"auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x; "
           f"decision cost / auto run cost: total {col['decision'].sum() / col['run'].sum():.1f}x, "
           f"median {np.median(col['decision'] / col['run']):.1f}x")
-    print(f"strain estimate (uncalibrated) above tolerance: {np.mean(col['strain'] > tol):.0%} "
-          f"of scenes")
-    print("\naxial condensation against dynamic axial modes, L = 4 m, modes (3, 4):")
-    for support, omega, actual, estimate in axial_check(tol, args.quick):
-        print(f"  {support:10s} W={omega:4g}  actual {actual:.2e}  estimate {estimate:.2e}")
     ds, best, median = example_1_warm()
     print(f"\nexample 1 (t_end 30 s), auto warm: {best * 1e3:.2f} ms best, {median * 1e3:.2f} ms "
           f"median per simulate call (target <= 1 ms); model {ds.attrs['model']}, specialized "
           f"{ds.attrs['specialize']}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
+    parser.add_argument("--calibration", action="store_true",
+                        help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12) and the "
+                             "strain-model fit")
+    args = parser.parse_args()
+    if args.calibration:
+        calibrate(args.quick)
+    else:
+        validate(args.tolerance, args.quick)
 
 
 if __name__ == "__main__":

@@ -40,10 +40,10 @@ REPEATS = 7
 # Candidate sweepbeam settings, cheapest first: condensed axial modes (the step is then held by the
 # bending modes), kernels compiled for the mode counts.
 SWEEPBEAM_SETTINGS = [
-    dict(axial="condensed", specialize=True, dt=0.04),
-    dict(axial="condensed", specialize=True, dt=0.02),
-    dict(axial="condensed", specialize=True, dt=0.01),
-    dict(specialize=True),
+    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.04),
+    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.02),
+    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.01),
+    dict(formulation="proposed", specialize=True),
 ]
 SCIPY_SETTINGS = [("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-4),
                   ("LSODA", 1e-5)]

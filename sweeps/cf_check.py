@@ -26,7 +26,7 @@ SWEEP = dict(support="cantilever", formulations=["linear", "proposed"], t_end=1.
 def write_examples(folder):
     swept = sb.sweep(SWEEP, progress=False)
     return {
-        "simulate": write_netcdf(sb.simulate(sb.paper_example(1, t_end=1.0)),
+        "simulate": write_netcdf(sb.simulate(sb.paper_example(1, t_end=1.0), "proposed"),
                                  os.path.join(folder, "simulate.nc")),
         "sweep": write_netcdf(swept, os.path.join(folder, "sweep.nc")),
         "classified sweep": write_netcdf(sb.classify(swept, reference="proposed"),

@@ -94,7 +94,7 @@ _FIRST_SCENE = """
 import time
 started = time.perf_counter()
 import sweepbeam
-ds = sweepbeam.simulate(sweepbeam.paper_example(1), **{options!r})
+ds = sweepbeam.simulate(sweepbeam.paper_example(1), "proposed", **{options!r})
 print(time.perf_counter() - started, float(ds.u2_probe.min()))
 """
 
@@ -178,10 +178,10 @@ def batch_peak_memory(n_scenes=10_000, batch=500, dt=0.01, t_end=20.0):
 _ALLOCATIONS = """
 from numba.core.runtime import rtsys
 import sweepbeam as sb
-sb.simulate(sb.paper_example(1, t_end=1.0))  # loads the kernels and starts the runtime
+sb.simulate(sb.paper_example(1, t_end=1.0), "proposed")  # loads the kernels and starts the runtime
 for t_end in (1.0, 1.0, 4.0):  # one more warm-up, then a short and a long run
     before = rtsys.get_allocation_stats().alloc
-    ds = sb.simulate(sb.paper_example(1, t_end=t_end), integrator="{integrator}")
+    ds = sb.simulate(sb.paper_example(1, t_end=t_end), "proposed", integrator="{integrator}")
     print(rtsys.get_allocation_stats().alloc - before, ds.attrs["steps"])
 """
 

@@ -1,12 +1,12 @@
 """formulation="auto": the chooser meets its tolerance, its estimate is honest, sweeps group by
 model.
 
-The reference of every check is the proposed method converged far beyond the choice: dynamic
-(not condensed) axial modes, several more modes of each kind than auto ever picks on these scenes,
-and RK4 at its stability-limited default step (some 50-100x finer than auto's).  The exact beam
-(issue 12's truth) is not available yet, so the strain-model error is outside these checks; its
-estimate is only checked to be reported.  The scenes are not among those the rules were set on
-(the paper's two examples).
+The reference of the modal checks is the proposed method converged far beyond the choice:
+dynamic (not condensed) axial modes, several more modes of each kind than auto ever picks on these
+scenes, and RK4 at its stability-limited default step (some 50-100x finer than auto's); the
+strain-model part is checked against the exact beam where it sends a scene there (the whole
+calibration against the exact beam is sweeps/bench_auto.py's, too long for a test).  The scenes are
+not among those the rules were set on (the paper's two examples, the calibration grid).
 """
 import numpy as np
 import pytest
@@ -27,7 +27,7 @@ REFERENCE_COUNTS = (7, 8)
 
 def _reference(scene):
     modes = auto.mode_set(scene.support, *REFERENCE_COUNTS)
-    return simulate(scene, modes=modes, axial="dynamic", integrator="rk4")
+    return simulate(scene, formulation="proposed", modes=modes, axial="dynamic", integrator="rk4")
 
 
 @pytest.mark.parametrize("scene", UNTUNED, ids=["cantilever", "pinned"])
@@ -51,7 +51,8 @@ def test_auto_meets_tolerance_with_an_honest_estimate(scene):
 def test_a_cached_decision_gives_the_same_run():
     scene = UNTUNED[0]
     auto.clear_decisions()
-    first = simulate(scene, formulation="auto")
+    first = simulate(scene)  # "auto" is the default
+    assert first.attrs["formulation_requested"] == "auto"
     again = simulate(scene, formulation="auto", specialize=False)
     assert first.attrs["decision_cached"] == 0 and again.attrs["decision_cached"] == 1
     assert again.attrs["model"] == first.attrs["model"]
@@ -80,7 +81,8 @@ def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
             fields = dict(part.split("=") for part in name.split()[1:] if "=" in part)
             dt = float(fields["dt"])
             scene = Scene(Beam(L=length, **PAPER_MATERIAL), "cantilever", SpinUp(w, 4.0), 6.0)
-            alone = simulate(scene, modes=tuple(int(m) for m in fields["modes"].split(",")),
+            alone = simulate(scene, formulation="proposed",
+                             modes=tuple(int(m) for m in fields["modes"].split(",")),
                              axial=fields["axial"], integrator=name.split()[3], dt=dt,
                              output_every=int(round(0.01 / dt)))
             # Same model, same step, same inputs: the batch loop must give the same bits.
@@ -99,7 +101,10 @@ def test_bad_tolerance_is_refused_by_name(bad):
 def test_tolerance_without_auto_and_fixed_settings_with_auto_are_refused():
     scene = UNTUNED[0]
     with pytest.raises(ValueError, match="tolerance applies to formulation='auto'"):
-        simulate(scene, tolerance=0.01)
+        simulate(scene, formulation="proposed", tolerance=0.01)
+    for fixed in (dict(axial="condensed"), dict(integrator="newmark"), dict(dt=0.01)):
+        with pytest.raises(ValueError, match="cannot be set with formulation='auto'.*proposed"):
+            simulate(scene, **fixed)  # the default formulation is auto
     with pytest.raises(ValueError, match="modes cannot be set"):
         simulate(scene, formulation="auto", modes=(2, 3, 2, 3))
     with pytest.raises(ValueError, match="dt must be 'auto'"):
@@ -107,7 +112,7 @@ def test_tolerance_without_auto_and_fixed_settings_with_auto_are_refused():
 
 
 def test_strain_model_out_of_its_depth_is_said_not_hidden():
-    # 0.3 rad of slope: von Karman's dropped terms are ~9 % by the (pending) rotation measure.
+    # 0.3 rad of slope: von Karman's dropped terms are ~9 % by the rotation measure.
     choice = auto.ModelChoice("proposed", (2, 3, 2, 3), "condensed", "rk4", 0.01)
     strain = auto.strain_model_error(0.3**2)
     assert strain > TOLERANCE
@@ -116,18 +121,65 @@ def test_strain_model_out_of_its_depth_is_said_not_hidden():
     assert attrs["within_tolerance"] == 0
     assert attrs["error_estimate"] >= strain
     assert "OUT OF ITS DEPTH" in attrs["strain_model_check"]
-    assert "pending" in attrs["strain_model_check"]
+    assert "calibration" in attrs["strain_model_check"]
+
+
+def test_strain_measures_are_the_first_modes_slope_and_the_centrifugal_stretch():
+    beam = Beam(L=8.0, **PAPER_MATERIAL)
+    omega = 5.0
+    scene = Scene(beam, "pinned", SpinUp(omega, 5.0), 6.0)
+    # Closed forms: rho Omega^2 L^2 / 2EA; the pinned first mode sin(pi x) has its largest
+    # slope pi times its midpoint deflection.
+    stretch = beam.rho * omega**2 * beam.L**2 / (2 * beam.E * beam.A)
+    assert auto.axial_strain_scale(scene) == pytest.approx(stretch, rel=1e-12)
+    slope2, ratio = auto.strain_measures(scene, 0.02 * beam.L)
+    assert slope2 == pytest.approx((np.pi * 0.02) ** 2, rel=1e-4)  # the 401-point grid's max
+    assert ratio == pytest.approx(stretch / 0.02, rel=1e-12)
+    assert auto.strain_model_error(slope2, ratio) == pytest.approx(
+        auto.STRAIN_SLOPE_COEFFICIENT * slope2 + auto.STRAIN_SCALE_COEFFICIENT * ratio)
+
+
+def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():
+    # A 14 m cantilever spun to 4 rad/s in 5 s swings 8 m (docs/exact.md): far past the von
+    # Karman strain's 1 % (it holds to a swing of ~6 % of L); 3 s of it reach 0.3 L already.
+    scene = Scene(Beam(L=14.0, **PAPER_MATERIAL), "cantilever", SpinUp(4.0, 5.0), 3.0)
+    tolerance = 0.05
+    auto.clear_decisions()
+    ds = simulate(scene, tolerance=tolerance)
+    assert ds.attrs["formulation"] == "exact" and ds.attrs["model"].startswith("exact elements=")
+    assert "exact beam" in ds.attrs["strain_model_check"]
+    assert ds.attrs["error_estimate_strain"] == 0.0
+    assert ds.attrs["error_estimate"] <= tolerance
+    # Against the exact beam at 4x the elements and a quarter of the chosen step: the estimate
+    # (step halving + the mesh's bound) is not optimistic by more than the issue's 3x.
+    dt, stride = ds.attrs["dt"], ds.attrs["output_every"]
+    fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
+                    output_every=4 * stride)
+    actual = auto.history_error(ds, fine, scene.beam.L)
+    assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
+
+
+def test_auto_refuses_scenes_the_kernels_do_not_carry_yet():
+    scene = Scene(Beam(L=7.0, **PAPER_MATERIAL), "cantilever", SpinUp(4.0, 8.0), 12.0,
+                  hub_radius=1.0)
+    with pytest.raises(NotImplementedError, match="hub_radius"):
+        simulate(scene)  # the default formulation, auto
 
 
 def test_cli_runs_auto_and_refuses_a_stray_tolerance(tmp_path, capsys):
     from sweepbeam.cli import main
 
     out = str(tmp_path / "auto.nc")
-    assert main(["simulate", "--example", "1", "--t-end", "3", "--formulation", "auto",
-                 "--tolerance", "0.02", "--out", out]) == 0
+    assert main(["simulate", "--example", "1", "--t-end", "3", "--tolerance", "0.02",
+                 "--out", out]) == 0  # auto is the default
     printed = capsys.readouterr().out
     assert "model proposed modes=" in printed and "error estimate" in printed
     with pytest.raises(SystemExit) as exit_:  # parser.exit(2, message): no traceback
-        main(["simulate", "--example", "1", "--t-end", "3", "--tolerance", "0.02", "--out", out])
+        main(["simulate", "--example", "1", "--t-end", "3", "--formulation", "proposed",
+              "--tolerance", "0.02", "--out", out])
     assert exit_.value.code == 2
     assert "--tolerance applies to --formulation auto only" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:
+        main(["simulate", "--example", "1", "--t-end", "3", "--axial", "condensed", "--out", out])
+    assert exit_.value.code == 2
+    assert "--axial fix a model" in capsys.readouterr().err

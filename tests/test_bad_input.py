@@ -36,7 +36,7 @@ def scene(t_end=20.0, omega_s=6.0, **kw):
 
 
 def grid(**kw):
-    return {"support": "cantilever", "t_end": 1.0, **kw}
+    return {"support": "cantilever", "formulations": ["proposed"], "t_end": 1.0, **kw}
 
 
 def path(name):
@@ -79,13 +79,13 @@ def outcome(code, namespace):
 # (id, code, pattern the message must match: it names the parameter)
 # Unbounded work if a bound were lost: run in one subprocess with a timeout.
 HANG_CASES = [
-    ("simulate t_end 1e9", "sb.simulate(scene(t_end=1e9))", r"t_end = 1e\+09 s.*max_steps"),
-    ("simulate dt 1e-12", "sb.simulate(scene(), dt=1e-12)", r"dt = 1e-12 s.*max_steps"),
-    ("simulate dt 1e-300", "sb.simulate(scene(), dt=1e-300)", r"dt = 1e-300 s.*max_steps"),
-    ("simulate L 1e-6", "sb.simulate(scene(L=1e-6))", r"dt = 2.09e-16 s, the default step.*L"),
-    ("simulate Omega_s 1e12", "sb.simulate(scene(omega_s=1e12))",
+    ("simulate t_end 1e9", "sb.simulate(scene(t_end=1e9), 'proposed')", r"t_end = 1e\+09 s.*max_steps"),
+    ("simulate dt 1e-12", "sb.simulate(scene(), 'proposed', dt=1e-12)", r"dt = 1e-12 s.*max_steps"),
+    ("simulate dt 1e-300", "sb.simulate(scene(), 'proposed', dt=1e-300)", r"dt = 1e-300 s.*max_steps"),
+    ("simulate L 1e-6", "sb.simulate(scene(L=1e-6), 'proposed')", r"dt = 2.09e-16 s, the default step.*L"),
+    ("simulate Omega_s 1e12", "sb.simulate(scene(omega_s=1e12), 'proposed')",
      r"the default step.*omega_s.*max_steps"),
-    ("simulate t_end 1e7 (memory)", "sb.simulate(scene(t_end=1e7))",
+    ("simulate t_end 1e7 (memory)", "sb.simulate(scene(t_end=1e7), 'proposed')",
      r"history of t_end = 1e\+07 s.*GiB"),
     ("sweep range num 1e9", "sb.sweep(grid(grid={'omega_s': {'start': 1, 'stop': 12, "
      "'num': 10**9}}))", r"grid\.omega_s range has 1e\+09 values"),
@@ -102,9 +102,10 @@ HANG_CASES = [
     ("sweep histories 1e9 samples", "sb.sweep(grid(t_end=1e7, history_interval=0.01), "
      "max_steps=10**15)", r"history_interval = 0.01 s.*GiB"),
     ("cli simulate t_end 1e9", "main(['simulate', '--example', '1', '--t-end', '1e9', "
+     "'--formulation', 'proposed', "
      "'--out', path('x.nc')])", r"sweepbeam simulate: error: .*t_end = 1e\+09 s.*--max-steps"),
     ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
-     "dt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
+     "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
 ]
 
 # Refused before any work: run here.
@@ -116,24 +117,24 @@ FAST_CASES = [
     ("ConstantSpin(False)", "sb.ConstantSpin(False)", r"^omega must be a finite number >= 0"),
     ("ConstantSpin(True)", "sb.ConstantSpin(True)", r"^omega must be a finite number >= 0"),
     ("SpinUp(True, 15)", "sb.SpinUp(True, 15.0)", r"^omega_s must be a finite number > 0"),
-    ("simulate dt 5e-324", "sb.simulate(scene(), dt=5e-324)", r"^dt must be .* normal float"),
-    ("simulate constant_strain None", "sb.simulate(scene(), constant_strain=None)",
+    ("simulate dt 5e-324", "sb.simulate(scene(), 'proposed', dt=5e-324)", r"^dt must be .* normal float"),
+    ("simulate constant_strain None", "sb.simulate(scene(), 'proposed', constant_strain=None)",
      r"^constant_strain must be True or False; got None"),
-    ("simulate constant_strain 'no'", "sb.simulate(scene(), constant_strain='no')",
+    ("simulate constant_strain 'no'", "sb.simulate(scene(), 'proposed', constant_strain='no')",
      r"^constant_strain must be True or False; got 'no'"),
-    ("simulate initial_state 'abc'", "sb.simulate(scene(), initial_state='abc')",
+    ("simulate initial_state 'abc'", "sb.simulate(scene(), 'proposed', initial_state='abc')",
      r"^initial_state must be 10 finite numbers .*'abc'"),
-    ("simulate initial_state [[1], 'x']", "sb.simulate(scene(), initial_state=[[1], 'x'])",
+    ("simulate initial_state [[1], 'x']", "sb.simulate(scene(), 'proposed', initial_state=[[1], 'x'])",
      r"^initial_state must be 10 finite numbers"),
-    ("simulate dt 15 t_end 20", "sb.simulate(scene(), dt=15.0)",
+    ("simulate dt 15 t_end 20", "sb.simulate(scene(), 'proposed', dt=15.0)",
      r"^t_end = 20.0 s is not a whole number of output intervals .*15.0 s.*t_end = 15 or 30 s"),
-    ("simulate t_end 0.006", "sb.simulate(scene(t_end=0.006))",
+    ("simulate t_end 0.006", "sb.simulate(scene(t_end=0.006), 'proposed')",
      r"^t_end = 0.006 s is not a whole number .*use t_end = 0.01 s"),
-    ("simulate t_end 0.004", "sb.simulate(scene(t_end=0.004))",
+    ("simulate t_end 0.004", "sb.simulate(scene(t_end=0.004), 'proposed')",
      r"^t_end = 0.004 s is shorter than one output interval"),
-    ("simulate dt 100 t_end 20", "sb.simulate(scene(), dt=100.0)",
+    ("simulate dt 100 t_end 20", "sb.simulate(scene(), 'proposed', dt=100.0)",
      r"^t_end = 20.0 s is shorter than one output interval"),
-    ("simulate max_steps 'many'", "sb.simulate(scene(), max_steps='many')",
+    ("simulate max_steps 'many'", "sb.simulate(scene(), 'proposed', max_steps='many')",
      r"^max_steps must be an integer"),
     ("sweep out 123", "sb.sweep(grid(), out=123)", r"^out must be a file path .*got 123"),
     ("sweep out ''", "sb.sweep(grid(), out='')", r"^out must be a file path; got an empty string"),
@@ -246,7 +247,8 @@ def test_read_only_output_folder_is_refused_before_computing(tmp_path):
     folder.chmod(0o555)
     try:
         with pytest.raises(ValueError, match=r"out = .* cannot be written: folder .* is not writable"):
-            sb.sweep({"support": "cantilever", "t_end": 1.0}, out=folder / "x.nc")
+            sb.sweep({"support": "cantilever", "formulations": ["proposed"], "t_end": 1.0},
+                     out=folder / "x.nc")
     finally:
         folder.chmod(0o755)
 
@@ -256,9 +258,9 @@ def test_max_steps_override_lets_a_long_run_through():
     is then refused by the next bound, memory, which no override lifts)."""
     scene = sb.paper_example(1, t_end=1e8)  # 1.7e11 steps of 0.59 ms
     with pytest.raises(ValueError, match="GiB"):
-        sb.simulate(scene, output_every=1, max_steps=10**12)
+        sb.simulate(scene, "proposed", output_every=1, max_steps=10**12)
     with pytest.raises(ValueError, match="max_steps"):
-        sb.simulate(scene, output_every=1)
+        sb.simulate(scene, "proposed", output_every=1)
 
 
 def test_stale_temporaries_of_the_same_output_are_removed(tmp_path):
@@ -303,7 +305,8 @@ def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
     from sweepbeam.engine import resolve_config
     from sweepbeam.engine._plan import ScenePlan
 
-    plan = ScenePlan(resolve_config({"support": "cantilever", "t_end": 4.0, "dt": 0.01,
+    plan = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                     "t_end": 4.0, "dt": 0.01,
                                      "grid": {"T_s": [2.0, 5.0, 8.0], "L": [10.0]}}))
     late, step = plan.warnings()
     assert late.startswith("T_s = 5, 8 s > t_end = 4 s") and "steady_mean" in late
@@ -311,24 +314,25 @@ def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
     # of the 10 m cantilever (2277 rad/s, docs/model.md).
     assert "past RK4's stability limit" in step and "up to 22.8" in step
     assert "3 of 3 scenes" in step
-    assert ScenePlan(resolve_config({"support": "cantilever", "t_end": 20.0})).warnings() == []
+    assert ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                     "t_end": 20.0})).warnings() == []
 
 
 def test_rk4_past_its_step_limit_warns_and_marks_unstable_step():
     """The issue's case (example 2, dt = 10 ms): dt * omega_max = 15, far past 2.785."""
     with pytest.warns(RuntimeWarning, match=r"dt \* omega_max = 15.2 > 2.785"):
-        ds = sb.simulate(sb.paper_example(2, t_end=2.0), dt=0.01)
+        ds = sb.simulate(sb.paper_example(2, t_end=2.0), "proposed", dt=0.01)
     assert ds.attrs["status"] == "unstable_step"
     # Newmark is not step-limited: the same step runs without a warning.
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert sb.simulate(sb.paper_example(2, t_end=2.0), integrator="newmark",
+        assert sb.simulate(sb.paper_example(2, t_end=2.0), "proposed", integrator="newmark",
                            dt=0.01).attrs["status"] == "ok"
 
 
 def test_a_whole_number_of_intervals_is_accepted_to_round_off():
     """t_end = 0.3 s at 10 ms is 29.999999999999996 intervals in floats: it is whole."""
-    ds = sb.simulate(sb.paper_example(1, t_end=0.3), axial="condensed")
+    ds = sb.simulate(sb.paper_example(1, t_end=0.3), "proposed", axial="condensed")
     assert ds.sizes["time"] == 31 and ds.attrs["t_end"] == pytest.approx(0.3, rel=1e-12)
 
 

@@ -67,7 +67,7 @@ def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
     """
     fresh = numba.njit(**{**JIT_OPTIONS, "cache": False})(batch._rk4_condensed_scenes.py_func)
     monkeypatch.setitem(batch._DRIVERS, (RK4_CONDENSED, False), fresh)
-    ds = simulate(paper_example(1, t_end=0.1), axial="condensed", dt=0.02)
+    ds = simulate(paper_example(1, t_end=0.1), "proposed", axial="condensed", dt=0.02)
     assert ds.attrs["status"] == "ok" and len(fresh.signatures) == 1
     ir = fresh.inspect_llvm(fresh.signatures[0])
     model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")

@@ -39,11 +39,11 @@ def test_simulate_command_passes_the_model_options(tmp_path):
     speed chart's fastest option, compiled once for the suite)."""
     from sweepbeam.cli import main
     out = tmp_path / "fast.nc"
-    assert main(["simulate", "--example", "1", "--t-end", "2", "--axial", "condensed",
-                 "--specialize", "--dt", "0.02", "--out", str(out)]) == 0
+    assert main(["simulate", "--example", "1", "--t-end", "2", "--formulation", "proposed",
+                 "--axial", "condensed", "--specialize", "--dt", "0.02", "--out", str(out)]) == 0
     with sb.open_dataset(out) as ds:
         assert ds.attrs["axial"] == "condensed" and ds.attrs["specialize"] == 1
-        api = sb.simulate(sb.paper_example(1, t_end=2.0), axial="condensed", dt=0.02)
+        api = sb.simulate(sb.paper_example(1, t_end=2.0), "proposed", axial="condensed", dt=0.02)
         np.testing.assert_array_equal(ds.u2_probe.values, api.u2_probe.values)
 
 

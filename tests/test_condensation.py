@@ -152,12 +152,12 @@ def test_newmark_on_the_condensed_model_converges_and_stays_stable_at_small_step
 
 def test_dynamic_is_the_default_and_bad_values_are_named():
     scene = paper_example(1, t_end=1.0)
-    a = simulate(scene)
-    b = simulate(scene, axial="dynamic")
+    a = simulate(scene, "proposed")
+    b = simulate(scene, "proposed", axial="dynamic")
     np.testing.assert_array_equal(a.u2_probe, b.u2_probe)
     assert b.attrs["axial"] == "dynamic"
     with pytest.raises(ValueError, match="axial"):
-        simulate(scene, axial="static")
+        simulate(scene, "proposed", axial="static")
     with pytest.raises(ValueError, match="axial"):
         build_model("cantilever", "proposed", 2, 3, 2, 3, axial="quasi")
 

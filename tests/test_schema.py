@@ -37,7 +37,7 @@ def swept():
 
 @pytest.fixture(scope="module")
 def simulated():
-    return sb.simulate(sb.paper_example(1, t_end=0.2))
+    return sb.simulate(sb.paper_example(1, t_end=0.2), "proposed")
 
 
 @pytest.fixture(scope="module")

@@ -44,4 +44,4 @@ def test_mode_counts_are_in_the_type_only_when_specialized():
 
 def test_specialize_must_be_a_bool():
     with pytest.raises(ValueError, match="specialize"):
-        simulate(paper_example(1, t_end=1.0), specialize="yes")
+        simulate(paper_example(1, t_end=1.0), "proposed", specialize="yes")

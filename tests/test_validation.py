@@ -47,12 +47,12 @@ def test_scene_rejects_unknown_support_and_bad_end_time():
 ])
 def test_mode_counts_out_of_range(modes, pattern):
     with pytest.raises(ValueError, match=pattern):
-        sb.simulate(sb.paper_example(1), modes=modes)
+        sb.simulate(sb.paper_example(1), "proposed", modes=modes)
 
 
 def test_pinned_beam_needs_the_constant_strain_function_counted():
     with pytest.raises(ValueError, match=r"nu1 must be an integer in \[3, 16\] .* pinned beam with the constant strain"):
-        sb.simulate(sb.paper_example(2), modes=(2, 3, 2, 3))
+        sb.simulate(sb.paper_example(2), "proposed", modes=(2, 3, 2, 3))
 
 
 @pytest.mark.parametrize("kwargs,pattern", [
@@ -64,7 +64,7 @@ def test_pinned_beam_needs_the_constant_strain_function_counted():
 ])
 def test_simulate_rejects_bad_settings(kwargs, pattern):
     with pytest.raises(ValueError, match=pattern):
-        sb.simulate(sb.paper_example(1), **kwargs)
+        sb.simulate(sb.paper_example(1), "proposed", **kwargs)
 
 
 def test_cli_reports_bad_input_without_a_traceback(tmp_path):

@@ -34,10 +34,10 @@ def add_parser(sub):
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
-                   help="elastic model, default proposed; repeat the option to run several "
-                        "(all on one plot); exact is the fully nonlinear beam (docs/exact.md); "
-                        "auto chooses modes, axial model, integrator and step per scene to meet "
-                        "--tolerance")
+                   help="elastic model, default auto (it chooses the modes, axial model, "
+                        "integrator and step, or the exact beam, to meet --tolerance); repeat "
+                        "the option to run several (all on one plot); exact is the fully "
+                        "nonlinear beam (docs/exact.md)")
     p.add_argument("--elements", type=int, default=None,
                    help="cable elements of the exact beam; default converged (16)")
     p.add_argument("--tolerance", type=float, default=None,
@@ -48,13 +48,15 @@ def add_parser(sub):
                         "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
     p.add_argument("--no-constant-strain", action="store_true",
                    help="drop the constant axial strain function (pinned beam ablation)")
-    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default="rk4",
-                   help="rk4: fixed-step classical Runge-Kutta (stable for dt * omega_max < "
+    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default=None,
+                   help="fixed formulations only, default rk4; rk4: fixed-step classical "
+                        "Runge-Kutta (stable for dt * omega_max < "
                         "2.785, omega_max the model's highest frequency); newmark: average "
                         "acceleration with Newton iterations (unconditionally stable)")
-    p.add_argument("--axial", choices=AXIAL_MODELS, default="dynamic",
-                   help="axial modes with their inertia, or condensed quasi-statically (the "
-                        "RK4 step is then set by the bending alone)")
+    p.add_argument("--axial", choices=AXIAL_MODELS, default=None,
+                   help="axial modes with their inertia (the default), or condensed "
+                        "quasi-statically (the RK4 step is then set by the bending alone); "
+                        "fixed formulations only")
     p.add_argument("--specialize", action="store_true",
                    help="compile the step loop for the mode counts: same results, faster steps, "
                         "one compilation (cached on disk) per mode set")
@@ -103,11 +105,19 @@ def output_paths(out, formulations, plot):
 
 def run(args):
     scene = scene_from_args(args)
-    formulations = list(dict.fromkeys(args.formulations or ["proposed"]))
+    formulations = list(dict.fromkeys(args.formulations or [AUTO]))
     files, plot = output_paths(args.out, formulations, args.plot)
     results = []
     if args.tolerance is not None and AUTO not in formulations:
         raise ValueError("--tolerance applies to --formulation auto only")
+    if formulations == [AUTO]:
+        fixed = [f"--{name.replace('_', '-')}" for name in ("modes", "integrator", "axial", "dt",
+                                                            "output_every", "elements")
+                 if getattr(args, name) is not None]
+        fixed += ["--no-constant-strain"] if args.no_constant_strain else []
+        if fixed:
+            raise ValueError(f"{', '.join(fixed)} fix a model: they do not apply to --formulation "
+                             f"auto (the default); add --formulation proposed (or another)")
     for formulation in formulations:
         if formulation == AUTO:
             # auto chooses modes, step and axial model itself: the fixed models' options stay out
@@ -115,8 +125,10 @@ def run(args):
                           specialize=True if args.specialize else None, max_steps=args.max_steps)
         else:
             ds = simulate(scene, formulation=formulation, modes=args.modes,
-                          integrator=args.integrator, dt=args.dt, output_every=args.output_every,
-                          constant_strain=not args.no_constant_strain, axial=args.axial,
+                          integrator=args.integrator or "rk4", dt=args.dt,
+                          output_every=args.output_every,
+                          constant_strain=not args.no_constant_strain,
+                          axial=args.axial or "dynamic",
                           specialize=args.specialize, max_steps=args.max_steps,
                           elements=args.elements if formulation == EXACT else None)
         out = files[formulation]

@@ -3,8 +3,8 @@
 A config is a small nested mapping (the same keys in a TOML file and in ``sweep(...)``)::
 
     support = "cantilever"                      # required: "cantilever" | "pinned"
-    formulations = ["proposed", "hdv"]          # default ["proposed"]; "auto" chooses the
-                                                # model per scene (sweepbeam/auto.py)
+    formulations = ["proposed", "hdv"]          # default ["auto"]: it chooses the model per
+                                                # scene (sweepbeam/auto.py)
     tolerance = 0.01                            # relative error auto aims at (auto only)
     integrator = "rk4"                          # "rk4" | "newmark"
     dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
@@ -250,7 +250,7 @@ def parse_config(mapping):
     if "support" not in mapping:
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
-    formulations = _formulations(mapping.get("formulations", "proposed"))
+    formulations = _formulations(mapping.get("formulations", AUTO))
     integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
     dt = mapping.get("dt", "auto")
     if dt != "auto":
@@ -298,7 +298,8 @@ def parse_config(mapping):
     if AUTO in formulations:
         if dt != "auto":
             raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
-                             f"each scene's step); got {dt!r}")
+                             f"each scene's step; formulations default to ['auto']: give "
+                             f"formulations = ['proposed'] for a fixed step); got {dt!r}")
         if not constant_strain:
             raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
                              "formulation 'auto'")

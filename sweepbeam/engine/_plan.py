@@ -210,7 +210,8 @@ class ScenePlan:
         return dict(
             support=cfg.support, formulation=model.formulation, modes=model.modes,
             constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
-            integrator=model.integrator, elements=cfg.elements,
+            integrator=model.integrator,
+            elements=cfg.elements if model.elements is None else model.elements,
             start=int(start), stop=int(stop), index=index,
             c_axial=self.c_axial[k], c_bending=self.c_bending[k],
             omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],
