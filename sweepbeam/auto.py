@@ -20,12 +20,13 @@ The error of a run has four sources; each has its own estimate here:
   sweeps/bench_auto.py prints it against dynamic runs.
 - **strain model**: :func:`strain_model_error`, from two measures of the chosen modal run: its
   peak squared slope (von Karman drops relative terms of that order) and the axial strain scale
-  rho Omega_s^2 L^2 / 2EA over the peak deflection / L (the exact and the von Karman beams differ
-  by terms of that order, which matter where the beam barely bends: spins from t = 0).  Their
+  rho Omega_s^2 L^2 / 2EA over the peak deflection / L, weighted by the share of the load that
+  sets axial waves ringing (the exact and the von Karman beams differ by terms of the order of
+  the stretch, which matter where the lateral motion is that small: spins from t = 0).  Its
   coefficients are calibrated against the exact beam on the calibration grid of
   sweeps/bench_auto.py and validated on its validation grid, which they were not fitted on.
-  Where this estimate is over its share of the tolerance (or the modal model diverges), no
-  modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
+  Where this estimate and the modal ones are over the tolerance (or the modal model diverges),
+  no modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
   and estimates its error by step halving (generalized-alpha is second order) plus its mesh
   error at the defaults (docs/exact.md).
 
@@ -70,9 +71,9 @@ TOLERANCE_RANGE = (1e-6, 0.5)
 STEP_SHARE = 0.3
 MODES_SHARE = 0.4
 AXIAL_SHARE = 0.1
-# The strain model's share: over it, the exact beam runs instead.  With the three above the
-# shares sum to the tolerance.
-STRAIN_SHARE = 0.2
+# The strain model may spend what the modal estimates leave of the tolerance (at least the 0.2
+# the shares above leave): where the whole estimate is over the tolerance, the exact beam runs
+# instead, since no modal refinement reduces the strain model's error.
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
 # of u_dt - u_dt/2.
 RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
@@ -105,19 +106,32 @@ ZERO_DEFLECTION = 1e-6
 COMPILE_COST = 60.0
 SPECIALIZED_SAVING_PER_STEP = 3e-6
 # Strain model: relative error of the von Karman model against the exact beam, estimated as
-# SLOPE x (peak slope)^2 + SCALE x (axial strain scale) / (peak deflection / L).  Fitted
-# (`python sweeps/bench_auto.py --calibration`) on the calibration grid only, as the upper
-# envelope of the measured errors of a converged modal model there, so that the validation grid
-# tests them on scenes they never saw.
-STRAIN_SLOPE_COEFFICIENT = 1.0
-STRAIN_SCALE_COEFFICIENT = 0.1
+#     C1[support] s^2 + C2 s^4 + C3[support] Omega_s^2 w e / (peak deflection / L) + FLOOR
+# with s the peak slope, e the axial strain scale rho Omega_s^2 L^2 / 2EA and w the share of the
+# spin's load that sets axial waves ringing (1 for a spin from t = 0).  Fitted (`python
+# sweeps/bench_auto.py --calibration`, a linear programme: the least-overestimating upper
+# envelope) on the calibration grid only, so that the validation grid tests them on scenes they
+# never saw.  The held pinned beam's slope costs ~3x the cantilever's (its stretch carries the
+# load: von Karman's axial strain is what is approximated there); s^4 is the next order, seen on
+# a 12 m cantilever swinging 0.4 L; the step-load term covers a spin from t = 0, whose axial
+# waves drive a lateral motion of the order of the stretch itself: the modal models are 0.1-11 %
+# off the exact beam there whatever the deflection, growing as Omega_s^2 at a given ratio
+# (C3 per (rad/s)^2: an empirical law of the calibration grid's material, the paper's); the floor
+# is the agreement of the two beams on scenes that barely bend (2-3e-4).
+STRAIN_SLOPE_COEFFICIENT = {"cantilever": 0.706, "pinned": 2.41}
+STRAIN_QUARTIC_COEFFICIENT = 1.27
+STRAIN_STEP_LOAD_COEFFICIENT = {"cantilever": 2.83e-3, "pinned": 7.69e-4}  # per (rad/s)^2
+STRAIN_FLOOR = 2.7e-4
 STRAIN_CALIBRATION = ("fitted against the exact beam on the calibration grid of "
                       "sweeps/bench_auto.py")
 # The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
 # speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
 # and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
 # EXACT_LARGE_SWING of L it runs EXACT_LARGE_SWING_ELEMENTS, whose order ~5 convergence puts the
-# mesh error near 1e-5 there.  EXACT_MESH_ERROR bounds the mesh's part of the error either way.
+# mesh error near 1e-5 there.  A spin from t = 0 (step_load_share over a half) runs them too: the
+# axial waves of its step load are resolved differently by 16 and 32 elements, up to 6 % of the
+# tiny lateral motion they drive apart (a 6 m cantilever at 7 rad/s, measured).
+# EXACT_MESH_ERROR bounds the mesh's part of the error otherwise.
 EXACT_LARGE_SWING = 0.5
 EXACT_LARGE_SWING_ELEMENTS = 32
 EXACT_MESH_ERROR = 1e-4
@@ -286,20 +300,32 @@ def axial_strain_scale(scene):
     return scene.spin.omega_s**2 / (2 * scene.beam.c_axial)
 
 
+def step_load_share(scene):
+    """The share of the spin's load that leaves axial waves ringing: 1 for a spin from t = 0,
+    (2 pi / (omega_a T_s))^2 (at most 1) for a smooth spin-up of duration T_s."""
+    if scene.spin.T_s <= 0:
+        return 1.0 if scene.spin.omega_s > 0 else 0.0
+    return min(1.0, (2 * math.pi / (first_frequencies(scene)[1] * scene.spin.T_s)) ** 2)
+
+
 def strain_measures(scene, u2_peak):
-    """(peak squared slope, axial strain scale / (peak deflection / L)) of a modal run."""
+    """(peak squared slope, Omega_s^2 x step-load share x axial strain scale / (peak deflection
+    / L), in (rad/s)^2) of a modal run: what strain_model_error reads."""
     length = scene.beam.L
     relative_peak = max(abs(u2_peak) / length, ZERO_DEFLECTION)
-    return peak_slope(scene.support, u2_peak, length) ** 2, axial_strain_scale(scene) / relative_peak
+    return (peak_slope(scene.support, u2_peak, length) ** 2,
+            scene.spin.omega_s**2 * step_load_share(scene) * axial_strain_scale(scene)
+            / relative_peak)
 
 
-def strain_model_error(peak_squared_slope, strain_ratio=0.0):
-    """Relative error of the von Karman strain model against the exact beam, from a run's peak
-    squared slope and its axial strain scale over its peak deflection / L (strain_measures), with
-    the coefficients calibrated against the exact beam (STRAIN_CALIBRATION).  No modal
-    refinement reduces it: over its share, the exact beam runs instead."""
-    return (STRAIN_SLOPE_COEFFICIENT * float(peak_squared_slope)
-            + STRAIN_SCALE_COEFFICIENT * float(strain_ratio))
+def strain_model_error(support, peak_squared_slope, step_load_ratio=0.0):
+    """Relative error of the von Karman strain model against the exact beam, from a run's
+    strain_measures, with the coefficients calibrated against the exact beam
+    (STRAIN_CALIBRATION).  No modal refinement reduces it: where it and the modal estimates
+    exceed the tolerance, the exact beam runs instead."""
+    s2 = float(peak_squared_slope)
+    return (STRAIN_SLOPE_COEFFICIENT[support] * s2 + STRAIN_QUARTIC_COEFFICIENT * s2**2
+            + STRAIN_STEP_LOAD_COEFFICIENT[support] * float(step_load_ratio) + STRAIN_FLOOR)
 
 
 # --- the step and the specialisation -----------------------------------------------------------
@@ -412,9 +438,9 @@ def _stride(dt, output_interval):
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
            allow_exact=True):
     """The cheapest model meeting ``tolerance`` on ``scene`` and the runs that show it: the
-    cheapest modal one (:func:`decide_modal`), or the exact beam where the modal model's
-    strain-model estimate is over its share or it diverges (``allow_exact=False``: the modal
-    one regardless, as the calibration needs).
+    cheapest modal one (:func:`decide_modal`), or the exact beam where the modal model's whole
+    estimate (step, modes, axial and strain model) is over the tolerance or it diverges
+    (``allow_exact=False``: the modal one regardless, as the calibration needs).
 
     Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
     at dt / 2 (its step estimate).
@@ -424,10 +450,10 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
-    strain = strain_model_error(*strain_measures(scene, _peak(main)))
-    modal_fails = not (np.isfinite(decision.modes_error) and np.isfinite(strain)
-                       and main.attrs["status"] == "ok")
-    if not allow_exact or (strain <= STRAIN_SHARE * tolerance and not modal_fails):
+    strain = strain_model_error(scene.support, *strain_measures(scene, _peak(main)))
+    modal = estimate(scene, main, decision, "").modal
+    meets = main.attrs["status"] == "ok" and modal + strain <= tolerance
+    if not allow_exact or meets:
         return replace(decision, modal_strain=strain), main, fine
     exact_decision, main, fine = decide_exact(scene, tolerance, output_interval,
                                               decision.peak)
@@ -439,14 +465,15 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
     """The exact beam at its default step, halved until step halving (generalized-alpha is
     second order) puts its step error within STEP_SHARE of the tolerance (at most
     EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
-    beyond EXACT_LARGE_SWING of L (or diverged).  Returns (Decision, main, fine) as decide."""
+    beyond EXACT_LARGE_SWING of L (or diverged) or the spin starts at t = 0.  Returns (Decision, main, fine) as decide."""
     import time
 
     from . import exact
 
     started = time.perf_counter()
     length = scene.beam.L
-    elements = (EXACT_LARGE_SWING_ELEMENTS if not modal_peak <= EXACT_LARGE_SWING
+    elements = (EXACT_LARGE_SWING_ELEMENTS
+                if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
                 else exact.DEFAULT_ELEMENTS)
     dt, _ = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s,
                                   output_interval)
@@ -573,7 +600,7 @@ def estimate(scene, main, decision, source):
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
     axial = axial_condensation_error(scene) if main.attrs["axial"] == "condensed" else 0.0
-    strain = strain_model_error(*strain_measures(scene, _peak(main)))
+    strain = strain_model_error(scene.support, *strain_measures(scene, _peak(main)))
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
 
@@ -583,8 +610,8 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached):
     strain_ok = est.strain <= tolerance
     if choice.formulation == EXACT:
         strain_note = (f"exact beam: the von Karman strain was out of its depth here (its "
-                       f"estimate {est.modal_strain:.3g} over its share "
-                       f"{STRAIN_SHARE * tolerance:.3g}, or the modal model diverged; "
+                       f"estimate {est.modal_strain:.3g} over what the modal estimates left of "
+                       f"the tolerance {tolerance:g}, or the modal model diverged; "
                        f"calibration {STRAIN_CALIBRATION})")
     elif strain_ok:
         strain_note = (f"von Karman strain within tolerance by the rotation and stretch "

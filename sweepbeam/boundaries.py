@@ -150,6 +150,10 @@ def _classifier(cfg, formulation, status, perturbation, deflection, workers):
 
 
 def _check(cfg, along, status, resolution, perturbation, deflection):
+    if "auto" in cfg.formulations:  # the default formulation of a config
+        raise ValueError("formulations must name fixed models to trace boundaries (e.g. "
+                         "formulations = ['proposed']): 'auto', the default, chooses a model "
+                         "per scene")
     one_of("along", along, GRID_AXES)
     one_of("status", status, TRACED)
     scan = np.asarray(getattr(cfg, along))

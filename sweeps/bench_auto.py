@@ -2,7 +2,8 @@
 estimate and the tolerance, and its cost against today's fixed default and against the oracle;
 and the calibration of auto's strain-model estimate.
 
-Two grids, disjoint in every value (no random draw, so no seed: the grids are the whole record):
+Two grids, disjoint in every value but T_s = 0 (a spin from t = 0, which both must hold); no
+random draw, so no seed: the grids are the whole record.
 
 - **validation** (issue 12): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in {0, 12, 30} s,
   L in {4, 9, 16} m; 54 scenes.  Nothing of auto is fitted on it.
@@ -30,7 +31,7 @@ Errors are relative to the truth's peak (sweepbeam.auto.relative_error).
 
 Calibration: each scene's strain-model error is the error against the truth of the cheapest
 modal model at CALIBRATION_MODAL_TOLERANCE (auto's modal decision, the exact beam not allowed),
-less that model's own modal estimate; the coefficients (C1, C0 >= 0) of C1 slope^2 + C0 ratio
+less that model's own modal estimate; the coefficients (all >= 0) of auto.strain_model_error
 are the least-overestimating upper envelope of those errors (a linear programme).
 
     python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
@@ -39,6 +40,7 @@ are the least-overestimating upper envelope of those errors (a linear programme)
 """
 import argparse
 import time
+import warnings
 
 import numpy as np
 
@@ -90,6 +92,15 @@ def truth(scene):
 
 
 def oracle(scene, reference, tolerance):
+    """(label, kernel time) of the cheapest candidate within tolerance of the truth, or None."""
+    # Candidates past RK4's stability limit warn (and are not chosen: they blow up); the brute
+    # force means to try them.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _oracle(scene, reference, tolerance)
+
+
+def _oracle(scene, reference, tolerance):
     best = None
 
     def consider(ds, label):
@@ -145,37 +156,41 @@ def calibrate(quick):
 
     rows = []
     print(f"{'scene':>30} {'modal model':>44} {'error':>8} {'modal':>8} {'slope^2':>8} "
-          f"{'ratio':>8} {'truth?':>8}")
+          f"{'W2 ratio':>8} {'truth?':>8}")
     for scene in scenes(CALIBRATION, quick):
         decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
         reference, default = truth(scene)
         error = auto.history_error(main, reference, scene.beam.L)
-        modal = decision.step_error + decision.modes_error
-        if main.attrs["axial"] == "condensed":
-            modal += auto.axial_condensation_error(scene)
+        modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
         uncertainty = auto.history_error(default, reference, scene.beam.L)
-        rows.append((max(error - modal, 0.0), slope2, ratio))
+        rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever"))
         print(f"{label(scene):>30} {decision.choice.name.replace('proposed ', ''):>44} "
               f"{error:8.1e} {modal:8.1e} {slope2:8.1e} {ratio:8.1e} {uncertainty:8.1e}",
               flush=True)
-    err, a, b = (np.array(c) for c in zip(*rows))
-    finite = np.isfinite(err) & np.isfinite(a) & np.isfinite(b)
-    err, a, b = err[finite], a[finite], b[finite]
+    err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*rows))
+    # The features of auto.strain_model_error: C1 s^2 and C3 ratio per support, C2 s^4, FLOOR.
+    features = np.column_stack([s2 * cantilever, s2 * (1 - cantilever), s2**2,
+                                ratio * cantilever, ratio * (1 - cantilever), np.ones_like(s2)])
+    finite = np.isfinite(err) & np.isfinite(features).all(axis=1)
+    err, features = err[finite], features[finite]
     # Minimize the summed overestimate (relative to each error, floored at 1e-4 so that scenes
     # without a measurable strain error do not dominate) with the estimate above every error.
     weight = 1 / np.maximum(err, 1e-4)
-    fit = linprog([np.sum(weight * a), np.sum(weight * b)], A_ub=-np.column_stack([a, b]),
-                  b_ub=-err, bounds=[(0, None), (0, None)])
-    c1, c0 = fit.x
-    estimate = c1 * a + c0 * b
+    fit = linprog(features.T @ weight, A_ub=-features, b_ub=-err,
+                  bounds=[(0, None)] * features.shape[1])
+    c_cant, c_pin, c2, c3_cant, c3_pin, floor = fit.x
+    estimate = features @ fit.x
     print(f"\nstrain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
-          f"{c1:.3g}, STRAIN_SCALE_COEFFICIENT = {c0:.3g} (auto.py has "
-          f"{auto.STRAIN_SLOPE_COEFFICIENT:g}, {auto.STRAIN_SCALE_COEFFICIENT:g})")
+          f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, STRAIN_QUARTIC_COEFFICIENT = "
+          f"{c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = {{'cantilever': {c3_cant:.3g}, 'pinned': "
+          f"{c3_pin:.3g}}}, STRAIN_FLOOR = {floor:.2g}")
+    print(f"auto.py has {auto.STRAIN_SLOPE_COEFFICIENT}, {auto.STRAIN_QUARTIC_COEFFICIENT:g}, "
+          f"{auto.STRAIN_STEP_LOAD_COEFFICIENT}, {auto.STRAIN_FLOOR:g}")
     measurable = err > 1e-4
-    print(f"estimate / error where the error is > 1e-4: median "
-          f"{np.median(estimate[measurable] / err[measurable]):.2f}, min "
-          f"{(estimate[measurable] / err[measurable]).min():.2f}")
+    over = estimate[measurable] / err[measurable]
+    print(f"estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
+          f"min {over.min():.2f}")
 
 
 def validate(tol, quick):

@@ -11,7 +11,7 @@ not among those the rules were set on (the paper's two examples, the calibration
 import numpy as np
 import pytest
 
-from sweepbeam import Beam, Scene, SpinUp, auto, simulate, sweep
+from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, simulate, sweep
 from sweepbeam.scenes import PAPER_MATERIAL
 
 TOLERANCE = 0.01
@@ -79,12 +79,16 @@ def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
             at = dict(formulation="auto", omega_s=w, T_s=4.0, L=length)
             name = ds.model.sel(**at).item()
             fields = dict(part.split("=") for part in name.split()[1:] if "=" in part)
-            dt = float(fields["dt"])
+            dt = float(ds.dt.sel(**at))  # the name rounds it to 6 digits
             scene = Scene(Beam(L=length, **PAPER_MATERIAL), "cantilever", SpinUp(w, 4.0), 6.0)
-            alone = simulate(scene, formulation="proposed",
-                             modes=tuple(int(m) for m in fields["modes"].split(",")),
-                             axial=fields["axial"], integrator=name.split()[3], dt=dt,
-                             output_every=int(round(0.01 / dt)))
+            if name.startswith("exact"):  # the swing of 10 m at 5 rad/s: past von Karman
+                alone = simulate(scene, formulation="exact", elements=int(fields["elements"]),
+                                 dt=dt, output_every=int(round(0.01 / dt)))
+            else:
+                alone = simulate(scene, formulation="proposed",
+                                 modes=tuple(int(m) for m in fields["modes"].split(",")),
+                                 axial=fields["axial"], integrator=name.split()[3], dt=dt,
+                                 output_every=int(round(0.01 / dt)))
             # Same model, same step, same inputs: the batch loop must give the same bits.
             np.testing.assert_array_equal(ds.u2_probe.sel(**at).values, alone.u2_probe.values)
 
@@ -114,7 +118,7 @@ def test_tolerance_without_auto_and_fixed_settings_with_auto_are_refused():
 def test_strain_model_out_of_its_depth_is_said_not_hidden():
     # 0.3 rad of slope: von Karman's dropped terms are ~9 % by the rotation measure.
     choice = auto.ModelChoice("proposed", (2, 3, 2, 3), "condensed", "rk4", 0.01)
-    strain = auto.strain_model_error(0.3**2)
+    strain = auto.strain_model_error("cantilever", 0.3**2)
     assert strain > TOLERANCE
     est = auto.ErrorEstimate(1e-6, 1e-4, 1e-5, strain, "shadow run")
     attrs = auto.auto_attrs(choice, est, TOLERANCE, 0.0, False)
@@ -127,16 +131,24 @@ def test_strain_model_out_of_its_depth_is_said_not_hidden():
 def test_strain_measures_are_the_first_modes_slope_and_the_centrifugal_stretch():
     beam = Beam(L=8.0, **PAPER_MATERIAL)
     omega = 5.0
-    scene = Scene(beam, "pinned", SpinUp(omega, 5.0), 6.0)
     # Closed forms: rho Omega^2 L^2 / 2EA; the pinned first mode sin(pi x) has its largest
-    # slope pi times its midpoint deflection.
+    # slope pi times its midpoint deflection; a spin from t = 0 is all step load.
     stretch = beam.rho * omega**2 * beam.L**2 / (2 * beam.E * beam.A)
-    assert auto.axial_strain_scale(scene) == pytest.approx(stretch, rel=1e-12)
-    slope2, ratio = auto.strain_measures(scene, 0.02 * beam.L)
+    at_once = Scene(beam, "pinned", ConstantSpin(omega), 6.0)
+    assert auto.axial_strain_scale(at_once) == pytest.approx(stretch, rel=1e-12)
+    slope2, ratio = auto.strain_measures(at_once, 0.02 * beam.L)
     assert slope2 == pytest.approx((np.pi * 0.02) ** 2, rel=1e-4)  # the 401-point grid's max
-    assert ratio == pytest.approx(stretch / 0.02, rel=1e-12)
-    assert auto.strain_model_error(slope2, ratio) == pytest.approx(
-        auto.STRAIN_SLOPE_COEFFICIENT * slope2 + auto.STRAIN_SCALE_COEFFICIENT * ratio)
+    assert ratio == pytest.approx(omega**2 * stretch / 0.02, rel=1e-12)
+    assert auto.strain_model_error("pinned", slope2, ratio) == pytest.approx(
+        auto.STRAIN_SLOPE_COEFFICIENT["pinned"] * slope2 + auto.STRAIN_QUARTIC_COEFFICIENT
+        * slope2**2 + auto.STRAIN_STEP_LOAD_COEFFICIENT["pinned"] * ratio + auto.STRAIN_FLOOR)
+    # A smooth spin-up over 5 s leaves (2 pi / (omega_a T_s))^2 of its load ringing: omega_a =
+    # pi sqrt(EA / rho) / L for the held pinned beam.
+    smooth = Scene(beam, "pinned", SpinUp(omega, 5.0), 6.0)
+    omega_a = np.pi * np.sqrt(beam.E * beam.A / beam.rho) / beam.L
+    assert auto.step_load_share(smooth) == pytest.approx((2 * np.pi / (omega_a * 5.0)) ** 2)
+    assert auto.strain_measures(smooth, 0.02 * beam.L)[1] == pytest.approx(
+        omega**2 * auto.step_load_share(smooth) * stretch / 0.02)
 
 
 def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():

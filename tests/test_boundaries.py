@@ -198,6 +198,8 @@ def test_bad_input_names_the_parameter(settings, match):
 def test_bad_config_names_the_key():
     with pytest.raises(ValueError, match="grid.omega_s"):
         sb.trace_boundaries(dict(support="cantilever", grid=dict(omega_s=[-1.0, 2.0])))
+    with pytest.raises(ValueError, match="formulations must name fixed models"):
+        sb.trace_boundaries(dict(support="cantilever", grid=dict(omega_s=[1.0, 2.0])))
 
 
 def test_boundary_command_writes_netcdf_and_reports_bad_input(tmp_path, capsys):
