@@ -71,9 +71,9 @@ TOLERANCE_RANGE = (1e-6, 0.5)
 STEP_SHARE = 0.3
 MODES_SHARE = 0.4
 AXIAL_SHARE = 0.1
-# The strain model may spend what the modal estimates leave of the tolerance (at least the 0.2
-# the shares above leave): where the whole estimate is over the tolerance, the exact beam runs
-# instead, since no modal refinement reduces the strain model's error.
+# The strain model may spend what the modal estimates leave of the tolerance (0.2 of it when
+# each spends its whole share, usually more): where the whole estimate is over the tolerance,
+# the exact beam runs instead, since no modal refinement reduces the strain model's error.
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
 # of u_dt - u_dt/2.
 RICHARDSON_FACTOR = 2**4 / (2**4 - 1)
@@ -372,26 +372,19 @@ def _in_cache(support, choice):
     from .formulations import build_model
     from .kernels import batch
     from .kernels.integrators import scheme
-    from .kernels.workspace import Workspace
     from .simulate import INTEGRATORS
 
     model = build_model(support, choice.formulation, *choice.modes, True, axial=choice.axial,
                         specialize=True)
-    method = INTEGRATORS[choice.integrator]
-    drive = batch._DRIVERS[scheme(method, model), True]
-    one, index, none = np.zeros(1), np.zeros(1, np.int64), np.zeros((1, 0))
-    # The workspace's type does not depend on the counts; make_workspace would compile per mode
-    # set (2 s) just to tell.
-    workspace = Workspace(*(np.empty((1, 1)) if name in ("jac", "hq") else np.empty(1)
-                            for name in Workspace._fields))
-    args = (model, workspace, np.zeros(2), one, one, one, one, one, index, one,
-            np.zeros((1, 2)), 2, none, none, np.zeros((1, batch.N_SUMMARY)),
-            np.zeros(1, np.int8), index, one)
+    drive = batch._DRIVERS[scheme(INTEGRATORS[choice.integrator], model), True]
+    # A loop compiled for these counts has the model's type (its constant loop lengths) first
+    # in its first argument, the tuple the driver borrows; matching on that alone keeps this
+    # check independent of the driver's other arguments.
     try:
-        signature = tuple(numba.typeof(a) for a in args)
-        if signature in drive.overloads:
-            return True
-        return drive._cache.load_overload(signature, drive.targetctx) is not None
+        model_type = numba.typeof(model)
+        signatures = list(drive.overloads) + [key[0] for key in
+                                              drive._cache._cache_file._load_index()]
+        return any(sig[0].types[0] == model_type for sig in signatures)
     except Exception:  # a Numba internal moved: fall back to the workload rule
         return False
 
