@@ -118,9 +118,9 @@ SPECIALIZED_SAVING_PER_STEP = 3e-6
 # off the exact beam there whatever the deflection, growing as Omega_s^2 at a given ratio
 # (C3 per (rad/s)^2: an empirical law of the calibration grid's material, the paper's); the floor
 # is the agreement of the two beams on scenes that barely bend (2-3e-4).
-STRAIN_SLOPE_COEFFICIENT = {"cantilever": 0.706, "pinned": 2.41}
-STRAIN_QUARTIC_COEFFICIENT = 1.27
-STRAIN_STEP_LOAD_COEFFICIENT = {"cantilever": 2.83e-3, "pinned": 7.69e-4}  # per (rad/s)^2
+STRAIN_SLOPE_COEFFICIENT = {"cantilever": 0.729, "pinned": 2.33}
+STRAIN_QUARTIC_COEFFICIENT = 1.16
+STRAIN_STEP_LOAD_COEFFICIENT = {"cantilever": 2.73e-3, "pinned": 7.61e-4}  # per (rad/s)^2
 STRAIN_FLOOR = 2.7e-4
 STRAIN_CALIBRATION = ("fitted against the exact beam on the calibration grid of "
                       "sweeps/bench_auto.py")
