@@ -77,7 +77,7 @@ def test_simulate_output_names_replace_only_the_extension(tmp_path):
     assert files == {"proposed": str(tmp_path / "run")} and plot == str(tmp_path / "run.png")
 
 
-TINY = 'support = "cantilever"\nt_end = 0.5\n[grid]\nomega_s = [2.0, 4.0, 6.0]\nT_s = [0.2]\nL = [10.0]\n'
+TINY = 'support = "cantilever"\nformulations = ["proposed"]\nt_end = 0.5\n[grid]\nomega_s = [2.0, 4.0, 6.0]\nT_s = [0.2]\nL = [10.0]\n'
 
 
 def test_sweep_reports_progress_without_a_terminal_and_reuse(tmp_path, capsys, monkeypatch):
@@ -112,7 +112,8 @@ def test_ctrl_c_prints_only_the_resume_message(tmp_path, executor):
     import signal
     import time
     config, out = tmp_path / "long.toml", tmp_path / "long.nc"
-    config.write_text('support = "cantilever"\nt_end = 40.0\n[grid]\n'
+    config.write_text('support = "cantilever"\nformulations = ["proposed"]\nt_end = 40.0\n'
+                      '[grid]\n'
                       'omega_s = { start = 1, stop = 12, num = 40 }\nT_s = [5.0, 10.0]\n'
                       'L = [4.0, 5.0, 6.0]\n')
     proc = subprocess.Popen([sys.executable, "-m", "sweepbeam.cli", "sweep", str(config), "--out",

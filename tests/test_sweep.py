@@ -209,7 +209,8 @@ def test_a_killed_sweep_resumes_to_the_uninterrupted_result(tmp_path):
 
 def test_a_changed_config_is_refused_until_restart(tmp_path):
     config = tmp_path / "a.toml"
-    config.write_text('support = "cantilever"\nt_end = 0.5\n[grid]\nL = [10.0, 12.0]\n')
+    config.write_text('support = "cantilever"\nformulations = ["proposed"]\nt_end = 0.5\n'
+                      '[grid]\nL = [10.0, 12.0]\n')
     out = tmp_path / "a.nc"
     os.makedirs(f"{out}.partial")
     # Checkpoints of an earlier, different sweep (t_end 1.0): refused, naming the change.
