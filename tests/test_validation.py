@@ -64,7 +64,7 @@ def test_pinned_beam_needs_the_constant_strain_function_counted():
 ])
 def test_simulate_rejects_bad_settings(kwargs, pattern):
     with pytest.raises(ValueError, match=pattern):
-        sb.simulate(sb.paper_example(1), "proposed", **kwargs)
+        sb.simulate(sb.paper_example(1), **{"formulation": "proposed", **kwargs})
 
 
 def test_cli_reports_bad_input_without_a_traceback(tmp_path):
