@@ -247,7 +247,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         raise ValueError(f"rho_inf must be a number in [0, 1]; got {rho_inf!r}")
     max_steps_setting(max_steps)
     n_el = check_elements(elements)
-    beam, spin = scene.beam, scene.spin
+    beam = scene.beam
     dt_given = dt is not None
     omega_ref = string_speed(scene)
     if output_every is None:
