@@ -53,6 +53,31 @@ VARIABLES = {
     "omega_s": Spec(("omega_s",), _F8, "final spin speed Omega_s", "rad/s"),
     "T_s": Spec(("T_s",), _F8, "spin-up time T_s (0: constant spin at omega_s from t = 0)", "s"),
     "L": Spec(("L",), _F8, "beam length", "m"),
+    # the other scalars of a scene, coordinates of a sweep that varies them (engine/_grid.py)
+    "rho": Spec(("rho",), _F8, "mass per length", "kg/m"),
+    "E": Spec(("E",), _F8, "Young's modulus", "Pa"),
+    "A": Spec(("A",), _F8, "cross-section area", "m^2"),
+    "I": Spec(("I",), _F8, "second moment of area", "m^4"),
+    "hub_radius": Spec(("hub_radius",), _F8, "hub radius R: distance of the root from the spin "
+                                             "axis", "m"),
+    "tip_mass": Spec(("tip_mass",), _F8, "tip mass m_t", "kg"),
+    "tip_inertia": Spec(("tip_inertia",), _F8, "moment of inertia J_t of the tip body about the "
+                                               "tip", "kg m^2"),
+    "damping_ratio": Spec(("damping_ratio",), _F8, "damping ratio zeta of the first bending mode "
+                                                   "at rest (stiffness proportional)", "1"),
+    "T_coast": Spec(("T_coast",), _F8, "coast time of the slew at omega_s", "s"),
+    "ripple_amplitude": Spec(("ripple_amplitude",), _F8, "relative amplitude of the speed ripple",
+                             "1"),
+    "ripple_frequency": Spec(("ripple_frequency",), _F8, "angular frequency of the speed ripple",
+                             "rad/s"),
+    "base_ax": Spec(("base_ax",), _F8, "amplitude of the base acceleration along inertial x",
+                    "m/s^2"),
+    "base_ay": Spec(("base_ay",), _F8, "amplitude of the base acceleration along inertial y",
+                    "m/s^2"),
+    "base_az": Spec(("base_az",), _F8, "amplitude of the base acceleration along the spin axis",
+                    "m/s^2"),
+    "base_frequency": Spec(("base_frequency",), _F8, "angular frequency of the base acceleration "
+                                                     "(0: constant)", "rad/s"),
     "mode": Spec(("mode",), _I4, "mode number, by increasing frequency", "1"),
     # the history of one scene
     "u2_probe": Spec(("time",), _F8, "lateral deflection of the probe", "m"),

@@ -204,6 +204,10 @@ def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3
     traced.
     """
     cfg = resolve_config(config)
+    if not cfg.is_classic:
+        raise ValueError(f"trace_boundaries takes grids over omega_s, T_s and L of the paper's "
+                         f"spin-up only; this config's dims are ({', '.join(cfg.dims)})"
+                         f"{' and it sets [scene]' if 'scene' in cfg.canonical() else ''}")
     scan, resolution, perturbation, deflection = _check(cfg, along, status, resolution,
                                                         perturbation, deflection)
     workers = _workers(workers)

@@ -19,6 +19,7 @@ after the fact:
 - ``unverified`` (4): the scene ran but the reference diverged there, so nothing can be said of
   its accuracy (it is not counted ok).
 """
+import json
 import math
 
 import numpy as np
@@ -54,6 +55,23 @@ DEFAULT_TOLERANCE = 0.05
 # Reference peaks below this fraction of L count as "no deflection" (a beam at rest): the error
 # is then measured against this floor instead of dividing by ~0.
 DEFLECTION_FLOOR = 1e-6
+
+
+CLASSIC_DIMS = ("formulation", "omega_s", "T_s", "L")
+
+
+def require_classic(result, what):
+    """Refuse, by a ValueError that says why, a sweep ``what`` cannot read: one over other
+    dims than (formulation, omega_s, T_s, L), or with more of a scene set than the paper's
+    spin-up (the reference sweep, the linearization and the maps know only those)."""
+    dims = tuple(result["status"].dims) if "status" in result else ()
+    scene = json.loads(result.attrs.get("config", "{}")).get("scene")
+    if dims != CLASSIC_DIMS or scene:
+        raise ValueError(f"{what} reads sweeps over (formulation, omega_s, T_s, L) of the "
+                         f"paper's spin-up only; this one is over ({', '.join(dims)})"
+                         + (f" with {', '.join(scene)} set in its [scene]" if scene else "")
+                         + ": select a classic slice (ds.isel(tip_mass=0), say) and analyse "
+                           "it with your own reference, or sweep the classic grid")
 
 
 def _scene_beams(result):
@@ -210,6 +228,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     """
     if not 0 < tolerance < np.inf:
         raise ValueError(f"tolerance must be a number > 0 (fraction of the peak); got {tolerance!r}")
+    require_classic(result, "classify")
     ref = _reference(result, reference, sweep_options)
     out = result.copy()
     dynamics = linearized_dynamics(result) if dynamics is None else dynamics

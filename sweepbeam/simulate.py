@@ -34,6 +34,15 @@ def _initial_state(initial_state, n_state):
     return y0[None, :]
 
 
+def check_kernels_carry(scene):
+    """The one guard of simulate and sweep: a NotImplementedError for what the kernels do not
+    carry yet (issue 15), before any work."""
+    if not scene.is_paper_scene:
+        raise NotImplementedError("hub_radius, tip bodies, damping, flapwise bending, base "
+                                  "translation and spins other than SpinUp/ConstantSpin are "
+                                  "not threaded through the kernels yet")
+
+
 def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
              specialize=None, max_steps=None, elements=None, tolerance=None):
@@ -87,10 +96,7 @@ def simulate(scene, formulation="proposed", modes=None, integrator="rk4", dt=Non
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
-    if not scene.is_paper_scene:  # issue 15: the kernels do not carry these yet
-        raise NotImplementedError("hub_radius, tip bodies, damping, flapwise bending, base "
-                                  "translation and spins other than SpinUp/ConstantSpin are "
-                                  "not threaded through the kernels yet")
+    check_kernels_carry(scene)
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")

@@ -3,7 +3,7 @@ import os
 
 import numpy as np
 
-from ..classify import DEFAULT_TOLERANCE, classify
+from ..classify import DEFAULT_TOLERANCE, classify, require_classic
 from ..maps import STATUS_COLOURS, plot_maps
 from ..plots import new_figure
 from ..netcdf import open_dataset, write_netcdf
@@ -91,6 +91,7 @@ def run(args):
     ds = _open(args.result)
     if "status" not in ds or "formulation" not in ds.dims:
         raise ValueError(f"{args.result} is not a sweep result (no status over formulation)")
+    require_classic(ds, f"sweepbeam plot ({args.result})")
     # Where the maps and the classified file go is checked before the reference sweep runs.
     prefix = args.out or os.path.splitext(args.result)[0]
     output_path("--out", prefix + ".png")

@@ -5,7 +5,9 @@ from ..auto import AUTO, DEFAULT_TOLERANCE
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
-from ..scenes import PAPER_MATERIAL, PAPER_T_END, Beam, ConstantSpin, Scene, SpinUp, paper_example
+from ..engine._grid import (SPIN_KINDS, applicable, defaults, first_bad_scalar, load_table,
+                            make_scene)
+from ..scenes import BENDING_PLANES, PAPER_MATERIAL, PAPER_T_END, paper_example
 from ..simulate import INTEGRATORS, simulate
 from .._validation import output_path
 from ._options import HelpFormatter, add_max_steps
@@ -31,6 +33,38 @@ def add_parser(sub):
                    help="final spin speed Omega_s (rad/s); default 6 (the paper's)")
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
+    p.add_argument("--spin", choices=SPIN_KINDS, default="spin_up",
+                   help="spin history: spin_up (eq. 42 to Omega_s over T_s), constant (Omega_s "
+                        "from t = 0), slew (spin-up, coast for --t-coast, brake over T_s), "
+                        "ripple (Omega_s (1 + a sin(w t)) after a spin-up over T_s), tabulated "
+                        "(--spin-table)")
+    p.add_argument("--t-coast", type=float, default=None,
+                   help="slew: coast time at Omega_s (s); default 0")
+    p.add_argument("--ripple-amplitude", type=float, default=None,
+                   help="ripple: relative amplitude a, in [0, 1) (1); default 0")
+    p.add_argument("--ripple-frequency", type=float, default=None,
+                   help="ripple: angular frequency w (rad/s); default 0")
+    p.add_argument("--spin-table", default=None, metavar="CSV",
+                   help="tabulated: a CSV file of t (s) and omega (rad/s), from t = 0; no "
+                        "default")
+    p.add_argument("--hub-radius", type=float, default=None,
+                   help="hub radius R, the root's distance from the spin axis (m); default 0")
+    p.add_argument("--tip-mass", type=float, default=None,
+                   help="tip mass m_t at the free end of a cantilever (kg); default 0")
+    p.add_argument("--tip-inertia", type=float, default=None,
+                   help="tip body's moment of inertia J_t about the tip (kg m^2); default 0")
+    p.add_argument("--damping-ratio", type=float, default=None,
+                   help="damping ratio zeta of the first bending mode at rest, in [0, 1) "
+                        "(stiffness proportional) (1); default 0")
+    p.add_argument("--bending", choices=BENDING_PLANES, default="chordwise",
+                   help="chordwise: in the spin plane (the paper's); flapwise: along the spin "
+                        "axis")
+    for axis in ("x", "y", "z"):
+        p.add_argument(f"--base-a{axis}", type=float, default=None,
+                       help=f"base acceleration amplitude along {AXES[axis]} (m/s^2); default 0")
+    p.add_argument("--base-frequency", type=float, default=None,
+                   help="angular frequency of the base acceleration, a(t) = a cos(w t) "
+                        "(rad/s); default 0 (constant)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
@@ -72,7 +106,18 @@ def add_parser(sub):
     p.set_defaults(func=run)
 
 
+# The scene options beyond the beam and the spin speed: flag -> scalar (engine/_grid.py).
+SCENE_FLAGS = {"--t-coast": "T_coast", "--ripple-amplitude": "ripple_amplitude",
+               "--ripple-frequency": "ripple_frequency", "--hub-radius": "hub_radius",
+               "--tip-mass": "tip_mass", "--tip-inertia": "tip_inertia",
+               "--damping-ratio": "damping_ratio", "--base-ax": "base_ax",
+               "--base-ay": "base_ay", "--base-az": "base_az",
+               "--base-frequency": "base_frequency"}
+AXES = {"x": "inertial x", "y": "inertial y", "z": "the spin axis (flapwise only)"}
+
+
 def scene_from_args(args):
+    """The Scene of the options; a bad value is one line naming its flag."""
     if args.example:
         base = paper_example(args.example, t_end=args.t_end)
         support = args.support or base.support
@@ -81,11 +126,37 @@ def scene_from_args(args):
         if args.support is None or args.length is None:
             raise ValueError("--support and --length are required without --example")
         support, length = args.support, args.length
-    omega_s = 6.0 if args.omega_s is None else args.omega_s
-    t_s = 15.0 if args.t_s is None else args.t_s
-    spin = ConstantSpin(omega_s) if t_s == 0 else SpinUp(omega_s, t_s)
-    beam = Beam(rho=args.rho, E=args.E, A=args.A, I=args.I, L=length)
-    return Scene(beam, support, spin, args.t_end)
+    flags = {"omega_s": "--omega-s", "T_s": "--t-s", "L": "--length",
+             **{name: f"--{name}" for name in ("rho", "E", "A", "I")},
+             **{name: flag for flag, name in SCENE_FLAGS.items()}}
+    values = {name: value for name, value in defaults(support).items()
+              if name in applicable(args.spin)}
+    given = dict(omega_s=args.omega_s, T_s=args.t_s, L=length, rho=args.rho, E=args.E, A=args.A,
+                 I=args.I, **{name: getattr(args, flag[2:].replace("-", "_"))
+                               for flag, name in SCENE_FLAGS.items()})
+    for name, value in given.items():
+        if value is None:
+            continue
+        if name not in values:
+            raise ValueError(f"{flags[name]} does not apply to --spin {args.spin}")
+        values[name] = value
+    if (args.spin_table is not None) != (args.spin == "tabulated"):
+        raise ValueError("--spin-table is required with --spin tabulated, and only there")
+    table = None
+    if args.spin == "tabulated":
+        try:
+            table = load_table("--spin-table", args.spin_table)
+        except ValueError as err:
+            raise ValueError(f"--spin-table: {err}") from None
+    if args.spin == "spin_up" and values["T_s"] < 0:  # the grid's rule: 0 is constant spin
+        raise ValueError(f"--t-s must be a finite number >= 0 (s); got {values['T_s']!r}")
+    try:
+        return make_scene(support, args.t_end, args.spin, table, args.bending, values)
+    except ValueError:
+        name, err = first_bad_scalar(support, args.t_end, args.spin, table, args.bending, values)
+        if name is None:
+            raise
+        raise ValueError(f"{flags[name]} = {values[name]!r}: {err}") from None
 
 
 def output_paths(out, formulations, plot):

@@ -11,11 +11,14 @@ def add_parser(sub):
     p = sub.add_parser(
         "sweep", formatter_class=HelpFormatter,
         help="run a grid of scenes (TOML config) into one netCDF dataset; resumable",
-        description="Run every scene of the grid described by CONFIG (TOML; see sweeps/*.toml): "
-                    "omega_s (rad/s), T_s (s; 0 = constant spin) and L (m) as lists or "
-                    "{start, stop, num|step} ranges, crossed with the formulations, for one "
-                    "support. Writes one compressed netCDF4 file with dims (formulation, "
-                    "omega_s, T_s, L). Finished batches are checkpointed in OUT.partial/: "
+        description="Run every scene of the grid described by CONFIG (TOML; see sweeps/*.toml "
+                    "and docs/sweep.md): any scalar of a scene as a [grid] axis, e.g. omega_s "
+                    "(rad/s), T_s (s; 0 = constant spin), L (m), the material, hub_radius (m), "
+                    "tip_mass (kg), damping_ratio, as lists or {start, stop, num|step} ranges, "
+                    "crossed with the formulations, for one support; [scene] fixes scalars, the "
+                    "spin history and the bending plane. Writes one compressed netCDF4 file "
+                    "with dims (formulation, omega_s, T_s, L, then the other axes in the "
+                    "config's order). Finished batches are checkpointed in OUT.partial/: "
                     "running the same command again after an interruption computes only the "
                     "missing scenes.")
     p.add_argument("config", metavar="CONFIG", help="TOML file describing the sweep")

@@ -13,18 +13,36 @@ from ..simulate import INTEGRATORS
 from .._version import provenance
 
 
+def kernel_inputs(scenes):
+    """The per-scene inputs of the kernels for these Scenes, one array over the batch each: the
+    one place where a Scene becomes kernel numbers (the frequency scales, the spin, L)."""
+    return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
+                c_bending=np.array([s.beam.c_bending for s in scenes]),
+                omega_s=np.array([s.spin.omega_s for s in scenes]),
+                T_s=np.array([s.spin.T_s for s in scenes]),
+                L=np.array([s.beam.L for s in scenes]))
+
+
+def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
+    """The modal model of a group of scenes (cached by build_model): the one place where a
+    model key becomes a model, for the plan's steps and for the workers.  ``body``
+    (_plan.body_key) is not read until the kernels carry it."""
+    return build_model(support, formulation, *modes, bool(constant_strain), axial=axial,
+                       specialize=bool(specialize))
+
+
 def integrate_job(job):
     """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
 
-    ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, start, stop (the
-    scenes' flat indices), c_axial, c_bending, omega_s, T_s, dt, stride, L (arrays), n_out and
-    record (keep histories); elements (the exact formulation's mesh, None for its default).
+    ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, body (the
+    model's, _plan.body_key), start, stop (positions), index (the scenes' flat indices), the
+    arrays of :func:`kernel_inputs`, dt, stride, n_out and record (keep histories); elements (the
+    exact formulation's mesh, None for its default).
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
-    model = build_model(job["support"], job["formulation"], *job["modes"],
-                        bool(job["constant_strain"]), axial=job["axial"],
-                        specialize=bool(job.get("specialize", False)))
+    model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
+                     job["axial"], job.get("specialize", False), job.get("body"))
     n = len(job["L"])
     n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
     n_hist = job["n_out"] if job["record"] else 0

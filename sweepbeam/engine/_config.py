@@ -19,8 +19,20 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
     T_s = [5, 10, 15]                              # s, >= 0; 0 is constant spin from t = 0
     L = { start = 5, stop = 20, step = 5 }         # m, > 0 (ranges include stop)
+    tip_mass = [0.0, 1.0, 2.0]                     # kg: any scalar of a scene (_grid.SCALARS)
+    [scene]                                     # fixed scalars, the spin and the bending plane
+    spin = "spin_up"                            # | "constant" | "slew" | "ripple" | "tabulated"
+    spin_table = "omega.csv"                    # tabulated only: t (s), omega (rad/s)
+    bending = "chordwise"                       # | "flapwise"
+    hub_radius = 0.5                            # m; any scalar not in [grid]
     [material]                                  # default the paper's Table 1
     rho = 1.2                                   # kg/m; also E (Pa), A (m^2), I (m^4)
+
+The dims are formulation, then omega_s, T_s and L (every grid has had them: an axis not given is
+the paper's value as a one-value dim, unless fixed in [scene] or not a scalar of the spin), then
+the other axes of [grid] in the config's order (``dims`` lists another order; the canonical form
+keeps it).  Every value is checked by the Scene's own validation under its key (``grid.tip_mass
+= -1.0: tip_mass must be ...``).
 
 Every error is a ValueError that names the key (``grid.omega_s``, ``material.E`` ...) and the
 accepted range.  t_end must be a whole number of output intervals (the history interval, else
@@ -44,20 +56,26 @@ from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
 from ..exact import check_elements
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
-from ..scenes import PAPER_MATERIAL, PAPER_SPIN, PAPER_T_END, Beam, as_modes, paper_example
-from ..simulate import INTEGRATORS
+from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
+from ..simulate import INTEGRATORS, check_kernels_carry
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
+from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
+                    applicable, defaults, first_bad_scalar, load_table)
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
             "axial", "specialize", "history_interval", "grid", "material", "elements",
-            "tolerance")
-GRID_AXES = ("omega_s", "T_s", "L")
-GRID_UNITS = {"omega_s": "rad/s", "T_s": "s", "L": "m"}
-# omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes.
+            "tolerance", "scene", "dims")
+SCENE_KEYS = tuple(SCALARS) + ("spin", "spin_table", "bending")
+# The axes of the classic grid (and of trace_boundaries); every scalar is a grid axis now.
+GRID_AXES = CLASSIC_AXES
+GRID_UNITS = UNITS
+# omega_s = 0 is a beam at rest and T_s = 0 a constant spin from t = 0: both are valid scenes
+# (the spin-up's grid rule, _grid.make_spin); the other axes are bounded by the Scene itself.
 GRID_ALLOWS_ZERO = {"omega_s": True, "T_s": True, "L": False}
 RANGE_KEYS = ("start", "stop", "num", "step")
-MATERIAL_UNITS = {"rho": "kg/m", "E": "Pa", "A": "m^2", "I": "m^4"}
+MATERIAL_UNITS = {name: UNITS[name] for name in MATERIAL}
+CLASSIC_DIMS = ("formulation",) + CLASSIC_AXES
 
 
 @dataclass(frozen=True)
@@ -70,10 +88,11 @@ class SweepConfig:
     modes: tuple  # (mu1, mu2, nu1, nu2)
     constant_strain: bool
     history_interval: object  # None or s
-    omega_s: tuple
-    T_s: tuple
-    L: tuple
-    material: dict
+    axes: dict  # grid axis name -> its values, in dims order (after formulation)
+    fixed: dict  # every other scalar of the scenes -> its value
+    spin: str = "spin_up"
+    spin_table: object = None  # the TabulatedSpin of spin "tabulated"
+    bending: str = "chordwise"
     axial: str = "dynamic"
     # How the scenes are run, not what they give (bit-identical results): not in the hash.
     specialize: bool = False
@@ -82,12 +101,50 @@ class SweepConfig:
     tolerance: float = DEFAULT_TOLERANCE  # of the "auto" formulation
 
     @property
+    def dims(self):
+        return ("formulation",) + tuple(self.axes)
+
+    @property
     def shape(self):
-        return (len(self.formulations), len(self.omega_s), len(self.T_s), len(self.L))
+        return (len(self.formulations),) + tuple(len(v) for v in self.axes.values())
 
     @property
     def n_scenes(self):
         return math.prod(self.shape)
+
+    def values_of(self, name):
+        """The values a scalar takes in the sweep: its axis, its fixed value, or none."""
+        if name in self.axes:
+            return self.axes[name]
+        return (self.fixed[name],) if name in self.fixed else ()
+
+    # The classic axes by name (boundaries, warnings, tests).
+    omega_s = property(lambda self: self.values_of("omega_s"))
+    T_s = property(lambda self: self.values_of("T_s"))
+    L = property(lambda self: self.values_of("L"))
+
+    @property
+    def material(self):
+        """The fixed material scalars (all four unless some are grid axes)."""
+        return {name: self.fixed[name] for name in MATERIAL if name in self.fixed}
+
+    @property
+    def is_classic(self):
+        """The grid of every sweep before issue 15: dims (formulation, omega_s, T_s, L), the
+        paper's spin-up, material on [material], nothing else of a scene set."""
+        return self.dims == CLASSIC_DIMS and not self._scene_settings()
+
+    def grid(self):
+        """The :class:`SceneGrid` that makes the sweep's scenes from their grid index."""
+        return SceneGrid(self.support, self.t_end, self.spin, self.spin_table, self.bending,
+                         self.fixed, self.axes)
+
+    def check_carried(self):
+        """Refuse (NotImplementedError, simulate's own guard) a sweep with scenes that the
+        kernels do not carry yet, before any work."""
+        grid = self.grid()
+        for _, index in grid.probes():
+            check_kernels_carry(grid.scene(index))
 
     @property
     def output_interval(self):
@@ -95,19 +152,40 @@ class SweepConfig:
         (so that a sweep without histories has the same steps, and summaries, as one with)."""
         return DEFAULT_OUTPUT_INTERVAL if self.history_interval is None else self.history_interval
 
+    def _scene_settings(self):
+        """The [scene] table of the canonical form: what is not the paper's (and the classic
+        axes that are fixed, not dims)."""
+        paper = defaults(self.support)
+        scene = {}
+        if self.spin != "spin_up":
+            scene["spin"] = self.spin
+        if self.spin_table is not None:
+            scene["spin_table"] = dict(times=self.spin_table.times.tolist(),
+                                       omega=self.spin_table.omega.tolist())
+        if self.bending != "chordwise":
+            scene["bending"] = self.bending
+        for name, value in self.fixed.items():
+            if name not in MATERIAL and (name in CLASSIC_AXES or value != paper[name]):
+                scene[name] = value
+        return scene
+
     def canonical(self):
         """A JSON-able dict of every setting that changes a result (not how it is run)."""
+        scene = self._scene_settings()
         return dict(
             support=self.support, formulations=list(self.formulations),
             integrator=self.integrator, dt=self.dt, t_end=self.t_end, modes=list(self.modes),
             constant_strain=self.constant_strain, history_interval=self.history_interval,
-            grid={axis: list(getattr(self, axis)) for axis in GRID_AXES},
-            material=dict(self.material),
+            grid={axis: list(values) for axis, values in self.axes.items()},
+            material=self.material,
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
             **({} if self.axial == "dynamic" else {"axial": self.axial}),
             **({} if self.elements is None else {"elements": self.elements}),
-            **({"tolerance": self.tolerance} if AUTO in self.formulations else {}))
+            **({"tolerance": self.tolerance} if AUTO in self.formulations else {}),
+            **({"scene": scene} if scene else {}),
+            # JSON sorts the grid's keys: the order of the dims is kept here.
+            **({} if tuple(self.axes) == CLASSIC_AXES else {"dims": list(self.dims)}))
 
     def to_json(self):
         return json.dumps(self.canonical(), sort_keys=True)
@@ -192,9 +270,9 @@ def _range_values(key, spec):
     return start + step * np.arange(count)
 
 
-def grid_axis(axis, spec):
+def grid_axis(axis, spec, key=None):
     """The values of one grid axis (a number, a non-empty list, or a range), checked."""
-    key = f"grid.{axis}"
+    key = key or f"grid.{axis}"
     if isinstance(spec, Mapping):
         values = _range_values(key, spec)
     elif isinstance(spec, (list, tuple, np.ndarray)):
@@ -204,17 +282,12 @@ def grid_axis(axis, spec):
     else:
         values = np.array([_number(key, spec)])
     low = float(values.min())
-    if low < 0 or (low == 0 and not GRID_ALLOWS_ZERO[axis]):
+    if axis in GRID_ALLOWS_ZERO and (low < 0 or (low == 0 and not GRID_ALLOWS_ZERO[axis])):
         bound = ">= 0" if GRID_ALLOWS_ZERO[axis] else "> 0"
         raise ValueError(f"{key} values must be {bound} ({GRID_UNITS[axis]}); got {low!r}")
     if len(np.unique(values)) != len(values):
         raise ValueError(f"{key} has repeated values; each value must appear once")
     return tuple(float(v) for v in values)
-
-
-def _paper_grid(support):
-    example = paper_example(1 if support == "cantilever" else 2)
-    return {"omega_s": PAPER_SPIN.omega_s, "T_s": PAPER_SPIN.T_s, "L": example.beam.L}
 
 
 def _formulations(value):
@@ -230,11 +303,89 @@ def _formulations(value):
 
 
 def _material(value):
-    _check_keys("material", value, tuple(MATERIAL_UNITS))
-    material = {**PAPER_MATERIAL, **value}
-    for name, unit in MATERIAL_UNITS.items():
-        material[name] = positive_finite(f"material.{name}", material[name], unit)
-    return material
+    _check_keys("material", value, MATERIAL)
+    return {name: positive_finite(f"material.{name}", v, MATERIAL_UNITS[name])
+            for name, v in value.items()}
+
+
+def _scene_table(value):
+    """The [scene] table: (spin, table, bending, fixed scalars), each checked by its key."""
+    _check_keys("[scene]", value, SCENE_KEYS)
+    spin = one_of("scene.spin", value.get("spin", "spin_up"), SPIN_KINDS)
+    bending = one_of("scene.bending", value.get("bending", "chordwise"), BENDING_PLANES)
+    table = None
+    if spin == "tabulated":
+        if "spin_table" not in value:
+            raise ValueError("scene.spin_table is required with spin = 'tabulated': the path of "
+                             "a CSV file of t (s) and omega (rad/s)")
+        try:
+            table = load_table("scene.spin_table", value["spin_table"])
+        except ValueError as err:
+            raise ValueError(f"scene.spin_table: {err}") from None
+    elif "spin_table" in value:
+        raise ValueError(f"scene.spin_table applies to spin = 'tabulated' only; got spin = "
+                         f"{spin!r}")
+    fixed = {name: _number(f"scene.{name}", v) for name, v in value.items()
+             if name in SCALARS}
+    for name in set(fixed) & set(GRID_ALLOWS_ZERO):  # the grid's own bounds, as on an axis
+        grid_axis(name, fixed[name], f"scene.{name}")
+    return spin, table, bending, fixed
+
+
+def _scene_axes(mapping, support):
+    """(spin, table, bending, fixed scalars, grid axes in dims order) of the config."""
+    grid_spec = mapping.get("grid", {})
+    _check_keys("[grid]", grid_spec, tuple(SCALARS))
+    spin, table, bending, fixed = _scene_table(mapping.get("scene", {}))
+    material = _material(mapping.get("material", {}))
+    for name in material:
+        if name in fixed:
+            raise ValueError(f"{name} is given twice, as material.{name} and scene.{name}; "
+                             f"give it once")
+    fixed.update(material)
+    exists = applicable(spin)
+    for name in list(grid_spec) + list(fixed):
+        where = "grid" if name in grid_spec else "scene"
+        if name in grid_spec and name in fixed:
+            raise ValueError(f"grid.{name} is also fixed (scene.{name} or material.{name}); a "
+                             f"scalar is either a grid axis or fixed")
+        if name not in exists:
+            raise ValueError(f"{where}.{name} does not apply to spin = {spin!r} (its scalars: "
+                             f"{', '.join(n for n in exists if n in SPIN_ONLY) or 'none'})")
+    names = [a for a in CLASSIC_AXES if a in exists and a not in fixed]
+    names += [a for a in grid_spec if a not in names]
+    if "dims" in mapping:
+        order = mapping["dims"]
+        expected = ["formulation"] + sorted(names)
+        if (not isinstance(order, (list, tuple)) or not order or order[0] != "formulation"
+                or sorted(order[1:]) != expected[1:] or len(set(order)) != len(order)):
+            raise ValueError(f"dims must list formulation first and then the grid's axes "
+                             f"({', '.join(names)}) once each; got {order!r}")
+        names = list(order[1:])
+    paper = defaults(support)
+    fixed = {name: fixed.get(name, paper[name]) for name in exists if name not in names}
+    axes = {name: grid_axis(name, grid_spec.get(name, paper[name])) for name in names}
+    return spin, table, bending, fixed, axes
+
+
+def _check_scenes(cfg, fixed_keys):
+    """Every value through the Scene's own checks, named by its key, before any work: the
+    scenes that see every value (SceneGrid.probes) are made."""
+    grid = cfg.grid()
+    for axis, index in grid.probes():
+        try:
+            grid.scene(index)
+        except ValueError as err:
+            if axis is None:  # the first scene: find the first scalar that breaks it
+                name, err = first_bad_scalar(cfg.support, cfg.t_end, cfg.spin, cfg.spin_table,
+                                             cfg.bending, grid.values(index))
+                key = "[scene]" if name is None else fixed_keys.get(name, f"grid.{name}")
+                shown = "" if name is None else f" = {grid.values(index)[name]!r}"
+                raise ValueError(f"{key}{shown}: {err}") from None
+            if axis == "beam":
+                beam_axes = [f"grid.{n}" for n in grid.names if n in BEAM]
+                raise ValueError(f"{' x '.join(beam_axes)} (the beam's extremes): {err}") from None
+            raise ValueError(f"grid.{axis} = {grid.values(index)[axis]!r}: {err}") from None
 
 
 def _modes(value, support, constant_strain):
@@ -278,19 +429,14 @@ def parse_config(mapping):
     if dt == "auto":  # a fixed dt fits its own interval: checked with the steps (_plan)
         whole_intervals(t_end, interval, "history_interval" if history_interval is not None
                         else "the default output interval")
-    grid_spec = mapping.get("grid", {})
-    _check_keys("[grid]", grid_spec, GRID_AXES)
-    grid = {**_paper_grid(support), **grid_spec}
-    axes = {axis: grid_axis(axis, grid[axis]) for axis in GRID_AXES}
+    spin, table, bending, fixed, axes = _scene_axes(mapping, support)
     n_scenes = len(formulations) * math.prod(len(values) for values in axes.values())
     if n_scenes > MAX_SCENES:
         sizes = " x ".join(str(len(v)) for v in ([formulations] + list(axes.values())))
-        raise ValueError(f"the grid has {n_scenes:.3g} scenes (formulations x grid.omega_s x "
-                         f"grid.T_s x grid.L = {sizes}), more than a sweep may hold "
-                         f"({MAX_SCENES:.0e}); use fewer values or split the sweep")
-    material = _material(mapping.get("material", {}))
-    for length in axes["L"]:
-        Beam(L=length, **material)  # the scene-level check, once per length
+        names = " x ".join(["formulations"] + [f"grid.{a}" for a in axes])
+        raise ValueError(f"the grid has {n_scenes:.3g} scenes ({names} = {sizes}), more than a "
+                         f"sweep may hold ({MAX_SCENES:.0e}); use fewer values or split the "
+                         f"sweep")
     try:
         tolerance = check_tolerance(mapping.get("tolerance", DEFAULT_TOLERANCE))
     except ValueError as err:
@@ -303,8 +449,12 @@ def parse_config(mapping):
             raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
                              "formulation 'auto'")
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
-                         history_interval, material=material, axial=axial,
-                         specialize=specialize, elements=elements, tolerance=tolerance, **axes)
+                         history_interval, axes=axes, fixed=fixed, spin=spin, spin_table=table,
+                         bending=bending, axial=axial, specialize=specialize, elements=elements,
+                         tolerance=tolerance)
+    given = {**{n: f"scene.{n}" for n in mapping.get("scene", {})},
+             **{n: f"material.{n}" for n in mapping.get("material", {})}}
+    _check_scenes(config, given)
     n_history = 0 if history_interval is None else int(round(t_end / history_interval)) + 1
     # Per scene: the summaries, status, steps and wall time (~60 bytes), two histories; the
     # Dataset made at the end holds a second copy.

@@ -7,8 +7,6 @@ from ..auto import AUTO
 from ..status import Status
 from .._variables import dataset_attrs, make_dataset, variable
 
-DIMS = ("formulation", "omega_s", "T_s", "L")
-STEP_DIMS = ("formulation", "omega_s", "L")  # the step does not depend on T_s
 
 # Columns of the kernels' summary array, by variable name.
 SUMMARIES = {"u2_min": U2_MIN, "u2_max": U2_MAX, "t_u2_min": T_U2_MIN,
@@ -50,11 +48,13 @@ class SceneResults:
         return int(np.count_nonzero(self.status[self.done] == Status.DIVERGED))
 
     def to_dataset(self, created=None):
+        # Over the config's dims; the step's variables over the plan's step dims (the step
+        # does not depend on T_s).
         plan, cfg = self.plan, self.plan.config
         shape = plan.shape
         grid = lambda a: a.reshape(shape)  # noqa: E731
-        over_grid = lambda name, a: variable(name, grid(a), over=DIMS)  # noqa: E731
-        over_step = lambda name, a: variable(name, a, over=STEP_DIMS)  # noqa: E731
+        over_grid = lambda name, a: variable(name, grid(a), over=plan.dims)  # noqa: E731
+        over_step = lambda name, a: variable(name, a, over=plan.step_dims)  # noqa: E731
         step_dt = grid(plan.scene_dt)
         diverged = grid(self.status) == Status.DIVERGED
         has_auto = AUTO in cfg.formulations
@@ -76,13 +76,13 @@ class SceneResults:
                 error_estimate=over_grid("error_estimate", plan.error_estimate),
                 error_estimate_strain=over_grid("error_estimate_strain",
                                                 plan.error_estimate_strain))
-        coords = {"formulation": list(cfg.formulations), "omega_s": np.array(cfg.omega_s),
-                  "T_s": np.array(cfg.T_s), "L": np.array(cfg.L)}
+        coords = {"formulation": list(cfg.formulations),
+                  **{axis: np.array(values) for axis, values in cfg.axes.items()}}
         if cfg.history_interval is not None:
             coords["time"] = plan.times
             for name in ("u2_probe", "u1_probe"):
                 variables[name] = variable(name, getattr(self, name).reshape(shape + (plan.n_out,)),
-                                           over=DIMS)
+                                           over=plan.dims)
         attrs = dataset_attrs(f"sweepbeam sweep: {cfg.support} beam, {cfg.n_scenes} scenes",
                               f"sweep (config_hash {cfg.hash})", created)
         return make_dataset(variables, coords, {**settings_attrs(cfg), **attrs})
@@ -102,7 +102,22 @@ def settings_attrs(cfg):
         output_interval=cfg.output_interval,
         **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),
         **{name: value for name, value in cfg.material.items()},
-        spin="spin-up of eq. 42 for T_s > 0; constant spin at omega_s from t = 0 for T_s = 0 "
-             "(steady_* then cover the whole run)",
+        spin=SPIN_ATTRS[cfg.spin],
+        # What else the scenes share (not the paper's), by name: bending, the fixed scalars.
+        **{name: value for name, value in cfg.canonical().get("scene", {}).items()
+           if name not in ("spin", "spin_table")},
         config=cfg.to_json(), config_hash=cfg.hash,
     )
+
+
+SPIN_ATTRS = {
+    "spin_up": "spin-up of eq. 42 for T_s > 0; constant spin at omega_s from t = 0 for T_s = 0 "
+               "(steady_* then cover the whole run)",
+    "constant": "constant spin at omega_s from t = 0 (steady_* cover the whole run)",
+    "slew": "slew: spin-up of eq. 42 to omega_s over T_s, coast for T_coast, its mirror image "
+            "down to rest over T_s (sweepbeam.Slew)",
+    "ripple": "speed ripple omega_s (1 + ripple_amplitude sin(ripple_frequency t)) after a "
+              "spin-up over T_s (sweepbeam.Ripple)",
+    "tabulated": "tabulated spin (sweepbeam.TabulatedSpin: a cubic spline through the config's "
+                 "spin_table; steady after its last time)",
+}

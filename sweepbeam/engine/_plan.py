@@ -1,25 +1,48 @@
 """The scenes of a sweep: their flat numbering, their steps, and the batches that cover them.
 
-Scenes are numbered in C order over (formulation, omega_s, T_s, L).  Per-scene inputs are derived
-from that number when a batch is made, so a sweep of any size holds only per-axis tables here.
-The step of a scene depends on its formulation, omega_s and L (not on T_s): it is computed once
-per such triple, with the same rules as ``simulate``.
+Scenes are numbered in C order over the config's dims (formulation, then the grid's axes).  A
+scene's Scene is made from that number when its batch is made (``SceneGrid.scene``), so a sweep
+of any size holds only per-axis tables here.  The step of a scene depends on its model and on the
+scalars in :data:`STEP_SCALARS` (not on T_s): it is computed once per distinct (model, frequency
+scales, peak spin) over the grid of those axes, with the same rules as ``simulate``.
 
-``formulations = ["auto"]``: every scene of that formulation is decided here (sweepbeam/auto.py,
-at the config's tolerance, steps dividing the output interval), and its scenes are ordered by
-the model they end with, so that each batch runs one model in one compiled loop.  Batches are
-ranges of positions in that order (:attr:`ScenePlan.order`); a job carries the flat indices of
-its scenes.
+Scenes sharing a model (:func:`model_key`: formulation, modes, axial model and the body the
+scene puts on the beam) run in the same batches, one compiled loop each.  ``formulations =
+["auto"]``: every scene of that formulation is decided here (sweepbeam/auto.py, at the config's
+tolerance, steps dividing the output interval).  Batches are ranges of positions in the order
+that groups the models (:attr:`ScenePlan.order`); a job carries the flat indices of its scenes.
 """
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from .. import auto, exact
-from ..formulations import EXACT, build_model
-from ..scenes import Beam, ConstantSpin, Scene, SpinUp
+from ..formulations import EXACT
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
 from .._validation import check_work, whole_intervals
+from ._batch import kernel_inputs, model_of
+from ._grid import UNITS
+
+# The scalars a scene's step depends on: the model's body (hub_radius, tip body, damping, and
+# rho and L through the ratios), the frequency scales EA/(rho L^2), EI/(rho L^4), and the peak
+# spin (omega_s; a ripple's amplitude).  A scalar that changes the model or the highest
+# frequency belongs here; the others (T_s, T_coast, the ripple's and the base's frequencies
+# and amplitudes) only drive the beam.
+STEP_SCALARS = ("omega_s", "L", "rho", "E", "A", "I", "hub_radius", "tip_mass", "tip_inertia",
+                "damping_ratio", "ripple_amplitude")
+
+
+def body_key(scene):
+    """What a scene puts on the beam's model beyond the paper's: the same for scenes that share
+    a model.  (To be replaced by the body helper's key when the kernels carry it.)"""
+    return (scene.hub_ratio, scene.tip_mass_ratio, scene.tip_inertia_ratio, scene.damping_ratio,
+            scene.bending)
+
+
+def model_key(choice, scene):
+    """The model a scene runs: its formulation, modes, axial model (``choice``) and body."""
+    return (choice, body_key(scene))
 
 
 class ScenePlan:
@@ -28,7 +51,6 @@ class ScenePlan:
         (default ``DEFAULT_MAX_STEPS``) before the work of planning grows with the grid."""
         self.config = config
         self.shape = config.shape
-        n_f, n_om, n_t, n_l = self.shape
         fixed_dt = None if config.dt == "auto" else config.dt
         # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
         # number of configured steps otherwise (the same for every scene either way).
@@ -44,41 +66,93 @@ class ScenePlan:
         self._check_work(self.n_scenes * n_intervals * (1 if fixed_dt is None else stride),
                          max_steps, "" if fixed_dt is None else f"dt = {fixed_dt:g} s",
                          at_least=fixed_dt is None)
-        beams = [Beam(L=length, **config.material) for length in config.L]
-        self.c_axial = np.array([b.c_axial for b in beams])
-        self.c_bending = np.array([b.c_bending for b in beams])
-        self.dt = np.empty((n_f, n_om, n_l))
-        self.stride = np.empty((n_f, n_om, n_l), np.int64)
-        self.omega_axial_max = np.empty((n_f, n_om, n_l))
-        self.omega_bending_max = np.empty((n_f, n_om, n_l))
-        for f, formulation in enumerate(config.formulations):
+        self.grid = config.grid()
+        self.dims = config.dims
+        self.step_dims = ("formulation",) + tuple(a for a in config.axes if a in STEP_SCALARS)
+        self._fixed = fixed_dt
+        self._steps = {}  # (formulation, model, scales, peak spin) -> (dt, stride, w_a, w_b)
+        self._plan_steps(n_intervals, max_steps)
+        self._decide()
+        self._check_work(self.n_steps, max_steps,
+                         f"dt down to {float(self.scene_dt.min()):.3g} s")
+
+    def _step_index(self, sub):
+        """The grid index of the step grid's point ``sub``: the other axes at their first."""
+        at = dict(zip(self.step_dims[1:], sub))
+        return tuple(at.get(name, 0) for name in self.config.axes)
+
+    @property
+    def scenes_per_step(self):
+        """Scenes of one formulation that share a point of the step grid."""
+        return math.prod(len(v) for a, v in self.config.axes.items() if a not in self.step_dims)
+
+    def _plan_steps(self, n_intervals, max_steps):
+        cfg = self.config
+        shape = (len(cfg.formulations),) + tuple(len(cfg.axes[a]) for a in self.step_dims[1:])
+        self.dt = np.empty(shape)
+        self.stride = np.empty(shape, np.int64)
+        self.omega_axial_max = np.empty(shape)
+        self.omega_bending_max = np.empty(shape)
+        self.step_model = np.zeros(shape, np.int64)  # index into self.models
+        self.models = []  # distinct (formulation index, ModelChoice, body) of the scenes
+        self._model_index = {}
+        for f, formulation in enumerate(cfg.formulations):
             if formulation == auto.AUTO:
-                # its steps are per scene (_decide); nothing here applies to it
+                # its steps and models are per scene (_decide); nothing here applies to it
                 self.dt[f] = self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
                 self.stride[f] = 0
                 continue
-            if formulation == EXACT:
-                self._exact_steps(f, beams)
-                continue
-            model = build_model(config.support, formulation, *config.modes,
-                                config.constant_strain, axial=config.axial)
-            for i, omega in enumerate(config.omega_s):
-                for k in range(n_l):
-                    w_a, w_b = step_frequencies(model, self.c_axial[k], self.c_bending[k], omega,
-                                                config.support, config.modes,
-                                                config.constant_strain, config.axial)
-                    dt, stride = step_and_stride(config.integrator, fixed_dt, w_a, w_b,
-                                                 config.output_interval)
-                    # One scene past the limit is refused by name (and before its stride could
-                    # overflow int64).
-                    self._check_work(n_t * n_intervals * stride, max_steps,
-                                     f"{n_t} scene(s) with omega_s = {omega:g} rad/s, L = "
-                                     f"{config.L[k]:g} m: dt = {dt:.3g} s", at_least=True)
-                    self.omega_axial_max[f, i, k], self.omega_bending_max[f, i, k] = w_a, w_b
-                    self.dt[f, i, k], self.stride[f, i, k] = dt, stride
-        self._decide(beams)
-        self._check_work(self.n_steps, max_steps,
-                         f"dt down to {float(self.scene_dt.min()):.3g} s")
+            choice = auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
+                                      np.nan, cfg.specialize)
+            for sub in np.ndindex(shape[1:]):
+                scene = self.grid.scene(self._step_index(sub))
+                key = model_key(choice, scene)
+                dt, stride, w_a, w_b = self._step(key, scene)
+                # One point past the limit is refused by name (and before its stride could
+                # overflow int64).
+                where = ", ".join(f"{a} = {cfg.axes[a][i]:g} {UNITS[a]}"
+                                  for a, i in zip(self.step_dims[1:], sub))
+                self._check_work(self.scenes_per_step * n_intervals * stride, max_steps,
+                                 f"{self.scenes_per_step} scene(s) with {where}: dt = {dt:.3g} s"
+                                 if where else f"dt = {dt:.3g} s", at_least=True)
+                point = (f,) + sub
+                self.dt[point], self.stride[point] = dt, stride
+                self.omega_axial_max[point], self.omega_bending_max[point] = w_a, w_b
+                self.step_model[point] = self._model_id(f, key)
+
+    def _model_id(self, f, key):
+        if (f, key) not in self._model_index:
+            self._model_index[f, key] = len(self.models)
+            self.models.append((f,) + key)
+        return self._model_index[f, key]
+
+    def _step(self, key, scene):
+        """(dt, stride, omega_axial_max, omega_bending_max) of a scene of model ``key``, by
+        simulate's rules; cached by everything it depends on."""
+        cfg, beam = self.config, scene.beam
+        cached = (key, beam.c_axial, beam.c_bending, scene.spin.omega_max)
+        if cached not in self._steps:
+            choice, body = key
+            if choice.formulation == EXACT:  # no modal frequencies
+                dt, stride = exact.step_and_stride(self._fixed, beam, cfg.support,
+                                                   scene.spin.omega_max, cfg.output_interval)
+                self._steps[cached] = (dt, stride, np.nan, np.nan)
+            else:
+                model = model_of(cfg.support, choice.formulation, choice.modes,
+                                 cfg.constant_strain, choice.axial, False, body)
+                w_a, w_b = step_frequencies(model, beam.c_axial, beam.c_bending,
+                                            scene.spin.omega_max, cfg.support, cfg.modes,
+                                            cfg.constant_strain, cfg.axial)
+                dt, stride = step_and_stride(cfg.integrator, self._fixed, w_a, w_b,
+                                             cfg.output_interval)
+                self._steps[cached] = (dt, stride, w_a, w_b)
+        return self._steps[cached]
+
+    def over_grid(self, step_array):
+        """A per-scene (flat) copy of an array over the step grid."""
+        keep = [d in self.step_dims for d in self.dims]
+        expanded = step_array.reshape([n if k else 1 for n, k in zip(self.shape, keep)])
+        return np.broadcast_to(expanded, self.shape).reshape(-1).copy()
 
     def _check_work(self, n_steps, max_steps, steps, at_least=False):
         auto = self.config.dt == "auto"
@@ -107,20 +181,10 @@ class ScenePlan:
                 found.append(
                     f"dt = {cfg.dt:g} s is past RK4's stability limit (dt * omega_max > "
                     f"{RK4_STABILITY_LIMIT}, up to {ratio.max():.3g}) for "
-                    f"{int(past.sum()) * self.shape[2]} of {self.n_scenes} scenes: they will "
+                    f"{int(past.sum()) * self.scenes_per_step} of {self.n_scenes} scenes: they will "
                     f"blow up numerically (classify marks them unstable_step); use a smaller "
                     f"dt, dt = \"auto\", axial = \"condensed\" or integrator = \"newmark\"")
         return found
-
-    def _exact_steps(self, f, beams):
-        """Steps of the exact formulation (sweepbeam/exact.py); it has no modal frequencies."""
-        cfg = self.config
-        self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
-        for i, omega in enumerate(cfg.omega_s):
-            for k, beam in enumerate(beams):
-                self.dt[f, i, k], self.stride[f, i, k] = exact.step_and_stride(
-                    None if cfg.dt == "auto" else cfg.dt, beam, cfg.support, omega,
-                    cfg.output_interval)
 
     def first_jobs(self, done):
         """One single-scene job of each model with scenes left (``done`` by flat index): what
@@ -131,32 +195,24 @@ class ScenePlan:
             position = int(np.flatnonzero(left & (group == m))[0])
             yield self.job(position, position + 1)
 
-    def _decide(self, beams):
-        """Per-scene models of the "auto" formulations, and the order that groups them."""
+    def _decide(self):
+        """Per-scene models of the "auto" formulations, and the order that groups the models."""
         cfg = self.config
         n = self.n_scenes
-        # Every scene's step, stride and model (fixed formulations: their config's).
-        self.scene_dt = np.broadcast_to(self.dt[:, :, None, :], self.shape).reshape(-1).copy()
-        self.scene_stride = np.broadcast_to(self.stride[:, :, None, :],
-                                            self.shape).reshape(-1).copy()
+        # Every scene's step, stride and model (fixed formulations: from the step grid).
+        self.scene_dt = self.over_grid(self.dt)
+        self.scene_stride = self.over_grid(self.stride)
+        self.scene_model = self.over_grid(self.step_model)
         self.error_estimate = np.full(n, np.nan)
         self.error_estimate_strain = np.full(n, np.nan)
-        self.models = []  # distinct ModelChoice of the scenes, indexed by scene_model
-        fixed = {f: auto.ModelChoice(name, tuple(cfg.modes), cfg.axial, cfg.integrator, np.nan,
-                                     cfg.specialize)
-                 for f, name in enumerate(cfg.formulations) if name != auto.AUTO}
-        self.scene_model = np.empty(n, np.int64)
-        index_of = {}
         steps_of = {}
         decisions = {}  # this plan's own: results depend on the config only
-        for flat in range(n):
-            f, i, j, k = np.unravel_index(flat, self.shape)
-            if f in fixed:
-                choice = fixed[f]
-            else:
-                omega, t_s = cfg.omega_s[i], cfg.T_s[j]
-                spin = SpinUp(omega, t_s) if omega > 0 and t_s > 0 else ConstantSpin(omega)
-                scene = Scene(beams[k], cfg.support, spin, cfg.t_end)
+        per_formulation = n // len(cfg.formulations)
+        for f, name in enumerate(cfg.formulations):
+            if name != auto.AUTO:
+                continue
+            for flat in range(f * per_formulation, (f + 1) * per_formulation):
+                scene = self.scene(flat)
                 choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
                                                    cfg.output_interval, specialize=False,
                                                    decisions=decisions)
@@ -164,30 +220,31 @@ class ScenePlan:
                 self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
                 self.error_estimate[flat] = est.total
                 self.error_estimate_strain[flat] = est.strain
-            key = (f, choice)
-            if key not in index_of:
-                index_of[key] = len(self.models)
-                self.models.append(choice)
-            self.scene_model[flat] = index_of[key]
-            steps_of[key] = steps_of.get(key, 0) + cfg.t_end / self.scene_dt[flat]
+                m = self._model_id(f, model_key(choice, scene))
+                self.scene_model[flat] = m
+                steps_of[m] = steps_of.get(m, 0) + cfg.t_end / self.scene_dt[flat]
         # A model of the auto formulation runs specialized when its scenes' steps pay for the
         # compilation (or it is compiled already): the group is the workload.
-        for (f, choice), steps in steps_of.items():
-            if f not in fixed:
-                m = index_of[f, choice]
-                self.models[m] = replace(choice, specialize=auto.should_specialize(
-                    choice, cfg.support, steps))
+        for m, steps in steps_of.items():
+            f, choice, body = self.models[m]
+            self.models[m] = (f, replace(choice, specialize=auto.should_specialize(
+                choice, cfg.support, steps)), body)
         # Positions: scenes of one formulation stay together (C order of the formulation axis);
-        # within an auto formulation they are ordered by model (stable, so by flat index next).
+        # within it they are ordered by model (stable, so by flat index next).
         self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
             np.arange(n), self.shape)[0]))
 
+    def scene(self, flat):
+        """The Scene of the scene with flat index ``flat`` (made now, held by nobody)."""
+        return self.grid.scene(np.unravel_index(int(flat), self.shape)[1:])
+
     def model_names(self):
         """The model string of every scene (flat order); a fixed formulation's step is the
-        config's (or steps.py's default, per omega_s and L)."""
+        config's (or steps.py's default, per point of the step grid)."""
         dt = "default" if self.config.dt == "auto" else f"{self.config.dt:.6g}"
         names = np.array([m.name if not np.isnan(m.dt) else
-                          m.name.replace("dt=nan", f"dt={dt}") for m in self.models], dtype=object)
+                          m.name.replace("dt=nan", f"dt={dt}") for _, m, _ in self.models],
+                         dtype=object)
         return names[self.scene_model]
 
     @property
@@ -199,29 +256,32 @@ class ScenePlan:
         return np.arange(self.n_out) * self.sample_interval
 
     def job(self, start, stop):
-        """The integration job of the scenes at positions start..stop-1 (one model)."""
+        """The integration job of the scenes at positions start..stop-1 (one model): their
+        Scenes are made here, and their kernel inputs from them (_batch.kernel_inputs)."""
         index = self.order[start:stop]
-        f, i, j, k = np.unravel_index(index, self.shape)
         models = np.unique(self.scene_model[index])
         if models.size != 1:
             raise ValueError(f"batch {start}..{stop} spans {models.size} models")
-        model = self.models[models[0]]
+        _, model, body = self.models[models[0]]
         cfg = self.config
         return dict(
             support=cfg.support, formulation=model.formulation, modes=model.modes,
             constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
-            integrator=model.integrator, elements=cfg.elements,
+            integrator=model.integrator, elements=cfg.elements, body=body,
             start=int(start), stop=int(stop), index=index,
-            c_axial=self.c_axial[k], c_bending=self.c_bending[k],
-            omega_s=np.asarray(cfg.omega_s)[i], T_s=np.asarray(cfg.T_s)[j],
-            dt=self.scene_dt[index], stride=self.scene_stride[index], L=np.asarray(cfg.L)[k],
-            n_out=self.n_out, record=cfg.history_interval is not None)
+            dt=self.scene_dt[index], stride=self.scene_stride[index],
+            n_out=self.n_out, record=cfg.history_interval is not None,
+            **kernel_inputs([self.scene(flat) for flat in index]))
 
     def scene_labels(self, start, stop):
-        """(formulation, omega_s, T_s, L) of the scenes at positions start..stop-1."""
+        """'(formulation, axis=value, ...)' of the scenes at positions start..stop-1."""
         cfg = self.config
-        return [(cfg.formulations[f], cfg.omega_s[i], cfg.T_s[j], cfg.L[k])
-                for f, i, j, k in zip(*np.unravel_index(self.order[start:stop], self.shape))]
+        labels = []
+        for flat in self.order[start:stop]:
+            f, *at = np.unravel_index(flat, self.shape)
+            axes = ", ".join(f"{a}={v[i]:g}" for (a, v), i in zip(cfg.axes.items(), at))
+            labels.append(f"({cfg.formulations[f]}, {axes})")
+        return labels
 
     def batches(self, done, batch_size):
         """(start, stop) position ranges of at most batch_size scenes covering every scene not

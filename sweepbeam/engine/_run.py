@@ -19,7 +19,8 @@ from contextlib import contextmanager
 
 from ..netcdf import open_dataset, process_alive, write_netcdf
 from ._checkpoint import MANIFEST, Checkpoints, checkpoint_folder
-from ._config import GRID_AXES, diff_configs, load_config, parse_config
+from ._config import diff_configs, load_config, parse_config
+from ._grid import SCALARS
 from ._dataset import SceneResults
 from ._executor import (EXECUTORS, dask_client, run_batches, warm_workers, worker_threads)
 from ._batch import warm_job
@@ -50,7 +51,8 @@ class SweepFailed(RuntimeError):
 def resolve_config(config=None, **settings):
     """The checked :class:`SweepConfig` of a TOML path or mapping, updated by keyword settings.
 
-    ``omega_s``, ``T_s`` and ``L`` may be given as keywords; they go to the ``grid`` table.
+    Any scalar of a scene (``omega_s``, ``T_s``, ``L``, ``tip_mass`` ...: _grid.SCALARS) may be
+    given as a keyword; it goes to the ``grid`` table.
     """
     if config is None:
         mapping = {}
@@ -60,7 +62,7 @@ def resolve_config(config=None, **settings):
         mapping = dict(config)
     else:
         raise ValueError(f"config must be a TOML file path or a mapping; got {config!r}")
-    axes = {axis: settings.pop(axis) for axis in GRID_AXES if axis in settings}
+    axes = {axis: settings.pop(axis) for axis in SCALARS if axis in settings}
     mapping.update(settings)
     if axes:
         grid = mapping.get("grid", {})
@@ -352,6 +354,7 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     and :class:`SweepFailed` if some batch raised.
     """
     cfg = resolve_config(config, **settings)
+    cfg.check_carried()
     one_of("executor", executor, EXECUTORS)
     if workers is not None:
         integer_in_range("workers", workers, 1, 4096)
