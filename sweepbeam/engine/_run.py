@@ -270,8 +270,7 @@ def _failure_report(plan, failed, checkpoints):
              + (f" and are checkpointed in {checkpoints.folder}: rerun the same command to retry "
                 f"only the failed ones" if checkpoints else "")]
     for start, stop, scenes, message in failed:
-        listed = ", ".join(f"({f}, omega_s={w:g}, T_s={t:g}, L={l:g})"
-                           for f, w, t, l in scenes[:LISTED_SCENES])
+        listed = ", ".join(scenes[:LISTED_SCENES])
         more = f" and {len(scenes) - LISTED_SCENES} more" if len(scenes) > LISTED_SCENES else ""
         lines.append(f"- scenes {start}..{stop - 1}: {listed}{more}\n  {message.strip()}")
     return "\n".join(lines)
