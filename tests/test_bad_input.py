@@ -167,6 +167,77 @@ FAST_CASES = [
     ("sweep constant_strain 'no'", "sb.sweep(grid(constant_strain='no'))",
      r"^constant_strain must be true or false"),
     ("sweep L 1e200", "sb.sweep(grid(grid={'L': 1e200}))", r"out of the float range .*L = 1e\+200"),
+    # issue 15: every scalar of a scene as a grid axis or a fixed [scene] value, and the flags
+    ("sweep grid.tip_mass -1", "sb.sweep(grid(grid={'tip_mass': [0.0, -1.0]}))",
+     r"^grid\.tip_mass = -1\.0: tip_mass must be a finite number >= 0 \(kg\)"),
+    ("sweep grid.damping_ratio 1", "sb.sweep(grid(grid={'damping_ratio': [0.0, 1.0]}))",
+     r"^grid\.damping_ratio = 1\.0: damping_ratio must be a finite number in \[0, 1\)"),
+    ("sweep grid.hub_radius 'far'", "sb.sweep(grid(grid={'hub_radius': ['far']}))",
+     r"^grid\.hub_radius\[0\] must be a number"),
+    ("sweep scene.spin 'wobble'", "sb.sweep(grid(scene={'spin': 'wobble'}))",
+     r"^scene\.spin must be one of 'spin_up', 'constant', 'slew', 'ripple', 'tabulated'"),
+    ("sweep scene.bending 'edgewise'", "sb.sweep(grid(scene={'bending': 'edgewise'}))",
+     r"^scene\.bending must be one of 'chordwise', 'flapwise'"),
+    ("sweep unknown [scene] key", "sb.sweep(grid(scene={'tip': 1.0}))",
+     r"^unknown key 'tip' in \[scene\]"),
+    ("sweep grid.T_coast without a slew", "sb.sweep(grid(grid={'T_coast': [1.0]}))",
+     r"^grid\.T_coast does not apply to spin = 'spin_up'"),
+    ("sweep slew grid.T_s 0", "sb.sweep(grid(scene={'spin': 'slew'}, grid={'T_s': [0.0, 1.0]}))",
+     r"^grid\.T_s = 0\.0: T_s must be a finite number > 0 \(s\)"),
+    ("sweep scene.T_s -1", "sb.sweep(grid(scene={'T_s': -1.0}))",
+     r"^scene\.T_s values must be >= 0 \(s\)"),
+    ("sweep ripple amplitude 1.5", "sb.sweep(grid(scene={'spin': 'ripple'}, "
+     "grid={'ripple_amplitude': [0.1, 1.5]}))",
+     r"^grid\.ripple_amplitude = 1\.5: amplitude must be a finite number in \[0, 1\)"),
+    ("sweep tabulated without a table", "sb.sweep(grid(scene={'spin': 'tabulated'}))",
+     r"^scene\.spin_table is required with spin = 'tabulated'"),
+    ("sweep spin_table missing", "sb.sweep(grid(scene={'spin': 'tabulated', "
+     "'spin_table': path('none.csv')}))", r"^scene\.spin_table: spin table .*none\.csv"),
+    ("sweep spin_table not increasing", "sb.sweep(grid(scene={'spin': 'tabulated', "
+     "'spin_table': make('s.csv', b'0,0\\n1,1\\n1,2\\n2,2\\n')}))",
+     r"^scene\.spin_table: times must be strictly increasing"),
+    ("sweep spin_table without tabulated", "sb.sweep(grid(scene={'spin_table': 'x.csv'}))",
+     r"^scene\.spin_table applies to spin = 'tabulated' only"),
+    ("sweep tip_mass on a pinned beam", "sb.sweep({'support': 'pinned', 't_end': 1.0, "
+     "'scene': {'tip_mass': 1.0}})", r"^scene\.tip_mass = 1\.0: tip_mass and tip_inertia need"),
+    ("sweep base_az chordwise", "sb.sweep(grid(scene={'base_az': -9.81}))",
+     r"^scene\.base_az = -9\.81: base\.az = -9\.81 m/s\^2 loads the beam along the spin axis"),
+    ("sweep rho on the grid and fixed", "sb.sweep(grid(grid={'rho': [1.0]}, material={'rho': 1.2}))",
+     r"^grid\.rho is also fixed"),
+    ("sweep rho in material and scene", "sb.sweep(grid(scene={'rho': 1.0}, material={'rho': 1.2}))",
+     r"^rho is given twice, as material\.rho and scene\.rho"),
+    ("sweep dims not formulation first", "sb.sweep(grid(grid={'tip_mass': [0.0]}, "
+     "dims=['tip_mass', 'formulation', 'omega_s', 'T_s', 'L']))", r"^dims must list formulation first"),
+    ("sweep beam corner", "sb.sweep(grid(grid={'rho': [1.2, 1e-300], 'L': [10.0, 0.01]}))",
+     r"^grid\.L x grid\.rho \(the beam's extremes\): the beam's EA / \(rho L\^2\)"),
+    ("cli simulate --tip-mass -1", "main(['simulate', '--example', '1', '--tip-mass', '-1', "
+     "'--out', path('t.nc')])",
+     r"sweepbeam simulate: error: --tip-mass = -1\.0: tip_mass must be a finite number >= 0"),
+    ("cli simulate --damping-ratio 2", "main(['simulate', '--example', '1', '--damping-ratio', "
+     "'2', '--out', path('t.nc')])", r"error: --damping-ratio = 2\.0: damping_ratio must be"),
+    ("cli simulate --t-coast without slew", "main(['simulate', '--example', '1', '--t-coast', "
+     "'1', '--out', path('t.nc')])", r"error: --t-coast does not apply to --spin spin_up"),
+    ("cli simulate --t-s with constant", "main(['simulate', '--example', '1', '--spin', "
+     "'constant', '--t-s', '3', '--out', path('t.nc')])",
+     r"error: --t-s does not apply to --spin constant"),
+    ("cli simulate --spin tabulated alone", "main(['simulate', '--example', '1', '--spin', "
+     "'tabulated', '--out', path('t.nc')])", r"error: --spin-table is required with --spin "
+     r"tabulated"),
+    ("cli simulate --spin-table missing", "main(['simulate', '--example', '1', '--spin', "
+     "'tabulated', '--spin-table', path('none.csv'), '--out', path('t.nc')])",
+     r"error: --spin-table: spin table .*none\.csv"),
+    ("cli simulate --ripple-amplitude 2", "main(['simulate', '--example', '1', '--spin', "
+     "'ripple', '--ripple-amplitude', '2', '--out', path('t.nc')])",
+     r"error: --ripple-amplitude = 2\.0: amplitude must be a finite number in \[0, 1\)"),
+    ("cli simulate --base-az chordwise", "main(['simulate', '--example', '1', '--base-az', "
+     "'-9.81', '--out', path('t.nc')])", r"error: --base-az = -9\.81: base\.az = -9\.81"),
+    ("cli simulate --tip-mass pinned", "main(['simulate', '--example', '2', '--tip-mass', "
+     "'1', '--out', path('t.nc')])", r"error: --tip-mass = 1\.0: tip_mass and tip_inertia need"),
+    ("cli simulate --t-s -1", "main(['simulate', '--example', '1', '--t-s', '-1', "
+     "'--out', path('t.nc')])", r"error: --t-s must be a finite number >= 0 \(s\)"),
+    ("cli sweep bad [scene]", "main(['sweep', make('sc.toml', b'support = \"cantilever\"\\n"
+     "[scene]\\nspin = \"wobble\"\\n'), '--out', path('sc.nc')])",
+     r"sweepbeam sweep: error: scene\.spin must be one of"),
     ("cli simulate --out a folder", "main(['simulate', '--example', '1', '--out', "
      "make('od', folder=True)])", r"sweepbeam simulate: error: --out = .*od' is a folder"),
     ("cli simulate --plot under a file", "main(['simulate', '--example', '1', '--out', "

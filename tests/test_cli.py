@@ -130,3 +130,62 @@ def test_ctrl_c_prints_only_the_resume_message(tmp_path, executor):
     assert "CancelledError" not in err and "Traceback" not in err, err
     assert "WARNING" not in err, err
     assert not os.path.exists(f"{out}.lock")
+
+
+def test_scene_flags_make_the_scene_they_name(tmp_path):
+    """Each scene flag of issue 15 reaches its Scene field; no flag gives the paper's scene."""
+    from sweepbeam.cli import build_parser
+    from sweepbeam.cli._simulate import scene_from_args
+
+    def scene(*flags):
+        return scene_from_args(build_parser().parse_args(["simulate", "--example", "1", *flags]))
+
+    paper = sb.paper_example(1)
+    assert scene() == paper
+    assert scene("--spin", "slew", "--t-coast", "2", "--tip-mass", "0.5", "--tip-inertia", "0.1",
+                 "--hub-radius", "1", "--damping-ratio", "0.02", "--bending", "flapwise",
+                 "--base-az", "-9.81", "--base-frequency", "3") == sb.Scene(
+        paper.beam, "cantilever", sb.Slew(6.0, 15.0, 2.0), 20.0, hub_radius=1.0, tip_mass=0.5,
+        tip_inertia=0.1, damping_ratio=0.02, bending="flapwise",
+        base=sb.BaseAcceleration(az=-9.81, frequency=3.0))
+    assert scene("--spin", "ripple", "--ripple-amplitude", "0.1", "--ripple-frequency", "7",
+                 "--t-s", "0", "--base-ax", "1", "--base-ay", "2").spin == sb.Ripple(6.0, 0.1, 7.0)
+    assert scene("--spin", "constant", "--omega-s", "2").spin == sb.ConstantSpin(2.0)
+    table = tmp_path / "omega.csv"
+    table.write_text("0,0\n1,1\n2,2\n3,2\n")
+    assert scene("--spin", "tabulated", "--spin-table", str(table)).spin == \
+        sb.TabulatedSpin([0, 1, 2, 3], [0, 1, 2, 2])
+
+
+def test_help_gives_each_scene_flag_its_unit():
+    from sweepbeam.cli import build_parser
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    actions = {a.option_strings[0]: a for a in sub.choices["simulate"]._actions if a.option_strings}
+    for flag, unit in (("--hub-radius", "(m)"), ("--tip-mass", "(kg)"), ("--tip-inertia",
+                       "(kg m^2)"), ("--damping-ratio", "(1)"), ("--t-coast", "(s)"),
+                       ("--ripple-amplitude", "(1)"), ("--ripple-frequency", "(rad/s)"),
+                       ("--base-ax", "(m/s^2)"), ("--base-ay", "(m/s^2)"), ("--base-az", "(m/s^2)"),
+                       ("--base-frequency", "(rad/s)")):
+        assert unit in actions[flag].help and actions[flag].help.count("default") == 1, flag
+    assert set(actions["--spin"].choices) == {"spin_up", "constant", "slew", "ripple", "tabulated"}
+
+
+def test_scenes_the_kernels_do_not_carry_yet_are_one_line(tmp_path, capsys):
+    from sweepbeam.cli import main
+    from sweepbeam.simulate import check_kernels_carry
+    try:
+        check_kernels_carry(sb.Scene(sb.paper_example(1).beam, "cantilever", sb.SpinUp(6, 15),
+                                     1.0, tip_mass=0.5))
+    except NotImplementedError as err:
+        expected = str(err)
+    else:
+        pytest.skip("the kernels carry tip masses")
+    config = tmp_path / "tip.toml"
+    config.write_text('support = "cantilever"\nt_end = 1.0\n[grid]\ntip_mass = [0.0, 0.5]\n')
+    for argv in (["simulate", "--example", "1", "--tip-mass", "0.5", "--out",
+                  str(tmp_path / "t.nc")], ["sweep", str(config), "--out", str(tmp_path / "s.nc")]):
+        with pytest.raises(SystemExit) as exited:
+            main(argv)
+        err = capsys.readouterr().err
+        assert exited.value.code == 2 and err.count("\n") == 1 and expected in err, err
+    assert not (tmp_path / "s.nc.partial").exists()
