@@ -30,8 +30,10 @@ WHOLE_INTERVALS_TOLERANCE = 1e-6
 
 def _finite_real(name, value, unit, bound, accepted):
     suffix = f" ({unit})" if unit else ""
-    # bools refused: True is not a length, nor False a speed
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    # bools refused: True is not a length, nor False a speed.  A float needs no ABC check (the
+    # slow part of making the Scenes of a sweep's batch).
+    if type(value) is not float and (isinstance(value, bool)
+                                     or not isinstance(value, numbers.Real)):
         raise ValueError(f"{name} must be a finite number {bound}{suffix}; got {value!r}")
     value = float(value)
     if not (math.isfinite(value) and accepted(value)):

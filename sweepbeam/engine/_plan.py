@@ -271,7 +271,8 @@ class ScenePlan:
             start=int(start), stop=int(stop), index=index,
             dt=self.scene_dt[index], stride=self.scene_stride[index],
             n_out=self.n_out, record=cfg.history_interval is not None,
-            **kernel_inputs([self.scene(flat) for flat in index]))
+            **kernel_inputs([self.grid.scene(at) for at in zip(*np.unravel_index(
+                index, self.shape)[1:])]))
 
     def scene_labels(self, start, stop):
         """'(formulation, axis=value, ...)' of the scenes at positions start..stop-1."""
