@@ -53,7 +53,7 @@ def peak_rotations():
     start = (plan.shape[0] - 1) * per_formulation  # exact is the last formulation
     job = plan.job(start, start + per_formulation)
     out = exact.integrate_exact(exact.build_mesh("cantilever", None), job["c_axial"],
-                                job["c_bending"], job["omega_s"], job["T_s"], job["dt"],
+                                job["c_bending"], job["drive"], job["table"], job["dt"],
                                 job["stride"], job["L"], job["n_out"], record=False)
     return np.degrees(out["rotation_peak"])
 

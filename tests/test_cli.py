@@ -172,9 +172,9 @@ def test_help_gives_each_scene_flag_its_unit():
 
 def test_scenes_the_kernels_do_not_carry_yet_are_one_line(tmp_path, capsys):
     from sweepbeam.cli import main
-    from sweepbeam.simulate import check_kernels_carry
+    from sweepbeam.simulate import refuse_uncarried
     try:
-        check_kernels_carry(sb.Scene(sb.paper_example(1).beam, "cantilever", sb.SpinUp(6, 15),
+        refuse_uncarried(sb.Scene(sb.paper_example(1).beam, "cantilever", sb.SpinUp(6, 15),
                                      1.0, tip_mass=0.5))
     except NotImplementedError as err:
         expected = str(err)

@@ -4,7 +4,7 @@ axes, today's configs keep their hash and layout, and scenes the kernels do not 
 refused by simulate's own guard.
 
 The tests over new physics (tip mass, slew, damping ...) run the moment the kernels carry it:
-until then the shared guard (sweepbeam.simulate.check_kernels_carry) skips them, and only it."""
+until then the shared guard (sweepbeam.simulate.refuse_uncarried) skips them, and only it."""
 import glob
 import importlib
 import json
@@ -16,7 +16,7 @@ import xarray as xr
 import sweepbeam as sb
 from sweepbeam.engine import SweepFailed, parse_config, resolve_config
 from sweepbeam.engine._plan import ScenePlan
-from sweepbeam.simulate import check_kernels_carry
+from sweepbeam.simulate import refuse_uncarried
 
 SWEEP_EXECUTOR = importlib.import_module("sweepbeam.engine._executor")
 SWEEP_RUN = importlib.import_module("sweepbeam.engine._run")
@@ -156,14 +156,17 @@ def test_classify_plot_and_boundaries_refuse_other_dims(paper_axes, tmp_path):
         sb.trace_boundaries(PAPER_AXES, along="omega_s")
 
 
-def first_new_physics_scene(config):
-    cfg = resolve_config(config)
-    grid = cfg.grid()
+def first_uncarried_scene(config):
+    """The first scene of the sweep that simulate's guard refuses, and its message; None if
+    the kernels carry them all."""
+    grid = resolve_config(config).grid()
     for _, index in grid.probes():
         scene = grid.scene(index)
-        if not scene.is_paper_scene:
-            return scene
-    raise AssertionError("the config has paper scenes only")
+        try:
+            refuse_uncarried(scene)
+        except NotImplementedError as err:
+            return scene, str(err)
+    return None
 
 
 CANTILEVER = dict(support="cantilever", formulations=["proposed"], t_end=0.5,
@@ -199,16 +202,13 @@ def test_new_physics_axes_sweep_like_simulate(name):
         np.testing.assert_array_equal(swept, alone.u2_probe.values)
 
 
-@pytest.mark.parametrize("name", ["tip_mass", "slew", "flapwise"])
+@pytest.mark.parametrize("name", ["tip_mass", "damping", "flapwise"])
 def test_uncarried_scenes_are_refused_by_simulates_guard_before_any_work(name, monkeypatch):
     config = NEW_PHYSICS[name]
-    scene = first_new_physics_scene(config)
-    try:
-        check_kernels_carry(scene)
-    except NotImplementedError as err:
-        expected = str(err)
-    else:
+    found = first_uncarried_scene(config)
+    if found is None:
         pytest.skip("the kernels carry these scenes")
+    scene, expected = found
     with pytest.raises(NotImplementedError) as simulated:
         sb.simulate(scene)
     assert str(simulated.value) == expected

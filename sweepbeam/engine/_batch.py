@@ -6,6 +6,7 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
+from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
 from ..kernels.batch import N_SUMMARY, integrate_batch
@@ -14,13 +15,13 @@ from .._version import provenance
 
 
 def kernel_inputs(scenes):
-    """The per-scene inputs of the kernels for these Scenes, one array over the batch each: the
-    one place where a Scene becomes kernel numbers (the frequency scales, the spin, L)."""
+    """The per-scene inputs of the kernels for these Scenes, arrays over the batch: the one
+    place where a Scene becomes kernel numbers (the frequency scales, L, and the drive rows of
+    the spin and base with the table of their spline pieces, sweepbeam/drive.drive_rows)."""
+    drive, table = drive_rows(scenes)
     return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
                 c_bending=np.array([s.beam.c_bending for s in scenes]),
-                omega_s=np.array([s.spin.omega_s for s in scenes]),
-                T_s=np.array([s.spin.T_s for s in scenes]),
-                L=np.array([s.beam.L for s in scenes]))
+                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table)
 
 
 def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
@@ -36,7 +37,8 @@ def integrate_job(job):
 
     ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, body (the
     model's, _plan.body_key), start, stop (positions), index (the scenes' flat indices), the
-    arrays of :func:`kernel_inputs`, dt, stride, n_out and record (keep histories); elements (the
+    arrays of :func:`kernel_inputs` (the drive rows and their table: sweepbeam/drive.py), dt,
+    stride, n_out and record (keep histories); elements (the
     exact formulation's mesh, None for its default).
     """
     if job["formulation"] == EXACT:
@@ -55,7 +57,7 @@ def integrate_job(job):
     # read-only array (as deserialisation may deliver) differently and would compile again.
     f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
-                    f64("omega_s"), f64("T_s"), f64("dt"),
+                    f64("drive"), f64("table"), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["kernel_time"])
@@ -64,8 +66,9 @@ def integrate_job(job):
 
 def _integrate_exact_job(job):
     mesh = build_mesh(job["support"], check_elements(job.get("elements")))
-    out = integrate_exact(mesh, job["c_axial"], job["c_bending"], job["omega_s"], job["T_s"],
-                          job["dt"], job["stride"], job["L"], int(job["n_out"]),
+    out = integrate_exact(mesh, job["c_axial"], job["c_bending"],
+                          job["drive"], job["table"], job["dt"],
+                          job["stride"], job["L"], int(job["n_out"]),
                           record=bool(job["record"]))
     for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
         out.pop(extra)
@@ -76,7 +79,9 @@ def warm_job(job):
     """Compile (or load from the disk cache) the kernels with a one-scene, one-step copy of
     ``job``; returns the worker's code (sweepbeam version, kernel digest, Numba version) so that
     a cluster's workers can be checked against the parent."""
-    tiny = {k: (v[:1] if isinstance(v, np.ndarray) else v) for k, v in job.items()}
+    # The table stays whole: the first scene's row indexes its pieces in it.
+    tiny = {k: (v[:1] if isinstance(v, np.ndarray) and k != "table" else v)
+            for k, v in job.items()}
     tiny.update(n_out=2, stride=np.ones(1, np.int64), stop=tiny["start"] + 1)
     integrate_job(tiny)
     return provenance()

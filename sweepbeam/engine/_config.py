@@ -57,7 +57,7 @@ from ..exact import check_elements
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
-from ..simulate import INTEGRATORS, check_kernels_carry
+from ..simulate import INTEGRATORS, refuse_uncarried
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
@@ -144,7 +144,7 @@ class SweepConfig:
         kernels do not carry yet, before any work."""
         grid = self.grid()
         for _, index in grid.probes():
-            check_kernels_carry(grid.scene(index))
+            refuse_uncarried(grid.scene(index))
 
     @property
     def output_interval(self):
