@@ -181,8 +181,10 @@ def test_scenes_the_kernels_do_not_carry_yet_are_one_line(tmp_path, capsys):
     else:
         pytest.skip("the kernels carry tip masses")
     config = tmp_path / "tip.toml"
-    config.write_text('support = "cantilever"\nt_end = 1.0\n[grid]\ntip_mass = [0.0, 0.5]\n')
-    for argv in (["simulate", "--example", "1", "--tip-mass", "0.5", "--out",
+    config.write_text('support = "cantilever"\nformulations = ["proposed"]\nt_end = 1.0\n'
+                      '[grid]\ntip_mass = [0.0, 0.5]\n')
+    for argv in (["simulate", "--example", "1", "--formulation", "proposed", "--tip-mass", "0.5",
+                  "--out",
                   str(tmp_path / "t.nc")], ["sweep", str(config), "--out", str(tmp_path / "s.nc")]):
         with pytest.raises(SystemExit) as exited:
             main(argv)

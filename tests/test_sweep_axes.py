@@ -210,7 +210,7 @@ def test_uncarried_scenes_are_refused_by_simulates_guard_before_any_work(name, m
         pytest.skip("the kernels carry these scenes")
     scene, expected = found
     with pytest.raises(NotImplementedError) as simulated:
-        sb.simulate(scene)
+        sb.simulate(scene, formulation="proposed")
     assert str(simulated.value) == expected
     monkeypatch.setattr(SWEEP_RUN, "_compute", lambda *a, **k: pytest.fail("computed"))
     with pytest.raises(NotImplementedError) as swept:
@@ -233,4 +233,4 @@ def test_a_tabulated_spin_from_csv_is_one_scene_setting(tmp_path):
     scene = sb.Scene(sb.Beam(L=8.0, **MATERIAL), "cantilever",
                      sb.TabulatedSpin.from_csv(str(table)), 0.5)
     np.testing.assert_array_equal(ds.u2_probe.sel(formulation="proposed", L=8.0).values,
-                                  sb.simulate(scene).u2_probe.values)
+                                  sb.simulate(scene, formulation="proposed").u2_probe.values)
