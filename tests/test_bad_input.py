@@ -226,6 +226,9 @@ FAST_CASES = [
     ("cli simulate --spin-table missing", "main(['simulate', '--example', '1', '--spin', "
      "'tabulated', '--spin-table', path('none.csv'), '--out', path('t.nc')])",
      r"error: --spin-table: spin table .*none\.csv"),
+    ("cli simulate --omega-s with a table", "main(['simulate', '--example', '1', '--spin', "
+     "'tabulated', '--spin-table', 'x.csv', '--omega-s', '3', '--out', path('t.nc')])",
+     r"error: --omega-s does not apply to --spin tabulated"),
     ("cli simulate --ripple-amplitude 2", "main(['simulate', '--example', '1', '--spin', "
      "'ripple', '--ripple-amplitude', '2', '--out', path('t.nc')])",
      r"error: --ripple-amplitude = 2\.0: amplitude must be a finite number in \[0, 1\)"),

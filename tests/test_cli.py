@@ -151,6 +151,7 @@ def test_scene_flags_make_the_scene_they_name(tmp_path):
     assert scene("--spin", "ripple", "--ripple-amplitude", "0.1", "--ripple-frequency", "7",
                  "--t-s", "0", "--base-ax", "1", "--base-ay", "2").spin == sb.Ripple(6.0, 0.1, 7.0)
     assert scene("--spin", "constant", "--omega-s", "2").spin == sb.ConstantSpin(2.0)
+    assert scene("--t-s", "0").spin == sb.ConstantSpin(6.0)  # the spin-up's rule, as ever
     table = tmp_path / "omega.csv"
     table.write_text("0,0\n1,1\n2,2\n3,2\n")
     assert scene("--spin", "tabulated", "--spin-table", str(table)).spin == \

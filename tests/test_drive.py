@@ -179,37 +179,3 @@ def test_steady_statistics_start_when_the_spin_is_steady():
                 "tabulated": TABLE_TIMES[-1]}
     for name, spin in SPINS.items():
         assert drive_row(scene(spin))[0][k.T_STEADY] == expected[name], name
-
-
-def _cli_scene(*options):
-    from sweepbeam.cli import build_parser
-    from sweepbeam.cli._simulate import scene_from_args
-
-    return scene_from_args(build_parser().parse_args(["simulate", "--example", "1", *options]))
-
-
-def test_simulate_command_builds_every_spin_and_the_base(tmp_path):
-    assert _cli_scene().spin == SpinUp(6.0, 15.0)
-    assert _cli_scene("--t-s", "0").spin == sb.ConstantSpin(6.0)
-    assert _cli_scene("--spin", "slew", "--t-s", "3", "--t-coast", "2").spin == Slew(6.0, 3.0, 2.0)
-    assert _cli_scene("--spin", "ripple", "--ripple-amplitude", "0.1", "--ripple-frequency",
-                      "7", "--t-s", "0").spin == Ripple(6.0, 0.1, 7.0)
-    table = tmp_path / "spin.csv"
-    table.write_text("t,omega\n" + "\n".join(f"{t},{w}" for t, w in zip(TABLE_TIMES, TABLE_OMEGA)))
-    assert _cli_scene("--spin", "tabulated", "--spin-table", str(table)).spin == SPINS["tabulated"]
-    assert _cli_scene("--base-ax", "1", "--base-ay", "2", "--base-frequency", "3").base == \
-        BaseAcceleration(1.0, 2.0, 0.0, 3.0)
-
-
-@pytest.mark.parametrize("options, named", [
-    (("--t-coast", "2"), "--t-coast does not apply to --spin spin_up"),
-    (("--spin", "ripple", "--ripple-frequency", "-2"), "--ripple-frequency"),
-    (("--spin", "ripple", "--ripple-amplitude", "1.5", "--ripple-frequency", "2"), "amplitude"),
-    (("--spin", "tabulated",), "--spin-table"),
-    (("--spin", "tabulated", "--spin-table", "x.csv", "--omega-s", "3"), "--omega-s"),
-    (("--spin", "constant", "--t-s", "4"), "--t-s"),
-    (("--base-az", "1"), "--base-az.*az"),
-])
-def test_simulate_command_refuses_bad_drives_by_name(options, named):
-    with pytest.raises(ValueError, match=named):
-        _cli_scene(*options)
