@@ -159,13 +159,15 @@ def test_classify_plot_and_boundaries_refuse_other_dims(paper_axes, tmp_path):
 def first_uncarried_scene(config):
     """The first scene of the sweep that simulate's guard refuses, and its message; None if
     the kernels carry them all."""
-    grid = resolve_config(config).grid()
+    cfg = resolve_config(config)
+    grid = cfg.grid()
     for _, index in grid.probes():
         scene = grid.scene(index)
-        try:
-            refuse_uncarried(scene)
-        except NotImplementedError as err:
-            return scene, str(err)
+        for formulation in cfg.formulations:
+            try:
+                refuse_uncarried(scene, formulation)
+            except NotImplementedError as err:
+                return scene, formulation, str(err)
     return None
 
 
@@ -204,13 +206,15 @@ def test_new_physics_axes_sweep_like_simulate(name):
 
 @pytest.mark.parametrize("name", ["tip_mass", "damping", "flapwise"])
 def test_uncarried_scenes_are_refused_by_simulates_guard_before_any_work(name, monkeypatch):
-    config = NEW_PHYSICS[name]
+    """What a formulation does not carry yet (today: "auto" and the beam's body) is refused
+    by simulate's guard, and a sweep of such scenes by the same guard before any work."""
+    config = dict(NEW_PHYSICS[name], formulations=["proposed", "auto"])
     found = first_uncarried_scene(config)
     if found is None:
         pytest.skip("the kernels carry these scenes")
-    scene, expected = found
+    scene, formulation, expected = found
     with pytest.raises(NotImplementedError) as simulated:
-        sb.simulate(scene, formulation="proposed")
+        sb.simulate(scene, formulation=formulation)
     assert str(simulated.value) == expected
     monkeypatch.setattr(SWEEP_RUN, "_compute", lambda *a, **k: pytest.fail("computed"))
     with pytest.raises(NotImplementedError) as swept:

@@ -26,17 +26,17 @@ def kernel_inputs(scenes):
 
 def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
     """The modal model of a group of scenes (cached by build_model): the one place where a
-    model key becomes a model, for the plan's steps and for the workers.  ``body``
-    (_plan.body_key) is not read until the kernels carry it."""
+    model key becomes a model, for the plan's steps and for the workers.  ``body``:
+    sweepbeam.body.body_of of the scenes."""
     return build_model(support, formulation, *modes, bool(constant_strain), axial=axial,
-                       specialize=bool(specialize))
+                       specialize=bool(specialize), body=body)
 
 
 def integrate_job(job):
     """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
 
     ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, body (the
-    model's, _plan.body_key), start, stop (positions), index (the scenes' flat indices), the
+    model's, sweepbeam.body.body_of), start, stop (positions), index (the scenes' flat indices), the
     arrays of :func:`kernel_inputs` (the drive rows and their table: sweepbeam/drive.py), dt,
     stride, n_out and record (keep histories); elements (the
     exact formulation's mesh, None for its default).
@@ -65,7 +65,7 @@ def integrate_job(job):
 
 
 def _integrate_exact_job(job):
-    mesh = build_mesh(job["support"], check_elements(job.get("elements")))
+    mesh = build_mesh(job["support"], check_elements(job.get("elements")), body=job.get("body"))
     out = integrate_exact(mesh, job["c_axial"], job["c_bending"],
                           job["drive"], job["table"], job["dt"],
                           job["stride"], job["L"], int(job["n_out"]),

@@ -144,7 +144,9 @@ class SweepConfig:
         kernels do not carry yet, before any work."""
         grid = self.grid()
         for _, index in grid.probes():
-            refuse_uncarried(grid.scene(index))
+            scene = grid.scene(index)
+            for formulation in self.formulations:
+                refuse_uncarried(scene, formulation)
 
     @property
     def output_interval(self):

@@ -23,6 +23,7 @@ from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
+from ..body import body_of
 
 # The scalars a scene's step depends on: the model's body (hub_radius, tip body, damping, and
 # rho and L through the ratios), the frequency scales EA/(rho L^2), EI/(rho L^4), and the peak
@@ -33,16 +34,10 @@ STEP_SCALARS = ("omega_s", "L", "rho", "E", "A", "I", "hub_radius", "tip_mass", 
                 "damping_ratio", "ripple_amplitude")
 
 
-def body_key(scene):
-    """What a scene puts on the beam's model beyond the paper's: the same for scenes that share
-    a model.  (To be replaced by the body helper's key when the kernels carry it.)"""
-    return (scene.hub_ratio, scene.tip_mass_ratio, scene.tip_inertia_ratio, scene.damping_ratio,
-            scene.bending)
-
-
 def model_key(choice, scene):
-    """The model a scene runs: its formulation, modes, axial model (``choice``) and body."""
-    return (choice, body_key(scene))
+    """The model a scene runs: its formulation, modes, axial model (``choice``) and body
+    (sweepbeam.body.body_of: hub ratio, tip ratios, damping, bending plane)."""
+    return (choice, body_of(scene))
 
 
 class ScenePlan:
@@ -135,14 +130,15 @@ class ScenePlan:
             choice, body = key
             if choice.formulation == EXACT:  # no modal frequencies
                 dt, stride = exact.step_and_stride(self._fixed, beam, cfg.support,
-                                                   scene.spin.omega_max, cfg.output_interval)
+                                                   exact.string_speed(scene),
+                                                   cfg.output_interval)
                 self._steps[cached] = (dt, stride, np.nan, np.nan)
             else:
                 model = model_of(cfg.support, choice.formulation, choice.modes,
                                  cfg.constant_strain, choice.axial, False, body)
                 w_a, w_b = step_frequencies(model, beam.c_axial, beam.c_bending,
                                             scene.spin.omega_max, cfg.support, cfg.modes,
-                                            cfg.constant_strain, cfg.axial)
+                                            cfg.constant_strain, cfg.axial, body)
                 dt, stride = step_and_stride(cfg.integrator, self._fixed, w_a, w_b,
                                              cfg.output_interval)
                 self._steps[cached] = (dt, stride, w_a, w_b)
