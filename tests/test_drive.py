@@ -179,3 +179,11 @@ def test_steady_statistics_start_when_the_spin_is_steady():
                 "tabulated": TABLE_TIMES[-1]}
     for name, spin in SPINS.items():
         assert drive_row(scene(spin))[0][k.T_STEADY] == expected[name], name
+
+
+def test_the_scipy_baseline_refuses_what_it_does_not_solve():
+    from sweepbeam.baseline import solve_scene
+
+    for spin, base in ((SPINS["slew"], None), (SPINS["spin_up"], BaseAcceleration(ay=1.0))):
+        with pytest.raises(ValueError, match="paper's scenes only"):
+            solve_scene(scene(spin, base))
