@@ -5,8 +5,9 @@ from ..auto import AUTO, DEFAULT_TOLERANCE
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
-from ..scenes import (PAPER_MATERIAL, PAPER_T_END, BaseAcceleration, Beam, ConstantSpin, Ripple,
-                      Scene, Slew, SpinUp, TabulatedSpin, paper_example)
+from ..engine._grid import (SPIN_KINDS, applicable, defaults, first_bad_scalar, load_table,
+                            make_scene)
+from ..scenes import BENDING_PLANES, PAPER_MATERIAL, PAPER_T_END, paper_example
 from ..simulate import INTEGRATORS, simulate
 from .._validation import output_path
 from ._options import HelpFormatter, add_max_steps
@@ -32,35 +33,39 @@ def add_parser(sub):
                    help="final spin speed Omega_s (rad/s); default 6 (the paper's)")
     p.add_argument("--t-s", type=float, default=None,
                    help="spin-up time T_s (s) of eq. 42; 0 spins at Omega_s from t = 0; default 15 (the paper's)")
-    p.add_argument("--spin", choices=SPIN_KINDS, default=None,
-                   help="spin history: spin_up (eq. 42 over --t-s), constant (Omega_s from "
-                        "t = 0), slew (spin-up, --t-coast at Omega_s, spin-down to rest), ripple "
-                        "(Omega_s (1 + --ripple-amplitude sin(--ripple-frequency t)) after a "
-                        "spin-up over --t-s, default 0), tabulated (--spin-table); default "
-                        "spin_up, or constant with --t-s 0")
-    p.add_argument("--t-coast", type=float, default=None, help="slew: coast time (s), default 0")
+    p.add_argument("--spin", choices=SPIN_KINDS, default="spin_up",
+                   help="spin history: spin_up (eq. 42 to Omega_s over T_s), constant (Omega_s "
+                        "from t = 0), slew (spin-up, coast for --t-coast, brake over T_s), "
+                        "ripple (Omega_s (1 + a sin(w t)) after a spin-up over T_s), tabulated "
+                        "(--spin-table)")
+    p.add_argument("--t-coast", type=float, default=None,
+                   help="slew: coast time at Omega_s (s); default 0")
     p.add_argument("--ripple-amplitude", type=float, default=None,
-                   help="ripple: relative amplitude, in [0, 1)")
+                   help="ripple: relative amplitude a, in [0, 1) (1); default 0")
     p.add_argument("--ripple-frequency", type=float, default=None,
-                   help="ripple: angular frequency (rad/s)")
-    p.add_argument("--spin-table", default=None,
-                   help="tabulated: CSV of t (s), omega (rad/s), times from 0 increasing")
-    p.add_argument("--base-acceleration", type=float, nargs=3, metavar=("AX", "AY", "AZ"),
-                   default=None, help="the base's acceleration (m/s^2, inertial frame; AZ along "
-                                      "the spin axis, flapwise only), times cos(--base-frequency t)")
-    p.add_argument("--base-frequency", type=float, default=0.0,
-                   help="angular frequency of the base acceleration (rad/s); 0 is constant")
+                   help="ripple: angular frequency w (rad/s); default 0")
+    p.add_argument("--spin-table", default=None, metavar="CSV",
+                   help="tabulated: a CSV file of t (s) and omega (rad/s), from t = 0; no "
+                        "default")
+    p.add_argument("--hub-radius", type=float, default=None,
+                   help="hub radius R, the root's distance from the spin axis (m); default 0")
+    p.add_argument("--tip-mass", type=float, default=None,
+                   help="tip mass m_t at the free end of a cantilever (kg); default 0")
+    p.add_argument("--tip-inertia", type=float, default=None,
+                   help="tip body's moment of inertia J_t about the tip (kg m^2); default 0")
+    p.add_argument("--damping-ratio", type=float, default=None,
+                   help="damping ratio zeta of the first bending mode at rest, in [0, 1) "
+                        "(stiffness proportional) (1); default 0")
+    p.add_argument("--bending", choices=BENDING_PLANES, default="chordwise",
+                   help="chordwise: in the spin plane (the paper's); flapwise: along the spin "
+                        "axis")
+    for axis in ("x", "y", "z"):
+        p.add_argument(f"--base-a{axis}", type=float, default=None,
+                       help=f"base acceleration amplitude along {AXES[axis]} (m/s^2); default 0")
+    p.add_argument("--base-frequency", type=float, default=None,
+                   help="angular frequency of the base acceleration, a(t) = a cos(w t) "
+                        "(rad/s); default 0 (constant)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
-    # The beam's body (docs/model.md, "Hub, tip body, damping and flapwise bending"); the
-    # Scene checks each value and names it in its error.
-    p.add_argument("--hub-radius", type=float, default=0.0, help="hub radius R (m)")
-    p.add_argument("--tip-mass", type=float, default=0.0, help="tip mass m_t (kg), cantilever")
-    p.add_argument("--tip-inertia", type=float, default=0.0,
-                   help="tip body's moment of inertia J_t (kg m^2), cantilever")
-    p.add_argument("--damping-ratio", type=float, default=0.0,
-                   help="damping ratio zeta of the first bending mode (Kelvin-Voigt), in [0, 1)")
-    p.add_argument("--bending", choices=("chordwise", "flapwise"), default="chordwise",
-                   help="bending plane: in the spin plane (the paper's) or along the spin axis")
     p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
                    dest="formulations",
                    help="elastic model, default auto (it chooses the modes, axial model, "
@@ -103,7 +108,18 @@ def add_parser(sub):
     p.set_defaults(func=run)
 
 
+# The scene options beyond the beam and the spin speed: flag -> scalar (engine/_grid.py).
+SCENE_FLAGS = {"--t-coast": "T_coast", "--ripple-amplitude": "ripple_amplitude",
+               "--ripple-frequency": "ripple_frequency", "--hub-radius": "hub_radius",
+               "--tip-mass": "tip_mass", "--tip-inertia": "tip_inertia",
+               "--damping-ratio": "damping_ratio", "--base-ax": "base_ax",
+               "--base-ay": "base_ay", "--base-az": "base_az",
+               "--base-frequency": "base_frequency"}
+AXES = {"x": "inertial x", "y": "inertial y", "z": "the spin axis (flapwise only)"}
+
+
 def scene_from_args(args):
+    """The Scene of the options; a bad value is one line naming its flag."""
     if args.example:
         base = paper_example(args.example, t_end=args.t_end)
         support = args.support or base.support
@@ -112,53 +128,37 @@ def scene_from_args(args):
         if args.support is None or args.length is None:
             raise ValueError("--support and --length are required without --example")
         support, length = args.support, args.length
-    beam = Beam(rho=args.rho, E=args.E, A=args.A, I=args.I, L=length)
-    base = None
-    if args.base_acceleration is not None:
-        base = BaseAcceleration(*args.base_acceleration, frequency=args.base_frequency)
-    elif args.base_frequency != 0.0:
-        raise ValueError("--base-frequency needs --base-acceleration")
-    return Scene(beam, support, spin_from_args(args), args.t_end, base=base,
-                 hub_radius=args.hub_radius, tip_mass=args.tip_mass,
-                 tip_inertia=args.tip_inertia, damping_ratio=args.damping_ratio,
-                 bending=args.bending)
-
-
-SPIN_KINDS = ("spin_up", "constant", "slew", "ripple", "tabulated")
-# The options of each spin kind beyond --omega-s and --t-s.
-_SPIN_OPTIONS = {"slew": ("t_coast",), "ripple": ("ripple_amplitude", "ripple_frequency"),
-                 "tabulated": ("spin_table",)}
-
-
-def spin_from_args(args):
-    kind = args.spin or ("constant" if args.t_s == 0 else "spin_up")
-    for other, names in _SPIN_OPTIONS.items():
-        for name in names:
-            if other != kind and getattr(args, name) is not None:
-                raise ValueError(f"--{name.replace('_', '-')} applies to --spin {other} only; "
-                                 f"got --spin {kind}")
-    if kind == "tabulated":
-        if args.spin_table is None:
-            raise ValueError("--spin tabulated needs --spin-table CSV")
-        if args.omega_s is not None or args.t_s is not None:
-            raise ValueError("--omega-s and --t-s do not apply to --spin tabulated (the table "
-                             "sets the speed)")
-        return TabulatedSpin.from_csv(args.spin_table)
-    omega_s = 6.0 if args.omega_s is None else args.omega_s
-    if kind == "constant":
-        if args.t_s not in (None, 0.0):
-            raise ValueError(f"--t-s does not apply to --spin constant; got {args.t_s!r}")
-        return ConstantSpin(omega_s)
-    if kind == "ripple":
-        for name in _SPIN_OPTIONS["ripple"]:
-            if getattr(args, name) is None:
-                raise ValueError(f"--spin ripple needs --{name.replace('_', '-')}")
-        return Ripple(omega_s, args.ripple_amplitude, args.ripple_frequency,
-                      0.0 if args.t_s is None else args.t_s)
-    t_s = 15.0 if args.t_s is None else args.t_s
-    if kind == "slew":
-        return Slew(omega_s, t_s, 0.0 if args.t_coast is None else args.t_coast)
-    return SpinUp(omega_s, t_s)
+    flags = {"omega_s": "--omega-s", "T_s": "--t-s", "L": "--length",
+             **{name: f"--{name}" for name in ("rho", "E", "A", "I")},
+             **{name: flag for flag, name in SCENE_FLAGS.items()}}
+    values = {name: value for name, value in defaults(support).items()
+              if name in applicable(args.spin)}
+    given = dict(omega_s=args.omega_s, T_s=args.t_s, L=length, rho=args.rho, E=args.E, A=args.A,
+                 I=args.I, **{name: getattr(args, flag[2:].replace("-", "_"))
+                               for flag, name in SCENE_FLAGS.items()})
+    for name, value in given.items():
+        if value is None:
+            continue
+        if name not in values:
+            raise ValueError(f"{flags[name]} does not apply to --spin {args.spin}")
+        values[name] = value
+    if (args.spin_table is not None) != (args.spin == "tabulated"):
+        raise ValueError("--spin-table is required with --spin tabulated, and only there")
+    table = None
+    if args.spin == "tabulated":
+        try:
+            table = load_table("--spin-table", args.spin_table)
+        except ValueError as err:
+            raise ValueError(f"--spin-table: {err}") from None
+    if args.spin == "spin_up" and values["T_s"] < 0:  # the grid's rule: 0 is constant spin
+        raise ValueError(f"--t-s must be a finite number >= 0 (s); got {values['T_s']!r}")
+    try:
+        return make_scene(support, args.t_end, args.spin, table, args.bending, values)
+    except ValueError:
+        name, err = first_bad_scalar(support, args.t_end, args.spin, table, args.bending, values)
+        if name is None:
+            raise
+        raise ValueError(f"{flags[name]} = {values[name]!r}: {err}") from None
 
 
 def output_paths(out, formulations, plot):

@@ -6,7 +6,7 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
-from ..drive import EMPTY_TABLE, spin_up_rows
+from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
 from ..kernels.batch import N_SUMMARY, integrate_batch
@@ -14,19 +14,37 @@ from ..simulate import INTEGRATORS
 from .._version import provenance
 
 
+def kernel_inputs(scenes):
+    """The per-scene inputs of the kernels for these Scenes, arrays over the batch: the one
+    place where a Scene becomes kernel numbers (the frequency scales, L, and the drive rows of
+    the spin and base with the table of their spline pieces, sweepbeam/drive.drive_rows)."""
+    drive, table = drive_rows(scenes)
+    return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
+                c_bending=np.array([s.beam.c_bending for s in scenes]),
+                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table)
+
+
+def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
+    """The modal model of a group of scenes (cached by build_model): the one place where a
+    model key becomes a model, for the plan's steps and for the workers.  ``body``:
+    sweepbeam.body.body_of of the scenes."""
+    return build_model(support, formulation, *modes, bool(constant_strain), axial=axial,
+                       specialize=bool(specialize), body=body)
+
+
 def integrate_job(job):
     """Integrate the scenes of ``job`` and return their outputs (arrays over the batch).
 
-    ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, start, stop (the
-    scenes' flat indices), c_axial, c_bending, omega_s, T_s (the spin-ups, sweepbeam/drive.py's
-    spin_up_rows), dt, stride, L (arrays), n_out and record (keep histories); elements (the
+    ``job`` keys: support, formulation, modes, constant_strain, axial, integrator, body (the
+    model's, sweepbeam.body.body_of), start, stop (positions), index (the scenes' flat indices), the
+    arrays of :func:`kernel_inputs` (the drive rows and their table: sweepbeam/drive.py), dt,
+    stride, n_out and record (keep histories); elements (the
     exact formulation's mesh, None for its default).
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
-    model = build_model(job["support"], job["formulation"], *job["modes"],
-                        bool(job["constant_strain"]), axial=job["axial"],
-                        specialize=bool(job.get("specialize", False)))
+    model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
+                     job["axial"], job.get("specialize", False), job.get("body"))
     n = len(job["L"])
     n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
     n_hist = job["n_out"] if job["record"] else 0
@@ -39,7 +57,7 @@ def integrate_job(job):
     # read-only array (as deserialisation may deliver) differently and would compile again.
     f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
-                    spin_up_rows(f64("omega_s"), f64("T_s")), EMPTY_TABLE.copy(), f64("dt"),
+                    f64("drive"), f64("table"), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["kernel_time"])
@@ -47,9 +65,9 @@ def integrate_job(job):
 
 
 def _integrate_exact_job(job):
-    mesh = build_mesh(job["support"], check_elements(job.get("elements")))
+    mesh = build_mesh(job["support"], check_elements(job.get("elements")), body=job.get("body"))
     out = integrate_exact(mesh, job["c_axial"], job["c_bending"],
-                          spin_up_rows(job["omega_s"], job["T_s"]), EMPTY_TABLE, job["dt"],
+                          job["drive"], job["table"], job["dt"],
                           job["stride"], job["L"], int(job["n_out"]),
                           record=bool(job["record"]))
     for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
@@ -61,7 +79,9 @@ def warm_job(job):
     """Compile (or load from the disk cache) the kernels with a one-scene, one-step copy of
     ``job``; returns the worker's code (sweepbeam version, kernel digest, Numba version) so that
     a cluster's workers can be checked against the parent."""
-    tiny = {k: (v[:1] if isinstance(v, np.ndarray) else v) for k, v in job.items()}
+    # The table stays whole: the first scene's row indexes its pieces in it.
+    tiny = {k: (v[:1] if isinstance(v, np.ndarray) and k != "table" else v)
+            for k, v in job.items()}
     tiny.update(n_out=2, stride=np.ones(1, np.int64), stop=tiny["start"] + 1)
     integrate_job(tiny)
     return provenance()
