@@ -46,8 +46,12 @@ from functools import lru_cache
 
 import numpy as np
 
+from scipy.linalg import eigh
+
+from .body import PAPER_BODY, body_of, first_bending_eigenvalue
 from .modes import SUPPORTS, clamped_free_roots
-from .steps import RK4_STABILITY_LIMIT, highest_frequencies
+from .scenes import Ripple, Slew, SpinUp, TabulatedSpin
+from .steps import RK4_STABILITY_LIMIT, scene_step_frequencies
 from ._validation import positive_finite
 
 AUTO = "auto"  # the formulation name that asks for a choice
@@ -124,6 +128,18 @@ STRAIN_STEP_LOAD_COEFFICIENT = {"cantilever": 2.73e-3, "pinned": 7.61e-4}  # per
 STRAIN_FLOOR = 2.7e-4
 STRAIN_CALIBRATION = ("fitted against the exact beam on the calibration grid of "
                       "sweeps/bench_auto.py")
+# Beyond the calibrated scenes (a hub, a tip body, damping, flapwise bending, a slew, ripple or
+# table, a moving base: calibration_basis) the strain estimate is the same law, widened by this
+# factor: no exact-beam comparison set its coefficients there.  2 keeps it above the actual
+# error where the law holds to within the 1.5x optimism seen on the validation grid (README),
+# and costs only scenes near the tolerance a move to the exact beam, which carries the body and
+# the drive.  Damping only lowers the response: the undamped law stands for it.
+EXTRAPOLATION_FACTOR = 2.0
+# The linear modal model whose first eigenvalues give the frequencies of a beam with a tip body:
+# 6 clamped-free modes put the first bending eigenvalue within ~1e-6 of its converged value with
+# a tip mass (their convergence is monotone from above, Rayleigh-Ritz), well below the 3 digits
+# of a decision key.
+FREQUENCY_MODES = 6
 # The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
 # speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
 # and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
@@ -217,24 +233,77 @@ def _first_axial_wavenumber(support):
 
 
 def first_frequencies(scene):
-    """(first bending at rest, first axial) frequencies of the scene (rad/s)."""
-    beam = scene.beam
-    w_b = _first_bending_root(scene.support) ** 2 * math.sqrt(beam.c_bending)
-    w_a = _first_axial_wavenumber(scene.support) * math.sqrt(beam.c_axial)
-    return w_b, w_a
+    """(first bending at rest, first axial) frequencies of the scene (rad/s), with its tip body.
+
+    The bare beam's are closed forms; a tip mass or inertia lowers them, and they are then the
+    lowest eigenvalues of the linear modal model with the body (FREQUENCY_MODES of each kind,
+    whose first eigenvalue is converged far below the 3 digits a decision key keeps).  A hub,
+    damping and the bending plane leave the frequencies at rest as they are (omega_1 is the
+    undamped one, as in the damping's definition, sweepbeam/body.py).
+    """
+    body = body_of(scene)
+    if not (body.tip_mass_ratio or body.tip_inertia_ratio):
+        beam = scene.beam
+        w_b = _first_bending_root(scene.support) ** 2 * math.sqrt(beam.c_bending)
+        w_a = _first_axial_wavenumber(scene.support) * math.sqrt(beam.c_axial)
+        return w_b, w_a
+    lam_b, lam_a = _first_eigenvalues(scene.support, body.tip_mass_ratio, body.tip_inertia_ratio)
+    return math.sqrt(lam_b * scene.beam.c_bending), math.sqrt(lam_a * scene.beam.c_axial)
+
+
+@lru_cache(maxsize=256)
+def _first_eigenvalues(support, tip_mass_ratio, tip_inertia_ratio):
+    """(lambda_b, lambda_a): omega^2 per c_b and per c_a of the first bending and axial modes."""
+    from .formulations import build_model
+
+    body = PAPER_BODY._replace(tip_mass_ratio=tip_mass_ratio, tip_inertia_ratio=tip_inertia_ratio)
+    model = build_model(support, "linear", *mode_set(support, FREQUENCY_MODES, FREQUENCY_MODES),
+                        True, body=body)
+    return (first_bending_eigenvalue(model.k2, model.m22),
+            float(eigh(model.k1, model.m11, eigvals_only=True)[0]))
+
+
+def _rounded(values):
+    return tuple(float(f"{v:.3g}") for v in values)
 
 
 def scene_numbers(scene):
     """(Omega_s/omega_1, T_s omega_1, t_end omega_1, omega_a1/omega_1): with the support, the
-    numbers that fix the dimensionless problem (the deflection over L then follows)."""
+    numbers that fix the dimensionless problem of a spin-up of the paper's beam (the deflection
+    over L then follows); drive_numbers and the body add the rest."""
     w_b, w_a = first_frequencies(scene)
     return (scene.spin.omega_s / w_b, scene.spin.T_s * w_b, scene.t_end * w_b, w_a / w_b)
 
 
+def drive_numbers(scene):
+    """The dimensionless drive beyond (Omega_s, T_s): the spin's kind and its other parameters
+    (speeds over omega_1, times and rates times or over omega_1, the ripple's amplitude), and the
+    base acceleration over L omega_1^2 with its frequency over omega_1; () for the paper's."""
+    w_b = first_frequencies(scene)[0]
+    spin, numbers = scene.spin, ()
+    if isinstance(spin, Slew):
+        numbers = ("slew", spin.T_coast * w_b)
+    elif isinstance(spin, Ripple):
+        numbers = ("ripple", spin.amplitude, spin.frequency / w_b)
+    elif isinstance(spin, TabulatedSpin):
+        numbers = ("tabulated",) + _rounded(spin.times * w_b) + _rounded(spin.omega / w_b)
+    base = scene.base
+    if base is not None and not base.is_rest:
+        scale = scene.beam.L * w_b**2
+        numbers += ("base",) + _rounded((base.ax / scale, base.ay / scale, base.az / scale,
+                                         base.frequency / w_b))
+    return tuple(_rounded([v])[0] if isinstance(v, float) else v for v in numbers)
+
+
 def decision_key(scene, tolerance, max_dt):
-    """Scenes whose numbers agree to 3 significant digits share a decision."""
-    rounded = tuple(float(f"{v:.3g}") for v in scene_numbers(scene))
-    return (scene.support, rounded, float(f"{tolerance:.3g}"), max_dt)
+    """Scenes whose numbers (spin-up, drive, body) agree to 3 significant digits share a
+    decision.  The paper's scenes keep the key they had (support, numbers, tolerance, max_dt)."""
+    key = (scene.support, _rounded(scene_numbers(scene)), float(f"{tolerance:.3g}"), max_dt)
+    body = body_of(scene)
+    extra = drive_numbers(scene)
+    if body != PAPER_BODY:
+        extra += ("body",) + _rounded(body[:4]) + (body.bending,)
+    return key + extra if extra else key
 
 
 # --- the error sources -------------------------------------------------------------------------
@@ -267,17 +336,75 @@ def axial_condensation_error(scene):
 
     Two ways the axial modes leave the quasi-static state: the bending motion drives them at
     its own frequency, (omega_b / omega_a)^2 of their static response (omega_b the first bending
-    frequency at speed, at most sqrt(omega_1^2 + Omega_s^2)); and the spin-up loads them at
-    its own rate, a smooth ramp of duration T_s that leaves (2 pi / (omega_a T_s))^2 of it as
-    vibration.  A spin at Omega_s from t = 0 (T_s = 0) is a step load: the axial vibration it
-    starts, through the Coriolis force, is the whole lateral motion of a beam started at rest,
-    which condensed modes cannot carry at all (error 1).
+    frequency at speed, at most sqrt(omega_1^2 + Omega_max^2)), and an oscillating load (a
+    ripple's centrifugal part at twice its frequency, a base acceleration at its own) likewise;
+    and the spin-up loads them at its own rate, a smooth ramp of duration T (load_ramp_time)
+    that leaves (2 pi / (omega_a T))^2 of it as vibration.  A load that starts abruptly
+    (starts_abruptly: a spin already turning at t = 0, a base acceleration) is a step load: the
+    axial vibration it starts, through the Coriolis force, is the whole lateral motion of a beam
+    started at rest, which condensed modes cannot carry at all (error 1).
     """
     w_b, w_a = first_frequencies(scene)
-    driven = (w_b**2 + scene.spin.omega_s**2) / w_a**2
-    if scene.spin.T_s <= 0:
-        return 1.0 if scene.spin.omega_s > 0 else driven
-    return driven + (2 * math.pi / (w_a * scene.spin.T_s)) ** 2
+    driven = (w_b**2 + scene.spin.omega_max**2) / w_a**2 + _oscillating_load_share(scene, w_a)
+    if not _loaded(scene):
+        return driven
+    if starts_abruptly(scene):
+        return 1.0
+    return driven + (2 * math.pi / (w_a * load_ramp_time(scene))) ** 2
+
+
+def _loaded(scene):
+    return scene.spin.omega_max > 0 or _moving_base(scene)
+
+
+def _moving_base(scene):
+    return scene.base is not None and not scene.base.is_rest
+
+
+def _oscillating_load_share(scene, w_a):
+    """(f / omega_a)^2 of the oscillating loads (at most 1): the ripple's centrifugal load at twice
+    its frequency, the base acceleration at its own (0 for the paper's scenes)."""
+    share = 0.0
+    if isinstance(scene.spin, Ripple) and scene.spin.amplitude > 0:
+        share += (2 * scene.spin.frequency / w_a) ** 2
+    if _moving_base(scene):
+        share += (scene.base.frequency / w_a) ** 2
+    return min(1.0, share)
+
+
+def starts_abruptly(scene):
+    """True if the drive is a step load at t = 0: the spin turns already (a ConstantSpin, a
+    Ripple with T_s = 0, a TabulatedSpin with omega(0) > 0) or the base accelerates (a(0) is the
+    whole amplitude, cos 0 = 1).  The spin-up, the slew and a ripple with T_s > 0 start from rest
+    with no jerk; a table from omega(0) = 0 starts as smoothly as its spline does (load_ramp_time).
+    """
+    spin = scene.spin
+    if _moving_base(scene):
+        return True
+    if isinstance(spin, (SpinUp, Slew)):
+        return False
+    if isinstance(spin, TabulatedSpin):
+        return spin.omega[0] > 0
+    return spin.T_s <= 0 and spin.omega_s > 0  # ConstantSpin, Ripple
+
+
+# Samples per spline piece where a table's fastest rate of spin is looked for.
+TABLE_RATE_SAMPLES = 64
+
+
+def load_ramp_time(scene):
+    """The duration T of the smooth ramp that loads the beam as fast as the spin does: T_s of a
+    spin-up, a slew (each ramp) and a ripple's spin-up factor; for a table, 2 omega_max / max
+    |omega'| (the spin-up of eq. 42 reaches its Omega_s at a peak rate 2 Omega_s / T_s), its rate
+    sampled TABLE_RATE_SAMPLES times a piece."""
+    spin = scene.spin
+    if not isinstance(spin, TabulatedSpin):
+        return float(spin.T_s)
+    from .drive import drive_history
+
+    times = np.linspace(0.0, spin.times[-1], TABLE_RATE_SAMPLES * (spin.times.size - 1) + 1)
+    rate = float(np.abs(drive_history(scene, times)[:, 1]).max())
+    return 2 * float(spin.omega.max()) / rate if rate > 0 else np.inf
 
 
 def peak_slope(support, u2_peak, length):
@@ -295,27 +422,60 @@ def _slope_per_probe_deflection(support):
 
 
 def axial_strain_scale(scene):
-    """rho Omega_s^2 L^2 / 2EA = Omega_s^2 / (2 c_a): the centrifugal stretch of the spinning
-    beam, the order of the terms in which the exact and the von Karman beams differ."""
-    return scene.spin.omega_s**2 / (2 * scene.beam.c_axial)
+    """rho Omega^2 L^2 / 2EA = Omega^2 / (2 c_a) at the peak speed: the centrifugal stretch of the
+    spinning beam, the order of the terms in which the exact and the von Karman beams differ."""
+    return scene.spin.omega_max**2 / (2 * scene.beam.c_axial)
 
 
 def step_load_share(scene):
-    """The share of the spin's load that leaves axial waves ringing: 1 for a spin from t = 0,
-    (2 pi / (omega_a T_s))^2 (at most 1) for a smooth spin-up of duration T_s."""
-    if scene.spin.T_s <= 0:
-        return 1.0 if scene.spin.omega_s > 0 else 0.0
-    return min(1.0, (2 * math.pi / (first_frequencies(scene)[1] * scene.spin.T_s)) ** 2)
+    """The share of the load that leaves axial waves ringing: 1 for a load that starts abruptly
+    (starts_abruptly), (2 pi / (omega_a T))^2 (at most 1) for a smooth ramp of duration T
+    (load_ramp_time), 0 for a beam left at rest."""
+    if not _loaded(scene):
+        return 0.0
+    if starts_abruptly(scene):
+        return 1.0
+    return min(1.0, (2 * math.pi / (first_frequencies(scene)[1] * load_ramp_time(scene))) ** 2)
 
 
 def strain_measures(scene, u2_peak):
-    """(peak squared slope, Omega_s^2 x step-load share x axial strain scale / (peak deflection
-    / L), in (rad/s)^2) of a modal run: what strain_model_error reads."""
+    """(peak squared slope, Omega^2 x step-load share x axial strain scale / (peak deflection
+    / L), in (rad/s)^2) of a modal run: what strain_model_error reads.  Omega is the peak speed;
+    a base acceleration a adds its own load as the spin speed whose centrifugal load at the tip,
+    Omega^2 L, is |a| (its step starts axial waves as a spin from t = 0 does)."""
     length = scene.beam.L
     relative_peak = max(abs(u2_peak) / length, ZERO_DEFLECTION)
+    speed2 = scene.spin.omega_max**2
+    if _moving_base(scene):
+        base = scene.base
+        speed2 += math.sqrt(base.ax**2 + base.ay**2 + base.az**2) / length
     return (peak_slope(scene.support, u2_peak, length) ** 2,
-            scene.spin.omega_s**2 * step_load_share(scene) * axial_strain_scale(scene)
+            speed2 * step_load_share(scene) * (speed2 / (2 * scene.beam.c_axial))
             / relative_peak)
+
+
+def calibration_basis(scene):
+    """"calibrated" for the scenes the strain model's coefficients were fitted and validated on
+    (the paper's beam, spun up or at constant speed, at rest otherwise), else "extrapolated: "
+    and what lies beyond them (the estimate is then widened by EXTRAPOLATION_FACTOR)."""
+    beyond = [name for name, value in (("hub radius", scene.hub_radius),
+                                       ("tip mass", scene.tip_mass),
+                                       ("tip inertia", scene.tip_inertia),
+                                       ("damping", scene.damping_ratio)) if value]
+    if scene.bending != "chordwise":
+        beyond.append(f"{scene.bending} bending")
+    if scene.spin.kind not in ("spin_up", "constant"):
+        beyond.append(f"{scene.spin.kind} spin")
+    if _moving_base(scene):
+        beyond.append("base acceleration")
+    return "extrapolated: " + ", ".join(beyond) if beyond else "calibrated"
+
+
+def scene_strain_error(scene, u2_peak):
+    """strain_model_error of a modal run of ``scene`` whose probe peaked at u2_peak, widened by
+    EXTRAPOLATION_FACTOR beyond the calibrated scenes (calibration_basis)."""
+    error = strain_model_error(scene.support, *strain_measures(scene, u2_peak))
+    return error if calibration_basis(scene) == "calibrated" else EXTRAPOLATION_FACTOR * error
 
 
 def strain_model_error(support, peak_squared_slope, step_load_ratio=0.0):
@@ -345,12 +505,11 @@ def on_ladder(limit, max_dt, output_interval):
 
 def stable_step(scene, modes, axial, max_dt, output_interval, formulation="proposed"):
     """The largest ladder step inside RK4_STABILITY_SHARE of RK4's stability limit."""
-    from .formulations import build_model
-
-    model = build_model(scene.support, formulation, *modes, True, axial=axial)
-    w_axial, w_bend = highest_frequencies(model, scene.beam.c_axial, scene.beam.c_bending,
-                                          scene.spin.omega_s, scene.support, modes, True)
-    w_max = w_bend if axial == "condensed" else max(w_bend, w_axial)
+    beam = scene.beam
+    w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes, True, axial,
+                                             beam.c_axial, beam.c_bending, scene.spin.omega_max,
+                                             body_of(scene))
+    w_max = max(w_bend, w_axial)  # w_axial is 0 for condensed axial modes
     return on_ladder(RK4_STABILITY_SHARE * RK4_STABILITY_LIMIT / w_max, max_dt, output_interval)
 
 
@@ -443,7 +602,7 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
-    strain = strain_model_error(scene.support, *strain_measures(scene, _peak(main)))
+    strain = scene_strain_error(scene, _peak(main))
     modal = estimate(scene, main, decision, "").modal
     meets = main.attrs["status"] == "ok" and modal + strain <= tolerance
     if not allow_exact or meets:
@@ -468,7 +627,7 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
     elements = (EXACT_LARGE_SWING_ELEMENTS
                 if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
                 else exact.DEFAULT_ELEMENTS)
-    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s,
+    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
                                   output_interval)
     runs = {}
 
@@ -593,12 +752,13 @@ def estimate(scene, main, decision, source):
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
     axial = axial_condensation_error(scene) if main.attrs["axial"] == "condensed" else 0.0
-    strain = strain_model_error(scene.support, *strain_measures(scene, _peak(main)))
+    strain = scene_strain_error(scene, _peak(main))
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
 
-def auto_attrs(choice, est, tolerance, decision_cost, cached):
-    """The attrs that say what auto chose and how far off it believes the run is."""
+def auto_attrs(choice, est, tolerance, decision_cost, cached, basis="calibrated"):
+    """The attrs that say what auto chose and how far off it believes the run is; ``basis`` is
+    the scene's calibration_basis (whether the strain estimate is on calibrated ground)."""
     modal_ok = est.modal <= tolerance
     strain_ok = est.strain <= tolerance
     if choice.formulation == EXACT:
@@ -620,6 +780,7 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached):
         error_estimate_strain=est.strain, error_estimate_modes_source=est.modes_source,
         within_tolerance=int(modal_ok and strain_ok), strain_model_check=strain_note,
         decision_cost=decision_cost, decision_cached=int(cached),
+        error_estimate_basis=basis,
     )
 
 
@@ -676,7 +837,7 @@ def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, special
     max_dt = (2**MAX_STEP_DOUBLINGS) * DEFAULT_OUTPUT_INTERVAL
     choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, DEFAULT_OUTPUT_INTERVAL,
                                            specialize)
-    ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached))
+    ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached, calibration_basis(scene)))
     ds.attrs["formulation_requested"] = "auto"
     return ds
 

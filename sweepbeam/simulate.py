@@ -8,7 +8,7 @@ from .drive import drive_attrs, drive_history, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
-from .body import PAPER_BODY, body_of
+from .body import body_of
 from .scenes import Scene, as_modes
 from ._run_limits import check_run, rk4_step_too_long
 from .status import Status
@@ -93,9 +93,6 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
     body = body_of(scene)
-    if body != PAPER_BODY and formulation == "auto":
-        raise NotImplementedError("formulation 'auto' does not carry hub_radius, tip bodies, "
-                                  "damping or flapwise bending yet; choose a formulation")
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")

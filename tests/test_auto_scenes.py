@@ -1,0 +1,148 @@
+"""formulation="auto" on the scene vocabulary beyond the paper's: a hub, a tip body, damping,
+flapwise bending, spin histories other than the spin-up and a moving base.
+
+The runs compare auto's default simulate with the proposed method converged far beyond its
+choice (7 axial and 8 bending modes, dynamic axial modes, RK4 at that model's stability-limited
+step, some 50x finer than auto's), as tests/test_auto.py does for the paper's scenes; t_end is
+short (3 s, about 4 periods of the 7 m beam's first mode) so that the five scenes stay cheap.
+"""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, simulate
+from sweepbeam.scenes import PAPER_MATERIAL, BaseAcceleration, Ripple, Slew, TabulatedSpin
+
+BEAM = Beam(L=7.0, **PAPER_MATERIAL)
+RHO_L = BEAM.rho * BEAM.L
+T_END = 3.0
+# Issue 12: the estimate may be optimistic by no more than 3x against the converged reference.
+OPTIMISM = 3.0
+REFERENCE_COUNTS = (7, 8)
+
+
+def _scene(spin=SpinUp(4.0, 2.0), **body):
+    return Scene(BEAM, "cantilever", spin, T_END, **body)
+
+
+SCENES = {
+    "tip mass": _scene(tip_mass=0.3 * RHO_L, tip_inertia=0.01 * RHO_L * BEAM.L**2),
+    "hub": _scene(hub_radius=1.5),
+    "damped flapwise": _scene(damping_ratio=0.05, bending="flapwise",
+                              base=BaseAcceleration(0.0, 0.0, -9.81, 0.0)),
+    "slew": _scene(Slew(4.0, 1.0, 0.5)),
+    "base": _scene(base=BaseAcceleration(0.0, 2.0, 0.0, 6.0)),
+}
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_default_simulate_meets_its_estimate_beyond_the_paper(name):
+    scene = SCENES[name]
+    auto.clear_decisions()
+    ds = simulate(scene)  # the default formulation, auto
+    assert ds.attrs["formulation_requested"] == "auto" and ds.attrs["status"] == "ok"
+    assert ds.attrs["error_estimate_basis"].startswith("extrapolated: "), ds.attrs
+    modes = auto.mode_set(scene.support, *REFERENCE_COUNTS)
+    if ds.attrs["formulation"] == "proposed":
+        chosen = tuple(int(m) for m in ds.attrs["modes"])
+        # The reference must be richer than the choice, else it proves nothing.
+        assert chosen[0] < REFERENCE_COUNTS[0] and chosen[1] < REFERENCE_COUNTS[1]
+    reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
+    actual = auto.history_error(ds, reference, scene.beam.L)
+    assert actual <= OPTIMISM * ds.attrs["error_estimate"], (name, actual, ds.attrs["model"])
+
+
+def test_the_decision_key_tells_the_new_vocabulary_apart():
+    """Scenes that differ only in the body or the drive (kind, its parameters, the base) do not
+    share a decision; the paper's scenes keep their key; a scene shares its own."""
+    plain = _scene()
+    table = np.array([0.0, 1.0, 2.0, 3.0])
+    variants = [plain, _scene(hub_radius=1.0), _scene(hub_radius=1.1),
+                _scene(tip_mass=0.2 * RHO_L), _scene(tip_mass=0.3 * RHO_L),
+                _scene(tip_inertia=0.01 * RHO_L * BEAM.L**2),
+                _scene(damping_ratio=0.02), _scene(damping_ratio=0.05),
+                _scene(bending="flapwise"),
+                _scene(Slew(4.0, 2.0)), _scene(Slew(4.0, 2.0, 1.0)), _scene(Slew(4.0, 2.0, 1.5)),
+                _scene(Ripple(4.0, 0.1, 3.0, 2.0)), _scene(Ripple(4.0, 0.2, 3.0, 2.0)),
+                _scene(Ripple(4.0, 0.1, 5.0, 2.0)),
+                _scene(TabulatedSpin(table, [0.0, 1.0, 3.0, 4.0])),
+                _scene(TabulatedSpin(table, [0.0, 2.0, 3.0, 4.0])),
+                _scene(base=BaseAcceleration(1.0, 0.0, 0.0, 2.0)),
+                _scene(base=BaseAcceleration(0.0, 1.0, 0.0, 2.0)),
+                _scene(base=BaseAcceleration(1.0, 0.0, 0.0, 3.0)),
+                _scene(base=BaseAcceleration(2.0, 0.0, 0.0, 2.0))]
+    keys = [auto.decision_key(s, 0.01, 0.04) for s in variants]
+    assert len(set(keys)) == len(keys)
+    assert auto.decision_key(_scene(), 0.01, 0.04) == keys[0]
+    # Ripple and slew carry (omega_s, T_s) like a spin-up, but are other scenes.
+    assert auto.decision_key(_scene(Ripple(4.0, 0.0, 3.0, 2.0)), 0.01, 0.04) != keys[0]
+    w_b, w_a = auto.first_frequencies(plain)
+    rounded = tuple(float(f"{v:.3g}") for v in (4.0 / w_b, 2.0 * w_b, T_END * w_b, w_a / w_b))
+    assert keys[0] == ("cantilever", rounded, 0.01, 0.04)
+
+
+def test_first_frequencies_with_a_tip_mass_are_the_closed_forms():
+    """Bending: 1 + cos b cosh b + mu b (cos b sinh b - sin b cosh b) = 0 (the clamped beam with
+    a tip particle); axial: b tan b = 1 / mu.  6 modes (Rayleigh-Ritz, from above) are within
+    1e-4 of the bending root and 1 % of the axial one (the axial modes converge as 1/n: measured
+    0.45 % at mu = 0.3, so 1 % fails a wrong body)."""
+    mu = 0.3
+    w_b, w_a = auto.first_frequencies(_scene(tip_mass=mu * RHO_L))
+    b1 = brentq(lambda b: 1 + math.cos(b) * math.cosh(b)
+                + mu * b * (math.cos(b) * math.sinh(b) - math.sin(b) * math.cosh(b)), 0.5, 1.87)
+    a1 = brentq(lambda b: b * math.tan(b) - 1 / mu, 0.1, math.pi / 2 - 1e-9)
+    assert w_b == pytest.approx(b1**2 * math.sqrt(BEAM.c_bending), rel=1e-4)
+    assert w_a == pytest.approx(a1 * math.sqrt(BEAM.c_axial), rel=1e-2)
+    # A hub, damping and flapwise bending leave the frequencies at rest alone.
+    bare = auto.first_frequencies(_scene())
+    assert auto.first_frequencies(_scene(hub_radius=1.0, damping_ratio=0.1,
+                                         bending="flapwise")) == bare
+
+
+@pytest.mark.parametrize("spin, base, abrupt", [
+    (SpinUp(4.0, 2.0), None, False), (Slew(4.0, 2.0), None, False),
+    (ConstantSpin(4.0), None, True), (ConstantSpin(0.0), None, False),
+    (Ripple(4.0, 0.1, 3.0), None, True), (Ripple(4.0, 0.1, 3.0, 2.0), None, False),
+    (TabulatedSpin([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 3.0, 4.0]), None, False),
+    (TabulatedSpin([0.0, 1.0, 2.0, 3.0], [1.0, 1.0, 3.0, 4.0]), None, True),
+    (SpinUp(4.0, 2.0), BaseAcceleration(0.0, 1.0, 0.0, 3.0), True),
+])
+def test_step_loads_are_the_abrupt_starts(spin, base, abrupt):
+    """An abrupt start is a step load: condensed axial modes cannot carry it (bound 1) and all
+    of its load rings (share 1); a smooth one leaves (2 pi / (omega_a T))^2 below 1."""
+    scene = _scene(spin, base=base)
+    assert auto.starts_abruptly(scene) == abrupt
+    share = auto.step_load_share(scene)
+    if abrupt:
+        assert share == 1.0 and auto.axial_condensation_error(scene) == 1.0
+    else:
+        assert share < 1e-3
+        assert auto.axial_condensation_error(scene) < 1e-3
+
+
+def test_a_table_ramps_as_fast_as_its_steepest_rate():
+    """A linear table to 4 rad/s over 2 s has the rate 2 rad/s^2 = 2 Omega_s / T: T = 4 s."""
+    scene = _scene(TabulatedSpin([0.0, 0.5, 1.0, 1.5, 2.0], [0.0, 1.0, 2.0, 3.0, 4.0]))
+    assert auto.load_ramp_time(scene) == pytest.approx(4.0, rel=1e-9)
+
+
+def test_calibration_basis_names_what_lies_beyond():
+    assert auto.calibration_basis(_scene()) == "calibrated"
+    assert auto.calibration_basis(_scene(ConstantSpin(3.0))) == "calibrated"
+    basis = auto.calibration_basis(_scene(Slew(4.0, 2.0), tip_mass=1.0,
+                                          base=BaseAcceleration(1.0, 0.0, 0.0, 0.0)))
+    assert basis == "extrapolated: tip mass, slew spin, base acceleration"
+    # Beyond the calibration the strain estimate is widened, never narrowed.
+    plain, hub = _scene(), _scene(hub_radius=1.0)
+    assert auto.scene_strain_error(hub, 0.1) == auto.EXTRAPOLATION_FACTOR * \
+        auto.scene_strain_error(plain, 0.1)
+
+
+@pytest.mark.parametrize("options, name", [(dict(tolerance=0.9), "tolerance"),
+                                           (dict(modes=(2, 3, 2, 3)), "modes"),
+                                           (dict(dt=0.001), "dt")])
+def test_bad_input_with_the_new_vocabulary_is_refused_by_name(options, name):
+    with pytest.raises(ValueError, match=name):
+        simulate(SCENES["tip mass"], **options)
