@@ -15,7 +15,8 @@ The error of a run has four sources; each has its own estimate here:
   missing modes carry, and the count whose shadow moves more is raised until it fits.
 - **axial condensation**: the quasi-static axial modes miss the axial inertia, a relative error
   bounded by :func:`axial_condensation_error`: (omega_b / omega_a)^2 plus the spin-up's share,
-  and all of it for a spin started at t = 0.  A bound, not a measure: on example 1 it gives
+  and all of it for a load that starts abruptly (:func:`starts_abruptly`: a spin turning at
+  t = 0, a base acceleration).  A bound, not a measure: on example 1 it gives
   8.8e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py);
   sweeps/bench_auto.py prints it against dynamic runs.
 - **strain model**: :func:`strain_model_error`, from two measures of the chosen modal run: its
@@ -24,7 +25,11 @@ The error of a run has four sources; each has its own estimate here:
   sets axial waves ringing (the exact and the von Karman beams differ by terms of the order of
   the stretch, which matter where the lateral motion is that small: spins from t = 0).  Its
   coefficients are calibrated against the exact beam on the calibration grid of
-  sweeps/bench_auto.py and validated on its validation grid, which they were not fitted on.
+  sweeps/bench_auto.py and validated on its validation grid, which they were not fitted on:
+  the paper's beam, spun up or at constant speed.  Beyond those scenes (:func:`calibration_basis`:
+  a hub, a tip body, damping, flapwise bending, a slew, ripple or table, a moving base) the same
+  law runs at the peak speed with a base acceleration's load added, widened by
+  EXTRAPOLATION_FACTOR, and the attrs say "extrapolated: <what>".
   Where this estimate and the modal ones are over the tolerance (or the modal model diverges),
   no modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
   and estimates its error by step halving (generalized-alpha is second order) plus its mesh
@@ -35,8 +40,9 @@ common samples: it bounds the error of the peak too (| max|u| - max|r| | <= max 
 
 Cost.  A decision runs modal candidates and their shadows, then the step ladder of the chosen mode
 set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is
-cached under the scene's dimensionless numbers (:func:`scene_numbers`): a scene like one
-decided before runs the choice once and reuses the decision's step and truncation estimates,
+cached under the scene's dimensionless numbers (:func:`decision_key`: the spin-up's numbers over
+the first frequencies with the tip body, the drive's (:func:`drive_numbers`) and the body): a
+scene like one decided before runs the choice once and reuses the decision's step and truncation estimates,
 after checking that its peak deflection over L is the decision's to the tolerance (else it is
 decided afresh).
 """

@@ -47,8 +47,11 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         ``tolerance``, the proposed method with the modes, axial model, step and specialization
         it chooses, or the exact beam where the von Karman strain cannot meet it; ``modes``,
         ``dt``, ``output_every``, ``initial_state``, ``elements`` and an ``integrator`` or
-        ``axial`` other than the defaults are refused; it says what it chose in the attrs
-        ``model`` and ``error_estimate``) | "linear" | "hdv" | "naive" | "proposed" | "exact"
+        ``axial`` other than the defaults are refused; it takes every scene, hub, tip body,
+        damping, flapwise bending, spin history and base included; it says what it chose in
+        the attrs ``model`` and ``error_estimate``, and in ``error_estimate_basis`` whether the
+        scene lies within the strain model's calibration ("calibrated") or beyond it
+        ("extrapolated: <what>", the strain estimate then widened)) | "linear" | "hdv" | "naive" | "proposed" | "exact"
         (the fully nonlinear beam of cable elements, sweepbeam/exact.py: modes, integrator,
         axial, specialize and constant_strain do not apply to it)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)

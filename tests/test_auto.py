@@ -171,13 +171,6 @@ def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
 
 
-def test_auto_refuses_scenes_the_kernels_do_not_carry_yet():
-    scene = Scene(Beam(L=7.0, **PAPER_MATERIAL), "cantilever", SpinUp(4.0, 8.0), 12.0,
-                  hub_radius=1.0)
-    with pytest.raises(NotImplementedError, match="hub_radius"):
-        simulate(scene)  # the default formulation, auto
-
-
 def test_cli_runs_auto_and_refuses_a_stray_tolerance(tmp_path, capsys):
     from sweepbeam.cli import main
 

@@ -85,9 +85,10 @@ def test_the_decision_key_tells_the_new_vocabulary_apart():
 
 def test_first_frequencies_with_a_tip_mass_are_the_closed_forms():
     """Bending: 1 + cos b cosh b + mu b (cos b sinh b - sin b cosh b) = 0 (the clamped beam with
-    a tip particle); axial: b tan b = 1 / mu.  6 modes (Rayleigh-Ritz, from above) are within
-    1e-4 of the bending root and 1 % of the axial one (the axial modes converge as 1/n: measured
-    0.45 % at mu = 0.3, so 1 % fails a wrong body)."""
+    a tip particle); axial: b tan b = 1 / mu.  6 modes (Rayleigh-Ritz, from above) are 2.9e-5 off
+    the bending root and 0.31 % off the axial one (measured; the axial modes, fixed-free sines,
+    converge slowly against a tip particle), so 1e-4 and 1 % leave 3x while a tip mass ignored
+    (44 % and 31 % off) fails both."""
     mu = 0.3
     w_b, w_a = auto.first_frequencies(_scene(tip_mass=mu * RHO_L))
     b1 = brentq(lambda b: 1 + math.cos(b) * math.cosh(b)
@@ -146,3 +147,31 @@ def test_calibration_basis_names_what_lies_beyond():
 def test_bad_input_with_the_new_vocabulary_is_refused_by_name(options, name):
     with pytest.raises(ValueError, match=name):
         simulate(SCENES["tip mass"], **options)
+
+
+def test_the_paper_scenes_keep_their_numbers_to_the_bit():
+    """Auto's inputs for a paper scene are today's formulas, bit for bit (so its decisions are):
+    the stable step from the bare model at Omega_s, the condensation bound and the strain
+    measures of the spin-up."""
+    from sweepbeam.formulations import build_model
+    from sweepbeam.steps import RK4_STABILITY_LIMIT, highest_frequencies
+
+    for scene in (_scene(), _scene(ConstantSpin(3.0)), Scene(BEAM, "pinned", SpinUp(3.0, 4.0), 2.0)):
+        modes = auto.mode_set(scene.support, 2, 3)
+        for axial in ("condensed", "dynamic"):
+            model = build_model(scene.support, "proposed", *modes, True, axial=axial)
+            w_axial, w_bend = highest_frequencies(model, BEAM.c_axial, BEAM.c_bending,
+                                                  scene.spin.omega_s, scene.support, modes, True)
+            w_max = w_bend if axial == "condensed" else max(w_bend, w_axial)
+            old = auto.on_ladder(auto.RK4_STABILITY_SHARE * RK4_STABILITY_LIMIT / w_max, 0.04, 0.01)
+            assert auto.stable_step(scene, modes, axial, 0.04, 0.01) == old
+        w_b, w_a = auto.first_frequencies(scene)
+        spin = scene.spin
+        driven = (w_b**2 + spin.omega_s**2) / w_a**2
+        old = 1.0 if spin.T_s <= 0 else driven + (2 * math.pi / (w_a * spin.T_s)) ** 2
+        assert auto.axial_condensation_error(scene) == old
+        share = 1.0 if spin.T_s <= 0 else min(1.0, (2 * math.pi / (w_a * spin.T_s)) ** 2)
+        stretch = spin.omega_s**2 / (2 * BEAM.c_axial)
+        assert auto.strain_measures(scene, 0.1)[1] == spin.omega_s**2 * share * stretch / (0.1 / BEAM.L)
+        assert auto.scene_strain_error(scene, 0.1) == auto.strain_model_error(
+            scene.support, *auto.strain_measures(scene, 0.1))
