@@ -27,13 +27,17 @@ def _scene(spin=SpinUp(4.0, 2.0), **body):
     return Scene(BEAM, "cantilever", spin, T_END, **body)
 
 
+# Gentle drives (peaks of 1-3 % of L): the modal model's ground, where auto stays with the
+# proposed method and the reference checks its estimate (a swing of a quarter of L sends the
+# scene to the exact beam, whose own check is tests/test_auto.py's).
+GENTLE = SpinUp(0.6, 3.0)
 SCENES = {
-    "tip mass": _scene(tip_mass=0.3 * RHO_L, tip_inertia=0.01 * RHO_L * BEAM.L**2),
-    "hub": _scene(hub_radius=1.5),
-    "damped flapwise": _scene(damping_ratio=0.05, bending="flapwise",
-                              base=BaseAcceleration(0.0, 0.0, -9.81, 0.0)),
-    "slew": _scene(Slew(4.0, 1.0, 0.5)),
-    "base": _scene(base=BaseAcceleration(0.0, 2.0, 0.0, 6.0)),
+    "tip mass": _scene(GENTLE, tip_mass=0.3 * RHO_L, tip_inertia=0.01 * RHO_L * BEAM.L**2),
+    "hub": _scene(GENTLE, hub_radius=1.5),
+    "damped flapwise": _scene(GENTLE, damping_ratio=0.05, bending="flapwise",
+                              base=BaseAcceleration(0.0, 0.0, -2.0, 0.0)),
+    "slew": _scene(Slew(0.6, 1.5, 0.5)),
+    "base": _scene(GENTLE, base=BaseAcceleration(0.0, 0.3, 0.0, 6.0)),
 }
 
 
@@ -44,11 +48,11 @@ def test_default_simulate_meets_its_estimate_beyond_the_paper(name):
     ds = simulate(scene)  # the default formulation, auto
     assert ds.attrs["formulation_requested"] == "auto" and ds.attrs["status"] == "ok"
     assert ds.attrs["error_estimate_basis"].startswith("extrapolated: "), ds.attrs
+    assert ds.attrs["formulation"] == "proposed", ds.attrs["model"]
+    chosen = tuple(int(m) for m in ds.attrs["modes"])
+    # The reference must be richer than the choice, else it proves nothing.
+    assert chosen[0] < REFERENCE_COUNTS[0] and chosen[1] < REFERENCE_COUNTS[1], ds.attrs["model"]
     modes = auto.mode_set(scene.support, *REFERENCE_COUNTS)
-    if ds.attrs["formulation"] == "proposed":
-        chosen = tuple(int(m) for m in ds.attrs["modes"])
-        # The reference must be richer than the choice, else it proves nothing.
-        assert chosen[0] < REFERENCE_COUNTS[0] and chosen[1] < REFERENCE_COUNTS[1]
     reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
     actual = auto.history_error(ds, reference, scene.beam.L)
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (name, actual, ds.attrs["model"])
