@@ -832,6 +832,21 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         time.perf_counter() - started - main.attrs["wall_time"], False
 
 
+def largest_dividing_step(t_end, output_interval):
+    """The top of the step ladder: output_interval x 2^MAX_STEP_DOUBLINGS, halved (not below the
+    interval) until a whole number of its steps ends at t_end, as a run must (t_end of 0.3 s
+    takes 0.02 s steps at most, not 0.04 s)."""
+    from ._validation import WHOLE_INTERVALS_TOLERANCE
+
+    max_dt = (2**MAX_STEP_DOUBLINGS) * output_interval
+    while max_dt > output_interval:
+        count = t_end / max_dt
+        if abs(count - round(count)) <= WHOLE_INTERVALS_TOLERANCE:
+            break
+        max_dt /= 2
+    return max_dt
+
+
 def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None):
     """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module)."""
     from .steps import DEFAULT_OUTPUT_INTERVAL
@@ -840,7 +855,7 @@ def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, special
     if output_every is not None:
         raise ValueError("output_every cannot be set with formulation='auto': the samples follow "
                          "the chosen step (one per max(dt, 10 ms))")
-    max_dt = (2**MAX_STEP_DOUBLINGS) * DEFAULT_OUTPUT_INTERVAL
+    max_dt = largest_dividing_step(scene.t_end, DEFAULT_OUTPUT_INTERVAL)
     choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, DEFAULT_OUTPUT_INTERVAL,
                                            specialize)
     ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached, calibration_basis(scene)))

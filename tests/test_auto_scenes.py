@@ -179,3 +179,15 @@ def test_the_paper_scenes_keep_their_numbers_to_the_bit():
         assert auto.strain_measures(scene, 0.1)[1] == spin.omega_s**2 * share * stretch / (0.1 / BEAM.L)
         assert auto.scene_strain_error(scene, 0.1) == auto.strain_model_error(
             scene.support, *auto.strain_measures(scene, 0.1))
+
+
+@pytest.mark.parametrize("t_end, top", [(12.0, 0.04), (0.3, 0.02), (0.31, 0.01), (0.28, 0.04)])
+def test_the_step_ladder_ends_at_t_end(t_end, top):
+    """Auto's steps above the output interval (0.04, 0.02 s) must fit t_end whole: a scene of
+    0.3 s, which a fixed model runs, is not refused because auto's top step was 0.04 s."""
+    assert auto.largest_dividing_step(t_end, 0.01) == top
+
+
+def test_auto_runs_a_scene_whose_end_the_top_step_does_not_divide():
+    ds = simulate(Scene(BEAM, "cantilever", SpinUp(0.6, 0.2), 0.3))
+    assert ds.attrs["status"] == "ok" and ds.time.values[-1] == pytest.approx(0.3)

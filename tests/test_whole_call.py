@@ -70,8 +70,8 @@ def slow_paths(monkeypatch):
 
 
 @pytest.mark.parametrize("example, options", [
-    (1, {}),
-    (2, dict(integrator="newmark", dt=0.005)),
+    (1, dict(formulation="proposed")),
+    (2, dict(formulation="proposed", integrator="newmark", dt=0.005)),
     (1, dict(formulation="linear", output_every=3)),
 ])
 def test_simulate_gives_the_dataset_of_the_slow_way(slow_paths, example, options):
