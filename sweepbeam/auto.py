@@ -42,9 +42,9 @@ Cost.  A decision runs modal candidates and their shadows, then the step ladder 
 set (generic kernels, which need no compilation); the chosen run is one of those runs.  It is
 cached under the scene's dimensionless numbers (:func:`decision_key`: the spin-up's numbers over
 the first frequencies with the tip body, the drive's (:func:`drive_numbers`) and the body): a
-scene like one decided before runs the choice once and reuses the decision's step and truncation estimates,
-after checking that its peak deflection over L is the decision's to the tolerance (else it is
-decided afresh).
+scene like one decided before runs the choice once and reuses the decision's step and truncation
+estimates, after checking that its peak deflection over L is the decision's to the tolerance
+(else it is decided afresh).
 """
 import math
 from dataclasses import dataclass, replace
@@ -623,7 +623,10 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
     """The exact beam at its default step, halved until step halving (generalized-alpha is
     second order) puts its step error within STEP_SHARE of the tolerance (at most
     EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
-    beyond EXACT_LARGE_SWING of L (or diverged) or the spin starts at t = 0.  Returns (Decision, main, fine) as decide."""
+    beyond EXACT_LARGE_SWING of L (or diverged) or the load starts abruptly (step_load_share over
+    a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
+    peak speed, raised by a hub's and a tip mass's tension).  Returns (Decision, main, fine) as
+    decide."""
     import time
 
     from . import exact

@@ -160,7 +160,8 @@ def test_the_paper_scenes_keep_their_numbers_to_the_bit():
     from sweepbeam.formulations import build_model
     from sweepbeam.steps import RK4_STABILITY_LIMIT, highest_frequencies
 
-    for scene in (_scene(), _scene(ConstantSpin(3.0)), Scene(BEAM, "pinned", SpinUp(3.0, 4.0), 2.0)):
+    pinned = Scene(BEAM, "pinned", SpinUp(3.0, 4.0), 2.0)
+    for scene in (_scene(), _scene(ConstantSpin(3.0)), pinned):
         modes = auto.mode_set(scene.support, 2, 3)
         for axial in ("condensed", "dynamic"):
             model = build_model(scene.support, "proposed", *modes, True, axial=axial)
@@ -176,7 +177,8 @@ def test_the_paper_scenes_keep_their_numbers_to_the_bit():
         assert auto.axial_condensation_error(scene) == old
         share = 1.0 if spin.T_s <= 0 else min(1.0, (2 * math.pi / (w_a * spin.T_s)) ** 2)
         stretch = spin.omega_s**2 / (2 * BEAM.c_axial)
-        assert auto.strain_measures(scene, 0.1)[1] == spin.omega_s**2 * share * stretch / (0.1 / BEAM.L)
+        assert auto.strain_measures(scene, 0.1)[1] == \
+            spin.omega_s**2 * share * stretch / (0.1 / BEAM.L)
         assert auto.scene_strain_error(scene, 0.1) == auto.strain_model_error(
             scene.support, *auto.strain_measures(scene, 0.1))
 
