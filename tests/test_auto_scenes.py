@@ -190,6 +190,10 @@ def test_the_step_ladder_ends_at_t_end(t_end, top):
     assert auto.largest_dividing_step(t_end, 0.01) == top
 
 
-def test_auto_runs_a_scene_whose_end_the_top_step_does_not_divide():
-    ds = simulate(Scene(BEAM, "cantilever", SpinUp(0.6, 0.2), 0.3))
-    assert ds.attrs["status"] == "ok" and ds.time.values[-1] == pytest.approx(0.3)
+@pytest.mark.parametrize("t_end", [0.3, 0.31])  # 30 intervals (0.02 s fits), 31 (0.01 s only)
+def test_auto_runs_a_scene_whose_end_the_top_step_does_not_divide(t_end):
+    from sweepbeam import paper_example
+
+    ds = simulate(paper_example(1, t_end=t_end))
+    assert ds.attrs["status"] == "ok" and ds.time.values[-1] == pytest.approx(t_end)
+    assert round(t_end / ds.attrs["dt"]) * ds.attrs["dt"] == pytest.approx(t_end)
