@@ -35,14 +35,6 @@ def _initial_state(initial_state, n_state):
     return y0[None, :]
 
 
-def refuse_uncarried(scene, formulation):
-    """The one guard of simulate and sweep: a NotImplementedError for what ``formulation`` does
-    not carry yet (issue 15), before any work."""
-    if formulation == "auto" and body_of(scene) != PAPER_BODY:
-        raise NotImplementedError("formulation 'auto' does not carry hub_radius, tip bodies, "
-                                  "damping or flapwise bending yet; choose a formulation")
-
-
 def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
              specialize=None, max_steps=None, elements=None, tolerance=None):
@@ -103,7 +95,6 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
-    refuse_uncarried(scene, formulation)
     body = body_of(scene)
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "

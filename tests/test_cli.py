@@ -170,26 +170,3 @@ def test_help_gives_each_scene_flag_its_unit():
                        ("--base-frequency", "(rad/s)")):
         assert unit in actions[flag].help and actions[flag].help.count("default") == 1, flag
     assert set(actions["--spin"].choices) == {"spin_up", "constant", "slew", "ripple", "tabulated"}
-
-
-def test_scenes_the_kernels_do_not_carry_yet_are_one_line(tmp_path, capsys):
-    from sweepbeam.cli import main
-    from sweepbeam.simulate import refuse_uncarried
-    try:
-        refuse_uncarried(sb.Scene(sb.paper_example(1).beam, "cantilever", sb.SpinUp(6, 15),
-                                     1.0, tip_mass=0.5), "auto")
-    except NotImplementedError as err:
-        expected = str(err)
-    else:
-        pytest.skip("formulation auto carries tip masses")
-    config = tmp_path / "tip.toml"
-    config.write_text('support = "cantilever"\nformulations = ["auto"]\nt_end = 1.0\n'
-                      '[grid]\ntip_mass = [0.0, 0.5]\n')
-    for argv in (["simulate", "--example", "1", "--formulation", "auto", "--tip-mass", "0.5",
-                  "--out",
-                  str(tmp_path / "t.nc")], ["sweep", str(config), "--out", str(tmp_path / "s.nc")]):
-        with pytest.raises(SystemExit) as exited:
-            main(argv)
-        err = capsys.readouterr().err
-        assert exited.value.code == 2 and err.count("\n") == 1 and expected in err, err
-    assert not (tmp_path / "s.nc.partial").exists()

@@ -1,10 +1,6 @@
 """Any scalar of a scene is a grid axis (issue 15): dims named after the axes with units, a
 scene of the sweep equals simulate of its Scene bit for bit, resume is bit-identical over new
-axes, today's configs keep their hash and layout, and scenes the kernels do not carry yet are
-refused by simulate's own guard.
-
-The tests over new physics (tip mass, slew, damping ...) run the moment the kernels carry it:
-until then the shared guard (sweepbeam.simulate.refuse_uncarried) skips them, and only it."""
+axes, and today's configs keep their hash and layout."""
 import glob
 import importlib
 import json
@@ -16,7 +12,6 @@ import xarray as xr
 import sweepbeam as sb
 from sweepbeam.engine import SweepFailed, parse_config, resolve_config
 from sweepbeam.engine._plan import ScenePlan
-from sweepbeam.simulate import refuse_uncarried
 
 SWEEP_EXECUTOR = importlib.import_module("sweepbeam.engine._executor")
 SWEEP_RUN = importlib.import_module("sweepbeam.engine._run")
@@ -35,14 +30,6 @@ def comparable(ds):
     ds.attrs.pop("created")
     ds.attrs.pop("history")
     return ds
-
-
-def carried_or_skip(config):
-    """Skip only where simulate's guard refuses a scene of the sweep."""
-    try:
-        resolve_config(config).check_carried()
-    except NotImplementedError as err:
-        pytest.skip(f"the kernels do not carry these scenes yet: {err}")
 
 
 @pytest.fixture(scope="module")
@@ -156,21 +143,6 @@ def test_classify_plot_and_boundaries_refuse_other_dims(paper_axes, tmp_path):
         sb.trace_boundaries(PAPER_AXES, along="omega_s")
 
 
-def first_uncarried_scene(config):
-    """The first scene of the sweep that simulate's guard refuses, and its message; None if
-    the kernels carry them all."""
-    cfg = resolve_config(config)
-    grid = cfg.grid()
-    for _, index in grid.probes():
-        scene = grid.scene(index)
-        for formulation in cfg.formulations:
-            try:
-                refuse_uncarried(scene, formulation)
-            except NotImplementedError as err:
-                return scene, formulation, str(err)
-    return None
-
-
 CANTILEVER = dict(support="cantilever", formulations=["proposed"], t_end=0.5,
                   history_interval=0.01)
 # New physics over its own axes (issue 15): each a sweep whose scenes must equal simulate's.
@@ -192,7 +164,6 @@ NEW_PHYSICS = {
 @pytest.mark.parametrize("name", list(NEW_PHYSICS))
 def test_new_physics_axes_sweep_like_simulate(name):
     config = NEW_PHYSICS[name]
-    carried_or_skip(config)
     ds = sb.sweep(config, progress=False, workers=1)
     cfg = resolve_config(config)
     assert ds.status.dims == cfg.dims
@@ -202,24 +173,6 @@ def test_new_physics_axes_sweep_like_simulate(name):
         alone = sb.simulate(plan.scene(flat), formulation=cfg.formulations[index[0]])
         swept = ds.u2_probe.values[index]
         np.testing.assert_array_equal(swept, alone.u2_probe.values)
-
-
-@pytest.mark.parametrize("name", ["tip_mass", "damping", "flapwise"])
-def test_uncarried_scenes_are_refused_by_simulates_guard_before_any_work(name, monkeypatch):
-    """What a formulation does not carry yet (today: "auto" and the beam's body) is refused
-    by simulate's guard, and a sweep of such scenes by the same guard before any work."""
-    config = dict(NEW_PHYSICS[name], formulations=["proposed", "auto"])
-    found = first_uncarried_scene(config)
-    if found is None:
-        pytest.skip("the kernels carry these scenes")
-    scene, formulation, expected = found
-    with pytest.raises(NotImplementedError) as simulated:
-        sb.simulate(scene, formulation=formulation)
-    assert str(simulated.value) == expected
-    monkeypatch.setattr(SWEEP_RUN, "_compute", lambda *a, **k: pytest.fail("computed"))
-    with pytest.raises(NotImplementedError) as swept:
-        sb.sweep(config, progress=False)
-    assert str(swept.value) == expected
 
 
 def test_a_tabulated_spin_from_csv_is_one_scene_setting(tmp_path):
@@ -232,7 +185,6 @@ def test_a_tabulated_spin_from_csv_is_one_scene_setting(tmp_path):
     assert cfg.dims == ("formulation", "L")  # the table is the whole spin history
     again = parse_config(json.loads(cfg.to_json()))  # the table's values, not its path, count
     assert again.hash == cfg.hash and again.spin_table == cfg.spin_table
-    carried_or_skip(config)
     ds = sb.sweep(config, progress=False, workers=1)
     scene = sb.Scene(sb.Beam(L=8.0, **MATERIAL), "cantilever",
                      sb.TabulatedSpin.from_csv(str(table)), 0.5)

@@ -38,7 +38,5 @@ def main(argv=None):
         return args.func(args) or 0
     except ValueError as err:  # bad input found at the edge: a message, not a traceback
         parser.exit(2, f"sweepbeam {args.command}: error: {err}\n")
-    except NotImplementedError as err:  # a scene the kernels do not carry yet (simulate's guard)
-        parser.exit(2, f"sweepbeam {args.command}: not implemented yet: {err}\n")
     finally:
         warnings.showwarning = shown

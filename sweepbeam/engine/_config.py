@@ -57,7 +57,7 @@ from ..exact import check_elements
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
-from ..simulate import INTEGRATORS, refuse_uncarried
+from ..simulate import INTEGRATORS
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
@@ -138,15 +138,6 @@ class SweepConfig:
         """The :class:`SceneGrid` that makes the sweep's scenes from their grid index."""
         return SceneGrid(self.support, self.t_end, self.spin, self.spin_table, self.bending,
                          self.fixed, self.axes)
-
-    def check_carried(self):
-        """Refuse (NotImplementedError, simulate's own guard) a sweep with scenes that the
-        kernels do not carry yet, before any work."""
-        grid = self.grid()
-        for _, index in grid.probes():
-            scene = grid.scene(index)
-            for formulation in self.formulations:
-                refuse_uncarried(scene, formulation)
 
     @property
     def output_interval(self):

@@ -353,7 +353,6 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     and :class:`SweepFailed` if some batch raised.
     """
     cfg = resolve_config(config, **settings)
-    cfg.check_carried()
     one_of("executor", executor, EXECUTORS)
     if workers is not None:
         integer_in_range("workers", workers, 1, 4096)
