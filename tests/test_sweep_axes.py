@@ -12,6 +12,7 @@ import xarray as xr
 import sweepbeam as sb
 from sweepbeam.engine import SweepFailed, parse_config, resolve_config
 from sweepbeam.engine._plan import ScenePlan
+from test_sweep import comparable
 
 SWEEP_EXECUTOR = importlib.import_module("sweepbeam.engine._executor")
 SWEEP_RUN = importlib.import_module("sweepbeam.engine._run")
@@ -23,13 +24,6 @@ PAPER_AXES = dict(support="cantilever", formulations=["proposed", "hdv"], t_end=
                   history_interval=0.01,
                   grid=dict(rho=[1.2, 2.0], omega_s=[3.0, 5.0], hub_radius=[0.0], T_s=[1.0],
                             E=[7.0e10, 9.0e10]))
-
-
-def comparable(ds):
-    ds = ds.drop_vars("kernel_time")
-    ds.attrs.pop("created")
-    ds.attrs.pop("history")
-    return ds
 
 
 @pytest.fixture(scope="module")
