@@ -42,16 +42,27 @@ def rk4_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
     n = 2 * (n1 + n2)
     spin = ws.spin
     drive_of_step(drive, table, t, dt, spin)
-    derivative(model, y, spin[3], spin[4], c_a, c_b, ws, d1, spin[9], spin[10])
-    for i in range(n):
-        stage[i] = y[i] + 0.5 * dt * d1[i]
-    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d2, spin[11], spin[12])
-    for i in range(n):
-        stage[i] = y[i] + 0.5 * dt * d2[i]
-    derivative(model, stage, spin[5], spin[6], c_a, c_b, ws, d3, spin[11], spin[12])
-    for i in range(n):
-        stage[i] = y[i] + dt * d3[i]
-    derivative(model, stage, spin[7], spin[8], c_a, c_b, ws, d4, spin[13], spin[14])
+    # One call of the derivative in a loop over the stages, not four calls: Numba copies and
+    # re-types the whole inlined IR of a callee at each of its call sites, and four sites of the
+    # condensed derivative made a specialized loop's compilation several minutes long.
+    for k in range(4):
+        if k == 0:
+            x, out = y, d1
+        elif k == 1:
+            x, out = stage, d2
+        elif k == 2:
+            x, out = stage, d3
+        else:
+            x, out = stage, d4
+        # The stage's time: the step's start, its middle twice, its end (memo slots of
+        # kernels/drive.drive_of_step).
+        at = 2 * ((k + 1) // 2)
+        derivative(model, x, spin[3 + at], spin[4 + at], c_a, c_b, ws, out, spin[9 + at],
+                   spin[10 + at])
+        if k < 3:
+            h = dt if k == 2 else 0.5 * dt
+            for i in range(n):
+                stage[i] = y[i] + h * out[i]
     for i in range(n):
         y[i] += dt / 6.0 * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i])
 
