@@ -145,10 +145,18 @@ def _ripple_angle(t, omega_s, t_s, eps, p):
 @jit(inline="always")
 def drive_rates(drive, table, t):
     """(Omega, Omega') at time t."""
+    if drive[KIND] <= SPIN_UP:
+        return spin_rate(t, drive[OMEGA_S], drive[T_S])
+    return _history_rates(drive, table, t)
+
+
+# The other spin histories and the moving base are called, not inlined: every step loop holds
+# them, and Numba copies and re-types an inlined function's whole IR at each call site, which
+# made the specialized loops' compilation minutes longer; the call costs only their scenes.
+@jit
+def _history_rates(drive, table, t):
     kind = drive[KIND]
     omega_s, t_s = drive[OMEGA_S], drive[T_S]
-    if kind <= SPIN_UP:
-        return spin_rate(t, omega_s, t_s)
     if kind == SLEW:
         t_brake = t_s + drive[T_COAST]
         if t < t_brake:
@@ -189,6 +197,11 @@ def base_load(drive, table, t):
     along the bending direction; (0, 0) for a fixed base (theta is not evaluated)."""
     if drive[MOVES] == 0.0:
         return 0.0, 0.0
+    return _moving_base_load(drive, table, t)
+
+
+@jit
+def _moving_base_load(drive, table, t):
     c = math.cos(drive[BASE_FREQUENCY] * t)
     ax, ay = drive[BASE_X] * c, drive[BASE_Y] * c
     theta = drive_angle(drive, table, t)
