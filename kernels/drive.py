@@ -236,3 +236,13 @@ def drive_history(drive, table, times):
         out[i, 2] = drive_angle(drive, table, times[i])
         out[i, 3], out[i, 4] = base_load(drive, table, times[i])
     return out
+
+
+@jit
+def omega_history(drive, table, times):
+    """Omega at each of ``times``: the omega variable of an output Dataset, without the angle
+    and the base loads that drive_history also evaluates (a share of a warm simulate call)."""
+    out = np.empty(times.shape[0])
+    for i in range(times.shape[0]):
+        out[i], _ = drive_rates(drive, table, times[i])
+    return out

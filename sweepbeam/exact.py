@@ -14,8 +14,8 @@ import numpy as np
 from scipy.linalg import eigh
 
 from .body import as_body, body_of
-from .drive import drive_attrs, drive_history, drive_rows
-from .kernels.drive import WIDTH as WIDTH_DRIVE
+from .drive import drive_attrs, drive_rows
+from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
 from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
@@ -265,7 +265,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     times = np.arange(n_out) * (dt * stride)
     ds = make_dataset(
         {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
-         "omega": drive_history(scene, times)[:, 0]},
+         "omega": omega_history(drives[0], table, times)},
         coords={"time": times},
         attrs=dataset_attrs(f"sweepbeam simulate: exact, {scene.support} beam, L = {beam.L:g} m",
                             f"simulate(formulation='exact', elements={n_el})"))

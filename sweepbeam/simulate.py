@@ -4,10 +4,11 @@ import time
 
 import numpy as np
 
-from .drive import drive_attrs, drive_history, drive_rows
+from .drive import drive_attrs, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
 from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
+from .kernels.drive import omega_history
 from .body import body_of
 from .scenes import Scene, as_modes
 from ._run_limits import check_run, rk4_step_too_long
@@ -151,7 +152,7 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     times = np.arange(n_out) * (dt * stride)
     ds = history_dataset(
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0],
-         "omega": drive_history(scene, times)[:, 0]}, times,
+         "omega": omega_history(drives[0], table, times)}, times,
         dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
                       f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
                       f"integrator={integrator!r}, axial={axial!r})"))

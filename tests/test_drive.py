@@ -187,3 +187,12 @@ def test_the_scipy_baseline_refuses_what_it_does_not_solve():
     for spin, base in ((SPINS["slew"], None), (SPINS["spin_up"], BaseAcceleration(ay=1.0))):
         with pytest.raises(ValueError, match="paper's scenes only"):
             solve_scene(scene(spin, base))
+
+
+@pytest.mark.parametrize("name", sorted(SPINS))
+def test_omega_history_is_drive_historys_omega(name):
+    """simulate's omega variable comes from omega_history (Omega alone, a share of a warm
+    call): the same numbers as drive_history's first column, to the bit."""
+    row, table = drive_row(scene(SPINS[name], BaseAcceleration(ax=0.3, frequency=0.9)))
+    np.testing.assert_array_equal(k.omega_history(row, table, TIMES),
+                                  k.drive_history(row, table, TIMES)[:, 0])
