@@ -337,26 +337,86 @@ def _sample_interval(ds):
     return ds.attrs["dt"] * ds.attrs["output_every"]
 
 
-def axial_condensation_error(scene):
-    """Relative error bound of condensed axial modes (quasi-static: no axial inertia).
+def axial_condensation_error(scene, u2_peak=0.0):
+    """Relative error bound of condensed axial modes (quasi-static: no axial inertia) on a run
+    whose probe peaked at ``u2_peak`` (m; 0 before any run: the bound is then relative to the
+    ZERO_DEFLECTION floor, the largest it can be).
 
-    Two ways the axial modes leave the quasi-static state: the bending motion drives them at
+    Three ways the axial modes leave the quasi-static state: the bending motion drives them at
     its own frequency, (omega_b / omega_a)^2 of their static response (omega_b the first bending
     frequency at speed, at most sqrt(omega_1^2 + Omega_max^2)), and an oscillating load (a
     ripple's centrifugal part at twice its frequency, a base acceleration at its own) likewise;
-    and the spin-up loads them at its own rate, a smooth ramp of duration T (load_ramp_time)
-    that leaves (2 pi / (omega_a T))^2 of it as vibration.  A load that starts abruptly
-    (starts_abruptly: a spin already turning at t = 0, a base acceleration) is a step load: the
-    axial vibration it starts, through the Coriolis force, is the whole lateral motion of a beam
-    started at rest, which condensed modes cannot carry at all (error 1).
+    the spin-up loads them at its own rate, a smooth ramp of duration T (load_ramp_time) that
+    leaves (2 pi / (omega_a T))^2 of it as vibration; and a load that starts abruptly
+    (starts_abruptly: a spin already turning at t = 0, a base acceleration) is a step load,
+    whose axial waves drive, through the Coriolis force, a lateral swing that condensed modes
+    miss altogether: step_ringing_deflection, relative to the motion (the run's peak less that
+    swing, not below the floor); the whole bound is then at most 1 (all of the motion).
     """
     w_b, w_a = first_frequencies(scene)
     driven = (w_b**2 + scene.spin.omega_max**2) / w_a**2 + _oscillating_load_share(scene, w_a)
     if not _loaded(scene):
         return driven
     if starts_abruptly(scene):
-        return 1.0
+        swing = step_ringing_deflection(scene)
+        motion = max(abs(u2_peak) - swing, ZERO_DEFLECTION * scene.beam.L)
+        return min(1.0, driven + swing / motion)
     return driven + (2 * math.pi / (w_a * load_ramp_time(scene))) ** 2
+
+
+# Bending modes summed in step_ringing_deflection (the k-th carries ~1/k^4 of the first's share
+# through its frequency: the first two make 1.34 + 0.06 of the cantilever's 1.40).
+RINGING_MODES = 4
+_RINGING_XI = np.linspace(0.0, 1.0, 2001)
+
+
+def step_ringing_deflection(scene):
+    """The probe's lateral swing (m) that the axial waves of a step load drive.
+
+    A step load (a spin speed Omega_0 at t = 0, a base acceleration's radial part a) stretches
+    the beam to its static axial displacement u1(x) within a period of the axial waves, far
+    shorter than a bending period.  Meanwhile the Coriolis force -2 Omega u1' gives every
+    point the lateral velocity 2 Omega u1(x), an impulse that leaves bending mode k swinging at
+    2 Omega c_k phi_k(probe) / omega_k, with c_k the projection of u1 on phi_k (the tip mass
+    weighted in); condensed axial modes start stretched and miss it (their run from rest does
+    not move at all).  This sums those swings over RINGING_MODES modes: Omega is the peak speed
+    (the ringing lasts), omega_k the bending frequencies at rest (the spin only stiffens), the
+    modes the bare beam's.  On constant spins of the paper's beam (0.5-4 rad/s, 4-16 m, the
+    dynamic model's lateral motion below 3e-6 L) it is 0.97-1.0x the cantilever's and 0.97-1.0x
+    the pinned beam's peak; larger swings grow faster than this linear estimate (to 4x on a
+    16 m cantilever at 12 rad/s, to 29x on a 16 m pinned beam at 4 rad/s), which condensation
+    never meets there anyway: they are 1e-4 L and more, far above the floor this is compared
+    with.
+    """
+    spin_speed = scene.spin.omega_max
+    if spin_speed == 0.0:
+        return 0.0  # no Coriolis force: the axial waves stay axial
+    from .drive import drive_history
+
+    speed0 = float(drive_history(scene, np.zeros(1))[0, 0])
+    radial = math.hypot(scene.base.ax, scene.base.ay) if _moving_base(scene) else 0.0
+    beam, body, xi = scene.beam, body_of(scene), _RINGING_XI
+    delta = body.hub_ratio
+    mu = body.tip_mass_ratio if scene.support == "cantilever" else 0.0
+    # u1 / L per load: f'' = -(load per rho L^2 / EA); free end (cantilever, with the tip mass's
+    # pull) or held end (pinned).
+    if scene.support == "cantilever":
+        f_spin = delta * (xi - xi**2 / 2) + (xi - xi**3 / 3) / 2 + mu * (1 + delta) * xi
+        f_base = xi - xi**2 / 2 + mu * xi
+    else:
+        f_spin = (delta / 2 + 1 / 6) * xi - delta * xi**2 / 2 - xi**3 / 6
+        f_base = (xi - xi**2) / 2
+    u1 = beam.L * (speed0**2 * f_spin + radial / beam.L * f_base) / beam.c_axial
+    shape = SUPPORTS[scene.support]
+    phi = shape.bending(xi, RINGING_MODES)
+    tip = shape.bending(np.ones(1), RINGING_MODES)[0]
+    probe = np.abs(shape.bending(np.array([shape.probe_xi]), RINGING_MODES)[0])
+    weights = np.trapezoid(phi * u1[:, None], xi, axis=0) + mu * tip * u1[-1]
+    norms = np.trapezoid(phi**2, xi, axis=0) + mu * tip**2
+    roots = (clamped_free_roots(RINGING_MODES) if scene.support == "cantilever"
+             else math.pi * np.arange(1, RINGING_MODES + 1))
+    frequencies = first_frequencies(scene)[0] * (roots / roots[0]) ** 2
+    return float(2 * spin_speed * np.sum(np.abs(weights / norms) * probe / frequencies))
 
 
 def _loaded(scene):
@@ -660,17 +720,40 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
 def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
     """The cheapest modal model meeting ``tolerance`` on ``scene`` and the runs that show it.
 
+    Condensed axial modes where their bound is within AXIAL_SHARE of the tolerance before any
+    run.  A step load's bound is relative to the motion (axial_condensation_error), which only
+    a run tells: there the condensed decision is made and kept if its whole estimate (modal and
+    strain model, at its own peak) meets the tolerance, which the shares would otherwise keep
+    from a beam that barely moves (its step and mode estimates are then nil and the
+    condensation may spend what they leave); else the dynamic one.
+
     Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
     at dt / 2 (its step estimate), sampled every max(dt, output_interval) and max(dt / 2,
     output_interval).  Generic kernels throughout: the specialized ones give the same bits, so
     the caller may rerun the choice specialized and get the same history.
     """
+    tolerance = check_tolerance(tolerance)
+    if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance:
+        return _decide_modal(scene, tolerance, max_dt, output_interval, "condensed")
+    if starts_abruptly(scene):
+        condensed = _decide_modal(scene, tolerance, max_dt, output_interval, "condensed")
+        decision, main, _ = condensed
+        if (main.attrs["status"] == "ok" and estimate(scene, main, decision, "").modal
+                + scene_strain_error(scene, _peak(main)) <= tolerance):
+            return condensed
+        dynamic = _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic")
+        # the condensed attempt is part of what the decision cost
+        return (replace(dynamic[0], cost=dynamic[0].cost + decision.cost
+                        + main.attrs["wall_time"]),) + dynamic[1:]
+    return _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic")
+
+
+def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
+    """decide_modal with the axial model given."""
     import time
 
-    tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     formulation = "proposed"
-    axial = "condensed" if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance else "dynamic"
     length = scene.beam.L
     runs = {}
 
@@ -760,7 +843,8 @@ def estimate(scene, main, decision, source):
         return ErrorEstimate(decision.step_error, decision.modes_error, 0.0, 0.0,
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
-    axial = axial_condensation_error(scene) if main.attrs["axial"] == "condensed" else 0.0
+    axial = (axial_condensation_error(scene, _peak(main)) if main.attrs["axial"] == "condensed"
+             else 0.0)
     strain = scene_strain_error(scene, _peak(main))
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 

@@ -37,6 +37,8 @@ are the least-overestimating upper envelope of those errors (a linear programme)
     python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
     python sweeps/bench_auto.py --quick          # 8 of them
     python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
+    NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py --compile-cost
+                                                 # auto.COMPILE_COST, SPECIALIZED_SAVING_PER_STEP
 """
 import argparse
 import time
@@ -244,6 +246,46 @@ def validate(tol, quick):
           f"{ds.attrs['specialize']}")
 
 
+# The specialized loops whose compilation and saving set auto.COMPILE_COST and
+# SPECIALIZED_SAVING_PER_STEP: example 1's condensed choice and a dynamic one of the same counts
+# (what auto runs for a spin from t = 0), timed on a scene long enough (SAVING_T_END) that the
+# kernel's clock is steps, not call overhead.
+COMPILE_MODES = (3, 3, 3, 3)
+COMPILE_STEPS = {"condensed": 0.02, "dynamic": None}
+SAVING_T_END = 300.0
+SAVING_REPEATS = 5
+
+
+def compile_cost():
+    """Cold compilation of a specialized RK4 loop (condensed and dynamic), with the generic loop
+    compiled first so that only the specialization is timed; then the kernel time saved per step
+    by the specialized loop against the generic one (best of SAVING_REPEATS each).  Run it with
+    an empty NUMBA_CACHE_DIR, or the compilations are loads from disk."""
+    import os
+
+    print(f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default)')}")
+    scene = paper_example(1, t_end=SAVING_T_END)
+    for axial, dt in COMPILE_STEPS.items():
+        options = dict(formulation="proposed", modes=COMPILE_MODES, axial=axial, dt=dt)
+        short = paper_example(1, t_end=1.0)
+        started = time.perf_counter()
+        simulate(short, specialize=False, **options)
+        generic_compile = time.perf_counter() - started
+        started = time.perf_counter()
+        simulate(short, specialize=True, **options)
+        special_compile = time.perf_counter() - started
+        kernel = {}
+        for spec in (False, True):
+            runs = [simulate(scene, specialize=spec, **options) for _ in range(SAVING_REPEATS)]
+            kernel[spec] = min(run_cost(ds) for ds in runs)
+            steps = runs[0].attrs["steps"]
+        saving = (kernel[False] - kernel[True]) / steps
+        print(f"{axial:>9} modes {COMPILE_MODES}: generic first call {generic_compile:.1f} s, "
+              f"specialized first call {special_compile:.1f} s; {steps} steps: generic "
+              f"{kernel[False] * 1e3:.2f} ms, specialized {kernel[True] * 1e3:.2f} ms, saving "
+              f"{saving * 1e9:.0f} ns/step", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true")
@@ -251,8 +293,13 @@ def main():
     parser.add_argument("--calibration", action="store_true",
                         help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12) and the "
                              "strain-model fit")
+    parser.add_argument("--compile-cost", action="store_true",
+                        help="cold compilation and per-step saving of specialized loops "
+                             "(run with an empty NUMBA_CACHE_DIR)")
     args = parser.parse_args()
-    if args.calibration:
+    if args.compile_cost:
+        compile_cost()
+    elif args.calibration:
         calibrate(args.quick)
     else:
         validate(args.tolerance, args.quick)

@@ -115,13 +115,24 @@ def test_first_frequencies_with_a_tip_mass_are_the_closed_forms():
     (SpinUp(4.0, 2.0), BaseAcceleration(0.0, 1.0, 0.0, 3.0), True),
 ])
 def test_step_loads_are_the_abrupt_starts(spin, base, abrupt):
-    """An abrupt start is a step load: condensed axial modes cannot carry it (bound 1) and all
-    of its load rings (share 1); a smooth one leaves (2 pi / (omega_a T))^2 below 1."""
+    """An abrupt start is a step load: all of its load rings (share 1), and condensed axial
+    modes miss the lateral swing the ringing drives, relative to the motion (the floor before
+    a run: 1 for these drives, bar the base's small radial step; a motion 1000x the swing puts
+    the bound at 1/1000 of it); a smooth one leaves (2 pi / (omega_a T))^2 below 1."""
     scene = _scene(spin, base=base)
     assert auto.starts_abruptly(scene) == abrupt
     share = auto.step_load_share(scene)
     if abrupt:
-        assert share == 1.0 and auto.axial_condensation_error(scene) == 1.0
+        w_b, w_a = auto.first_frequencies(scene)
+        driven = (w_b**2 + spin.omega_max**2) / w_a**2 + (base.frequency / w_a)**2 if base \
+            else (w_b**2 + spin.omega_max**2) / w_a**2 + auto._oscillating_load_share(scene, w_a)
+        swing = auto.step_ringing_deflection(scene)
+        assert swing > 0
+        floor = auto.ZERO_DEFLECTION * BEAM.L
+        assert share == 1.0
+        assert auto.axial_condensation_error(scene) == min(1.0, driven + swing / floor)
+        assert auto.axial_condensation_error(scene, 1001 * swing) == \
+            pytest.approx(driven + 1e-3, rel=1e-9)
     else:
         assert share < 1e-3
         assert auto.axial_condensation_error(scene) < 1e-3
@@ -197,3 +208,38 @@ def test_auto_runs_a_scene_whose_end_the_top_step_does_not_divide(t_end):
     ds = simulate(paper_example(1, t_end=t_end))
     assert ds.attrs["status"] == "ok" and ds.time.values[-1] == pytest.approx(t_end)
     assert round(t_end / ds.attrs["dt"]) * ds.attrs["dt"] == pytest.approx(t_end)
+
+
+@pytest.mark.parametrize("support, length", [("cantilever", 4.0), ("pinned", 9.0)])
+def test_a_step_loads_axial_ringing_drives_the_swing_it_is_said_to(support, length):
+    """A spin from t = 0 of a beam at rest: the dynamic model's only lateral motion is the
+    swing its axial waves drive through the Coriolis force, which condensed modes (starting
+    stretched) miss.  step_ringing_deflection, a linear impulse estimate from the static
+    stretch and the bending modes, is that swing: 2 % covers the modes it leaves out (measured
+    0.98-1.01 below 1e-6 L), while leaving the tip mass' or the hub's share out, or summing the
+    first mode alone (1.34 of the cantilever's 1.40), would miss by 4 % and more."""
+    scene = Scene(Beam(L=length, **PAPER_MATERIAL), support, ConstantSpin(0.5), 2.0)
+    dynamic = simulate(scene, formulation="proposed", axial="dynamic")
+    condensed = simulate(scene, formulation="proposed", axial="condensed", dt=0.005)
+    assert np.abs(condensed.u2_probe.values).max() == 0.0
+    assert auto.step_ringing_deflection(scene) == pytest.approx(
+        np.abs(dynamic.u2_probe.values).max(), rel=0.02)
+
+
+@pytest.mark.parametrize("support, length", [("cantilever", 4.0), ("pinned", 9.0)])
+def test_a_spin_from_rest_that_barely_moves_runs_condensed_within_its_estimate(support, length):
+    """Issue 12's cost misses (validation scenes, Omega 0.5 rad/s from t = 0): the whole motion
+    is the step load's ringing, a few 1e-9 L, so condensed modes are 3-5e-3 off (relative to
+    the 1e-6 L floor) and auto takes them at 10-40 ms where it ran dynamic modes at ~1 ms steps.
+    The reference is the dynamic model richer in modes at its stability-limited step."""
+    scene = Scene(Beam(L=length, **PAPER_MATERIAL), support, ConstantSpin(0.5), 10.0)
+    auto.clear_decisions()
+    ds = simulate(scene, tolerance=0.01)
+    assert ds.attrs["axial"] == "condensed", ds.attrs["model"]
+    modes = auto.mode_set(support, *REFERENCE_COUNTS)
+    reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
+    actual = auto.history_error(ds, reference, length)
+    assert actual <= 0.01
+    assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs)
+    # the estimate is the condensation's, not a blanket 1: within 3x of the actual
+    assert ds.attrs["error_estimate_axial"] <= OPTIMISM * actual
