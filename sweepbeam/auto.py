@@ -15,10 +15,14 @@ The error of a run has four sources; each has its own estimate here:
   missing modes carry, and the count whose shadow moves more is raised until it fits.
 - **axial condensation**: the quasi-static axial modes miss the axial inertia, a relative error
   bounded by :func:`axial_condensation_error`: (omega_b / omega_a)^2 plus the spin-up's share,
-  and all of it for a load that starts abruptly (:func:`starts_abruptly`: a spin turning at
-  t = 0, a base acceleration).  A bound, not a measure: on example 1 it gives
-  8.8e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py);
-  sweeps/bench_auto.py prints it against dynamic runs.
+  and for a load that starts abruptly (:func:`starts_abruptly`: a spin turning at t = 0, a base
+  acceleration) the lateral swing its axial waves drive through the Coriolis force
+  (:func:`step_ringing_deflection`) relative to the motion.  A bound, not a measure: on
+  example 1 it gives 8.8e-5 against the 2.6e-5 measured (1.5e-5 m of 0.577 m, formulations.py);
+  sweeps/bench_auto.py prints it against dynamic runs.  A step load's bound needs the motion,
+  hence a run: decide_modal tries the condensed model there and keeps it if its whole estimate
+  meets the tolerance (a spin from rest whose only motion is that swing, a few 1e-9 L, is
+  3-5e-3 off against the 1e-6 L floor: condensed at 10-40 ms rather than dynamic at ~1 ms).
 - **strain model**: :func:`strain_model_error`, from two measures of the chosen modal run: its
   peak squared slope (von Karman drops relative terms of that order) and the axial strain scale
   rho Omega_s^2 L^2 / 2EA over the peak deflection / L, weighted by the share of the load that
@@ -109,12 +113,20 @@ FIRST_MODE_RATIO = 0.9
 # A history smaller than this (times L) counts as zero: relative errors of a beam that barely
 # moves are measured against this scale instead (1e-6 L is 10 um on a 10 m beam).
 ZERO_DEFLECTION = 1e-6
-# Compilation of kernels for one mode set costs about a minute (docs/speed.md; 143-178 s cold
-# on this shared machine), and saves about 3 us per RK4 step of a condensed paper-size model
-# (13 -> 5 ms kernel for 3000 steps, example 1, measured while others ran).  Specialize when the
-# steps of the call save more than the compilation costs, or when it is compiled already.
-COMPILE_COST = 60.0
-SPECIALIZED_SAVING_PER_STEP = 3e-6
+# A cold compilation of the loop specialized for one mode set, and what it saves per RK4 step,
+# by axial model.  Measured by `NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py
+# --compile-cost` (modes 3,3,3,3, example 1; the generic loop compiled first, so that only the
+# specialization is timed; the saving is the best of 5 kernel times of 15 000 condensed steps and
+# of 840 000 dynamic ones), twice on the 2-core machine loaded by two other jobs (load 3-4):
+# condensed 116 and 102 s, saving 7.0 and 3.8 us a step; dynamic 42 and 68 s, saving 3.2 and
+# 7.0 us a step (generic 4.3-8.6 us, specialized 0.5-1.7 us).  The means are below: a
+# specialized loop pays after ~2e7 condensed or ~1e7 dynamic steps, hours of a single scene,
+# so a call specializes on its workload alone only for very long runs, and otherwise where the
+# loop is compiled already.  (On a quiet machine the lead measured 41 s for the condensed loop
+# after the cut of kernels/integrators.rk4_step and kernels/drive.py; the load stretches the
+# compilation and the kernel alike, so their ratio, which is what the rule reads, holds.)
+COMPILE_COST = {"condensed": 110.0, "dynamic": 55.0}
+SPECIALIZED_SAVING_PER_STEP = 5e-6
 # Strain model: relative error of the von Karman model against the exact beam, estimated as
 #     C1[support] s^2 + C2 s^4 + C3[support] Omega_s^2 w e / (peak deflection / L) + FLOOR
 # with s the peak slope, e the axial strain scale rho Omega_s^2 L^2 / 2EA and w the share of the
@@ -441,7 +453,10 @@ def _oscillating_load_share(scene, w_a):
 def starts_abruptly(scene):
     """True if the drive is a step load at t = 0: the spin turns already (a ConstantSpin, a
     Ripple with T_s = 0, a TabulatedSpin with omega(0) > 0) or the base accelerates (a(0) is the
-    whole amplitude, cos 0 = 1).  The spin-up, the slew and a ripple with T_s > 0 start from rest
+    whole amplitude, cos 0 = 1, whatever the frequency: a slow a cos(f t) is a step all the
+    same, and f only sets how the load goes on, (f / omega_a)^2 in the condensation bound; what
+    the step costs the condensed model is the swing step_ringing_deflection gives its radial
+    part, small beside the bending the base drives directly).  The spin-up, the slew and a ripple with T_s > 0 start from rest
     with no jerk; a table from omega(0) = 0 starts as smoothly as its spline does (load_ramp_time).
     """
     spin = scene.spin
@@ -619,7 +634,7 @@ def should_specialize(choice, support, n_steps):
     when the compiled loop is there already (the exact beam has one loop: never)."""
     if choice.formulation == EXACT:
         return False
-    if n_steps * SPECIALIZED_SAVING_PER_STEP > COMPILE_COST:
+    if n_steps * SPECIALIZED_SAVING_PER_STEP > COMPILE_COST[choice.axial]:
         return True
     return specialized_loop_ready(choice, support)
 
