@@ -251,6 +251,7 @@ def validate(tol, quick):
 # (what auto runs for a spin from t = 0), timed on a scene long enough (SAVING_T_END) that the
 # kernel's clock is steps, not call overhead.
 COMPILE_MODES = (3, 3, 3, 3)
+FURTHER_MODES = (2, 3, 2, 3)
 COMPILE_STEPS = {"condensed": 0.02, "dynamic": None}
 SAVING_T_END = 300.0
 SAVING_REPEATS = 5
@@ -284,6 +285,13 @@ def compile_cost():
               f"specialized first call {special_compile:.1f} s; {steps} steps: generic "
               f"{kernel[False] * 1e3:.2f} ms, specialized {kernel[True] * 1e3:.2f} ms, saving "
               f"{saving * 1e9:.0f} ns/step", flush=True)
+    # A further mode set: what the specialized loops share is compiled by now.
+    for axial, dt in COMPILE_STEPS.items():
+        started = time.perf_counter()
+        simulate(paper_example(1, t_end=1.0), formulation="proposed", modes=FURTHER_MODES,
+                 axial=axial, dt=dt, specialize=True)
+        print(f"{axial:>9} modes {FURTHER_MODES}: specialized first call "
+              f"{time.perf_counter() - started:.1f} s", flush=True)
 
 
 def main():
