@@ -354,7 +354,7 @@ def axial_condensation_error(scene, u2_peak=0.0):
     whose probe peaked at ``u2_peak`` (m; 0 before any run: the bound is then relative to the
     ZERO_DEFLECTION floor, the largest it can be).
 
-    Three ways the axial modes leave the quasi-static state: the bending motion drives them at
+    The axial modes leave the quasi-static state in three ways: the bending motion drives them at
     its own frequency, (omega_b / omega_a)^2 of their static response (omega_b the first bending
     frequency at speed, at most sqrt(omega_1^2 + Omega_max^2)), and an oscillating load (a
     ripple's centrifugal part at twice its frequency, a base acceleration at its own) likewise;
@@ -393,12 +393,13 @@ def step_ringing_deflection(scene):
     weighted in); condensed axial modes start stretched and miss it (their run from rest does
     not move at all).  This sums those swings over RINGING_MODES modes: Omega is the peak speed
     (the ringing lasts), omega_k the bending frequencies at rest (the spin only stiffens), the
-    modes the bare beam's.  On constant spins of the paper's beam (0.5-4 rad/s, 4-16 m, the
-    dynamic model's lateral motion below 3e-6 L) it is 0.97-1.0x the cantilever's and 0.97-1.0x
-    the pinned beam's peak; larger swings grow faster than this linear estimate (to 4x on a
-    16 m cantilever at 12 rad/s, to 29x on a 16 m pinned beam at 4 rad/s), which condensation
-    never meets there anyway: they are 1e-4 L and more, far above the floor this is compared
-    with.
+    modes the bare beam's.  On constant spins of the paper's beam (Omega 0.5-12 rad/s, L 4-16
+    m; the dynamic proposed model at its default modes and step, nothing fitted) the dynamic
+    model's peak is 0.98-1.02x this wherever it is below 1e-6 L, and 0.98-1.2x up to 5e-6 L;
+    bigger swings leave this linear estimate (0.36-0.97x on cantilevers, 22-107x on pinned
+    beams past 1e-5 L), where the bound is 1 all the same: condensation is admitted
+    only where the swing is a share of the tolerance of the 1e-6 L floor or of the motion, deep
+    in the linear range.
     """
     spin_speed = scene.spin.omega_max
     if spin_speed == 0.0:
@@ -456,8 +457,9 @@ def starts_abruptly(scene):
     whole amplitude, cos 0 = 1, whatever the frequency: a slow a cos(f t) is a step all the
     same, and f only sets how the load goes on, (f / omega_a)^2 in the condensation bound; what
     the step costs the condensed model is the swing step_ringing_deflection gives its radial
-    part, small beside the bending the base drives directly).  The spin-up, the slew and a ripple with T_s > 0 start from rest
-    with no jerk; a table from omega(0) = 0 starts as smoothly as its spline does (load_ramp_time).
+    part, small beside the bending the base drives directly).  The spin-up, the slew and a
+    ripple with T_s > 0 start from rest with no jerk; a table from omega(0) = 0 starts as
+    smoothly as its spline does (load_ramp_time).
     """
     spin = scene.spin
     if _moving_base(scene):

@@ -216,8 +216,9 @@ def test_a_step_loads_axial_ringing_drives_the_swing_it_is_said_to(support, leng
     swing its axial waves drive through the Coriolis force, which condensed modes (starting
     stretched) miss.  step_ringing_deflection, a linear impulse estimate from the static
     stretch and the bending modes, is that swing: 2 % covers the modes it leaves out (measured
-    0.98-1.01 below 1e-6 L), while leaving the tip mass' or the hub's share out, or summing the
-    first mode alone (1.34 of the cantilever's 1.40), would miss by 4 % and more."""
+    0.98-1.02 below 1e-6 L on 9 constant spins), while the first bending mode alone (1.34 of the
+    cantilever's 1.40) would miss by 4 %, and the tip's stretch taken for the whole beam's (the
+    estimate before the projection: 2 Omega u1(L) / omega_1) by 29 % and 400 %."""
     scene = Scene(Beam(L=length, **PAPER_MATERIAL), support, ConstantSpin(0.5), 2.0)
     dynamic = simulate(scene, formulation="proposed", axial="dynamic")
     condensed = simulate(scene, formulation="proposed", axial="condensed", dt=0.005)
