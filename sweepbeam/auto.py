@@ -113,19 +113,21 @@ FIRST_MODE_RATIO = 0.9
 # A history smaller than this (times L) counts as zero: relative errors of a beam that barely
 # moves are measured against this scale instead (1e-6 L is 10 um on a 10 m beam).
 ZERO_DEFLECTION = 1e-6
-# A cold compilation of the loop specialized for one mode set, and what it saves per RK4 step,
-# by axial model.  Measured by `NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py
+# A cold compilation of the loop specialized for one mode set, by axial model, and what it saves
+# per RK4 step.  Measured by `NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py
 # --compile-cost` (modes 3,3,3,3, example 1; the generic loop compiled first, so that only the
-# specialization is timed; the saving is the best of 5 kernel times of 15 000 condensed steps and
-# of 840 000 dynamic ones), twice on the 2-core machine loaded by two other jobs (load 3-4):
-# condensed 116 and 102 s, saving 7.0 and 3.8 us a step; dynamic 42 and 68 s, saving 3.2 and
-# 7.0 us a step (generic 4.3-8.6 us, specialized 0.5-1.7 us).  The means are below: a
-# specialized loop pays after ~2e7 condensed or ~1e7 dynamic steps, hours of a single scene,
-# so a call specializes on its workload alone only for very long runs, and otherwise where the
-# loop is compiled already.  (On a quiet machine the lead measured 41 s for the condensed loop
-# after the cut of kernels/integrators.rk4_step and kernels/drive.py; the load stretches the
-# compilation and the kernel alike, so their ratio, which is what the rule reads, holds.)
-COMPILE_COST = {"condensed": 110.0, "dynamic": 55.0}
+# specialization is timed; the saving is the best of 5 kernel times of 15 000 condensed and of
+# 840 000 dynamic steps), three times on the 2-core machine loaded by other jobs (load 3-4):
+# condensed 116, 102 and 77 s, dynamic 42, 68 and 30 s; saving 3.2-7.1 us a step either way
+# (generic 4-9 us, specialized 0.5-1.7 us; the load moves both).  A further mode set, with what
+# the specialized loops share compiled already, took 45 s condensed and 33 s dynamic.  The
+# constants are the cold means: a specialized loop pays after ~2e7 condensed or ~1e7 dynamic
+# steps, hours of one scene, so a call specializes on its workload alone only for very long
+# runs, and otherwise where the loop is compiled already.  (On a quiet machine the lead measured
+# 41 s for the condensed loop after the cut of kernels/integrators.rk4_step and
+# kernels/drive.py; the load stretches the compilation and the kernel alike, so their ratio,
+# which is what the rule reads, holds roughly.)
+COMPILE_COST = {"condensed": 100.0, "dynamic": 45.0}
 SPECIALIZED_SAVING_PER_STEP = 5e-6
 # Strain model: relative error of the von Karman model against the exact beam, estimated as
 #     C1[support] s^2 + C2 s^4 + C3[support] Omega_s^2 w e / (peak deflection / L) + FLOOR
