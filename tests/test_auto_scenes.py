@@ -115,13 +115,24 @@ def test_first_frequencies_with_a_tip_mass_are_the_closed_forms():
     (SpinUp(4.0, 2.0), BaseAcceleration(0.0, 1.0, 0.0, 3.0), True),
 ])
 def test_step_loads_are_the_abrupt_starts(spin, base, abrupt):
-    """An abrupt start is a step load: condensed axial modes cannot carry it (bound 1) and all
-    of its load rings (share 1); a smooth one leaves (2 pi / (omega_a T))^2 below 1."""
+    """An abrupt start is a step load: all of its load rings (share 1), and condensed axial
+    modes miss the lateral swing the ringing drives, relative to the motion (the floor before
+    a run: 1 for these drives, bar the base's small radial step; a motion 1000x the swing puts
+    the bound at 1/1000 of it); a smooth one leaves (2 pi / (omega_a T))^2 below 1."""
     scene = _scene(spin, base=base)
     assert auto.starts_abruptly(scene) == abrupt
     share = auto.step_load_share(scene)
     if abrupt:
-        assert share == 1.0 and auto.axial_condensation_error(scene) == 1.0
+        w_b, w_a = auto.first_frequencies(scene)
+        driven = (w_b**2 + spin.omega_max**2) / w_a**2 + (base.frequency / w_a)**2 if base \
+            else (w_b**2 + spin.omega_max**2) / w_a**2 + auto._oscillating_load_share(scene, w_a)
+        swing = auto.step_ringing_deflection(scene)
+        assert swing > 0
+        floor = auto.ZERO_DEFLECTION * BEAM.L
+        assert share == 1.0
+        assert auto.axial_condensation_error(scene) == min(1.0, driven + swing / floor)
+        assert auto.axial_condensation_error(scene, 1001 * swing) == \
+            pytest.approx(driven + 1e-3, rel=1e-9)
     else:
         assert share < 1e-3
         assert auto.axial_condensation_error(scene) < 1e-3
@@ -197,3 +208,77 @@ def test_auto_runs_a_scene_whose_end_the_top_step_does_not_divide(t_end):
     ds = simulate(paper_example(1, t_end=t_end))
     assert ds.attrs["status"] == "ok" and ds.time.values[-1] == pytest.approx(t_end)
     assert round(t_end / ds.attrs["dt"]) * ds.attrs["dt"] == pytest.approx(t_end)
+
+
+@pytest.mark.parametrize("support, length", [("cantilever", 4.0), ("pinned", 9.0)])
+def test_a_step_loads_axial_ringing_drives_the_swing_it_is_said_to(support, length):
+    """A spin from t = 0 of a beam at rest: the dynamic model's only lateral motion is the
+    swing its axial waves drive through the Coriolis force, which condensed modes (starting
+    stretched) miss.  step_ringing_deflection, a linear impulse estimate from the static
+    stretch and the bending modes, is that swing: 2 % covers the modes it leaves out (measured
+    0.98-1.02 below 1e-6 L on 9 constant spins), while the first bending mode alone (1.34 of the
+    cantilever's 1.40) would miss by 4 %, and the tip's stretch taken for the whole beam's (the
+    estimate before the projection: 2 Omega u1(L) / omega_1) by 29 % and 400 %."""
+    scene = Scene(Beam(L=length, **PAPER_MATERIAL), support, ConstantSpin(0.5), 2.0)
+    dynamic = simulate(scene, formulation="proposed", axial="dynamic")
+    condensed = simulate(scene, formulation="proposed", axial="condensed", dt=0.005)
+    assert np.abs(condensed.u2_probe.values).max() == 0.0
+    assert auto.step_ringing_deflection(scene) == pytest.approx(
+        np.abs(dynamic.u2_probe.values).max(), rel=0.02)
+
+
+@pytest.mark.parametrize("support, length", [("cantilever", 4.0), ("pinned", 9.0)])
+def test_a_spin_from_rest_that_barely_moves_runs_condensed_within_its_estimate(support, length):
+    """Issue 12's cost misses (validation scenes, Omega 0.5 rad/s from t = 0): the whole motion
+    is the step load's ringing, a few 1e-9 L, so condensed modes are 3-5e-3 off (relative to
+    the 1e-6 L floor) and auto takes them at 10-40 ms where it ran dynamic modes at ~1 ms steps.
+    The reference is the dynamic model richer in modes at its stability-limited step."""
+    scene = Scene(Beam(L=length, **PAPER_MATERIAL), support, ConstantSpin(0.5), 10.0)
+    auto.clear_decisions()
+    ds = simulate(scene, tolerance=0.01)
+    assert ds.attrs["axial"] == "condensed", ds.attrs["model"]
+    modes = auto.mode_set(support, *REFERENCE_COUNTS)
+    reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
+    actual = auto.history_error(ds, reference, length)
+    assert actual <= 0.01
+    assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs)
+    # the estimate is the condensation's, not a blanket 1: within 3x of the actual
+    assert ds.attrs["error_estimate_axial"] <= OPTIMISM * actual
+
+
+@pytest.mark.parametrize("drive", ["tip mass", "slew"])
+def test_the_exact_fallback_beyond_the_paper_meets_a_finer_exact_run(drive):
+    """Where the von Karman strain cannot hold (a 14 m cantilever swinging 0.7-0.9 L in 3 s, as
+    in tests/test_auto.py), auto's exact beam carries a tip body and a slew too; its estimate
+    (step halving + the mesh's bound) is not optimistic by more than the issue's 3x against the
+    exact beam at 4x the elements and a quarter of the chosen step (measured: 3.4e-6 against
+    1.0e-4 with the tip mass, 2.2e-4 against 4.4e-4 on the slew, 32 elements at 5 ms)."""
+    beam = Beam(L=14.0, **PAPER_MATERIAL)
+    scene = (Scene(beam, "cantilever", SpinUp(4.0, 5.0), 3.0, tip_mass=0.1 * beam.rho * beam.L)
+             if drive == "tip mass" else Scene(beam, "cantilever", Slew(4.0, 2.0, 0.5), 3.0))
+    auto.clear_decisions()
+    ds = simulate(scene, tolerance=0.05)
+    assert ds.attrs["formulation"] == "exact", ds.attrs["model"]
+    assert ds.attrs["error_estimate_basis"].startswith("extrapolated: ")
+    dt, stride = ds.attrs["dt"], ds.attrs["output_every"]
+    fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
+                    output_every=4 * stride)
+    actual = auto.history_error(ds, fine, scene.beam.L)
+    assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
+
+
+def test_a_base_acceleration_is_a_step_load_that_condensed_modes_carry():
+    """a cos(f t) starts at its whole amplitude for every f, so the base's step sets axial waves
+    ringing (share 1), but the swing they drive (1e-8 L for the gentle base scene) is 1e-6 of
+    the bending the base drives directly (1 % of L): auto runs condensed modes, its axial bound
+    ~1e-4, where the blanket bound 1 of a step load sent it to dynamic ones (its estimate
+    against the converged reference:
+    test_default_simulate_meets_its_estimate_beyond_the_paper)."""
+    scene = SCENES["base"]
+    assert auto.starts_abruptly(scene) and auto.step_load_share(scene) == 1.0
+    auto.clear_decisions()
+    ds = simulate(scene)
+    assert ds.attrs["axial"] == "condensed", ds.attrs["model"]
+    assert ds.attrs["error_estimate_axial"] < auto.AXIAL_SHARE * ds.attrs["tolerance"]
+    swing = auto.step_ringing_deflection(scene)
+    assert 0 < swing < 1e-4 * np.abs(ds.u2_probe.values).max()
