@@ -845,8 +845,11 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 def _peak(ds):
-    u2 = ds.u2_probe.values
-    return float(np.nanmax(np.abs(u2))) if np.isfinite(u2).any() else np.inf
+    size = np.abs(ds.u2_probe.values)
+    peak = size.max()
+    if np.isnan(peak):  # a diverged run's NaN tail: the peak of what it ran, if anything
+        return float(np.nanmax(size)) if np.isfinite(size).any() else np.inf
+    return float(peak)
 
 
 def step_error(main, fine, length):
@@ -854,17 +857,19 @@ def step_error(main, fine, length):
     return history_error(main, fine, length) * RICHARDSON_FACTOR
 
 
-def estimate(scene, main, decision, source):
+def estimate(scene, main, decision, source, peak=None):
     """The ErrorEstimate of a run ``main`` of ``decision``'s choice: the decision's step and
     truncation (for the exact beam: mesh) estimates, the condensation bound and the strain
-    measure of this run (none for the exact beam, which has no strain model to be off)."""
+    measure of this run (none for the exact beam, which has no strain model to be off).
+    ``peak``: main's peak deflection, if the caller has it (a share of a warm call)."""
     if decision.choice.formulation == EXACT:
         return ErrorEstimate(decision.step_error, decision.modes_error, 0.0, 0.0,
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
-    axial = (axial_condensation_error(scene, _peak(main)) if main.attrs["axial"] == "condensed"
+    peak = _peak(main) if peak is None else peak
+    axial = (axial_condensation_error(scene, peak) if main.attrs["axial"] == "condensed"
              else 0.0)
-    strain = scene_strain_error(scene, _peak(main))
+    strain = scene_strain_error(scene, peak)
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
 
@@ -921,9 +926,10 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
                 else specialize and choice.formulation != EXACT)
         choice = replace(choice, specialize=bool(spec))
         main = _run(scene, choice, _stride(choice.dt, output_interval))
-        if abs(_peak(main) / scene.beam.L - decision.peak) <= tolerance * decision.peak:
+        peak = _peak(main)
+        if abs(peak / scene.beam.L - decision.peak) <= tolerance * decision.peak:
             est = estimate(scene, main, decision, "decision cache (a scene with the same "
-                                                  "numbers and peak)")
+                                                  "numbers and peak)", peak)
             return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
     fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
     if decision is None:
