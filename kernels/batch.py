@@ -17,6 +17,7 @@ from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # no
                           newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme, skip)
+from .lanes import lane_buffers, rk4_condensed_lanes
 from .model import mode_counts
 from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK, STEADY_MEAN,  # noqa: F401
                             STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN, add_sample, close_scene,
@@ -28,10 +29,16 @@ from .workspace import workspace_buffer, workspace_views
 # mode shape is O(1), so the beam would then be deflected by some ten lengths.
 DIVERGENCE_BOUND = 10.0
 
+# Scenes side by side in SIMD lanes (kernels/lanes.py): the condensed RK4 scheme of a model
+# compiled for its mode counts runs W scenes at a time when a batch has at least W.  4 doubles
+# fill an AVX2 register; 0 (or 1) runs every batch through the one-scene loop.  The results are
+# the same to the last bit either way (tests/test_lanes.py).
+LANES = 4
 
 
 def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride, length, y0,
-                    n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time):
+                    n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time,
+                    lanes=None):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
     Per-scene inputs (arrays over the batch): the frequency scales ``c_axial = EA/(rho L^2)`` and
@@ -43,10 +50,25 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     record none), the probe summary columns (U2_MIN ...), ``status``, ``steps_done`` and
     ``wall_time`` per scene.  A diverged scene keeps NaN for the rest of its history and its
     summaries.
+
+    ``lanes``: None for the default (:data:`LANES` lanes where they apply and the batch fills
+    them), 0 or 1 for the one-scene loop, W >= 2 for W lanes wherever they apply, whatever the
+    batch size (the tests and the benchmark).  A scene's ``wall_time`` in lanes is its share of
+    the loop (kernels/lanes.py).
     """
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
-    drive = _DRIVERS[scheme(method, model), len(model.counts) > 0]
+    specialized = len(model.counts) > 0
+    width = LANES if lanes is None else int(lanes)
+    if width > 1 and specialized and scheme(method, model) == RK4_CONDENSED and (
+            lanes is not None or c_axial.shape[0] >= width):
+        owned = (model, workspace_buffer(model), np.empty(y0.shape[1]),
+                 *lane_buffers(model, width))
+        rk4_condensed_lanes(owned, (c_axial, c_bending, drives, table, dt, stride, length, y0),
+                            int(n_out), (hist_u2, hist_u1, summary, status, steps_done,
+                                         wall_time), (0,) * width, DIVERGENCE_BOUND)
+        return
+    drive = _DRIVERS[scheme(method, model), specialized]
     # The scratch and the state are allocated here, so that the compiled loop can borrow them
     # (kernels/borrow.py).
     owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
