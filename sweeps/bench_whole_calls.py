@@ -158,7 +158,7 @@ def vector_lanes():
     return 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
 
 
-def step_flops(model, loop=CONDENSED_LOOP):
+def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
     """Floating-point operations in the machine code of the compiled batch loop ``loop`` for
     ``model`` (its Numba type picks the entry of the loop's cache index), read from Numba's disk
     cache with objdump (Numba does not disassemble cached code): (flops, counts by
@@ -167,18 +167,19 @@ def step_flops(model, loop=CONDENSED_LOOP):
     A static count of the whole loop: the step (inlined, its small loops unrolled for the mode
     counts) and the once-a-scene and once-a-sample code around it, so an upper estimate of one
     step's.  An FMA would count twice and a packed instruction once per lane; the kernels have
-    neither (no fastmath, so LLVM neither contracts nor vectorizes)."""
+    neither (no fastmath, so LLVM neither contracts nor vectorizes); the lane loops of
+    kernels/lanes.py (``module="lanes"``, ``lanes`` their width W) are packed, W scenes a step."""
     folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.path.dirname(sb.kernels.batch.__file__), "__pycache__")
     model_type = numba.typeof(model)
     raw = None
-    for index in glob.glob(os.path.join(folder, "**", f"batch.{loop}-*.nbi"), recursive=True):
+    for index in glob.glob(os.path.join(folder, "**", f"{module}.{loop}-*.nbi"), recursive=True):
         with open(index, "rb") as f:
             pickle.load(f)  # Numba's version
             overloads = pickle.loads(f.read())[1]
         for key, name in overloads.items():
             owned = key[0][0]  # the driver's first argument: (model, workspace, state)
-            if owned.types[0] == model_type:
+            if owned.types[0] == model_type and (lanes is None or key[0][4].count == lanes):
                 with open(os.path.join(os.path.dirname(index), name), "rb") as f:
                     raw = f.read()
     if raw is None:

@@ -1,0 +1,145 @@
+"""Scenes in SIMD lanes (kernels/lanes.py) against the one-scene loop, one core.
+
+A batch of 4096 scenes around example 1 (Omega_s 5.5-6.5 rad/s x T_s 14-16 s, L = 10 m, paper
+modes, t_end 30 s, condensed, specialized, dt 20 ms, no histories): the kernel time per scene of
+``integrate_batch`` with the one-scene loop and with lanes of 2, 4 and 8, in alternating rounds
+in one process (so every variant sees the same machine), best round each; the step's cost
+against the scalar and vector arithmetic bounds (the compiled loops' floating-point
+instructions counted by sweeps/bench_whole_calls.step_flops at the scalar rate of
+sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes with one worker,
+time per scene, the one-scene loop against the default lanes (kernels/batch.LANES).
+
+    python sweeps/bench_lanes.py            # about 3 min warm (each lane width compiles ~1 min once)
+    python sweeps/bench_lanes.py --quick    # 1024 scenes, 2 rounds
+"""
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+import sweepbeam as sb
+from sweepbeam.engine._batch import kernel_inputs
+from sweepbeam.kernels import batch
+from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
+from sweepbeam.scenes import as_modes
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import machine_limits  # noqa: E402 (a sibling script)
+from bench_whole_calls import CONDENSED_LOOP, step_flops, vector_lanes  # noqa: E402
+
+T_END = 30.0
+DT = 0.02
+STRIDE = 50  # one summary sample a second is not needed: histories are off, n_out sets the end
+WIDTHS = (0, 2, 4, 8)  # 0: the one-scene loop
+
+
+def scenes(side):
+    ex = sb.paper_example(1, t_end=T_END)
+    return [sb.Scene(ex.beam, ex.support, sb.SpinUp(w, ts), T_END)
+            for w in np.linspace(5.5, 6.5, side) for ts in np.linspace(14.0, 16.0, side)]
+
+
+def model():
+    ex = sb.paper_example(1)
+    modes = as_modes(None, ex.support)
+    return sb.build_model(ex.support, "proposed", *modes.as_tuple(), True, axial="condensed",
+                          specialize=True)
+
+
+def kernel_seconds(m, inputs, lanes):
+    """Wall time of one integrate_batch over the batch, and its outputs."""
+    n = len(inputs["L"])
+    n_out = int(round(T_END / DT)) // STRIDE + 1
+    out = [np.empty((n, 0)), np.empty((n, 0)), np.empty((n, N_SUMMARY)), np.empty(n, np.int8),
+           np.empty(n, np.int64), np.empty(n)]
+    started = time.perf_counter()
+    integrate_batch(m, RK4, inputs["c_axial"], inputs["c_bending"], inputs["drive"],
+                    inputs["table"], np.full(n, DT), np.full(n, STRIDE, np.int64), inputs["L"],
+                    np.zeros((n, 2 * (m.m11.shape[0] + m.m22.shape[0]))), n_out, *out,
+                    lanes=lanes)
+    return time.perf_counter() - started, out
+
+
+def sweep_seconds(side, lanes):
+    config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
+                  axial="condensed", specialize=True, dt=DT,
+                  grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
+                            T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
+    saved = batch.LANES
+    batch.LANES = lanes
+    try:
+        sb.sweep(config, workers=1, progress=False, omega_s=6.0, T_s=15.0)  # warm
+        started = time.perf_counter()
+        ds = sb.sweep(config, workers=1, progress=False)
+        return time.perf_counter() - started, ds
+    finally:
+        batch.LANES = saved
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="1024 scenes, 2 rounds")
+    args = parser.parse_args()
+    side, rounds = (32, 2) if args.quick else (64, 3)
+    m = model()
+    inputs = kernel_inputs(scenes(side))
+    n = side * side
+    steps = int(round(T_END / DT))
+    print(f"{n} scenes around example 1, t_end {T_END} s, dt {DT} s ({steps} steps), condensed, "
+          f"specialized; compiling (or loading) each loop ...", flush=True)
+    reference = None
+    for lanes in WIDTHS:
+        _, out = kernel_seconds(m, {k: v[:8] if k != "table" else v for k, v in inputs.items()},
+                                lanes)
+    best = {lanes: np.inf for lanes in WIDTHS}
+    for r in range(rounds):
+        for lanes in (WIDTHS if r % 2 == 0 else WIDTHS[::-1]):
+            seconds, out = kernel_seconds(m, inputs, lanes)
+            best[lanes] = min(best[lanes], seconds)
+            if reference is None:
+                reference = out
+            same = all(np.array_equal(a, b, equal_nan=True) for a, b in zip(reference, out[:5]))
+            print(f"  round {r + 1}, {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s}"
+                  f" {seconds / n * 1e3:7.4f} ms a scene"
+                  f"{'' if same else '  RESULTS DIFFER FROM THE ONE-SCENE LOOP'}", flush=True)
+    scalar_rate, _ = machine_limits.scalar_rates()
+    print(f"\n-- kernel time per scene (best of {rounds} rounds) and per step of a scene; "
+          f"scalar rate {scalar_rate / 1e9:.2f} Gflop/s, {vector_lanes()} doubles a register")
+    scalar_flops = None
+    for lanes in WIDTHS:
+        per_scene = best[lanes] / n
+        per_step = per_scene / steps
+        counted = (step_flops(m) if lanes == 0 else
+                   step_flops(m, "rk4_condensed_lanes", module="lanes", lanes=lanes))
+        line = (f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} "
+                f"{per_scene * 1e3:7.4f} ms a scene, {per_step * 1e9:6.1f} ns a step "
+                f"({best[0] / best[lanes]:.2f}x the one-scene loop)")
+        if lanes == 0 and counted:
+            scalar_flops = counted[0]
+        if counted and scalar_flops:
+            scalar_bound = scalar_flops / scalar_rate
+            vector_bound = scalar_bound / vector_lanes()
+            line += (f"; {scalar_flops} flops a scene-step: {per_step / scalar_bound:.2f}x the "
+                     f"scalar bound ({scalar_bound * 1e9:.0f} ns), "
+                     f"{per_step / vector_bound:.2f}x the vector bound "
+                     f"({vector_bound * 1e9:.0f} ns)")
+            if lanes:
+                line += f"; the lane loop holds {counted[0]} flops ({counted[0] / lanes:.0f} a lane)"
+        print(line)
+    print(f"\n-- whole sweep of the {n} scenes, 1 worker (threads), time per scene")
+    rows = {}
+    for lanes in (0, batch.LANES, 0, batch.LANES):
+        seconds, ds = sweep_seconds(side, lanes)
+        rows.setdefault(lanes, []).append(seconds)
+        print(f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} {seconds:6.2f} s, "
+              f"{seconds / n * 1e3:.4f} ms a scene ({int((ds.status == 0).sum())} ok)",
+              flush=True)
+    one, lanes_best = min(rows[0]), min(rows[batch.LANES])
+    print(f"  best: {one / n * 1e3:.4f} vs {lanes_best / n * 1e3:.4f} ms a scene, "
+          f"{one / lanes_best:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
