@@ -27,12 +27,18 @@ from sweepbeam.scenes import as_modes
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
-from bench_whole_calls import CONDENSED_LOOP, step_flops, vector_lanes  # noqa: E402
+from bench_whole_calls import step_flops, vector_lanes  # noqa: E402
 
 T_END = 30.0
 DT = 0.02
 STRIDE = 50  # one summary sample a second is not needed: histories are off, n_out sets the end
 WIDTHS = (0, 2, 4, 8)  # 0: the one-scene loop
+# Flops of one condensed step of example 1's model: bench_whole_calls.step_flops's count of the
+# one-scene loop when its four stages were unrolled (docs/speed.md, "The step against the
+# arithmetic bounds"; the same arithmetic since, bit for bit).  Since the stages share one
+# derivative in a loop (f3afe72) the loop's static count holds one derivative, not four, so it
+# no longer bounds a step; the static counts are printed for the packing they show.
+STEP_FLOPS = 2101
 
 
 def scenes(side):
@@ -107,7 +113,10 @@ def main():
     scalar_rate, _ = machine_limits.scalar_rates()
     print(f"\n-- kernel time per scene (best of {rounds} rounds) and per step of a scene; "
           f"scalar rate {scalar_rate / 1e9:.2f} Gflop/s, {vector_lanes()} doubles a register")
-    scalar_flops = None
+    scalar_bound = STEP_FLOPS / scalar_rate
+    vector_bound = scalar_bound / vector_lanes()
+    print(f"  a step: {STEP_FLOPS} flops, scalar bound {scalar_bound * 1e9:.0f} ns, vector bound "
+          f"{vector_bound * 1e9:.0f} ns")
     for lanes in WIDTHS:
         per_scene = best[lanes] / n
         per_step = per_scene / steps
@@ -115,18 +124,13 @@ def main():
                    step_flops(m, "rk4_condensed_lanes", module="lanes", lanes=lanes))
         line = (f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} "
                 f"{per_scene * 1e3:7.4f} ms a scene, {per_step * 1e9:6.1f} ns a step "
-                f"({best[0] / best[lanes]:.2f}x the one-scene loop)")
-        if lanes == 0 and counted:
-            scalar_flops = counted[0]
-        if counted and scalar_flops:
-            scalar_bound = scalar_flops / scalar_rate
-            vector_bound = scalar_bound / vector_lanes()
-            line += (f"; {scalar_flops} flops a scene-step: {per_step / scalar_bound:.2f}x the "
-                     f"scalar bound ({scalar_bound * 1e9:.0f} ns), "
-                     f"{per_step / vector_bound:.2f}x the vector bound "
-                     f"({vector_bound * 1e9:.0f} ns)")
-            if lanes:
-                line += f"; the lane loop holds {counted[0]} flops ({counted[0] / lanes:.0f} a lane)"
+                f"({best[0] / best[lanes]:.2f}x the one-scene loop; "
+                f"{per_step / scalar_bound:.2f}x the scalar bound, "
+                f"{per_step / vector_bound:.2f}x the vector bound)")
+        if counted:
+            packed = sum(v for k, v in counted[1].items() if k.endswith("pd"))
+            line += (f"; static: {counted[0]} flops, {packed} of "
+                     f"{sum(counted[1].values())} instructions packed")
         print(line)
     print(f"\n-- whole sweep of the {n} scenes, 1 worker (threads), time per scene")
     rows = {}

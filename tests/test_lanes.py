@@ -140,8 +140,8 @@ def test_lane_loop_holds_packed_avx2_arithmetic(model, inputs, uncached_lanes):
     packed = len(re.findall(r"\bv(?:mul|add)pd\s+[^\n]*%ymm", asm))
     # The library also holds the scalar code of each scene's start (condensed_settle) and of the
     # bookkeeping between steps, so the scalar count is no measure; a de-vectorized step would
-    # leave no packed ymm arithmetic at all, and the 4-lane step at these modes holds some 380
-    # (three derivative stages' worth of sums are in one loop, not unrolled).
+    # leave no packed ymm arithmetic at all; the 4-lane loop at these modes holds some 380
+    # (the four stages share one derivative in a loop, as in kernels/integrators.rk4_step).
     assert packed > 200, packed
 
 
