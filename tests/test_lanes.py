@@ -12,6 +12,7 @@ import re
 import numba
 import numpy as np
 import pytest
+import xarray as xr
 
 import sweepbeam as sb
 from sweepbeam.engine._batch import kernel_inputs
@@ -205,3 +206,29 @@ def test_lane_operations_are_the_scalar_ieee_operations():
         np.testing.assert_array_equal(row.view(np.int64)[~np.isnan(want)],
                                       want.view(np.int64)[~np.isnan(want)])
         assert np.isnan(row[np.isnan(want)]).all()
+
+
+@pytest.mark.compile_heavy
+def test_a_sweep_in_lanes_is_the_sweep_in_one_scene_loops(uncached_lanes, monkeypatch):
+    """Through the whole engine (plan, batches, dataset): a specialized condensed sweep whose
+    batch fills the lanes gives the dataset of the one-scene loops, to the bit."""
+    config = dict(support="cantilever", formulations=["proposed"], t_end=1.0, modes=[2, 2, 2, 2],
+                  axial="condensed", specialize=True, dt=0.02,
+                  grid=dict(omega_s=[2.0, 6.0, 30.0], T_s=[0.0, 0.5], L=[8.0, 10.0]))
+    calls = []
+    monkeypatch.setattr(batch, "rk4_condensed_lanes",
+                        lambda *args: calls.append(1) or uncached_lanes(*args))
+    monkeypatch.setattr(batch, "LANES", W)
+    in_lanes = sb.sweep(config, workers=1, progress=False)
+    assert calls
+    monkeypatch.setattr(batch, "LANES", 0)
+    one_by_one = sb.sweep(config, workers=1, progress=False)
+    xr.testing.assert_identical(_comparable(in_lanes), _comparable(one_by_one))
+    assert (in_lanes.status != 0).any() and (in_lanes.status == 0).any()
+
+
+def _comparable(ds):
+    """Everything but what a run measures (kernel_time) and when it ran (created, history)."""
+    ds = ds.drop_vars("kernel_time")
+    ds.attrs = {k: v for k, v in ds.attrs.items() if k not in ("created", "history")}
+    return ds
