@@ -34,6 +34,8 @@ DIVERGENCE_BOUND = 10.0
 # fill an AVX2 register; 0 (or 1) runs every batch through the one-scene loop.  The results are
 # the same to the last bit either way (tests/test_lanes.py).
 LANES = 4
+# Widths beyond a few registers only add idle lanes and compile time.
+MAX_LANES = 16
 
 
 def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride, length, y0,
@@ -59,6 +61,9 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
     specialized = len(model.counts) > 0
+    if lanes is not None and not (isinstance(lanes, (int, np.integer)) and 0 <= lanes <= MAX_LANES):
+        raise ValueError(f"lanes must be None (the default), 0 or 1 (the one-scene loop) or a lane "
+                         f"count from 2 to {MAX_LANES}, got {lanes!r}")
     width = LANES if lanes is None else int(lanes)
     if width > 1 and specialized and scheme(method, model) == RK4_CONDENSED and (
             lanes is not None or c_axial.shape[0] >= width):

@@ -170,6 +170,12 @@ def test_lanes_are_not_used_where_they_do_not_apply(inputs, monkeypatch):
     assert (out[3] == STATUS_OK).all()
 
 
+@pytest.mark.parametrize("bad", [-1, 17, 2.5, "4"])
+def test_a_bad_lane_count_is_a_clear_error(model, inputs, bad):
+    with pytest.raises(ValueError, match="lanes must be"):
+        _run(model, inputs, 1, bad)
+
+
 @numba.njit
 def _lane_ops(a, b, out, width):
     x = simd.load(a, 0, width)
