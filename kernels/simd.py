@@ -70,30 +70,29 @@ mul = _binary("fmul")
 div = _binary("fdiv")
 
 
-@intrinsic
-def neg(typingctx, a):
-    """-a, lane by lane (a sign flip, as the scalar unary minus)."""
-    if not _is_lanes(a):
-        return None
+def _unary(operation, doc):
+    def typer(typingctx, a):
+        if not _is_lanes(a):
+            return None
 
-    def codegen(context, builder, signature, args):
-        x = _to_vector(context, builder, a, args[0], a.count)
-        return _to_lanes(context, builder, a, builder.fneg(x))
-    return a(a), codegen
+        def codegen(context, builder, signature, args):
+            return _to_lanes(context, builder, a,
+                             operation(builder, _to_vector(context, builder, a, args[0], a.count)))
+        return a(a), codegen
+    typer.__doc__ = doc
+    return intrinsic(typer)
 
 
-@intrinsic
-def sqrt(typingctx, a):
-    """The correctly rounded square root of every lane (llvm.sqrt, as math.sqrt compiles to)."""
-    if not _is_lanes(a):
-        return None
+def _llvm_sqrt(builder, x):
+    fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(x.type, [x.type]),
+                                        f"llvm.sqrt.v{x.type.count}f64")
+    return builder.call(fn, [x])
 
-    def codegen(context, builder, signature, args):
-        x = _to_vector(context, builder, a, args[0], a.count)
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(x.type, [x.type]),
-                                            f"llvm.sqrt.v{a.count}f64")
-        return _to_lanes(context, builder, a, builder.call(fn, [x]))
-    return a(a), codegen
+
+neg = _unary(lambda builder, x: builder.fneg(x),
+             "-a, lane by lane (a sign flip, as the scalar unary minus).")
+sqrt = _unary(_llvm_sqrt, "The correctly rounded square root of every lane (llvm.sqrt, as "
+                          "math.sqrt compiles to).")
 
 
 @intrinsic
