@@ -17,7 +17,7 @@ from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # no
                           newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme, skip)
-from .lanes import lane_buffers, rk4_condensed_lanes
+from .lanes import lane_buffers, rk4_condensed_lanes, rk4_lanes
 from .model import mode_counts
 from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK, STEADY_MEAN,  # noqa: F401
                             STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN, add_sample, close_scene,
@@ -29,8 +29,8 @@ from .workspace import workspace_buffer, workspace_views
 # mode shape is O(1), so the beam would then be deflected by some ten lengths.
 DIVERGENCE_BOUND = 10.0
 
-# Scenes side by side in SIMD lanes (kernels/lanes.py): the condensed RK4 scheme of a model
-# compiled for its mode counts runs W scenes at a time when a batch has at least W.  4 doubles
+# Scenes side by side in SIMD lanes (kernels/lanes.py): the RK4 schemes (dynamic and condensed)
+# of a model compiled for its mode counts run W scenes at a time when a batch has at least W.  4 doubles
 # fill an AVX2 register; 0 (or 1) runs every batch through the one-scene loop.  The results are
 # the same to the last bit either way (tests/test_lanes.py).
 LANES = 4
@@ -61,19 +61,22 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
     # GIL, so batches on several threads run in parallel.
     specialized = len(model.counts) > 0
-    if lanes is not None and not (isinstance(lanes, (int, np.integer)) and 0 <= lanes <= MAX_LANES):
+    if lanes is not None and not (isinstance(lanes, (int, np.integer))
+                                  and 0 <= lanes <= MAX_LANES):
         raise ValueError(f"lanes must be None (the default), 0 or 1 (the one-scene loop) or a lane "
                          f"count from 2 to {MAX_LANES}, got {lanes!r}")
     width = LANES if lanes is None else int(lanes)
-    if width > 1 and specialized and scheme(method, model) == RK4_CONDENSED and (
+    kind = scheme(method, model)
+    if width > 1 and specialized and kind in (RK4_SCHEME, RK4_CONDENSED) and (
             lanes is not None or c_axial.shape[0] >= width):
         owned = (model, workspace_buffer(model), np.empty(y0.shape[1]),
                  *lane_buffers(model, width))
-        rk4_condensed_lanes(owned, (c_axial, c_bending, drives, table, dt, stride, length, y0),
-                            int(n_out), (hist_u2, hist_u1, summary, status, steps_done,
-                                         wall_time), (0,) * width, DIVERGENCE_BOUND)
+        in_lanes = rk4_condensed_lanes if kind == RK4_CONDENSED else rk4_lanes
+        in_lanes(owned, (c_axial, c_bending, drives, table, dt, stride, length, y0), int(n_out),
+                 (hist_u2, hist_u1, summary, status, steps_done, wall_time), (0,) * width,
+                 DIVERGENCE_BOUND)
         return
-    drive = _DRIVERS[scheme(method, model), specialized]
+    drive = _DRIVERS[kind, specialized]
     # The scratch and the state are allocated here, so that the compiled loop can borrow them
     # (kernels/borrow.py).
     owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))

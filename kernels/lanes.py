@@ -1,25 +1,25 @@
-"""W scenes of one model side by side: the condensed RK4 step in SIMD lanes.
+"""W scenes of one model side by side: the RK4 step in SIMD lanes.
 
-The condensed RK4 step of a model compiled for its mode counts is latency-bound chains of small
-sums and solves, one scene at a time.  Here W independent scenes of a batch advance together:
-the state and the step's scratch are lane arrays, ``y[i, lane]`` (kernels/simd.py), and every
-arithmetic statement of the step works on all W lanes at once in packed instructions, so the W
-chains overlap and fill the vector registers (4 doubles with AVX2, the CPU this was written on:
-issue 13 assumed AVX-512's 8).  W is fixed at compile time by the type of the sentinel
-``lanes = (0,) * W``; 2, 4 and 8 are tested.
+The RK4 step of a model compiled for its mode counts is latency-bound chains of small sums
+and solves (the condensed one most), one scene at a time.  Here W independent scenes of a batch
+advance together: the state and the step's scratch are lane arrays, ``y[i, lane]``
+(kernels/simd.py), and every arithmetic statement of the step works on all W lanes at once in
+packed instructions, so the W chains overlap and fill the vector registers (4 doubles with
+AVX2, the CPU this was written on: issue 13 assumed AVX-512's 8).  W is fixed at compile time
+by the type of the sentinel ``lanes = (0,) * W``; 2 and 4 are tested, 8 is benchmarked.
 
-:func:`condensed_state_derivative_lanes` is a second form of the equations of
-kernels/motion.condensed_state_derivative (strain_and_forces and lateral_forces at rest,
-damping_forces, condense_axial, accelerations): the same statements in the same order, each
-operand a lane vector where the scalar one is per scene (state, scratch, spin, c_a, c_b, dt)
-and the model's scalar where it is shared.  Without fast-math, IEEE arithmetic of the same
-operands in the same order gives the same bits, so each lane is the one-scene loop's scene to
-the last bit.  The scalar kernels stay the one source of the physics: everything whose lane
-axis does not matter is theirs (each scene's drive via kernels/drive.drive_of_step, its start
-via integrators.condensed_settle, the probe statistics of kernels/probe_summary.py).
-tests/test_lanes.py keeps the two forms equal bit for bit (histories, summaries, statuses and
-steps against kernels/batch.py's one-scene loop): an edit to one form that the other does not
-follow fails there.
+:func:`condensed_state_derivative_lanes` and :func:`state_derivative_lanes` are a second form
+of the equations of kernels/motion.condensed_state_derivative and state_derivative
+(strain_and_forces, generalized_forces, lateral_forces, damping_forces, condense_axial,
+accelerations): the same statements in the same order, each operand a lane vector where the
+scalar one is per scene (state, scratch, spin, c_a, c_b, dt) and the model's scalar where it is
+shared.  Without fast-math, IEEE arithmetic of the same operands in the same order gives the
+same bits, so each lane is the one-scene loop's scene to the last bit.  The scalar kernels stay
+the one source of the physics: everything whose lane axis does not matter is theirs (each
+scene's drive via kernels/drive.drive_of_step, its start via the scheme's begin, the probe
+statistics of kernels/probe_summary.py).  tests/test_lanes.py keeps the two forms equal bit for
+bit (histories, summaries, statuses and steps against kernels/batch.py's one-scene loop, both
+schemes): an edit to one form that the other does not follow fails there.
 
 The loop keeps the lanes busy: a lane whose scene is done (its last step, or diverged) closes
 it and takes the next scene of the batch, whatever its dt or length; lanes with no scene left
@@ -35,7 +35,7 @@ from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
 from .drive import T_STEADY, WIDTH, drive_of_step
-from .integrators import condensed_settle
+from .integrators import condensed_settle, skip
 from .model import mode_counts
 from .probe_summary import add_sample, close_scene, summary_start
 from .workspace import workspace_views
@@ -51,6 +51,8 @@ LaneWorkspace = namedtuple(
         # Each lane's spin rates and base loads of the step (drive_of_step's memo slots 0-14),
         # and its c_axial, c_bending and dt (PARAMS rows).
         "rates", "params",
+        # The axial forces of a model with axial inertia.
+        "f1", "r1",
     ],
 )
 C_AXIAL, C_BENDING, STEP = 0, 1, 2
@@ -74,7 +76,7 @@ def lane_workspace(model, width):
     to nothing (a field read inside a loop; found by tests/test_lanes.py's comparison)."""
     n1, n2, nu = model.m11.shape[0], model.m22.shape[0], model.g.shape[0]
     n = n1 + n2
-    sizes = (2 * n,) * 6 + (nu, nu * n2, n2, n2, n1, n1, n1, n1, n2, WIDTH, 3)
+    sizes = (2 * n,) * 6 + (nu, nu * n2, n2, n2, n1, n1, n1, n1, n2, WIDTH, 3, n1, n1)
     buffer = np.zeros((sum(sizes), width))
     ends = np.cumsum(sizes)
     return LaneWorkspace(*(buffer[end - size:end] for end, size in zip(ends, sizes)))
@@ -130,21 +132,20 @@ def _from_axial_coordinates_lanes(model, p, x, offset, lanes):
 
 
 @jit(inline="always")
-def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, dy, base1, base2,
-                                     lanes):
-    """kernels/motion.condensed_state_derivative of W scenes: dy = dx/dt for the lane state x,
-    whose algebraic q1, q1' rows are overwritten; omega ... base2 are lane vectors."""
+def _forces_lanes(model, x, omega, omega_dot, w2, c_a, c_b, lw, base2, lanes, axial_at_rest):
+    """kernels/elastic.strain_and_forces, motion.lateral_forces and damping_forces in lanes
+    (``axial_at_rest``: q1 = q1' = 0 unread and f1 not formed, a compile-time constant)."""
     n1, n2, nu = mode_counts(model)
     n = n1 + n2
-    k2, kg, h, m22, s2 = model.k2, model.kg, model.h, model.m22, model.s2
-    g, m12, s1 = model.condensed_g, model.condensed_m12, model.condensed_s1
-    lam, minv22 = model.condensed_stiffness, model.minv22
-    e, hq, f2, r2, a2 = lw.e, lw.hq, lw.f2, lw.r2, lw.a2
-    compliance, p, pv, dp = lw.compliance, lw.p, lw.pv, lw.dp
+    k1, k2, kg, h, m22, s2 = model.k1, model.k2, model.kg, model.h, model.m22, model.s2
+    g, m12 = model.g, model.m12
+    e, hq, f1, f2, r2 = lw.e, lw.hq, lw.f1, lw.f2, lw.r2
     zero = simd.splat(0.0, lanes)
-    w2 = simd.mul(omega, omega)
-    # strain_and_forces at q1 = 0 (f1 is not formed).
     for k in range(nu):
+        ek = zero
+        if not axial_at_rest:
+            for j in range(n1):
+                ek = simd.add(ek, simd.mul(g[k, j], simd.load(x, j, lanes)))
         quad = zero
         for j in range(n2):
             s = zero
@@ -152,7 +153,14 @@ def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, d
                 s = simd.add(s, simd.mul(h[k, j, m], simd.load(x, n1 + m, lanes)))
             simd.store(hq, k * n2 + j, s)
             quad = simd.add(quad, simd.mul(s, simd.load(x, n1 + j, lanes)))
-        simd.store(e, k, simd.add(zero, simd.mul(0.5, quad)))
+        simd.store(e, k, simd.add(ek, simd.mul(0.5, quad)))
+    for i in range(0 if axial_at_rest else n1):
+        s = zero
+        for j in range(n1):
+            s = simd.add(s, simd.mul(k1[i, j], simd.load(x, j, lanes)))
+        for k in range(nu):
+            s = simd.add(s, simd.mul(g[k, i], simd.load(e, k, lanes)))
+        simd.store(f1, i, simd.mul(c_a, s))
     for i in range(n2):
         lin = zero
         geo = zero
@@ -165,11 +173,16 @@ def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, d
             mem = simd.add(mem, simd.mul(simd.load(e, k, lanes), simd.load(hq, k * n2 + i, lanes)))
         simd.store(f2, i, simd.add(simd.add(simd.mul(c_b, lin), simd.mul(w2, geo)),
                                    simd.mul(c_a, mem)))
-    # lateral_forces at q1 = q1' = 0, with the lanes whose base moves.
+    two_omega = simd.mul(2.0, omega)
     for i in range(n2):
         s = simd.sub(simd.mul(simd.neg(omega_dot), s2[i]), simd.load(f2, i, lanes))
         for j in range(n2):
             s = simd.add(s, simd.mul(simd.mul(w2, m22[i, j]), simd.load(x, n1 + j, lanes)))
+        if not axial_at_rest:
+            for j in range(n1):
+                s = simd.sub(s, simd.mul(m12[j, i], simd.add(
+                    simd.mul(two_omega, simd.load(x, n + j, lanes)),
+                    simd.mul(omega_dot, simd.load(x, j, lanes)))))
         simd.store(r2, i, s)
     if _any_nonzero(base2):
         translation2 = model.translation2
@@ -177,7 +190,6 @@ def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, d
             r = simd.load(r2, i, lanes)
             simd.store(r2, i, simd.where_nonzero(
                 base2, simd.sub(r, simd.mul(base2, translation2[i])), r))
-    # damping_forces
     d = model.damping
     if d.shape[0] > 0:
         scale = simd.sqrt(c_b)
@@ -186,6 +198,75 @@ def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, d
             for j in range(n2):
                 s = simd.add(s, simd.mul(d[i, j], simd.load(x, n + n1 + j, lanes)))
             simd.store(r2, i, simd.sub(simd.load(r2, i, lanes), simd.mul(scale, s)))
+
+
+@jit(inline="always")
+def _accelerations_lanes(model, x, lw, dy, lanes, condensed):
+    """kernels/motion.accelerations in lanes: dy = (q', M^-1 r); a condensed q1 has none."""
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
+    minv11, minv22, r1, r2 = model.minv11, model.minv22, lw.r1, lw.r2
+    zero = simd.splat(0.0, lanes)
+    for i in range(n):
+        simd.store(dy, i, simd.load(x, n + i, lanes))
+    for i in range(n1):
+        s = zero
+        if not condensed:
+            for j in range(n1):
+                s = simd.add(s, simd.mul(minv11[i, j], simd.load(r1, j, lanes)))
+        simd.store(dy, n + i, s)
+    for i in range(n2):
+        s = zero
+        for j in range(n2):
+            s = simd.add(s, simd.mul(minv22[i, j], simd.load(r2, j, lanes)))
+        simd.store(dy, n + n1 + i, s)
+
+
+@jit(inline="always")
+def state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, dy, base1, base2, lanes):
+    """kernels/motion.state_derivative (generalized_forces, accelerations) of W scenes of a
+    model with axial inertia."""
+    n1, n2, _ = mode_counts(model)
+    n = n1 + n2
+    m11, m12, s1 = model.m11, model.m12, model.s1
+    f1, r1 = lw.f1, lw.r1
+    w2 = simd.mul(omega, omega)
+    two_omega = simd.mul(2.0, omega)
+    _forces_lanes(model, x, omega, omega_dot, w2, c_a, c_b, lw, base2, lanes, False)
+    for i in range(n1):
+        s = simd.sub(simd.mul(w2, s1[i]), simd.load(f1, i, lanes))
+        for j in range(n1):
+            s = simd.add(s, simd.mul(simd.mul(w2, m11[i, j]), simd.load(x, j, lanes)))
+        for j in range(n2):
+            s = simd.add(s, simd.mul(m12[i, j], simd.add(
+                simd.mul(two_omega, simd.load(x, n + n1 + j, lanes)),
+                simd.mul(omega_dot, simd.load(x, n1 + j, lanes)))))
+        simd.store(r1, i, s)
+    if _any_nonzero(base1):
+        translation1 = model.translation1
+        for i in range(n1):
+            r = simd.load(r1, i, lanes)
+            simd.store(r1, i, simd.where_nonzero(
+                base1, simd.sub(r, simd.mul(base1, translation1[i])), r))
+    _accelerations_lanes(model, x, lw, dy, lanes, False)
+
+
+@jit(inline="always")
+def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, dy, base1, base2,
+                                     lanes):
+    """kernels/motion.condensed_state_derivative of W scenes: dy = dx/dt for the lane state x,
+    whose algebraic q1, q1' rows are overwritten; omega ... base2 are lane vectors."""
+    n1, n2, nu = mode_counts(model)
+    n = n1 + n2
+    h = model.h
+    g, m12, s1 = model.condensed_g, model.condensed_m12, model.condensed_s1
+    lam, minv22 = model.condensed_stiffness, model.minv22
+    e, hq, r2, a2 = lw.e, lw.hq, lw.r2, lw.a2
+    compliance, p, pv, dp = lw.compliance, lw.p, lw.pv, lw.dp
+    zero = simd.splat(0.0, lanes)
+    w2 = simd.mul(omega, omega)
+    # The forces at q1 = q1' = 0 (f1 and r1 are not formed), then the axial response on top.
+    _forces_lanes(model, x, omega, omega_dot, w2, c_a, c_b, lw, base2, lanes, True)
     # condense_axial
     for i in range(n1):
         simd.store(compliance, i, simd.div(1.0, simd.sub(simd.mul(c_a, lam[i]), w2)))
@@ -261,22 +342,14 @@ def condensed_state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, d
         simd.store(pv, i, simd.add(simd.mul(omega_dot, simd.load(dp, i, lanes)),
                                    simd.mul(two_omega, simd.load(pv, i, lanes))))
     _shift_lateral_forces_lanes(model, dp, pv, c_a, hq, r2, lanes)
-    # accelerations of a condensed model
-    for i in range(n):
-        simd.store(dy, i, simd.load(x, n + i, lanes))
-    for i in range(n1):
-        simd.store(dy, n + i, zero)
-    for i in range(n2):
-        s = zero
-        for j in range(n2):
-            s = simd.add(s, simd.mul(minv22[i, j], simd.load(r2, j, lanes)))
-        simd.store(dy, n + n1 + i, s)
+    _accelerations_lanes(model, x, lw, dy, lanes, True)
 
 
 @jit(inline="always")
-def rk4_condensed_step_lanes(model, lw, lanes):
-    """kernels/integrators.rk4_step of W scenes with the condensed derivative; each lane's spin
-    rates and base loads of the step are in lw.rates, its c_axial, c_bending, dt in lw.params."""
+def rk4_step_lanes(derivative, model, lw, lanes):
+    """kernels/integrators.rk4_step of W scenes; ``derivative`` is state_derivative_lanes or
+    condensed_state_derivative_lanes; each lane's spin rates and base loads of the step are in
+    lw.rates, its c_axial, c_bending, dt in lw.params."""
     n1, n2, _ = mode_counts(model)
     n = 2 * (n1 + n2)
     y, stage, rates = lw.y, lw.stage, lw.rates
@@ -293,7 +366,7 @@ def rk4_condensed_step_lanes(model, lw, lanes):
         else:
             x, out = stage, lw.d4
         at = 2 * ((k + 1) // 2)
-        condensed_state_derivative_lanes(
+        derivative(
             model, x, simd.load(rates, 3 + at, lanes), simd.load(rates, 4 + at, lanes), c_a, c_b,
             lw, out, simd.load(rates, 9 + at, lanes), simd.load(rates, 10 + at, lanes), lanes)
         if k < 3:
@@ -314,10 +387,10 @@ def rk4_condensed_step_lanes(model, lw, lanes):
 # tuples unpacked inside them (inside the loop, once inlined), Numba 0.68 compiled the history's
 # stores of a specialized loop to nothing.
 @jit(inline="always")
-def _start_scene(model, lane, s, y0, c_axial, c_bending, drives, table, dt, stride, n_out, y, ws,
+def _start_scene(begin, model, lane, s, y0, c_axial, c_bending, drives, table, dt, stride, n_out, y, ws,
                  lane_y, lane_rates, params, floats, ints):
-    """Put scene s into ``lane``: its settled initial state (condensed_settle, as the one-scene
-    loop's begin), its parameters and fresh statistics; s = IDLE leaves a beam at rest."""
+    """Put scene s into ``lane``: its initial state prepared by the scheme's ``begin`` (as in the
+    one-scene loop), its parameters and fresh statistics; s = IDLE leaves a beam at rest."""
     n = y.shape[0]
     ints[lane, SCENE] = s
     if s == IDLE:
@@ -331,7 +404,7 @@ def _start_scene(model, lane, s, y0, c_axial, c_bending, drives, table, dt, stri
         return
     for i in range(n):
         y[i] = y0[s, i]
-    condensed_settle(model, y, 0.0, drives[s], table, c_axial[s], c_bending[s], ws)
+    begin(model, y, 0.0, drives[s], table, c_axial[s], c_bending[s], ws)
     for i in range(n):
         lane_y[i, lane] = y[i]
     params[C_AXIAL, lane] = c_axial[s]
@@ -395,10 +468,10 @@ def _before_step(model, lane, drives, dt, stride, length, hist_u2, hist_u1, lane
     return 0
 
 
-@jit
-def rk4_condensed_lanes(owned, scenes, n_out, results, lanes, bound):
-    """The batch loop of kernels/batch.py for a condensed RK4 model compiled for its mode counts,
-    W = len(lanes) scenes at a time; the same arguments and results as its one-scene loop, and
+@jit(inline="always")
+def _lane_loop(begin, derivative, owned, scenes, n_out, results, lanes, bound):
+    """The batch loop of kernels/batch.py for an RK4 model compiled for its mode counts, W =
+    len(lanes) scenes at a time; the same arguments and results as its one-scene loop, and
     ``owned`` adds the lane buffers (:func:`lane_buffers`); ``bound`` is its DIVERGENCE_BOUND."""
     model, buffer, y, lw, memo, floats, ints = borrowed(owned)
     ws = borrowed(workspace_views(buffer, model))
@@ -410,7 +483,7 @@ def rk4_condensed_lanes(owned, scenes, n_out, results, lanes, bound):
     record = hist_u2.shape[1] > 0
     queued = 0
     for lane in range(width):
-        _start_scene(model, lane, queued if queued < n_scenes else IDLE, y0, c_axial, c_bending,
+        _start_scene(begin, model, lane, queued if queued < n_scenes else IDLE, y0, c_axial, c_bending,
                      drives, table, dt, stride, n_out, y, ws, lane_y, lane_rates, params, floats,
                      ints)
         queued += 1
@@ -436,7 +509,7 @@ def rk4_condensed_lanes(owned, scenes, n_out, results, lanes, bound):
                     queued += 1
                 else:
                     busy -= 1
-                _start_scene(model, lane, following, y0, c_axial, c_bending, drives, table, dt,
+                _start_scene(begin, model, lane, following, y0, c_axial, c_bending, drives, table, dt,
                              stride, n_out, y, ws, lane_y, lane_rates, params, floats, ints)
             s = ints[lane, SCENE]
             if s != IDLE:
@@ -446,7 +519,20 @@ def rk4_condensed_lanes(owned, scenes, n_out, results, lanes, bound):
                     lane_rates[i, lane] = lane_memo[i]
         if busy == 0:
             break
-        rk4_condensed_step_lanes(model, lw, lanes)
+        rk4_step_lanes(derivative, model, lw, lanes)
         for lane in range(width):
             if ints[lane, SCENE] != IDLE:
                 ints[lane, STEPS] += 1
+
+
+# The two schemes' loops, their functions fixed as compile-time constants (as kernels/batch.py's
+# drivers; kernels/integrators.py says why).
+@jit
+def rk4_lanes(owned, scenes, n_out, results, lanes, bound):
+    _lane_loop(skip, state_derivative_lanes, owned, scenes, n_out, results, lanes, bound)
+
+
+@jit
+def rk4_condensed_lanes(owned, scenes, n_out, results, lanes, bound):
+    _lane_loop(condensed_settle, condensed_state_derivative_lanes, owned, scenes, n_out, results,
+               lanes, bound)

@@ -7,7 +7,9 @@ in one process (so every variant sees the same machine), best round each; the st
 against the scalar and vector arithmetic bounds (the compiled loops' floating-point
 instructions counted by sweeps/bench_whole_calls.step_flops at the scalar rate of
 sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes with one worker,
-time per scene, the one-scene loop against the default lanes (kernels/batch.LANES).
+time per scene, the one-scene loop against the default lanes (kernels/batch.LANES); and the
+dynamic RK4 scheme (axial inertia, dt 0.5 ms) on 64 of the scenes, one-scene loop against 4
+lanes.
 
     python sweeps/bench_lanes.py            # about 3 min warm (each lane width compiles ~1 min once)
     python sweeps/bench_lanes.py --quick    # 1024 scenes, 2 rounds
@@ -47,22 +49,22 @@ def scenes(side):
             for w in np.linspace(5.5, 6.5, side) for ts in np.linspace(14.0, 16.0, side)]
 
 
-def model():
+def model(axial="condensed"):
     ex = sb.paper_example(1)
     modes = as_modes(None, ex.support)
-    return sb.build_model(ex.support, "proposed", *modes.as_tuple(), True, axial="condensed",
+    return sb.build_model(ex.support, "proposed", *modes.as_tuple(), True, axial=axial,
                           specialize=True)
 
 
-def kernel_seconds(m, inputs, lanes):
+def kernel_seconds(m, inputs, lanes, dt=DT, stride=STRIDE):
     """Wall time of one integrate_batch over the batch, and its outputs."""
     n = len(inputs["L"])
-    n_out = int(round(T_END / DT)) // STRIDE + 1
+    n_out = int(round(T_END / dt)) // stride + 1
     out = [np.empty((n, 0)), np.empty((n, 0)), np.empty((n, N_SUMMARY)), np.empty(n, np.int8),
            np.empty(n, np.int64), np.empty(n)]
     started = time.perf_counter()
     integrate_batch(m, RK4, inputs["c_axial"], inputs["c_bending"], inputs["drive"],
-                    inputs["table"], np.full(n, DT), np.full(n, STRIDE, np.int64), inputs["L"],
+                    inputs["table"], np.full(n, dt), np.full(n, stride, np.int64), inputs["L"],
                     np.zeros((n, 2 * (m.m11.shape[0] + m.m22.shape[0]))), n_out, *out,
                     lanes=lanes)
     return time.perf_counter() - started, out
@@ -82,6 +84,27 @@ def sweep_seconds(side, lanes):
         return time.perf_counter() - started, ds
     finally:
         batch.LANES = saved
+
+
+def dynamic_lanes(rounds, side=8, dt=5e-4, stride=2000):
+    """The dynamic RK4 scheme (axial inertia; the step below the axial modes' limit) of the same
+    model: 64 scenes, the one-scene loop against 4 lanes, alternating rounds."""
+    m = model("dynamic")
+    inputs = kernel_inputs(scenes(side))
+    n = side * side
+    for lanes in (0, 4):
+        kernel_seconds(m, {k: v[:4] if k != "table" else v for k, v in inputs.items()}, lanes,
+                       dt, stride)
+    best = {0: np.inf, 4: np.inf}
+    for r in range(rounds):
+        for lanes in ((0, 4) if r % 2 == 0 else (4, 0)):
+            best[lanes] = min(best[lanes], kernel_seconds(m, inputs, lanes, dt, stride)[0])
+    steps = int(round(T_END / dt))
+    print(f"\n-- dynamic RK4, dt {dt * 1e3:g} ms ({steps} steps), {n} scenes, best of {rounds}")
+    for lanes in (0, 4):
+        print(f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} "
+              f"{best[lanes] / n * 1e3:7.3f} ms a scene, {best[lanes] / n / steps * 1e9:6.1f} ns "
+              f"a step ({best[0] / best[lanes]:.2f}x the one-scene loop)")
 
 
 def main():
@@ -132,6 +155,7 @@ def main():
             line += (f"; static: {counted[0]} flops, {packed} of "
                      f"{sum(counted[1].values())} instructions packed")
         print(line)
+    dynamic_lanes(rounds)
     print(f"\n-- whole sweep of the {n} scenes, 1 worker (threads), time per scene")
     rows = {}
     for lanes in (0, batch.LANES, 0, batch.LANES):

@@ -238,3 +238,22 @@ def _comparable(ds):
     ds = ds.drop_vars("kernel_time")
     ds.attrs = {k: v for k, v in ds.attrs.items() if k not in ("created", "history")}
     return ds
+
+
+@pytest.mark.compile_heavy
+def test_the_dynamic_scheme_in_lanes_equals_its_one_scene_loop():
+    """The model with axial inertia (dynamic RK4 at steps of 0.1-0.2 ms: 0.5 ms diverged on the
+    shortest beams, whose axial modes are the stiffest) through the lanes' other derivative: the same scenes, refills and the
+    diverging scene, bit for bit; W = 4 and a batch that leaves lanes idle."""
+    dynamic = build_model("cantilever", "proposed", 2, 2, 2, 2, True, specialize=True)
+    inputs = _scenes()
+    inputs["dt"] = np.where(inputs["dt"] == 0.02, 2e-4, np.where(inputs["dt"] == 0.01, 1e-4,
+                                                                   1.6e-4))
+    inputs["stride"] = np.round(0.1 / inputs["dt"]).astype(np.int64)
+    one = _run(dynamic, inputs, N_SCENES, 0)
+    # The fast spin-ups diverge, and here so does the 6 rad/s spin-up in 0.5 s (which the
+    # condensed model survives; not examined further): refills after both kinds of end.
+    assert set(np.flatnonzero(one[3] == STATUS_DIVERGED)) == {0, 3, 5, 8, 10}
+    assert (one[3] == STATUS_OK).sum() == N_SCENES - 5
+    _assert_same(one, _run(dynamic, inputs, N_SCENES, W), N_SCENES)
+    _assert_same(one, _run(dynamic, inputs, W - 1, W), W - 1)
