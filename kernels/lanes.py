@@ -99,6 +99,17 @@ def _any_nonzero(v):
 
 
 @jit(inline="always")
+def _subtract_base_load(r, base, translation, count, lanes):
+    """r[i] -= base translation[i] in the lanes whose base moves (kernels/motion.py's
+    ``if base != 0.0``, lane by lane: the other lanes keep their r untouched)."""
+    if _any_nonzero(base):
+        for i in range(count):
+            ri = simd.load(r, i, lanes)
+            simd.store(r, i, simd.where_nonzero(base, simd.sub(ri, simd.mul(base, translation[i])),
+                                                ri))
+
+
+@jit(inline="always")
 def _shift_lateral_forces_lanes(model, moved, inertial, c_a, hq, r2, lanes):
     """kernels/motion.shift_lateral_forces in lanes."""
     g, m12 = model.condensed_g, model.condensed_m12
@@ -184,12 +195,7 @@ def _forces_lanes(model, x, omega, omega_dot, w2, c_a, c_b, lw, base2, lanes, ax
                     simd.mul(two_omega, simd.load(x, n + j, lanes)),
                     simd.mul(omega_dot, simd.load(x, j, lanes)))))
         simd.store(r2, i, s)
-    if _any_nonzero(base2):
-        translation2 = model.translation2
-        for i in range(n2):
-            r = simd.load(r2, i, lanes)
-            simd.store(r2, i, simd.where_nonzero(
-                base2, simd.sub(r, simd.mul(base2, translation2[i])), r))
+    _subtract_base_load(r2, base2, model.translation2, n2, lanes)
     d = model.damping
     if d.shape[0] > 0:
         scale = simd.sqrt(c_b)
@@ -242,12 +248,7 @@ def state_derivative_lanes(model, x, omega, omega_dot, c_a, c_b, lw, dy, base1, 
                 simd.mul(two_omega, simd.load(x, n + n1 + j, lanes)),
                 simd.mul(omega_dot, simd.load(x, n1 + j, lanes)))))
         simd.store(r1, i, s)
-    if _any_nonzero(base1):
-        translation1 = model.translation1
-        for i in range(n1):
-            r = simd.load(r1, i, lanes)
-            simd.store(r1, i, simd.where_nonzero(
-                base1, simd.sub(r, simd.mul(base1, translation1[i])), r))
+    _subtract_base_load(r1, base1, model.translation1, n1, lanes)
     _accelerations_lanes(model, x, lw, dy, lanes, False)
 
 

@@ -32,9 +32,15 @@ N_SCENES = 2 * W + 3
 N_OUT = 11  # samples every 0.1 s over t_end = 1 s
 
 
+# A translating base for the constant spins (scenes 1 and 6): the lanes where the base loads are
+# nonzero and those where they are zero share a step.
+BASE = sb.BaseAcceleration(ax=0.5, ay=-0.3, frequency=4.0)
+
+
 def _scenes():
     scenes = [sb.Scene(sb.Beam(L=8.0 + 0.5 * i, **MATERIAL), "cantilever", SPINS[i % len(SPINS)],
-                       1.0) for i in range(N_SCENES)]
+                       1.0, base=BASE if i % len(SPINS) == 1 else None)
+              for i in range(N_SCENES)]
     inputs = kernel_inputs(scenes)
     dt = np.full(N_SCENES, 0.02)
     dt[1::3] = 0.01
@@ -96,6 +102,7 @@ def test_the_fixture_scenes_diverge_only_where_meant(one_scene):
     """The batch holds what the comparisons need: one diverged scene per fast spin-up, the rest
     ok, and three different step counts."""
     status, steps = one_scene[3], one_scene[4]
+    assert np.abs(one_scene[0][[1, 6]]).max() > 1e-6  # the moving base deflects the beam
     diverged = [i for i in range(N_SCENES) if i % len(SPINS) == 3]
     assert [i for i in range(N_SCENES) if status[i] == STATUS_DIVERGED] == diverged
     assert (status[[i for i in range(N_SCENES) if i not in diverged]] == STATUS_OK).all()
