@@ -45,8 +45,8 @@ LaneWorkspace = namedtuple(
     [
         # RK4: the state, the next stage's state, the four stage derivatives.
         "y", "stage", "d1", "d2", "d3", "d4",
-        # One evaluation of the condensed equations (kernels/workspace.py's fields of the same
-        # names; hq is h q2 with row k * mu2 + j for hq[k, j]).
+        # One evaluation of the equations (kernels/workspace.py's fields of the same names; hq
+        # is h q2 with row k * mu2 + j for hq[k, j]).
         "e", "hq", "f2", "r2", "compliance", "p", "pv", "dp", "a2",
         # Each lane's spin rates and base loads of the step (drive_of_step's memo slots 0-14),
         # and its c_axial, c_bending and dt (PARAMS rows).
@@ -58,7 +58,8 @@ LaneWorkspace = namedtuple(
 C_AXIAL, C_BENDING, STEP = 0, 1, 2
 
 # Per-lane bookkeeping: the float columns of the probe statistics (summary_start's order) and
-# the integer columns of the scene, its step, its step count and its samples' stride.
+# the scene's start on the wall clock; the integer columns of the scene (IDLE: none), its step,
+# its step count and its count of steady samples.
 U2_MIN, U2_MAX, T_MIN, MEAN, M2, STARTED = range(6)
 N_FLOATS = 6
 SCENE, STEPS, N_STEPS, N_STEADY = range(4)
