@@ -29,18 +29,12 @@ from sweepbeam.scenes import as_modes
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
-from bench_whole_calls import step_flops, vector_lanes  # noqa: E402
+from bench_whole_calls import rk4_step_flops, step_flops, vector_lanes  # noqa: E402
 
 T_END = 30.0
 DT = 0.02
 STRIDE = 50  # one summary sample a second is not needed: histories are off, n_out sets the end
 WIDTHS = (0, 2, 4, 8)  # 0: the one-scene loop
-# Flops of one condensed step of example 1's model: bench_whole_calls.step_flops's count of the
-# one-scene loop when its four stages were unrolled (docs/speed.md, "The step against the
-# arithmetic bounds"; the same arithmetic since, bit for bit).  Since the stages share one
-# derivative in a loop (f3afe72) the loop's static count holds one derivative, not four, so it
-# no longer bounds a step; the static counts are printed for the packing they show.
-STEP_FLOPS = 2101
 
 
 def scenes(side):
@@ -136,9 +130,13 @@ def main():
     scalar_rate, _ = machine_limits.scalar_rates()
     print(f"\n-- kernel time per scene (best of {rounds} rounds) and per step of a scene; "
           f"scalar rate {scalar_rate / 1e9:.2f} Gflop/s, {vector_lanes()} doubles a register")
-    scalar_bound = STEP_FLOPS / scalar_rate
+    # The one-scene loop's step, counted in its machine code (nan without objdump or the cache):
+    # each lane does the same arithmetic, so it bounds a lane's step too.
+    counted_step = rk4_step_flops(m)
+    step_flops_count = counted_step[0] if counted_step else float("nan")
+    scalar_bound = step_flops_count / scalar_rate
     vector_bound = scalar_bound / vector_lanes()
-    print(f"  a step: {STEP_FLOPS} flops, scalar bound {scalar_bound * 1e9:.0f} ns, vector bound "
+    print(f"  a step: {step_flops_count} flops, scalar bound {scalar_bound * 1e9:.0f} ns, vector bound "
           f"{vector_bound * 1e9:.0f} ns")
     for lanes in WIDTHS:
         per_scene = best[lanes] / n

@@ -159,16 +159,18 @@ def vector_lanes():
 
 
 def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
-    """Floating-point operations in the machine code of the compiled batch loop ``loop`` for
-    ``model`` (its Numba type picks the entry of the loop's cache index), read from Numba's disk
-    cache with objdump (Numba does not disassemble cached code): (flops, counts by
-    instruction), or None where the cache entry or objdump is missing.
+    """Floating-point operations in the machine code of the compiled function ``loop`` of
+    kernels/``module`` for ``model`` (its Numba type picks the entry of the cache index), read
+    from Numba's disk cache with objdump (Numba does not disassemble cached code): (flops,
+    counts by instruction), or None where the cache entry or objdump is missing.
 
-    A static count of the whole loop: the step (inlined, its small loops unrolled for the mode
-    counts) and the once-a-scene and once-a-sample code around it, so an upper estimate of one
-    step's.  An FMA would count twice and a packed instruction once per lane; the kernels have
-    neither (no fastmath, so LLVM neither contracts nor vectorizes); the lane loops of
-    kernels/lanes.py (``module="lanes"``, ``lanes`` their width W) are packed, W scenes a step."""
+    A static count of the whole function: for a batch loop, the step (inlined, its small loops
+    unrolled for the mode counts) and the once-a-scene and once-a-sample code around it.  The
+    RK4 step holds its state derivative once, in a loop over its four stages
+    (kernels/integrators.rk4_step): :func:`rk4_step_flops` adds the other three.  An FMA would
+    count twice and a packed instruction once per lane; the kernels have no FMA (no fastmath,
+    so LLVM does not contract), and the lane loops of kernels/lanes.py (``module="lanes"``,
+    ``lanes`` their width W) are packed, W scenes a step."""
     folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.path.dirname(sb.kernels.batch.__file__), "__pycache__")
     model_type = numba.typeof(model)
@@ -178,8 +180,12 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
             pickle.load(f)  # Numba's version
             overloads = pickle.loads(f.read())[1]
         for key, name in overloads.items():
-            owned = key[0][0]  # the driver's first argument: (model, workspace, state)
-            if owned.types[0] == model_type and (lanes is None or key[0][4].count == lanes):
+            # the first argument: the driver's owned tuple (model, workspace, state) or a
+            # scheme function's model
+            first = key[0][0]
+            owned = first.types[0] if isinstance(first, numba.types.BaseTuple) and not \
+                isinstance(first, numba.types.NamedTuple) else first
+            if owned == model_type and (lanes is None or key[0][4].count == lanes):
                 with open(os.path.join(os.path.dirname(index), name), "rb") as f:
                     raw = f.read()
     if raw is None:
@@ -196,6 +202,22 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
         except (OSError, subprocess.CalledProcessError):
             return None
     return count_flops(listing, loop)
+
+
+def rk4_step_flops(model):
+    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it:
+    the one-scene loop's static count, which holds the state derivative once, plus three times
+    that of kernels/integrators.condensed_settle (one derivative, and the spin rates and base
+    loads at one time), compiled for the same model as the loop's start; None if either is not
+    in the cache."""
+    loop = step_flops(model)
+    settle = step_flops(model, "condensed_settle", module="integrators")
+    if loop is None or settle is None:
+        return None
+    counts = dict(loop[1])
+    for name, count in settle[1].items():
+        counts[name] = counts.get(name, 0) + 3 * count
+    return loop[0] + 3 * settle[0], counts
 
 
 def count_flops(listing, function):
@@ -253,8 +275,8 @@ def print_split(setting):
 def print_bounds(setting):
     sc = scene()
     modes = as_modes(setting.get("modes"), sc.support)
-    counted = step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
-                                        axial="condensed", specialize=True))
+    counted = rk4_step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
+                                            axial="condensed", specialize=True))
     if counted is None:
         print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
         return
@@ -262,7 +284,8 @@ def print_bounds(setting):
     scalar_rate, _ = machine_limits.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
     print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
-    print(f"  compiled loop: {flops} flops ({', '.join(f'{k} {v}' for k, v in counts.items())})")
+    print(f"  compiled loop and three more derivatives: {flops} flops "
+          f"({', '.join(f'{k} {v}' for k, v in counts.items())})")
     print(f"  measured step {b['step'] * 1e9:.0f} ns; "
           f"scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
           f"at {scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
