@@ -58,31 +58,36 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     batch size (the tests and the benchmark).  A scene's ``wall_time`` in lanes is its share of
     the loop (kernels/lanes.py).
     """
-    # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
-    # GIL, so batches on several threads run in parallel.
-    specialized = len(model.counts) > 0
+    loop, width = compiled_loop(model, method, c_axial.shape[0], lanes)
+    scenes = (c_axial, c_bending, drives, table, dt, stride, length, y0)
+    results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
+    # The scratch and the state are allocated here, so that the compiled loop can borrow them
+    # (kernels/borrow.py).
+    owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
+    if width:
+        loop(owned + lane_buffers(model, width), scenes, int(n_out), results, (0,) * width,
+             DIVERGENCE_BOUND)
+    else:
+        loop(owned, scenes, int(n_out), results)
+
+
+def compiled_loop(model, method, n_scenes, lanes=None):
+    """(the compiled loop, its lane count W or 0 for the one-scene loop) that integrate_batch
+    runs ``n_scenes`` scenes of ``model`` through (``lanes`` as there); the one place that
+    picks it, so that a caller can ask whether it is compiled (sweepbeam/auto.py)."""
     if lanes is not None and not (isinstance(lanes, (int, np.integer))
                                   and 0 <= lanes <= MAX_LANES):
         raise ValueError(f"lanes must be None (the default), 0 or 1 (the one-scene loop) or a lane "
                          f"count from 2 to {MAX_LANES}, got {lanes!r}")
+    # One compiled loop per integration scheme (kernels/integrators.py); the loop releases the
+    # GIL, so batches on several threads run in parallel.
+    specialized = len(model.counts) > 0
     width = LANES if lanes is None else int(lanes)
     kind = scheme(method, model)
     if width > 1 and specialized and kind in (RK4_SCHEME, RK4_CONDENSED) and (
-            lanes is not None or c_axial.shape[0] >= width):
-        owned = (model, workspace_buffer(model), np.empty(y0.shape[1]),
-                 *lane_buffers(model, width))
-        in_lanes = rk4_condensed_lanes if kind == RK4_CONDENSED else rk4_lanes
-        in_lanes(owned, (c_axial, c_bending, drives, table, dt, stride, length, y0), int(n_out),
-                 (hist_u2, hist_u1, summary, status, steps_done, wall_time), (0,) * width,
-                 DIVERGENCE_BOUND)
-        return
-    drive = _DRIVERS[kind, specialized]
-    # The scratch and the state are allocated here, so that the compiled loop can borrow them
-    # (kernels/borrow.py).
-    owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
-    scenes = (c_axial, c_bending, drives, table, dt, stride, length, y0)
-    results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
-    drive(owned, scenes, int(n_out), results)
+            lanes is not None or n_scenes >= width):
+        return (rk4_condensed_lanes if kind == RK4_CONDENSED else rk4_lanes), width
+    return _DRIVERS[kind, specialized], 0
 
 
 @jit(inline="always")

@@ -601,26 +601,28 @@ def stable_step(scene, modes, axial, max_dt, output_interval, formulation="propo
 _COMPILED = {}
 
 
-def specialized_loop_ready(choice, support):
+def specialized_loop_ready(choice, support, lanes=False):
     """True if the loop compiled for the choice's mode counts is loaded in this process or in
-    the disk cache (then it costs a load, not a compilation)."""
-    key = (support, choice.formulation, choice.modes, choice.axial, choice.integrator)
+    the disk cache (then it costs a load, not a compilation): the one-scene loop of a simulate
+    call, or with ``lanes`` the loop a sweep's batches run (kernels/lanes.py for the RK4
+    schemes, sweepbeam/engine/_batch.py)."""
+    key = (support, choice.formulation, choice.modes, choice.axial, choice.integrator, lanes)
     if key not in _COMPILED:
-        _COMPILED[key] = _in_cache(support, choice)
+        _COMPILED[key] = _in_cache(support, choice, lanes)
     return _COMPILED[key]
 
 
-def _in_cache(support, choice):
+def _in_cache(support, choice, lanes):
     import numba
 
     from .formulations import build_model
     from .kernels import batch
-    from .kernels.integrators import scheme
     from .simulate import INTEGRATORS
 
     model = build_model(support, choice.formulation, *choice.modes, True, axial=choice.axial,
                         specialize=True)
-    drive = batch._DRIVERS[scheme(INTEGRATORS[choice.integrator], model), True]
+    width = batch.LANES if lanes else 0
+    drive, _ = batch.compiled_loop(model, INTEGRATORS[choice.integrator], max(width, 1), width)
     # A loop compiled for these counts has the model's type (its constant loop lengths) first
     # in its first argument, the tuple the driver borrows; matching on that alone keeps this
     # check independent of the driver's other arguments.
@@ -633,14 +635,15 @@ def _in_cache(support, choice):
         return False
 
 
-def should_specialize(choice, support, n_steps):
+def should_specialize(choice, support, n_steps, lanes=False):
     """Compile for the mode counts when the steps to run save more than a compilation costs, or
-    when the compiled loop is there already (the exact beam has one loop: never)."""
+    when the compiled loop is there already (the exact beam has one loop: never); ``lanes``:
+    the loop of a sweep's batches (specialized_loop_ready)."""
     if choice.formulation == EXACT:
         return False
     if n_steps * SPECIALIZED_SAVING_PER_STEP > COMPILE_COST[choice.axial]:
         return True
-    return specialized_loop_ready(choice, support)
+    return specialized_loop_ready(choice, support, lanes)
 
 
 # --- the decision --------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ import numpy as np
 from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
-from ..kernels.batch import N_SUMMARY, integrate_batch
+from ..kernels.batch import LANES, N_SUMMARY, integrate_batch
 from ..simulate import INTEGRATORS
 from .._version import provenance
 
@@ -56,11 +56,15 @@ def integrate_job(job):
     # compiled (and cached) signature of integrate_batch that the parent warmed: Numba types a
     # read-only array (as deserialisation may deliver) differently and would compile again.
     f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
+    # A specialized RK4 model's batches run in lanes whatever their size (idle lanes pad a
+    # small one), so that a sweep compiles one loop per model, not also the one-scene loop for
+    # its last, smaller batch (kernels/batch.compiled_loop).
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
                     f64("drive"), f64("table"), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
-                    out["summary"], out["status"], out["steps"], out["kernel_time"])
+                    out["summary"], out["status"], out["steps"], out["kernel_time"],
+                    lanes=LANES)
     return out
 
 

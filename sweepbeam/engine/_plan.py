@@ -224,7 +224,7 @@ class ScenePlan:
         for m, steps in steps_of.items():
             f, choice, body = self.models[m]
             self.models[m] = (f, replace(choice, specialize=auto.should_specialize(
-                choice, cfg.support, steps)), body)
+                choice, cfg.support, steps, lanes=True)), body)
         # Positions: scenes of one formulation stay together (C order of the formulation axis);
         # within it they are ordered by model (stable, so by flat index next).
         self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
