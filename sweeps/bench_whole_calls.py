@@ -44,7 +44,8 @@ import numpy as np
 import sweepbeam as sb
 from sweepbeam._variables import dataset_attrs, history_dataset
 from sweepbeam.baseline import solve_scene
-from sweepbeam.drive import drive_history
+from sweepbeam.drive import drive_rows
+from sweepbeam.kernels.drive import omega_history
 from sweepbeam.reference import max_change, step_converged
 from sweepbeam.scenes import as_modes
 from sweepbeam.steps import DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride
@@ -72,7 +73,7 @@ SCIPY_SETTINGS = [("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-
 DIFFRAX_SETTINGS = [("Tsit5", 1e-4, 256), ("Tsit5", 1e-6, 256), ("Kvaerno5", 1e-4, 16)]
 SWEEP_SIDE = 64
 # The setting whose whole call is split into its parts (issue 13: <= 0.1 ms outside the kernel).
-SPLIT_SETTING = dict(axial="condensed", specialize=True, dt=0.02)
+SPLIT_SETTING = dict(formulation="proposed", axial="condensed", specialize=True, dt=0.02)
 
 
 def scene():
@@ -134,7 +135,8 @@ def overhead_split(sc, setting, repeats=REPEATS):
                                DEFAULT_OUTPUT_INTERVAL)
 
     def dataset():
-        omega = drive_history(sc, times)[:, 0]
+        rows, table = drive_rows([sc])
+        omega = omega_history(rows[0], table, times)
         return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega}, times,
                                dataset_attrs("title", "action"))
 
