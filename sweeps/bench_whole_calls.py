@@ -169,7 +169,8 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
     A static count of the whole function: for a batch loop, the step (inlined, its small loops
     unrolled for the mode counts) and the once-a-scene and once-a-sample code around it.  The
     RK4 step holds its state derivative once, in a loop over its four stages
-    (kernels/integrators.rk4_step): :func:`rk4_step_flops` adds the other three.  An FMA would
+    (kernels/integrators.rk4_step), which LLVM may unroll or not: :func:`rk4_step_flops` counts it
+    four times either way.  An FMA would
     count twice and a packed instruction once per lane; the kernels have no FMA (no fastmath,
     so LLVM does not contract), and the lane loops of kernels/lanes.py (``module="lanes"``,
     ``lanes`` their width W) are packed, W scenes a step."""
@@ -207,15 +208,19 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
 
 
 def rk4_step_flops(model):
-    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it:
-    the one-scene loop's static count, which holds the state derivative once, plus three times
-    that of kernels/integrators.condensed_settle (one derivative, and the spin rates and base
-    loads at one time), compiled for the same model as the loop's start; None if either is not
-    in the cache."""
+    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it,
+    or None if the loop or kernels/integrators.condensed_settle (one derivative, and the spin
+    rates and base loads at one time, compiled for the same model as the loop's start) is not
+    in the cache.  kernels/integrators.rk4_step calls the derivative once, in a loop over the
+    four stages, which LLVM may keep or unroll: a loop whose static count is below twice the
+    derivative's kept it, and the other three evaluations are added (seen both ways: 722 + 3 x
+    516 and 2448 flops for example 1's model)."""
     loop = step_flops(model)
     settle = step_flops(model, "condensed_settle", module="integrators")
     if loop is None or settle is None:
         return None
+    if loop[0] >= 2 * settle[0]:
+        return loop
     counts = dict(loop[1])
     for name, count in settle[1].items():
         counts[name] = counts.get(name, 0) + 3 * count
@@ -286,7 +291,7 @@ def print_bounds(setting):
     scalar_rate, _ = machine_limits.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
     print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
-    print(f"  compiled loop and three more derivatives: {flops} flops "
+    print(f"  compiled loop, four derivatives: {flops} flops "
           f"({', '.join(f'{k} {v}' for k, v in counts.items())})")
     print(f"  measured step {b['step'] * 1e9:.0f} ns; "
           f"scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
