@@ -133,6 +133,23 @@ def test_ctrl_c_prints_only_the_resume_message(tmp_path, executor):
     assert not os.path.exists(f"{out}.lock")
 
 
+def test_the_sweep_command_hides_distributeds_failing_cancel_callback(caplog):
+    """A Ctrl-C inside distributed's sync() can make its cancel callback fail with a NameError,
+    which tornado logs with a traceback (seen once in the test above, processes): the sweep
+    command drops that record and only that one."""
+    import logging
+    from sweepbeam.engine import quiet_cancellation_for_good
+
+    quiet_cancellation_for_good()
+    log = logging.getLogger("tornado.application")
+    with caplog.at_level(logging.ERROR, logger="tornado.application"):
+        log.error("Exception in callback %s",
+                  "functools.partial(<function sync.<locals>.cancel at 0x7f66546685e0>)")
+        log.error("Exception in callback %s", "functools.partial(<function other at 0x1>)")
+    assert [r.getMessage() for r in caplog.records] == [
+        "Exception in callback functools.partial(<function other at 0x1>)"]
+
+
 def test_scene_flags_make_the_scene_they_name(tmp_path):
     """Each scene flag of issue 15 reaches its Scene field; no flag gives the paper's scene."""
     from sweepbeam.cli import build_parser

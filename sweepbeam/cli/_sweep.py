@@ -3,7 +3,8 @@ import os
 import sys
 import time
 
-from ..engine import EXECUTORS, SweepFailed, resolve_config, sweep
+from ..engine import (EXECUTORS, SweepFailed, quiet_cancellation_for_good, resolve_config,
+                      sweep)
 from ._options import HelpFormatter, add_max_steps
 
 
@@ -50,6 +51,9 @@ def run(args):
     config = resolve_config(args.config)  # every config error before any work
     out = args.out or os.path.splitext(os.path.basename(args.config))[0] + ".nc"
     started = time.perf_counter()
+    # The command ends with the sweep: the cancellation noise of a Ctrl-C stays hidden to the
+    # end, even what the event loop thread logs after the sweep has returned.
+    quiet_cancellation_for_good()
     try:
         ds = sweep(config.canonical(), out, scheduler=args.scheduler, executor=args.executor,
                    workers=args.workers, batch_size=args.batch_size,

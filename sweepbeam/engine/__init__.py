@@ -7,8 +7,9 @@ dask.distributed cluster), ``_checkpoint`` keeps finished batches on disk, ``_da
 the CF-annotated result and ``_run`` ties them into :func:`sweep`.
 """
 from ._config import load_config, parse_config
-from ._executor import EXECUTORS
+from ._executor import EXECUTORS, quiet_cancellation_for_good
 from ._run import SweepFailed, output_lock, resolve_config, sweep
 
 __all__ = ["EXECUTORS", "SweepFailed", "load_config", "output_lock", "parse_config",
+           "quiet_cancellation_for_good",
            "resolve_config", "sweep"]

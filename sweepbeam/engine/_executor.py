@@ -23,9 +23,14 @@ DEFAULT_EXECUTOR = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
 # After Ctrl-C run_batches cancels the tasks in flight: a worker then logs a warning for each
 # task it was running, and a nanny one for a worker process still busy in a compiled loop (it is
-# killed).  Those lines would bury the resume message; nothing else from these loggers is hidden.
+# killed).  And when Ctrl-C lands inside distributed's own sync() before the future it waits on
+# exists, that function's cancel callback fails on the event loop with a NameError (a flaw in
+# distributed itself, harmless: the interrupt goes on as usual), which tornado logs with its
+# traceback.  Those lines would bury the resume message; nothing else from these loggers is
+# hidden.
 CANCELLATION_NOISE = {"distributed.worker.state_machine": "CancelledError",
-                      "distributed.nanny": "still alive after"}
+                      "distributed.nanny": "still alive after",
+                      "tornado.application": "sync.<locals>.cancel"}
 
 
 class _DropCancellation(logging.Filter):
@@ -42,12 +47,18 @@ def quiet_worker_cancellation():
 
     A terminal's Ctrl-C reaches the whole process group: the workers leave it to the sweep's
     process, which cancels their tasks and closes them, instead of each printing a traceback."""
-    for name, text in CANCELLATION_NOISE.items():
-        logging.getLogger(name).addFilter(_DropCancellation(text))
+    quiet_cancellation_for_good()
     try:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     except ValueError:  # not the process's main thread: its traceback is the lesser evil
         pass
+
+
+def quiet_cancellation_for_good():
+    """The same filters for the rest of the process (the CLI's sweep command, which exits with
+    its sweep): distributed's event loop thread may still log after the sweep has returned."""
+    for name, text in CANCELLATION_NOISE.items():
+        logging.getLogger(name).addFilter(_DropCancellation(text))
 
 
 @contextmanager
