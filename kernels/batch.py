@@ -30,9 +30,10 @@ from .workspace import workspace_buffer, workspace_views
 DIVERGENCE_BOUND = 10.0
 
 # Scenes side by side in SIMD lanes (kernels/lanes.py): the RK4 schemes (dynamic and condensed)
-# of a model compiled for its mode counts run W scenes at a time when a batch has at least W.  4 doubles
-# fill an AVX2 register; 0 (or 1) runs every batch through the one-scene loop.  The results are
-# the same to the last bit either way (tests/test_lanes.py).
+# of a model compiled for its mode counts run W scenes at a time when a batch has at least W (a
+# sweep's batches whatever their size: sweepbeam/engine/_batch.py).  4 doubles fill an AVX2
+# register; 0 (or 1) runs every batch through the one-scene loop.  The results are the same to
+# the last bit either way (tests/test_lanes.py).
 LANES = 4
 # Widths beyond a few registers only add idle lanes and compile time.
 MAX_LANES = 16

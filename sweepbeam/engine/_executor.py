@@ -58,7 +58,9 @@ def quiet_cancellation_for_good():
     """The same filters for the rest of the process (the CLI's sweep command, which exits with
     its sweep): distributed's event loop thread may still log after the sweep has returned."""
     for name, text in CANCELLATION_NOISE.items():
-        logging.getLogger(name).addFilter(_DropCancellation(text))
+        logger = logging.getLogger(name)
+        if not any(isinstance(f, _DropCancellation) and f.text == text for f in logger.filters):
+            logger.addFilter(_DropCancellation(text))
 
 
 @contextmanager
