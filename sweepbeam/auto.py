@@ -690,9 +690,7 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
-    strain = scene_strain_error(scene, _peak(main))
-    modal = estimate(scene, main, decision, "").modal
-    meets = main.attrs["status"] == "ok" and modal + strain <= tolerance
+    meets, strain = _whole_estimate_meets(scene, main, decision, tolerance)
     if not allow_exact or meets:
         return replace(decision, modal_strain=strain), main, fine
     exact_decision, main, fine = decide_exact(scene, tolerance, output_interval,
@@ -739,6 +737,16 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
     return Decision(choice, EXACT_MESH_ERROR, error, _peak(main) / length, cost), main, fine
 
 
+def _whole_estimate_meets(scene, main, decision, tolerance):
+    """(whether the modal run ``main`` of ``decision`` ran and its whole estimate, modal and
+    strain model, meets ``tolerance``; its strain-model estimate)."""
+    peak = _peak(main)
+    strain = scene_strain_error(scene, peak)
+    meets = (main.attrs["status"] == "ok"
+             and estimate(scene, main, decision, "", peak).modal + strain <= tolerance)
+    return meets, strain
+
+
 def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
     """The cheapest modal model meeting ``tolerance`` on ``scene`` and the runs that show it.
 
@@ -760,8 +768,7 @@ def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interva
     if starts_abruptly(scene):
         condensed = _decide_modal(scene, tolerance, max_dt, output_interval, "condensed")
         decision, main, _ = condensed
-        if (main.attrs["status"] == "ok" and estimate(scene, main, decision, "").modal
-                + scene_strain_error(scene, _peak(main)) <= tolerance):
+        if _whole_estimate_meets(scene, main, decision, tolerance)[0]:
             return condensed
         dynamic = _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic")
         # the condensed attempt is part of what the decision cost
