@@ -413,15 +413,21 @@ def _start_scene(begin, model, lane, s, y0, c_axial, c_bending, drives, table, d
     params[C_BENDING, lane] = c_bending[s]
     params[STEP, lane] = dt[s]
     u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
+    _keep_statistics(floats, ints, lane, u2_min, u2_max, t_min, n_steady, mean, m2)
+    ints[lane, STEPS] = 0
+    ints[lane, N_STEPS] = stride[s] * (n_out - 1)
+    floats[lane, STARTED] = wall_clock()
+
+
+@jit(inline="always")
+def _keep_statistics(floats, ints, lane, u2_min, u2_max, t_min, n_steady, mean, m2):
+    """The lane's probe statistics (summary_start's and add_sample's values) into its columns."""
     floats[lane, U2_MIN] = u2_min
     floats[lane, U2_MAX] = u2_max
     floats[lane, T_MIN] = t_min
     floats[lane, MEAN] = mean
     floats[lane, M2] = m2
     ints[lane, N_STEADY] = n_steady
-    ints[lane, STEPS] = 0
-    ints[lane, N_STEPS] = stride[s] * (n_out - 1)
-    floats[lane, STARTED] = wall_clock()
 
 
 @jit(inline="always")
@@ -450,12 +456,7 @@ def _before_step(model, lane, drives, dt, stride, length, hist_u2, hist_u1, lane
     u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
         u2, t, drives[s, T_STEADY], floats[lane, U2_MIN], floats[lane, U2_MAX],
         floats[lane, T_MIN], ints[lane, N_STEADY], floats[lane, MEAN], floats[lane, M2])
-    floats[lane, U2_MIN] = u2_min
-    floats[lane, U2_MAX] = u2_max
-    floats[lane, T_MIN] = t_min
-    floats[lane, MEAN] = mean
-    floats[lane, M2] = m2
-    ints[lane, N_STEADY] = n_steady
+    _keep_statistics(floats, ints, lane, u2_min, u2_max, t_min, n_steady, mean, m2)
     if sample:
         u1 = 0.0
         for j in range(n1):
