@@ -159,6 +159,8 @@ SCENE_OUTCOMES = ("status", "steps", "t_diverged", "kernel_time")
 
 
 def _cast(name, data, dtype):
+    if type(data) is np.ndarray and data.dtype == dtype:
+        return data  # as it is (the float histories of every simulate call)
     data = np.asarray(data)
     if dtype is None:
         return data
@@ -249,11 +251,13 @@ _CACHED_SAMPLES = 100_000
 
 def _time_index(times):
     """(PandasIndex over ``time``, the IndexVariable's data) of ``times``; a remembered index
-    is used only when its values equal ``times`` exactly (checked on every use)."""
+    is used only when its values equal ``times`` exactly (checked on every use, but for the
+    read-only array it was made from: a remembered simulate plan's)."""
     key = (times.shape[0], float(times[-1]) if times.shape[0] else 0.0)
     hit = _TIME_INDEXES.get(key)
-    if hit is not None and np.array_equal(hit[0].index.values, times):
-        return hit
+    if hit is not None and ((hit[2] is times and not times.flags.writeable)
+                            or np.array_equal(hit[0].index.values, times)):
+        return hit[:2]
     # An index of its own, read-only whatever pandas' copy rules: Datasets share it.
     values = times.copy()
     values.flags.writeable = False
@@ -264,7 +268,7 @@ def _time_index(times):
         with _TIME_INDEXES_LOCK:  # simulate may run on several threads
             while len(_TIME_INDEXES) >= _CACHED_INDEXES:
                 del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
-            _TIME_INDEXES[key] = made
+            _TIME_INDEXES[key] = made + (times,)
     return made
 
 

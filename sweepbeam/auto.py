@@ -51,6 +51,7 @@ estimates, after checking that its peak deflection over L is the decision's to t
 (else it is decided afresh).
 """
 import math
+import time
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
@@ -60,9 +61,9 @@ from scipy.linalg import eigh
 
 from .body import PAPER_BODY, body_of, first_bending_eigenvalue
 from .modes import SUPPORTS, clamped_free_roots
-from .scenes import Ripple, Slew, SpinUp, TabulatedSpin
-from .steps import RK4_STABILITY_LIMIT, scene_step_frequencies
-from ._validation import positive_finite
+from .scenes import Ripple, Slew, SpinUp, TabulatedSpin, as_modes
+from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_STABILITY_LIMIT, scene_step_frequencies
+from ._validation import DEFAULT_MAX_STEPS, positive_finite
 
 AUTO = "auto"  # the formulation name that asks for a choice
 EXACT = "exact"  # formulations.EXACT (not imported: formulations imports the kernels)
@@ -252,6 +253,7 @@ def _first_axial_wavenumber(support):
     return math.pi / 2 if support == "cantilever" else math.pi
 
 
+@lru_cache(maxsize=4096)
 def first_frequencies(scene):
     """(first bending at rest, first axial) frequencies of the scene (rad/s), with its tip body.
 
@@ -315,6 +317,9 @@ def drive_numbers(scene):
     return tuple(_rounded([v])[0] if isinstance(v, float) else v for v in numbers)
 
 
+# The functions of a scene alone below are remembered (scenes are frozen, hashable values): a
+# warm call of a scene decided before repeats none of their work (sweeps/bench_whole_calls.py).
+@lru_cache(maxsize=4096)
 def decision_key(scene, tolerance, max_dt):
     """Scenes whose numbers (spin-up, drive, body) agree to 3 significant digits share a
     decision.  The paper's scenes keep the key they had (support, numbers, tolerance, max_dt)."""
@@ -539,6 +544,7 @@ def strain_measures(scene, u2_peak):
             / relative_peak)
 
 
+@lru_cache(maxsize=4096)
 def calibration_basis(scene):
     """"calibrated" for the scenes the strain model's coefficients were fitted and validated on
     (the paper's beam, spun up or at constant speed, at rest otherwise), else "extrapolated: "
@@ -664,10 +670,15 @@ _DECISIONS = {}
 
 
 def _run(scene, choice, output_every):
-    from .simulate import simulate
+    from .simulate import simulate, simulate_checked  # simulate imports this module
 
-    ds = simulate(scene, output_every=output_every, **choice.simulate_options())
-    return ds
+    if choice.formulation == EXACT:
+        return simulate(scene, output_every=output_every, **choice.simulate_options())
+    # A choice is made of checked values: its run skips simulate's checks (a share of a warm
+    # call).
+    return simulate_checked(scene, choice.formulation, as_modes(choice.modes, scene.support),
+                            choice.integrator, float(choice.dt), int(output_every), True,
+                            choice.axial, bool(choice.specialize), DEFAULT_MAX_STEPS)
 
 
 def _stride(dt, output_interval):
@@ -685,8 +696,6 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
     at dt / 2 (its step estimate).
     """
-    import time
-
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
     decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
@@ -707,8 +716,6 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
     a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
     peak speed, raised by a hub's and a tip mass's tension).  Returns (Decision, main, fine) as
     decide."""
-    import time
-
     from . import exact
 
     started = time.perf_counter()
@@ -779,8 +786,6 @@ def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interva
 
 def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
     """decide_modal with the axial model given."""
-    import time
-
     started = time.perf_counter()
     formulation = "proposed"
     length = scene.beam.L
@@ -855,7 +860,7 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 def _peak(ds):
-    size = np.abs(ds.u2_probe.values)
+    size = np.abs(ds.variables["u2_probe"].values)  # not ds.u2_probe: no DataArray to build
     peak = size.max()
     if np.isnan(peak):  # a diverged run's NaN tail: the peak of what it ran, if anything
         return float(np.nanmax(size)) if np.isfinite(size).any() else np.inf
@@ -877,8 +882,15 @@ def estimate(scene, main, decision, source, peak=None):
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
     peak = _peak(main) if peak is None else peak
-    axial = (axial_condensation_error(scene, peak) if main.attrs["axial"] == "condensed"
-             else 0.0)
+    return _modal_estimate(scene, decision, main.attrs["axial"] == "condensed", source,
+                           float(peak))
+
+
+# A warm call of a scene decided before has the decision's run again, to the same bits, and so
+# the same peak: what follows from (scene, decision, peak) alone is remembered.
+@lru_cache(maxsize=4096)
+def _modal_estimate(scene, decision, condensed, source, peak):
+    axial = axial_condensation_error(scene, peak) if condensed else 0.0
     strain = scene_strain_error(scene, peak)
     return ErrorEstimate(decision.step_error, decision.modes_error, axial, strain, source)
 
@@ -886,6 +898,13 @@ def estimate(scene, main, decision, source, peak=None):
 def auto_attrs(choice, est, tolerance, decision_cost, cached, basis="calibrated"):
     """The attrs that say what auto chose and how far off it believes the run is; ``basis`` is
     the scene's calibration_basis (whether the strain estimate is on calibrated ground)."""
+    attrs = dict(_estimate_attrs(choice, est, tolerance, cached, basis))
+    attrs["decision_cost"] = decision_cost
+    return attrs
+
+
+@lru_cache(maxsize=4096)
+def _estimate_attrs(choice, est, tolerance, cached, basis):
     modal_ok = est.modal <= tolerance
     strain_ok = est.strain <= tolerance
     if choice.formulation == EXACT:
@@ -906,8 +925,7 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached, basis="calibrated"
         error_estimate_modes=est.modes, error_estimate_axial=est.axial,
         error_estimate_strain=est.strain, error_estimate_modes_source=est.modes_source,
         within_tolerance=int(modal_ok and strain_ok), strain_model_check=strain_note,
-        decision_cost=decision_cost, decision_cached=int(cached),
-        error_estimate_basis=basis,
+        decision_cached=int(cached), error_estimate_basis=basis,
     )
 
 
@@ -922,8 +940,6 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     is the cache to use (default the process's; a sweep passes its own, so that its results
     depend on its config only, not on what the process decided before).
     """
-    import time
-
     tolerance = check_tolerance(tolerance)
     key = decision_key(scene, tolerance, max_dt)
     started = time.perf_counter()
@@ -934,7 +950,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         n_steps = scene.t_end / choice.dt
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
                 else specialize and choice.formulation != EXACT)
-        choice = replace(choice, specialize=bool(spec))
+        choice = _specialized(choice, bool(spec))
         main = _run(scene, choice, _stride(choice.dt, output_interval))
         peak = _peak(main)
         if abs(peak / scene.beam.L - decision.peak) <= tolerance * decision.peak:
@@ -948,12 +964,19 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     if specialize and choice.formulation != EXACT:
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
-        choice = replace(choice, specialize=True)
+        choice = _specialized(choice, True)
         main = _run(scene, choice, _stride(choice.dt, output_interval))
     return choice, main, estimate(scene, main, fresh, "this run's own decision"), \
         time.perf_counter() - started - main.attrs["wall_time"], False
 
 
+@lru_cache(maxsize=256)
+def _specialized(choice, specialize):
+    """The choice with ``specialize`` set (one object per choice: a warm call builds none)."""
+    return replace(choice, specialize=specialize)
+
+
+@lru_cache(maxsize=256)
 def largest_dividing_step(t_end, output_interval):
     """The top of the step ladder: output_interval x 2^MAX_STEP_DOUBLINGS, halved (not below the
     interval) until a whole number of its steps ends at t_end, as a run must (t_end of 0.3 s
@@ -971,8 +994,6 @@ def largest_dividing_step(t_end, output_interval):
 
 def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None):
     """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module)."""
-    from .steps import DEFAULT_OUTPUT_INTERVAL
-
     tolerance = check_tolerance(tolerance)
     if output_every is not None:
         raise ValueError("output_every cannot be set with formulation='auto': the samples follow "

@@ -97,8 +97,15 @@ def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, 
     """
     if axial not in AXIAL_MODELS:
         raise ValueError(f"axial must be one of {AXIAL_MODELS}; got {axial!r}")
-    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial,
-                           as_body(body))
+    return _model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial,
+                  as_body(body), bool(specialize))
+
+
+@lru_cache(maxsize=256)
+def _model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body, specialize):
+    # The specialized model remembered too: a warm call gets the same object, not a fresh
+    # _replace of the generic one.
+    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body)
     if not specialize:
         return generic
     return generic._replace(counts=counts_for(mu1, mu2, generic.g.shape[0]))

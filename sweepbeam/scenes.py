@@ -9,6 +9,7 @@ before any work.
 import math
 import sys
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Optional, Union
 
 import numpy as np
@@ -355,8 +356,17 @@ def as_modes(modes, support, constant_strain=True):
             raise ValueError(f"modes must be (mu1, mu2, nu1, nu2); got {modes!r}") from None
         if len(values) != 4:
             raise ValueError(f"modes must be four integers (mu1, mu2, nu1, nu2); got {modes!r}")
+        if all(type(value) is int for value in values):
+            return _checked_modes(values, support, bool(constant_strain))
         modes = Modes(*values)
     return modes.check_for(support, constant_strain)
+
+
+@lru_cache(maxsize=256)
+def _checked_modes(values, support, constant_strain):
+    # Warm simulate calls name the same few mode sets again and again.  Plain ints only (the
+    # caller's test): 3.0 and True are equal keys to 3 and 1 but must still be refused.
+    return Modes(*values).check_for(support, constant_strain)
 
 
 BENDING_PLANES = ("chordwise", "flapwise")

@@ -1,9 +1,12 @@
 """One scene, one formulation: ``simulate`` returns the probe history as an xarray Dataset."""
 import math
 import time
+from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
+from . import auto
 from .drive import drive_attrs, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
@@ -11,8 +14,8 @@ from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
 from .body import body_of
 from .scenes import Scene, as_modes
-from ._run_limits import check_run, rk4_step_too_long
-from .status import Status
+from ._run_limits import check_run, rk4_step_too_long, warn_if_step_too_long
+from .status import STATUS_NAMES, Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies, step_and_stride
 from ._validation import boolean, integer_in_range, max_steps_setting, one_of, positive_finite
 from ._variables import dataset_attrs, history_dataset
@@ -21,8 +24,6 @@ INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
 
 
 def _initial_state(initial_state, n_state):
-    if initial_state is None:
-        return np.zeros((1, n_state))
     expected = (f"initial_state must be {n_state} finite numbers (q1, q2, q1', q2' in m and "
                 f"m/s)")
     if isinstance(initial_state, (str, bytes)):
@@ -96,7 +97,6 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     one_of("formulation", formulation, ALL_FORMULATIONS + ("auto",))
-    body = body_of(scene)
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
@@ -118,10 +118,87 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         dt = positive_finite("dt", dt, "s")
     if output_every is not None:
         output_every = integer_in_range("output_every", output_every, 1, 10**9)
-    max_steps_setting(max_steps)
+    max_steps = max_steps_setting(max_steps)
     modes = as_modes(modes, scene.support, constant_strain)
+    return simulate_checked(scene, formulation, modes, integrator, dt, output_every,
+                            constant_strain, axial, specialize, max_steps, initial_state, started)
+
+
+def simulate_checked(scene, formulation, modes, integrator, dt, output_every, constant_strain,
+                     axial, specialize, max_steps, initial_state=None, started=None):
+    """:func:`simulate` of a modal formulation with options already checked and canonical
+    (``modes`` a checked Modes, ``max_steps`` an int, the rest as simulate leaves them): the
+    caller vouches for them (sweepbeam/auto.py runs the choices it made), so the plan's key
+    holds checked values only (a refused value never reaches it, nor one equal to an accepted
+    one)."""
+    started = time.perf_counter() if started is None else started
+    options = (scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
+               specialize, max_steps)
+    plan = _plan(*options)  # a Scene is frozen and made of checked values: hashable
+    warn_if_step_too_long(integrator, plan.dt, plan.omega_max)  # on every call
+    n_out, dt = plan.n_out, plan.dt
+    y0 = (np.zeros((1, plan.n_state)) if initial_state is None
+          else _initial_state(initial_state, plan.n_state) / scene.beam.L)
+    hist_u2 = np.empty((1, n_out))
+    hist_u1 = np.empty((1, n_out))
+    summary = np.empty((1, N_SUMMARY))
+    status = np.empty(1, np.int8)
+    steps_done = np.empty(1, np.int64)
+    wall = np.empty(1)
+    integrate_batch(plan.model, INTEGRATORS[integrator], *plan.scene_inputs, y0, n_out,
+                    hist_u2, hist_u1, summary, status, steps_done, wall)
+    ds = history_dataset(
+        {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": plan.omega()}, plan.times,
+        dataset_attrs(plan.title, plan.action))
+    code = int(status[0])
+    if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
+        code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
+    ds.attrs.update(plan.attrs)
+    ds.attrs["modes"] = plan.attrs["modes"].copy()  # the caller's own, as the histories are
+    ds.attrs.update(
+        # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
+        status=STATUS_NAMES[code], steps=int(steps_done[0]),
+        t_diverged=float(steps_done[0] * dt) if code != Status.OK else np.nan,
+        kernel_time=float(wall[0]),
+        # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
+        wall_time=time.perf_counter() - started,
+    )
+    return ds
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What a run of one scene with one set of options needs before its kernel: the same for
+    every call with them (_plan remembers it)."""
+    model: object
+    n_state: int
+    dt: float
+    stride: int
+    n_out: int
+    omega_max: float  # the model's highest frequency: the step's stability limit
+    scene_inputs: tuple  # the kernel's per-scene arrays (kernels/batch.integrate_batch)
+    times: np.ndarray
+    omega_samples: object  # the spin history at ``times`` (None: made each call, too long)
+    title: str
+    action: str
+    attrs: dict  # the attrs that do not depend on the run's outcome
+
+    def omega(self):
+        if self.omega_samples is None:
+            drives, table = self.scene_inputs[2:4]
+            return omega_history(drives[0], table, self.times)
+        return self.omega_samples.copy()  # the caller's own: a Dataset's data may be written
+
+
+# Plans of up to this many samples keep their spin history (8 bytes a sample).
+_PLAN_SAMPLES = 100_000
+
+
+def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
+               specialize, max_steps):
+    """The plan of a call whose options simulate has checked (``modes`` a checked Modes)."""
+    body = body_of(scene)
     beam, spin = scene.beam, scene.spin
-    y0 = _initial_state(initial_state, 2 * (modes.mu1 + modes.mu2)) / beam.L
     model = build_model(scene.support, formulation, *modes.as_tuple(), constant_strain,
                         axial=axial, specialize=specialize, body=body)
     w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes.as_tuple(),
@@ -136,54 +213,38 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
             dt_max = default_step(integrator, w_axial, w_bend)
             dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
                                                          - 1e-9)))
+    omega_max = max(w_axial, w_bend)
     # u2, u1, omega and time, each held twice while the Dataset is built.
-    n_out = check_run(scene, integrator, dt, stride, max(w_axial, w_bend), 8, max_steps,
-                      dt_given)
-    hist_u2 = np.empty((1, n_out))
-    hist_u1 = np.empty((1, n_out))
-    summary = np.empty((1, N_SUMMARY))
-    status = np.empty(1, np.int8)
-    steps_done = np.empty(1, np.int64)
-    wall = np.empty(1)
+    n_out = check_run(scene, integrator, dt, stride, omega_max, 8, max_steps, dt_given,
+                      warn=False)
     drives, table = drive_rows([scene])
-    integrate_batch(model, INTEGRATORS[integrator], np.array([beam.c_axial]),
-                    np.array([beam.c_bending]), drives, table, np.array([dt]), np.array([stride], np.int64), np.array([beam.L]), y0, n_out,
-                    hist_u2, hist_u1, summary, status, steps_done, wall)
+    scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
+                    np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
+    # the kernel's inputs are shared by the calls of this plan: none may write them
     times = np.arange(n_out) * (dt * stride)
-    ds = history_dataset(
-        {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0],
-         "omega": omega_history(drives[0], table, times)}, times,
-        dataset_attrs(f"sweepbeam simulate: {formulation}, {scene.support} beam, "
-                      f"L = {beam.L:g} m", f"simulate(formulation={formulation!r}, "
-                      f"integrator={integrator!r}, axial={axial!r})"))
-    code = Status(int(status[0]))
-    if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, max(w_axial, w_bend)):
-        code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
-    ds.attrs.update(
+    omega = omega_history(drives[0], table, times) if n_out <= _PLAN_SAMPLES else None
+    for array in scene_inputs + (times,) + (() if omega is None else (omega,)):
+        array.flags.writeable = False
+    attrs = dict(
         formulation=formulation, support=scene.support, integrator=integrator, axial=axial,
         specialize=int(bool(specialize)),
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
         dt=dt, output_every=stride, t_end=float(times[-1]),
-        # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
-        status=code.meaning, steps=int(steps_done[0]),
-        t_diverged=float(steps_done[0] * dt) if code != Status.OK else np.nan,
-        kernel_time=float(wall[0]),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
-        damping_ratio=scene.damping_ratio, bending=scene.bending,
-        # The whole call as a user waits for it: model, step choice, kernel and this Dataset.
-        wall_time=time.perf_counter() - started,
-    )
-    return ds
+        damping_ratio=scene.damping_ratio, bending=scene.bending)
+    return _Plan(model, 2 * (modes.mu1 + modes.mu2), dt, stride, n_out, omega_max,
+                 scene_inputs, times, omega,
+                 f"sweepbeam simulate: {formulation}, {scene.support} beam, L = {beam.L:g} m",
+                 f"simulate(formulation={formulation!r}, integrator={integrator!r}, "
+                 f"axial={axial!r})", attrs)
 
 
 def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state, specialize,
                    tolerance, integrator, axial):
-    from . import auto
-
     for name, value in (("modes", modes), ("dt", dt), ("initial_state", initial_state)):
         if value is not None:
             raise ValueError(f"{name} cannot be set with formulation='auto' (it chooses the "
@@ -200,3 +261,8 @@ def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_stat
         raise ValueError(f"specialize must be True, False or None (decide); got {specialize!r}")
     return auto.simulate_auto(scene, auto.DEFAULT_TOLERANCE if tolerance is None else tolerance,
                               output_every, specialize)
+
+
+# Remembered: a warm call of a scene seen before with the same options builds no model, step,
+# drive or spin history again (docs/speed.md, "The whole call").
+_plan = lru_cache(maxsize=64)(_make_plan)

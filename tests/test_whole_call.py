@@ -66,6 +66,7 @@ def slow_paths(monkeypatch):
     def use():
         monkeypatch.setattr(SIMULATE, "history_dataset", _slow_history_dataset)
         monkeypatch.setattr(SIMULATE, "scene_step_frequencies", _slow_step_frequencies)
+        monkeypatch.setattr(SIMULATE, "_plan", SIMULATE._make_plan)  # nothing remembered
     return use
 
 
@@ -250,3 +251,72 @@ def test_the_chart_runs_without_jax_and_names_the_peer(monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "jax", None)  # import jax now raises ImportError
     assert chart.diffrax_runs(1, None, [1e-3], batch=2) == []
     assert "diffrax" in capsys.readouterr().out
+
+
+# --- the remembered plan of a call (sweepbeam/simulate.py: _plan) ----------------------------
+
+def _fresh(scene, **options):
+    """simulate with no plan remembered."""
+    SIMULATE._plan.cache_clear()
+    return sb.simulate(scene, **options)
+
+
+def test_a_remembered_plan_runs_what_a_fresh_one_runs():
+    scene = sb.paper_example(1, **SHORT)
+    options = dict(formulation="proposed", axial="condensed", dt=0.02)
+    first = _fresh(scene, **options)
+    again = sb.simulate(scene, **options)
+    assert SIMULATE._plan.cache_info().hits >= 1
+    assert_same_dataset(again, first, skip_attrs=CLOCKS)
+
+
+@pytest.mark.parametrize("change", [
+    dict(scene=dict(L=9.0)), dict(scene=dict(omega_s=5.0)), dict(scene=dict(t_end=0.2)),
+    dict(options=dict(dt=0.01)), dict(options=dict(output_every=3)),
+    dict(options=dict(modes=(2, 2, 2, 2))), dict(options=dict(axial="dynamic", dt=None)),
+    dict(options=dict(integrator="newmark", dt=0.005)), dict(options=dict(formulation="hdv")),
+])
+def test_a_plan_serves_only_its_own_scene_and_options(change):
+    """Each part of the key changed alone: the warm call (after the base one) is the fresh run
+    of the changed call, not the base plan's."""
+    base_options = dict(formulation="proposed", axial="condensed", dt=0.02)
+    scene_args = dict(L=10.0, omega_s=6.0, t_end=SHORT["t_end"])
+    scene_args.update(change.get("scene", {}))
+    scene = sb.Scene(sb.Beam(L=scene_args["L"], **sb.scenes.PAPER_MATERIAL), "cantilever",
+                     sb.SpinUp(scene_args["omega_s"], 15.0), scene_args["t_end"])
+    options = dict(base_options, **change.get("options", {}))
+    _fresh(sb.paper_example(1, **SHORT), **base_options)
+    warm = sb.simulate(scene, **options)
+    assert_same_dataset(warm, _fresh(scene, **options), skip_attrs=CLOCKS)
+
+
+def test_a_warm_call_hands_out_arrays_of_its_own():
+    scene = sb.paper_example(1, **SHORT)
+    first = sb.simulate(scene, formulation="linear")
+    first.omega.values[:] = -1.0
+    first.attrs["modes"][0] = 99
+    second = sb.simulate(scene, formulation="linear")
+    assert second.omega.values[-1] > 0 and second.attrs["modes"][0] == 2
+    assert second.omega.values.flags.writeable and second.u2_probe.values.flags.writeable
+
+
+def test_a_too_long_step_is_warned_about_on_every_call():
+    scene = sb.paper_example(1, **SHORT)
+    for _ in range(2):  # the second from the remembered plan
+        with pytest.warns(RuntimeWarning, match="past RK4's stability limit"):
+            sb.simulate(scene, formulation="proposed", dt=0.01)
+
+
+@pytest.mark.parametrize("accepted, refused, message", [
+    (dict(modes=(2, 3, 2, 3)), dict(modes=(2.0, 3, 2, 3)), "mu1 must be an integer"),
+    (dict(modes=(1, 3, 1, 3)), dict(modes=(True, 3, 1, 3)), "mu1 must be an integer"),
+    (dict(output_every=1), dict(output_every=True), "output_every"),
+    (dict(max_steps=None), dict(max_steps=5), "max_steps"),
+])
+def test_a_refused_option_is_refused_after_an_equal_accepted_one(accepted, refused, message):
+    """3.0 == 3 and True == 1 as keys: the checks run before the plan is looked up, so a value
+    equal to an accepted one is still refused."""
+    scene = sb.paper_example(1, **SHORT)
+    sb.simulate(scene, formulation="linear", **accepted)
+    with pytest.raises(ValueError, match=message):
+        sb.simulate(scene, formulation="linear", **refused)
