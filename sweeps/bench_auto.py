@@ -36,6 +36,7 @@ are the least-overestimating upper envelope of those errors (a linear programme)
 
     python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
     python sweeps/bench_auto.py --quick          # 8 of them
+    python sweeps/bench_auto.py --example-1      # example 1 decided and run warm, 300 calls
     python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
     NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py --compile-cost
                                                  # auto.COMPILE_COST, SPECIALIZED_SAVING_PER_STEP
@@ -304,8 +305,15 @@ def main():
     parser.add_argument("--compile-cost", action="store_true",
                         help="cold compilation and per-step saving of specialized loops "
                              "(run with an empty NUMBA_CACHE_DIR)")
+    parser.add_argument("--example-1", action="store_true",
+                        help="only example 1 (t_end 30 s) decided and run warm (target <= 1 ms)")
     args = parser.parse_args()
-    if args.compile_cost:
+    if args.example_1:
+        ds, best, median = example_1_warm(repeats=300)
+        print(f"example 1 (t_end 30 s), auto warm: {best * 1e3:.3f} ms best, {median * 1e3:.3f} "
+              f"ms median of 300 whole calls; kernel {ds.attrs['kernel_time'] * 1e3:.3f} ms "
+              f"(the last call); model {ds.attrs['model']}")
+    elif args.compile_cost:
         compile_cost()
     elif args.calibration:
         calibrate(args.quick)

@@ -37,6 +37,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 
 import numba
 import numpy as np
@@ -44,11 +45,8 @@ import numpy as np
 import sweepbeam as sb
 from sweepbeam._variables import dataset_attrs, history_dataset
 from sweepbeam.baseline import solve_scene
-from sweepbeam.drive import drive_rows
-from sweepbeam.kernels.drive import omega_history
 from sweepbeam.reference import max_change, step_converged
 from sweepbeam.scenes import as_modes
-from sweepbeam.steps import DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
@@ -87,8 +85,10 @@ def history_error(times, u2, ref):
     return max_change(u2, ref_u2.values)
 
 
-# The parts of simulate's work outside the kernel, each timed alone by overhead_split.
-SPLIT_PARTS = ("model", "plan", "dataset", "kernel")
+# The parts of a warm simulate call, each timed alone by overhead_split ("dataset": the omega
+# history's copy, the attrs and the Dataset), and what a scene not seen before costs outside the
+# kernel ("new_scene": its plan too: model, step frequencies, step, drive, spin history).
+SPLIT_PARTS = ("dataset", "kernel", "new_scene")
 # The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
 # code step_flops counts.
 CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
@@ -116,37 +116,28 @@ def whole_calls(sc, setting, repeats=REPEATS):
 
 def overhead_split(sc, setting, repeats=REPEATS):
     """Best times (s) of a warm ``simulate(sc, **setting)``: "whole", its "kernel" (the loop's
-    own clock), "outside" the kernel (the whole call less its kernel's clock, per call), and
-    the parts outside it, each timed alone as simulate does them: "model" (build_model), "plan"
-    (step frequencies and the step), "dataset" (the omega history, the attrs and the Dataset);
-    "rest" is what "outside" holds beyond these (validation, the kernel's arrays and its
-    dispatch).  The parts are bests of separate runs, so "rest" is an estimate."""
+    own clock), "outside" the kernel (the whole call less its kernel's clock, per call), the
+    "dataset" part of it timed alone (the omega history's copy, the attrs and the Dataset;
+    "rest" is what "outside" holds beyond it: the checks, the remembered plan's lookup, the
+    kernel's arrays and its dispatch), and "new_scene": outside the kernel for a scene not seen
+    before (L changed by 1e-9 relative for each call: its plan and step frequencies are made
+    afresh, as in a user's loop over scenes)."""
     whole, kernel, outside, ds = whole_calls(sc, setting, repeats)
-    modes = as_modes(setting.get("modes"), sc.support)
-    axial = setting.get("axial", "dynamic")
-    beam, spin = sc.beam, sc.spin
     times = ds.time.values.copy()
-    u2, u1 = ds.u2_probe.values, ds.u1_probe.values
-
-    def plan():
-        w_a, w_b = scene_step_frequencies(sc.support, "proposed", modes.as_tuple(), True, axial,
-                                          beam.c_axial, beam.c_bending, spin.omega_max)
-        return step_and_stride(setting.get("integrator", "rk4"), setting.get("dt"), w_a, w_b,
-                               DEFAULT_OUTPUT_INTERVAL)
+    u2, u1, omega = ds.u2_probe.values, ds.u1_probe.values, ds.omega.values
 
     def dataset():
-        rows, table = drive_rows([sc])
-        omega = omega_history(rows[0], table, times)
-        return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega}, times,
+        return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega.copy()}, times,
                                dataset_attrs("title", "action"))
 
-    parts = dict(
-        model=_best(lambda: sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
-                                           axial=axial,
-                                           specialize=setting.get("specialize", False)),
-                    repeats),
-        plan=_best(plan, repeats), dataset=_best(dataset, repeats))
-    return dict(parts, kernel=kernel, whole=whole, outside=outside,
+    new_scene = np.inf
+    for k in range(1, repeats + 1):
+        other = replace(sc, beam=replace(sc.beam, L=sc.beam.L * (1 + k * 1e-9)))
+        started = time.perf_counter()
+        fresh = sb.simulate(other, **setting)
+        new_scene = min(new_scene, time.perf_counter() - started - fresh.attrs["kernel_time"])
+    parts = dict(dataset=_best(dataset, repeats))
+    return dict(parts, kernel=kernel, whole=whole, outside=outside, new_scene=new_scene,
                 rest=outside - sum(parts.values()))
 
 
@@ -274,9 +265,10 @@ def time_sweepbeam(ref):
 def print_split(setting):
     split = overhead_split(scene(), setting, repeats=5 * REPEATS)
     print(f"\n-- simulate {setting}: where the whole call goes (best of {5 * REPEATS} each)")
-    for part in SPLIT_PARTS + ("rest", "whole"):
+    for part in ("dataset", "rest", "kernel", "whole"):
         print(f"  {part:8s} {split[part] * 1e3:7.3f} ms")
-    print(f"  outside the kernel {split['outside'] * 1e3:.3f} ms (target <= 0.1 ms)")
+    print(f"  outside the kernel {split['outside'] * 1e3:.3f} ms (target <= 0.1 ms); "
+          f"for a scene not seen before {split['new_scene'] * 1e3:.3f} ms")
 
 
 def print_bounds(setting):
