@@ -147,8 +147,9 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     wall = np.empty(1)
     integrate_batch(plan.model, INTEGRATORS[integrator], *plan.scene_inputs, y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall)
+    times, omega = plan.samples()
     ds = history_dataset(
-        {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": plan.omega()}, plan.times,
+        {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": omega}, times,
         dataset_attrs(plan.title, plan.action))
     code = int(status[0])
     if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
@@ -177,21 +178,31 @@ class _Plan:
     n_out: int
     omega_max: float  # the model's highest frequency: the step's stability limit
     scene_inputs: tuple  # the kernel's per-scene arrays (kernels/batch.integrate_batch)
-    times: np.ndarray
-    omega_samples: object  # the spin history at ``times`` (None: made each call, too long)
+    # (times, the spin history at them), read-only, for runs of up to _PLAN_SAMPLES samples;
+    # None for longer ones (made each call: a plan stays small)
+    kept_samples: object
     title: str
     action: str
     attrs: dict  # the attrs that do not depend on the run's outcome
 
-    def omega(self):
-        if self.omega_samples is None:
-            drives, table = self.scene_inputs[2:4]
-            return omega_history(drives[0], table, self.times)
-        return self.omega_samples.copy()  # the caller's own: a Dataset's data may be written
+    def samples(self):
+        """(times, omega): the sample times and the spin history at them, omega the caller's
+        own (a Dataset's data may be written)."""
+        if self.kept_samples is None:
+            return _samples(self.scene_inputs, self.n_out, self.dt * self.stride)
+        times, omega = self.kept_samples
+        return times, omega.copy()
 
 
-# Plans of up to this many samples keep their spin history (8 bytes a sample).
-_PLAN_SAMPLES = 100_000
+# Plans of up to this many samples keep their times and spin history (16 bytes a sample: at
+# most ~20 MB for the 64 plans kept).
+_PLAN_SAMPLES = 20_000
+
+
+def _samples(scene_inputs, n_out, interval):
+    times = np.arange(n_out) * interval
+    drives, table = scene_inputs[2:4]
+    return times, omega_history(drives[0], table, times)
 
 
 def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
@@ -221,23 +232,22 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
     # the kernel's inputs are shared by the calls of this plan: none may write them
-    times = np.arange(n_out) * (dt * stride)
-    omega = omega_history(drives[0], table, times) if n_out <= _PLAN_SAMPLES else None
-    for array in scene_inputs + (times,) + (() if omega is None else (omega,)):
+    kept = _samples(scene_inputs, n_out, dt * stride) if n_out <= _PLAN_SAMPLES else None
+    for array in scene_inputs + (kept or ()):
         array.flags.writeable = False
     attrs = dict(
         formulation=formulation, support=scene.support, integrator=integrator, axial=axial,
         specialize=int(bool(specialize)),
         modes=np.array(modes.as_tuple(), np.int32), mu1=modes.mu1, mu2=modes.mu2,
         nu1=modes.nu1, nu2=modes.nu2, constant_strain=int(bool(constant_strain)),
-        dt=dt, output_every=stride, t_end=float(times[-1]),
+        dt=dt, output_every=stride, t_end=float((n_out - 1) * (dt * stride)),
         rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
         **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
         damping_ratio=scene.damping_ratio, bending=scene.bending)
     return _Plan(model, 2 * (modes.mu1 + modes.mu2), dt, stride, n_out, omega_max,
-                 scene_inputs, times, omega,
+                 scene_inputs, kept,
                  f"sweepbeam simulate: {formulation}, {scene.support} beam, L = {beam.L:g} m",
                  f"simulate(formulation={formulation!r}, integrator={integrator!r}, "
                  f"axial={axial!r})", attrs)

@@ -320,3 +320,17 @@ def test_a_refused_option_is_refused_after_an_equal_accepted_one(accepted, refus
     sb.simulate(scene, formulation="linear", **accepted)
     with pytest.raises(ValueError, match=message):
         sb.simulate(scene, formulation="linear", **refused)
+
+
+def test_a_long_run_plan_keeps_no_samples_and_gives_the_same_run(monkeypatch):
+    scene = sb.paper_example(1, **SHORT)
+    kept = _fresh(scene, formulation="linear")
+    monkeypatch.setattr(SIMULATE, "_PLAN_SAMPLES", 1)  # every run counts as long
+    SIMULATE._plan.cache_clear()
+    long_runs = [sb.simulate(scene, formulation="linear") for _ in range(2)]
+    plan = SIMULATE._plan(scene, "linear", sb.scenes.as_modes(None, "cantilever"), "rk4", None,
+                          None, True, "dynamic", False, sb._validation.DEFAULT_MAX_STEPS)
+    assert SIMULATE._plan.cache_info().currsize == 1  # the runs' own plan, looked up
+    assert plan.kept_samples is None and plan.n_out > 1
+    for ds in long_runs:
+        assert_same_dataset(ds, kept, skip_attrs=CLOCKS)
