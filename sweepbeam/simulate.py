@@ -155,7 +155,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
         code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
     ds.attrs.update(plan.attrs)
-    ds.attrs["modes"] = plan.attrs["modes"].copy()  # the caller's own, as the histories are
+    for name, array in plan.array_attrs.items():
+        ds.attrs[name] = array.copy()  # the caller's own, as the histories are
     ds.attrs.update(
         # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
         status=STATUS_NAMES[code], steps=int(steps_done[0]),
@@ -183,7 +184,8 @@ class _Plan:
     kept_samples: object
     title: str
     action: str
-    attrs: dict  # the attrs that do not depend on the run's outcome
+    attrs: dict  # the attrs that do not depend on the run's outcome (numbers and strings)
+    array_attrs: dict  # and those that are arrays (each call copies them)
 
     def samples(self):
         """(times, omega): the sample times and the spin history at them, omega the caller's
@@ -231,8 +233,8 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     drives, table = drive_rows([scene])
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
-    # the kernel's inputs are shared by the calls of this plan: none may write them
     kept = _samples(scene_inputs, n_out, dt * stride) if n_out <= _PLAN_SAMPLES else None
+    # the kernel's inputs and the samples are shared by the calls of this plan: none may write
     for array in scene_inputs + (kept or ()):
         array.flags.writeable = False
     attrs = dict(
@@ -246,11 +248,14 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
         damping_ratio=scene.damping_ratio, bending=scene.bending)
+    arrays = {name: value for name, value in attrs.items() if isinstance(value, np.ndarray)}
+    for name in arrays:
+        del attrs[name]
     return _Plan(model, 2 * (modes.mu1 + modes.mu2), dt, stride, n_out, omega_max,
                  scene_inputs, kept,
                  f"sweepbeam simulate: {formulation}, {scene.support} beam, L = {beam.L:g} m",
                  f"simulate(formulation={formulation!r}, integrator={integrator!r}, "
-                 f"axial={axial!r})", attrs)
+                 f"axial={axial!r})", attrs, arrays)
 
 
 def _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state, specialize,

@@ -291,12 +291,15 @@ def test_a_plan_serves_only_its_own_scene_and_options(change):
 
 
 def test_a_warm_call_hands_out_arrays_of_its_own():
-    scene = sb.paper_example(1, **SHORT)
+    scene = sb.Scene(sb.Beam(L=10.0, **sb.scenes.PAPER_MATERIAL), "cantilever",
+                     sb.SpinUp(6.0, 15.0), SHORT["t_end"], base=sb.BaseAcceleration(ax=1.0))
     first = sb.simulate(scene, formulation="linear")
     first.omega.values[:] = -1.0
     first.attrs["modes"][0] = 99
+    first.attrs["base_acceleration"][0] = 99.0
     second = sb.simulate(scene, formulation="linear")
     assert second.omega.values[-1] > 0 and second.attrs["modes"][0] == 2
+    assert second.attrs["base_acceleration"][0] == 1.0
     assert second.omega.values.flags.writeable and second.u2_probe.values.flags.writeable
 
 
