@@ -13,6 +13,8 @@ tolerance, steps dividing the output interval).  Batches are ranges of positions
 that groups the models (:attr:`ScenePlan.order`); a job carries the flat indices of its scenes.
 """
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 
 import numpy as np
@@ -41,10 +43,13 @@ def model_key(choice, scene):
 
 
 class ScenePlan:
-    def __init__(self, config, max_steps=None):
+    def __init__(self, config, max_steps=None, threads=None):
         """Plan the scenes of ``config``, refusing beyond ``max_steps`` integration steps in all
-        (default ``DEFAULT_MAX_STEPS``) before the work of planning grows with the grid."""
+        (default ``DEFAULT_MAX_STEPS``) before the work of planning grows with the grid.  An
+        "auto" formulation's scenes are decided on ``threads`` threads (default: the cores
+        this process may run on)."""
         self.config = config
+        self.threads = threads or len(os.sched_getaffinity(0))
         self.shape = config.shape
         fixed_dt = None if config.dt == "auto" else config.dt
         # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
@@ -202,16 +207,12 @@ class ScenePlan:
         self.error_estimate = np.full(n, np.nan)
         self.error_estimate_strain = np.full(n, np.nan)
         steps_of = {}
-        decisions = {}  # this plan's own: results depend on the config only
         per_formulation = n // len(cfg.formulations)
         for f, name in enumerate(cfg.formulations):
             if name != auto.AUTO:
                 continue
-            for flat in range(f * per_formulation, (f + 1) * per_formulation):
-                scene = self.scene(flat)
-                choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
-                                                   cfg.output_interval, specialize=False,
-                                                   decisions=decisions)
+            flats = range(f * per_formulation, (f + 1) * per_formulation)
+            for flat, (scene, choice, est) in zip(flats, self._choices(flats)):
                 self.scene_dt[flat] = choice.dt
                 self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
                 self.error_estimate[flat] = est.total
@@ -229,6 +230,37 @@ class ScenePlan:
         # within it they are ordered by model (stable, so by flat index next).
         self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
             np.arange(n), self.shape)[0]))
+
+    def _choices(self, flats):
+        """(scene, choice, estimate) of each scene ``flats`` of an auto formulation, decided on
+        ``self.threads`` threads (the kernels release the GIL, and a decision's time is mostly
+        its runs').  The result depends on the config only, not on the threads: the first scene
+        of each decision key (in flat order) decides it into this plan's own cache, all of them
+        at once, and only then do the others run against the finished cache, which they read
+        and never write (auto.choose)."""
+        cfg = self.config
+        decisions = {}
+        flats = list(flats)
+        first = {}  # decision key -> the position of its first scene
+        keys = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
+                                                    cfg.output_interval), i)
+                for i, flat in enumerate(flats)]
+        deciders = sorted(first.values())
+        followers = [i for i, key in enumerate(keys) if key != i]
+
+        def choose(i):
+            scene = self.scene(flats[i])
+            choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
+                                               cfg.output_interval, specialize=False,
+                                               decisions=decisions)
+            return scene, choice, est
+
+        chosen = [None] * len(flats)
+        with ThreadPoolExecutor(max_workers=self.threads) as pool:
+            for group in (deciders, followers):
+                for i, result in zip(group, pool.map(choose, group)):
+                    chosen[i] = result
+        return chosen
 
     def scene(self, flat):
         """The Scene of the scene with flat index ``flat`` (made now, held by nobody)."""

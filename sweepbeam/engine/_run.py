@@ -346,8 +346,9 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
     omega_s, L), and with ``history_interval`` the probe histories ``u2_probe``, ``u1_probe`` over
     an extra ``time`` dim; attrs with the settings and the code that ran (see
     :mod:`sweepbeam._variables`).  With the formulation "auto" (sweepbeam/auto.py, at the
-    config's ``tolerance``) every scene of it is decided before the sweep runs (in this process, a
-    few runs of generic kernels each), scenes that end with the same model run in the same
+    config's ``tolerance``) every scene of it is decided before the sweep runs (in this process,
+    on ``workers`` threads or every core it may use, a few runs of generic kernels each; the
+    decisions do not depend on the threads), scenes that end with the same model run in the same
     batches, and ``model``, ``error_estimate`` and ``error_estimate_strain`` are variables over
     all four dims (``dt`` too).  Raises ValueError for a bad config (before computing anything)
     and :class:`SweepFailed` if some batch raised.
@@ -382,7 +383,8 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
 
 def _run(cfg, out, client, scheduler, executor, workers, batch_size, progress, restart,
          max_steps, label):
-    plan = ScenePlan(cfg, max_steps)
+    # workers=N asks for N cores: the decisions of "auto" keep to them too
+    plan = ScenePlan(cfg, max_steps, threads=workers)
     for message in plan.warnings():
         warnings.warn(message, UserWarning, stacklevel=3)
     results = SceneResults(plan)
