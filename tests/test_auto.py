@@ -113,6 +113,17 @@ def test_a_sweeps_decisions_on_threads_are_the_serial_ones():
         np.testing.assert_array_equal(getattr(serial, name), getattr(threaded, name), name)
 
 
+def test_a_finished_auto_sweep_is_reused_without_deciding_again(tmp_path, monkeypatch):
+    config = dict(support="cantilever", formulations=["auto"], t_end=1.0,
+                  grid=dict(omega_s=[1.0, 2.0], L=[6.0]))
+    out = tmp_path / "auto.nc"
+    first = sweep(config, out=out, progress=False)
+    monkeypatch.setattr(auto, "choose", lambda *args, **kw: pytest.fail("decided again"))
+    again = sweep(config, out=out, progress=False)
+    assert again.attrs["created"] == first.attrs["created"]
+    assert (again.model.values == first.model.values).all()
+
+
 @pytest.mark.parametrize("bad", [0.0, -0.01, 0.9, float("nan"), "1%", True])
 def test_bad_tolerance_is_refused_by_name(bad):
     scene = UNTUNED[0]

@@ -383,22 +383,21 @@ def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto"
 
 def _run(cfg, out, client, scheduler, executor, workers, batch_size, progress, restart,
          max_steps, label):
+    # A finished output is known before any planning: an "auto" sweep's plan is its decisions.
+    finished = None if out is None else _finished_output(out, cfg, restart)
+    if finished is not None:
+        Checkpoints(out, cfg).remove()  # left if a run was killed after writing out
+        if progress is not False:
+            print(f"{label}: {out} already holds this sweep ({math.prod(cfg.shape)} scenes): "
+                  f"reused it, nothing computed (restart=True, --restart, recomputes it)",
+                  file=sys.stderr, flush=True)
+        return finished
     # workers=N asks for N cores: the decisions of "auto" keep to them too
     plan = ScenePlan(cfg, max_steps, threads=workers)
     for message in plan.warnings():
         warnings.warn(message, UserWarning, stacklevel=3)
     results = SceneResults(plan)
-    checkpoints = None
-    if out is not None:
-        finished = _finished_output(out, cfg, restart)
-        if finished is not None:
-            Checkpoints(out, cfg).remove()  # left if a run was killed after writing out
-            if progress is not False:
-                print(f"{label}: {out} already holds this sweep ({plan.n_scenes} scenes): "
-                      f"reused it, nothing computed (restart=True, --restart, recomputes it)",
-                      file=sys.stderr, flush=True)
-            return finished
-        checkpoints = _resume(out, cfg, restart, results)
+    checkpoints = None if out is None else _resume(out, cfg, restart, results)
     if not results.done.all():
         _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
                  progress, label)
