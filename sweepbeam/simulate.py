@@ -135,7 +135,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     options = (scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
                specialize, max_steps)
     plan = _plan(*options)  # a Scene is frozen and made of checked values: hashable
-    warn_if_step_too_long(integrator, plan.dt, plan.omega_max)  # on every call
+    # on every call, at the caller's line (past simulate and this function)
+    warn_if_step_too_long(integrator, plan.dt, plan.omega_max, stacklevel=4)
     n_out, dt = plan.n_out, plan.dt
     y0 = (np.zeros((1, plan.n_state)) if initial_state is None
           else _initial_state(initial_state, plan.n_state) / scene.beam.L)

@@ -306,8 +306,9 @@ def test_a_warm_call_hands_out_arrays_of_its_own():
 def test_a_too_long_step_is_warned_about_on_every_call():
     scene = sb.paper_example(1, **SHORT)
     for _ in range(2):  # the second from the remembered plan
-        with pytest.warns(RuntimeWarning, match="past RK4's stability limit"):
+        with pytest.warns(RuntimeWarning, match="past RK4's stability limit") as record:
             sb.simulate(scene, formulation="proposed", dt=0.01)
+        assert record[0].filename == __file__  # the caller's line, not sweepbeam's
 
 
 @pytest.mark.parametrize("accepted, refused, message", [
