@@ -22,6 +22,12 @@ os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
 _ARRAYS = ("m11", "m12", "minv11", "minv22", "s1", "s2", "k1", "k2", "kg", "g", "h", "m22",
            "probe_u2")
 SOLVERS = ("Tsit5", "Kvaerno5")  # explicit (5th order Runge-Kutta) and implicit (ESDIRK)
+# Steps allowed per second of run before it counts as diverged: a sound Tsit5 run of example 1
+# takes 3300-4200 a second at rtol 1e-4 ... 1e-7 (its step is held by the axial
+# modes' stability), Kvaerno5 1100 at rtol 1e-3 and 12 600 at 1e-7 (measured with diffrax 0.7.2); a run
+# that drifts unstable shrinks its step without end and would otherwise run on.
+MAX_STEPS_PER_SECOND = 25_000
+SLOW_RUN = 20.0  # s: a run this long is timed once, not at the mercy of a noisy moment
 
 
 def load():
@@ -69,12 +75,19 @@ def solver(libs, scene, times, name, rtol):
     ts = jnp.asarray(times)
     method = getattr(diffrax, name)()
     controller = diffrax.PIDController(rtol=rtol, atol=ATOL_PER_RTOL * rtol)
+    max_steps = int(MAX_STEPS_PER_SECOND * times[-1]) + 1
 
     def solve(omega_s):
         sol = diffrax.diffeqsolve(diffrax.ODETerm(rhs), method, 0.0, float(times[-1]), 1e-4,
                                   jnp.zeros(2 * n), args=omega_s, saveat=diffrax.SaveAt(ts=ts),
-                                  stepsize_controller=controller, max_steps=2_000_000)
-        return sol.ys[:, n1:n] @ m["probe_u2"] * scene.beam.L, sol.stats["num_steps"]
+                                  stepsize_controller=controller, max_steps=max_steps,
+                                  throw=False)
+        # A run that ran out of steps (Tsit5 at rtol 1e-3 drifts unstable on the axial modes and
+        # shrinks its step without end) gives NaN, which the scripts count as diverged, rather
+        # than an exception that would end the whole benchmark (and, vmapped, the whole batch).
+        u2 = sol.ys[:, n1:n] @ m["probe_u2"] * scene.beam.L
+        ok = sol.result == diffrax.RESULTS.successful
+        return jnp.where(ok, u2, jnp.nan), sol.stats["num_steps"]
     return solve
 
 
@@ -92,18 +105,21 @@ def run(libs, scene, times, name, rtol, batch, repeats=2):
     """One setting, warm (compiled first): dict of the time of one scene ("one", s), the time
     per scene of a vmapped batch of ``batch`` scenes over omega_s in [5.5, 6.5] with the
     scene's own first ("batched", s; None when batch < 2), the probe history of the scene
-    ("u2", m) and of the batch's first ("u2_batched"), and the steps taken ("steps")."""
+    ("u2", m) and of the batch's first ("u2_batched"), and the steps taken ("steps").  A
+    setting whose first timed call takes over SLOW_RUN s is timed once."""
     jax, jnp, _ = libs
-    one = jax.jit(solver(libs, scene, times, name, rtol))
     omega_s = scene.spin.omega_s
-    jax.block_until_ready(one(omega_s))  # compile
-    seconds, (u2, n_steps) = best_of(lambda: jax.block_until_ready(one(omega_s)), repeats)
+    # Compiled ahead of time, so that no untimed run is spent on compiling.
+    one = jax.jit(solver(libs, scene, times, name, rtol)).lower(omega_s).compile()
+    seconds, (u2, n_steps) = best_of(lambda: jax.block_until_ready(one(omega_s)), 1)
+    if seconds < SLOW_RUN and repeats > 1:
+        seconds = min(seconds, best_of(lambda: jax.block_until_ready(one(omega_s)),
+                                       repeats - 1)[0])
     out = dict(one=seconds, u2=np.asarray(u2), steps=int(n_steps), batched=None,
                u2_batched=None)
     if batch >= 2:
-        batched = jax.jit(jax.vmap(solver(libs, scene, times, name, rtol)))
         omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(omega_s)
-        jax.block_until_ready(batched(omegas))  # compile
+        batched = jax.jit(jax.vmap(solver(libs, scene, times, name, rtol))).lower(omegas).compile()
         seconds, (u2s, _) = best_of(lambda: jax.block_until_ready(batched(omegas)), 1)
         out.update(batched=seconds / batch, u2_batched=np.asarray(u2s[0]))
     return out

@@ -62,7 +62,7 @@ SCIPY_REPEAT_BUDGET = 2.0
 # a vmapped batch than alone (issue 13), so its batches are small.
 DIFFRAX_RTOLS = [1e-3, 1e-5, 1e-7]
 QUICK_DIFFRAX_RTOLS = [1e-3, 1e-6]
-DIFFRAX_BATCH = {"Tsit5": 64, "Kvaerno5": 8}
+DIFFRAX_BATCH = {"Tsit5": 64, "Kvaerno5": 4}
 QUICK_DIFFRAX_BATCH = {"Tsit5": 8, "Kvaerno5": 2}
 
 
