@@ -43,11 +43,10 @@ def load():
     return jax, jnp, diffrax
 
 
-def solver(libs, scene, times, name, rtol):
-    """A function omega_s -> (u2 of the probe in m at ``times``, steps taken) that integrates
-    ``scene`` (proposed formulation, paper modes, from rest) with diffrax's ``name`` at ``rtol``
-    (atol the same per rtol as sweepbeam.baseline's); jit it, or vmap and jit it."""
-    jax, jnp, diffrax = libs
+def right_hand_side(libs, scene):
+    """(rhs(t, y, omega_s) of the state y = (q1, q2, q1', q2') / L in jax.numpy, the model,
+    n1, n) of ``scene`` (proposed formulation, paper modes)."""
+    _, jnp, _ = libs
     modes = as_modes(None, scene.support)
     model = sb.build_model(scene.support, "proposed", *modes.as_tuple(), True)
     m = {k: jnp.asarray(getattr(model, k)) for k in _ARRAYS}
@@ -71,7 +70,15 @@ def solver(libs, scene, times, name, rtol):
         r1 = w * w * (m["s1"] + m["m11"] @ q1) + m["m12"] @ (2.0 * w * v2 + wd * q2) - f1
         r2 = -wd * m["s2"] + w * w * (m["m22"] @ q2) - m["m12"].T @ (2.0 * w * v1 + wd * q1) - f2
         return jnp.concatenate([y[n:], m["minv11"] @ r1, m["minv22"] @ r2])
+    return rhs, m, n1, n
 
+
+def solver(libs, scene, times, name, rtol):
+    """A function omega_s -> (u2 of the probe in m at ``times``, steps taken) that integrates
+    ``scene`` (proposed formulation, paper modes, from rest) with diffrax's ``name`` at ``rtol``
+    (atol the same per rtol as sweepbeam.baseline's); jit it, or vmap and jit it."""
+    _, jnp, diffrax = libs
+    rhs, m, n1, n = right_hand_side(libs, scene)
     ts = jnp.asarray(times)
     method = getattr(diffrax, name)()
     controller = diffrax.PIDController(rtol=rtol, atol=ATOL_PER_RTOL * rtol)

@@ -60,7 +60,9 @@ SCIPY_REPEAT_BUDGET = 2.0
 # diffrax: rtols, and scenes per vmapped batch.  The explicit Tsit5 is held by the axial modes'
 # stability at any rtol (its cost hardly moves with it); the implicit Kvaerno5 costs more in
 # a vmapped batch than alone (issue 13), so its batches are small.
-DIFFRAX_RTOLS = [1e-3, 1e-5, 1e-7]
+# Tsit5 at rtol 1e-3 drifts unstable and runs out of steps (sweeps/peers.py), which costs minutes
+# in a batch; Kvaerno5 at 1e-7 takes a minute a scene.
+DIFFRAX_RTOLS = {"Tsit5": [1e-4, 1e-5, 1e-7], "Kvaerno5": [1e-3, 1e-4, 1e-6]}
 QUICK_DIFFRAX_RTOLS = [1e-3, 1e-6]
 DIFFRAX_BATCH = {"Tsit5": 64, "Kvaerno5": 4}
 QUICK_DIFFRAX_BATCH = {"Tsit5": 8, "Kvaerno5": 2}
@@ -150,8 +152,9 @@ def run_example(example, rtols, solvers, quick):
 
 def diffrax_runs(example, ref, rtols, batch):
     """Records of the diffrax peer on ``example`` against ``ref``: each solver of sweeps/peers.py
-    at each rtol, one scene ("diffrax <solver>") and vmapped batches of ``batch`` scenes (an int,
-    or a dict by solver; "diffrax <solver>, vmapped xN", time per scene); [] without jax."""
+    at each of ``rtols``, one scene ("diffrax <solver>") and vmapped batches of ``batch`` scenes
+    ("diffrax <solver>, vmapped xN", time per scene; ``rtols`` and ``batch`` a list and an int,
+    or dicts by solver); [] without jax."""
     libs = peers.load()
     if libs is None:
         return []
@@ -160,7 +163,7 @@ def diffrax_runs(example, ref, rtols, batch):
     records = []
     for name in peers.SOLVERS:
         size = batch[name] if isinstance(batch, dict) else batch
-        for rtol in rtols:
+        for rtol in (rtols[name] if isinstance(rtols, dict) else rtols):
             out = peers.run(libs, scene, times, name, rtol, size)
             runs = [(f"diffrax {name}", out["one"], out["u2"])]
             if out["batched"] is not None:
@@ -284,9 +287,15 @@ def chart(ds, path, truncation):
     examples = np.unique(ds.example.values)
     fig, axes = plt.subplots(len(examples), 2, figsize=(13, 5.2 * len(examples)), squeeze=False)
     methods = list(dict.fromkeys(ds.method.values))
-    # sweepbeam in solid warm/green/blue tones, SciPy in dashed greys and purples.
+    # sweepbeam and SciPy share one palette in the order they ran; the diffrax peer gets dark
+    # colours of its own, so that its lines never repeat a colour of the 18 others.
     palette = list(plt.get_cmap("tab10").colors) + list(plt.get_cmap("Dark2").colors)
-    colors = [palette[i % len(palette)] for i in range(len(methods))]
+    peer_palette = ["black", "saddlebrown", "dimgrey", "darkgoldenrod"]
+    others = [m for m in methods if not m.startswith("diffrax")]
+    peer = [m for m in methods if m.startswith("diffrax")]
+    color_of = {m: palette[i % len(palette)] for i, m in enumerate(others)}
+    color_of.update({m: peer_palette[i % len(peer_palette)] for i, m in enumerate(peer)})
+    colors = [color_of[m] for m in methods]
     for row, example in enumerate(examples):
         for col, (var, title) in enumerate((("max_error", "max |u2 - u2_ref| over the run"),
                                             ("peak_error", "error of the peak deflection"))):
