@@ -285,16 +285,16 @@ def chart(ds, path, truncation):
     import matplotlib.pyplot as plt
 
     examples = np.unique(ds.example.values)
-    fig, axes = plt.subplots(len(examples), 2, figsize=(13, 5.2 * len(examples)), squeeze=False)
+    fig, axes = plt.subplots(len(examples), 2, figsize=(16, 5.2 * len(examples)), squeeze=False)
     methods = list(dict.fromkeys(ds.method.values))
-    # sweepbeam and SciPy share one palette in the order they ran; the diffrax peer gets dark
-    # colours of its own, so that its lines never repeat a colour of the 18 others.
+    # sweepbeam and SciPy share one palette in the order they ran; the diffrax peer gets a dark
+    # colour a solver (never one of the 18 others), its vmapped batches hollow triangles.
     palette = list(plt.get_cmap("tab10").colors) + list(plt.get_cmap("Dark2").colors)
-    peer_palette = ["black", "saddlebrown", "dimgrey", "darkgoldenrod"]
+    peer_colors = {"Tsit5": "black", "Kvaerno5": "saddlebrown"}
     others = [m for m in methods if not m.startswith("diffrax")]
-    peer = [m for m in methods if m.startswith("diffrax")]
     color_of = {m: palette[i % len(palette)] for i, m in enumerate(others)}
-    color_of.update({m: peer_palette[i % len(peer_palette)] for i, m in enumerate(peer)})
+    color_of.update({m: peer_colors.get(m.split()[1].rstrip(","), "dimgrey")
+                     for m in methods if m.startswith("diffrax")})
     colors = [color_of[m] for m in methods]
     for row, example in enumerate(examples):
         for col, (var, title) in enumerate((("max_error", "max |u2 - u2_ref| over the run"),
@@ -308,9 +308,11 @@ def chart(ds, path, truncation):
                 order = np.argsort(runs.time_per_scene.values[ok])
                 style = ("o-" if method.startswith("sweepbeam") else
                          "^:" if method.startswith("diffrax") else "s--")
+                hollow = method.startswith("diffrax") and "vmapped" in method
                 ax.loglog(runs.time_per_scene.values[ok][order],
                           np.maximum(runs[var].values[ok][order], 1e-15), style, color=color,
-                          label=method, ms=4, lw=1.2)
+                          label=method, ms=5 if hollow else 4, lw=1.2,
+                          mfc="white" if hollow else color)
             ax.axhline(TARGET_ERROR, color="k", lw=0.8, ls=":")
             if example in truncation:
                 ax.axhline(truncation[example], color="grey", lw=0.8, ls="-.")
@@ -321,7 +323,8 @@ def chart(ds, path, truncation):
             ax.set_title(f"example {example}: {title}", fontsize=10)
             ax.grid(True, which="both", alpha=0.25)
     for row in range(len(examples)):
-        axes[row, 1].legend(fontsize=7, loc="upper right", ncol=1)
+        # Outside the axes: inside, the legend of ~20 curves hides the slow (SciPy, diffrax) end.
+        axes[row, 1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=1)
     fig.suptitle("sweepbeam vs SciPy solve_ivp and diffrax: error against the converged reference "
                  "(proposed formulation, paper modes unless noted)", fontsize=11)
     fig.tight_layout()
