@@ -22,10 +22,10 @@ os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
 _ARRAYS = ("m11", "m12", "minv11", "minv22", "s1", "s2", "k1", "k2", "kg", "g", "h", "m22",
            "probe_u2")
 SOLVERS = ("Tsit5", "Kvaerno5")  # explicit (5th order Runge-Kutta) and implicit (ESDIRK)
-# Steps allowed per second of run before it counts as diverged: a sound Tsit5 run of example 1
-# takes 3300-4200 a second at rtol 1e-4 ... 1e-7 (its step is held by the axial
-# modes' stability), Kvaerno5 1100 at rtol 1e-3 and 12 600 at 1e-7 (measured with diffrax 0.7.2); a run
-# that drifts unstable shrinks its step without end and would otherwise run on.
+# Steps allowed per second of run before it counts as diverged.  A sound Tsit5 run of example 1
+# takes 3300-4200 a second at rtol 1e-4 ... 1e-7 (its step is held by the axial modes'
+# stability), Kvaerno5 1100 at rtol 1e-3 and 12 600 at 1e-7 (diffrax 0.7.2); a run that drifts
+# unstable (Tsit5 at rtol 1e-3) then rejects nearly every step and would run on for minutes.
 MAX_STEPS_PER_SECOND = 25_000
 SLOW_RUN = 20.0  # s: a run this long is timed once, not at the mercy of a noisy moment
 
@@ -89,9 +89,8 @@ def solver(libs, scene, times, name, rtol):
                                   jnp.zeros(2 * n), args=omega_s, saveat=diffrax.SaveAt(ts=ts),
                                   stepsize_controller=controller, max_steps=max_steps,
                                   throw=False)
-        # A run that ran out of steps (Tsit5 at rtol 1e-3 drifts unstable on the axial modes and
-        # shrinks its step without end) gives NaN, which the scripts count as diverged, rather
-        # than an exception that would end the whole benchmark (and, vmapped, the whole batch).
+        # A run out of steps gives NaN, which the scripts count as diverged, rather than an
+        # exception that would end the whole benchmark (and, vmapped, the whole batch).
         u2 = sol.ys[:, n1:n] @ m["probe_u2"] * scene.beam.L
         ok = sol.result == diffrax.RESULTS.successful
         return jnp.where(ok, u2, jnp.nan), sol.stats["num_steps"]

@@ -51,10 +51,10 @@ def test_the_peer_solves_the_scene_and_gives_nan_when_it_runs_out_of_steps(monke
     ref = solve_scene(scene, "proposed", method="DOP853", rtol=1e-10)
     times = ref.time.values
     u2, steps = jax.jit(peers.solver(LIBS, scene, times, "Tsit5", 1e-8))(scene.spin.omega_s)
-    # DOP853 at rtol 1e-10 is within 1e-14 m of the step-converged reference (docs/speed.md);
-    # Tsit5 at rtol 1e-8 keeps a local error of 1e-8 of u2 (~3e-3 m at 2 s here) a step over
-    # a few thousand steps: 1e-8 m allows that and is 1e-5 of the history's size.
-    assert np.max(np.abs(np.asarray(u2) - ref.u2_probe.values)) < 1e-8
+    # DOP853 at rtol 1e-10 is within 1e-14 m of the step-converged reference (docs/speed.md).
+    # Tsit5 measured 1.9e-11 m at rtol 1e-6 and 4e-14 m at 1e-8 (diffrax 0.7.2) on this 0.1 m
+    # history: 1e-12 m bounds its error at 1e-8 with room, and any wrong term is far above it.
+    assert np.max(np.abs(np.asarray(u2) - ref.u2_probe.values)) < 1e-12
     assert int(steps) > 100
     # 11 steps for 1 s of a run whose stability needs thousands: out of steps, NaN, also in a
     # vmapped batch (every lane), instead of an exception out of the compiled solve.
