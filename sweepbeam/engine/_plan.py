@@ -42,6 +42,13 @@ def model_key(choice, scene):
     return (choice, body_of(scene))
 
 
+def _usable_cores():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on every platform (macOS has no affinity)
+        return os.cpu_count() or 1
+
+
 class ScenePlan:
     def __init__(self, config, max_steps=None, threads=None):
         """Plan the scenes of ``config``, refusing beyond ``max_steps`` integration steps in all
@@ -49,7 +56,7 @@ class ScenePlan:
         "auto" formulation's scenes are decided on ``threads`` threads (default: the cores
         this process may run on)."""
         self.config = config
-        self.threads = threads or len(os.sched_getaffinity(0))
+        self.threads = threads or _usable_cores()
         self.shape = config.shape
         fixed_dt = None if config.dt == "auto" else config.dt
         # Samples are dt * stride apart: exactly the interval for "auto", the nearest whole
