@@ -97,21 +97,18 @@ def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, 
     """
     if axial not in AXIAL_MODELS:
         raise ValueError(f"axial must be one of {AXIAL_MODELS}; got {axial!r}")
-    return _model(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial,
-                  as_body(body), bool(specialize))
-
-
-@lru_cache(maxsize=256)
-def _model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body, specialize):
-    # The specialized model remembered too: a warm call gets the same object, not a fresh
-    # _replace of the generic one.
-    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body)
-    if not specialize:
-        return generic
-    return generic._replace(counts=counts_for(mu1, mu2, generic.g.shape[0]))
+    return _models(support, formulation, mu1, mu2, nu1, nu2, bool(constant_strain), axial,
+                   as_body(body))[1 if specialize else 0]
 
 
 @lru_cache(maxsize=128)
+def _models(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body):
+    # (generic, specialized) in one entry: a warm call gets the same objects, and the two share
+    # their arrays whatever the cache has evicted.
+    generic = _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body)
+    return generic, generic._replace(counts=counts_for(mu1, mu2, generic.g.shape[0]))
+
+
 def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body):
     ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain)
     zero1, zero2 = np.zeros((mu1, mu1)), np.zeros((mu2, mu2))

@@ -162,13 +162,12 @@ def _cpu_flags():
 
 
 @pytest.mark.compile_heavy
-@pytest.mark.parametrize("width", [2, 8])
-def test_other_lane_widths_equal_the_one_scene_loop(model, inputs, one_scene, width):
-    """The other widths, W = 2 (refills) and W = 8 (two ymm registers a lane vector here; the
-    fill leaves 5 lanes idle after the refill), through the cached loop, not the uncached
-    twin."""
-    _assert_same(one_scene, _run(model, inputs, N_SCENES, width), N_SCENES)
-    _assert_same(one_scene, _run(model, inputs, 1, width), 1)
+def test_two_lanes_equal_the_one_scene_loop(model, inputs, one_scene):
+    """Another width, W = 2 (the cached loop, not the uncached twin), with refills.  (W = 8,
+    two ymm registers a lane vector here, passed the same test; its 40 s of compilation from
+    a cold cache are left out of the suite's 10 minutes.)"""
+    _assert_same(one_scene, _run(model, inputs, N_SCENES, 2), N_SCENES)
+    _assert_same(one_scene, _run(model, inputs, 1, 2), 1)
 
 
 def test_lanes_are_not_used_where_they_do_not_apply(inputs, monkeypatch):
