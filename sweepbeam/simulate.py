@@ -235,8 +235,10 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
     kept = _samples(scene_inputs, n_out, dt * stride) if n_out <= _PLAN_SAMPLES else None
-    # the kernel's inputs and the samples are shared by the calls of this plan: none may write
-    for array in scene_inputs + (kept or ()):
+    # The samples are shared by the calls of this plan: read-only.  Not the kernel's inputs
+    # (it only reads them): Numba types a read-only array apart and would compile every loop
+    # again for them, beside the writable signature that sweeps run and auto finds cached.
+    for array in kept or ():
         array.flags.writeable = False
     attrs = dict(
         formulation=formulation, support=scene.support, integrator=integrator, axial=axial,

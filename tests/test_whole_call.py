@@ -338,3 +338,18 @@ def test_a_long_run_plan_keeps_no_samples_and_gives_the_same_run(monkeypatch):
     assert plan.kept_samples is None and plan.n_out > 1
     for ds in long_runs:
         assert_same_dataset(ds, kept, skip_attrs=CLOCKS)
+
+
+def test_a_plans_kernel_inputs_are_typed_as_a_sweeps_are():
+    """Numba types a read-only array apart: read-only inputs would compile every loop again
+    beside the writable signature a sweep runs (and auto's check for a compiled loop finds)."""
+    import numba
+
+    scene = sb.paper_example(1, **SHORT)
+    _fresh(scene, formulation="linear")
+    plan = SIMULATE._plan(scene, "linear", sb.scenes.as_modes(None, "cantilever"), "rk4", None,
+                          None, True, "dynamic", False, sb._validation.DEFAULT_MAX_STEPS)
+    types = numba.typeof(plan.scene_inputs)
+    assert all(t.mutable for t in types), types
+    times, omega = plan.samples()
+    assert not times.flags.writeable and omega.flags.writeable  # shared; the caller's own
