@@ -747,11 +747,8 @@ def decide_exact(scene, tolerance, output_interval, modal_peak):
 def _whole_estimate_meets(scene, main, decision, tolerance):
     """(whether the modal run ``main`` of ``decision`` ran and its whole estimate, modal and
     strain model, meets ``tolerance``; its strain-model estimate)."""
-    peak = _peak(main)
-    strain = scene_strain_error(scene, peak)
-    meets = (main.attrs["status"] == "ok"
-             and estimate(scene, main, decision, "", peak).modal + strain <= tolerance)
-    return meets, strain
+    est = estimate(scene, main, decision, "")  # its strain term is scene_strain_error's
+    return main.attrs["status"] == "ok" and est.modal + est.strain <= tolerance, est.strain
 
 
 def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
