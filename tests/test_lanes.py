@@ -266,3 +266,19 @@ def test_the_dynamic_scheme_in_lanes_equals_its_one_scene_loop():
     assert (one[3] == STATUS_OK).sum() == N_SCENES - 5
     _assert_same(one, _run(dynamic, inputs, N_SCENES, W), N_SCENES)
     _assert_same(one, _run(dynamic, inputs, W - 1, W), W - 1)
+
+
+@pytest.mark.parametrize("width", [0, 4])
+def test_a_sweep_runs_its_batches_at_the_lane_count_of_the_moment(monkeypatch, width):
+    """A sweep reads batch.LANES when a batch runs, so that setting it (sweeps/bench_lanes.py:
+    lanes against none) reaches the sweep (a generic model here: nothing to compile)."""
+    from sweepbeam.engine import _batch
+
+    seen = []
+    real = _batch.integrate_batch
+    monkeypatch.setattr(_batch, "integrate_batch",
+                        lambda *args, lanes=None: seen.append(lanes) or real(*args, lanes=lanes))
+    monkeypatch.setattr(batch, "LANES", width)
+    sb.sweep(dict(support="cantilever", formulations=["linear"], t_end=0.2,
+                  grid=dict(omega_s=[1.0, 2.0])), workers=1, executor="threads", progress=False)
+    assert seen and set(seen) == {width}

@@ -9,7 +9,8 @@ import numpy as np
 from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
-from ..kernels.batch import LANES, N_SUMMARY, integrate_batch
+from ..kernels import batch as kernel_batch
+from ..kernels.batch import N_SUMMARY, integrate_batch
 from ..simulate import INTEGRATORS
 from .._version import provenance
 
@@ -58,13 +59,14 @@ def integrate_job(job):
     f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
     # A specialized RK4 model's batches run in lanes whatever their size (idle lanes pad a
     # small one), so that a sweep compiles one loop per model, not also the one-scene loop for
-    # its last, smaller batch (kernels/batch.compiled_loop).
+    # its last, smaller batch (kernels/batch.compiled_loop).  LANES is read here, at the call,
+    # so that a change of it (sweeps/bench_lanes.py's lanes against none) reaches the sweep.
     integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
                     f64("drive"), f64("table"), f64("dt"),
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["kernel_time"],
-                    lanes=LANES)
+                    lanes=kernel_batch.LANES)
     return out
 
 
