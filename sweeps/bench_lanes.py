@@ -29,7 +29,8 @@ from sweepbeam.scenes import as_modes
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import machine_limits  # noqa: E402 (a sibling script)
-from bench_whole_calls import rk4_step_flops, step_flops, vector_lanes  # noqa: E402
+from bench_whole_calls import (rk4_step_flops, step_flops, timed_sweep,  # noqa: E402
+                               vector_lanes)
 
 T_END = 30.0
 DT = 0.02
@@ -65,17 +66,11 @@ def kernel_seconds(m, inputs, lanes, dt=DT, stride=STRIDE):
 
 
 def sweep_seconds(side, lanes):
-    config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
-                  axial="condensed", specialize=True, dt=DT,
-                  grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
-                            T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
+    """bench_whole_calls.timed_sweep with ``lanes`` lanes (0: the one-scene loop), 1 worker."""
     saved = batch.LANES
     batch.LANES = lanes
     try:
-        sb.sweep(config, workers=1, progress=False, omega_s=6.0, T_s=15.0)  # warm
-        started = time.perf_counter()
-        ds = sb.sweep(config, workers=1, progress=False)
-        return time.perf_counter() - started, ds
+        return timed_sweep(side)
     finally:
         batch.LANES = saved
 

@@ -302,15 +302,22 @@ def time_scipy(ref):
     return rows
 
 
-def time_sweep(workers):
+def timed_sweep(side, workers=1):
+    """(s, Dataset) of the whole sweep of side x side scenes around example 1 (Omega_s 5.5-6.5,
+    T_s 14-16 s; condensed, specialized, dt 20 ms), after a one-scene sweep that warms its
+    kernels (sweeps/bench_lanes.py times it too)."""
     config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
                   axial="condensed", specialize=True, dt=0.02,
-                  grid=dict(omega_s=dict(start=5.5, stop=6.5, num=SWEEP_SIDE),
-                            T_s=dict(start=14.0, stop=16.0, num=SWEEP_SIDE), L=10.0))
+                  grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
+                            T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
     sb.sweep(config, workers=workers, progress=False, omega_s=6.0, T_s=15.0)  # warm the kernels
     started = time.perf_counter()
     ds = sb.sweep(config, workers=workers, progress=False)
-    seconds = time.perf_counter() - started
+    return time.perf_counter() - started, ds
+
+
+def time_sweep(workers):
+    seconds, ds = timed_sweep(SWEEP_SIDE, workers)
     n = SWEEP_SIDE * SWEEP_SIDE
     print(f"  {n} scenes, {workers} worker(s): {seconds:.2f} s, {seconds / n * 1e3:.3f} ms a scene "
           f"({int((ds.status == 0).sum())} ok)")
