@@ -249,11 +249,11 @@ class ScenePlan:
         decisions = {}
         flats = list(flats)
         first = {}  # decision key -> the position of its first scene
-        keys = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
-                                                    cfg.output_interval), i)
-                for i, flat in enumerate(flats)]
+        decider_of = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
+                                                          cfg.output_interval), i)
+                      for i, flat in enumerate(flats)]
         deciders = sorted(first.values())
-        followers = [i for i, key in enumerate(keys) if key != i]
+        followers = [i for i, decider in enumerate(decider_of) if decider != i]
 
         def choose(i):
             scene = self.scene(flats[i])
