@@ -7,13 +7,15 @@ a sweep without histories keeps no time series at all.
 """
 
 import numpy as np
+from numba.extending import overload
 
 from .accelerate import jit
 from .borrow import borrowed
 from .clock import wall_clock
 from .drive import T_STEADY
-from .integrators import (NEWMARK, NEWMARK_CONDENSED, NEWMARK_SCHEME, RK4,  # noqa: F401
-                          RK4_CONDENSED, RK4_SCHEME, condensed_settle, newmark_advance,
+from .integrators import (ETD_CONDENSED, ETDRK4, NEWMARK, NEWMARK_CONDENSED,  # noqa: F401
+                          NEWMARK_SCHEME, RK4, RK4_CONDENSED, RK4_SCHEME, condensed_settle,
+                          etd_condensed_advance, etd_condensed_advance_inlined, newmark_advance,
                           newmark_advance_inlined, newmark_begin, newmark_condensed_begin,
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme, skip)
@@ -41,7 +43,7 @@ MAX_LANES = 16
 
 def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride, length, y0,
                     n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time,
-                    lanes=None):
+                    lanes=None, propagators=None):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
     Per-scene inputs (arrays over the batch): the frequency scales ``c_axial = EA/(rho L^2)`` and
@@ -58,13 +60,21 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     them), 0 or 1 for the one-scene loop, W >= 2 for W lanes wherever they apply, whatever the
     batch size (the tests and the benchmark).  A scene's ``wall_time`` in lanes is its share of
     the loop (kernels/lanes.py).
+
+    ``propagators``: the exponential integrator's matrices, (scenes, PROPAGATORS, m, m) with
+    m = 2 mu2 (sweepbeam/exponential.py); given for it and only for it.
     """
+    exponential = scheme(method, model) == ETD_CONDENSED
+    if exponential != (propagators is not None):
+        raise ValueError("propagators are given with the exponential integrator, and only with it")
     loop, width = compiled_loop(model, method, c_axial.shape[0], lanes)
     scenes = (c_axial, c_bending, drives, table, dt, stride, length, y0)
     results = (hist_u2, hist_u1, summary, status, steps_done, wall_time)
     # The scratch and the state are allocated here, so that the compiled loop can borrow them
     # (kernels/borrow.py).
     owned = (model, workspace_buffer(model), np.empty(y0.shape[1]))
+    if exponential:
+        owned += (np.array(propagators, np.float64),)  # writable: one compiled type
     if width:
         loop(owned + lane_buffers(model, width), scenes, int(n_out), results, (0,) * width,
              DIVERGENCE_BOUND)
@@ -93,8 +103,10 @@ def compiled_loop(model, method, n_scenes, lanes=None):
 
 @jit(inline="always")
 def _scene_loop(begin, advance, owned, scenes, n_out, results):
-    # The caller owns the model, the workspace and the state for the whole call.
-    model, buffer, y = borrowed(owned)
+    # The caller owns the model, the workspace and the state (and the exponential integrator's
+    # propagators) for the whole call.
+    owned = borrowed(owned)
+    model, buffer, y = owned[0], owned[1], owned[2]
     # The workspace's views share the buffer's empty reference-count slots; borrowing them again
     # lets the compiler see it through the reshapes (it cannot see through their helper call).
     ws = borrowed(workspace_views(buffer, model))
@@ -111,6 +123,7 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
         for i in range(2 * n):
             y[i] = y0[s, i]
         drive = drives[s]
+        load_propagators(owned, s, ws)
         begin(model, y, 0.0, drive, table, c_axial[s], c_bending[s], ws)
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
@@ -160,6 +173,25 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
         wall_time[s] = wall_clock() - started
 
 
+def load_propagators(owned, s, ws):
+    """Copy scene s's propagators into the Workspace when ``owned`` carries them (the
+    exponential integrator's drivers); nothing otherwise."""
+
+
+@overload(load_propagators, inline="always")
+def _load_propagators(owned, s, ws):
+    if len(owned.types) < 4:
+        return lambda owned, s, ws: None
+
+    def load(owned, s, ws):
+        source, target = owned[3], ws.propagator
+        for k in range(target.shape[0]):
+            for i in range(target.shape[1]):
+                for j in range(target.shape[2]):
+                    target[k, i, j] = source[s, k, i, j]
+    return load
+
+
 # The scheme's functions reach the loop as constants of these thin drivers, where _scene_loop is
 # inlined: a compiled function taking them as arguments is keyed in the disk cache by their
 # in-process identity, misses the cache in every new process and cannot save its index.  Each
@@ -205,6 +237,16 @@ def _newmark_condensed_scenes_inlined(owned, scenes, n_out, results):
     _scene_loop(newmark_condensed_begin, newmark_advance_inlined, owned, scenes, n_out, results)
 
 
+@jit
+def _etd_condensed_scenes(owned, scenes, n_out, results):
+    _scene_loop(condensed_settle, etd_condensed_advance, owned, scenes, n_out, results)
+
+
+@jit
+def _etd_condensed_scenes_inlined(owned, scenes, n_out, results):
+    _scene_loop(condensed_settle, etd_condensed_advance_inlined, owned, scenes, n_out, results)
+
+
 # (scheme, compiled for the mode counts) -> driver
 _DRIVERS = {(RK4_SCHEME, False): _rk4_scenes, (RK4_SCHEME, True): _rk4_scenes_inlined,
             (RK4_CONDENSED, False): _rk4_condensed_scenes,
@@ -212,4 +254,6 @@ _DRIVERS = {(RK4_SCHEME, False): _rk4_scenes, (RK4_SCHEME, True): _rk4_scenes_in
             (NEWMARK_SCHEME, False): _newmark_scenes,
             (NEWMARK_SCHEME, True): _newmark_scenes_inlined,
             (NEWMARK_CONDENSED, False): _newmark_condensed_scenes,
-            (NEWMARK_CONDENSED, True): _newmark_condensed_scenes_inlined}
+            (NEWMARK_CONDENSED, True): _newmark_condensed_scenes_inlined,
+            (ETD_CONDENSED, False): _etd_condensed_scenes,
+            (ETD_CONDENSED, True): _etd_condensed_scenes_inlined}

@@ -1,4 +1,4 @@
-"""One fixed step of the two integrators, on the first-order state y = (q, q').
+"""One fixed step of the three integrators, on the first-order state y = (q, q').
 
 - Classical RK4: four state derivatives per step; stable for dt * omega_max < 2 sqrt(2) on
   undamped modes (2.785 on the negative real axis).
@@ -13,6 +13,7 @@ from .model import is_condensed, mode_counts
 from .motion import (axial_inertia_of_bending, condensed_state_derivative, damping_tangent,
                      generalized_forces, state_derivative)
 from .drive import base_load, drive_of_step, drive_rates
+from .exponential import etd_step
 
 NEWTON_MAX_ITERATIONS = 30
 # The Newton correction is accepted at a relative size near round-off of the coordinates; the
@@ -23,6 +24,7 @@ NEWTON_ATOL = 1e-16
 
 RK4 = 0
 NEWMARK = 1
+ETDRK4 = 2
 
 
 @jit(inline="always")
@@ -199,6 +201,12 @@ def rk4_condensed_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
 
 
 @jit
+def etd_condensed_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    etd_step(condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
+    return True
+
+
+@jit
 def condensed_settle(model, y, t, drive, table, c_a, c_b, ws):
     """RK4 fills the condensed q1, q1' exactly only where it evaluates the state derivative (a
     step's start); after a step they hold an RK4 update of q1 by q1', accurate to the step's
@@ -232,13 +240,19 @@ def newmark_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
 rk4_advance_inlined = jit(inline="always")(rk4_advance.py_func)
 rk4_condensed_advance_inlined = jit(inline="always")(rk4_condensed_advance.py_func)
 newmark_advance_inlined = jit(inline="always")(newmark_advance.py_func)
+etd_condensed_advance_inlined = jit(inline="always")(etd_condensed_advance.py_func)
 
 
-RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED = range(4)
+RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED, ETD_CONDENSED = range(5)
 
 
 def scheme(method, model):
-    """Which scheme integrator ``method`` (RK4 or NEWMARK) runs for ``model``."""
+    """Which scheme integrator ``method`` (RK4, NEWMARK or ETDRK4) runs for ``model``."""
     condensed = is_condensed(model)
+    if int(method) == ETDRK4:
+        if not condensed:
+            raise ValueError("the exponential RK4 integrator needs a model with condensed axial "
+                             "modes (axial='condensed')")
+        return ETD_CONDENSED
     return (RK4_CONDENSED if condensed else RK4_SCHEME) if int(method) == RK4 else (
         NEWMARK_CONDENSED if condensed else NEWMARK_SCHEME)

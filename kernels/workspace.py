@@ -10,6 +10,7 @@ from collections import namedtuple
 import numpy as np
 
 from .accelerate import jit
+from .exponential import PROPAGATORS
 
 Workspace = namedtuple(
     "Workspace",
@@ -33,6 +34,10 @@ Workspace = namedtuple(
         # with the two stages of its solve (kernels/motion.axial_inertia_of_bending).
         "acc", "qn", "vn", "an", "jac", "res",
         "foreshortening_inertia", "inertia_p", "inertia_q1",
+        # The exponential step (kernels/integrators.etd_step), on the lateral block (q2, q2') of
+        # size m = 2 mu2: the scene's propagators (kernels/exponential.py: PROPAGATORS matrices
+        # m x m, loaded once per scene) and the propagated state of the step's start.
+        "propagator", "propagated",
     ],
 )
 
@@ -82,18 +87,23 @@ def workspace_views(buffer, model):
     foreshortening_inertia, at = _view(buffer, at, n1)
     inertia_p, at = _view(buffer, at, n1)
     inertia_q1, at = _view(buffer, at, n1)
+    m = 2 * n2
+    propagator, at = _view(buffer, at, PROPAGATORS * m * m)
+    propagated, at = _view(buffer, at, m)
     spin[0] = np.nan
     return Workspace(e, hq.reshape((nu, n2)), f1, f2, r1, r2, compliance, axial_p, axial_rate,
                      axial_correction, first_pass_acc, stage1, stage2, stage3, stage4,
                      stage_state, spin, rates, acc, qn, vn, an, jac.reshape((n, n)), res,
-                     foreshortening_inertia, inertia_p, inertia_q1)
+                     foreshortening_inertia, inertia_p, inertia_q1,
+                     propagator.reshape((PROPAGATORS, m, m)), propagated)
 
 
 @jit(inline="always")
 def _length(n1, n2, nu):
     """The length of a workspace buffer: the sum of workspace_views' field lengths."""
     n = n1 + n2
-    return nu * (1 + n2) + 9 * n1 + 3 * n2 + 17 * n + 15 + n * n
+    return (nu * (1 + n2) + 9 * n1 + 3 * n2 + 17 * n + 15 + n * n
+            + (PROPAGATORS * 4 * n2 + 2) * n2)
 
 
 @jit(inline="always")

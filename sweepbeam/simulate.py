@@ -10,7 +10,8 @@ from . import auto
 from .drive import drive_attrs, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
-from .kernels.batch import N_SUMMARY, NEWMARK, RK4, integrate_batch
+from .exponential import scene_propagators
+from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
 from .body import body_of
 from .scenes import Scene, as_modes
@@ -20,7 +21,10 @@ from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies
 from ._validation import boolean, integer_in_range, max_steps_setting, one_of, positive_finite
 from ._variables import dataset_attrs, history_dataset
 
-INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK}
+INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK, "etdrk4": ETDRK4}
+# The integrators that need the axial modes condensed (the exponential one integrates the
+# lateral block's linear part exactly: kernels/exponential.py).
+CONDENSED_ONLY = ("etdrk4",)
 
 
 def _initial_state(initial_state, n_state):
@@ -58,9 +62,14 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         axial, specialize and constant_strain do not apply to it)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
-    integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration)
-    dt : step in s; default from the model's highest frequency (stability for RK4, accuracy of
-        the stiffest bending mode for Newmark), rounded down to divide the output interval
+    integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration) |
+        "etdrk4" (exponential RK4, with ``axial="condensed"`` only: the bending modes'
+        linearization at the highest spin rate is integrated exactly, so a step past RK4's
+        stability limit stays stable and its accuracy is that of the slow motion;
+        kernels/exponential.py)
+    dt : step in s; default from the model's highest frequency (stability for RK4, and the same
+        step for etdrk4, whose gain is the longer step one gives it; accuracy of the stiffest
+        bending mode for Newmark), rounded down to divide the output interval
     output_every : output stride in steps; default one sample per 10 ms (with output_every and
         no dt, the default step is shortened to fit a whole number of samples into t_end)
     constant_strain : keep the constant axial strain function of the pinned beam (ablation switch)
@@ -112,6 +121,10 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     specialize = False if specialize is None else specialize
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
+    if integrator in CONDENSED_ONLY and axial != "condensed":
+        raise ValueError(f"integrator {integrator!r} needs axial='condensed' (it integrates the "
+                         f"bending modes' linear part exactly; the axial modes must follow them "
+                         f"quasi-statically); got axial={axial!r}")
     specialize = boolean("specialize", specialize)
     constant_strain = boolean("constant_strain", constant_strain)
     if dt is not None:
@@ -147,7 +160,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     steps_done = np.empty(1, np.int64)
     wall = np.empty(1)
     integrate_batch(plan.model, INTEGRATORS[integrator], *plan.scene_inputs, y0, n_out,
-                    hist_u2, hist_u1, summary, status, steps_done, wall)
+                    hist_u2, hist_u1, summary, status, steps_done, wall,
+                    propagators=plan.propagators)
     times, omega = plan.samples()
     ds = history_dataset(
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": omega}, times,
@@ -180,6 +194,7 @@ class _Plan:
     n_out: int
     omega_max: float  # the model's highest frequency: the step's stability limit
     scene_inputs: tuple  # the kernel's per-scene arrays (kernels/batch.integrate_batch)
+    propagators: object  # the exponential integrator's matrices of the scene, or None
     # (times, the spin history at them), read-only, for runs of up to _PLAN_SAMPLES samples;
     # None for longer ones (made each call: a plan stays small)
     kept_samples: object
@@ -234,6 +249,10 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     drives, table = drive_rows([scene])
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
+    propagators = (scene_propagators(scene.support, formulation, modes.as_tuple(),
+                                     constant_strain, body, beam.c_axial, beam.c_bending,
+                                     spin.omega_max, dt)[None]
+                   if integrator in CONDENSED_ONLY else None)
     kept = _samples(scene_inputs, n_out, dt * stride) if n_out <= _PLAN_SAMPLES else None
     # The samples are shared by the calls of this plan: read-only.  Not the kernel's inputs
     # (it only reads them): Numba types a read-only array apart and would compile every loop
@@ -255,7 +274,7 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     for name in arrays:
         del attrs[name]
     return _Plan(model, 2 * (modes.mu1 + modes.mu2), dt, stride, n_out, omega_max,
-                 scene_inputs, kept,
+                 scene_inputs, propagators, kept,
                  f"sweepbeam simulate: {formulation}, {scene.support} beam, L = {beam.L:g} m",
                  f"simulate(formulation={formulation!r}, integrator={integrator!r}, "
                  f"axial={axial!r})", attrs, arrays)

@@ -58,8 +58,10 @@ def damped_highest_rate(stiffness, damping, mass):
 
 
 def default_step(integrator, w_axial, w_bend):
-    """The largest step each integrator should take without being told (s)."""
-    if integrator == "rk4":
+    """The largest step each integrator should take without being told (s); the exponential
+    RK4 takes RK4's (stable for it by a wide margin, and accurate as RK4's; a longer one is
+    the caller's to choose, within the error they accept)."""
+    if integrator in ("rk4", "etdrk4"):
         return RK4_SAFETY * RK4_STABILITY_LIMIT / max(w_axial, w_bend)
     return NEWMARK_OMEGA_DT / w_bend
 

@@ -57,21 +57,36 @@ T_END = 30.0
 TARGET = 1e-4  # m
 REPEATS = 7
 # Candidate sweepbeam settings, cheapest first: condensed axial modes (the step is then held by the
-# bending modes), kernels compiled for the mode counts.
+# bending modes), kernels compiled for the mode counts.  The exponential RK4 takes steps past
+# RK4's stability limit (39 ms here: 2.785 / omega_max); RK4's steps are multiples of the
+# reference's 10 ms samples, 30 ms the longest below its limit.  Every step samples the history.
+CONDENSED = dict(formulation="proposed", axial="condensed", specialize=True)
 SWEEPBEAM_SETTINGS = [
-    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.04),
-    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.02),
-    dict(formulation="proposed", axial="condensed", specialize=True, dt=0.01),
+    dict(CONDENSED, integrator="etdrk4", dt=0.2),
+    dict(CONDENSED, integrator="etdrk4", dt=0.15),
+    dict(CONDENSED, integrator="etdrk4", dt=0.1),
+    dict(CONDENSED, integrator="etdrk4", dt=0.05),
+    dict(CONDENSED, dt=0.04),
+    dict(CONDENSED, dt=0.03),
+    dict(CONDENSED, dt=0.02),
+    dict(CONDENSED, dt=0.01),
     dict(formulation="proposed", specialize=True),
 ]
-SCIPY_SETTINGS = [("Radau", 1e-3), ("Radau", 1e-4), ("Radau", 1e-5), ("BDF", 1e-4),
+# From loose to tight: the loosest tolerance that still meets the target is each solver's
+# fastest (Radau at rtol 1e-2 and 3e-3 meets 1e-4 m on example 1; 3e-2 does not).
+SCIPY_SETTINGS = [("Radau", 3e-2), ("Radau", 1e-2), ("Radau", 3e-3), ("Radau", 1e-3),
+                  ("Radau", 1e-4), ("BDF", 1e-3), ("BDF", 1e-4), ("LSODA", 1e-4),
                   ("LSODA", 1e-5)]
 # (solver, rtol, scenes per vmapped batch): the implicit solver's batches are kept small, since a
 # batch of 256 did not finish in 4 minutes here.
 DIFFRAX_SETTINGS = [("Tsit5", 1e-4, 256), ("Tsit5", 1e-6, 256), ("Kvaerno5", 1e-4, 16)]
 SWEEP_SIDE = 64
+# The sweep's step: RK4's fastest setting above that meets the target (sweeps run RK4: the
+# exponential scheme is simulate's only); 30 ms holds dt omega_max <= 2.2 for every scene of
+# the grid (omega_max rises 1 % from Omega_s 6 to 6.5 rad/s), inside the limit 2.785.
+SWEEP_DT = 0.03
 # The setting whose whole call is split into its parts (issue 13: <= 0.1 ms outside the kernel).
-SPLIT_SETTING = dict(formulation="proposed", axial="condensed", specialize=True, dt=0.02)
+SPLIT_SETTING = dict(CONDENSED, integrator="etdrk4", dt=0.15)
 
 
 def scene():
@@ -92,6 +107,7 @@ SPLIT_PARTS = ("dataset", "kernel", "new_scene")
 # The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
 # code step_flops counts.
 CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
+EXPONENTIAL_LOOP = "_etd_condensed_scenes_inlined"  # its exponential RK4 twin
 
 
 def _best(call, repeats=REPEATS):
@@ -198,24 +214,25 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
     return count_flops(listing, loop)
 
 
-def rk4_step_flops(model):
-    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it,
-    or None if the loop or kernels/integrators.condensed_settle (one derivative, and the spin
-    rates and base loads at one time, compiled for the same model as the loop's start) is not
-    in the cache.  kernels/integrators.rk4_step calls the derivative once, in a loop over the
-    four stages, which LLVM may keep or unroll: a loop whose static count is below twice the
-    derivative's kept it, and the other three evaluations are added (seen both ways: 722 + 3 x
-    516 and 2448 flops for example 1's model)."""
-    loop = step_flops(model)
+def rk4_step_flops(model, loop=CONDENSED_LOOP):
+    """Flops of one condensed four-stage step of ``model`` (specialized) with the scene loop
+    ``loop`` around it (RK4's, or the exponential RK4's: EXPONENTIAL_LOOP), or None if the loop
+    or kernels/integrators.condensed_settle (one derivative, and the spin rates and base loads
+    at one time, compiled for the same model as the loop's start) is not in the cache.  Both
+    steps call the derivative once, in a loop over the four stages
+    (kernels/integrators.rk4_step), which LLVM may keep or unroll: a loop whose static count is
+    below twice the derivative's kept it, and the other three evaluations are added (seen both
+    ways: 722 + 3 x 516 and 2448 flops for example 1's RK4 model)."""
+    step = step_flops(model, loop)
     settle = step_flops(model, "condensed_settle", module="integrators")
-    if loop is None or settle is None:
+    if step is None or settle is None:
         return None
-    if loop[0] >= 2 * settle[0]:
-        return loop
-    counts = dict(loop[1])
+    if step[0] >= 2 * settle[0]:
+        return step
+    counts = dict(step[1])
     for name, count in settle[1].items():
         counts[name] = counts.get(name, 0) + 3 * count
-    return loop[0] + 3 * settle[0], counts
+    return step[0] + 3 * settle[0], counts
 
 
 def count_flops(listing, function):
@@ -274,15 +291,18 @@ def print_split(setting):
 def print_bounds(setting):
     sc = scene()
     modes = as_modes(setting.get("modes"), sc.support)
+    exponential = setting.get("integrator") == "etdrk4"
     counted = rk4_step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
-                                            axial="condensed", specialize=True))
+                                            axial="condensed", specialize=True),
+                             EXPONENTIAL_LOOP if exponential else CONDENSED_LOOP)
+    name = "exponential RK4" if exponential else "RK4"
     if counted is None:
-        print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
+        print(f"\n-- {name} step bounds: no cached condensed loop or no objdump; skipped")
         return
     flops, counts = counted
     scalar_rate, _ = machine_limits.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
-    print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
+    print(f"\n-- the condensed specialized {name} step against the arithmetic bounds")
     print(f"  compiled loop, four derivatives: {flops} flops "
           f"({', '.join(f'{k} {v}' for k, v in counts.items())})")
     print(f"  measured step {b['step'] * 1e9:.0f} ns; "
@@ -304,10 +324,10 @@ def time_scipy(ref):
 
 def timed_sweep(side, workers=1):
     """(s, Dataset) of the whole sweep of side x side scenes around example 1 (Omega_s 5.5-6.5,
-    T_s 14-16 s; condensed, specialized, dt 20 ms), after a one-scene sweep that warms its
-    kernels (sweeps/bench_lanes.py times it too)."""
+    T_s 14-16 s; condensed, specialized, RK4 at SWEEP_DT), after a one-scene sweep that warms
+    its kernels (sweeps/bench_lanes.py times it too)."""
     config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
-                  axial="condensed", specialize=True, dt=0.02,
+                  axial="condensed", specialize=True, dt=SWEEP_DT,
                   grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
                             T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
     sb.sweep(config, workers=workers, progress=False, omega_s=6.0, T_s=15.0)  # warm the kernels
@@ -340,11 +360,12 @@ def main():
     ours = time_sweepbeam(ref)
     print_split(SPLIT_SETTING)
     print_bounds(SPLIT_SETTING)
+    print_bounds(dict(CONDENSED, dt=0.02))
     scipy = time_scipy(ref)
     peers = [] if args.no_jax else time_diffrax(ref)
 
     print(f"\n-- whole sweep of {SWEEP_SIDE}x{SWEEP_SIDE} scenes around example 1 "
-          "(condensed, specialized, dt 20 ms)")
+          f"(condensed, specialized, RK4 at dt {SWEEP_DT * 1e3:g} ms)")
     per_scene_1 = time_sweep(1)
     per_scene_2 = time_sweep(2)
 

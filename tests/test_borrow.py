@@ -9,6 +9,7 @@ from sweepbeam import build_model, paper_example, simulate
 from sweepbeam.kernels import batch
 from sweepbeam.kernels.accelerate import JIT_OPTIONS
 from sweepbeam.kernels.borrow import borrowed
+from sweepbeam.kernels.exponential import PROPAGATORS
 from sweepbeam.kernels.integrators import RK4_CONDENSED
 from sweepbeam.kernels.workspace import make_workspace, workspace_buffer
 
@@ -93,8 +94,10 @@ def test_the_workspace_fields_tile_one_buffer():
     n = n1 + n2
     ws = make_workspace(model)
     # spin: the spin-up memo (3), the rates (6) and base loads (6) of a step (kernels/drive.py)
+    # propagator: the exponential integrator's matrices on the lateral block (kernels/exponential.py)
     lengths = dict(e=nu, hq=nu * n2, f2=n2, r2=n2, first_pass_acc=n2, spin=15, jac=n * n,
-                   acc=n, qn=n, vn=n, an=n, res=n)
+                   acc=n, qn=n, vn=n, an=n, res=n, propagator=PROPAGATORS * (2 * n2) ** 2,
+                   propagated=2 * n2)
     lengths.update({name: n1 for name in ("f1", "r1", "compliance", "axial_p", "axial_rate",
                                           "axial_correction", "foreshortening_inertia",
                                           "inertia_p", "inertia_q1")})

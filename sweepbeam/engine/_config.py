@@ -58,6 +58,10 @@ from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
 from ..simulate import INTEGRATORS
+
+# The exponential RK4 runs one scene at a time through simulate (its per-scene propagators are
+# not yet planned for a sweep's batches).
+SWEEP_INTEGRATORS = tuple(name for name in INTEGRATORS if name != "etdrk4")
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
@@ -395,7 +399,7 @@ def parse_config(mapping):
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
     formulations = _formulations(mapping.get("formulations", AUTO))
-    integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
+    integrator = one_of("integrator", mapping.get("integrator", "rk4"), SWEEP_INTEGRATORS)
     dt = mapping.get("dt", "auto")
     if dt != "auto":
         if isinstance(dt, str):

@@ -1,0 +1,128 @@
+"""The exponential RK4 integrator (kernels/exponential.py, sweepbeam/exponential.py): its phi
+functions, its linearization, its order, its stability past RK4's limit, and its refusals."""
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import sweepbeam as sb
+from sweepbeam.campbell import campbell
+from sweepbeam.drive import drive_rows
+from sweepbeam.exponential import lateral_linearization, phi_functions, propagators_of
+from sweepbeam.formulations import build_model
+from sweepbeam.kernels.batch import ETDRK4, N_SUMMARY, RK4, integrate_batch
+from sweepbeam.scenes import as_modes
+
+EXAMPLE = sb.paper_example(1, t_end=6.0)  # the spin-up's first 6 s: the deflection's growth
+CONDENSED = dict(formulation="proposed", axial="condensed")
+
+
+def condensed_model():
+    return build_model("cantilever", "proposed", *as_modes(None, "cantilever").as_tuple(), True,
+                       axial="condensed")
+
+
+def test_phi_functions_satisfy_their_recurrence_and_the_scalar_formulas():
+    rng = np.random.default_rng(3)
+    z = rng.normal(size=(5, 5)) * 3.0
+    exp, *phi = phi_functions(z)
+    # phi_{k-1}(Z) = phi_k(Z) Z + I / (k-1)!, with phi_0 = e^Z; expm's relative accuracy is some
+    # 1e-15 times the norm of Z (Higham 2008), here ~10
+    previous = exp
+    for k, current in enumerate(phi, start=1):
+        np.testing.assert_allclose(current @ z + np.eye(5) / math.factorial(k - 1), previous,
+                                   rtol=1e-12, atol=1e-12)
+        previous = current
+    # a diagonal Z gives the scalar functions, down to z -> 0 where phi_k -> 1/k!
+    values = np.array([-40.0, -1.0, 0.0, 0.5, 30.0])
+    exp, phi1, phi2, phi3 = phi_functions(np.diag(values))
+    for x, e, p1, p2, p3 in zip(values, np.diag(exp), np.diag(phi1), np.diag(phi2),
+                                np.diag(phi3)):
+        if x == 0.0:
+            expected = (1.0, 1.0, 0.5, 1.0 / 6.0)
+        else:
+            expected = (math.exp(x), math.expm1(x) / x, (math.expm1(x) - x) / x**2,
+                        (math.expm1(x) - x - x * x / 2) / x**3)
+        np.testing.assert_allclose((e, p1, p2, p3), expected, rtol=1e-12)
+
+
+def test_linearization_has_the_campbell_diagrams_bending_frequencies():
+    """Independent code: the Campbell diagram linearizes the dynamic model (axial inertia in
+    full) about its settled state.  The condensed model keeps the axial inertia to first order
+    in (omega_bending / omega_axial)^2, so the two agree to the next term, 4 Omega^2 /
+    omega_axial^2 (omega_bending / omega_axial)^2 ~ 2e-6 for the third bending mode at 6 rad/s
+    (measured: 5e-9 to 3e-8)."""
+    beam = EXAMPLE.beam
+    a = lateral_linearization(condensed_model(), beam.c_axial, beam.c_bending, 6.0)
+    roots = np.linalg.eigvals(a)
+    # undamped: the roots are +-i omega, without growth or decay
+    assert np.abs(roots.real).max() < 1e-9 * np.abs(roots).max()
+    ours = np.sort(np.abs(roots.imag))[::2]
+    diagram = campbell(omega=[6.0], beam=beam)
+    bending = diagram.bending_share.values[0] > 0.5
+    np.testing.assert_allclose(ours, np.sort(diagram.frequency.values[0][bending]), rtol=2e-6)
+
+
+def test_fourth_order_against_a_converged_run():
+    """Halving the step cuts the error by 2^4 = 16 in the asymptotic range; measured 25 and 30
+    from 50 ms down (the 2.5 ms RK4 run is converged to ~1e-10 m).  Larger steps are not yet
+    asymptotic (the ratios there are 7-9)."""
+    ref = sb.simulate(EXAMPLE, **CONDENSED, dt=0.0025, output_every=1)
+    errors = []
+    for dt in (0.05, 0.025, 0.0125):
+        run = sb.simulate(EXAMPLE, **CONDENSED, integrator="etdrk4", dt=dt)
+        errors.append(float(np.abs(run.u2_probe.values - ref.u2_probe.sel(
+            time=run.time.values, method="nearest", tolerance=1e-9).values).max()))
+    assert errors[0] < 1e-4  # m: the project's accuracy target, already at 50 ms
+    assert errors[0] / errors[1] > 10 and errors[1] / errors[2] > 10
+
+
+def test_stable_and_accurate_past_rk4s_stability_limit():
+    """At 50 ms, past RK4's limit 2.785 / omega_max = 39 ms, RK4 blows up and says why, while the
+    exponential scheme stays within 1e-4 m of the converged run (measured 1.2e-5 m): the
+    stiffest bending mode's linear part is integrated exactly."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        rk4 = sb.simulate(EXAMPLE, **CONDENSED, dt=0.05)
+    assert rk4.attrs["status"] == "unstable_step"
+    run = sb.simulate(EXAMPLE, **CONDENSED, integrator="etdrk4", dt=0.05)
+    ref = sb.simulate(EXAMPLE, **CONDENSED, dt=0.01)
+    assert run.attrs["status"] == "ok" and run.attrs["integrator"] == "etdrk4"
+    error = np.abs(run.u2_probe.values - ref.u2_probe.sel(time=run.time.values, method="nearest",
+                                                          tolerance=1e-9).values).max()
+    assert error < 1e-4
+    # a step of 0.3 s (dt omega_max = 21) still runs, if less accurately
+    assert sb.simulate(EXAMPLE, **CONDENSED, integrator="etdrk4", dt=0.3).attrs["status"] == "ok"
+
+
+def test_with_a_zero_linearization_it_is_classical_rk4():
+    """phi_k(0) = 1/k! turns the scheme's combinations into RK4's: the same run to round-off
+    (the matrix products add exact zeros, but expm's I/k! need not be exact to the bit)."""
+    model = condensed_model()
+    beam = EXAMPLE.beam
+    dt, n_out = 0.02, 301
+    drives, table = drive_rows([EXAMPLE])
+    runs = []
+    for method, extra in ((RK4, {}), (ETDRK4, dict(propagators=propagators_of(
+            np.zeros((6, 6)), dt)[None]))):
+        hist = np.empty((1, n_out))
+        integrate_batch(model, method, np.array([beam.c_axial]), np.array([beam.c_bending]),
+                        drives, table, np.array([dt]), np.array([1]), np.array([beam.L]),
+                        np.zeros((1, 10)), n_out, hist, np.empty((1, n_out)),
+                        np.empty((1, N_SUMMARY)), np.empty(1, np.int8), np.empty(1, np.int64),
+                        np.empty(1), **extra)
+        runs.append(hist[0])
+    np.testing.assert_allclose(runs[1], runs[0], rtol=0, atol=1e-12 * np.abs(runs[0]).max())
+
+
+def test_refused_without_condensed_axial_modes_and_in_sweeps():
+    with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial='condensed'"):
+        sb.simulate(EXAMPLE, formulation="proposed", integrator="etdrk4")
+    with pytest.raises(ValueError, match="integrator must be one of 'rk4', 'newmark'"):
+        sb.sweep(dict(support="cantilever", formulations=["proposed"], axial="condensed",
+                      integrator="etdrk4", grid=dict(omega_s=6.0, T_s=15.0, L=10.0)),
+                 progress=False)
+    # the kernel's own check: propagators go with the exponential integrator and only with it
+    with pytest.raises(ValueError, match="propagators"):
+        integrate_batch(condensed_model(), ETDRK4, *([None] * 17))
