@@ -38,6 +38,7 @@ from .formulations import build_model
 from .drive import EMPTY_TABLE, spin_up_rows
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .scenes import Beam
+from .exponential import batch_propagators
 from .simulate import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state
@@ -66,7 +67,7 @@ class _Lines:
     """The scenes of one formulation's lines, given as (omega_s, T_s, L) arrays, integrated."""
 
     def __init__(self, cfg, formulation, perturbation, workers):
-        self.cfg, self.workers = cfg, workers
+        self.cfg, self.workers, self.formulation = cfg, workers, formulation
         self.model = build_model(cfg.support, formulation, *cfg.modes, cfg.constant_strain,
                                  axial=cfg.axial, specialize=cfg.specialize)
         self.n1, self.n2 = self.model.m11.shape[0], self.model.m22.shape[0]
@@ -104,7 +105,11 @@ class _Lines:
                         spin_up_rows(omega, t_s), EMPTY_TABLE,
                         np.ascontiguousarray(table[:, 2]), table[:, 3].astype(np.int64),
                         np.ascontiguousarray(length, dtype=float), y0, n_out or self.n_out, empty,
-                        empty.copy(), summary, status, np.empty(n, np.int64), np.empty(n))
+                        empty.copy(), summary, status, np.empty(n, np.int64), np.empty(n),
+                        propagators=batch_propagators(
+                            self.cfg.integrator, self.cfg.support, self.formulation,
+                            self.cfg.modes, self.cfg.constant_strain, None, table[:, 0],
+                            table[:, 1], omega, table[:, 2]))
         out_peak[:] = np.maximum(abs(summary[:, U2_MIN]), abs(summary[:, U2_MAX]))
         out_status[:] = status
 

@@ -1,11 +1,15 @@
 """The exponential integrator's matrices of one scene (kernels/exponential.py has the scheme).
 
-A is the lateral block of the condensed model's state derivative linearized at q2 = q2' = 0 at
-the scene's highest spin rate (the steady rate of a spin-up, where the bending modes are
-stiffest and the run spends most of its time): its eigenvalues are the bending frequencies
-+-i omega_j there, the Coriolis coupling of the condensed axial motion included.  Any A gives a
-consistent fourth-order scheme (the remainder N = f - A z carries the rest); this one leaves in N
-only what varies on the slow modes' time scale: the spin's change and the large deflection.
+A is the lateral block of the condensed model's state derivative linearized at the scene's
+highest spin rate (the steady rate of a spin-up, where the bending modes are stiffest and the
+run spends most of its time) about the state the beam settles in there
+(sweepbeam/stability.settled_state): the straight one while it is stable, its eigenvalues then
+the bending frequencies +-i omega_j with the Coriolis coupling of the condensed axial motion,
+and the buckled one past a pinned beam's buckling speed, whose stiffness the membrane force of
+the deflection sets (linearized about the straight state there, the scheme diverged on the
+paper's pinned example).  Any A gives a consistent fourth-order scheme (the remainder
+N = f - A z carries the rest); this one leaves in N only what varies on the slow modes' time
+scale: the spin's change and the motion about the settled state.
 
 The phi functions come from one matrix exponential of a block matrix (Higham, "Functions of
 Matrices", 2008, sec. 10.7.4):
@@ -18,10 +22,37 @@ import numpy as np
 from scipy.linalg import expm
 
 from .formulations import build_model
+from .scenes import Beam
+from .stability import settled_state
 from .kernels.exponential import (F_END, F_MIDDLE, F_START, HALF, HALF_PHI, LINEAR, PROPAGATORS,
                                   WHOLE)
 from .kernels.linearize import lateral_jacobian
 from .kernels.workspace import workspace_buffer
+
+
+# The integrator's name in simulate and in a sweep's config; it needs the axial modes condensed.
+EXPONENTIAL_RK4 = "etdrk4"
+
+
+def check_axial(integrator, axial, key="axial"):
+    """Refuse the exponential integrator without condensed axial modes (``key`` names the
+    setting as the caller's user writes it)."""
+    if integrator == EXPONENTIAL_RK4 and axial != "condensed":
+        raise ValueError(f"integrator {integrator!r} needs {key} = 'condensed' (it integrates the "
+                         f"bending modes' linear part exactly; the axial modes must follow them "
+                         f"quasi-statically); got {key} = {axial!r}")
+
+
+def batch_propagators(integrator, support, formulation, modes, constant_strain, body, c_axial,
+                      c_bending, omega_max, dt):
+    """The propagators of a batch's scenes (arrays over it of c_axial, c_bending, the highest
+    spin rate and the step) for kernels/batch.integrate_batch, or None for an integrator that
+    takes none."""
+    if integrator != EXPONENTIAL_RK4:
+        return None
+    return np.stack([scene_propagators(support, formulation, tuple(modes), bool(constant_strain),
+                                       body, float(a), float(b), float(w), float(h))
+                     for a, b, w, h in zip(c_axial, c_bending, omega_max, dt)])
 
 
 def phi_functions(z, count=3):
@@ -35,13 +66,25 @@ def phi_functions(z, count=3):
     return tuple(top[:, k * m:(k + 1) * m] for k in range(count + 1))
 
 
-def lateral_linearization(model, c_axial, c_bending, omega):
-    """A (2 mu2 x 2 mu2): d(q2', q2'')/d(q2, q2') of a condensed model at rest at spin ``omega``."""
-    m = 2 * model.m22.shape[0]
-    out = np.empty((m, m))
-    lateral_jacobian(model, float(c_axial), float(c_bending), float(omega),
+def lateral_linearization(model, c_axial, c_bending, omega, q2=None):
+    """A (2 mu2 x 2 mu2): d(q2', q2'')/d(q2, q2') of a condensed model at spin ``omega`` about
+    the lateral coordinates ``q2`` (per L, at rest; default straight)."""
+    n2 = model.m22.shape[0]
+    out = np.empty((2 * n2, 2 * n2))
+    q2 = np.zeros(n2) if q2 is None else np.ascontiguousarray(q2, np.float64)
+    lateral_jacobian(model, float(c_axial), float(c_bending), float(omega), q2,
                      workspace_buffer(model), out)
     return out
+
+
+def settled_lateral(support, formulation, modes, constant_strain, body, c_axial, c_bending,
+                    omega):
+    """The lateral coordinates (per L) of the state the beam settles in at constant spin
+    ``omega``.  The kernels see a beam only through c_axial and c_bending, so a beam of unit
+    length, density and area with those scales stands for the scene's."""
+    beam = Beam(rho=1.0, E=c_axial, A=1.0, I=c_bending / c_axial, L=1.0)
+    state = settled_state(beam, support, formulation, omega, modes, constant_strain, body)
+    return state.q[modes[0]:]
 
 
 def propagators_of(linear, dt):
@@ -68,6 +111,8 @@ def scene_propagators(support, formulation, modes, constant_strain, body, c_axia
     sweep over the drive's timing share them."""
     model = build_model(support, formulation, *modes, constant_strain, axial="condensed",
                         body=body)
-    out = propagators_of(lateral_linearization(model, c_axial, c_bending, omega), dt)
+    settled = settled_lateral(support, formulation, modes, constant_strain, body, c_axial,
+                              c_bending, omega)
+    out = propagators_of(lateral_linearization(model, c_axial, c_bending, omega, settled), dt)
     out.flags.writeable = False
     return out

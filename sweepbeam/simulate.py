@@ -10,7 +10,7 @@ from . import auto
 from .drive import drive_attrs, drive_rows
 from .exact import simulate_exact
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
-from .exponential import scene_propagators
+from .exponential import EXPONENTIAL_RK4, batch_propagators, check_axial
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
 from .body import body_of
@@ -21,10 +21,7 @@ from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies
 from ._validation import boolean, integer_in_range, max_steps_setting, one_of, positive_finite
 from ._variables import dataset_attrs, history_dataset
 
-INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK, "etdrk4": ETDRK4}
-# The integrators that need the axial modes condensed (the exponential one integrates the
-# lateral block's linear part exactly: kernels/exponential.py).
-CONDENSED_ONLY = ("etdrk4",)
+INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK, EXPONENTIAL_RK4: ETDRK4}
 
 
 def _initial_state(initial_state, n_state):
@@ -121,10 +118,7 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     specialize = False if specialize is None else specialize
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)
-    if integrator in CONDENSED_ONLY and axial != "condensed":
-        raise ValueError(f"integrator {integrator!r} needs axial='condensed' (it integrates the "
-                         f"bending modes' linear part exactly; the axial modes must follow them "
-                         f"quasi-statically); got axial={axial!r}")
+    check_axial(integrator, axial)
     specialize = boolean("specialize", specialize)
     constant_strain = boolean("constant_strain", constant_strain)
     if dt is not None:
@@ -249,10 +243,9 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     drives, table = drive_rows([scene])
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
-    propagators = (scene_propagators(scene.support, formulation, modes.as_tuple(),
-                                     constant_strain, body, beam.c_axial, beam.c_bending,
-                                     spin.omega_max, dt)[None]
-                   if integrator in CONDENSED_ONLY else None)
+    propagators = batch_propagators(integrator, scene.support, formulation, modes.as_tuple(),
+                                    constant_strain, body, [beam.c_axial], [beam.c_bending],
+                                    [spin.omega_max], [dt])
     kept = _samples(scene_inputs, n_out, dt * stride) if n_out <= _PLAN_SAMPLES else None
     # The samples are shared by the calls of this plan: read-only.  Not the kernel's inputs
     # (it only reads them): Numba types a read-only array apart and would compile every loop

@@ -73,18 +73,20 @@ SWEEPBEAM_SETTINGS = [
     dict(formulation="proposed", specialize=True),
 ]
 # From loose to tight: the loosest tolerance that still meets the target is each solver's
-# fastest (Radau at rtol 1e-2 and 3e-3 meets 1e-4 m on example 1; 3e-2 does not).
+# fastest (Radau at rtol 1e-2 and 3e-3 meets 1e-4 m on example 1; 3e-2 does not).  BDF and
+# LSODA stay 50-100x slower than Radau at every rtol tried (BDF at 1e-3: 32 s), so one setting
+# each is timed.
 SCIPY_SETTINGS = [("Radau", 3e-2), ("Radau", 1e-2), ("Radau", 3e-3), ("Radau", 1e-3),
-                  ("Radau", 1e-4), ("BDF", 1e-3), ("BDF", 1e-4), ("LSODA", 1e-4),
-                  ("LSODA", 1e-5)]
+                  ("Radau", 1e-4), ("BDF", 1e-4), ("LSODA", 1e-5)]
 # (solver, rtol, scenes per vmapped batch): the implicit solver's batches are kept small, since a
 # batch of 256 did not finish in 4 minutes here.
 DIFFRAX_SETTINGS = [("Tsit5", 1e-4, 256), ("Tsit5", 1e-6, 256), ("Kvaerno5", 1e-4, 16)]
 SWEEP_SIDE = 64
-# The sweep's step: RK4's fastest setting above that meets the target (sweeps run RK4: the
-# exponential scheme is simulate's only); 30 ms holds dt omega_max <= 2.2 for every scene of
-# the grid (omega_max rises 1 % from Omega_s 6 to 6.5 rad/s), inside the limit 2.785.
-SWEEP_DT = 0.03
+# The sweep's settings: RK4's fastest above that meets the target, run 4 scenes at a time in SIMD
+# lanes (30 ms holds dt omega_max <= 2.2 for every scene of the grid: omega_max rises 1 % from
+# Omega_s 6 to 6.5 rad/s, inside the limit 2.785), and the exponential RK4's, a scene at a time.
+SWEEP_SETTINGS = {"RK4 in lanes": dict(integrator="rk4", dt=0.03),
+                  "exponential RK4": dict(integrator="etdrk4", dt=0.15)}
 # The setting whose whole call is split into its parts (issue 13: <= 0.1 ms outside the kernel).
 SPLIT_SETTING = dict(CONDENSED, integrator="etdrk4", dt=0.15)
 
@@ -107,7 +109,6 @@ SPLIT_PARTS = ("dataset", "kernel", "new_scene")
 # The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
 # code step_flops counts.
 CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
-EXPONENTIAL_LOOP = "_etd_condensed_scenes_inlined"  # its exponential RK4 twin
 
 
 def _best(call, repeats=REPEATS):
@@ -214,16 +215,15 @@ def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
     return count_flops(listing, loop)
 
 
-def rk4_step_flops(model, loop=CONDENSED_LOOP):
-    """Flops of one condensed four-stage step of ``model`` (specialized) with the scene loop
-    ``loop`` around it (RK4's, or the exponential RK4's: EXPONENTIAL_LOOP), or None if the loop
-    or kernels/integrators.condensed_settle (one derivative, and the spin rates and base loads
-    at one time, compiled for the same model as the loop's start) is not in the cache.  Both
-    steps call the derivative once, in a loop over the four stages
-    (kernels/integrators.rk4_step), which LLVM may keep or unroll: a loop whose static count is
-    below twice the derivative's kept it, and the other three evaluations are added (seen both
-    ways: 722 + 3 x 516 and 2448 flops for example 1's RK4 model)."""
-    step = step_flops(model, loop)
+def rk4_step_flops(model):
+    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it,
+    or None if the loop or kernels/integrators.condensed_settle (one derivative, and the spin
+    rates and base loads at one time, compiled for the same model as the loop's start) is not
+    in the cache.  kernels/integrators.rk4_step calls the derivative once, in a loop over the
+    four stages, which LLVM may keep or unroll: a loop whose static count is below twice the
+    derivative's kept it, and the other three evaluations are added (seen both ways: 722 + 3 x
+    516 and 2448 flops for example 1's model)."""
+    step = step_flops(model)
     settle = step_flops(model, "condensed_settle", module="integrators")
     if step is None or settle is None:
         return None
@@ -267,11 +267,11 @@ def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
 
 
 def time_sweepbeam(ref):
-    print("\n-- sweepbeam: whole simulate() call, warm, best of", REPEATS)
+    print("\n-- sweepbeam: whole simulate() call, warm, best of", 5 * REPEATS)
     rows = []
     sc = scene()
     for setting in SWEEPBEAM_SETTINGS:
-        seconds, _, overhead, ds = whole_calls(sc, setting)
+        seconds, _, overhead, ds = whole_calls(sc, setting, 5 * REPEATS)
         err = history_error(ds.time.values, ds.u2_probe.values, ref)
         rows.append((setting, seconds, err, overhead))
         print(f"  {str(setting):60s} {seconds * 1e3:8.3f} ms  err {err:8.1e} m  "
@@ -291,24 +291,31 @@ def print_split(setting):
 def print_bounds(setting):
     sc = scene()
     modes = as_modes(setting.get("modes"), sc.support)
-    exponential = setting.get("integrator") == "etdrk4"
     counted = rk4_step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
-                                            axial="condensed", specialize=True),
-                             EXPONENTIAL_LOOP if exponential else CONDENSED_LOOP)
-    name = "exponential RK4" if exponential else "RK4"
+                                            axial="condensed", specialize=True))
     if counted is None:
-        print(f"\n-- {name} step bounds: no cached condensed loop or no objdump; skipped")
+        print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
         return
     flops, counts = counted
     scalar_rate, _ = machine_limits.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
-    print(f"\n-- the condensed specialized {name} step against the arithmetic bounds")
+    print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
     print(f"  compiled loop, four derivatives: {flops} flops "
           f"({', '.join(f'{k} {v}' for k, v in counts.items())})")
     print(f"  measured step {b['step'] * 1e9:.0f} ns; "
           f"scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
           f"at {scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
           f"{b['vector_bound'] * 1e9:.0f} ns on {b['lanes']} lanes ({b['vector_ratio']:.1f}x)")
+    return b["step"]
+
+
+def print_exponential_step(setting, rk4_step):
+    """The exponential RK4 step's cost against RK4's (the same four derivatives, and 13 small
+    matrix products on the lateral block; LLVM keeps or unrolls its stage loop as it does
+    RK4's, so its flops are not counted apart)."""
+    step = step_bounds(scene(), setting, 1, 1.0)["step"]
+    ratio = f" ({step / rk4_step:.2f}x RK4's)" if rk4_step else ""
+    print(f"\n-- the condensed specialized exponential RK4 step: {step * 1e9:.0f} ns{ratio}")
 
 
 def time_scipy(ref):
@@ -322,12 +329,12 @@ def time_scipy(ref):
     return rows
 
 
-def timed_sweep(side, workers=1):
+def timed_sweep(side, workers=1, setting=SWEEP_SETTINGS["RK4 in lanes"]):
     """(s, Dataset) of the whole sweep of side x side scenes around example 1 (Omega_s 5.5-6.5,
-    T_s 14-16 s; condensed, specialized, RK4 at SWEEP_DT), after a one-scene sweep that warms
-    its kernels (sweeps/bench_lanes.py times it too)."""
+    T_s 14-16 s; condensed, specialized, ``setting`` (integrator and dt), after a one-scene
+    sweep that warms its kernels (sweeps/bench_lanes.py times it too)."""
     config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
-                  axial="condensed", specialize=True, dt=SWEEP_DT,
+                  axial="condensed", specialize=True, **setting,
                   grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
                             T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
     sb.sweep(config, workers=workers, progress=False, omega_s=6.0, T_s=15.0)  # warm the kernels
@@ -336,11 +343,11 @@ def timed_sweep(side, workers=1):
     return time.perf_counter() - started, ds
 
 
-def time_sweep(workers):
-    seconds, ds = timed_sweep(SWEEP_SIDE, workers)
+def time_sweep(workers, name):
+    seconds, ds = timed_sweep(SWEEP_SIDE, workers, SWEEP_SETTINGS[name])
     n = SWEEP_SIDE * SWEEP_SIDE
-    print(f"  {n} scenes, {workers} worker(s): {seconds:.2f} s, {seconds / n * 1e3:.3f} ms a scene "
-          f"({int((ds.status == 0).sum())} ok)")
+    print(f"  {name}, {n} scenes, {workers} worker(s): {seconds:.2f} s, "
+          f"{seconds / n * 1e3:.3f} ms a scene ({int((ds.status == 0).sum())} ok)")
     return seconds / n
 
 
@@ -359,15 +366,14 @@ def main():
 
     ours = time_sweepbeam(ref)
     print_split(SPLIT_SETTING)
-    print_bounds(SPLIT_SETTING)
-    print_bounds(dict(CONDENSED, dt=0.02))
+    print_exponential_step(SPLIT_SETTING, print_bounds(dict(CONDENSED, dt=0.02)))
     scipy = time_scipy(ref)
     peers = [] if args.no_jax else time_diffrax(ref)
 
     print(f"\n-- whole sweep of {SWEEP_SIDE}x{SWEEP_SIDE} scenes around example 1 "
-          f"(condensed, specialized, RK4 at dt {SWEEP_DT * 1e3:g} ms)")
-    per_scene_1 = time_sweep(1)
-    per_scene_2 = time_sweep(2)
+          f"(condensed, specialized): {SWEEP_SETTINGS}")
+    per_scene = {(name, workers): time_sweep(workers, name)
+                 for name in SWEEP_SETTINGS for workers in (1, 2)}
 
     best_ours, best_scipy = fastest(ours), fastest(scipy)
     print(f"\n== at max error <= {TARGET:g} m, example 1, t_end {T_END} s, one core each")
@@ -379,10 +385,12 @@ def main():
     print(f"  SciPy {best_scipy[0]}: {best_scipy[1]:.3f} s (err {best_scipy[2]:.1e} m)")
     print(f"  whole simulate call vs SciPy's best: {best_scipy[1] / best_ours[1]:.0f}x "
           "(target >= 1000x)")
-    print(f"  sweep, 1 worker: {per_scene_1 * 1e3:.3f} ms a scene, "
-          f"{best_scipy[1] / per_scene_1:.0f}x SciPy's best (target >= 1000x, stretch 3000x)")
-    print(f"  sweep, 2 workers: {per_scene_2 * 1e3:.3f} ms a scene "
-          f"({per_scene_1 / per_scene_2:.2f}x one worker)")
+    for name in SWEEP_SETTINGS:
+        one, two = per_scene[name, 1], per_scene[name, 2]
+        print(f"  sweep, {name}, 1 worker: {one * 1e3:.3f} ms a scene, "
+              f"{best_scipy[1] / one:.0f}x SciPy's best (target >= 1000x, stretch 3000x); "
+              f"2 workers: {two * 1e3:.3f} ms a scene ({one / two:.2f}x one worker)")
+    per_scene_1 = min(per_scene[name, 1] for name in SWEEP_SETTINGS)
     best_peer = fastest(peers)
     if best_peer is not None:
         print(f"  diffrax {best_peer[0]}: {best_peer[1] * 1e3:.1f} ms a scene "

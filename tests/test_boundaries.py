@@ -159,9 +159,9 @@ def test_each_round_is_one_batch_over_all_lines(monkeypatch):
     calls = []
     real = boundaries_module.integrate_batch
 
-    def counting(model, method, c_axial, *args):
+    def counting(model, method, c_axial, *args, **options):
         calls.append(c_axial.size)
-        return real(model, method, c_axial, *args)
+        return real(model, method, c_axial, *args, **options)
 
     monkeypatch.setattr(boundaries_module, "integrate_batch", counting)
     lengths = [8.0, 10.0, 12.0]

@@ -9,7 +9,8 @@ import pytest
 import sweepbeam as sb
 from sweepbeam.campbell import campbell
 from sweepbeam.drive import drive_rows
-from sweepbeam.exponential import lateral_linearization, phi_functions, propagators_of
+from sweepbeam.exponential import (lateral_linearization, phi_functions, propagators_of,
+                                   settled_lateral)
 from sweepbeam.formulations import build_model
 from sweepbeam.kernels.batch import ETDRK4, N_SUMMARY, RK4, integrate_batch
 from sweepbeam.scenes import as_modes
@@ -96,6 +97,38 @@ def test_stable_and_accurate_past_rk4s_stability_limit():
     assert sb.simulate(EXAMPLE, **CONDENSED, integrator="etdrk4", dt=0.3).attrs["status"] == "ok"
 
 
+def test_past_the_pinned_beams_buckling_speed_it_linearizes_about_the_buckled_state():
+    """Example 2 spins a pinned beam to 6 rad/s, past its buckling speed (2.2 rad/s): about the
+    straight state A has a growing root (+10/s), about the settled buckled state only
+    oscillations, and with that A a 20 ms step stays within 1e-5 m of a converged run
+    (measured 3e-6 m; linearized about the straight state, the same run was 1e-3 m off at 50 ms
+    and diverged at 100 ms)."""
+    scene = sb.paper_example(2, t_end=20.0)
+    beam, modes = scene.beam, as_modes(None, "pinned").as_tuple()
+    model = build_model("pinned", "proposed", *modes, True, axial="condensed")
+    straight = np.linalg.eigvals(lateral_linearization(model, beam.c_axial, beam.c_bending, 6.0))
+    assert straight.real.max() > 9.0
+    settled = settled_lateral("pinned", "proposed", modes, True, None, beam.c_axial,
+                              beam.c_bending, 6.0)
+    assert abs(model.probe_u2 @ settled) * beam.L > 0.05  # m: buckled (0.10 m at the midpoint)
+    buckled = np.linalg.eigvals(lateral_linearization(model, beam.c_axial, beam.c_bending, 6.0,
+                                                      settled))
+    # oscillations only: about a deflected state the condensed model is conservative to the
+    # order of the axial inertia it keeps (measured real parts: 1e-6 of the frequencies), and
+    # they are the Campbell diagram's on its buckled branch (independent code, as above)
+    assert np.abs(buckled.real).max() < 1e-5 * np.abs(buckled).max()
+    diagram = campbell(support="pinned", omega=[6.0], beam=beam)
+    assert int(diagram.branch.values[0]) != 0  # the diagram follows the buckled state too
+    bending = diagram.bending_share.values[0] > 0.5
+    np.testing.assert_allclose(np.sort(np.abs(buckled.imag))[::2],
+                               np.sort(diagram.frequency.values[0][bending]), rtol=2e-6)
+    run = sb.simulate(scene, **CONDENSED, integrator="etdrk4", dt=0.02)
+    ref = sb.simulate(scene, **CONDENSED, dt=0.005, output_every=1)
+    error = np.abs(run.u2_probe.values - ref.u2_probe.sel(time=run.time.values, method="nearest",
+                                                          tolerance=1e-9).values).max()
+    assert error < 1e-5
+
+
 def test_with_a_zero_linearization_it_is_classical_rk4():
     """phi_k(0) = 1/k! turns the scheme's combinations into RK4's: the same run to round-off
     (the matrix products add exact zeros, but expm's I/k! need not be exact to the bit)."""
@@ -116,13 +149,29 @@ def test_with_a_zero_linearization_it_is_classical_rk4():
     np.testing.assert_allclose(runs[1], runs[0], rtol=0, atol=1e-12 * np.abs(runs[0]).max())
 
 
-def test_refused_without_condensed_axial_modes_and_in_sweeps():
-    with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial='condensed'"):
+def test_a_sweep_gives_simulates_bits():
+    """The sweep's batches carry each scene's propagators (its own c_axial, c_bending, spin and
+    step): every scene of a small grid over spin and length is simulate's run to the bit."""
+    config = dict(support="cantilever", formulations=["proposed"], axial="condensed",
+                  integrator="etdrk4", dt=0.05, t_end=3.0,
+                  grid=dict(omega_s=[4.0, 6.0], T_s=2.0, L=[8.0, 10.0]))
+    ds = sb.sweep(config, history_interval=0.05, progress=False, batch_size=3)
+    assert ds.attrs["integrator"] == "etdrk4"
+    for omega_s in (4.0, 6.0):
+        for length in (8.0, 10.0):
+            scene = sb.Scene(sb.Beam(L=length, **sb.scenes.PAPER_MATERIAL), "cantilever",
+                             sb.SpinUp(omega_s, 2.0), 3.0)
+            alone = sb.simulate(scene, **CONDENSED, integrator="etdrk4", dt=0.05)
+            swept = ds.sel(formulation="proposed", omega_s=omega_s, T_s=2.0, L=length)
+            np.testing.assert_array_equal(swept.u2_probe.values, alone.u2_probe.values)
+
+
+def test_refused_without_condensed_axial_modes():
+    with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial = 'condensed'"):
         sb.simulate(EXAMPLE, formulation="proposed", integrator="etdrk4")
-    with pytest.raises(ValueError, match="integrator must be one of 'rk4', 'newmark'"):
-        sb.sweep(dict(support="cantilever", formulations=["proposed"], axial="condensed",
-                      integrator="etdrk4", grid=dict(omega_s=6.0, T_s=15.0, L=10.0)),
-                 progress=False)
+    with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial = 'condensed'"):
+        sb.sweep(dict(support="cantilever", formulations=["proposed"], integrator="etdrk4",
+                      grid=dict(omega_s=6.0, T_s=15.0, L=10.0)), progress=False)
     # the kernel's own check: propagators go with the exponential integrator and only with it
     with pytest.raises(ValueError, match="propagators"):
         integrate_batch(condensed_model(), ETDRK4, *([None] * 17))

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
+from ..exponential import batch_propagators
 from ..formulations import EXACT, build_model
 from ..kernels import batch as kernel_batch
 from ..kernels.batch import N_SUMMARY, integrate_batch
@@ -22,7 +23,9 @@ def kernel_inputs(scenes):
     drive, table = drive_rows(scenes)
     return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
                 c_bending=np.array([s.beam.c_bending for s in scenes]),
-                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table)
+                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table,
+                # where the exponential integrator linearizes (sweepbeam/exponential.py)
+                omega_max=np.array([s.spin.omega_max for s in scenes]))
 
 
 def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
@@ -66,7 +69,10 @@ def integrate_job(job):
                     np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
                     np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
                     out["summary"], out["status"], out["steps"], out["kernel_time"],
-                    lanes=kernel_batch.LANES)
+                    lanes=kernel_batch.LANES, propagators=batch_propagators(
+                        job["integrator"], job["support"], job["formulation"], job["modes"],
+                        job["constant_strain"], job.get("body"), job["c_axial"],
+                        job["c_bending"], job["omega_max"], job["dt"]))
     return out
 
 

@@ -6,7 +6,7 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     formulations = ["proposed", "hdv"]          # default ["auto"]: it chooses the model per
                                                 # scene (sweepbeam/auto.py)
     tolerance = 0.01                            # relative error auto aims at (auto only)
-    integrator = "rk4"                          # "rk4" | "newmark"
+    integrator = "rk4"                          # "rk4" | "newmark" | "etdrk4" (axial = "condensed")
     dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
     t_end = 20.0                                # s
     modes = [2, 3, 2, 3]                        # default the paper's for the support
@@ -54,14 +54,11 @@ import numpy as np
 
 from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
 from ..exact import check_elements
+from ..exponential import check_axial
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
 from ..simulate import INTEGRATORS
-
-# The exponential RK4 runs one scene at a time through simulate (its per-scene propagators are
-# not yet planned for a sweep's batches).
-SWEEP_INTEGRATORS = tuple(name for name in INTEGRATORS if name != "etdrk4")
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
@@ -399,7 +396,7 @@ def parse_config(mapping):
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
     formulations = _formulations(mapping.get("formulations", AUTO))
-    integrator = one_of("integrator", mapping.get("integrator", "rk4"), SWEEP_INTEGRATORS)
+    integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
     dt = mapping.get("dt", "auto")
     if dt != "auto":
         if isinstance(dt, str):
@@ -411,6 +408,7 @@ def parse_config(mapping):
         raise ValueError(f"constant_strain must be true or false; got {constant_strain!r}")
     modes = _modes(mapping.get("modes"), support, constant_strain)
     axial = one_of("axial", mapping.get("axial", "dynamic"), AXIAL_MODELS)
+    check_axial(integrator, axial)
     specialize = mapping.get("specialize", False)
     if not isinstance(specialize, bool):
         raise ValueError(f"specialize must be true or false; got {specialize!r}")
