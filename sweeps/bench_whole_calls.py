@@ -5,23 +5,26 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
 (sweepbeam.reference.step_converged: the step halved until the history moves < 1e-7 m):
 
 - sweepbeam: the whole ``simulate`` call (model, plan, kernel and Dataset), warm, best of several;
-  the fastest of a few settings that meets the target; and the overhead outside the kernel
+  the fastest of a few settings that meets the target (the exponential RK4 past RK4's stability
+  limit, and RK4 below it); and the overhead outside the kernel
   (the call's time minus the kernel's own clock), split into its parts, each timed alone: the
   model (``build_model``), the plan (step frequencies and step), the Dataset (the omega history,
   the attrs and the Dataset itself) and the rest (validation, arrays, the kernel's dispatch);
-- the step's cost against the arithmetic bounds: the floating-point instructions of the compiled
+- the RK4 step's cost against the arithmetic bounds (and the exponential step's against RK4's):
+  the floating-point instructions of the compiled
   loop (counted in its machine code with objdump; scalar, no FMA: the kernels are compiled
   without fastmath) at the machine's measured scalar rate (sweeps/machine_limits.py), and at that
   rate times the doubles a vector register holds (what scenes in SIMD lanes could reach at
   best: issue 13 item 1);
 - SciPy: the whole ``solve_scene`` call (``solve_ivp`` with the analytic Jacobian), the fastest
-  solver and rtol that meets the target;
+  solver and rtol that meets the target, tried from loose tolerances down;
 - JAX + diffrax (when installed: ``pip install -e '.[peers]'``): Tsit5 (explicit) and Kvaerno5
   (implicit) over rtol, one scene (compiled, warm) and vmapped batches (256 scenes for Tsit5,
   16 for Kvaerno5), time per scene; what a Python user who wants batched ODE sweeps would reach for;
 - a whole ``sweep`` of 4096 scenes around example 1 (Omega_s x T_s, 64 x 64) with one worker, time
-  per scene including the cluster's start; then with two workers, reported separately (the two
-  vCPUs of this machine share one physical core).
+  per scene including the cluster's start, for RK4 in SIMD lanes and for the exponential RK4;
+  then with two workers, reported separately (the two vCPUs of this machine share one physical
+  core).
 
 JAX is held to one thread (sweeps/peers.py) so that every peer uses one core.
 
@@ -56,6 +59,7 @@ from peers import best_of  # noqa: E402
 T_END = 30.0
 TARGET = 1e-4  # m
 REPEATS = 7
+ROUNDS = 5  # of sweepbeam's whole calls over its settings
 # Candidate sweepbeam settings, cheapest first: condensed axial modes (the step is then held by the
 # bending modes), kernels compiled for the mode counts.  The exponential RK4 takes steps past
 # RK4's stability limit (39 ms here: 2.785 / omega_max); RK4's steps are multiples of the
@@ -267,11 +271,20 @@ def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
 
 
 def time_sweepbeam(ref):
-    print("\n-- sweepbeam: whole simulate() call, warm, best of", 5 * REPEATS)
+    print(f"\n-- sweepbeam: whole simulate() call, warm, best of {ROUNDS} rounds of "
+          f"{5 * REPEATS} over the settings")
     rows = []
     sc = scene()
-    for setting in SWEEPBEAM_SETTINGS:
-        seconds, _, overhead, ds = whole_calls(sc, setting, 5 * REPEATS)
+    # Rounds over all the settings, each setting's best of all: a burst of the host's noise
+    # (tens of ms) would otherwise land on one setting's whole sample of sub-millisecond calls.
+    best = {}
+    for _ in range(ROUNDS):
+        for k, setting in enumerate(SWEEPBEAM_SETTINGS):
+            seconds, _, overhead, ds = whole_calls(sc, setting, 5 * REPEATS)
+            old = best.get(k, (np.inf, np.inf, None))
+            best[k] = (min(old[0], seconds), min(old[1], overhead), ds)
+    for k, setting in enumerate(SWEEPBEAM_SETTINGS):
+        seconds, overhead, ds = best[k]
         err = history_error(ds.time.values, ds.u2_probe.values, ref)
         rows.append((setting, seconds, err, overhead))
         print(f"  {str(setting):60s} {seconds * 1e3:8.3f} ms  err {err:8.1e} m  "
