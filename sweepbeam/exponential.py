@@ -30,6 +30,10 @@ from .kernels.linearize import lateral_jacobian
 from .kernels.workspace import workspace_buffer
 
 
+# The straight state's A counts as growing above this real part of its roots, per the largest
+# |root|: an undamped straight state's roots are +-i omega to round-off (1e-15 of them, and the
+# central differences' 1e-12), a buckling one's grow at a fraction of omega (0.4 on example 2).
+STRAIGHT_GROWTH = 1e-8
 # The integrator's name in simulate and in a sweep's config; it needs the axial modes condensed.
 EXPONENTIAL_RK4 = "etdrk4"
 
@@ -111,8 +115,14 @@ def scene_propagators(support, formulation, modes, constant_strain, body, c_axia
     sweep over the drive's timing share them."""
     model = build_model(support, formulation, *modes, constant_strain, axial="condensed",
                         body=body)
-    settled = settled_lateral(support, formulation, modes, constant_strain, body, c_axial,
-                              c_bending, omega)
-    out = propagators_of(lateral_linearization(model, c_axial, c_bending, omega, settled), dt)
+    linear = lateral_linearization(model, c_axial, c_bending, omega)
+    # The straight state is an equilibrium of every scene at constant spin; only where it grows
+    # is the settled state another (the search for it costs ~1 ms, the straight A 0.02 ms).
+    roots = np.linalg.eigvals(linear)
+    if roots.real.max() > STRAIGHT_GROWTH * np.abs(roots).max():
+        settled = settled_lateral(support, formulation, modes, constant_strain, body, c_axial,
+                                  c_bending, omega)
+        linear = lateral_linearization(model, c_axial, c_bending, omega, settled)
+    out = propagators_of(linear, dt)
     out.flags.writeable = False
     return out

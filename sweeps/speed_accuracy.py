@@ -5,7 +5,7 @@ step-converged reference of the paper's model (sweepbeam.reference): the maximum
 over the 20 s run and the error of the peak deflection, against the wall time per scene.
 
 - SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
-  rtol 1e-3 ... 1e-10, time = the solve_ivp call;
+  rtol 1e-2, 3e-3, 1e-3 ... 1e-10, time = the solve_ivp call;
 - sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
 - cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes;
 - the same runs with kernels compiled for the mode counts ("specialized": the same results to
@@ -39,7 +39,9 @@ import machine_limits  # noqa: E402 (a sibling script)
 import peers  # noqa: E402 (a sibling script)
 
 TARGET_ERROR = 1e-4  # m, the accuracy at which the speed target is quoted
-RTOLS = [10.0**-k for k in range(3, 11)]
+# From 1e-2 down: Radau at rtol 1e-2 and 3e-3 also meets 1e-4 m on example 1 and is its fastest
+# setting there (sweeps/bench_whole_calls.py), so the chart starts below the target's edge.
+RTOLS = [1e-2, 3e-3] + [10.0**-k for k in range(3, 11)]
 QUICK_RTOLS = [1e-3, 1e-6, 1e-9]
 # Steps (s) that divide the 10 ms output interval or are multiples of it, so every run's samples
 # sit on the reference's.  Dynamic RK4 is held by the axial modes (1.2 ms on example 1).
