@@ -29,6 +29,7 @@ that of the index constants below.
 from .accelerate import jit
 from .drive import drive_of_step
 from .model import mode_counts
+from .stages import stage_derivative
 
 LINEAR, HALF, HALF_PHI, WHOLE, F_START, F_MIDDLE, F_END = range(7)
 PROPAGATORS = 7
@@ -73,19 +74,9 @@ def etd_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
     m = 2 * n2
     spin = ws.spin
     drive_of_step(drive, table, t, dt, spin)
-    # One call site of the derivative, as in rk4_step (its docstring says why).
+    # One call site of the derivative, as in rk4_step (its comment says why).
     for k in range(4):
-        if k == 0:
-            z, out = y, d1
-        elif k == 1:
-            z, out = x, d2
-        elif k == 2:
-            z, out = x, d3
-        else:
-            z, out = x, d4
-        at = 2 * ((k + 1) // 2)
-        derivative(model, z, spin[3 + at], spin[4 + at], c_a, c_b, ws, out, spin[9 + at],
-                   spin[10 + at])
+        z, out = stage_derivative(derivative, model, k, y, x, c_a, c_b, ws)
         _remainder(linear, z, out, n1, n2)
         if k == 0:
             for i in range(m):

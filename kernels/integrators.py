@@ -14,6 +14,7 @@ from .motion import (axial_inertia_of_bending, condensed_state_derivative, dampi
                      generalized_forces, state_derivative)
 from .drive import base_load, drive_of_step, drive_rates
 from .exponential import etd_step
+from .stages import stage_derivative
 
 NEWTON_MAX_ITERATIONS = 30
 # The Newton correction is accepted at a relative size near round-off of the coordinates; the
@@ -48,19 +49,7 @@ def rk4_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
     # re-types the whole inlined IR of a callee at each of its call sites, and four sites of the
     # condensed derivative made a specialized loop's compilation several minutes long.
     for k in range(4):
-        if k == 0:
-            x, out = y, d1
-        elif k == 1:
-            x, out = stage, d2
-        elif k == 2:
-            x, out = stage, d3
-        else:
-            x, out = stage, d4
-        # The stage's time: the step's start, its middle twice, its end (memo slots of
-        # kernels/drive.drive_of_step).
-        at = 2 * ((k + 1) // 2)
-        derivative(model, x, spin[3 + at], spin[4 + at], c_a, c_b, ws, out, spin[9 + at],
-                   spin[10 + at])
+        _, out = stage_derivative(derivative, model, k, y, stage, c_a, c_b, ws)
         if k < 3:
             h = dt if k == 2 else 0.5 * dt
             for i in range(n):

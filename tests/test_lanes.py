@@ -277,7 +277,8 @@ def test_a_sweep_runs_its_batches_at_the_lane_count_of_the_moment(monkeypatch, w
     seen = []
     real = _batch.integrate_batch
     monkeypatch.setattr(_batch, "integrate_batch",
-                        lambda *args, lanes=None: seen.append(lanes) or real(*args, lanes=lanes))
+                        lambda *args, lanes=None, **options: seen.append(lanes)
+                        or real(*args, lanes=lanes, **options))
     monkeypatch.setattr(batch, "LANES", width)
     sb.sweep(dict(support="cantilever", formulations=["linear"], t_end=0.2,
                   grid=dict(omega_s=[1.0, 2.0])), workers=1, executor="threads", progress=False)
