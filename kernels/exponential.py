@@ -6,7 +6,8 @@ the lateral block z = (q2, q2') of the state as
 
     z' = A z + N(t, z),    N = f(t, z) - A z,
 
-with A the scene's linearization at its highest spin rate (sweepbeam/exponential.py), and
+with A the scene's linearization at its highest spin rate about the state it settles in there
+(sweepbeam/exponential.py), and
 integrating the linear part exactly, leaves a step held by the accuracy of N, which the spin and
 the large deflection make vary on the slow modes' time scale, not by the stiffest frequency:
 
@@ -102,8 +103,9 @@ def etd_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
         j = lateral_index(n1, n2, i)
         a[j] = d2[j] + d3[j]
     for i in range(m):
-        x[lateral_index(n1, n2, i)] = (_product(whole, y, i, n1, n2) + _product(start, d1, i, n1, n2)
-                               + _product(middle, a, i, n1, n2) + _product(end, d4, i, n1, n2))
+        x[lateral_index(n1, n2, i)] = (
+            _product(whole, y, i, n1, n2) + _product(start, d1, i, n1, n2)
+            + _product(middle, a, i, n1, n2) + _product(end, d4, i, n1, n2))
     for i in range(m):
         j = lateral_index(n1, n2, i)
         y[j] = x[j]

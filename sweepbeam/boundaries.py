@@ -37,8 +37,8 @@ from .engine._executor import local_cores
 from .formulations import build_model
 from .drive import EMPTY_TABLE, spin_up_rows
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
-from .scenes import Beam
 from .exponential import batch_propagators
+from .scenes import Beam
 from .simulate import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state

@@ -6,8 +6,8 @@ run spends most of its time) about the state the beam settles in there
 (sweepbeam/stability.settled_state): the straight one while it is stable, its eigenvalues then
 the bending frequencies +-i omega_j with the Coriolis coupling of the condensed axial motion,
 and the buckled one past a pinned beam's buckling speed, whose stiffness the membrane force of
-the deflection sets (linearized about the straight state there, the scheme diverged on the
-paper's pinned example).  Any A gives a consistent fourth-order scheme (the remainder
+the deflection sets (linearized about the straight state there, the paper's pinned example
+was 1e-3 m off at 50 ms and diverged at 100 ms).  Any A gives a consistent fourth-order scheme (the remainder
 N = f - A z carries the rest); this one leaves in N only what varies on the slow modes' time
 scale: the spin's change and the motion about the settled state.
 
@@ -22,12 +22,12 @@ import numpy as np
 from scipy.linalg import expm
 
 from .formulations import build_model
-from .scenes import Beam
-from .stability import settled_state
 from .kernels.exponential import (F_END, F_MIDDLE, F_START, HALF, HALF_PHI, LINEAR, PROPAGATORS,
                                   WHOLE)
 from .kernels.linearize import lateral_jacobian
 from .kernels.workspace import workspace_buffer
+from .scenes import Beam
+from .stability import settled_state
 
 
 # The straight state's A counts as growing above this real part of its roots, per the largest
@@ -38,13 +38,13 @@ STRAIGHT_GROWTH = 1e-8
 EXPONENTIAL_RK4 = "etdrk4"
 
 
-def check_axial(integrator, axial, key="axial"):
-    """Refuse the exponential integrator without condensed axial modes (``key`` names the
-    setting as the caller's user writes it)."""
+def check_axial(integrator, axial):
+    """Refuse the exponential integrator without condensed axial modes (simulate, a sweep's
+    config and the CLI alike)."""
     if integrator == EXPONENTIAL_RK4 and axial != "condensed":
-        raise ValueError(f"integrator {integrator!r} needs {key} = 'condensed' (it integrates the "
+        raise ValueError(f"integrator {integrator!r} needs axial = 'condensed' (it integrates the "
                          f"bending modes' linear part exactly; the axial modes must follow them "
-                         f"quasi-statically); got {key} = {axial!r}")
+                         f"quasi-statically); got axial = {axial!r}")
 
 
 def batch_propagators(integrator, support, formulation, modes, constant_strain, body, c_axial,

@@ -7,7 +7,8 @@ over the 20 s run and the error of the peak deflection, against the wall time pe
 - SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
   rtol 1e-2, 3e-3, 1e-3 ... 1e-10, time = the solve_ivp call;
 - sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
-- cheaper models: the axial modes condensed quasi-statically (RK4, Newmark) and fewer modes;
+- cheaper models: the axial modes condensed quasi-statically (RK4, Newmark, and the exponential
+  RK4, which takes steps past RK4's stability limit) and fewer modes;
 - the same runs with kernels compiled for the mode counts ("specialized": the same results to
   the last bit, faster steps; the one-time compilation is not in the time per scene, and
   machine_limits prints it);
@@ -49,10 +50,12 @@ RK4_STRIDES = [9, 10, 12, 17, 24, 34]
 NEWMARK_STEPS = [0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625]
 # Condensed RK4 is held by the third bending mode (~67 rad/s on example 1: 42 ms).
 CONDENSED_RK4_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125]
+# The exponential RK4 is not (docs/model.md, "Exponential RK4"): steps past RK4's limit.
+EXPONENTIAL_STEPS = [0.2, 0.1, 0.05, 0.02, 0.01, 0.005]
 FEWER_MODES = {"cantilever": [(1, 1, 1, 1), (1, 2, 1, 2), (2, 2, 2, 2)],
                "pinned": [(1, 1, 2, 1), (1, 2, 2, 2), (2, 2, 3, 2)]}
 SPECIALIZED = ("sweepbeam RK4", "sweepbeam RK4, axial condensed",
-               "sweepbeam Newmark, axial condensed")
+               "sweepbeam Newmark, axial condensed", "sweepbeam exponential RK4, axial condensed")
 # Best of a few runs, to see past the machine's noise (on this 2-core VM the same loop runs at
 # one of two speeds from one moment to the next).  sweepbeam runs take milliseconds; SciPy runs
 # are repeated too while they are short (under SCIPY_REPEAT_BUDGET s in all).
@@ -121,6 +124,9 @@ def sweepbeam_plan(support, quick):
              for dt in pick(CONDENSED_RK4_STEPS)]
     plan += [("sweepbeam Newmark, axial condensed", "dt", dt,
               dict(integrator="newmark", dt=dt, axial="condensed")) for dt in pick(NEWMARK_STEPS)]
+    plan += [("sweepbeam exponential RK4, axial condensed", "dt", dt,
+              dict(integrator="etdrk4", dt=dt, axial="condensed"))
+             for dt in pick(EXPONENTIAL_STEPS)]
     for modes in FEWER_MODES[support]:
         plan += [(f"sweepbeam RK4, condensed, modes {modes}", "dt", dt,
                   dict(dt=dt, axial="condensed", modes=modes)) for dt in (0.02, 0.01)]
