@@ -116,10 +116,14 @@ def test_ctrl_c_prints_only_the_resume_message(tmp_path, executor):
                       '[grid]\n'
                       'omega_s = { start = 1, stop = 12, num = 40 }\nT_s = [5.0, 10.0]\n'
                       'L = [4.0, 5.0, 6.0]\n')
+    # SIGINT's default disposition in the child, as a terminal's process has it: a suite started
+    # in the background by a non-interactive shell inherits SIGINT ignored, and so would the
+    # sweep, which would then run to its end.
     proc = subprocess.Popen([sys.executable, "-m", "sweepbeam.cli", "sweep", str(config), "--out",
                              str(out), "--batch-size", "2", "--executor", executor, "--workers",
                              "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while (not glob.glob(f"{out}.partial/batch-*.npz") and proc.poll() is None
            and time.monotonic() < deadline):
