@@ -5,7 +5,7 @@ step-converged reference of the paper's model (sweepbeam.reference): the maximum
 over the 20 s run and the error of the peak deflection, against the wall time per scene.
 
 - SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
-  rtol 1e-2, 3e-3, 1e-3 ... 1e-10, time = the solve_ivp call;
+  rtol 1e-2, 3e-3 (not LSODA), 1e-3 ... 1e-10, time = the solve_ivp call;
 - sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
 - cheaper models: the axial modes condensed quasi-statically (RK4, Newmark, and the exponential
   RK4, which takes steps past RK4's stability limit) and fewer modes;
@@ -40,9 +40,12 @@ import machine_limits  # noqa: E402 (a sibling script)
 import peers  # noqa: E402 (a sibling script)
 
 TARGET_ERROR = 1e-4  # m, the accuracy at which the issue's speed target is quoted
-# From 1e-2 down: Radau at rtol 1e-2 and 3e-3 also meets 1e-4 m on example 1 and is its fastest
-# setting there (sweeps/bench_whole_calls.py), so the chart starts below the target's edge.
-RTOLS = [1e-2, 3e-3] + [10.0**-k for k in range(3, 11)]
+RTOLS = [10.0**-k for k in range(3, 11)]
+# And looser: Radau at rtol 1e-2 and 3e-3 also meets 1e-4 m on example 1, and is fastest there
+# (sweeps/bench_whole_calls.py).  Not for LSODA, whose run at rtol 1e-2 on example 1 had not
+# ended after 10 min.
+LOOSE_RTOLS = [1e-2, 3e-3]
+NO_LOOSE_RTOLS = ("LSODA",)
 QUICK_RTOLS = [1e-3, 1e-6, 1e-9]
 # Steps (s) that divide the 10 ms output interval or are multiples of it, so every run's samples
 # sit on the reference's.  Dynamic RK4 is held by the axial modes (1.2 ms on example 1).
@@ -149,7 +152,8 @@ def run_example(example, rtols, solvers, quick):
         print(f"  {label:44s} dt={value:9.3e}  {seconds * 1e3:9.2f} ms  "
               f"max err {records[-1][5]:9.2e}  {ds.attrs['status']}", flush=True)
     for solver in solvers:
-        for rtol in rtols:
+        loose = [] if quick or solver in NO_LOOSE_RTOLS else LOOSE_RTOLS
+        for rtol in loose + rtols:
             seconds, ds = scipy_run(scene, solver, rtol)
             records.append((example, f"SciPy {solver}", "rtol", rtol, seconds,
                             *errors(ds, ref), ds.attrs["status"], ds.attrs["nfev"]))
