@@ -44,23 +44,19 @@ def lateral_index(n1, n2, i):
 
 
 @jit(inline="always")
-def _remainder(a, z, out, n1, n2):
-    """out -= A z on the lateral block: the derivative becomes the remainder N."""
-    m = 2 * n2
-    for i in range(m):
-        s = 0.0
-        for j in range(m):
-            s += a[i, j] * z[lateral_index(n1, n2, j)]
-        out[lateral_index(n1, n2, i)] -= s
-
-
-@jit(inline="always")
 def _product(p, x, i, n1, n2):
     """(P x)_i on the lateral block of the state x."""
     s = 0.0
     for j in range(2 * n2):
         s += p[i, j] * x[lateral_index(n1, n2, j)]
     return s
+
+
+@jit(inline="always")
+def _remainder(a, z, out, n1, n2):
+    """out -= A z on the lateral block: the derivative becomes the remainder N."""
+    for i in range(2 * n2):
+        out[lateral_index(n1, n2, i)] -= _product(a, z, i, n1, n2)
 
 
 @jit(inline="always")

@@ -254,15 +254,22 @@ def count_flops(listing, function):
     return (flops, counts) if flops else None
 
 
+def measured_step(sc, setting, repeats=REPEATS):
+    """One step's cost (s): the kernel's clock per step of ``simulate(sc, **setting)``, best of
+    ``repeats``."""
+    step = np.inf
+    for _ in range(repeats):
+        ds = sb.simulate(sc, **setting)
+        step = min(step, ds.attrs["kernel_time"] / ds.attrs["steps"])
+    return step
+
+
 def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
     """One step's measured cost (s, the kernel's clock per step, best of ``repeats``) against
     ``flops`` at ``scalar_rate`` (flop/s) and at that rate on every lane of a vector register
     (the same instructions issue at the same rate on full registers on AVX2 and AVX-512
     machines; lanes work, issue 13 item 1, keeps the arithmetic and its order, so no FMA)."""
-    step = np.inf
-    for _ in range(repeats):
-        ds = sb.simulate(sc, **setting)
-        step = min(step, ds.attrs["kernel_time"] / ds.attrs["steps"])
+    step = measured_step(sc, setting, repeats)
     lanes = vector_lanes()
     scalar_bound = flops / scalar_rate
     return dict(step=step, flops=flops, lanes=lanes, scalar_bound=scalar_bound,
@@ -326,7 +333,7 @@ def print_exponential_step(setting, rk4_step):
     """The exponential RK4 step's cost against RK4's (the same four derivatives, and 13 small
     matrix products on the lateral block; LLVM keeps or unrolls its stage loop as it does
     RK4's, so its flops are not counted apart)."""
-    step = step_bounds(scene(), setting, 1, 1.0)["step"]
+    step = measured_step(scene(), setting)
     ratio = f" ({step / rk4_step:.2f}x RK4's)" if rk4_step else ""
     print(f"\n-- the condensed specialized exponential RK4 step: {step * 1e9:.0f} ns{ratio}")
 
