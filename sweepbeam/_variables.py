@@ -9,17 +9,14 @@ its grid dims in front (``over=``).  dtypes are the netCDF types CF 1.8 allows (
 data are cast on the way in, and an integer that does not fit is an error, not a wrap-around.
 """
 import datetime as _dt
-import threading
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 import xarray as xr
-from xarray.core.indexes import PandasIndex
-from xarray.core.indexing import PandasIndexingAdapter
 
 from .stability import INSTABILITY_NAMES
 from .status import STATUS_NAMES, flag_attrs
+from ._compat import XARRAY_MOVED, direct_history_dataset
 from ._version import __version__, provenance
 
 CONVENTIONS = "CF-1.8"
@@ -213,63 +210,26 @@ def history_dataset(histories, times, attrs):
     histories over one index cost some 0.25 ms a call, more than half of simulate's work
     outside its kernel (docs/speed.md, "The whole call").  Here each variable is made with
     ``fastpath`` (the data are already arrays of the table's dtype), the time index comes from
-    :func:`_time_index`, and the Dataset from ``Dataset._construct_direct``: xarray's own
-    private route, so an xarray that changes it falls back to :func:`make_dataset` rather
-    than fail.
+    sweepbeam._compat.time_index, and the Dataset from ``Dataset._construct_direct``: xarray's
+    own private route (sweepbeam/_compat.py), so an xarray that changes it falls back to
+    :func:`make_dataset` rather than fail.
     """
     try:
         return _direct_history_dataset(histories, times, attrs)
-    except (AttributeError, TypeError):  # xarray's private constructors moved
+    except XARRAY_MOVED:  # xarray's private constructors moved (sweepbeam/_compat.py)
         return make_dataset(histories, {"time": times}, attrs)
 
 
 def _direct_history_dataset(histories, times, attrs):
     dims = ("time",)
-
-    def made(name, data):
+    data = {}
+    for name, values in histories.items():
         spec = VARIABLES[name]
         if spec.dims != dims:
             raise ValueError(f"{name} is over {spec.dims}, not a history over time")
-        return xr.Variable(dims, _cast(name, data, spec.dtype), _ATTRS[name], fastpath=True)
-
-    index, data = _time_index(_cast("time", times, VARIABLES["time"].dtype))
-    variables = {name: made(name, data) for name, data in histories.items()}
-    variables["time"] = xr.IndexVariable(dims, data, _ATTRS["time"], fastpath=True)
-    return xr.Dataset._construct_direct(variables, {"time"}, {"time": len(index.index)},
-                                        dict(attrs or {}), {"time": index})
-
-
-# The time indexes of the last few histories, by (samples, last time).  pandas and xarray
-# treat an index as immutable (its values read back read-only, as make_dataset's do), so
-# Datasets may share one: a warm simulate of a scene seen before makes no index.  Only
-# indexes up to _CACHED_SAMPLES long are kept, so the cache holds at most a few MB.
-_TIME_INDEXES = {}
-_TIME_INDEXES_LOCK = threading.Lock()
-_CACHED_INDEXES = 8
-_CACHED_SAMPLES = 100_000
-
-
-def _time_index(times):
-    """(PandasIndex over ``time``, the IndexVariable's data) of ``times``; a remembered index
-    is used only when its values equal ``times`` exactly (checked on every use, but for the
-    read-only array it was made from: a remembered simulate plan's)."""
-    key = (times.shape[0], float(times[-1]) if times.shape[0] else 0.0)
-    hit = _TIME_INDEXES.get(key)
-    if hit is not None and ((hit[2] is times and not times.flags.writeable)
-                            or np.array_equal(hit[0].index.values, times)):
-        return hit[:2]
-    # An index of its own, read-only whatever pandas' copy rules: Datasets share it.
-    values = times.copy()
-    values.flags.writeable = False
-    index = PandasIndex(pd.Index(values, name="time", copy=False), "time",
-                        coord_dtype=times.dtype, fastpath=True)
-    made = index, PandasIndexingAdapter(index.index, dtype=times.dtype)
-    if times.shape[0] <= _CACHED_SAMPLES:
-        with _TIME_INDEXES_LOCK:  # simulate may run on several threads
-            while len(_TIME_INDEXES) >= _CACHED_INDEXES:
-                del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
-            _TIME_INDEXES[key] = made + (times,)
-    return made
+        data[name] = (_cast(name, values, spec.dtype), _ATTRS[name])
+    return direct_history_dataset(data, _cast("time", times, VARIABLES["time"].dtype),
+                                  _ATTRS["time"], attrs)
 
 
 def now():

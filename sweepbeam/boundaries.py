@@ -39,7 +39,7 @@ from .drive import EMPTY_TABLE, spin_up_rows
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .exponential import batch_propagators
 from .scenes import Beam
-from .simulate import INTEGRATORS
+from .modal import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state
 from .steps import step_and_stride, step_frequencies

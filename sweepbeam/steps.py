@@ -5,9 +5,10 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import eigh
 
-from .body import as_body, centrifugal_tension_stiffness, rotation_correction
+from .body import as_body, body_of, centrifugal_tension_stiffness, rotation_correction
 from .formulations import build_model
 from .integrals import modal_integrals
+from ._validation import WHOLE_INTERVALS_TOLERANCE
 
 # Classical RK4 on an undamped oscillator is stable for dt * omega < 2 sqrt(2) = 2.83 (2.785 on
 # the negative real axis); default steps stay at half of the smaller bound.
@@ -118,3 +119,51 @@ def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):
     if dt is None:
         return dividing_step(default_step(integrator, w_axial, w_bend), output_interval)
     return dt, max(1, round(output_interval / dt))
+
+
+# The step ladder of a chosen model: the output interval times 2, 4 ... above it, divided by
+# 1, 2, 3 ... below it (so the samples of every run are samples of the runs at half its step,
+# and histories compare sample by sample).
+MAX_STEP_DOUBLINGS = 2   # simulate may step up to 4 output intervals (0.04 s by default)
+MAX_STEP_DIVISIONS = 4096
+# RK4 steps beyond this fraction of its stability limit on the highest frequency are not tried.
+# Near the limit RK4 damps the highest modes rather than amplifying them (|R(i omega dt)| < 1
+# below 2.83), and they carry little of the probe's motion; step halving checks the rest.
+RK4_STABILITY_SHARE = 0.9
+
+
+def on_ladder(limit, max_dt, output_interval):
+    """The largest step <= limit that keeps samples on the output interval's grid: max_dt / 2^j
+    above the interval, the interval / k (k = 1, 2, 3 ...) below it; never below the smallest,
+    output_interval / MAX_STEP_DIVISIONS."""
+    if limit >= output_interval:
+        dt = max_dt
+        while dt > limit and dt > output_interval:
+            dt /= 2
+        return max(dt, output_interval)
+    k = min(math.ceil(output_interval / limit * (1 - 1e-12)), MAX_STEP_DIVISIONS)
+    return output_interval / k
+
+
+def stable_step(scene, modes, axial, max_dt, output_interval, formulation="proposed"):
+    """The largest ladder step inside RK4_STABILITY_SHARE of RK4's stability limit."""
+    beam = scene.beam
+    w_axial, w_bend = scene_step_frequencies(scene.support, formulation, modes, True, axial,
+                                             beam.c_axial, beam.c_bending, scene.spin.omega_max,
+                                             body_of(scene))
+    w_max = max(w_bend, w_axial)  # w_axial is 0 for condensed axial modes
+    return on_ladder(RK4_STABILITY_SHARE * RK4_STABILITY_LIMIT / w_max, max_dt, output_interval)
+
+
+@lru_cache(maxsize=256)
+def largest_dividing_step(t_end, output_interval):
+    """The top of the step ladder: output_interval x 2^MAX_STEP_DOUBLINGS, halved (not below the
+    interval) until a whole number of its steps ends at t_end, as a run must (t_end of 0.3 s
+    takes 0.02 s steps at most, not 0.04 s)."""
+    max_dt = (2**MAX_STEP_DOUBLINGS) * output_interval
+    while max_dt > output_interval:
+        count = t_end / max_dt
+        if abs(count - round(count)) <= WHOLE_INTERVALS_TOLERANCE:
+            break
+        max_dt /= 2
+    return max_dt

@@ -47,7 +47,8 @@ import warnings
 
 import numpy as np
 
-from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, exact, paper_example, simulate
+from sweepbeam import (Beam, ConstantSpin, Scene, SpinUp, __version__, auto, exact, paper_example,
+                       simulate)
 from sweepbeam.scenes import PAPER_MATERIAL
 
 VALIDATION = dict(omegas=(0.5, 4.0, 12.0), t_ss=(0.0, 12.0, 30.0), lengths=(4.0, 9.0, 16.0))
@@ -153,8 +154,9 @@ def label(scene):
             f"L={scene.beam.L:g}")
 
 
-def calibrate(quick):
-    """The strain-model errors of the calibration grid and the coefficients they give."""
+def calibrate(quick, write=False):
+    """The strain-model errors of the calibration grid and the coefficients they give; with
+    ``write``, the coefficients replace sweepbeam/auto/strain_calibration.json."""
     from scipy.optimize import linprog
 
     rows = []
@@ -188,12 +190,19 @@ def calibrate(quick):
           f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, STRAIN_QUARTIC_COEFFICIENT = "
           f"{c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = {{'cantilever': {c3_cant:.3g}, 'pinned': "
           f"{c3_pin:.3g}}}, STRAIN_FLOOR = {floor:.2g}")
-    print(f"auto.py has {auto.STRAIN_SLOPE_COEFFICIENT}, {auto.STRAIN_QUARTIC_COEFFICIENT:g}, "
+    print(f"strain_calibration.json has {auto.STRAIN_SLOPE_COEFFICIENT}, {auto.STRAIN_QUARTIC_COEFFICIENT:g}, "
           f"{auto.STRAIN_STEP_LOAD_COEFFICIENT}, {auto.STRAIN_FLOOR:g}")
     measurable = err > 1e-4
     over = estimate[measurable] / err[measurable]
     print(f"estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
           f"min {over.min():.2f}")
+    if write and not quick:
+        provenance = dict(scenes=int(err.size), software=__version__)
+        auto.write_strain_calibration({"cantilever": float(c_cant), "pinned": float(c_pin)},
+                                      float(c2), {"cantilever": float(c3_cant),
+                                                  "pinned": float(c3_pin)}, float(floor),
+                                      provenance)
+        print(f"wrote {auto.STRAIN_CALIBRATION_FILE}")
 
 
 def validate(tol, quick):
@@ -299,6 +308,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
+    parser.add_argument("--write", action="store_true",
+                        help="with --calibration: write the fitted coefficients to "
+                             "sweepbeam/auto/strain_calibration.json")
     parser.add_argument("--calibration", action="store_true",
                         help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12) and the "
                              "strain-model fit")
@@ -316,7 +328,7 @@ def main():
     elif args.compile_cost:
         compile_cost()
     elif args.calibration:
-        calibrate(args.quick)
+        calibrate(args.quick, args.write)
     else:
         validate(args.tolerance, args.quick)
 

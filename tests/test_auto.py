@@ -61,8 +61,8 @@ def test_a_cached_decision_gives_the_same_run():
     assert again.attrs["error_estimate_step"] == first.attrs["error_estimate_step"]
     assert "cache" in again.attrs["error_estimate_modes_source"]
     # A cached decision whose peak the run does not reproduce is not trusted: decided afresh.
-    key, decision = next(iter(auto._DECISIONS.items()))
-    auto._DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
+    key, decision = next(iter(auto.PROCESS_DECISIONS.items()))
+    auto.PROCESS_DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
     doubted = simulate(scene, formulation="auto", specialize=False)
     assert doubted.attrs["decision_cached"] == 0
     assert doubted.attrs["error_estimate_modes_source"] == "this run's own decision"

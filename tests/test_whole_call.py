@@ -10,11 +10,11 @@ import pytest
 import sweepbeam as sb
 from sweepbeam import steps
 from sweepbeam.body import Body
-from sweepbeam._variables import (_TIME_INDEXES, _direct_history_dataset, history_dataset,
-                                  make_dataset)
+from sweepbeam._compat import TIME_INDEXES as _TIME_INDEXES
+from sweepbeam._variables import _direct_history_dataset, history_dataset, make_dataset
 from sweepbeam.formulations import build_model
 
-SIMULATE = sys.modules["sweepbeam.simulate"]
+SIMULATE = sys.modules["sweepbeam.modal"]  # the plan of a modal run
 SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
 # A short run of the generic RK4 loop that most test files compile anyway.
 SHORT = dict(t_end=0.3)

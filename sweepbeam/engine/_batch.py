@@ -12,7 +12,7 @@ from ..exponential import batch_propagators
 from ..formulations import EXACT, build_model
 from ..kernels import batch as kernel_batch
 from ..kernels.batch import N_SUMMARY, integrate_batch
-from ..simulate import INTEGRATORS
+from ..modal import INTEGRATORS
 from .._version import provenance
 
 

@@ -246,7 +246,7 @@ class ScenePlan:
         at once, and only then do the others run against the finished cache, which they read
         and never write (auto.choose)."""
         cfg = self.config
-        decisions = {}
+        decisions = auto.DecisionCache()
         flats = list(flats)
         first = {}  # decision key -> the position of its first scene
         decider_of = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
