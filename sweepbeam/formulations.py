@@ -110,7 +110,7 @@ def _models(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, bo
 
 
 def _build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain, axial, body):
-    ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain)
+    ints = modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain, body.tip_mass_ratio)
     zero1, zero2 = np.zeros((mu1, mu1)), np.zeros((mu2, mu2))
     k1, k2, kg, quadratic = ints.K11, ints.K22, zero2, zero2
     m11, m22, m12, s1, s2 = inertia_and_loads(ints, body)

@@ -95,12 +95,16 @@ class ModalIntegrals:
 
 
 @lru_cache(maxsize=64)
-def modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain=True):
+def modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain=True, tip_mass_ratio=0.0):
+    """The integrals of one support and mode set; ``tip_mass_ratio`` m_t / (rho L) chooses the
+    cantilever's axial modes (those of the bar with that tip mass, sweepbeam/modes.py), so a
+    sweep over L with a tip mass has integrals per L, a few ms each."""
     basis = SUPPORTS[support]
+    tip = float(tip_mass_ratio)
     xi, w = gauss_points(quadrature_order(mu1, mu2, nu1, nu2))
-    phi1, dphi1 = basis.axial(xi, mu1), basis.axial(xi, mu1, 1)
+    phi1, dphi1 = basis.axial(xi, mu1, 0, tip), basis.axial(xi, mu1, 1, tip)
     phi2, dphi2, ddphi2 = basis.bending(xi, mu2), basis.bending(xi, mu2, 1), basis.bending(xi, mu2, 2)
-    psi1 = basis.axial_strain(xi, nu1, constant_strain)
+    psi1 = basis.axial_strain(xi, nu1, constant_strain, tip)
     psi2 = basis.bending_strain(xi, nu2)
 
     def inner(a, b, weight=1.0):
@@ -123,10 +127,10 @@ def modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain=True):
         KG_hub=inner(dphi2, dphi2, 1.0 - xi), KG_string=inner(dphi2, dphi2),
         A11=inner(psi1, dphi1), A22=inner(psi2, ddphi2), A122=a122(psi1, dphi2, w),
         KS=inner(psi1, psi1), KB=inner(psi2, psi2),
-        probe_u1=basis.axial(probe, mu1)[0], probe_u2=basis.bending(probe, mu2)[0],
+        probe_u1=basis.axial(probe, mu1, 0, tip)[0], probe_u2=basis.bending(probe, mu2)[0],
         probe_slope_squares=(dphi2_p * wp[:, None]).T @ dphi2_p,
         # The mode shapes and the bending slope at the free end xi = 1, where a tip body sits.
-        tip_u1=basis.axial(np.ones(1), mu1)[0], tip_u2=basis.bending(np.ones(1), mu2)[0],
+        tip_u1=basis.axial(np.ones(1), mu1, 0, tip)[0], tip_u2=basis.bending(np.ones(1), mu2)[0],
         tip_slope2=basis.bending(np.ones(1), mu2, 1)[0],
         xi=xi, weights=w, dphi1=dphi1, dphi2=dphi2,
     )

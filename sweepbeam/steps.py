@@ -35,8 +35,8 @@ def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, co
     region (RK4's reaches a radius of at least 2.62 in every direction of the left half-plane,
     above RK4_SAFETY * RK4_STABILITY_LIMIT = 1.39).
     """
-    ints = modal_integrals(support, *modes, constant_strain)
     body = as_body(body)
+    ints = modal_integrals(support, *modes, constant_strain, body.tip_mass_ratio)
     k_axial = c_axial * (model.k1 + model.g.T @ model.g)
     w_axial = math.sqrt(max(eigh(k_axial, model.m11, eigvals_only=True)[-1], 0.0))
     tension = centrifugal_tension_stiffness(ints, body)
