@@ -127,3 +127,21 @@ def drive_attrs(scene):
         attrs.update(base_acceleration=np.array([base.ax, base.ay, base.az]),
                      base_frequency=base.frequency)
     return attrs
+
+
+def drive_frequency(scene):
+    """The highest angular frequency (rad/s) of the loads the scene's drive puts on the beam,
+    which a step must resolve: a ripple's centrifugal load beats at twice its frequency, the
+    base's acceleration at its own, and a table's cubic pieces are taken as half a period of
+    their fastest content (pi over the shortest piece); 0 for the smooth spins (a spin-up's
+    and a slew's frequency is their ramp's, which the bending's frequencies exceed)."""
+    frequency = 0.0
+    spin = scene.spin
+    if isinstance(spin, Ripple) and spin.amplitude > 0:
+        frequency = 2.0 * spin.frequency
+    elif isinstance(spin, TabulatedSpin) and spin.times.size > 1:
+        frequency = np.pi / float(np.diff(spin.times).min())
+    base = scene.base
+    if base is not None and not base.is_rest:
+        frequency = max(frequency, base.frequency)
+    return float(frequency)

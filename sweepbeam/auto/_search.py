@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import exact
 from ..accuracy import history_error, peak_deflection as _peak
+from ..exponential import EXPONENTIAL_RK4
 from ..exact import simulate_exact
 from ..modal import simulate_checked
 from ..scenes import as_modes
@@ -17,20 +18,12 @@ from ..steps import MAX_STEP_DIVISIONS, stable_step
 from .._validation import DEFAULT_MAX_STEPS
 from ._cache import PROCESS_DECISIONS
 from ._choice import DEFAULT_TOLERANCE, EXACT, Decision, ModelChoice, check_tolerance, mode_set
-from ._estimates import (axial_condensation_error, estimate, starts_abruptly, step_error,
-                         step_load_share)
+from ._estimates import (axial_condensation_error, estimate, scene_strain_error,
+                         starts_abruptly, step_error, step_load_share)
 from ._numbers import decision_key
+from ._propose import AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose, strain_beyond_depth
 from ._specialize import should_specialize
 
-# Shares of the tolerance that each refinable source may spend.  Their sum, 0.8, leaves the
-# run within tolerance when the estimate is optimistic by up to 1.25x (docs/auto.md says how
-# they were set).
-STEP_SHARE = 0.3
-MODES_SHARE = 0.4
-AXIAL_SHARE = 0.1
-# The strain model may spend what the modal estimates leave of the tolerance (0.2 of it when
-# each spends its whole share, usually more): where the whole estimate is over the tolerance,
-# the exact beam runs instead, since no modal refinement reduces the strain model's error.
 # Mode counts are refined one direction at a time (axial or bending, whichever shadow moves the
 # probe more), from FIRST_MODES up to MAX_COUNT each: on example 1 the axial count decides
 # ((4,3,4,3) is 5.8e-4 from a 7,8,7,8 run, (2,5,2,5) 4.4e-3), on example 2 both do.
@@ -244,16 +237,94 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 
+# Escalations of an atlas decision (more modes, dynamic axial modes, RK4 for a diverged
+# exponential step) before the scene is decided by runs instead.
+MAX_ESCALATIONS = 3
+
+
+def decide_by_atlas(scene, tolerance, max_dt, output_interval):
+    """The atlas's model for ``scene`` (sweepbeam/auto/_propose.py), run with its shadow and
+    checked, escalated where a check fails: (Decision, main run, ErrorEstimate), or None where the
+    atlas has no answer (numbers outside it, or escalations exhausted)."""
+    started = time.perf_counter()
+    proposal = propose(scene, tolerance, max_dt, output_interval)
+    if proposal is None:
+        return None
+    length = scene.beam.L
+    if strain_beyond_depth(scene, proposal, tolerance):
+        return _exact_rung(scene, tolerance, output_interval, np.inf, started,
+                           scene_strain_error(scene, proposal.peak_least * length))
+    runs = {}
+
+    def run(choice):
+        if choice not in runs:
+            runs[choice] = _run(scene, choice, _stride(choice.dt, output_interval))
+        return runs[choice]
+
+    for _ in range(MAX_ESCALATIONS + 1):
+        choice = proposal.choice
+        main = run(choice)
+        if main.attrs["status"] != "ok":
+            if choice.integrator == EXPONENTIAL_RK4:  # the step, not the model, may have failed
+                proposal = propose(scene, tolerance, max_dt, output_interval,
+                                   _counts(choice), "dynamic")
+                if proposal is None:
+                    return None
+                continue
+            # the von Karman model itself runs away (a swing past its depth): the next rung
+            return _exact_rung(scene, tolerance, output_interval, np.inf, started, np.inf)
+        shadow = None if proposal.shadow is None else run(proposal.shadow)
+        peak = _peak(main)
+        est = check(scene, proposal, choice, main.variables["u2_probe"].values,
+                    None if shadow is None else shadow.variables["u2_probe"].values, peak,
+                    choice.axial == "condensed")
+        if est.modes > MODES_SHARE * tolerance:
+            mu1, mu2 = _counts(choice)
+            proposal = propose(scene, tolerance, max_dt, output_interval, (mu1 + 1, mu2 + 1),
+                               choice.axial)
+            if proposal is None:
+                return None
+            continue
+        if est.axial > AXIAL_SHARE * tolerance and choice.axial == "condensed":
+            proposal = propose(scene, tolerance, max_dt, output_interval, _counts(choice),
+                               "dynamic")
+            if proposal is None:
+                return None
+            continue
+        if est.modal + est.strain > tolerance:
+            return _exact_rung(scene, tolerance, output_interval, peak / length, started,
+                               est.strain)
+        cost = time.perf_counter() - started - main.attrs["wall_time"]
+        decision = Decision(choice, est.modes, est.step, peak / length, cost, est.strain)
+        return decision, main, est
+    return None
+
+
+def _counts(choice):
+    return choice.modes[0], choice.modes[1]
+
+
+def _exact_rung(scene, tolerance, output_interval, modal_peak, started, modal_strain):
+    """The exact beam, where the von Karman strain cannot meet the tolerance."""
+    decision, main, _ = decide_exact(scene, tolerance, output_interval, modal_peak)
+    cost = time.perf_counter() - started - main.attrs["wall_time"]
+    decision = replace(decision, cost=cost, modal_strain=modal_strain)
+    return decision, main, estimate(scene, main, decision, "this run's own decision")
+
+
 def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
            specialize=None, decisions=None):
     """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
 
-    A scene whose numbers were decided before runs that choice once (specialized when it pays,
-    ``specialize=None``) and reuses the decision's step and truncation estimates, provided its
-    peak deflection over L matches the decision's to the tolerance (the check that the two
-    scenes are the same dimensionless problem); otherwise it is decided afresh.  ``decisions``
-    is the cache to use (default the process's; a sweep passes its own, so that its results
-    depend on its config only, not on what the process decided before).
+    The atlas decides first (:func:`decide_by_atlas`: its model, one shadow run, escalations
+    where a check fails); where it has no answer the scene is decided by runs
+    (:func:`decide`).  A scene whose numbers were decided before runs that choice once
+    (specialized when it pays, ``specialize=None``) and reuses the decision's step and
+    truncation estimates, provided its peak deflection over L matches the decision's to the
+    tolerance (the check that the two scenes are the same dimensionless problem); otherwise it
+    is decided afresh.  ``decisions`` is the cache to use (default the process's; a sweep
+    passes its own, so that its results depend on its config only, not on what the process
+    decided before).
     """
     tolerance = check_tolerance(tolerance)
     key = decision_key(scene, tolerance, max_dt)
@@ -272,7 +343,12 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
             est = estimate(scene, main, decision, "decision cache (a scene with the same "
                                                   "numbers and peak)", peak)
             return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
-    fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
+    by_atlas = decide_by_atlas(scene, tolerance, max_dt, output_interval)
+    if by_atlas is not None:
+        fresh, main, est = by_atlas
+    else:
+        fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
+        est = estimate(scene, main, fresh, "this run's own decision")
     if decision is None:
         decisions[key] = fresh
     choice = fresh.choice
@@ -281,12 +357,10 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = _specialized(choice, True)
         main = _run(scene, choice, _stride(choice.dt, output_interval))
-    return choice, main, estimate(scene, main, fresh, "this run's own decision"), \
-        time.perf_counter() - started - main.attrs["wall_time"], False
+    return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], False
 
 
 @lru_cache(maxsize=256)
 def _specialized(choice, specialize):
     """The choice with ``specialize`` set (one object per choice: a warm call builds none)."""
     return replace(choice, specialize=specialize)
-
