@@ -12,6 +12,7 @@ from .body import body_of
 from .drive import drive_attrs, drive_rows
 from .exponential import EXPONENTIAL_RK4, batch_propagators
 from .formulations import build_model
+from .kernels import batch as kernel_batch
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
 from ._run_limits import check_run, rk4_step_too_long, warn_if_step_too_long
@@ -176,6 +177,51 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
                  f"sweepbeam simulate: {formulation}, {scene.support} beam, L = {beam.L:g} m",
                  f"simulate(formulation={formulation!r}, integrator={integrator!r}, "
                  f"axial={axial!r})", attrs, arrays)
+
+
+def kernel_inputs(scenes):
+    """The per-scene inputs of the kernels for these Scenes, arrays over the batch: the one
+    place where a Scene becomes kernel numbers (the frequency scales, L, and the drive rows of
+    the spin and base with the table of their spline pieces, sweepbeam/drive.drive_rows)."""
+    drive, table = drive_rows(scenes)
+    return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
+                c_bending=np.array([s.beam.c_bending for s in scenes]),
+                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table,
+                # where the exponential integrator linearizes (sweepbeam/exponential.py)
+                omega_max=np.array([s.spin.omega_max for s in scenes]))
+
+
+def integrate_scenes(model, integrator, support, formulation, modes, constant_strain, body,
+                     inputs, dt, stride, n_out, record):
+    """Integrate a batch of scenes of one modal model (``inputs``: :func:`kernel_inputs`, arrays
+    over the batch; ``dt`` and ``stride`` per scene) from rest; returns a dict of the kernel's
+    outputs (summary, status, steps, kernel_time, and the histories u2_probe, u1_probe with
+    n_out samples each where ``record``, none otherwise).
+
+    Fresh C-contiguous, writeable copies with fixed dtypes, so that every call hits the one
+    compiled (and cached) signature of integrate_batch that a sweep warms: Numba types a
+    read-only array (as deserialisation may deliver) differently and would compile again.  A
+    specialized RK4 model's batches run in lanes whatever their size (idle lanes pad a small
+    one), so that a sweep compiles one loop per model, not also the one-scene loop for its
+    last, smaller batch (kernels/batch.compiled_loop).  LANES is read here, at the call, so that
+    a change of it (sweeps/bench_lanes.py's lanes against none) reaches the sweep.
+    """
+    n = len(inputs["L"])
+    n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
+    n_hist = n_out if record else 0
+    out = dict(summary=np.empty((n, N_SUMMARY)), status=np.empty(n, np.int8),
+               steps=np.empty(n, np.int64), kernel_time=np.empty(n),
+               u2_probe=np.empty((n, n_hist)), u1_probe=np.empty((n, n_hist)))
+    f64 = lambda a: np.array(a, dtype=np.float64, order="C")  # noqa: E731
+    integrate_batch(model, INTEGRATORS[integrator], f64(inputs["c_axial"]),
+                    f64(inputs["c_bending"]), f64(inputs["drive"]), f64(inputs["table"]),
+                    f64(dt), np.array(stride, dtype=np.int64, order="C"), f64(inputs["L"]),
+                    np.zeros((n, n_state)), int(n_out), out["u2_probe"], out["u1_probe"],
+                    out["summary"], out["status"], out["steps"], out["kernel_time"],
+                    lanes=kernel_batch.LANES, propagators=batch_propagators(
+                        integrator, support, formulation, modes, constant_strain, body,
+                        inputs["c_axial"], inputs["c_bending"], inputs["omega_max"], dt))
+    return out
 
 
 # Remembered: a warm call of a scene seen before with the same options builds no model, step,

@@ -6,26 +6,10 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
-from ..drive import drive_rows
 from ..exact import build_mesh, check_elements, integrate_exact
-from ..exponential import batch_propagators
 from ..formulations import EXACT, build_model
-from ..kernels import batch as kernel_batch
-from ..kernels.batch import N_SUMMARY, integrate_batch
-from ..modal import INTEGRATORS
+from ..modal import integrate_scenes, kernel_inputs  # noqa: F401 (the plan's inputs)
 from .._version import provenance
-
-
-def kernel_inputs(scenes):
-    """The per-scene inputs of the kernels for these Scenes, arrays over the batch: the one
-    place where a Scene becomes kernel numbers (the frequency scales, L, and the drive rows of
-    the spin and base with the table of their spline pieces, sweepbeam/drive.drive_rows)."""
-    drive, table = drive_rows(scenes)
-    return dict(c_axial=np.array([s.beam.c_axial for s in scenes]),
-                c_bending=np.array([s.beam.c_bending for s in scenes]),
-                L=np.array([s.beam.L for s in scenes]), drive=drive, table=table,
-                # where the exponential integrator linearizes (sweepbeam/exponential.py)
-                omega_max=np.array([s.spin.omega_max for s in scenes]))
 
 
 def model_of(support, formulation, modes, constant_strain, axial, specialize, body):
@@ -49,31 +33,10 @@ def integrate_job(job):
         return _integrate_exact_job(job)
     model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
                      job["axial"], job.get("specialize", False), job.get("body"))
-    n = len(job["L"])
-    n_state = 2 * (model.m11.shape[0] + model.m22.shape[0])
-    n_hist = job["n_out"] if job["record"] else 0
-    out = dict(start=job["start"], stop=job["stop"],
-               summary=np.empty((n, N_SUMMARY)), status=np.empty(n, np.int8),
-               steps=np.empty(n, np.int64), kernel_time=np.empty(n),
-               u2_probe=np.empty((n, n_hist)), u1_probe=np.empty((n, n_hist)))
-    # Fresh C-contiguous, writeable copies with fixed dtypes, so that every call hits the one
-    # compiled (and cached) signature of integrate_batch that the parent warmed: Numba types a
-    # read-only array (as deserialisation may deliver) differently and would compile again.
-    f64 = lambda name: np.array(job[name], dtype=np.float64, order="C")  # noqa: E731
-    # A specialized RK4 model's batches run in lanes whatever their size (idle lanes pad a
-    # small one), so that a sweep compiles one loop per model, not also the one-scene loop for
-    # its last, smaller batch (kernels/batch.compiled_loop).  LANES is read here, at the call,
-    # so that a change of it (sweeps/bench_lanes.py's lanes against none) reaches the sweep.
-    integrate_batch(model, INTEGRATORS[job["integrator"]], f64("c_axial"), f64("c_bending"),
-                    f64("drive"), f64("table"), f64("dt"),
-                    np.array(job["stride"], dtype=np.int64, order="C"), f64("L"),
-                    np.zeros((n, n_state)), int(job["n_out"]), out["u2_probe"], out["u1_probe"],
-                    out["summary"], out["status"], out["steps"], out["kernel_time"],
-                    lanes=kernel_batch.LANES, propagators=batch_propagators(
-                        job["integrator"], job["support"], job["formulation"], job["modes"],
-                        job["constant_strain"], job.get("body"), job["c_axial"],
-                        job["c_bending"], job["omega_max"], job["dt"]))
-    return out
+    out = integrate_scenes(model, job["integrator"], job["support"], job["formulation"],
+                           job["modes"], job["constant_strain"], job.get("body"), job,
+                           job["dt"], job["stride"], int(job["n_out"]), job["record"])
+    return dict(out, start=job["start"], stop=job["stop"])
 
 
 def _integrate_exact_job(job):
