@@ -8,9 +8,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .. import exact
 from ..accuracy import history_error, peak_deflection as _peak
-from ..exponential import EXPONENTIAL_RK4
 from ..exact import simulate_exact
 from ..modal import simulate_checked
 from ..scenes import as_modes
@@ -18,10 +16,11 @@ from ..steps import MAX_STEP_DIVISIONS, stable_step
 from .._validation import DEFAULT_MAX_STEPS
 from ._cache import PROCESS_DECISIONS
 from ._choice import DEFAULT_TOLERANCE, EXACT, Decision, ModelChoice, check_tolerance, mode_set
-from ._estimates import (axial_condensation_error, estimate, scene_strain_error,
-                         starts_abruptly, step_error, step_load_share)
+from ._estimates import (axial_condensation_error, estimate, starts_abruptly, step_error)
 from ._numbers import decision_key
-from ._propose import AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose, strain_beyond_depth
+from ._flow import (EXACT_LARGE_SWING, EXACT_LARGE_SWING_ELEMENTS, EXACT_MESH_ERROR,  # noqa: F401
+                    Run, atlas_flow, exact_flow, stride)
+from ._propose import AXIAL_SHARE, MODES_SHARE, STEP_SHARE
 from ._specialize import should_specialize
 
 # Mode counts are refined one direction at a time (axial or bending, whichever shadow moves the
@@ -34,22 +33,6 @@ MAX_COUNT = 10
 MAX_MODE_RATIO = 0.9
 # The rate given to the first move (no previous one to measure it against).
 FIRST_MODE_RATIO = 0.9
-# The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
-# speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
-# and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
-# EXACT_LARGE_SWING of L it runs EXACT_LARGE_SWING_ELEMENTS, whose order ~5 convergence puts the
-# mesh error near 1e-5 there.  A spin from t = 0 (step_load_share over a half) runs them too: the
-# axial waves of its step load are resolved differently by 16 and 32 elements, up to 6 % of the
-# tiny lateral motion they drive apart (a 6 m cantilever at 7 rad/s, measured).
-# EXACT_MESH_ERROR bounds the mesh's part of the error otherwise.
-EXACT_LARGE_SWING = 0.5
-EXACT_LARGE_SWING_ELEMENTS = 32
-EXACT_MESH_ERROR = 1e-4
-# generalized-alpha is second order: a run at dt / 2 is 4 times closer, so the error of u_dt is
-# 4/3 of u_dt - u_dt/2.
-EXACT_RICHARDSON_FACTOR = 2**2 / (2**2 - 1)
-# Halvings of the exact beam's default step tried before the estimate stands as it is.
-EXACT_MAX_HALVINGS = 3
 
 
 def _run(scene, choice, output_every):
@@ -61,11 +44,6 @@ def _run(scene, choice, output_every):
     return simulate_checked(scene, choice.formulation, as_modes(choice.modes, scene.support),
                             choice.integrator, float(choice.dt), int(output_every), True,
                             choice.axial, bool(choice.specialize), DEFAULT_MAX_STEPS)
-
-
-def _stride(dt, output_interval):
-    """Output stride in steps: one sample per output interval (one per step above it)."""
-    return max(1, int(round(output_interval / dt)))
 
 
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
@@ -91,37 +69,13 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
 
 
 def decide_exact(scene, tolerance, output_interval, modal_peak):
-    """The exact beam at its default step, halved until step halving (generalized-alpha is
-    second order) puts its step error within STEP_SHARE of the tolerance (at most
-    EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
-    beyond EXACT_LARGE_SWING of L (or diverged) or the load starts abruptly (step_load_share over
-    a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
-    peak speed, raised by a hub's and a tip mass's tension).  Returns (Decision, main, fine) as
-    decide."""
+    """The exact beam's decision (sweepbeam/auto/_flow.exact_flow), its runs made here: returns
+    (Decision, main, None) as decide (the half-step run is the flow's own)."""
     started = time.perf_counter()
-    length = scene.beam.L
-    elements = (EXACT_LARGE_SWING_ELEMENTS
-                if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
-                else exact.DEFAULT_ELEMENTS)
-    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
-                                  output_interval)
-    runs = {}
-
-    def run(h):
-        if h not in runs:
-            choice = ModelChoice(EXACT, (), "exact", "generalized_alpha", h, elements=elements)
-            runs[h] = choice, _run(scene, choice, _stride(h, output_interval))
-        return runs[h]
-
-    for halving in range(EXACT_MAX_HALVINGS + 1):
-        choice, main = run(dt)
-        fine = run(dt / 2)[1]
-        error = history_error(main, fine, length) * EXACT_RICHARDSON_FACTOR
-        if error <= STEP_SHARE * tolerance or halving == EXACT_MAX_HALVINGS:
-            break
-        dt /= 2
+    decision, main, _ = drive(exact_flow(scene, tolerance, output_interval, modal_peak), scene,
+                              output_interval)
     cost = time.perf_counter() - started - main.attrs["wall_time"]
-    return Decision(choice, EXACT_MESH_ERROR, error, _peak(main) / length, cost), main, fine
+    return replace(decision, cost=cost), main, None
 
 
 def _whole_estimate_meets(scene, main, decision, tolerance):
@@ -172,7 +126,7 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
         """The candidate's run at one step (each run at most once per decision)."""
         choice = ModelChoice(formulation, mode_set(scene.support, *counts), axial, "rk4", dt)
         if (counts, dt) not in runs:
-            runs[counts, dt] = _run(scene, choice, _stride(dt, output_interval))
+            runs[counts, dt] = _run(scene, choice, stride(dt, output_interval))
         return choice, runs[counts, dt]
 
     def stable(counts):
@@ -237,79 +191,37 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 
-# Escalations of an atlas decision (more modes, dynamic axial modes, RK4 for a diverged
-# exponential step) before the scene is decided by runs instead.
-MAX_ESCALATIONS = 3
+def drive(flow, scene, output_interval):
+    """Run a decision flow (sweepbeam/auto/_flow.py) for one scene, each request as it comes
+    (each choice at most once): its result, with the main run as a simulate Dataset."""
+    runs = {}
+    try:
+        request = next(flow)
+        while True:
+            if request not in runs:
+                ds = _run(scene, request, stride(request.dt, output_interval))
+                runs[request] = ds, Run(ds.variables["u2_probe"].values, _peak(ds),
+                                        ds.attrs["status"] == "ok")
+            request = flow.send(runs[request][1])
+    except StopIteration as stop:
+        result = stop.value
+    if result is None:
+        return None
+    decision, main, est = result
+    return decision, next(ds for ds, run in runs.values() if run is main), est
 
 
 def decide_by_atlas(scene, tolerance, max_dt, output_interval):
-    """The atlas's model for ``scene`` (sweepbeam/auto/_propose.py), run with its shadow and
-    checked, escalated where a check fails: (Decision, main run, ErrorEstimate), or None where the
-    atlas has no answer (numbers outside it, or escalations exhausted)."""
+    """(Decision, main run, ErrorEstimate) of ``scene`` by the atlas (sweepbeam/auto/_flow.py
+    atlas_flow), or None where it has no answer."""
     started = time.perf_counter()
-    proposal = propose(scene, tolerance, max_dt, output_interval)
-    if proposal is None:
+    result = drive(atlas_flow(scene, tolerance, max_dt, output_interval), scene,
+                   output_interval)
+    if result is None:
         return None
-    length = scene.beam.L
-    if strain_beyond_depth(scene, proposal, tolerance):
-        return _exact_rung(scene, tolerance, output_interval, np.inf, started,
-                           scene_strain_error(scene, proposal.peak_least * length))
-    runs = {}
-
-    def run(choice):
-        if choice not in runs:
-            runs[choice] = _run(scene, choice, _stride(choice.dt, output_interval))
-        return runs[choice]
-
-    for _ in range(MAX_ESCALATIONS + 1):
-        choice = proposal.choice
-        main = run(choice)
-        if main.attrs["status"] != "ok":
-            if choice.integrator == EXPONENTIAL_RK4:  # the step, not the model, may have failed
-                proposal = propose(scene, tolerance, max_dt, output_interval,
-                                   _counts(choice), "dynamic")
-                if proposal is None:
-                    return None
-                continue
-            # the von Karman model itself runs away (a swing past its depth): the next rung
-            return _exact_rung(scene, tolerance, output_interval, np.inf, started, np.inf)
-        shadow = None if proposal.shadow is None else run(proposal.shadow)
-        peak = _peak(main)
-        est = check(scene, proposal, choice, main.variables["u2_probe"].values,
-                    None if shadow is None else shadow.variables["u2_probe"].values, peak,
-                    choice.axial == "condensed")
-        if est.modes > MODES_SHARE * tolerance:
-            mu1, mu2 = _counts(choice)
-            proposal = propose(scene, tolerance, max_dt, output_interval, (mu1 + 1, mu2 + 1),
-                               choice.axial)
-            if proposal is None:
-                return None
-            continue
-        if est.axial > AXIAL_SHARE * tolerance and choice.axial == "condensed":
-            proposal = propose(scene, tolerance, max_dt, output_interval, _counts(choice),
-                               "dynamic")
-            if proposal is None:
-                return None
-            continue
-        if est.modal + est.strain > tolerance:
-            return _exact_rung(scene, tolerance, output_interval, peak / length, started,
-                               est.strain)
-        cost = time.perf_counter() - started - main.attrs["wall_time"]
-        decision = Decision(choice, est.modes, est.step, peak / length, cost, est.strain)
-        return decision, main, est
-    return None
-
-
-def _counts(choice):
-    return choice.modes[0], choice.modes[1]
-
-
-def _exact_rung(scene, tolerance, output_interval, modal_peak, started, modal_strain):
-    """The exact beam, where the von Karman strain cannot meet the tolerance."""
-    decision, main, _ = decide_exact(scene, tolerance, output_interval, modal_peak)
-    cost = time.perf_counter() - started - main.attrs["wall_time"]
-    decision = replace(decision, cost=cost, modal_strain=modal_strain)
-    return decision, main, estimate(scene, main, decision, "this run's own decision")
+    decision, main, est = result
+    return replace(decision, cost=time.perf_counter() - started - main.attrs["wall_time"]), \
+        main, est
 
 
 def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
@@ -337,7 +249,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
                 else specialize and choice.formulation != EXACT)
         choice = _specialized(choice, bool(spec))
-        main = _run(scene, choice, _stride(choice.dt, output_interval))
+        main = _run(scene, choice, stride(choice.dt, output_interval))
         peak = _peak(main)
         if abs(peak / scene.beam.L - decision.peak) <= tolerance * decision.peak:
             est = estimate(scene, main, decision, "decision cache (a scene with the same "
@@ -356,7 +268,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = _specialized(choice, True)
-        main = _run(scene, choice, _stride(choice.dt, output_interval))
+        main = _run(scene, choice, stride(choice.dt, output_interval))
     return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], False
 
 

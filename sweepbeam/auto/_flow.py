@@ -1,0 +1,149 @@
+"""auto's decision for one scene, written once as a flow of runs that any driver can serve.
+
+A flow is a generator: it yields the :class:`~sweepbeam.auto._choice.ModelChoice` it needs run
+next, is sent that run (anything with :class:`Run`'s attributes), and returns, through
+StopIteration, ``(Decision, main run, ErrorEstimate)`` or None where it has no answer (the
+scene's numbers lie outside the atlas, or its escalations are exhausted: the caller then
+decides by runs, sweepbeam/auto/_search.decide).  ``simulate`` drives one flow, running each
+request as it comes (sweepbeam/auto/_search.py); a sweep's task drives a whole batch of flows
+in lockstep, running each round's requests grouped by model, one kernel call per model
+(sweepbeam/auto/_batch.py).  The same flow on the same scene asks for the same runs in both, so
+a sweep's scene equals its simulate call to the bit.
+
+The rungs: the proposed method from the atlas (its model, one shadow run, the checks of
+sweepbeam/auto/_propose.py, escalations), then the exact beam where the von Karman strain is
+out of its depth or the modal model runs away.
+"""
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import exact
+from ..accuracy import relative_error
+from ._choice import EXACT, Decision, ModelChoice
+from ._estimates import estimate, scene_strain_error, step_load_share
+from ._propose import (AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose,
+                       strain_beyond_depth)
+
+# Escalations of an atlas decision (more modes, dynamic axial modes, RK4 for a diverged
+# exponential step) before the scene is decided by runs instead.
+MAX_ESCALATIONS = 3
+# The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
+# speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
+# and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
+# EXACT_LARGE_SWING of L it runs EXACT_LARGE_SWING_ELEMENTS, whose order ~5 convergence puts the
+# mesh error near 1e-5 there.  A spin from t = 0 (step_load_share over a half) runs them too: the
+# axial waves of its step load are resolved differently by 16 and 32 elements, up to 6 % of the
+# tiny lateral motion they drive apart (a 6 m cantilever at 7 rad/s, measured).
+# EXACT_MESH_ERROR bounds the mesh's part of the error otherwise.
+EXACT_LARGE_SWING = 0.5
+EXACT_LARGE_SWING_ELEMENTS = 32
+EXACT_MESH_ERROR = 1e-4
+# generalized-alpha is second order: a run at dt / 2 is 4 times closer, so the error of u_dt is
+# 4/3 of u_dt - u_dt/2.
+EXACT_RICHARDSON_FACTOR = 2**2 / (2**2 - 1)
+# Halvings of the exact beam's default step tried before the estimate stands as it is.
+EXACT_MAX_HALVINGS = 3
+
+
+@dataclass(frozen=True)
+class Run:
+    """What a flow reads of a run: the probe's u2 history on the output interval's samples (m),
+    its peak |u2| (m; of a diverged run, of what it ran) and whether it ran to the end."""
+
+    u2: np.ndarray
+    peak: float
+    ok: bool
+
+
+def atlas_flow(scene, tolerance, max_dt, output_interval):
+    """The decision of ``scene`` read from the atlas and checked by its runs (module doc)."""
+    proposal = propose(scene, tolerance, max_dt, output_interval)
+    if proposal is None:
+        return None
+    length = scene.beam.L
+    if strain_beyond_depth(scene, proposal, tolerance):
+        modal_strain = scene_strain_error(scene, proposal.peak_least * length)
+        return (yield from exact_flow(scene, tolerance, output_interval, np.inf, modal_strain))
+    for _ in range(MAX_ESCALATIONS + 1):
+        choice = proposal.choice
+        main = yield choice
+        if not main.ok:
+            if choice.integrator == "etdrk4":  # the step, not the model, may have failed
+                proposal = propose(scene, tolerance, max_dt, output_interval, _counts(choice),
+                                   "dynamic")
+                if proposal is None:
+                    return None
+                continue
+            # the von Karman model itself runs away (a swing past its depth): the next rung
+            return (yield from exact_flow(scene, tolerance, output_interval, np.inf, np.inf))
+        shadow = None if proposal.shadow is None else (yield proposal.shadow)
+        est = check(scene, proposal, choice, main.u2, None if shadow is None else shadow.u2,
+                    main.peak, choice.axial == "condensed")
+        if est.modes > MODES_SHARE * tolerance:
+            mu1, mu2 = _counts(choice)
+            proposal = propose(scene, tolerance, max_dt, output_interval, (mu1 + 1, mu2 + 1),
+                               choice.axial)
+            if proposal is None:
+                return None
+            continue
+        if est.axial > AXIAL_SHARE * tolerance and choice.axial == "condensed":
+            proposal = propose(scene, tolerance, max_dt, output_interval, _counts(choice),
+                               "dynamic")
+            if proposal is None:
+                return None
+            continue
+        if est.modal + est.strain > tolerance:
+            return (yield from exact_flow(scene, tolerance, output_interval, main.peak / length,
+                                          est.strain))
+        return Decision(choice, est.modes, est.step, main.peak / length, 0.0, est.strain), \
+            main, est
+    return None
+
+
+def _counts(choice):
+    return choice.modes[0], choice.modes[1]
+
+
+def exact_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.0):
+    """The exact beam at its default step, halved until step halving (generalized-alpha is
+    second order) puts its step error within STEP_SHARE of the tolerance (at most
+    EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
+    beyond EXACT_LARGE_SWING of L (or diverged) or the load starts abruptly (step_load_share over
+    a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
+    peak speed, raised by a hub's and a tip mass's tension).  ``modal_strain``: the modal
+    model's strain estimate that sent the scene here (reported with the decision)."""
+    length = scene.beam.L
+    elements = (EXACT_LARGE_SWING_ELEMENTS
+                if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
+                else exact.DEFAULT_ELEMENTS)
+    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
+                                  output_interval)
+    for halving in range(EXACT_MAX_HALVINGS + 1):
+        choice = exact_choice(dt, elements)
+        main = yield choice
+        fine = yield exact_choice(dt / 2, elements)
+        every = int(round(_interval(dt, output_interval) / _interval(dt / 2, output_interval)))
+        error = relative_error(main.u2, fine.u2, length, every) * EXACT_RICHARDSON_FACTOR
+        if error <= STEP_SHARE * tolerance or halving == EXACT_MAX_HALVINGS:
+            break
+        dt /= 2
+    decision = Decision(choice, EXACT_MESH_ERROR, error, main.peak / length, 0.0, modal_strain)
+    return decision, main, estimate(scene, None, decision, "this run's own decision")
+
+
+def exact_choice(dt, elements):
+    return ModelChoice(EXACT, (), "exact", "generalized_alpha", dt, elements=elements)
+
+
+def stride(dt, output_interval):
+    """Output stride in steps: one sample per output interval (one per step above it)."""
+    return max(1, int(round(output_interval / dt)))
+
+
+def _interval(dt, output_interval):
+    return dt * stride(dt, output_interval)
+
+
+def with_cost(decision, cost):
+    return replace(decision, cost=cost)
