@@ -109,16 +109,22 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
-    # the choice of formulation "auto" (sweepbeam/auto.py), per scene
+    # the choice of formulation "auto" (sweepbeam/auto/), per scene
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
                             "integrator, dt): auto's choice at the tolerance"),
     "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
-                                    "history (auto only; NaN for fixed formulations)", "1",
+                                    "history against the exact beam, to its peak (auto only; "
+                                    "NaN for fixed formulations)", "1",
                            comment="step + mode truncation + axial condensation + strain model "
-                                   "(the strain part uncalibrated, pending the exact formulation)"),
-    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (a rotation "
-                                           "measure, pending calibration against the exact "
-                                           "formulation)", "1"),
+                                   "(sweepbeam/auto/, docs/auto.md)"),
+    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (the von "
+                                           "Karman strain against the exact beam; auto only)",
+                                  "1"),
+    "within_tolerance": Spec((), _I1, "the run's error estimate is within auto's tolerance "
+                                      "(auto only)", "1", flags=("no", "yes", "not_auto")),
+    "decision_kernel_time": Spec((), _F8, "time the compiled loops spent on the runs that "
+                                          "decided the scene besides its own (auto only; "
+                                          "measured)", "s"),
     # added by classify
     "omega_max": Spec((), _F8, "highest frequency of the linearized modal model", "rad/s"),
     "stable_physics": Spec((), _I1, "the steady state at omega_s is stable (linearized)", "1",

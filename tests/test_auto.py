@@ -93,24 +93,19 @@ def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
             np.testing.assert_array_equal(ds.u2_probe.sel(**at).values, alone.u2_probe.values)
 
 
-def test_a_sweeps_decisions_on_threads_are_the_serial_ones():
-    """rho and E doubled together keep every dimensionless number: those scenes share a
-    decision key, so the plan has deciders and followers (auto.choose's cache hits)."""
-    from sweepbeam.engine import resolve_config
-    from sweepbeam.engine._plan import ScenePlan
-
-    cfg = resolve_config(dict(support="cantilever", formulations=["auto"], t_end=2.0,
-                              grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0],
-                                        rho=[1.2, 2.4], E=[7e10, 1.4e11])))
-    plans = [ScenePlan(cfg, threads=k) for k in (1, 3)]
-    scenes = [plans[0].scene(flat) for flat in range(plans[0].n_scenes)]
-    keys = {auto.decision_key(sc, cfg.tolerance, cfg.output_interval) for sc in scenes}
-    assert len(keys) < len(scenes)  # some scenes follow another's decision
-    serial, threaded = plans
-    np.testing.assert_array_equal(serial.model_names(), threaded.model_names())
-    for name in ("scene_dt", "scene_stride", "error_estimate", "error_estimate_strain",
-                 "scene_model", "order"):
-        np.testing.assert_array_equal(getattr(serial, name), getattr(threaded, name), name)
+def test_an_auto_sweeps_decisions_do_not_depend_on_its_batches_or_workers():
+    """The decisions run in the sweep's tasks (sweepbeam/auto/_batch.py): one scene a batch on
+    one worker and every scene in one batch on two give the same models, steps, estimates and
+    histories.  rho and E doubled together keep every dimensionless number, so some scenes
+    share a decision key (in simulate, a cache hit) and must still decide alike."""
+    config = dict(support="cantilever", formulations=["auto"], t_end=2.0, history_interval=0.01,
+                  grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0], rho=[1.2, 2.4],
+                            E=[7e10, 1.4e11]))
+    one = sweep(config, batch_size=1, workers=1, progress=False)
+    all_ = sweep(config, batch_size=64, workers=2, progress=False)
+    for name in ("model", "dt", "error_estimate", "error_estimate_strain", "within_tolerance",
+                 "u2_probe", "u2_min", "status"):
+        np.testing.assert_array_equal(one[name].values, all_[name].values, name)
 
 
 def test_a_finished_auto_sweep_is_reused_without_deciding_again(tmp_path, monkeypatch):

@@ -56,7 +56,8 @@ from ..accuracy import ZERO_DEFLECTION, history_error, relative_error
 from ..accuracy import peak_deflection as _peak  # noqa: F401
 from ..steps import (DEFAULT_OUTPUT_INTERVAL, MAX_STEP_DIVISIONS, MAX_STEP_DOUBLINGS,
                      RK4_STABILITY_SHARE, largest_dividing_step, on_ladder, stable_step)
-from ._attrs import auto_attrs
+from ._attrs import auto_attrs, estimate_values
+from ._batch import decide_batch
 from ._cache import PROCESS_DECISIONS, DecisionCache
 from ._choice import (AUTO, DEFAULT_TOLERANCE, EXACT, TOLERANCE_RANGE, Decision, ErrorEstimate,
                       ModelChoice, check_tolerance, mode_set)
@@ -69,11 +70,18 @@ from ._estimates import (EXTRAPOLATION_FACTOR, RICHARDSON_FACTOR, STRAIN_CALIBRA
                          strain_model_error, write_strain_calibration)
 from ._estimates import _oscillating_load_share  # noqa: F401
 from ._numbers import decision_key, drive_numbers, first_frequencies, scene_numbers
+from ._flow import stride
+from ._propose import propose
 from ._search import (AXIAL_SHARE, EXACT_LARGE_SWING, EXACT_LARGE_SWING_ELEMENTS,
                       EXACT_MESH_ERROR, MODES_SHARE, STEP_SHARE, choose, decide, decide_exact,
                       decide_modal)
 from ._specialize import (COMPILE_COST, SPECIALIZED_SAVING_PER_STEP, should_specialize,
                           specialized_loop_ready)
+
+
+# The model of a sweep's auto scenes that the atlas cannot decide: they are decided by runs in
+# their batch's task (sweepbeam/auto/_batch.py).
+BY_RUNS = ModelChoice(AUTO, (), "decided by runs", "", float("nan"))
 
 
 def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None,

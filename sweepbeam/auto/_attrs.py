@@ -38,3 +38,11 @@ def _estimate_attrs(choice, est, tolerance, cached, basis):
         decision_cached=int(cached), error_estimate_basis=basis,
     )
 
+
+
+def estimate_values(est, tolerance):
+    """The numbers of an estimate that a sweep keeps per scene, by variable name."""
+    return dict(error_estimate=est.total, error_estimate_modal=est.modal,
+                error_estimate_step=est.step, error_estimate_modes=est.modes,
+                error_estimate_axial=est.axial, error_estimate_strain=est.strain,
+                within_tolerance=int(est.total <= tolerance))

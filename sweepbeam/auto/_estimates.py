@@ -308,7 +308,7 @@ def estimate(scene, main, decision, source, peak=None):
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
     peak = peak_deflection(main) if peak is None else peak
-    return _modal_estimate(scene, decision, main.attrs["axial"] == "condensed", source,
+    return _modal_estimate(scene, decision, decision.choice.axial == "condensed", source,
                            float(peak))
 
 

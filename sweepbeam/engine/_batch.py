@@ -6,6 +6,8 @@ integrated from its own inputs only, which is why results do not depend on how s
 """
 import numpy as np
 
+from .. import auto
+from ..body import body_of
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..formulations import EXACT, build_model
 from ..modal import integrate_scenes, kernel_inputs  # noqa: F401 (the plan's inputs)
@@ -31,6 +33,10 @@ def integrate_job(job):
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
+    if job["formulation"] == auto.AUTO:
+        out = auto.decide_batch(job["scenes"], job, job["tolerance"], job["output_interval"],
+                                job["output_interval"], int(job["n_out"]), job["record"])
+        return dict(out, start=job["start"], stop=job["stop"])
     model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
                      job["axial"], job.get("specialize", False), job.get("body"))
     out = integrate_scenes(model, job["integrator"], job["support"], job["formulation"],
@@ -52,11 +58,32 @@ def _integrate_exact_job(job):
 
 def warm_job(job):
     """Compile (or load from the disk cache) the kernels with a one-scene, one-step copy of
-    ``job``; returns the worker's code (sweepbeam version, kernel digest, Numba version) so that
-    a cluster's workers can be checked against the parent."""
+    ``job`` (of an auto job, its first scene's proposed model: the others its decisions run
+    compile in the tasks, the generic loops once); returns the worker's code (sweepbeam
+    version, kernel digest, Numba version) so that a cluster's workers can be checked against
+    the parent."""
+    if job["formulation"] == auto.AUTO:
+        job = auto_warm_job(job)
+        if job is None:
+            return provenance()
     # The table stays whole: the first scene's row indexes its pieces in it.
     tiny = {k: (v[:1] if isinstance(v, np.ndarray) and k != "table" else v)
             for k, v in job.items()}
     tiny.update(n_out=2, stride=np.ones(1, np.int64), stop=tiny["start"] + 1)
     integrate_job(tiny)
     return provenance()
+
+
+def auto_warm_job(job):
+    """The modal job of an auto job's first scene's proposed model, or None (decided by runs)."""
+    scene = job["scenes"][0]
+    proposal = auto.propose(scene, job["tolerance"], job["output_interval"],
+                            job["output_interval"])
+    if proposal is None:
+        return None
+    choice = proposal.choice
+    return dict(job, formulation=choice.formulation, modes=choice.modes, constant_strain=True,
+                axial=choice.axial, integrator=choice.integrator, specialize=False,
+                body=body_of(scene), dt=np.full(len(job["scenes"]), choice.dt),
+                stride=np.full(len(job["scenes"]), auto.stride(choice.dt,
+                                                               job["output_interval"])))

@@ -5,6 +5,9 @@ from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX
 from ..modes import SUPPORTS
 from ..auto import AUTO
 from ..status import Status
+
+# within_tolerance of a fixed formulation's scene (its flags: no, yes, not_auto).
+NOT_AUTO = 2
 from .._variables import dataset_attrs, make_dataset, variable
 
 
@@ -26,6 +29,13 @@ class SceneResults:
         self.kernel_time = np.full(n, np.nan)
         self.u2_probe = np.full((n, n_hist), np.nan)
         self.u1_probe = np.full((n, n_hist), np.nan)
+        # What each scene ran: the plan's for fixed formulations, an auto scene's from its batch.
+        self.model = plan.model_names().astype(object)
+        self.dt = plan.scene_dt.copy()
+        self.error_estimate = np.full(n, np.nan)
+        self.error_estimate_strain = np.full(n, np.nan)
+        self.within_tolerance = np.full(n, NOT_AUTO, np.int8)
+        self.decision_kernel_time = np.full(n, np.nan)
 
     def store(self, out):
         """Keep one batch's outputs; a ValueError if they do not fit (a foreign checkpoint).
@@ -41,6 +51,11 @@ class SceneResults:
                 raise ValueError(f"batch {start}..{stop}: {name} has shape {out[name].shape}, "
                                  f"expected {target[index].shape}")
             target[index] = out[name]
+        if "model" in out:  # an auto batch: what its decisions chose
+            self.model[index] = out["model"]
+            for name in ("dt", "error_estimate", "error_estimate_strain", "within_tolerance",
+                         "decision_kernel_time"):
+                getattr(self, name)[index] = out[name]
         self.done[index] = True
 
     @property
@@ -55,7 +70,7 @@ class SceneResults:
         grid = lambda a: a.reshape(shape)  # noqa: E731
         over_grid = lambda name, a: variable(name, grid(a), over=plan.dims)  # noqa: E731
         over_step = lambda name, a: variable(name, a, over=plan.step_dims)  # noqa: E731
-        step_dt = grid(plan.scene_dt)
+        step_dt = grid(self.dt)
         diverged = grid(self.status) == Status.DIVERGED
         has_auto = AUTO in cfg.formulations
         variables = {name: over_grid(name, self.summary[:, col]) for name, col in SUMMARIES.items()}
@@ -66,16 +81,16 @@ class SceneResults:
             steps=over_grid("steps", self.steps),
             kernel_time=over_grid("kernel_time", self.kernel_time),
             # auto chooses a step per scene; fixed formulations' steps do not depend on T_s
-            dt=over_grid("dt", plan.scene_dt) if has_auto else over_step("dt", plan.dt),
+            dt=over_grid("dt", self.dt) if has_auto else over_step("dt", plan.dt),
             omega_axial_max=over_step("omega_axial_max", plan.omega_axial_max),
             omega_bending_max=over_step("omega_bending_max", plan.omega_bending_max),
         )
         if has_auto:
             variables.update(
-                model=over_grid("model", plan.model_names().astype(str)),
-                error_estimate=over_grid("error_estimate", plan.error_estimate),
-                error_estimate_strain=over_grid("error_estimate_strain",
-                                                plan.error_estimate_strain))
+                model=over_grid("model", self.model.astype(str)),
+                **{name: over_grid(name, getattr(self, name))
+                   for name in ("error_estimate", "error_estimate_strain", "within_tolerance",
+                                "decision_kernel_time")})
         coords = {"formulation": list(cfg.formulations),
                   **{axis: np.array(values) for axis, values in cfg.axes.items()}}
         if cfg.history_interval is not None:

@@ -14,8 +14,6 @@ that groups the models (:attr:`ScenePlan.order`); a job carries the flat indices
 """
 import math
 import os
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
 
 import numpy as np
 
@@ -204,70 +202,40 @@ class ScenePlan:
             yield self.job(position, position + 1)
 
     def _decide(self):
-        """Per-scene models of the "auto" formulations, and the order that groups the models."""
+        """Per-scene models of the "auto" formulations, and the order that groups the models.
+
+        An auto scene is grouped by the model the atlas proposes for it (sweepbeam/auto/, its
+        decision before any run; the scenes it cannot decide so, by runs, form a group of their
+        own); the decisions themselves, with their shadow runs and escalations, run in the
+        batches' tasks (sweepbeam/auto/_batch.py), on the workers, and are checkpointed with
+        the batches' results, so that a resume never decides again.  The steps and models here
+        are the proposals'; the dataset takes each scene's from its batch."""
         cfg = self.config
         n = self.n_scenes
         # Every scene's step, stride and model (fixed formulations: from the step grid).
         self.scene_dt = self.over_grid(self.dt)
         self.scene_stride = self.over_grid(self.stride)
         self.scene_model = self.over_grid(self.step_model)
-        self.error_estimate = np.full(n, np.nan)
-        self.error_estimate_strain = np.full(n, np.nan)
-        steps_of = {}
         per_formulation = n // len(cfg.formulations)
         for f, name in enumerate(cfg.formulations):
             if name != auto.AUTO:
                 continue
-            flats = range(f * per_formulation, (f + 1) * per_formulation)
-            for flat, (scene, choice, est) in zip(flats, self._choices(flats)):
-                self.scene_dt[flat] = choice.dt
-                self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
-                self.error_estimate[flat] = est.total
-                self.error_estimate_strain[flat] = est.strain
-                m = self._model_id(f, model_key(choice, scene))
-                self.scene_model[flat] = m
-                steps_of[m] = steps_of.get(m, 0) + cfg.t_end / self.scene_dt[flat]
-        # A model of the auto formulation runs specialized when its scenes' steps pay for the
-        # compilation (or it is compiled already): the group is the workload.
-        for m, steps in steps_of.items():
-            f, choice, body = self.models[m]
-            self.models[m] = (f, replace(choice, specialize=auto.should_specialize(
-                choice, cfg.support, steps, lanes=True)), body)
+            for flat in range(f * per_formulation, (f + 1) * per_formulation):
+                scene = self.scene(flat)
+                proposal = auto.propose(scene, cfg.tolerance, cfg.output_interval,
+                                        cfg.output_interval)
+                choice = auto.BY_RUNS if proposal is None else proposal.choice
+                if proposal is not None:
+                    self.scene_dt[flat] = choice.dt
+                    self.scene_stride[flat] = auto.stride(choice.dt, cfg.output_interval)
+                else:  # its step is known once it is decided: at least the interval's
+                    self.scene_dt[flat] = cfg.output_interval
+                    self.scene_stride[flat] = 1
+                self.scene_model[flat] = self._model_id(f, model_key(choice, scene))
         # Positions: scenes of one formulation stay together (C order of the formulation axis);
         # within it they are ordered by model (stable, so by flat index next).
         self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
             np.arange(n), self.shape)[0]))
-
-    def _choices(self, flats):
-        """(scene, choice, estimate) of each scene ``flats`` of an auto formulation, decided on
-        ``self.threads`` threads (the kernels release the GIL, and a decision's time is mostly
-        its runs').  The result depends on the config only, not on the threads: the first scene
-        of each decision key (in flat order) decides it into this plan's own cache, all of them
-        at once, and only then do the others run against the finished cache, which they read
-        and never write (auto.choose)."""
-        cfg = self.config
-        decisions = auto.DecisionCache()
-        flats = list(flats)
-        first = {}  # decision key -> the position of its first scene
-        decider_of = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
-                                                          cfg.output_interval), i)
-                      for i, flat in enumerate(flats)]
-        deciders = sorted(first.values())
-        followers = [i for i, decider in enumerate(decider_of) if decider != i]
-
-        def choose(i):
-            scene = self.scene(flats[i])
-            choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
-                                               cfg.output_interval, specialize=False,
-                                               decisions=decisions)
-            return scene, choice, est
-
-        chosen = [None] * len(flats)
-        with ThreadPoolExecutor(max_workers=self.threads) as pool:
-            for group in (deciders, followers):
-                for i, result in zip(group, pool.map(choose, group)):
-                    chosen[i] = result
-        return chosen
 
     def scene(self, flat):
         """The Scene of the scene with flat index ``flat`` (made now, held by nobody)."""
@@ -297,8 +265,15 @@ class ScenePlan:
         models = np.unique(self.scene_model[index])
         if models.size != 1:
             raise ValueError(f"batch {start}..{stop} spans {models.size} models")
-        _, model, body = self.models[models[0]]
+        f, model, body = self.models[models[0]]
         cfg = self.config
+        scenes = [self.grid.scene(at) for at in zip(*np.unravel_index(index, self.shape)[1:])]
+        if cfg.formulations[f] == auto.AUTO:
+            return dict(
+                support=cfg.support, formulation=auto.AUTO, start=int(start), stop=int(stop),
+                index=index, scenes=scenes, tolerance=cfg.tolerance,
+                output_interval=cfg.output_interval, n_out=self.n_out,
+                record=cfg.history_interval is not None, **kernel_inputs(scenes))
         return dict(
             support=cfg.support, formulation=model.formulation, modes=model.modes,
             constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
@@ -307,8 +282,7 @@ class ScenePlan:
             start=int(start), stop=int(stop), index=index,
             dt=self.scene_dt[index], stride=self.scene_stride[index],
             n_out=self.n_out, record=cfg.history_interval is not None,
-            **kernel_inputs([self.grid.scene(at) for at in zip(*np.unravel_index(
-                index, self.shape)[1:])]))
+            **kernel_inputs(scenes))
 
     def scene_labels(self, start, stop):
         """'(formulation, axis=value, ...)' of the scenes at positions start..stop-1."""
