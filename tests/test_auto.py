@@ -65,7 +65,7 @@ def test_a_cached_decision_gives_the_same_run():
     auto.PROCESS_DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
     doubted = simulate(scene, formulation="auto", specialize=False)
     assert doubted.attrs["decision_cached"] == 0
-    assert doubted.attrs["error_estimate_modes_source"] == "this run's own decision"
+    assert "cache" not in doubted.attrs["error_estimate_modes_source"]  # decided afresh
 
 
 def test_sweep_groups_by_model_and_gives_each_scenes_own_run():

@@ -2,14 +2,16 @@
 peak deflection, over a scene's dimensionless numbers, computed once by sweeps/auto_atlas.py
 and shipped as data (atlas.json, its provenance inside).
 
-A scene's numbers are those of a spin (:func:`scene_cell`): its peak speed over omega_1 (the
-first bending frequency at rest, with the tip body), the duration of its ramp times omega_1 (0
-for a load that starts abruptly) and how long it runs after the ramp, times omega_1.  A lookup
-is the largest value over the atlas cells around the scene's numbers (the four corners of the
-cell it falls in, the first tabulated horizon at or past its own): between cells the atlas is
-not interpolated but bounded, so a decision read from it errs on the safe side wherever the
-errors vary monotonically across a cell.  Numbers outside the atlas give None: the caller then
-decides by runs.
+A scene's numbers are those of a spin (sweepbeam/auto/_propose.atlas_numbers): its peak speed
+over omega_1 (the first bending frequency at rest, with the tip body), the duration of its ramp
+times omega_1 (0 for a load that starts abruptly) and how long it runs after the ramp, times
+omega_1.  A lookup (:func:`interpolate`) reads the first tabulated horizon at or past the
+scene's own (errors grow with the time run) and interpolates bilinearly between the four atlas
+cells around its speed and ramp, in the logarithms of the numbers and of the errors: the errors
+vary as powers of the speed and the ramp (the truncated modes' share of a quasi-static
+deflection, a residual vibration's amplitude), which that interpolation follows exactly.  A
+cell with a diverged run (inf) makes the lookup inf.  Numbers outside the atlas give None: the
+caller then decides by runs.
 """
 import json
 import math
@@ -92,10 +94,12 @@ def _bracket(axis, value):
 
 
 def cell_indices(speed, ramp, horizon, atlas=None):
-    """(speed indices, ramp indices, horizon index, horizon scale) of a scene's numbers, or None
-    outside the atlas.  A ramp of 0 (an abrupt start) reads the ramp-0 row only; a horizon past
+    """(speed indices, ramp indices, horizon index, horizon scale, (speed weight, ramp weight))
+    of a scene's numbers, or None outside the atlas.  A ramp of 0 (an abrupt start) reads the
+    ramp-0 row only, a ramp quicker than the quickest smooth one reads that one; a horizon past
     the last one reads the last, scaled up in proportion (an error that grows with time grows
-    at most linearly: a phase error)."""
+    at most linearly: a phase error).  The weights place the numbers between the indices, in
+    the logarithm of each axis."""
     atlas = atlas or load_atlas()
     i = _bracket(atlas["speed"], speed)
     if i is None:
@@ -104,24 +108,51 @@ def cell_indices(speed, ramp, horizon, atlas=None):
     if ramp <= 0.0:
         j = (0,)
     else:
+        ramp = max(ramp, ramps[1])
         j = _bracket(ramps[1:], ramp)
         if j is None:
-            if ramp < ramps[1]:  # quicker than the quickest smooth ramp: between it and a step
-                j = (0, 1)
-            else:
-                return None
-        else:
-            j = tuple(k + 1 for k in j)
+            return None
+        j = tuple(k + 1 for k in j)
     horizons = atlas["horizons"]
     h = int(np.searchsorted(horizons, horizon * (1 - 1e-9)))
     scale = 1.0
     if h >= horizons.size:
         h = horizons.size - 1
         scale = horizon / horizons[-1]
-    return i, j, h, scale
+    return i, j, h, scale, (_weight(atlas["speed"], i, speed), _weight(ramps, j, ramp))
+
+
+def _weight(axis, index, value):
+    if len(index) == 1:
+        return 0.0
+    low, high = axis[index[0]], axis[index[1]]
+    return float(np.log(value / low) / np.log(high / low))
 
 
 def bound(table, cell):
     """The largest value of a (speed, ramp, horizon) table over the cell's corners."""
-    i, j, h, scale = cell
+    i, j, h, scale, _ = cell
     return float(max(table[a, b, h] for a in i for b in j)) * scale
+
+
+def least(table, cell):
+    """The smallest value of a (speed, ramp, horizon) table over the cell's corners."""
+    i, j, h, _, _ = cell
+    return float(min(table[a, b, h] for a in i for b in j))
+
+
+# Errors below this count as this in the logarithms (0 is a cell that did not move at all).
+LOG_FLOOR = 1e-16
+
+
+def interpolate(table, cell):
+    """The value of a (speed, ramp, horizon) table at the scene's numbers: bilinear in the
+    logarithms of the speed, the ramp and the value between the cell's corners (module doc)."""
+    i, j, h, scale, (wi, wj) = cell
+    corners = np.array([[table[a, b, h] for b in j] for a in i])
+    if not np.isfinite(corners).all():
+        return np.inf
+    logs = np.log(np.maximum(corners, LOG_FLOOR))
+    across = logs[0] if len(i) == 1 else (1 - wi) * logs[0] + wi * logs[1]
+    value = across[0] if len(j) == 1 else (1 - wj) * across[0] + wj * across[1]
+    return float(np.exp(value)) * scale

@@ -21,7 +21,7 @@ import numpy as np
 from .. import exact
 from ..accuracy import relative_error
 from ._choice import EXACT, Decision, ModelChoice
-from ._estimates import estimate, scene_strain_error, step_load_share
+from ._estimates import estimate, scene_strain_error, starts_abruptly, step_load_share
 from ._propose import (AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose,
                        strain_beyond_depth)
 
@@ -87,7 +87,13 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
             if proposal is None:
                 return None
             continue
-        if est.axial > AXIAL_SHARE * tolerance and choice.axial == "condensed":
+        # A load that starts abruptly: the condensation's bound is relative to the motion, and a
+        # beam that barely moves (a spin from rest, whose only motion is its axial waves'
+        # ringing) may spend on it what the other estimates leave, as long as the whole
+        # estimate meets the tolerance; elsewhere it keeps to its share.
+        abrupt_ok = starts_abruptly(scene) and est.total <= tolerance
+        if (est.axial > AXIAL_SHARE * tolerance and choice.axial == "condensed"
+                and not abrupt_ok):
             proposal = propose(scene, tolerance, max_dt, output_interval, _counts(choice),
                                "dynamic")
             if proposal is None:

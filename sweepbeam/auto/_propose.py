@@ -16,21 +16,24 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numpy as np
+
 from ..accuracy import ZERO_DEFLECTION, relative_error
 from ..body import body_of
 from ..drive import drive_frequency
-from ..steps import on_ladder, stable_step
-from ._atlas import MODE_COUNTS, bound, cell_indices, load_atlas
+from ..steps import MAX_STEP_DIVISIONS, on_ladder, stable_step
+from ._atlas import MODE_COUNTS, STEPS, cell_indices, interpolate, least, load_atlas
 from ._choice import ErrorEstimate, ModelChoice, mode_set
 from ._estimates import (axial_condensation_error, load_ramp_time, scene_strain_error,
                          starts_abruptly)
 from ._numbers import first_frequencies
 
-# Shares of the tolerance that each refinable source may spend (their sum, 0.8, leaves the run
-# within tolerance when the estimate is optimistic by up to 1.25x); the strain model may spend
-# what they leave.  docs/auto.md says how they were set.
-STEP_SHARE = 0.3
-MODES_SHARE = 0.4
+# Shares of the tolerance that each refinable source may spend; the strain model, which no
+# refinement of the modal model reduces, may spend what they leave (at least half).  The step's
+# is the smallest: a shorter step costs a few runs' time, a tolerance spent on it may send the
+# scene to a dearer rung.  docs/auto.md says how they were set.
+STEP_SHARE = 0.1
+MODES_SHARE = 0.3
 AXIAL_SHARE = 0.1
 # The exponential RK4 costs 1.41x RK4's step (docs/benchmarks.md): it runs only where its step is
 # longer than RK4's stable one by more than that.
@@ -46,7 +49,7 @@ class Proposal:
     """The atlas's model for a scene and what checking its run needs."""
 
     choice: ModelChoice
-    shadow: object  # ModelChoice with a mode fewer of each kind, or None for (1, 1)
+    shadow: ModelChoice  # the choice with a mode fewer of each kind
     modes_prior: float  # the atlas's bound of choice's truncation error
     modes_ratio: float  # its bound of e(choice) / e(shadow): scales the measured difference
     step_error: float  # the atlas's bound of the step's error
@@ -74,9 +77,7 @@ def _cost(counts):
 
 def _shadow_counts(counts):
     mu1, mu2 = counts
-    if mu1 == 1 and mu2 == 1:
-        return None
-    return (max(mu1 - 1, 1), max(mu2 - 1, 1))
+    return (mu1 - 1, mu2 - 1)
 
 
 @lru_cache(maxsize=4096)
@@ -96,31 +97,31 @@ def propose(scene, tolerance, max_dt, output_interval, at_least=(1, 1), axial=No
     tables = atlas["tables"][scene.support]
     fits = []
     for counts in MODE_COUNTS:
-        if counts[0] < at_least[0] or counts[1] < at_least[1]:
+        if counts[0] < max(at_least[0], 2) or counts[1] < max(at_least[1], 2):
+            # a shadow checks the choice only where it has fewer modes of each kind
             continue
-        error = bound(tables["modes"][_full(scene.support, counts)], cell)
+        error = interpolate(tables["modes"][_full(scene.support, counts)], cell)
         if error <= MODES_SHARE * tolerance:
             fits.append((_cost(counts), counts, error))
     if not fits:
         return None
     _, counts, modes_prior = min(fits)
     shadow_counts = _shadow_counts(counts)
+    # The choice's error per its shadow's in the atlas: the measured difference, about the
+    # shadow's error, scaled by it is the choice's.  Where the atlas's shadow is exact (a cell
+    # that does not move) or no further off than the choice, the difference itself stands.
     ratio = 1.0
-    if shadow_counts is not None:
-        mine = tables["modes"][_full(scene.support, counts)]
-        theirs = tables["modes"][_full(scene.support, shadow_counts)]
-        i, j, h, _ = cell
-        ratios = [mine[a, b, h] / theirs[a, b, h] for a in i for b in j if theirs[a, b, h] > 0]
-        ratio = min(1.0, max(ratios)) if ratios else 1.0
+    theirs = interpolate(tables["modes"][_full(scene.support, shadow_counts)], cell)
+    if theirs > 0:
+        ratio = min(1.0, modes_prior / theirs)
     axial = axial or _axial(scene, tolerance)
     modes = mode_set(scene.support, *counts)
     dt, integrator, step_error = _step(scene, modes, axial, tables, cell, tolerance, max_dt,
                                        output_interval)
     choice = ModelChoice("proposed", modes, axial, integrator, dt)
-    shadow = None if shadow_counts is None else ModelChoice(
-        "proposed", mode_set(scene.support, *shadow_counts), axial, integrator, dt)
-    i, j, h, _ = cell
-    peak_least = float(min(tables["peak"][a, b, h] for a in i for b in j))
+    shadow = ModelChoice("proposed", mode_set(scene.support, *shadow_counts), axial, integrator,
+                         dt)
+    peak_least = least(tables["peak"], cell)
     return Proposal(choice, shadow, modes_prior, ratio, step_error, peak_least,
                     (speed, ramp, horizon))
 
@@ -140,40 +141,45 @@ def _axial(scene, tolerance):
 
 
 def _step(scene, modes, axial, tables, cell, tolerance, max_dt, output_interval):
-    """(dt, integrator, its error bound): the longest ladder step whose atlas bound meets the
-    step's share and which resolves the drive's frequencies; RK4 where that is within its
-    stable step or the exponential RK4 would not pay, the exponential RK4 past it (condensed
-    only)."""
+    """(dt, integrator, its error): the longest ladder step whose atlas error meets the step's
+    share and which resolves the drive's frequencies; RK4 where that is within its stable step
+    or the exponential RK4 would not pay, the exponential RK4 past it (condensed only)."""
     w1 = first_frequencies(scene)[0]
     stable = stable_step(scene, modes, axial, max_dt, output_interval)
     frequency = drive_frequency(scene)
     limit = max_dt if frequency == 0.0 else min(max_dt, DRIVE_PHASE / frequency)
-    steps = sorted(tables["steps"])
-    best = None
-    for dt_w in steps:  # the errors grow with the step: the first one over its share ends it
-        error = bound(tables["steps"][dt_w], cell)
-        if not error <= STEP_SHARE * tolerance:
+    dt = on_ladder(limit, max_dt, output_interval)
+    while True:
+        error = step_error(tables, cell, dt * w1)
+        smallest = dt <= output_interval / MAX_STEP_DIVISIONS * (1 + 1e-9)
+        if error <= STEP_SHARE * tolerance or smallest:
             break
-        best = (dt_w, error)
-    if best is None:
-        dt_atlas, step_error = on_ladder(min(limit, steps[0] / w1), max_dt, output_interval), \
-            bound(tables["steps"][steps[0]], cell)
-    else:
-        dt_atlas = on_ladder(min(limit, best[0] / w1), max_dt, output_interval)
-        step_error = best[1]
-    if axial == "condensed" and dt_atlas > EXPONENTIAL_STEP_COST * stable:
-        return dt_atlas, "etdrk4", step_error
-    dt = min(stable, dt_atlas)
-    # The step error of a step below the atlas's shortest is bounded by the shortest's.
-    return dt, "rk4", _step_bound(tables, cell, dt * w1, step_error)
+        dt = on_ladder(dt * (1 - 1e-9), max_dt, output_interval)
+    if axial == "condensed" and dt > EXPONENTIAL_STEP_COST * stable:
+        return dt, "etdrk4", error
+    dt = min(stable, dt)
+    return dt, "rk4", step_error(tables, cell, dt * w1)
 
 
-def _step_bound(tables, cell, dt_w, fallback):
-    """The atlas bound at the first tabulated step at or above dt omega_1."""
-    for step in sorted(tables["steps"]):
-        if step >= dt_w * (1 - 1e-9):
-            return bound(tables["steps"][step], cell)
-    return fallback
+def step_error(tables, cell, dt_w):
+    """The atlas's step error at dt omega_1: interpolated in the logarithms between the
+    tabulated steps, below the shortest as its fourth power (RK4 and the exponential RK4 are
+    fourth order), past the longest inf (not tabulated, so not taken)."""
+    steps = np.array(STEPS)
+    if dt_w > steps[-1] * (1 + 1e-9):
+        return np.inf
+    if dt_w <= steps[0]:
+        return interpolate(tables["steps"][steps[0]], cell) * (dt_w / steps[0]) ** 4
+    k = int(np.searchsorted(steps, dt_w * (1 - 1e-9)))
+    high = interpolate(tables["steps"][steps[k]], cell)
+    if math.isclose(steps[k], dt_w, rel_tol=1e-9):
+        return high
+    low = interpolate(tables["steps"][steps[k - 1]], cell)
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return np.inf
+    weight = math.log(dt_w / steps[k - 1]) / math.log(steps[k] / steps[k - 1])
+    logs = np.log(np.maximum([low, high], 1e-16))
+    return float(np.exp((1 - weight) * logs[0] + weight * logs[1]))
 
 
 def check(scene, proposal, choice, main_u2, shadow_u2, peak, condensed):
