@@ -40,27 +40,33 @@ KERNEL_INPUTS = ("c_axial", "c_bending", "L", "drive", "table", "omega_max")
 class _Runner:
     """Runs choices on subsets of one batch's scenes (one body: the plan groups by it)."""
 
-    def __init__(self, scenes, inputs, output_interval, n_out, constant_strain=True):
+    def __init__(self, scenes, inputs, output_interval, constant_strain=True):
         self.scenes, self.inputs = scenes, inputs
         self.support = scenes[0].support
         self.body = body_of(scenes[0])
-        self.output_interval, self.n_out = output_interval, n_out
+        self.output_interval, self.t_end = output_interval, scenes[0].t_end
         self.constant_strain = constant_strain
         self.kernel_time = np.zeros(len(scenes))  # every run's clock, per scene
 
     def run(self, choice, index):
-        """The outputs (arrays over ``index``) of ``choice`` on those scenes, histories kept."""
+        """The outputs (arrays over ``index``) of ``choice`` on those scenes, histories kept:
+        one sample per output interval, or per step for a step past it (simulate's rule), and
+        the sample interval (s) as ``interval``."""
         index = np.asarray(index)
         # the table of spline pieces is the batch's: every scene's row indexes into it
         sub = {name: (self.inputs[name] if name == "table" else self.inputs[name][index])
                for name in KERNEL_INPUTS}
         n = index.size
         h = np.full(n, float(choice.dt))
-        strides = np.full(n, stride(choice.dt, self.output_interval), np.int64)
+        every = stride(choice.dt, self.output_interval)
+        strides = np.full(n, every, np.int64)
+        interval = choice.dt * every
+        # the ladder's steps end at t_end: a whole number of samples
+        n_out = int(round(self.t_end / interval)) + 1
         if choice.formulation == EXACT:
             mesh = build_mesh(self.support, choice.elements, body=self.body)
             out = integrate_exact(mesh, sub["c_axial"], sub["c_bending"], sub["drive"],
-                                  sub["table"], h, strides, sub["L"], self.n_out, record=True)
+                                  sub["table"], h, strides, sub["L"], n_out, record=True)
         else:
             steps = n * self.scenes[0].t_end / choice.dt
             specialize = should_specialize(choice, self.support, steps, lanes=True)
@@ -69,19 +75,22 @@ class _Runner:
                                 body=self.body)
             out = integrate_scenes(model, choice.integrator, self.support, choice.formulation,
                                    choice.modes, self.constant_strain, self.body, sub, h,
-                                   strides, self.n_out, True)
+                                   strides, n_out, True)
         self.kernel_time[index] += out["kernel_time"]
-        return out
+        return dict(out, interval=interval)
 
 
 def decide_batch(scenes, inputs, tolerance, max_dt, output_interval, n_out, record):
     """Decide and run every scene of a batch (sweepbeam Scenes of one support and body, their
     kernel inputs ``inputs``, sweepbeam/modal.kernel_inputs): returns the kernel outputs of each
     scene's chosen run (summary, status, steps, kernel_time; u2_probe and u1_probe with n_out
-    samples where ``record``) and its decision (``model``, ``dt``, ``stride``,
+    samples where ``record``, which needs max_dt at most the output interval, so that every
+    run samples on it) and its decision (``model``, ``dt``, ``stride``,
     ``decision_kernel_time`` the other runs' clock, and the estimate's parts, estimate_values)."""
+    if record and max_dt > output_interval * (1 + 1e-9):
+        raise ValueError("histories on the output interval need max_dt <= output_interval")
     started = time.perf_counter()
-    runner = _Runner(scenes, inputs, output_interval, n_out)
+    runner = _Runner(scenes, inputs, output_interval)
     n = len(scenes)
     flows = [atlas_flow(scene, tolerance, max_dt, output_interval) for scene in scenes]
     runs = {}  # (scene, choice) -> (Run, row of its outputs)
@@ -101,7 +110,8 @@ def decide_batch(scenes, inputs, tolerance, max_dt, output_interval, n_out, reco
             out = runner.run(choice, index)
             for k, i in enumerate(index):
                 u2 = out["u2_probe"][k]
-                runs[i, choice] = (Run(u2, _peak(u2), int(out["status"][k]) == 0),
+                runs[i, choice] = (Run(u2, _peak(u2), int(out["status"][k]) == 0,
+                                       out["interval"]),
                                    {name: value[k] for name, value in out.items()
                                     if isinstance(value, np.ndarray) and value.shape[:1] == (len(index),)})
         advanced = {}

@@ -39,9 +39,6 @@ MAX_ESCALATIONS = 3
 EXACT_LARGE_SWING = 0.5
 EXACT_LARGE_SWING_ELEMENTS = 32
 EXACT_MESH_ERROR = 1e-4
-# generalized-alpha is second order: a run at dt / 2 is 4 times closer, so the error of u_dt is
-# 4/3 of u_dt - u_dt/2.
-EXACT_RICHARDSON_FACTOR = 2**2 / (2**2 - 1)
 # Halvings of the exact beam's default step tried before the estimate stands as it is.
 EXACT_MAX_HALVINGS = 3
 
@@ -54,6 +51,7 @@ class Run:
     u2: np.ndarray
     peak: float
     ok: bool
+    interval: float  # s between the samples of u2
 
 
 def atlas_flow(scene, tolerance, max_dt, output_interval):
@@ -77,9 +75,8 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
                 continue
             # the von Karman model itself runs away (a swing past its depth): the next rung
             return (yield from exact_flow(scene, tolerance, output_interval, np.inf, np.inf))
-        shadow = None if proposal.shadow is None else (yield proposal.shadow)
-        est = check(scene, proposal, choice, main.u2, None if shadow is None else shadow.u2,
-                    main.peak, choice.axial == "condensed")
+        shadow = yield proposal.shadow
+        est = check(scene, proposal, main, shadow, choice.axial == "condensed")
         if est.modes > MODES_SHARE * tolerance:
             mu1, mu2 = _counts(choice)
             proposal = propose(scene, tolerance, max_dt, output_interval, (mu1 + 1, mu2 + 1),
@@ -112,9 +109,12 @@ def _counts(choice):
 
 
 def exact_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.0):
-    """The exact beam at its default step, halved until step halving (generalized-alpha is
-    second order) puts its step error within STEP_SHARE of the tolerance (at most
-    EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
+    """The exact beam at its default step (rounded to an even number of steps per output
+    interval), its step error by Richardson against the same mesh at twice the step (half its
+    cost: generalized-alpha is second order, so the coarse run is 4 times as far off and their
+    difference 3 times the fine run's error), halved until that error is within STEP_SHARE of
+    the tolerance (at most EXACT_MAX_HALVINGS times; each halving one run, the last fine run
+    becoming the coarse one).  EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
     beyond EXACT_LARGE_SWING of L (or diverged) or the load starts abruptly (step_load_share over
     a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
     peak speed, raised by a hub's and a tip mass's tension).  ``modal_strain``: the modal
@@ -123,17 +123,21 @@ def exact_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.0):
     elements = (EXACT_LARGE_SWING_ELEMENTS
                 if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
                 else exact.DEFAULT_ELEMENTS)
-    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
-                                  output_interval)
+    dt, steps = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
+                                      output_interval)
+    steps += steps % 2  # an even count, so that twice the step divides the interval too
+    dt = output_interval / steps
+    coarse = yield exact_choice(2 * dt, elements)
     for halving in range(EXACT_MAX_HALVINGS + 1):
         choice = exact_choice(dt, elements)
         main = yield choice
-        fine = yield exact_choice(dt / 2, elements)
-        every = int(round(_interval(dt, output_interval) / _interval(dt / 2, output_interval)))
-        error = relative_error(main.u2, fine.u2, length, every) * EXACT_RICHARDSON_FACTOR
+        every = int(round(coarse.interval / main.interval))
+        # second order: the coarse run is 4 times as far off, so their difference is 3 times
+        # the fine run's error
+        error = relative_error(coarse.u2, main.u2, length, every) / 3
         if error <= STEP_SHARE * tolerance or halving == EXACT_MAX_HALVINGS:
             break
-        dt /= 2
+        coarse, dt = main, dt / 2
     decision = Decision(choice, EXACT_MESH_ERROR, error, main.peak / length, 0.0, modal_strain)
     return decision, main, estimate(scene, None, decision, "this run's own decision")
 
@@ -145,10 +149,6 @@ def exact_choice(dt, elements):
 def stride(dt, output_interval):
     """Output stride in steps: one sample per output interval (one per step above it)."""
     return max(1, int(round(output_interval / dt)))
-
-
-def _interval(dt, output_interval):
-    return dt * stride(dt, output_interval)
 
 
 def with_cost(decision, cost):

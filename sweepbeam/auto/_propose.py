@@ -116,14 +116,44 @@ def propose(scene, tolerance, max_dt, output_interval, at_least=(1, 1), axial=No
         ratio = min(1.0, modes_prior / theirs)
     axial = axial or _axial(scene, tolerance)
     modes = mode_set(scene.support, *counts)
-    dt, integrator, step_error = _step(scene, modes, axial, tables, cell, tolerance, max_dt,
+    dt, integrator, step_bound = _step(scene, modes, axial, tables, cell, tolerance, max_dt,
                                        output_interval)
     choice = ModelChoice("proposed", modes, axial, integrator, dt)
-    shadow = ModelChoice("proposed", mode_set(scene.support, *shadow_counts), axial, integrator,
-                         dt)
+    shadow_modes = mode_set(scene.support, *shadow_counts)
+    double_error = step_error(tables, cell, 2 * dt * first_frequencies(scene)[0])
+    shadow = ModelChoice("proposed", shadow_modes, axial, integrator,
+                         _shadow_step(scene, shadow_modes, axial, integrator, dt, max_dt,
+                                      output_interval, double_error, tolerance))
     peak_least = least(tables["peak"], cell)
-    return Proposal(choice, shadow, modes_prior, ratio, step_error, peak_least,
+    return Proposal(choice, shadow, modes_prior, ratio, step_bound, peak_least,
                     (speed, ramp, horizon))
+
+
+# The shadow may take twice the choice's step where the atlas puts that step's error below this
+# share of the truncation's budget: it then adds at most a tenth to the difference that
+# measures the truncation (an overestimate, never a hidden error).
+SHADOW_STEP_SHARE = 0.1
+
+
+def _shadow_step(scene, modes, axial, integrator, dt, max_dt, output_interval, double_error,
+                 tolerance):
+    """The shadow's step: twice the choice's for RK4, which halves its cost, where that step's
+    error (``double_error``, the atlas's) is within SHADOW_STEP_SHARE of the truncation's
+    budget, the step is on the ladder (its samples every other one of the choice's, or the same
+    ones) and within the shadow's own stable step (it has lower frequencies).  The exponential
+    RK4 runs at steps its step error chose: its shadow keeps the step."""
+    if integrator != "rk4" or not double_error <= SHADOW_STEP_SHARE * MODES_SHARE * tolerance:
+        return dt
+    double = 2 * dt
+    if double > max_dt * (1 + 1e-9):
+        return dt
+    if double < output_interval * (1 - 1e-9):
+        steps = round(output_interval / dt)
+        if steps % 2:
+            return dt
+    if double > stable_step(scene, modes, axial, max_dt, output_interval) * (1 + 1e-9):
+        return dt
+    return double
 
 
 def _full(support, counts):
@@ -182,15 +212,13 @@ def step_error(tables, cell, dt_w):
     return float(np.exp((1 - weight) * logs[0] + weight * logs[1]))
 
 
-def check(scene, proposal, choice, main_u2, shadow_u2, peak, condensed):
-    """The :class:`ErrorEstimate` of a run of ``choice`` (its probe history main_u2, peak |u2|
-    ``peak`` in m) checked against its shadow's history (None: the atlas's bound stands)."""
-    length = scene.beam.L
-    if shadow_u2 is None:
-        modes, source = proposal.modes_prior, "atlas (no shadow below one mode of each kind)"
-    else:
-        modes = proposal.modes_ratio * relative_error(main_u2, shadow_u2, length)
-        source = "shadow run scaled by the atlas"
+def check(scene, proposal, main, shadow, condensed):
+    """The :class:`ErrorEstimate` of the proposal's run ``main`` checked against its shadow's
+    (sweepbeam/auto/_flow.Run, each)."""
+    every = int(round(shadow.interval / main.interval))
+    modes = proposal.modes_ratio * relative_error(shadow.u2, main.u2, scene.beam.L, every)
+    source = "shadow run scaled by the atlas"
+    peak = main.peak
     axial = axial_condensation_error(scene, peak) if condensed else 0.0
     strain = scene_strain_error(scene, peak)
     return ErrorEstimate(proposal.step_error, modes, axial, strain, source)

@@ -201,7 +201,8 @@ def drive(flow, scene, output_interval):
             if request not in runs:
                 ds = _run(scene, request, stride(request.dt, output_interval))
                 runs[request] = ds, Run(ds.variables["u2_probe"].values, _peak(ds),
-                                        ds.attrs["status"] == "ok")
+                                        ds.attrs["status"] == "ok",
+                                        ds.attrs["dt"] * ds.attrs["output_every"])
             request = flow.send(runs[request][1])
     except StopIteration as stop:
         result = stop.value

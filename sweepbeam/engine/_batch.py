@@ -34,7 +34,7 @@ def integrate_job(job):
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
     if job["formulation"] == auto.AUTO:
-        out = auto.decide_batch(job["scenes"], job, job["tolerance"], job["output_interval"],
+        out = auto.decide_batch(job["scenes"], job, job["tolerance"], job["max_dt"],
                                 job["output_interval"], int(job["n_out"]), job["record"])
         return dict(out, start=job["start"], stop=job["stop"])
     model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
@@ -77,8 +77,7 @@ def warm_job(job):
 def auto_warm_job(job):
     """The modal job of an auto job's first scene's proposed model, or None (decided by runs)."""
     scene = job["scenes"][0]
-    proposal = auto.propose(scene, job["tolerance"], job["output_interval"],
-                            job["output_interval"])
+    proposal = auto.propose(scene, job["tolerance"], job["max_dt"], job["output_interval"])
     if proposal is None:
         return None
     choice = proposal.choice

@@ -201,6 +201,16 @@ class ScenePlan:
             position = int(np.flatnonzero(left & (group == m))[0])
             yield self.job(position, position + 1)
 
+    @property
+    def auto_max_dt(self):
+        """The longest step auto may take: simulate's (up to 4 output intervals, dividing
+        t_end), so that a sweep's scene is its simulate call; with histories, the interval,
+        so that every scene samples on the sweep's one time axis."""
+        cfg = self.config
+        if cfg.history_interval is not None:
+            return cfg.output_interval
+        return auto.largest_dividing_step(cfg.t_end, cfg.output_interval)
+
     def _decide(self):
         """Per-scene models of the "auto" formulations, and the order that groups the models.
 
@@ -222,7 +232,7 @@ class ScenePlan:
                 continue
             for flat in range(f * per_formulation, (f + 1) * per_formulation):
                 scene = self.scene(flat)
-                proposal = auto.propose(scene, cfg.tolerance, cfg.output_interval,
+                proposal = auto.propose(scene, cfg.tolerance, self.auto_max_dt,
                                         cfg.output_interval)
                 choice = auto.BY_RUNS if proposal is None else proposal.choice
                 if proposal is not None:
@@ -273,7 +283,8 @@ class ScenePlan:
                 support=cfg.support, formulation=auto.AUTO, start=int(start), stop=int(stop),
                 index=index, scenes=scenes, tolerance=cfg.tolerance,
                 output_interval=cfg.output_interval, n_out=self.n_out,
-                record=cfg.history_interval is not None, **kernel_inputs(scenes))
+                record=cfg.history_interval is not None, max_dt=self.auto_max_dt,
+                **kernel_inputs(scenes))
         return dict(
             support=cfg.support, formulation=model.formulation, modes=model.modes,
             constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
