@@ -40,15 +40,20 @@ are the least-overestimating upper envelope of those errors (a linear programme)
     python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
     NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py --compile-cost
                                                  # auto.COMPILE_COST, SPECIALIZED_SAVING_PER_STEP
+
+With --write-docs each mode replaces its own section of docs/benchmarks.md (auto-validation,
+auto-example-1, auto-calibration, auto-compile-cost).
 """
 import argparse
-import time
+import os
 import warnings
 
 import numpy as np
 
 from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, exact, paper_example, simulate
 from sweepbeam.scenes import PAPER_MATERIAL
+
+import _harness as harness
 
 VALIDATION = dict(omegas=(0.5, 4.0, 12.0), t_ss=(0.0, 12.0, 30.0), lengths=(4.0, 9.0, 16.0))
 CALIBRATION = dict(omegas=(2.0, 7.0), t_ss=(0.0, 6.0, 20.0), lengths=(6.0, 12.0))
@@ -74,8 +79,7 @@ def scenes(grid, quick=False):
         yield Scene(Beam(L=length, **PAPER_MATERIAL), support, spin, t_s + AFTER_SPIN_UP)
 
 
-def run_cost(ds):
-    return ds.attrs["kernel_time"]
+run_cost = harness.kernel_time
 
 
 def exact_run(scene, elements, fraction):
@@ -108,7 +112,7 @@ def _oracle(scene, reference, tolerance):
 
     def consider(ds, label):
         nonlocal best
-        if auto.history_error(ds, reference, scene.beam.L) > tolerance:
+        if harness.relative_error(ds, reference, scene.beam.L) > tolerance:
             return False
         if best is None or run_cost(ds) < best[1]:
             best = (label, run_cost(ds))
@@ -131,21 +135,15 @@ def _oracle(scene, reference, tolerance):
     return best
 
 
-def example_1_warm(repeats=20):
+def example_1_warm(report, repeats=20):
     """Example 1 (t_end 30 s) decided and run by auto, warm: the decision cached and the chosen
-    model's specialized loop compiled (once, then on disk: its cost is printed); best and
-    median wall time of the whole simulate call."""
+    model's specialized loop compiled (once, then on disk: its cost is printed); the Timing of
+    ``repeats`` whole simulate calls."""
     scene = paper_example(1, t_end=30.0)
-    started = time.perf_counter()
-    simulate(scene, formulation="auto", specialize=True)
-    print(f"\nexample 1: first call (decision, and the compilation if not on disk yet) "
-          f"{time.perf_counter() - started:.1f} s")
-    times = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        ds = simulate(scene, formulation="auto")
-        times.append(time.perf_counter() - started)
-    return ds, min(times), float(np.median(times))
+    first = harness.timed(lambda: simulate(scene, formulation="auto", specialize=True))
+    report.line(f"Example 1: the first call (the decision, and the compilation if not on disk "
+                f"yet) {first.best:.1f} s.")
+    return harness.timed(lambda: simulate(scene, formulation="auto"), repeats)
 
 
 def label(scene):
@@ -153,24 +151,23 @@ def label(scene):
             f"L={scene.beam.L:g}")
 
 
-def calibrate(quick):
+def calibrate(report, quick):
     """The strain-model errors of the calibration grid and the coefficients they give."""
     from scipy.optimize import linprog
 
     rows = []
-    print(f"{'scene':>30} {'modal model':>44} {'error':>8} {'modal':>8} {'slope^2':>8} "
-          f"{'W2 ratio':>8} {'truth?':>8}")
+    table = report.table(["scene", "modal model", "error", "modal", "slope^2", "W2 ratio",
+                          "truth?"], widths=[30, 44, 8, 8, 8, 8, 8])
     for scene in scenes(CALIBRATION, quick):
         decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
         reference, default = truth(scene)
-        error = auto.history_error(main, reference, scene.beam.L)
+        error = harness.relative_error(main, reference, scene.beam.L)
         modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
-        uncertainty = auto.history_error(default, reference, scene.beam.L)
+        uncertainty = harness.relative_error(default, reference, scene.beam.L)
         rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever"))
-        print(f"{label(scene):>30} {decision.choice.name.replace('proposed ', ''):>44} "
-              f"{error:8.1e} {modal:8.1e} {slope2:8.1e} {ratio:8.1e} {uncertainty:8.1e}",
-              flush=True)
+        table.row(label(scene), decision.choice.name.replace("proposed ", ""), f"{error:.1e}",
+                  f"{modal:.1e}", f"{slope2:.1e}", f"{ratio:.1e}", f"{uncertainty:.1e}")
     err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*rows))
     # The features of auto.strain_model_error: C1 s^2 and C3 ratio per support, C2 s^4, FLOOR.
     features = np.column_stack([s2 * cantilever, s2 * (1 - cantilever), s2**2,
@@ -184,30 +181,32 @@ def calibrate(quick):
                   bounds=[(0, None)] * features.shape[1])
     c_cant, c_pin, c2, c3_cant, c3_pin, floor = fit.x
     estimate = features @ fit.x
-    print(f"\nstrain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
-          f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, STRAIN_QUARTIC_COEFFICIENT = "
-          f"{c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = {{'cantilever': {c3_cant:.3g}, 'pinned': "
-          f"{c3_pin:.3g}}}, STRAIN_FLOOR = {floor:.2g}")
-    print(f"auto.py has {auto.STRAIN_SLOPE_COEFFICIENT}, {auto.STRAIN_QUARTIC_COEFFICIENT:g}, "
-          f"{auto.STRAIN_STEP_LOAD_COEFFICIENT}, {auto.STRAIN_FLOOR:g}")
+    report.line(f"Strain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
+                f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, "
+                f"STRAIN_QUARTIC_COEFFICIENT = {c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = "
+                f"{{'cantilever': {c3_cant:.3g}, 'pinned': {c3_pin:.3g}}}, STRAIN_FLOOR = "
+                f"{floor:.2g}.")
+    report.line(f"auto has {auto.STRAIN_SLOPE_COEFFICIENT}, "
+                f"{auto.STRAIN_QUARTIC_COEFFICIENT:g}, {auto.STRAIN_STEP_LOAD_COEFFICIENT}, "
+                f"{auto.STRAIN_FLOOR:g}.")
     measurable = err > 1e-4
     over = estimate[measurable] / err[measurable]
-    print(f"estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
-          f"min {over.min():.2f}")
+    report.line(f"Estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
+                f"min {over.min():.2f}.")
 
 
-def validate(tol, quick):
+def validate(report, tol, quick):
     rows = []
-    print(f"{'scene':>30} {'auto model':>46} {'actual':>8} {'estim.':>8} {'strain':>8} "
-          f"{'truth?':>8} {'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} "
-          f"{'oracle':>24} {'orc ms':>7}")
+    table = report.table(["scene", "auto model", "actual", "estim.", "strain", "truth?",
+                          "auto ms", "dec. ms", "dflt ms", "dflt err", "oracle", "orc ms"],
+                         widths=[30, 46, 8, 8, 8, 8, 8, 8, 8, 8, 24, 7])
     for scene in scenes(VALIDATION, quick):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
         reference, at_defaults = truth(scene)
-        actual = auto.history_error(ds, reference, scene.beam.L)
+        actual = harness.relative_error(ds, reference, scene.beam.L)
         default = simulate(scene, formulation="proposed")
-        default_error = auto.history_error(default, reference, scene.beam.L)
+        default_error = harness.relative_error(default, reference, scene.beam.L)
         best = oracle(scene, reference, tol)
         row = dict(actual=actual, estimate=ds.attrs["error_estimate"],
                    claimed=ds.attrs["within_tolerance"], exact=ds.attrs["formulation"] == "exact",
@@ -217,34 +216,40 @@ def validate(tol, quick):
         rows.append(row)
         model = ds.attrs["model"].replace("proposed ", "").replace("generalized_alpha", "g-a")
         model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
-        print(f"{label(scene):>30} {model:>46} {actual:8.1e} {row['estimate']:8.1e} "
-              f"{row['strain']:8.1e} {auto.history_error(at_defaults, reference, scene.beam.L):8.1e} "
-              f"{row['run'] * 1e3:8.2f} {row['decision'] * 1e3:8.1f} {row['default'] * 1e3:8.2f} "
-              f"{default_error:8.1e} {best[0] if best else 'none':>24} "
-              f"{row['oracle'] * 1e3 if best else np.nan:7.2f}", flush=True)
+        table.row(label(scene), model, f"{actual:.1e}", f"{row['estimate']:.1e}",
+                  f"{row['strain']:.1e}",
+                  f"{harness.relative_error(at_defaults, reference, scene.beam.L):.1e}",
+                  f"{row['run'] * 1e3:.2f}", f"{row['decision'] * 1e3:.1f}",
+                  f"{row['default'] * 1e3:.2f}", f"{default_error:.1e}",
+                  best[0] if best else "none", f"{row['oracle'] * 1e3:.2f}" if best else "")
     col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     n = len(rows)
     ratio = col["actual"] / col["estimate"]
     has_oracle = np.isfinite(col["oracle"])
-    print(f"\n{n} scenes, tolerance {tol:g}; auto ran the exact beam on {col['exact'].sum()}")
-    print(f"within tolerance of the truth: {np.mean(col['actual'] <= tol):.0%} (target >= 95 %)")
-    print(f"estimate not optimistic by > {OPTIMISM:g}x: "
-          f"{np.mean(col['actual'] <= OPTIMISM * col['estimate']):.0%}; actual/estimate median "
-          f"{np.median(ratio):.2f}, max {ratio.max():.2f}")
+    report.line(f"- {n} scenes, tolerance {tol:g}; auto ran the exact beam on "
+                f"{col['exact'].sum()}")
+    report.line(f"- within tolerance of the truth: **{np.mean(col['actual'] <= tol):.0%}** "
+                f"(target >= 95 %)")
+    report.line(f"- estimate not optimistic by > {OPTIMISM:g}x: "
+                f"{np.mean(col['actual'] <= OPTIMISM * col['estimate']):.0%}; actual/estimate "
+                f"median {np.median(ratio):.2f}, max {ratio.max():.2f}")
     silent = (col["actual"] > tol) & (col["claimed"] == 1)
-    print(f"outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} of "
-          f"{(col['actual'] > tol).sum()} outside")
-    print(f"default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
-    print(f"auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
-          f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
-          f"{np.median(col['run'][has_oracle] / col['oracle'][has_oracle]):.2f}x (target <= 1.5x)")
-    print(f"auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x; "
-          f"decision cost / auto run cost: total {col['decision'].sum() / col['run'].sum():.1f}x, "
-          f"median {np.median(col['decision'] / col['run']):.1f}x")
-    ds, best, median = example_1_warm()
-    print(f"\nexample 1 (t_end 30 s), auto warm: {best * 1e3:.2f} ms best, {median * 1e3:.2f} ms "
-          f"median per simulate call (target <= 1 ms); model {ds.attrs['model']}, specialized "
-          f"{ds.attrs['specialize']}")
+    report.line(f"- outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} "
+                f"of {(col['actual'] > tol).sum()} outside")
+    report.line(f"- default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
+    report.line(f"- auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
+                f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
+                f"{np.median(col['run'][has_oracle] / col['oracle'][has_oracle]):.2f}x "
+                f"(target <= 1.5x)")
+    report.line(f"- auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x;"
+                f" decision cost / auto run cost: total "
+                f"{col['decision'].sum() / col['run'].sum():.1f}x, median "
+                f"{np.median(col['decision'] / col['run']):.1f}x")
+    calls = example_1_warm(report)
+    ds = calls.result
+    report.line(f"Example 1 (t_end 30 s), auto warm: {calls.best * 1e3:.2f} ms best, "
+                f"{calls.median * 1e3:.2f} ms median per simulate call (target <= 1 ms); model "
+                f"{ds.attrs['model']}, specialized {ds.attrs['specialize']}.")
 
 
 # The specialized loops whose compilation and saving set auto.COMPILE_COST and
@@ -258,44 +263,46 @@ SAVING_T_END = 300.0
 SAVING_REPEATS = 5
 
 
-def compile_cost():
+def compile_cost(report):
     """Cold compilation of a specialized RK4 loop (condensed and dynamic), with the generic loop
     compiled first so that only the specialization is timed; then the kernel time saved per step
     by the specialized loop against the generic one (best of SAVING_REPEATS each).  Run it with
     an empty NUMBA_CACHE_DIR, or the compilations are loads from disk."""
-    import os
-
-    print(f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default)')}")
+    report.line(f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default)')}")
     scene = paper_example(1, t_end=SAVING_T_END)
+    short = paper_example(1, t_end=1.0)
+    table = report.table(["axial", "modes", "generic first call (s)",
+                          "specialized first call (s)", "steps", "generic (ms)",
+                          "specialized (ms)", "saving (ns/step)"])
     for axial, dt in COMPILE_STEPS.items():
         options = dict(formulation="proposed", modes=COMPILE_MODES, axial=axial, dt=dt)
-        short = paper_example(1, t_end=1.0)
-        started = time.perf_counter()
-        simulate(short, specialize=False, **options)
-        generic_compile = time.perf_counter() - started
-        started = time.perf_counter()
-        simulate(short, specialize=True, **options)
-        special_compile = time.perf_counter() - started
-        kernel = {}
-        for spec in (False, True):
-            runs = [simulate(scene, specialize=spec, **options) for _ in range(SAVING_REPEATS)]
-            kernel[spec] = min(run_cost(ds) for ds in runs)
-            steps = runs[0].attrs["steps"]
-        saving = (kernel[False] - kernel[True]) / steps
-        print(f"{axial:>9} modes {COMPILE_MODES}: generic first call {generic_compile:.1f} s, "
-              f"specialized first call {special_compile:.1f} s; {steps} steps: generic "
-              f"{kernel[False] * 1e3:.2f} ms, specialized {kernel[True] * 1e3:.2f} ms, saving "
-              f"{saving * 1e9:.0f} ns/step", flush=True)
+        generic_compile = harness.timed(lambda: simulate(short, specialize=False, **options))
+        special_compile = harness.timed(lambda: simulate(short, specialize=True, **options))
+        kernel = {spec: harness.timed(lambda: simulate(scene, specialize=spec, **options),
+                                      SAVING_REPEATS, clock=run_cost)
+                  for spec in (False, True)}
+        steps = kernel[False].result.attrs["steps"]
+        saving = (kernel[False].best - kernel[True].best) / steps
+        table.row(axial, str(COMPILE_MODES), f"{generic_compile.best:.1f}",
+                  f"{special_compile.best:.1f}", steps, f"{kernel[False].best * 1e3:.2f}",
+                  f"{kernel[True].best * 1e3:.2f}", f"{saving * 1e9:.0f}")
     # A further mode set: what the specialized loops share is compiled by now.
     for axial, dt in COMPILE_STEPS.items():
-        started = time.perf_counter()
-        simulate(paper_example(1, t_end=1.0), formulation="proposed", modes=FURTHER_MODES,
-                 axial=axial, dt=dt, specialize=True)
-        print(f"{axial:>9} modes {FURTHER_MODES}: specialized first call "
-              f"{time.perf_counter() - started:.1f} s", flush=True)
+        further = harness.timed(lambda: simulate(short, formulation="proposed",
+                                                 modes=FURTHER_MODES, axial=axial, dt=dt,
+                                                 specialize=True))
+        report.line(f"{axial} modes {FURTHER_MODES}: specialized first call "
+                    f"{further.best:.1f} s")
 
 
-def main():
+SECTIONS = {"example_1": ("auto-example-1", "auto on example 1, warm"),
+            "compile_cost": ("auto-compile-cost", "auto's compile cost and specialized saving"),
+            "calibration": ("auto-calibration", "auto's strain-model calibration"),
+            "validation": ("auto-validation", "auto against the truth (the exact beam): the "
+                                              "validation grid")}
+
+
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
@@ -307,18 +314,27 @@ def main():
                              "(run with an empty NUMBA_CACHE_DIR)")
     parser.add_argument("--example-1", action="store_true",
                         help="only example 1 (t_end 30 s) decided and run warm (target <= 1 ms)")
-    args = parser.parse_args()
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    mode = ("example_1" if args.example_1 else "compile_cost" if args.compile_cost else
+            "calibration" if args.calibration else "validation")
+    section, title = SECTIONS[mode]
+    report = harness.Report(section, title, script=__file__, argv=argv,
+                            prefix="NUMBA_CACHE_DIR=$(mktemp -d)" if args.compile_cost else "")
     if args.example_1:
-        ds, best, median = example_1_warm(repeats=300)
-        print(f"example 1 (t_end 30 s), auto warm: {best * 1e3:.3f} ms best, {median * 1e3:.3f} "
-              f"ms median of 300 whole calls; kernel {ds.attrs['kernel_time'] * 1e3:.3f} ms "
-              f"(the last call); model {ds.attrs['model']}")
+        calls = example_1_warm(report, repeats=300)
+        ds = calls.result
+        report.line(f"Example 1 (t_end 30 s), auto warm: **{calls.best * 1e3:.3f} ms** best, "
+                    f"{calls.median * 1e3:.3f} ms median of {len(calls.seconds)} whole calls "
+                    f"(target <= 1 ms); kernel {ds.attrs['kernel_time'] * 1e3:.3f} ms (the last "
+                    f"call); model {ds.attrs['model']}.")
     elif args.compile_cost:
-        compile_cost()
+        compile_cost(report)
     elif args.calibration:
-        calibrate(args.quick)
+        calibrate(report, args.quick)
     else:
-        validate(args.tolerance, args.quick)
+        validate(report, args.tolerance, args.quick)
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

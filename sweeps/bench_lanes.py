@@ -5,19 +5,17 @@ modes, t_end 30 s, condensed, specialized, dt 20 ms, no histories): the kernel t
 ``integrate_batch`` with the one-scene loop and with lanes of 2, 4 and 8, in alternating rounds
 in one process (so every variant sees the same machine), best round each; the step's cost
 against the scalar and vector arithmetic bounds (the compiled loops' floating-point
-instructions counted by sweeps/bench_whole_calls.step_flops at the scalar rate of
-sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes with one worker,
-time per scene, the one-scene loop against the default lanes (kernels/batch.LANES); and the
-dynamic RK4 scheme (axial inertia, dt 0.5 ms) on 64 of the scenes, one-scene loop against 4
-lanes.
+instructions counted by sweeps/_harness.step_flops at the scalar rate of
+sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes with one worker
+(sweeps/_harness.time_sweep), time per scene, the one-scene loop against the default lanes
+(kernels/batch.LANES); and the dynamic RK4 scheme (axial inertia, dt 0.5 ms) on 64 of the
+scenes, one-scene loop against 4 lanes.
 
-    python sweeps/bench_lanes.py            # about 3 min warm (each lane width compiles ~1 min once)
-    python sweeps/bench_lanes.py --quick    # 1024 scenes, 2 rounds
+    python sweeps/bench_lanes.py               # about 3 min warm (each lane width compiles ~1 min once)
+    python sweeps/bench_lanes.py --quick       # 1024 scenes, 2 rounds
+    python sweeps/bench_lanes.py --write-docs  # and its section of docs/benchmarks.md
 """
 import argparse
-import os
-import sys
-import time
 
 import numpy as np
 
@@ -27,10 +25,9 @@ from sweepbeam.kernels import batch
 from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
 from sweepbeam.scenes import as_modes
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import machine_limits  # noqa: E402 (a sibling script)
-from bench_whole_calls import (rk4_step_flops, step_flops, timed_sweep,  # noqa: E402
-                               vector_lanes)
+import _harness as harness
+import machine_limits
+from bench_whole_calls import sweep_config
 
 T_END = 30.0
 DT = 0.02
@@ -57,25 +54,29 @@ def kernel_seconds(m, inputs, lanes, dt=DT, stride=STRIDE):
     n_out = int(round(T_END / dt)) // stride + 1
     out = [np.empty((n, 0)), np.empty((n, 0)), np.empty((n, N_SUMMARY)), np.empty(n, np.int8),
            np.empty(n, np.int64), np.empty(n)]
-    started = time.perf_counter()
-    integrate_batch(m, RK4, inputs["c_axial"], inputs["c_bending"], inputs["drive"],
-                    inputs["table"], np.full(n, dt), np.full(n, stride, np.int64), inputs["L"],
-                    np.zeros((n, 2 * (m.m11.shape[0] + m.m22.shape[0]))), n_out, *out,
-                    lanes=lanes)
-    return time.perf_counter() - started, out
+    run = harness.timed(lambda: integrate_batch(
+        m, RK4, inputs["c_axial"], inputs["c_bending"], inputs["drive"], inputs["table"],
+        np.full(n, dt), np.full(n, stride, np.int64), inputs["L"],
+        np.zeros((n, 2 * (m.m11.shape[0] + m.m22.shape[0]))), n_out, *out, lanes=lanes))
+    return run.best, out
 
 
 def sweep_seconds(side, lanes):
-    """bench_whole_calls.timed_sweep with ``lanes`` lanes (0: the one-scene loop), 1 worker."""
+    """harness.time_sweep of bench_whole_calls.sweep_config with ``lanes`` lanes (0: the
+    one-scene loop), 1 worker."""
     saved = batch.LANES
     batch.LANES = lanes
     try:
-        return timed_sweep(side)
+        return harness.time_sweep(sweep_config(side))
     finally:
         batch.LANES = saved
 
 
-def dynamic_lanes(rounds, side=8, dt=5e-4, stride=2000):
+def loop_name(lanes):
+    return "one-scene loop" if lanes == 0 else f"{lanes} lanes"
+
+
+def dynamic_lanes(report, rounds, side=8, dt=5e-4, stride=2000):
     """The dynamic RK4 scheme (axial inertia; the step below the axial modes' limit) of the same
     model: 64 scenes, the one-scene loop against 4 lanes, alternating rounds."""
     m = model("dynamic")
@@ -89,17 +90,21 @@ def dynamic_lanes(rounds, side=8, dt=5e-4, stride=2000):
         for lanes in ((0, 4) if r % 2 == 0 else (4, 0)):
             best[lanes] = min(best[lanes], kernel_seconds(m, inputs, lanes, dt, stride)[0])
     steps = int(round(T_END / dt))
-    print(f"\n-- dynamic RK4, dt {dt * 1e3:g} ms ({steps} steps), {n} scenes, best of {rounds}")
+    report.line(f"The dynamic RK4 scheme, dt {dt * 1e3:g} ms ({steps} steps), {n} scenes, best "
+                f"of {rounds} rounds:")
+    table = report.table(["loop", "ms a scene", "ns a step", "vs one-scene loop"], widths=[15])
     for lanes in (0, 4):
-        print(f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} "
-              f"{best[lanes] / n * 1e3:7.3f} ms a scene, {best[lanes] / n / steps * 1e9:6.1f} ns "
-              f"a step ({best[0] / best[lanes]:.2f}x the one-scene loop)")
+        table.row(loop_name(lanes), f"{best[lanes] / n * 1e3:.3f}",
+                  f"{best[lanes] / n / steps * 1e9:.1f}", f"{best[0] / best[lanes]:.2f}x")
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="1024 scenes, 2 rounds")
-    args = parser.parse_args()
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    report = harness.Report("lanes", "Scenes in SIMD lanes against the one-scene loop",
+                            script=__file__, argv=argv)
     side, rounds = (32, 2) if args.quick else (64, 3)
     m = model()
     inputs = kernel_inputs(scenes(side))
@@ -112,6 +117,7 @@ def main():
         _, out = kernel_seconds(m, {k: v[:8] if k != "table" else v for k, v in inputs.items()},
                                 lanes)
     best = {lanes: np.inf for lanes in WIDTHS}
+    differ = set()
     for r in range(rounds):
         for lanes in (WIDTHS if r % 2 == 0 else WIDTHS[::-1]):
             seconds, out = kernel_seconds(m, inputs, lanes)
@@ -119,47 +125,53 @@ def main():
             if reference is None:
                 reference = out
             same = all(np.array_equal(a, b, equal_nan=True) for a, b in zip(reference, out[:5]))
-            print(f"  round {r + 1}, {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s}"
-                  f" {seconds / n * 1e3:7.4f} ms a scene"
+            if not same:
+                differ.add(lanes)
+            print(f"  round {r + 1}, {loop_name(lanes):15s} {seconds / n * 1e3:7.4f} ms a scene"
                   f"{'' if same else '  RESULTS DIFFER FROM THE ONE-SCENE LOOP'}", flush=True)
     scalar_rate, _ = machine_limits.scalar_rates()
-    print(f"\n-- kernel time per scene (best of {rounds} rounds) and per step of a scene; "
-          f"scalar rate {scalar_rate / 1e9:.2f} Gflop/s, {vector_lanes()} doubles a register")
+    lanes_of_register = harness.vector_lanes()
     # The one-scene loop's step, counted in its machine code (nan without objdump or the cache):
     # each lane does the same arithmetic, so it bounds a lane's step too.
-    counted_step = rk4_step_flops(m)
+    counted_step = harness.rk4_step_flops(m)
     step_flops_count = counted_step[0] if counted_step else float("nan")
     scalar_bound = step_flops_count / scalar_rate
-    vector_bound = scalar_bound / vector_lanes()
-    print(f"  a step: {step_flops_count} flops, scalar bound {scalar_bound * 1e9:.0f} ns, vector bound "
-          f"{vector_bound * 1e9:.0f} ns")
+    vector_bound = scalar_bound / lanes_of_register
+    report.line(f"{n} scenes around example 1 (Omega_s 5.5-6.5 rad/s x T_s 14-16 s, L 10 m, "
+                f"paper modes), t_end {T_END:g} s, dt {DT * 1e3:g} ms ({steps} steps), condensed, "
+                f"specialized, no histories: the kernel time of `integrate_batch`, best of "
+                f"{rounds} alternating rounds in one process.  A step: {step_flops_count} flops "
+                f"(counted in the compiled loop), scalar bound {scalar_bound * 1e9:.0f} ns at "
+                f"{scalar_rate / 1e9:.2f} Gflop/s, vector bound {vector_bound * 1e9:.0f} ns on "
+                f"{lanes_of_register} doubles a register.")
+    if differ:
+        report.line(f"**Results differ from the one-scene loop** for "
+                    f"{', '.join(loop_name(w) for w in sorted(differ))}.")
+    table = report.table(["loop", "ms a scene", "ns a step", "vs one-scene loop",
+                          "vs scalar bound", "vs vector bound", "static flops",
+                          "packed instructions"], widths=[15])
     for lanes in WIDTHS:
         per_scene = best[lanes] / n
         per_step = per_scene / steps
-        counted = (step_flops(m) if lanes == 0 else
-                   step_flops(m, "rk4_condensed_lanes", module="lanes", lanes=lanes))
-        line = (f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} "
-                f"{per_scene * 1e3:7.4f} ms a scene, {per_step * 1e9:6.1f} ns a step "
-                f"({best[0] / best[lanes]:.2f}x the one-scene loop; "
-                f"{per_step / scalar_bound:.2f}x the scalar bound, "
-                f"{per_step / vector_bound:.2f}x the vector bound)")
-        if counted:
-            packed = sum(v for k, v in counted[1].items() if k.endswith("pd"))
-            line += (f"; static: {counted[0]} flops, {packed} of "
-                     f"{sum(counted[1].values())} instructions packed")
-        print(line)
-    dynamic_lanes(rounds)
-    print(f"\n-- whole sweep of the {n} scenes, 1 worker (threads), time per scene")
+        counted = (harness.step_flops(m) if lanes == 0 else
+                   harness.step_flops(m, "rk4_condensed_lanes", module="lanes", lanes=lanes))
+        packed = (f"{sum(v for k, v in counted[1].items() if k.endswith('pd'))} of "
+                  f"{sum(counted[1].values())}" if counted else "")
+        table.row(loop_name(lanes), f"{per_scene * 1e3:.4f}", f"{per_step * 1e9:.1f}",
+                  f"{best[0] / best[lanes]:.2f}x", f"{per_step / scalar_bound:.2f}x",
+                  f"{per_step / vector_bound:.2f}x", counted[0] if counted else "", packed)
+    dynamic_lanes(report, rounds)
+    report.line(f"The whole sweep of the {n} scenes, 1 worker (threads), time per scene:")
+    table = report.table(["loop", "whole sweep (s)", "ms a scene", "ok"], widths=[15])
     rows = {}
     for lanes in (0, batch.LANES, 0, batch.LANES):
-        seconds, ds = sweep_seconds(side, lanes)
-        rows.setdefault(lanes, []).append(seconds)
-        print(f"  {'one-scene loop' if lanes == 0 else f'{lanes} lanes':15s} {seconds:6.2f} s, "
-              f"{seconds / n * 1e3:.4f} ms a scene ({int((ds.status == 0).sum())} ok)",
-              flush=True)
+        run = sweep_seconds(side, lanes)
+        rows.setdefault(lanes, []).append(run.seconds)
+        table.row(loop_name(lanes), f"{run.seconds:.2f}", f"{run.per_scene * 1e3:.4f}", run.ok)
     one, lanes_best = min(rows[0]), min(rows[batch.LANES])
-    print(f"  best: {one / n * 1e3:.4f} vs {lanes_best / n * 1e3:.4f} ms a scene, "
-          f"{one / lanes_best:.2f}x")
+    report.line(f"Best against best: {one / n * 1e3:.4f} against {lanes_best / n * 1e3:.4f} ms a "
+                f"scene, **{one / lanes_best:.2f}x** in lanes.")
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """Sweep throughput: 1 and 2 workers, threads against processes, and the sweep's overhead.
 
-    python sweeps/bench_scaling.py                  # figures and run time: docs/speed.md
+    python sweeps/bench_scaling.py                  # ~1 min
     python sweeps/bench_scaling.py --scenes 800 --repeat 3
+    python sweeps/bench_scaling.py --write-docs     # and its section of docs/benchmarks.md
 
 Prints, for one grid of scenes (proposed cantilever, RK4 at its default step, no divergence so
 that every scene costs about the same):
@@ -10,16 +11,17 @@ that every scene costs about the same):
   1 and 2 workers, the 2/1 throughput ratio (target >= 1.8) and the ratio of time per scene in
   the 1-worker sweep to the bare loop (target <= 1.10);
 - the same 2-worker sweep on processes instead of threads (the default executor is the faster).
-Targets are quoted, not asserted: other work on the machine moves these numbers.
+Targets are quoted, not asserted: other work on the machine moves these numbers.  Every sweep
+is sweeps/_harness.time_sweep's: the whole call, after a warm sweep of a few scenes.
 """
 import argparse
-import time
 
-import sweepbeam as sb
 from sweepbeam.engine import resolve_config
 from sweepbeam.engine._batch import integrate_job, warm_job
 from sweepbeam.engine._executor import local_cores
 from sweepbeam.engine._plan import ScenePlan
+
+import _harness as harness
 
 
 def grid_config(n_scenes, t_end):
@@ -30,26 +32,18 @@ def grid_config(n_scenes, t_end):
                           L=[8.0, 9.0, 10.0, 11.0]))
 
 
-def bare_loop(config):
-    """All scenes through one integrate_batch call, on this thread: no dask, no dataset."""
+def bare_loop(config, repeats=1):
+    """All scenes through one integrate_batch call, on this thread: no dask, no dataset; the
+    best of ``repeats`` (s)."""
     plan = ScenePlan(resolve_config(config))
     job = plan.job(0, plan.n_scenes)
     warm_job(job)
-    started = time.perf_counter()
-    out = integrate_job(job)
-    return time.perf_counter() - started, out["kernel_time"].sum()
+    return harness.timed(lambda: integrate_job(job), repeats).best
 
 
-def timed_sweep(config, **options):
-    started = time.perf_counter()
-    ds = sb.sweep(config, progress=False, **options)
-    elapsed = time.perf_counter() - started
-    assert int((ds.status != 0).sum()) == 0, "the benchmark grid should not diverge"
-    return elapsed, float(ds.kernel_time.sum())
-
-
-def best(runs, measure):
-    return min((measure() for _ in range(runs)), key=lambda pair: pair[0])
+SWEEPS = {"sweep, 1 worker, threads": dict(workers=1, executor="threads"),
+          "sweep, 2 workers, threads": dict(workers=2, executor="threads"),
+          "sweep, 2 workers, processes": dict(workers=2, executor="processes")}
 
 
 def main(argv=None):
@@ -57,34 +51,40 @@ def main(argv=None):
     parser.add_argument("--scenes", type=int, default=400, help="scenes in the grid (about)")
     parser.add_argument("--t-end", type=float, default=10.0, help="end time of each scene (s)")
     parser.add_argument("--repeat", type=int, default=1, help="keep the best of this many runs")
+    harness.add_docs_flag(parser)
     args = parser.parse_args(argv)
+    report = harness.Report("scaling", "Sweep throughput: 1 and 2 workers, threads and "
+                            "processes, the sweep's overhead", script=__file__, argv=argv)
     config = grid_config(args.scenes, args.t_end)
     n = resolve_config(config).n_scenes
-    print(f"{n} scenes: cantilever, proposed, rk4 at the default step, t_end = {args.t_end} s; "
-          f"{local_cores()} usable cores; sweepbeam {sb.__version__}")
-
-    bare, _ = best(args.repeat, lambda: bare_loop(config))
-    print(f"  bare integrate_batch loop   {bare:7.2f} s  {n / bare:7.1f} scenes/s  "
-          f"{bare / n * 1e3:6.2f} ms/scene")
+    report.line(f"{n} scenes: cantilever, proposed, RK4 at the default step, t_end "
+                f"{args.t_end:g} s, no divergence; {local_cores()} usable cores; best of "
+                f"{args.repeat}.")
+    table = report.table(["run", "s", "scenes/s", "ms a scene", "in the kernel (ms a scene)"],
+                         widths=[27])
+    bare = bare_loop(config, args.repeat)
+    table.row("bare integrate_batch loop", f"{bare:.2f}", f"{n / bare:.1f}",
+              f"{bare / n * 1e3:.2f}", "")
     rows, kernels = {}, {}
-    for label, options in (("sweep, 1 worker, threads", dict(workers=1, executor="threads")),
-                           ("sweep, 2 workers, threads", dict(workers=2, executor="threads")),
-                           ("sweep, 2 workers, processes", dict(workers=2, executor="processes"))):
-        elapsed, kernel = best(args.repeat, lambda: timed_sweep(config, **options))
-        rows[label], kernels[label] = elapsed, kernel
-        print(f"  {label:27s} {elapsed:7.2f} s  {n / elapsed:7.1f} scenes/s  "
-              f"{elapsed / n * 1e3:6.2f} ms/scene  (in the kernel {kernel / n * 1e3:.2f} ms/scene)")
+    for label, options in SWEEPS.items():
+        run = harness.time_sweep(config, repeats=args.repeat, **options)
+        assert run.ok == run.scenes, "the benchmark grid should not diverge"
+        rows[label], kernels[label] = run.seconds, run.kernel
+        table.row(label, f"{run.seconds:.2f}", f"{n / run.seconds:.1f}",
+                  f"{run.per_scene * 1e3:.2f}", f"{run.kernel / n * 1e3:.2f}")
     one, two = rows["sweep, 1 worker, threads"], rows["sweep, 2 workers, threads"]
     procs = rows["sweep, 2 workers, processes"]
-    print(f"throughput 2 workers / 1 worker:         {one / two:5.2f}x   (target >= 1.8x)")
-    print(f"time per scene, 1-worker sweep / bare:   {one / bare:5.3f}    (target <= 1.10)")
-    print(f"throughput threads / processes (2):      {procs / two:5.2f}x   "
-          f"({'threads' if two <= procs else 'processes'} faster here)")
+    report.line(f"- throughput 2 workers / 1 worker: **{one / two:.2f}x** (target >= 1.8x)")
+    report.line(f"- time per scene, 1-worker sweep / bare loop: **{one / bare:.3f}** "
+                f"(target <= 1.10)")
+    report.line(f"- throughput threads / processes (2 workers): {procs / two:.2f}x "
+                f"({'threads' if two <= procs else 'processes'} faster here)")
     # Load-robust overhead: the 1-worker sweep's wall time against the kernel time it measured
     # itself, so that other jobs slowing the machine between the two runs do not count.
     own = one / kernels["sweep, 1 worker, threads"]
-    print(f"1-worker sweep wall / its kernel time:   {own:5.3f}"
-          f"    (the sweep's own overhead, whatever the machine's load)")
+    report.line(f"- 1-worker sweep wall / its kernel time: {own:.3f} (the sweep's own overhead, "
+                f"whatever the machine's load)")
+    report.write(args.write_docs)
     return 0
 
 

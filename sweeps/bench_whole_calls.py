@@ -26,35 +26,25 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
   then with two workers, reported separately (the two vCPUs of this machine share one physical
   core).
 
-JAX is held to one thread (sweeps/peers.py) so that every peer uses one core.
+JAX is held to one thread (sweeps/peers.py) so that every peer uses one core.  Timing, errors,
+the flop count and the sweep timer are sweeps/_harness.py's.
 
-    python sweeps/bench_whole_calls.py            # about 10 min (diffrax's stiff runs dominate)
-    python sweeps/bench_whole_calls.py --no-jax   # sweepbeam and SciPy only
+    python sweeps/bench_whole_calls.py               # about 10 min (diffrax's stiff runs dominate)
+    python sweeps/bench_whole_calls.py --no-jax      # sweepbeam and SciPy only
+    python sweeps/bench_whole_calls.py --write-docs  # and its section of docs/benchmarks.md
 """
 import argparse
-import glob
-import os
-import pickle
-import re
-import subprocess
-import sys
-import tempfile
-import time
 from dataclasses import replace
 
-import numba
 import numpy as np
 
 import sweepbeam as sb
 from sweepbeam._variables import dataset_attrs, history_dataset
-from sweepbeam.baseline import solve_scene
-from sweepbeam.reference import max_change, step_converged
-from sweepbeam.scenes import as_modes
+from sweepbeam.reference import step_converged
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import machine_limits  # noqa: E402 (a sibling script)
-import peers  # noqa: E402 (a sibling script)
-from peers import best_of  # noqa: E402
+import _harness as harness
+import machine_limits
+import peers
 
 T_END = 30.0
 TARGET = 1e-4  # m
@@ -99,40 +89,35 @@ def scene():
     return sb.paper_example(1, t_end=T_END)
 
 
-def history_error(times, u2, ref):
-    """max |u2 - u2_ref| over the run's own samples (a step longer than the reference's 10 ms
-    output interval samples every step); inf if it diverged."""
-    ref_u2 = ref.u2_probe.sel(time=np.asarray(times), method="nearest", tolerance=1e-9)
-    return max_change(u2, ref_u2.values)
+def label(setting):
+    """A setting as a table cell: "etdrk4, condensed, specialized, dt 0.15 s"."""
+    parts = [setting.get("integrator", "rk4")]
+    if setting.get("axial") == "condensed":
+        parts.append("condensed")
+    if setting.get("specialize"):
+        parts.append("specialized")
+    parts.append(f"dt {setting['dt']:g} s" if setting.get("dt") else "default dt")
+    return ", ".join(parts)
 
 
 # The parts of a warm simulate call, each timed alone by overhead_split ("dataset": the omega
 # history's copy, the attrs and the Dataset), and what a scene not seen before costs outside the
 # kernel ("new_scene": its plan too: model, step frequencies, step, drive, spin history).
 SPLIT_PARTS = ("dataset", "kernel", "new_scene")
-# The compiled loop of the condensed, specialized RK4 scheme (kernels/batch.py), whose machine
-# code step_flops counts.
-CONDENSED_LOOP = "_rk4_condensed_scenes_inlined"
 
 
-def _best(call, repeats=REPEATS):
-    return best_of(call, repeats)[0]
+def outside_kernel(timing):
+    """The least of a Timing's whole calls less their own kernel clocks (s)."""
+    return min(s - harness.kernel_time(ds) for s, ds in zip(timing.seconds, timing.results))
 
 
 def whole_calls(sc, setting, repeats=REPEATS):
     """Warm ``simulate(sc, **setting)`` calls (after one that compiles or loads the kernels and
     fills the caches): the best whole call, the best kernel clock, the best of whole call less
     its own kernel clock (s; each a best of ``repeats``) and the last Dataset."""
-    sb.simulate(sc, **setting)
-    whole, kernel, outside = np.inf, np.inf, np.inf
-    for _ in range(repeats):
-        started = time.perf_counter()
-        ds = sb.simulate(sc, **setting)
-        seconds = time.perf_counter() - started
-        whole = min(whole, seconds)
-        kernel = min(kernel, ds.attrs["kernel_time"])
-        outside = min(outside, seconds - ds.attrs["kernel_time"])  # of one and the same call
-    return whole, kernel, outside, ds
+    calls = harness.timed(lambda: sb.simulate(sc, **setting), repeats, warm=True)
+    kernel = min(harness.kernel_time(ds) for ds in calls.results)
+    return calls.best, kernel, outside_kernel(calls), calls.result
 
 
 def overhead_split(sc, setting, repeats=REPEATS):
@@ -151,117 +136,20 @@ def overhead_split(sc, setting, repeats=REPEATS):
         return history_dataset({"u2_probe": u2, "u1_probe": u1, "omega": omega.copy()}, times,
                                dataset_attrs("title", "action"))
 
-    new_scene = np.inf
-    for k in range(1, repeats + 1):
-        other = replace(sc, beam=replace(sc.beam, L=sc.beam.L * (1 + k * 1e-9)))
-        started = time.perf_counter()
-        fresh = sb.simulate(other, **setting)
-        new_scene = min(new_scene, time.perf_counter() - started - fresh.attrs["kernel_time"])
-    parts = dict(dataset=_best(dataset, repeats))
+    others = iter([replace(sc, beam=replace(sc.beam, L=sc.beam.L * (1 + k * 1e-9)))
+                   for k in range(1, repeats + 1)])
+    new_scene = outside_kernel(harness.timed(lambda: sb.simulate(next(others), **setting),
+                                             repeats))
+    parts = dict(dataset=harness.timed(dataset, repeats).best)
     return dict(parts, kernel=kernel, whole=whole, outside=outside, new_scene=new_scene,
                 rest=outside - sum(parts.values()))
-
-
-def vector_lanes():
-    """Doubles a vector register of this CPU holds: 8 with AVX-512, 4 with AVX2, else 2."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            flags = set(next(line for line in f if line.startswith("flags")).split())
-    except (OSError, StopIteration):
-        return 2
-    return 8 if "avx512f" in flags else 4 if "avx2" in flags else 2
-
-
-def step_flops(model, loop=CONDENSED_LOOP, module="batch", lanes=None):
-    """Floating-point operations in the machine code of the compiled function ``loop`` of
-    kernels/``module`` for ``model`` (its Numba type picks the entry of the cache index), read
-    from Numba's disk cache with objdump (Numba does not disassemble cached code): (flops,
-    counts by instruction), or None where the cache entry or objdump is missing.
-
-    A static count of the whole function: for a batch loop, the step (inlined, its small loops
-    unrolled for the mode counts) and the once-a-scene and once-a-sample code around it.  The
-    RK4 step holds its state derivative once, in a loop over its four stages
-    (kernels/integrators.rk4_step), which LLVM may unroll or not: :func:`rk4_step_flops` counts it
-    four times either way.  An FMA would
-    count twice and a packed instruction once per lane; the kernels have no FMA (no fastmath,
-    so LLVM does not contract), and the lane loops of kernels/lanes.py (``module="lanes"``,
-    ``lanes`` their width W) are packed, W scenes a step."""
-    folder = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.path.dirname(sb.kernels.batch.__file__), "__pycache__")
-    model_type = numba.typeof(model)
-    raw = None
-    for index in glob.glob(os.path.join(folder, "**", f"{module}.{loop}-*.nbi"), recursive=True):
-        with open(index, "rb") as f:
-            pickle.load(f)  # Numba's version
-            overloads = pickle.loads(f.read())[1]
-        for key, name in overloads.items():
-            # the first argument: the driver's owned tuple (model, workspace, state) or a
-            # scheme function's model
-            first = key[0][0]
-            owned = first.types[0] if isinstance(first, numba.types.BaseTuple) and not \
-                isinstance(first, numba.types.NamedTuple) else first
-            if owned == model_type and (lanes is None or key[0][4].count == lanes):
-                with open(os.path.join(os.path.dirname(index), name), "rb") as f:
-                    raw = f.read()
-    if raw is None:
-        return None
-    start = raw.find(b"\x7fELF")  # the object code inside the pickled cache entry
-    if start < 0:
-        return None
-    with tempfile.NamedTemporaryFile(suffix=".o") as obj:
-        obj.write(raw[start:])
-        obj.flush()
-        try:
-            listing = subprocess.run(["objdump", "-d", "--no-show-raw-insn", obj.name],
-                                     capture_output=True, text=True, check=True).stdout
-        except (OSError, subprocess.CalledProcessError):
-            return None
-    return count_flops(listing, loop)
-
-
-def rk4_step_flops(model):
-    """Flops of one condensed RK4 step of ``model`` (specialized) with the scene loop around it,
-    or None if the loop or kernels/integrators.condensed_settle (one derivative, and the spin
-    rates and base loads at one time, compiled for the same model as the loop's start) is not
-    in the cache.  kernels/integrators.rk4_step calls the derivative once, in a loop over the
-    four stages, which LLVM may keep or unroll: a loop whose static count is below twice the
-    derivative's kept it, and the other three evaluations are added (seen both ways: 722 + 3 x
-    516 and 2448 flops for example 1's model)."""
-    step = step_flops(model)
-    settle = step_flops(model, "condensed_settle", module="integrators")
-    if step is None or settle is None:
-        return None
-    if step[0] >= 2 * settle[0]:
-        return step
-    counts = dict(step[1])
-    for name, count in settle[1].items():
-        counts[name] = counts.get(name, 0) + 3 * count
-    return step[0] + 3 * settle[0], counts
-
-
-def count_flops(listing, function):
-    """(flops, counts by instruction) of ``function`` in an objdump listing, or None if it has
-    none: a scalar instruction is one flop a lane, a packed one one per lane of its register
-    (xmm 2, ymm 4, zmm 8), a fused multiply-add two."""
-    body = next((part for part in re.split(r"\n(?=[0-9a-f]+ <)", listing)
-                 if function in part.split("\n", 1)[0]), "")
-    counts, flops = {}, 0
-    for name, kind, operand in re.findall(r"^\s+[0-9a-f]+:\s+(v?(?:fn?m(?:add|sub)\d+|add|"
-                                          r"sub|mul|div|sqrt)([sp])d)\s+(\S+)", body, re.M):
-        counts[name] = counts.get(name, 0) + 1
-        lanes = 1 if kind == "s" else 8 if "zmm" in operand else 4 if "ymm" in operand else 2
-        flops += lanes * (2 if name.lstrip("v").startswith("f") else 1)
-    return (flops, counts) if flops else None
 
 
 def measured_step(sc, setting, repeats=REPEATS):
     """One step's cost (s): the kernel's clock per step of ``simulate(sc, **setting)``, best of
     ``repeats``."""
-    step = np.inf
-    for _ in range(repeats):
-        ds = sb.simulate(sc, **setting)
-        step = min(step, ds.attrs["kernel_time"] / ds.attrs["steps"])
-    return step
+    return harness.timed(lambda: sb.simulate(sc, **setting), repeats,
+                         clock=machine_limits.kernel_step).best
 
 
 def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
@@ -270,105 +158,111 @@ def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
     (the same instructions issue at the same rate on full registers on AVX2 and AVX-512
     machines; lanes work, issue 13 item 1, keeps the arithmetic and its order, so no FMA)."""
     step = measured_step(sc, setting, repeats)
-    lanes = vector_lanes()
+    lanes = harness.vector_lanes()
     scalar_bound = flops / scalar_rate
     return dict(step=step, flops=flops, lanes=lanes, scalar_bound=scalar_bound,
                 vector_bound=scalar_bound / lanes, scalar_ratio=step / scalar_bound,
                 vector_ratio=step * lanes / scalar_bound)
 
 
-def time_sweepbeam(ref):
-    print(f"\n-- sweepbeam: whole simulate() call, warm, best of {ROUNDS} rounds of "
-          f"{5 * REPEATS} over the settings")
-    rows = []
-    sc = scene()
+def time_sweepbeam(report, ref):
+    report.line(f"sweepbeam: the whole `simulate()` call, warm, best of {ROUNDS} rounds of "
+                f"{5 * REPEATS} calls over the settings (rounds, so that a burst of the host's "
+                f"noise does not land on one setting's whole sample).")
     # Rounds over all the settings, each setting's best of all: a burst of the host's noise
     # (tens of ms) would otherwise land on one setting's whole sample of sub-millisecond calls.
     best = {}
     for _ in range(ROUNDS):
         for k, setting in enumerate(SWEEPBEAM_SETTINGS):
-            seconds, _, overhead, ds = whole_calls(sc, setting, 5 * REPEATS)
+            seconds, _, overhead, ds = whole_calls(scene(), setting, 5 * REPEATS)
             old = best.get(k, (np.inf, np.inf, None))
             best[k] = (min(old[0], seconds), min(old[1], overhead), ds)
+    table = report.table(["setting", "whole call (ms)", "max error (m)",
+                          "outside the kernel (ms)"], widths=[44])
+    rows = []
     for k, setting in enumerate(SWEEPBEAM_SETTINGS):
         seconds, overhead, ds = best[k]
-        err = history_error(ds.time.values, ds.u2_probe.values, ref)
+        err = harness.history_error(ds.time.values, ds.u2_probe.values, ref)
         rows.append((setting, seconds, err, overhead))
-        print(f"  {str(setting):60s} {seconds * 1e3:8.3f} ms  err {err:8.1e} m  "
-              f"outside the kernel {overhead * 1e3:6.3f} ms")
+        table.row(label(setting), f"{seconds * 1e3:.3f}", f"{err:.1e}", f"{overhead * 1e3:.3f}")
     return rows
 
 
-def print_split(setting):
+def print_split(report, setting):
     split = overhead_split(scene(), setting, repeats=5 * REPEATS)
-    print(f"\n-- simulate {setting}: where the whole call goes (best of {5 * REPEATS} each)")
+    report.line(f"Where the whole `simulate` call of {label(setting)} goes (best of "
+                f"{5 * REPEATS} each):")
+    table = report.table(["part", "ms"])
     for part in ("dataset", "rest", "kernel", "whole"):
-        print(f"  {part:8s} {split[part] * 1e3:7.3f} ms")
-    print(f"  outside the kernel {split['outside'] * 1e3:.3f} ms (target <= 0.1 ms); "
-          f"for a scene not seen before {split['new_scene'] * 1e3:.3f} ms")
+        table.row(part, f"{split[part] * 1e3:.3f}")
+    report.line(f"Outside the kernel {split['outside'] * 1e3:.3f} ms (target <= 0.1 ms); for a "
+                f"scene not seen before {split['new_scene'] * 1e3:.3f} ms.")
 
 
-def print_bounds(setting):
+def print_bounds(report, setting):
     sc = scene()
-    modes = as_modes(setting.get("modes"), sc.support)
-    counted = rk4_step_flops(sb.build_model(sc.support, "proposed", *modes.as_tuple(), True,
-                                            axial="condensed", specialize=True))
+    counted = machine_limits.counted_rk4_step(sc, setting.get("modes"), axial="condensed")
     if counted is None:
-        print("\n-- step bounds: no cached condensed loop or no objdump; skipped")
-        return
+        report.line("Step bounds: no cached condensed loop or no objdump; skipped.")
+        return None
     flops, counts = counted
     scalar_rate, _ = machine_limits.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
-    print("\n-- the condensed specialized RK4 step against the arithmetic bounds")
-    print(f"  compiled loop, four derivatives: {flops} flops "
-          f"({', '.join(f'{k} {v}' for k, v in counts.items())})")
-    print(f"  measured step {b['step'] * 1e9:.0f} ns; "
-          f"scalar bound {b['scalar_bound'] * 1e9:.0f} ns "
-          f"at {scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
-          f"{b['vector_bound'] * 1e9:.0f} ns on {b['lanes']} lanes ({b['vector_ratio']:.1f}x)")
+    report.line(f"The {label(setting)} RK4 step against the arithmetic bounds: "
+                f"{flops} flops in the compiled loop, four derivatives "
+                f"({', '.join(f'{k} {v}' for k, v in counts.items())}); measured step "
+                f"{b['step'] * 1e9:.0f} ns; scalar bound {b['scalar_bound'] * 1e9:.0f} ns at "
+                f"{scalar_rate / 1e9:.2f} Gflop/s ({b['scalar_ratio']:.2f}x); vector bound "
+                f"{b['vector_bound'] * 1e9:.0f} ns on {b['lanes']} lanes "
+                f"({b['vector_ratio']:.1f}x).")
     return b["step"]
 
 
-def print_exponential_step(setting, rk4_step):
+def print_exponential_step(report, setting, rk4_step):
     """The exponential RK4 step's cost against RK4's (the same four derivatives, and 13 small
     matrix products on the lateral block; LLVM keeps or unrolls its stage loop as it does
     RK4's, so its flops are not counted apart)."""
     step = measured_step(scene(), setting)
     ratio = f" ({step / rk4_step:.2f}x RK4's)" if rk4_step else ""
-    print(f"\n-- the condensed specialized exponential RK4 step: {step * 1e9:.0f} ns{ratio}")
+    report.line(f"The {label(setting)} exponential RK4 step: {step * 1e9:.0f} ns{ratio}.")
 
 
-def time_scipy(ref):
-    print("\n-- SciPy solve_ivp: whole solve_scene() call, analytic Jacobian")
+def time_scipy(report, ref):
+    report.line("SciPy `solve_ivp`: the whole `solve_scene()` call, analytic Jacobian, best of 2.")
+    table = report.table(["solver", "rtol", "whole call (s)", "max error (m)"])
     rows = []
     for method, rtol in SCIPY_SETTINGS:
-        seconds, ds = best_of(lambda: solve_scene(scene(), method=method, rtol=rtol), repeats=2)
-        err = history_error(ds.time.values, ds.u2_probe.values, ref)
-        rows.append(((method, rtol), seconds, err))
-        print(f"  {method:8s} rtol {rtol:7.0e}  {seconds:8.3f} s  err {err:8.1e} m")
+        run = harness.time_baseline(scene(), method=method, rtol=rtol)
+        err = harness.run_error(run.result, ref)
+        rows.append(((method, rtol), run.best, err))
+        table.row(method, f"{rtol:.0e}", f"{run.best:.3f}", f"{err:.1e}")
     return rows
 
 
-def timed_sweep(side, workers=1, setting=SWEEP_SETTINGS["RK4 in lanes"]):
-    """(s, Dataset) of the whole sweep of side x side scenes around example 1 (Omega_s 5.5-6.5,
-    T_s 14-16 s; condensed, specialized, ``setting`` (integrator and dt), after a one-scene
-    sweep that warms its kernels (sweeps/bench_lanes.py times it too)."""
-    config = dict(support="cantilever", formulations=["proposed"], t_end=T_END,
-                  axial="condensed", specialize=True, **setting,
-                  grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
-                            T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
-    sb.sweep(config, workers=workers, progress=False, omega_s=6.0, T_s=15.0)  # warm the kernels
-    started = time.perf_counter()
-    ds = sb.sweep(config, workers=workers, progress=False)
-    return time.perf_counter() - started, ds
+def sweep_config(side, setting=SWEEP_SETTINGS["RK4 in lanes"]):
+    """The sweep of side x side scenes around example 1 (Omega_s 5.5-6.5, T_s 14-16 s;
+    condensed, specialized, ``setting``: integrator and dt); sweeps/bench_lanes.py times it
+    too."""
+    return dict(support="cantilever", formulations=["proposed"], t_end=T_END,
+                axial="condensed", specialize=True, **setting,
+                grid=dict(omega_s=dict(start=5.5, stop=6.5, num=side),
+                          T_s=dict(start=14.0, stop=16.0, num=side), L=10.0))
 
 
-def time_sweep(workers, name):
-    seconds, ds = timed_sweep(SWEEP_SIDE, workers, SWEEP_SETTINGS[name])
-    n = SWEEP_SIDE * SWEEP_SIDE
-    print(f"  {name}, {n} scenes, {workers} worker(s): {seconds:.2f} s, "
-          f"{seconds / n * 1e3:.3f} ms a scene ({int((ds.status == 0).sum())} ok)")
-    return seconds / n
+def time_sweeps(report):
+    report.line(f"A whole sweep of {SWEEP_SIDE} x {SWEEP_SIDE} scenes around example 1 "
+                f"(condensed, specialized), after a warm sweep of {harness.WARM_SCENES} of them; "
+                f"time per scene including the local cluster's start.")
+    table = report.table(["scheme", "workers", "scenes", "whole sweep (s)", "ms a scene", "ok"],
+                         widths=[16])
+    per_scene = {}
+    for name, setting in SWEEP_SETTINGS.items():
+        for workers in (1, 2):
+            run = harness.time_sweep(sweep_config(SWEEP_SIDE, setting), workers=workers)
+            per_scene[name, workers] = run.per_scene
+            table.row(f"{name} ({label(setting)})", workers, run.scenes, f"{run.seconds:.2f}",
+                      f"{run.per_scene * 1e3:.3f}", run.ok)
+    return per_scene
 
 
 def fastest(rows):
@@ -376,65 +270,75 @@ def fastest(rows):
     return min(ok, key=lambda r: r[1]) if ok else None
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--no-jax", action="store_true", help="skip the JAX + diffrax peer")
-    args = parser.parse_args()
-
-    print(f"reference: example 1, t_end {T_END} s, RK4 step-converged to 1e-7 m ...", flush=True)
-    ref, _ = step_converged(scene())
-
-    ours = time_sweepbeam(ref)
-    print_split(SPLIT_SETTING)
-    print_exponential_step(SPLIT_SETTING, print_bounds(dict(CONDENSED, dt=0.02)))
-    scipy = time_scipy(ref)
-    peers = [] if args.no_jax else time_diffrax(ref)
-
-    print(f"\n-- whole sweep of {SWEEP_SIDE}x{SWEEP_SIDE} scenes around example 1 "
-          f"(condensed, specialized): {SWEEP_SETTINGS}")
-    per_scene = {(name, workers): time_sweep(workers, name)
-                 for name in SWEEP_SETTINGS for workers in (1, 2)}
-
+def summary(report, ours, scipy, diffrax, per_scene):
     best_ours, best_scipy = fastest(ours), fastest(scipy)
-    print(f"\n== at max error <= {TARGET:g} m, example 1, t_end {T_END} s, one core each")
+    report.line(f"At max error <= {TARGET:g} m, example 1, t_end {T_END:g} s, one core each:")
     if best_ours is None or best_scipy is None:
-        print("  a side did not reach the target")
+        report.line("- a side did not reach the target")
         return
-    print(f"  sweepbeam simulate {best_ours[0]}: {best_ours[1] * 1e3:.3f} ms "
-          f"(err {best_ours[2]:.1e} m; {best_ours[3] * 1e3:.3f} ms outside the kernel)")
-    print(f"  SciPy {best_scipy[0]}: {best_scipy[1]:.3f} s (err {best_scipy[2]:.1e} m)")
-    print(f"  whole simulate call vs SciPy's best: {best_scipy[1] / best_ours[1]:.0f}x "
-          "(target >= 1000x)")
+    report.line(f"- sweepbeam `simulate`, {label(best_ours[0])}: {best_ours[1] * 1e3:.3f} ms "
+                f"(error {best_ours[2]:.1e} m; {best_ours[3] * 1e3:.3f} ms outside the kernel)")
+    report.line(f"- SciPy {best_scipy[0][0]} at rtol {best_scipy[0][1]:.0e}: "
+                f"{best_scipy[1]:.3f} s (error {best_scipy[2]:.1e} m)")
+    report.line(f"- whole simulate call against SciPy's best: "
+                f"**{best_scipy[1] / best_ours[1]:.0f}x** (target >= 1000x)")
     for name in SWEEP_SETTINGS:
         one, two = per_scene[name, 1], per_scene[name, 2]
-        print(f"  sweep, {name}, 1 worker: {one * 1e3:.3f} ms a scene, "
-              f"{best_scipy[1] / one:.0f}x SciPy's best (target >= 1000x, stretch 3000x); "
-              f"2 workers: {two * 1e3:.3f} ms a scene ({one / two:.2f}x one worker)")
+        report.line(f"- sweep, {name}, 1 worker: {one * 1e3:.3f} ms a scene, "
+                    f"**{best_scipy[1] / one:.0f}x** SciPy's best (target >= 1000x, stretch "
+                    f"3000x); 2 workers: {two * 1e3:.3f} ms a scene ({one / two:.2f}x one "
+                    f"worker)")
     per_scene_1 = min(per_scene[name, 1] for name in SWEEP_SETTINGS)
-    best_peer = fastest(peers)
+    best_peer = fastest(diffrax)
     if best_peer is not None:
-        print(f"  diffrax {best_peer[0]}: {best_peer[1] * 1e3:.1f} ms a scene "
-              f"(err {best_peer[2]:.1e} m): sweepbeam's sweep is "
-              f"{best_peer[1] / per_scene_1:.0f}x faster per scene")
-    elif peers:
-        print("  diffrax: no setting reached the target")
+        report.line(f"- diffrax {best_peer[0][0]} at rtol {best_peer[0][1]:.0e}: "
+                    f"{best_peer[1] * 1e3:.1f} ms a scene (error {best_peer[2]:.1e} m): "
+                    f"sweepbeam's sweep is {best_peer[1] / per_scene_1:.0f}x faster per scene")
+    elif diffrax:
+        report.line("- diffrax: no setting reached the target")
 
 
-def time_diffrax(ref):
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--no-jax", action="store_true", help="skip the JAX + diffrax peer")
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    report = harness.Report("whole_calls", "Whole calls and whole sweeps against SciPy "
+                            "(example 1, one core against one core)", script=__file__,
+                            argv=argv)
+    print(f"reference: example 1, t_end {T_END} s, RK4 step-converged to 1e-7 m ...", flush=True)
+    ref, _ = step_converged(scene())
+    report.line(f"Example 1 of the paper (proposed formulation, paper modes), t_end {T_END:g} s; "
+                f"every error is the max |u2 - u2_ref| of the probe against RK4 step-converged "
+                f"to 1e-7 m (sweepbeam.reference.step_converged).")
+    ours = time_sweepbeam(report, ref)
+    print_split(report, SPLIT_SETTING)
+    print_exponential_step(report, SPLIT_SETTING, print_bounds(report, dict(CONDENSED, dt=0.02)))
+    scipy = time_scipy(report, ref)
+    diffrax = [] if args.no_jax else time_diffrax(report, ref)
+    per_scene = time_sweeps(report)
+    summary(report, ours, scipy, diffrax, per_scene)
+    report.write(args.write_docs)
+
+
+def time_diffrax(report, ref):
     """Tsit5 and Kvaerno5 on the same modal model, one scene and vmapped batches."""
     libs = peers.load()
     if libs is None:
+        report.line("JAX + diffrax not installed (`pip install -e '.[peers]'`): peer skipped.")
         return []
-    print("\n-- JAX + diffrax: one scene (compiled, warm) and vmapped batches")
+    report.line("JAX + diffrax: one scene (compiled, warm) and vmapped batches.")
+    table = report.table(["solver", "rtol", "one scene (s)", "vmapped batch", "ms a scene",
+                          "max error (m)"])
     rows = []
     times = ref.time.values
     for name, rtol, batch in DIFFRAX_SETTINGS:
         out = peers.run(libs, scene(), times, name, rtol, batch)
-        err = history_error(times, out["u2"], ref)
-        err_batched = history_error(times, out["u2_batched"], ref)
+        err = harness.history_error(times, out["u2"], ref)
+        err_batched = harness.history_error(times, out["u2_batched"], ref)
         rows.append(((name, rtol), out["batched"], max(err, err_batched)))
-        print(f"  {name:9s} rtol {rtol:7.0e}  one scene {out['one']:7.3f} s  vmapped x{batch} "
-              f"{out['batched'] * 1e3:8.2f} ms a scene  err {err:8.1e} m", flush=True)
+        table.row(name, f"{rtol:.0e}", f"{out['one']:.3f}", f"x{batch}",
+                  f"{out['batched'] * 1e3:.2f}", f"{err:.1e}")
     return rows
 
 

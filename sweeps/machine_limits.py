@@ -1,25 +1,30 @@
-"""How close the kernels run to this machine's limits (printed by speed_accuracy.py).
+"""How close the kernels run to this machine's limits (printed by speed_accuracy.py too).
 
-- The arithmetic lower bound of an RK4 step: the floating-point operations of four state
-  derivatives and the stage updates, counted from the loops of kernels/elastic.py, motion.py and
-  integrators.py, at the scalar rate this machine measures (independent multiply-adds, no SIMD:
-  the kernels are compiled without fastmath, so nothing is vectorised across a reduction).
+- The arithmetic lower bound of an RK4 step: the floating-point operations of the step,
+  counted in the compiled loop's machine code (sweeps/_harness.rk4_step_flops), at the scalar
+  rate this machine measures (independent multiply-adds, no SIMD: the kernels are compiled
+  without fastmath, so nothing is vectorised across a reduction).
 - Time to the first scene in a new process with a warm cache of compiled kernels.
 - Peak memory of a 10 000-scene run without histories.
 
-Usage: python sweeps/machine_limits.py   (or through speed_accuracy.py)
+    python sweeps/machine_limits.py                # ~3 min (one cold compilation in it)
+    python sweeps/machine_limits.py --write-docs   # and its section of docs/benchmarks.md
 """
+import argparse
 import json
 import os
 import subprocess
 import sys
 import tempfile
-import time
+from dataclasses import replace
 
 import numba
 import numpy as np
 
 from sweepbeam import build_model, paper_example, simulate
+from sweepbeam.scenes import as_modes
+
+import _harness as harness
 
 
 @numba.njit(cache=True, fastmath=False)
@@ -53,41 +58,37 @@ def scalar_rates(n=50_000_000, repeats=3):
     """(throughput, latency-bound) rates in flop/s; a multiply-add counts as two flops."""
     out = []
     for kernel, chains in ((_independent_multiply_adds, 8), (_dependent_multiply_adds, 1)):
-        kernel(10, 0.999999)
-        best = np.inf
-        for _ in range(repeats):
-            started = time.perf_counter()
-            kernel(n // chains, 0.999999)
-            best = min(best, time.perf_counter() - started)
+        best = harness.timed(lambda: kernel(n // chains, 0.999999), repeats, warm=True).best
         out.append(2.0 * (n // chains) * chains / best)
     return tuple(out)
 
 
-def state_derivative_flops(n1, n2, nu):
-    """Flops of one state_derivative of the dynamic model, counted from the kernel loops."""
-    strain = nu * (2 * n1 + 2 * n2 * n2 + 2 * n2 + 2)
-    forces = n1 * (2 * n1 + 2 * nu + 1) + n2 * (4 * n2 + 2 * nu + 5)
-    generalized = 1 + n1 * (2 + 3 * n1 + 5 * n2) + n2 * (2 + 3 * n2 + 5 * n1)
-    inverse_mass = 2 * n1 * n1 + 2 * n2 * n2
-    return strain + forces + generalized + inverse_mass
-
-
-def rk4_step_flops(n1, n2, nu):
-    """Four state derivatives, three stage states (2 flops each) and the final update (7)."""
-    n_state = 2 * (n1 + n2)
-    return 4 * state_derivative_flops(n1, n2, nu) + n_state * (3 * 2 + 7)
+def kernel_step(ds):
+    """The kernel's clock per step of a simulate run (s)."""
+    return ds.attrs["kernel_time"] / ds.attrs["steps"]
 
 
 def rk4_step_cost(example=1, repeats=5, **options):
     """Measured seconds per RK4 step of the dynamic proposed model (best of repeats); options
     go to simulate (specialize=True: kernels compiled for the mode counts)."""
     scene = paper_example(example)
-    best = np.inf
-    for _ in range(repeats):
-        ds = simulate(scene, "proposed", integrator="rk4", **options)
-        best = min(best, ds.attrs["kernel_time"] / ds.attrs["steps"])
-    model = build_model(scene.support, "proposed", *map(int, ds.attrs["modes"]))
-    return best, rk4_step_flops(model.m11.shape[0], model.m22.shape[0], model.g.shape[0])
+    return harness.timed(lambda: simulate(scene, "proposed", integrator="rk4", **options),
+                         repeats, clock=kernel_step).best
+
+
+def counted_rk4_step(scene, modes=None, axial="dynamic", formulation="proposed"):
+    """harness.rk4_step_flops of the specialized model of ``scene`` (``modes``, ``axial``),
+    after two short runs that put what it reads in Numba's cache: the specialized RK4 loop,
+    and one derivative compiled for the same model (condensed: RK4's own settle; dynamic: the
+    specialized Newmark start).  None without objdump."""
+    modes = as_modes(modes, scene.support)
+    short = replace(scene, t_end=min(scene.t_end, 0.1))
+    options = dict(formulation=formulation, modes=modes.as_tuple(), axial=axial, specialize=True)
+    simulate(short, **options)
+    if axial == "dynamic":
+        simulate(short, integrator="newmark", **options)
+    return harness.rk4_step_flops(build_model(scene.support, formulation, *modes.as_tuple(),
+                                              True, axial=axial, specialize=True))
 
 
 _FIRST_SCENE = """
@@ -110,11 +111,9 @@ def first_scene_time(cold=False, **options):
             env["NUMBA_CACHE_DIR"] = empty
         else:
             subprocess.run([sys.executable, "-c", script], check=True, capture_output=True)
-        started = time.perf_counter()
-        out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
-                             text=True, env=env)
-        total = time.perf_counter() - started
-    return total, float(out.stdout.split()[0])
+        run = harness.timed(lambda: subprocess.run([sys.executable, "-c", script], check=True,
+                                                   capture_output=True, text=True, env=env))
+    return run.best, float(run.result.stdout.split()[0])
 
 
 _BATCH_MEMORY = """
@@ -201,8 +200,10 @@ def step_loop_allocations(integrator="rk4"):
 def report():
     """The printed lines and a dict of the figures."""
     throughput, latency = scalar_rates()
-    step, flops = rk4_step_cost()
-    special_step, _ = rk4_step_cost(specialize=True)
+    step = rk4_step_cost()
+    special_step = rk4_step_cost(specialize=True)
+    counted = counted_rk4_step(paper_example(1))
+    flops = counted[0] if counted else float("nan")
     bound = flops / throughput
     total, inside = first_scene_time()
     fastest = dict(axial="condensed", dt=0.04, specialize=True)
@@ -222,9 +223,9 @@ def report():
         f"scalar rate: {throughput / 1e9:.2f} Gflop/s independent multiply-adds, "
         f"{latency / 1e9:.2f} Gflop/s in one dependent chain",
         f"RK4 step (example 1, proposed, dynamic): {step * 1e9:.0f} ns measured; "
-        f"{flops} flops -> lower bound {bound * 1e9:.0f} ns; ratio {step / bound:.1f} "
-        f"(target <= 3); compiled for the mode counts (specialize=True): "
-        f"{special_step * 1e9:.0f} ns, ratio {special_step / bound:.1f}",
+        f"{flops} flops (counted in the compiled loop) -> lower bound {bound * 1e9:.0f} ns; "
+        f"ratio {step / bound:.1f} (target <= 3); compiled for the mode counts "
+        f"(specialize=True): {special_step * 1e9:.0f} ns, ratio {special_step / bound:.1f}",
         f"first scene in a new process, warm cache: {total:.2f} s from interpreter start "
         f"({inside:.2f} s after it; target < 2 s); the fastest option (condensed, specialized, "
         f"dt = 40 ms): {special_total:.2f} s warm, {cold_total:.1f} s with an empty cache "
@@ -238,5 +239,16 @@ def report():
     return lines, figures
 
 
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    out = harness.Report("machine_limits", "Machine limits: the RK4 step's arithmetic bound, "
+                         "the first scene, memory", script=__file__, argv=argv)
+    for line in report()[0]:
+        out.line(f"- {line}")
+    out.write(args.write_docs)
+
+
 if __name__ == "__main__":
-    print("\n".join(report()[0]))
+    main()

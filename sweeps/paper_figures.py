@@ -43,11 +43,11 @@ def convergence_table():
             print(f"| {example} | {modes} | {peaks[0]:.5f} | {peaks[1]:.5f} |")
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--folder", default=pathlib.Path(__file__).resolve().parents[1] / "docs",
                         type=pathlib.Path, help="where the PNGs go")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     args.folder.mkdir(parents=True, exist_ok=True)
     figures(args.folder)
     convergence_table()

@@ -7,13 +7,14 @@ diffrax, :func:`load` says so and returns None, and the scripts skip the peer.  
 one thread (XLA flags set before it is imported) so that it uses one core like every other run.
 """
 import os
-import time
 
 import numpy as np
 
 import sweepbeam as sb
 from sweepbeam.baseline import ATOL_PER_RTOL
 from sweepbeam.scenes import as_modes
+
+import _harness as harness
 
 os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false "
                                    "intra_op_parallelism_threads=1")
@@ -97,16 +98,6 @@ def solver(libs, scene, times, name, rtol):
     return solve
 
 
-def best_of(call, repeats):
-    """(best wall time of ``repeats`` calls, the last call's result)."""
-    best, out = np.inf, None
-    for _ in range(repeats):
-        started = time.perf_counter()
-        out = call()
-        best = min(best, time.perf_counter() - started)
-    return best, out
-
-
 def run(libs, scene, times, name, rtol, batch, repeats=2):
     """One setting, warm (compiled first): dict of the time of one scene ("one", s), the time
     per scene of a vmapped batch of ``batch`` scenes over omega_s in [5.5, 6.5] with the
@@ -117,15 +108,16 @@ def run(libs, scene, times, name, rtol, batch, repeats=2):
     omega_s = scene.spin.omega_s
     # Compiled ahead of time, so that no untimed run is spent on compiling.
     one = jax.jit(solver(libs, scene, times, name, rtol)).lower(omega_s).compile()
-    seconds, (u2, n_steps) = best_of(lambda: jax.block_until_ready(one(omega_s)), 1)
+    first = harness.timed(lambda: jax.block_until_ready(one(omega_s)))
+    seconds, (u2, n_steps) = first.best, first.result
     if seconds < SLOW_RUN and repeats > 1:
-        seconds = min(seconds, best_of(lambda: jax.block_until_ready(one(omega_s)),
-                                       repeats - 1)[0])
+        seconds = min(seconds, harness.timed(lambda: jax.block_until_ready(one(omega_s)),
+                                             repeats - 1).best)
     out = dict(one=seconds, u2=np.asarray(u2), steps=int(n_steps), batched=None,
                u2_batched=None)
     if batch >= 2:
         omegas = jnp.linspace(5.5, 6.5, batch).at[0].set(omega_s)
         batched = jax.jit(jax.vmap(solver(libs, scene, times, name, rtol))).lower(omegas).compile()
-        seconds, (u2s, _) = best_of(lambda: jax.block_until_ready(batched(omegas)), 1)
-        out.update(batched=seconds / batch, u2_batched=np.asarray(u2s[0]))
+        run = harness.timed(lambda: jax.block_until_ready(batched(omegas)))
+        out.update(batched=run.best / batch, u2_batched=np.asarray(run.result[0][0]))
     return out

@@ -5,7 +5,8 @@ step-converged reference of the paper's model (sweepbeam.reference): the maximum
 over the 20 s run and the error of the peak deflection, against the wall time per scene.
 
 - SciPy solve_ivp (RK45, DOP853, LSODA, Radau, BDF; analytic Jacobian for the implicit ones) over
-  rtol 1e-2, 3e-3 (not LSODA), 1e-3 ... 1e-10, time = the solve_ivp call;
+  rtol 1e-2, 3e-3 (not LSODA), 1e-3 ... 1e-10, time = the solve_ivp call (solver against
+  solver: sweeps/bench_whole_calls.py times the whole calls of both);
 - sweepbeam RK4 and Newmark over dt, time = the compiled loop's own clock per scene;
 - cheaper models: the axial modes condensed quasi-statically (RK4, Newmark, and the exponential
   RK4, which takes steps past RK4's stability limit) and fewer modes;
@@ -16,28 +17,31 @@ over the 20 s run and the error of the peak deflection, against the wall time pe
   Kvaerno5 over rtol, time = one jitted solve (compiled, warm), and the same in vmapped batches
   of scenes (time per scene); without jax the peer is skipped with a message.
 
-Writes <out>/speed_accuracy.nc (one row per run) and <out>/speed_accuracy.png, prints the
-reference convergence tables, the work-precision table and the machine-limit figures.
+Timing and errors are sweeps/_harness.py's.  Writes <out>/speed_accuracy.nc (one row per run)
+and <out>/speed_accuracy.png, prints the reference convergence tables, the work-precision table
+and the machine-limit figures.  <out> is docs/ with --write-docs (which also replaces the
+section speed_accuracy of docs/benchmarks.md), else scratch/speed_accuracy/: a trial run leaves
+the published chart alone.
 
     python sweeps/speed_accuracy.py                 # everything (run time: docs/speed.md)
     python sweeps/speed_accuracy.py --quick         # rtol 1e-3, 1e-6, 1e-9 and fewer steps
     python sweeps/speed_accuracy.py --no-jax        # without the diffrax peer
+    python sweeps/speed_accuracy.py --write-docs    # docs/speed_accuracy.*, docs/benchmarks.md
 """
 import argparse
 import os
-import sys
 
 import numpy as np
 import xarray as xr
 
 from sweepbeam import paper_example, simulate
-from sweepbeam.baseline import SOLVERS, solve_scene
+from sweepbeam.baseline import SOLVERS
 from sweepbeam.netcdf import write_netcdf
-from sweepbeam.reference import format_rows, max_change, mode_convergence, peak, reference_solution
+from sweepbeam.reference import format_rows, max_change, mode_convergence, reference_solution
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import machine_limits  # noqa: E402 (a sibling script)
-import peers  # noqa: E402 (a sibling script)
+import _harness as harness
+import machine_limits
+import peers
 
 TARGET_ERROR = 1e-4  # m, the accuracy at which the issue's speed target is quoted
 RTOLS = [10.0**-k for k in range(3, 11)]
@@ -78,42 +82,29 @@ QUICK_DIFFRAX_BATCH = {"Tsit5": 8, "Kvaerno5": 2}
 
 def errors(ds, ref):
     """(max |u2 - u2_ref|, |peak - peak_ref|) in m on the run's samples; inf if it diverged."""
-    if ds.attrs.get("status") not in ("ok",):
+    if harness.failed(ds):
         return np.inf, np.inf
     return history_errors(ds.time.values, ds.u2_probe.values, ref)
 
 
 def history_errors(times, u2, ref):
     """:func:`errors` of a probe history u2 at ``times``."""
-    if np.isnan(u2).any():
-        return np.inf, np.inf
-    inside = times <= ref.time.values[-1] + 1e-9
-    ref_u2 = ref.u2_probe.sel(time=times[inside], method="nearest", tolerance=1e-9)
-    return max_change(u2[inside], ref_u2.values), abs(peak(u2) - peak(ref.u2_probe.values))
+    return harness.history_error(times, u2, ref), harness.peak_error(u2, ref)
 
 
 def sweepbeam_run(scene, **kwargs):
-    """Best per-scene kernel time of REPEATS runs, and the dataset."""
-    best, ds = np.inf, None
-    for _ in range(REPEATS):
-        ds = simulate(scene, "proposed", **kwargs)
-        best = min(best, ds.attrs["kernel_time"])
-        if ds.attrs["status"] != "ok":
-            break
-    return best, ds
+    """Best per-scene kernel time of REPEATS runs (one if it diverges), and the dataset."""
+    runs = harness.timed(lambda: simulate(scene, "proposed", **kwargs), REPEATS,
+                         clock=harness.kernel_time, until=harness.failed)
+    return runs.best, runs.result
 
 
 def scipy_run(scene, solver, rtol):
-    """Best wall time of up to SCIPY_REPEATS solve_ivp runs (while they stay short), and the
+    """Best solve_ivp time of up to SCIPY_REPEATS runs (while they stay short), and the
     dataset."""
-    best, spent, ds = np.inf, 0.0, None
-    for _ in range(SCIPY_REPEATS):
-        ds = solve_scene(scene, "proposed", method=solver, rtol=rtol)
-        best = min(best, ds.attrs["wall_time"])
-        spent += ds.attrs["wall_time"]
-        if spent > SCIPY_REPEAT_BUDGET or ds.attrs["status"] != "ok":
-            break
-    return best, ds
+    runs = harness.time_baseline(scene, method=solver, rtol=rtol, repeats=SCIPY_REPEATS,
+                                 budget=SCIPY_REPEAT_BUDGET, clock=harness.solver_time)
+    return runs.best, runs.result
 
 
 def sweepbeam_plan(support, quick):
@@ -226,22 +217,21 @@ def fastest_within(ds, example, method=None, prefix=None, target=TARGET_ERROR):
     return sel.isel(run=int(np.argmin(sel.time_per_scene.values)))
 
 
-def table(ds):
-    lines = [f"{'example':>7}  {'method':44s} {'fastest <= 1e-4 m':>18} {'setting':>12} "
-             f"{'max err (m)':>11} {'best max err':>12}"]
+def table(report, ds):
+    """The work-precision table: each method's fastest run within TARGET_ERROR."""
+    rows = report.table(["example", "method", f"fastest <= {TARGET_ERROR:g} m (s)", "setting",
+                         "max err (m)", "best max err (m)"], widths=[7, 44, 18, 12, 11, 12])
     for example in np.unique(ds.example.values):
         for method in dict.fromkeys(ds.method.values[ds.example.values == example]):
             best = fastest_within(ds, example, method)
             runs = ds.where((ds.example == example) & (ds.method == method), drop=True)
-            floor = float(runs.max_error.min())
+            floor = f"{float(runs.max_error.min()):.2e}"
             if best is None:
-                lines.append(f"{example:>7}  {method:44s} {'not reached':>18} {'':>12} {'':>11} "
-                             f"{floor:12.2e}")
+                rows.row(example, method, "not reached", "", "", floor)
             else:
-                lines.append(f"{example:>7}  {method:44s} {float(best.time_per_scene):16.4f} s "
-                             f"{str(best.parameter_name.values)}={float(best.parameter):8.1e} "
-                             f"{float(best.max_error):11.2e} {floor:12.2e}")
-    return "\n".join(lines)
+                rows.row(example, method, f"{float(best.time_per_scene):.4f}",
+                         f"{str(best.parameter_name.values)}={float(best.parameter):.1e}",
+                         f"{float(best.max_error):.2e}", floor)
 
 
 def speedup_line(ds, example=1):
@@ -271,7 +261,8 @@ def head_to_head(ds, example=1, rounds=5):
     ratios, fast_times, slow_times = [], [], []
     for _ in range(rounds):
         fast_times.append(sweepbeam_run(scene, **kwargs)[0])
-        slow_times.append(solve_scene(scene, "proposed", method=solver, rtol=rtol).attrs["wall_time"])
+        slow_times.append(harness.time_baseline(scene, method=solver, rtol=rtol, repeats=1,
+                                                clock=harness.solver_time).best)
         ratios.append(slow_times[-1] / fast_times[-1])
     return ratios, min(fast_times), min(slow_times)
 
@@ -349,8 +340,8 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="fewer rtols and steps")
     parser.add_argument("--examples", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=SOLVERS)
-    parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs"),
-                        help="folder for speed_accuracy.nc and .png (default docs/)")
+    parser.add_argument("--out", help="folder for speed_accuracy.nc and .png (default: docs/ "
+                        "with --write-docs, else scratch/speed_accuracy/)")
     parser.add_argument("--no-limits", action="store_true",
                         help="skip the machine-limit figures (scalar rate, first scene, memory)")
     parser.add_argument("--no-jax", action="store_true", help="skip the JAX + diffrax peer")
@@ -360,7 +351,13 @@ def main(argv=None):
                         "speed_accuracy.nc instead of running anything")
     parser.add_argument("--pair", metavar="NC", help="only time the speed target's pair of a "
                         "speed_accuracy.nc again, in alternating rounds, and record it there")
+    harness.add_docs_flag(parser)
     args = parser.parse_args(argv)
+    if args.write_docs and (args.replot or args.pair):
+        parser.error("--write-docs takes a measuring run: a file's old figures carry no commit "
+                     "or machine of their own")
+    report = harness.Report("speed_accuracy", "Speed against accuracy: the work-precision "
+                            "chart of the paper's examples", script=__file__, argv=argv)
     if args.pair:
         ds = xr.load_dataset(args.pair)
         for example in args.examples:
@@ -375,10 +372,12 @@ def main(argv=None):
         truncation = {int(k.rsplit("_", 1)[1]): float(v) for k, v in ds.attrs.items()
                       if k.startswith("mode_truncation_example_")}
         chart(ds, os.path.splitext(args.replot)[0] + ".png", truncation)
-        print(table(ds))
+        table(report, ds)
         for example in np.unique(ds.example.values):
             print(speedup_line(ds, example))
         return
+    out = args.out or os.path.join(harness.ROOT, "docs" if args.write_docs else
+                                   os.path.join("scratch", "speed_accuracy"))
     rtols = QUICK_RTOLS if args.quick else RTOLS
     records, truncation = [], {}
     for example in args.examples:
@@ -408,18 +407,28 @@ def main(argv=None):
             pairs[example] = result
             record_pair(ds, example, result)
     ds.attrs.update({f"mode_truncation_example_{k}": v for k, v in truncation.items()})
-    os.makedirs(args.out, exist_ok=True)
-    write_netcdf(ds, os.path.join(args.out, "speed_accuracy.nc"))
-    chart(ds, os.path.join(args.out, "speed_accuracy.png"), truncation)
-    print("\n== work-precision table (time per scene; 'best max err' = smallest error reached)")
-    print(table(ds))
-    print()
+    os.makedirs(out, exist_ok=True)
+    write_netcdf(ds, os.path.join(out, "speed_accuracy.nc"))
+    chart(ds, os.path.join(out, "speed_accuracy.png"), truncation)
+    print(f"-> {os.path.join(out, 'speed_accuracy.nc')}, speed_accuracy.png")
+    report.line("Each method's fastest run (time per scene: the compiled loop's clock for "
+                "sweepbeam, the solve_ivp call for SciPy, one jitted solve for diffrax) whose "
+                "max |u2 - u2_ref| over the 20 s run is within the target, against the "
+                "step-converged reference; 'best max err' is the smallest error the method "
+                f"reached.  Chart and data: {os.path.relpath(out, harness.ROOT)}/"
+                "speed_accuracy.png, .nc.")
+    table(report, ds)
     for example in args.examples:
-        print(speedup_line(ds, example))
+        report.line(f"- {speedup_line(ds, example)}")
         if example in pairs:
-            print(head_to_head_line(example, pairs[example]))
+            report.line(f"- {head_to_head_line(example, pairs[example])}")
+        if example in truncation:
+            report.line(f"- example {example}: the paper's modes against the richest set of the "
+                        f"mode-convergence table differ by {truncation[example]:.2e} m (the "
+                        f"truncation no step removes)")
     for line in limit_lines:
-        print(line)
+        report.line(f"- {line}")
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,6 @@ too, with their histories (resumable: rerunning reuses finished sweeps).  The sa
 """
 import argparse
 import pathlib
-import time
 
 import numpy as np
 import xarray as xr
@@ -33,6 +32,8 @@ from sweepbeam.classify import (REFERENCE_MODES, classify, linearized_dynamics, 
                                 status_fractions)
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
+
+import _harness as harness
 
 MATERIAL = dict(rho=1.2, E=7.0e10, A=4.0e-4, I=2.0e-7)  # Table 1 of the paper
 # Omega_s spans both sides of every critical speed; L spans a factor ~2.5 (critical speeds
@@ -158,16 +159,16 @@ class Clock:
     """Prints the time of each stage and keeps the total."""
 
     def __init__(self):
-        self.start = self.last = time.perf_counter()
+        self.start = self.last = harness.CLOCK()
 
     def __call__(self, what):
-        now = time.perf_counter()
+        now = harness.CLOCK()
         print(f"  {now - self.last:7.1f} s  {what}", flush=True)
         self.last = now
 
     @property
     def total(self):
-        return time.perf_counter() - self.start
+        return harness.CLOCK() - self.start
 
 
 def main(argv=None):

@@ -1,9 +1,7 @@
 """The JAX + diffrax peer of the benchmarks (sweeps/peers.py), when the optional ``.[peers]``
 extra is installed; skipped without it (tests/test_whole_call.py checks that the chart then
-skips the peer with a message)."""
-import os
-import sys
-
+skips the peer with a message).  sweeps/peers.py imports as a module (pytest's pythonpath
+setting in pyproject.toml)."""
 import numpy as np
 import pytest
 
@@ -11,12 +9,7 @@ import sweepbeam as sb
 from sweepbeam.baseline import ModalEquations, solve_scene
 from sweepbeam.scenes import as_modes
 
-SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
-sys.path.insert(0, SWEEPS)
-try:
-    import peers  # sets the one-thread XLA flags before jax is imported
-finally:
-    sys.path.remove(SWEEPS)
+import peers  # sets the one-thread XLA flags before jax is imported
 
 LIBS = peers.load()
 if LIBS is None:

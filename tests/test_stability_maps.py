@@ -114,14 +114,9 @@ def test_classifying_twice_changes_nothing(classified):
 
 
 def _maps_script():
-    import importlib.util
-    import pathlib
+    import stability_maps  # sweeps/ is on pytest's pythonpath (pyproject.toml)
 
-    path = pathlib.Path(__file__).parent.parent / "sweeps" / "stability_maps.py"
-    spec = importlib.util.spec_from_file_location("stability_maps", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return stability_maps
 
 
 def test_classify_takes_given_dynamics_unchanged(classified):

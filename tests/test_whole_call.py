@@ -1,7 +1,7 @@
 """simulate's work outside the kernel (issue 13): the Dataset built through xarray's direct
 constructors is the one xarray's own constructor builds, the remembered step frequencies are the
-fresh ones, and the benchmark scripts' helpers run in a tiny configuration (not timed)."""
-import os
+fresh ones, and the benchmark scripts' helpers run in a tiny configuration (not timed).  The
+scripts of sweeps/ import as modules (pytest's pythonpath setting in pyproject.toml)."""
 import sys
 
 import numpy as np
@@ -15,7 +15,6 @@ from sweepbeam._variables import (_TIME_INDEXES, _direct_history_dataset, histor
 from sweepbeam.formulations import build_model
 
 SIMULATE = sys.modules["sweepbeam.simulate"]
-SWEEPS = os.path.join(os.path.dirname(__file__), "..", "sweeps")
 # A short run of the generic RK4 loop that most test files compile anyway.
 SHORT = dict(t_end=0.3)
 # Attributes that differ between two runs of the same scene: clocks and the time of the run.
@@ -201,16 +200,10 @@ def test_the_frequency_key_tells_models_and_scenes_apart():
         assert steps.scene_step_frequencies(*args) == fresh, changes
 
 
-def _sweeps_module(name):
-    sys.path.insert(0, SWEEPS)
-    try:
-        return __import__(name)
-    finally:
-        sys.path.remove(SWEEPS)
-
-
 def test_the_whole_call_benchmark_helpers_run_tiny():
-    bench = _sweeps_module("bench_whole_calls")
+    import _harness as harness
+    import bench_whole_calls as bench
+
     scene = sb.paper_example(1, t_end=0.2)
     split = bench.overhead_split(scene, {}, repeats=2)
     assert set(split) == set(bench.SPLIT_PARTS) | {"whole", "outside", "rest"}
@@ -220,11 +213,12 @@ def test_the_whole_call_benchmark_helpers_run_tiny():
     assert bounds["vector_bound"] == pytest.approx(bounds["scalar_bound"] / bounds["lanes"])
     assert bounds["lanes"] in (2, 4, 8)
     # A generic model has no entry in the specialized loop's cache: nothing to count, no error.
-    assert bench.step_flops(build_model("cantilever", "proposed", 2, 3, 2, 3)) is None
+    assert harness.step_flops(build_model("cantilever", "proposed", 2, 3, 2, 3)) is None
 
 
 def test_flops_are_counted_by_lanes_and_fused_pairs():
-    bench = _sweeps_module("bench_whole_calls")
+    import _harness as harness
+
     listing = """
 0000000000000000 <_ZN4loop>:
    0:\tvmulsd %xmm1,%xmm2,%xmm3
@@ -238,16 +232,17 @@ def test_flops_are_counted_by_lanes_and_fused_pairs():
 0000000000000100 <_ZN5other>:
  100:\tvmulsd %xmm1,%xmm2,%xmm3
 """
-    flops, counts = bench.count_flops(listing, "loop")
+    flops, counts = harness.count_flops(listing, "loop")
     # 1 + 1 + 2 (FMA) + 4 (ymm) + 2 * 2 (fused, xmm) + 1; moves and the other function do not count
     assert flops == 13
     assert counts == {"vmulsd": 1, "vaddsd": 1, "vfmadd231sd": 1, "vmulpd": 1,
                       "vfnmadd213pd": 1, "vsqrtsd": 1}
-    assert bench.count_flops(listing, "absent") is None
+    assert harness.count_flops(listing, "absent") is None
 
 
 def test_the_chart_runs_without_jax_and_names_the_peer(monkeypatch, capsys):
-    chart = _sweeps_module("speed_accuracy")
+    import speed_accuracy as chart
+
     monkeypatch.setitem(sys.modules, "jax", None)  # import jax now raises ImportError
     assert chart.diffrax_runs(1, None, [1e-3], batch=2) == []
     assert "diffrax" in capsys.readouterr().out
