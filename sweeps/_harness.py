@@ -59,6 +59,7 @@ Provenance and docs/benchmarks.md
 """
 import fcntl
 import glob
+import inspect
 import os
 import pickle
 import platform
@@ -178,9 +179,16 @@ class SweepTiming:
 WARM_SCENES = 8
 
 
+# sweepbeam.sweep's own keywords (the rest of its keywords are config settings).
+_SWEEP_KEYWORDS = {name for name, p in inspect.signature(sb.sweep).parameters.items()
+                   if p.kind is not p.VAR_KEYWORD}
+
+
 def warm_grid(config, **options):
-    """The first values of the config's grid axes (as many as make WARM_SCENES scenes)."""
-    axes = resolve_config(config, **options).axes
+    """The first values of the grid axes of ``sweep(config, **options)`` (as many as make
+    WARM_SCENES scenes)."""
+    settings = {k: v for k, v in options.items() if k not in _SWEEP_KEYWORDS}
+    axes = resolve_config(config, **settings).axes
     grid, n = {}, 1
     for name, values in axes.items():
         take = max(1, min(len(values), -(-WARM_SCENES // n)))
@@ -471,6 +479,10 @@ def add_docs_flag(parser):
     return parser
 
 
+def _is_item(text):
+    return isinstance(text, str) and text.startswith("- ")
+
+
 def _cell(text):
     return str(text).replace("|", "\\|")
 
@@ -480,8 +492,9 @@ class Table:
 
     def __init__(self, columns, widths=None):
         self.columns = list(columns)
-        self.widths = [max(len(c), w) for c, w in zip(self.columns,
-                                                      widths or [0] * len(self.columns))]
+        widths = list(widths or [])
+        self.widths = [max(len(c), w) for c, w in
+                       zip(self.columns, widths + [0] * (len(self.columns) - len(widths)))]
         self.rows = []
         print(self._line(self.columns), flush=True)
 
@@ -532,8 +545,13 @@ class Report:
 
     def markdown(self):
         lines = [f"## {self.title}", ""] + header(self.facts, self.command, os.getloadavg())
+        previous = None
         for part in self.parts:
-            lines += [part.markdown() if isinstance(part, Table) else part, ""]
+            text = part.markdown() if isinstance(part, Table) else part
+            if _is_item(text) and _is_item(previous):
+                lines.pop()  # the items of one list, without blank lines between them
+            lines += [text, ""]
+            previous = text
         return "\n".join(lines)
 
     def write(self, enabled, path=BENCHMARKS):
