@@ -19,7 +19,6 @@ import tempfile
 from dataclasses import replace
 
 import numba
-import numpy as np
 
 from sweepbeam import build_model, paper_example, simulate
 from sweepbeam.scenes import as_modes
@@ -118,7 +117,6 @@ def first_scene_time(cold=False, **options):
 
 _BATCH_MEMORY = """
 import json, resource, time
-import numpy as np
 from sweepbeam import build_model, paper_example
 from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
