@@ -11,7 +11,7 @@ sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes 
 (kernels/batch.LANES); and the dynamic RK4 scheme (axial inertia, dt 0.5 ms) on 64 of the
 scenes, one-scene loop against 4 lanes.
 
-    python sweeps/bench_lanes.py               # about 3 min warm (each lane width compiles ~1 min once)
+    python sweeps/bench_lanes.py               # ~3 min warm (each lane width compiles ~1 min once)
     python sweeps/bench_lanes.py --quick       # 1024 scenes, 2 rounds
     python sweeps/bench_lanes.py --write-docs  # and its section of docs/benchmarks.md
 """
