@@ -117,6 +117,7 @@ def first_scene_time(cold=False, **options):
 
 _BATCH_MEMORY = """
 import json, resource, time
+import numpy as np
 from sweepbeam import build_model, paper_example
 from sweepbeam.drive import EMPTY_TABLE, spin_up_rows
 from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
