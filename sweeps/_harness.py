@@ -15,8 +15,9 @@ Timing (one clock, :data:`CLOCK`, everywhere)
         call for which it is true (a diverged run is not repeated).
     ``Timing``: ``.seconds`` and ``.results`` (of every call, in order), ``.best``,
         ``.median``, ``.best_result`` (the result of the best call), ``.result`` (the last).
-    ``kernel_time(ds)``, ``solver_time(ds)``: the clocks a sweepbeam Dataset carries (the
-        compiled loop's own) and a SciPy baseline Dataset carries (solve_ivp's call alone).
+    ``kernel_time(ds)``, ``step_time(ds)``, ``solver_time(ds)``: the clocks a sweepbeam Dataset
+        carries (the compiled loop's own, and per step) and a SciPy baseline Dataset carries
+        (solve_ivp's call alone).
     ``time_sweep(config, *, workers=1, warm=True, repeats=1, **options) -> SweepTiming``: the
         whole ``sweepbeam.sweep`` call (the local cluster's start, planning, dask, the Dataset:
         what a user waits for), after a warm sweep of a few of the grid's scenes; best of
@@ -37,6 +38,8 @@ Accuracy
         |u - u_ref| / max |u_ref| of two simulate Datasets.
 
 Arithmetic bounds
+    ``scalar_rates(n, repeats) -> (throughput, latency-bound)``: this machine's scalar rates now
+        (flop/s: independent multiply-adds, and one dependent chain).
     ``rk4_step_flops(model) -> (flops, counts by instruction) | None``: the floating-point
         operations of one RK4 step of a specialized model, counted in the compiled loop's
         machine code; ``step_flops(model, loop, module, lanes)``, ``count_flops(listing,
@@ -52,7 +55,8 @@ Provenance and docs/benchmarks.md
         ``section`` of docs/benchmarks.md with it, headed by :func:`provenance` and the command
         that regenerates it (``prefix``: environment settings the command needs).
     ``provenance() -> dict``: commit (short hash, and the files changed outside docs/ if the
-        tree is dirty), CPU model, cores, load average, Python, NumPy, SciPy and Numba versions.
+        tree is dirty), CPU model, cores, load average, the scalar rate at the moment, Python,
+        NumPy, SciPy and Numba versions.
     ``write_section(name, body, path=BENCHMARKS)``: replaces what lies between the markers
         ``<!-- benchmark NAME -->`` and ``<!-- /benchmark NAME -->`` (appends the section if
         it is not there yet); every other section stays as it was.
@@ -138,6 +142,11 @@ def timed(call, repeats=1, *, warm=False, clock=None, budget=None, until=None):
 def kernel_time(ds):
     """The compiled loop's own clock of a simulate run (s): no checks, planning or Dataset."""
     return ds.attrs["kernel_time"]
+
+
+def step_time(ds):
+    """The compiled loop's own clock per step of a simulate run (s)."""
+    return ds.attrs["kernel_time"] / ds.attrs["steps"]
 
 
 def solver_time(ds):
@@ -249,6 +258,46 @@ relative_error = auto.history_error
 # that holds one state derivative compiled for the same model (kernels/integrators.py).
 RK4_LOOPS = {True: "_rk4_condensed_scenes_inlined", False: "_rk4_scenes_inlined"}
 ONE_DERIVATIVE = {True: "condensed_settle", False: "newmark_begin"}
+
+
+@numba.njit(cache=True, fastmath=False)
+def _independent_multiply_adds(n, x):
+    """8 independent chains of a = a * x + c: the scalar throughput, free of latency stalls."""
+    a0, a1, a2, a3, a4, a5, a6, a7 = 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7
+    c = 1e-9
+    for _ in range(n):
+        a0 = a0 * x + c
+        a1 = a1 * x + c
+        a2 = a2 * x + c
+        a3 = a3 * x + c
+        a4 = a4 * x + c
+        a5 = a5 * x + c
+        a6 = a6 * x + c
+        a7 = a7 * x + c
+    return a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7
+
+
+@numba.njit(cache=True, fastmath=False)
+def _dependent_multiply_adds(n, x):
+    """One chain: the latency of a multiply-add, the rate of a short dot product's reduction."""
+    a = 1.0
+    c = 1e-9
+    for _ in range(n):
+        a = a * x + c
+    return a
+
+
+def _rate(kernel, chains, n, repeats):
+    kernel(10, 0.999999)  # compiled, or loaded from the cache
+    best = timed(lambda: kernel(n // chains, 0.999999), repeats).best
+    return 2.0 * (n // chains) * chains / best
+
+
+def scalar_rates(n=50_000_000, repeats=3):
+    """(throughput, latency-bound) rates in flop/s of this machine now; a multiply-add counts
+    as two flops."""
+    return (_rate(_independent_multiply_adds, 8, n, repeats),
+            _rate(_dependent_multiply_adds, 1, n, repeats))
 
 
 def vector_lanes():
@@ -385,7 +434,10 @@ def _cpu_model():
 
 
 def provenance():
-    """The commit and the machine a measurement is made on (a dict of strings and numbers).
+    """The commit and the machine a measurement is made on (a dict of strings and numbers),
+    with the machine's speed at the moment (``rate``: the scalar rate of :func:`scalar_rates`,
+    in flop/s, which other work on the machine lowers as the load average does not show: a
+    virtual machine's host shares its cores too).
 
     ``dirty`` lists the files that differ from the commit outside docs/ (what the benchmarks
     write is in docs/: a section written a minute ago does not make the code another); None
@@ -397,7 +449,8 @@ def provenance():
         dirty=None if status is None else [line[3:] for line in status.splitlines()],
         date=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
         cpu=_cpu_model(), cores=os.cpu_count(), usable_cores=len(os.sched_getaffinity(0)),
-        load=os.getloadavg(), python=platform.python_version(), numpy=np.__version__,
+        load=os.getloadavg(), rate=_rate(_independent_multiply_adds, 8, 20_000_000, 3),
+        python=platform.python_version(), numpy=np.__version__,
         scipy=scipy.__version__, numba=numba.__version__, sweepbeam=sb.__version__)
 
 
@@ -415,7 +468,9 @@ def header(facts, command, load_at_end=None):
         "",
         f"Machine: {facts['cpu']}, {facts['cores']} cores ({facts['usable_cores']} usable); "
         f"load average {load} (1, 5, 15 min) at the start{end}: a machine shared with other "
-        f"work, whose load slows these figures.  Python {facts['python']}, NumPy "
+        f"work, whose load slows these figures; its scalar rate at the start "
+        f"{facts['rate'] / 1e9:.2f} Gflop/s (independent multiply-adds, "
+        f"sweeps/_harness.scalar_rates).  Python {facts['python']}, NumPy "
         f"{facts['numpy']}, SciPy {facts['scipy']}, Numba {facts['numba']}, sweepbeam "
         f"{facts['sweepbeam']}.",
         "",

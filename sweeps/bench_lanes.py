@@ -6,7 +6,7 @@ modes, t_end 30 s, condensed, specialized, dt 20 ms, no histories): the kernel t
 in one process (so every variant sees the same machine), best round each; the step's cost
 against the scalar and vector arithmetic bounds (the compiled loops' floating-point
 instructions counted by sweeps/_harness.step_flops at the scalar rate of
-sweeps/machine_limits.py); and the whole ``sweepbeam.sweep`` of the same scenes with one worker
+sweeps/_harness.scalar_rates); and the whole ``sweepbeam.sweep`` of the same scenes with one worker
 (sweeps/_harness.time_sweep), time per scene, the one-scene loop against the default lanes
 (kernels/batch.LANES); and the dynamic RK4 scheme (axial inertia, dt 0.5 ms) on 64 of the
 scenes, one-scene loop against 4 lanes.
@@ -26,7 +26,6 @@ from sweepbeam.kernels.batch import N_SUMMARY, RK4, integrate_batch
 from sweepbeam.scenes import as_modes
 
 import _harness as harness
-import machine_limits
 from bench_whole_calls import sweep_config
 
 T_END = 30.0
@@ -129,7 +128,7 @@ def main(argv=None):
                 differ.add(lanes)
             print(f"  round {r + 1}, {loop_name(lanes):15s} {seconds / n * 1e3:7.4f} ms a scene"
                   f"{'' if same else '  RESULTS DIFFER FROM THE ONE-SCENE LOOP'}", flush=True)
-    scalar_rate, _ = machine_limits.scalar_rates()
+    scalar_rate, _ = harness.scalar_rates()
     lanes_of_register = harness.vector_lanes()
     # The one-scene loop's step, counted in its machine code (nan without objdump or the cache):
     # each lane does the same arithmetic, so it bounds a lane's step too.

@@ -11,9 +11,9 @@ error of the probe history <= 1e-4 m against the step-converged RK4 reference of
   model (``build_model``), the plan (step frequencies and step), the Dataset (the omega history,
   the attrs and the Dataset itself) and the rest (validation, arrays, the kernel's dispatch);
 - the RK4 step's cost against the arithmetic bounds (and the exponential step's against RK4's):
-  the floating-point instructions of the compiled
-  loop (counted in its machine code with objdump; scalar, no FMA: the kernels are compiled
-  without fastmath) at the machine's measured scalar rate (sweeps/machine_limits.py), and at that
+  the floating-point instructions of the compiled loop (counted in its machine code with
+  objdump, sweeps/_harness.rk4_step_flops; scalar, no FMA: the kernels are compiled without
+  fastmath) at the machine's measured scalar rate (sweeps/_harness.scalar_rates), and at that
   rate times the doubles a vector register holds (what scenes in SIMD lanes could reach at
   best: issue 13 item 1);
 - SciPy: the whole ``solve_scene`` call (``solve_ivp`` with the analytic Jacobian), the fastest
@@ -149,7 +149,7 @@ def measured_step(sc, setting, repeats=REPEATS):
     """One step's cost (s): the kernel's clock per step of ``simulate(sc, **setting)``, best of
     ``repeats``."""
     return harness.timed(lambda: sb.simulate(sc, **setting), repeats,
-                         clock=machine_limits.kernel_step).best
+                         clock=harness.step_time).best
 
 
 def step_bounds(sc, setting, flops, scalar_rate, repeats=REPEATS):
@@ -206,7 +206,7 @@ def print_bounds(report, setting):
         report.line("Step bounds: no cached condensed loop or no objdump; skipped.")
         return None
     flops, counts = counted
-    scalar_rate, _ = machine_limits.scalar_rates()
+    scalar_rate, _ = harness.scalar_rates()
     b = step_bounds(sc, setting, flops, scalar_rate)
     report.line(f"The {label(setting)} RK4 step against the arithmetic bounds: "
                 f"{flops} flops in the compiled loop, four derivatives "

@@ -2,8 +2,8 @@
 
 - The arithmetic lower bound of an RK4 step: the floating-point operations of the step,
   counted in the compiled loop's machine code (sweeps/_harness.rk4_step_flops), at the scalar
-  rate this machine measures (independent multiply-adds, no SIMD: the kernels are compiled
-  without fastmath, so nothing is vectorised across a reduction).
+  rate this machine measures (sweeps/_harness.scalar_rates: independent multiply-adds, no SIMD:
+  the kernels are compiled without fastmath, so nothing is vectorised across a reduction).
 - Time to the first scene in a new process with a warm cache of compiled kernels.
 - Peak memory of a 10 000-scene run without histories.
 
@@ -18,53 +18,10 @@ import sys
 import tempfile
 from dataclasses import replace
 
-import numba
-
 from sweepbeam import build_model, paper_example, simulate
 from sweepbeam.scenes import as_modes
 
 import _harness as harness
-
-
-@numba.njit(cache=True, fastmath=False)
-def _independent_multiply_adds(n, x):
-    """8 independent chains of a = a * x + c: the scalar throughput, free of latency stalls."""
-    a0, a1, a2, a3, a4, a5, a6, a7 = 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7
-    c = 1e-9
-    for _ in range(n):
-        a0 = a0 * x + c
-        a1 = a1 * x + c
-        a2 = a2 * x + c
-        a3 = a3 * x + c
-        a4 = a4 * x + c
-        a5 = a5 * x + c
-        a6 = a6 * x + c
-        a7 = a7 * x + c
-    return a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7
-
-
-@numba.njit(cache=True, fastmath=False)
-def _dependent_multiply_adds(n, x):
-    """One chain: the latency of a multiply-add, the rate of a short dot product's reduction."""
-    a = 1.0
-    c = 1e-9
-    for _ in range(n):
-        a = a * x + c
-    return a
-
-
-def scalar_rates(n=50_000_000, repeats=3):
-    """(throughput, latency-bound) rates in flop/s; a multiply-add counts as two flops."""
-    out = []
-    for kernel, chains in ((_independent_multiply_adds, 8), (_dependent_multiply_adds, 1)):
-        best = harness.timed(lambda: kernel(n // chains, 0.999999), repeats, warm=True).best
-        out.append(2.0 * (n // chains) * chains / best)
-    return tuple(out)
-
-
-def kernel_step(ds):
-    """The kernel's clock per step of a simulate run (s)."""
-    return ds.attrs["kernel_time"] / ds.attrs["steps"]
 
 
 def rk4_step_cost(example=1, repeats=5, **options):
@@ -72,7 +29,7 @@ def rk4_step_cost(example=1, repeats=5, **options):
     go to simulate (specialize=True: kernels compiled for the mode counts)."""
     scene = paper_example(example)
     return harness.timed(lambda: simulate(scene, "proposed", integrator="rk4", **options),
-                         repeats, clock=kernel_step).best
+                         repeats, clock=harness.step_time).best
 
 
 def counted_rk4_step(scene, modes=None, axial="dynamic", formulation="proposed"):
@@ -198,7 +155,7 @@ def step_loop_allocations(integrator="rk4"):
 
 def report():
     """The printed lines and a dict of the figures."""
-    throughput, latency = scalar_rates()
+    throughput, latency = harness.scalar_rates()
     step = rk4_step_cost()
     special_step = rk4_step_cost(specialize=True)
     counted = counted_rk4_step(paper_example(1))

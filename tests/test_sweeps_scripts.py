@@ -6,7 +6,9 @@ sys.path when a script runs as ``python sweeps/NAME.py``."""
 import importlib
 import pathlib
 
+import numpy as np
 import pytest
+import xarray as xr
 
 import _harness as harness
 
@@ -78,3 +80,29 @@ def test_timed_keeps_every_call_and_stops_where_told():
     assert run.results == (6, 7) and run.best_result == 6
     run = harness.timed(lambda: next(calls), 5, clock=float, budget=8.5)
     assert run.results == (8, 9)  # 8 + 9 > 8.5 after the second call
+
+
+def test_the_warm_sweep_takes_the_first_scenes_of_the_grid():
+    import bench_whole_calls
+
+    # 64 x 64 scenes: the first 8 speeds at the first T_s (enough for a batch in SIMD lanes).
+    grid = harness.warm_grid(bench_whole_calls.sweep_config(64), workers=1, executor="threads")
+    assert grid == {"omega_s": list(np.linspace(5.5, 6.5, 64)[:8]), "T_s": [14.0], "L": [10.0]}
+    # A setting given to the sweep is the grid's: the warm sweep follows it.
+    grid = harness.warm_grid(bench_whole_calls.sweep_config(64), omega_s=[6.0, 6.1])
+    assert grid == {"omega_s": [6.0, 6.1], "T_s": list(np.linspace(14.0, 16.0, 64)[:4]),
+                    "L": [10.0]}
+
+
+def test_the_history_error_reads_the_reference_at_the_runs_times():
+    times = np.arange(11) * 0.01
+    reference = xr.Dataset({"u2_probe": ("time", np.sin(times))}, coords={"time": times})
+    run_times = times[::3]
+    u2 = np.sin(run_times) + np.array([0.0, 2e-3, -5e-3, 1e-3])
+    assert harness.history_error(run_times, u2, reference) == pytest.approx(5e-3, rel=1e-12)
+    # Samples past the reference's end are not compared; a NaN (diverged) is inf.
+    assert harness.history_error(np.append(run_times, 0.5), np.append(u2, 9.0),
+                                 reference) == pytest.approx(5e-3, rel=1e-12)
+    assert harness.history_error(run_times, np.where(run_times > 0.05, np.nan, u2),
+                                 reference) == np.inf
+    assert harness.peak_error(u2, reference) == pytest.approx(abs(u2[-1] - np.sin(0.1)))
