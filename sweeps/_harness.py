@@ -414,6 +414,13 @@ def count_flops(listing, function):
 
 # --- provenance ---------------------------------------------------------------------------
 
+def shown(path):
+    """A path as the docs show it: relative to the repository when inside it."""
+    path = os.path.abspath(path)
+    inside = os.path.commonpath([path, ROOT]) == ROOT
+    return os.path.relpath(path, ROOT) if inside else path
+
+
 def _git(*args):
     try:
         return subprocess.run(["git", "-C", ROOT, *args], capture_output=True, text=True,
@@ -579,7 +586,7 @@ class Report:
     def __init__(self, section, title, *, script, argv=None, prefix=""):
         self.section, self.title = section, title
         argv = sys.argv[1:] if argv is None else list(argv)
-        where = os.path.relpath(os.path.abspath(script), ROOT)
+        where = shown(script)
         self.command = " ".join(filter(None, [prefix, "python", where, shlex.join(argv)]))
         self.facts = provenance()
         self.parts = []
@@ -614,5 +621,5 @@ class Report:
         if not enabled:
             return None
         write_section(self.section, self.markdown(), path)
-        print(f"-> section {self.section!r} of {os.path.relpath(path)}", flush=True)
+        print(f"-> section {self.section!r} of {shown(path)}", flush=True)
         return path

@@ -415,8 +415,7 @@ def main(argv=None):
                 "sweepbeam, the solve_ivp call for SciPy, one jitted solve for diffrax) whose "
                 "max |u2 - u2_ref| over the 20 s run is within the target, against the "
                 "step-converged reference; 'best max err' is the smallest error the method "
-                f"reached.  Chart and data: {os.path.relpath(out, harness.ROOT)}/"
-                "speed_accuracy.png, .nc.")
+                f"reached.  Chart and data: {harness.shown(out)}/speed_accuracy.png, .nc.")
     table(report, ds)
     for example in args.examples:
         report.line(f"- {speedup_line(ds, example)}")
