@@ -57,6 +57,7 @@ Provenance and docs/benchmarks.md
     ``provenance() -> dict``: commit (short hash, and the files changed outside docs/ if the
         tree is dirty), CPU model, cores, load average, the scalar rate at the moment, Python,
         NumPy, SciPy and Numba versions.
+    ``shown(path)``: a path as a section shows it (relative to the repository when inside it).
     ``write_section(name, body, path=BENCHMARKS)``: replaces what lies between the markers
         ``<!-- benchmark NAME -->`` and ``<!-- /benchmark NAME -->`` (appends the section if
         it is not there yet); every other section stays as it was.
