@@ -61,6 +61,24 @@ Provenance and docs/benchmarks.md
     ``write_section(name, body, path=BENCHMARKS)``: replaces what lies between the markers
         ``<!-- benchmark NAME -->`` and ``<!-- /benchmark NAME -->`` (appends the section if
         it is not there yet); every other section stays as it was.
+
+A benchmark built on it (tests/test_sweeps_scripts.py checks that every script answers --help
+and that the main benchmarks offer --write-docs)::
+
+    def main(argv=None):
+        parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+        harness.add_docs_flag(parser)
+        args = parser.parse_args(argv)
+        report = harness.Report("NAME", "What it measures", script=__file__, argv=argv)
+        reference, _ = sweepbeam.reference.step_converged(scene)
+        table = report.table(["setting", "whole call (ms)", "max error (m)"])
+        for name, setting in SETTINGS.items():
+            run = harness.timed(lambda: sweepbeam.simulate(scene, **setting), 7, warm=True)
+            table.row(name, f"{run.best * 1e3:.3f}",
+                      f"{harness.run_error(run.result, reference):.1e}")
+        report.write(args.write_docs)
+
+Progress that the docs need not keep (a round's figure, "compiling ...") is a plain print.
 """
 import fcntl
 import glob
