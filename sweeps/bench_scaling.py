@@ -61,7 +61,7 @@ def main(argv=None):
                 f"{args.t_end:g} s, no divergence; {local_cores()} usable cores; best of "
                 f"{args.repeat}.")
     table = report.table(["run", "s", "scenes/s", "ms a scene", "in the kernel (ms a scene)"],
-                         widths=[27])
+                         widths=[27, 8, 8, 10])
     bare = bare_loop(config, args.repeat)
     table.row("bare integrate_batch loop", f"{bare:.2f}", f"{n / bare:.1f}",
               f"{bare / n * 1e3:.2f}", "")
