@@ -26,6 +26,7 @@ recomputes cells to fail when the kernels change under it.
 import argparse
 import json
 import math
+import os
 import subprocess
 import time
 import warnings
@@ -125,12 +126,12 @@ def as_json(array):
             for plane in array]
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true",
                         help="a 3 x 3 atlas of each support (not written)")
     parser.add_argument("--workers", type=int, default=None)
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     started = time.perf_counter()
     speeds, ramps = (SPEED[::6], RAMP[::4]) if args.quick else (SPEED, RAMP)
     atlas = dict(speed=list(speeds), ramp=list(ramps), horizons=list(HORIZONS),
@@ -158,7 +159,6 @@ def main():
     with open(temporary, "w") as f:
         json.dump(atlas, f, separators=(",", ":"))
         f.write("\n")
-    import os
     os.replace(temporary, ATLAS_FILE)
     print(f"wrote {ATLAS_FILE} in {time.perf_counter() - started:.0f} s")
 
