@@ -28,13 +28,25 @@ MAX_SCENES = 10**6
 WHOLE_INTERVALS_TOLERANCE = 1e-6
 
 
+class ParameterTypeError(TypeError, ValueError):
+    """A parameter of the wrong type (a str where a number belongs, a bool where a count does).
+
+    It is a TypeError, as Python's own are for a wrong type, and a ValueError too: every bad
+    input was a ValueError before the two were told apart, so callers that catch ValueError
+    (scripts, tests, the CLI, which turns it into a message and exit 2) still catch a wrong type,
+    and new code may catch TypeError.  numpy's AxisError is a ValueError and an IndexError for
+    the same reason.
+    """
+
+
 def _finite_real(name, value, unit, bound, accepted):
     suffix = f" ({unit})" if unit else ""
     # bools refused: True is not a length, nor False a speed.  A float needs no ABC check (the
     # slow part of making the Scenes of a sweep's batch).
     if type(value) is not float and (isinstance(value, bool)
                                      or not isinstance(value, numbers.Real)):
-        raise ValueError(f"{name} must be a finite number {bound}{suffix}; got {value!r}")
+        raise ParameterTypeError(f"{name} must be a finite number {bound}{suffix}; got "
+                                 f"{value!r}")
     value = float(value)
     if not (math.isfinite(value) and accepted(value)):
         raise ValueError(f"{name} must be a finite number {bound}{suffix}; got {value!r}")
@@ -55,37 +67,43 @@ def non_negative_finite(name, value, unit=""):
 
 
 def integer_in_range(name, value, low, high):
+    """``value`` as an int in [low, high] (a bool is not a count: refused)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
+        raise ParameterTypeError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
     if not low <= value <= high:
         raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
     return int(value)
 
 
 def one_of(name, value, choices):
+    """``value`` if it is one of ``choices``; a value of another type than the choices' (a list
+    or a number where a name belongs) is a ParameterTypeError, an unknown name a ValueError."""
     try:
         known = value in choices
     except TypeError:  # unhashable, e.g. a list where a name belongs
         known = False
     if not known:
-        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}; got {value!r}")
+        message = f"{name} must be one of {', '.join(map(repr, choices))}; got {value!r}"
+        if not any(isinstance(value, type(choice)) for choice in choices):
+            raise ParameterTypeError(message)
+        raise ValueError(message)
     return value
 
 
 def boolean(name, value):
     """True or False only: None, "no" or 0 would be read as a choice the caller did not make."""
     if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be True or False; got {value!r}")
+        raise ParameterTypeError(f"{name} must be True or False; got {value!r}")
     return bool(value)
 
 
-def max_steps_setting(value):
+def max_steps_setting(value, name="max_steps"):
     """The ``max_steps`` override: None (the default limit) or an integer >= 1."""
     if value is None:
         return DEFAULT_MAX_STEPS
     if isinstance(value, float) and value.is_integer():
         value = int(value)  # 1e11 from a user who means it
-    return integer_in_range("max_steps", value, 1, 10**18)
+    return integer_in_range(name, value, 1, 10**18)
 
 
 def check_work(n_steps, max_steps, what, cause, at_least=False):
@@ -132,7 +150,8 @@ def output_path(name, path, suffix=None):
     empty, not a path, an existing folder, or inside a folder that cannot be written (the
     folders still missing are created on writing).  ``suffix``: the extension it must have."""
     if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
-        raise ValueError(f"{name} must be a file path (str or os.PathLike); got {path!r}")
+        raise ParameterTypeError(f"{name} must be a file path (str or os.PathLike); got "
+                                 f"{path!r}")
     path = os.fspath(path)
     if isinstance(path, bytes):
         path = os.fsdecode(path)
