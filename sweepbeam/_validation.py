@@ -145,6 +145,21 @@ def whole_intervals(t_end, interval, interval_name):
     return whole
 
 
+def whole_steps(interval, dt, interval_name="output_interval"):
+    """The number of steps ``dt`` in an output ``interval``, refusing an interval that is not a
+    whole number of them: the samples would be another interval apart than the one asked for."""
+    count = interval / dt
+    whole = round(count) if math.isfinite(count) else 0
+    if whole < 1 or abs(count - whole) > WHOLE_INTERVALS_TOLERANCE:
+        options = " or ".join(f"{n * dt:.12g}" for n in sorted({max(1, math.floor(count)),
+                                                                max(1, math.ceil(count))}))
+        raise ValueError(f"{interval_name} = {interval!r} s is not a whole number of steps of "
+                         f"dt = {dt!r} s ({count:.6g} of them): the samples would be another "
+                         f"interval apart; use {interval_name} = {options} s, or a dt that "
+                         f"divides it")
+    return whole
+
+
 def output_path(name, path, suffix=None):
     """``path`` as a str if a file can be written there: refuse before any work a path that is
     empty, not a path, an existing folder, or inside a folder that cannot be written (the

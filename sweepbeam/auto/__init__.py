@@ -50,10 +50,12 @@ scene like one decided before runs the choice once and reuses the decision's ste
 estimates, after checking that its peak deflection over L is the decision's to the tolerance
 (else it is decided afresh).
 """
+import math
 from dataclasses import replace  # noqa: F401 (tests replace a cached Decision's fields)
 
 from ..accuracy import ZERO_DEFLECTION, history_error, relative_error
 from ..accuracy import peak_deflection as _peak  # noqa: F401
+from .._validation import check_work, positive_finite
 from ..steps import (DEFAULT_OUTPUT_INTERVAL, MAX_STEP_DIVISIONS, MAX_STEP_DOUBLINGS,
                      RK4_STABILITY_SHARE, largest_dividing_step, on_ladder, stable_step)
 from ._attrs import auto_attrs
@@ -76,23 +78,40 @@ from ._specialize import (COMPILE_COST, SPECIALIZED_SAVING_PER_STEP, should_spec
                           specialized_loop_ready)
 
 
-def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_every=None, specialize=None,
-                  decisions=None):
-    """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module);
-    ``decisions``: the DecisionCache to consult and fill (default the process's)."""
+def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_interval=None, specialize=None,
+                  decisions=None, max_steps=None):
+    """``simulate(scene, formulation="auto", ...)``: decide, run, estimate (see the module).
+
+    ``output_interval`` (s; default DEFAULT_OUTPUT_INTERVAL) is the interval the step ladder
+    divides: the steps tried are it times 2 and 4 above it and it over 1, 2, 3 ... below, so the
+    samples are max(dt, output_interval) apart.  ``decisions``: the DecisionCache to consult and
+    fill (default the process's for that interval: a decision's ladder is its interval's).
+    ``max_steps``: refuse a scene whose longest step (the ladder's top) already takes more
+    steps than this, before anything runs (the decision's runs are bounded by the ladder:
+    at most MAX_STEP_DIVISIONS steps an interval)."""
     tolerance = check_tolerance(tolerance)
-    if output_every is not None:
-        raise ValueError("output_every cannot be set with formulation='auto': the samples follow "
-                         "the chosen step (one per max(dt, 10 ms))")
-    max_dt = largest_dividing_step(scene.t_end, DEFAULT_OUTPUT_INTERVAL)
-    choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, DEFAULT_OUTPUT_INTERVAL,
-                                           specialize, decisions)
+    interval = (DEFAULT_OUTPUT_INTERVAL if output_interval is None
+                else positive_finite("output_interval", output_interval, "s"))
+    max_dt = largest_dividing_step(scene.t_end, interval)
+    check_work(math.ceil(scene.t_end / max_dt), max_steps, "this simulation",
+               f"t_end = {scene.t_end:g} s in steps of at most {max_dt:g} s, the top of auto's "
+               f"step ladder", at_least=True)
+    if decisions is None:
+        decisions = _INTERVAL_DECISIONS.setdefault(interval, DecisionCache())
+    choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, interval, specialize,
+                                           decisions)
     ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached, calibration_basis(scene)))
     ds.attrs["formulation_requested"] = "auto"
     return ds
 
 
+# The process's decisions, one cache per output interval (the default's is PROCESS_DECISIONS):
+# a decision's steps are on its interval's ladder.
+_INTERVAL_DECISIONS = {DEFAULT_OUTPUT_INTERVAL: PROCESS_DECISIONS}
+
+
 def clear_decisions():
-    """Forget every decision of the process's cache (tests and benchmarks that time a cold
+    """Forget every decision of the process's caches (tests and benchmarks that time a cold
     decision)."""
-    PROCESS_DECISIONS.clear()
+    for decisions in _INTERVAL_DECISIONS.values():
+        decisions.clear()
