@@ -16,15 +16,16 @@ for another model), each with its own check.  None means "not given" everywhere:
 default then applies (``default``, or what the run decides, said in ``default_text``).
 """
 import argparse
-import math
+import os
 import reprlib
+import sys
 import textwrap
 import warnings
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from .auto._choice import AUTO, DEFAULT_TOLERANCE, TOLERANCE_RANGE, check_tolerance
-from .exact import DEFAULT_ELEMENTS, MAX_ELEMENTS, check_elements
+from .exact import DEFAULT_ELEMENTS, MAX_ELEMENTS
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, FORMULATIONS
 from .modal import INTEGRATORS
 from .scenes import MAX_MODES
@@ -210,8 +211,8 @@ OPTIONS = (
                         "limit; newmark: 0.1 rad a step of the stiffest bending mode; exact: "
                         "0.025 rad of the first bending frequency at speed), shortened to divide "
                         "the output interval",
-           accepts="a finite number > 0 (exact: at most 1 rad of the first bending frequency "
-                   "at speed)",
+           accepts="a finite number > 0; exact: at most 1 rad of its first bending frequency "
+                   "at speed",
            config_none="auto", config_text='"auto" (the default) or a step in s'),
     Option("output_interval", EVERY, "time between output samples: the default step is "
            "shortened to divide it; with a given dt it must be a whole number of steps; t_end "
@@ -328,7 +329,8 @@ def row_for(name, formulation):
 SIMULATE_OPTIONS = tuple(n for n in NAMES if any(f in EVERY for f in applies_of(n))
                          and not rows(n)[0].renamed)
 SWEEP_OPTIONS = tuple(n for n in NAMES if SWEEP in applies_of(n))
-CONFIG_OPTIONS = tuple(n for n in NAMES if rows(n)[0].config)
+CONFIG_OPTIONS = tuple(n for n in NAMES if rows(n)[0].config)  # the keys, deprecated included
+CONFIG_NAMES = tuple(n for n in CONFIG_OPTIONS if not rows(n)[0].renamed)  # the options
 
 
 def _listed(names, word="formulation"):
@@ -369,8 +371,21 @@ def deprecation(name, where="option"):
             f"{new.help.split(':')[0]}; {name} will be removed in a future version")
 
 
-def warn_deprecated(name, where="option", stacklevel=3):
-    warnings.warn(deprecation(name, where), FutureWarning, stacklevel=stacklevel)
+def warn_deprecated(name, where="option"):
+    """The FutureWarning of a deprecated name, at the caller's line (the first frame outside
+    sweepbeam: simulate, sweep, a config read through either, the CLI)."""
+    warnings.warn(deprecation(name, where), FutureWarning, stacklevel=_outside_sweepbeam())
+
+
+def _outside_sweepbeam():
+    """The stacklevel of this function's caller's first caller outside the package."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE):
+        frame, level = frame.f_back, level + 1
+    return level
+
+
+_PACKAGE = os.path.dirname(os.path.abspath(__file__)) + os.sep
 
 
 def check_formulation(formulation, name="formulation"):
@@ -404,7 +419,8 @@ def _config_value(key, row, raw):
         return None
     if isinstance(token, str) and isinstance(raw, str):
         unit = f" ({row.unit})" if row.unit else ""
-        raise ParameterTypeError(f"{key} must be {token!r} or {row.accepts}{unit}; got {raw!r}")
+        raise ParameterTypeError(f"{key} must be {token!r} or {row.accepts.split(';')[0]}{unit}; "
+                                 f"got {raw!r}")
     try:
         return row.check(row.name, raw)
     except (TypeError, ValueError) as err:
@@ -427,12 +443,20 @@ def config_settings(mapping):
         if name in keys:
             raise ValueError(f"give {name} or {key}, not both ({key} is its deprecated name)")
         if row.renamed:
-            warn_deprecated(key, "config key", stacklevel=4)
+            warn_deprecated(key, "config key")
         value = _config_value(key, row, mapping[key])
         keys[name] = key
         if value is not None:
             settings[name] = value
     return settings, keys
+
+
+def config_default(name):
+    """What a config's option ``name`` is when not given: its default (the same for every
+    formulation a sweep honours it for), or the config's spelling of "not given" ("auto")."""
+    row = rows(name)[0]
+    value = row.default_for(config_applies(name)[0])
+    return row.config_none if value is None and isinstance(row.config_none, str) else value
 
 
 def config_applies(name):
@@ -491,7 +515,7 @@ def given_flags(args, names):
             continue
         if row.deprecated_for is not None:
             warnings.warn(f"{row.flag} is deprecated: use {rows(row.deprecated_for)[0].flag}",
-                          FutureWarning, stacklevel=2)
+                          FutureWarning, stacklevel=_outside_sweepbeam())
             if row.renamed:
                 if getattr(args, row.deprecated_for, None) is not None:
                     raise ValueError(f"give {rows(row.deprecated_for)[0].flag} or {row.flag}, "

@@ -66,7 +66,7 @@ def simulate(scene: Scene, formulation: str = "auto", *, modes=None, integrator:
         raise ParameterTypeError(f"scene must be a sweepbeam.Scene; got {scene!r}")
     check_formulation(formulation)
     if output_every is not None:
-        warn_deprecated("output_every", stacklevel=3)
+        warn_deprecated("output_every")
         if output_interval is not None:
             raise ValueError(f"give output_interval (s) or output_every (steps), not both; got "
                              f"output_interval = {output_interval!r} and output_every = "

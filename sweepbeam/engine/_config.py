@@ -4,17 +4,10 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
 
     support = "cantilever"                      # required: "cantilever" | "pinned"
     formulations = ["proposed", "hdv"]          # default ["auto"]: it chooses the model per
-                                                # scene (sweepbeam/auto.py)
-    tolerance = 0.01                            # relative error auto aims at (auto only)
-    integrator = "rk4"                          # "rk4" | "newmark" | "etdrk4" (axial = "condensed")
-    dt = "auto"                                 # "auto" (per scene, from steps.py) or seconds
+                                                # scene (sweepbeam/auto/)
     t_end = 20.0                                # s
-    modes = [2, 3, 2, 3]                        # default the paper's for the support
-    constant_strain = true                      # pinned-beam ablation switch
-    axial = "dynamic"                           # or "condensed" (quasi-static axial modes)
-    specialize = false                          # compile for the mode counts (faster steps)
-    elements = 16                               # cable elements of the "exact" formulation
-    history_interval = 0.05                     # s; omit (or false) to keep no histories
+    output_interval = 0.05                      # s; omit (or false) to keep no histories
+    dt = "auto"                                 # and the other run options: docs/options.md
     [grid]                                      # each axis: a number, a list, or a range table
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
     T_s = [5, 10, 15]                              # s, >= 0; 0 is constant spin from t = 0
@@ -28,18 +21,26 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     [material]                                  # default the paper's Table 1
     rho = 1.2                                   # kg/m; also E (Pa), A (m^2), I (m^4)
 
+The run options (``integrator``, ``dt``, ``modes``, ``axial``, ``output_interval``, ...) are the
+rows of sweepbeam/_options.py that have a config key: their defaults, checks and the config's
+spelling of "not given" (TOML has no null: ``dt = "auto"``, ``output_interval = false``) come
+from there.  A key given a value other than its default that applies to none of the sweep's
+formulations is refused (``elements`` without "exact", ``tolerance`` without "auto").
+
 The dims are formulation, then omega_s, T_s and L (every grid has had them: an axis not given is
 the paper's value as a one-value dim, unless fixed in [scene] or not a scalar of the spin), then
 the other axes of [grid] in the config's order (``dims`` lists another order; the canonical form
 keeps it).  Every value is checked by the Scene's own validation under its key (``grid.tip_mass
 = -1.0: tip_mass must be ...``).
 
-Every error is a ValueError that names the key (``grid.omega_s``, ``material.E`` ...) and the
-accepted range.  t_end must be a whole number of output intervals (the history interval, else
-10 ms; with a fixed dt, the whole number of steps nearest to it): a sweep ends exactly at t_end
-or is refused, never rounded to a nearby end time.  A grid holds at most ``MAX_SCENES`` scenes
-and its results at most ``MAX_MEMORY_BYTES`` (_validation), checked before any value is made.  The canonical form resolves ranges into their values, so two configs that
-describe the same scenes have the same hash, and the hash is what resume compares.
+Every error is a ValueError (a wrong type: sweepbeam._validation.ParameterTypeError, a TypeError
+too) that names the key (``grid.omega_s``, ``material.E`` ...) and the accepted range.  t_end
+must be a whole number of output intervals (output_interval, else 10 ms; with a fixed dt the
+interval must be a whole number of steps): a sweep ends exactly at t_end or is refused, never
+rounded to a nearby end time.  A grid holds at most ``MAX_SCENES`` scenes and its results at most
+``MAX_MEMORY_BYTES`` (_validation), checked before any value is made.  The canonical form
+resolves ranges into their values, so two configs that describe the same scenes have the same
+hash, and the hash is what resume compares.
 """
 import hashlib
 import json
@@ -52,21 +53,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
-from ..exact import check_elements
+from ..auto import AUTO, DEFAULT_TOLERANCE
 from ..exponential import check_axial
-from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
+from ..formulations import ALL_FORMULATIONS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
-from ..modal import INTEGRATORS
 from ..steps import DEFAULT_OUTPUT_INTERVAL
-from .._validation import MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals
+from .._options import (CONFIG_NAMES, CONFIG_OPTIONS, config_default, config_settings,
+                        refuse_inapplicable)
+from .._validation import (MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals,
+                           whole_steps)
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
                     applicable, defaults, first_bad_scalar, load_table)
 
-TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
-            "axial", "specialize", "history_interval", "grid", "material", "elements",
-            "tolerance", "scene", "dims")
+# The scene's keys, then the run options' (sweepbeam/_options.py).
+TOP_KEYS = ("support", "formulations", "t_end", "grid", "material", "scene", "dims") + CONFIG_OPTIONS
+# The hash is of the canonical form as first written, when output_interval was history_interval:
+# the files and checkpoints of sweeps run before keep being reused and resumed.
+HASHED_NAMES = {"output_interval": "history_interval"}
 SCENE_KEYS = tuple(SCALARS) + ("spin", "spin_table", "bending")
 # The axes of the classic grid (and of trace_boundaries); every scalar is a grid axis now.
 GRID_AXES = CLASSIC_AXES
@@ -88,7 +92,7 @@ class SweepConfig:
     t_end: float
     modes: tuple  # (mu1, mu2, nu1, nu2)
     constant_strain: bool
-    history_interval: object  # None or s
+    history_interval: object  # the config's output_interval: None (no histories kept) or s
     axes: dict  # grid axis name -> its values, in dims order (after formulation)
     fixed: dict  # every other scalar of the scenes -> its value
     spin: str = "spin_up"
@@ -142,8 +146,9 @@ class SweepConfig:
 
     @property
     def output_interval(self):
-        """The interval that steps are fitted to: the history interval, else simulate's default
-        (so that a sweep without histories has the same steps, and summaries, as one with)."""
+        """The interval that steps are fitted to: the config's output_interval, else simulate's
+        default (so that a sweep without histories has the same steps, and summaries, as one
+        with)."""
         return DEFAULT_OUTPUT_INTERVAL if self.history_interval is None else self.history_interval
 
     def _scene_settings(self):
@@ -169,7 +174,7 @@ class SweepConfig:
         return dict(
             support=self.support, formulations=list(self.formulations),
             integrator=self.integrator, dt=self.dt, t_end=self.t_end, modes=list(self.modes),
-            constant_strain=self.constant_strain, history_interval=self.history_interval,
+            constant_strain=self.constant_strain, output_interval=self.history_interval,
             grid={axis: list(values) for axis, values in self.axes.items()},
             material=self.material,
             # Only when not the default, so that configs written before the key existed keep
@@ -186,7 +191,8 @@ class SweepConfig:
 
     @property
     def hash(self):
-        return hashlib.sha256(self.to_json().encode()).hexdigest()
+        hashed = {HASHED_NAMES.get(key, key): value for key, value in self.canonical().items()}
+        return hashlib.sha256(json.dumps(hashed, sort_keys=True).encode()).hexdigest()
 
 
 def load_config(path):
@@ -382,11 +388,32 @@ def _check_scenes(cfg, fixed_keys):
             raise ValueError(f"grid.{axis} = {grid.values(index)[axis]!r}: {err}") from None
 
 
-def _modes(value, support, constant_strain):
+def _run_options(mapping, support, formulations):
+    """The run options of the config, checked and with their defaults: (values by option name,
+    the keys as written by option name)."""
+    given, keys = config_settings(mapping)
+    defaults = {name: config_default(name) for name in CONFIG_NAMES}
+    defaults["modes"] = as_modes(None, support).as_tuple()
+    options = {**defaults, **given}
     try:
-        return as_modes(value, support, constant_strain).as_tuple()
+        options["modes"] = as_modes(given.get("modes"), support,
+                                    options["constant_strain"]).as_tuple()
     except ValueError as err:
-        raise ValueError(f"modes = {value!r}: {err}") from None
+        raise type(err)(f"modes = {given.get('modes')!r}: {err}") from None
+    check_axial(options["integrator"], options["axial"])
+    if AUTO in formulations:
+        if options["dt"] != "auto":
+            raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
+                             f"each scene's step; formulations default to ['auto']: give "
+                             f"formulations = ['proposed'] for a fixed step); got "
+                             f"{options['dt']!r}")
+        if not options["constant_strain"]:
+            raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
+                             "formulation 'auto'")
+    for name in given:
+        if options[name] != defaults[name]:
+            refuse_inapplicable(name, keys[name], formulations)
+    return options, keys
 
 
 def parse_config(mapping):
@@ -396,34 +423,16 @@ def parse_config(mapping):
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
     formulations = _formulations(mapping.get("formulations", AUTO))
-    integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
-    dt = mapping.get("dt", "auto")
-    if dt != "auto":
-        if isinstance(dt, str):
-            raise ValueError(f"dt must be 'auto' or a finite number > 0 (s); got {dt!r}")
-        dt = positive_finite("dt", dt, "s")
     t_end = positive_finite("t_end", mapping.get("t_end", PAPER_T_END), "s")
-    constant_strain = mapping.get("constant_strain", True)
-    if not isinstance(constant_strain, bool):
-        raise ValueError(f"constant_strain must be true or false; got {constant_strain!r}")
-    modes = _modes(mapping.get("modes"), support, constant_strain)
-    axial = one_of("axial", mapping.get("axial", "dynamic"), AXIAL_MODELS)
-    check_axial(integrator, axial)
-    specialize = mapping.get("specialize", False)
-    if not isinstance(specialize, bool):
-        raise ValueError(f"specialize must be true or false; got {specialize!r}")
-    elements = mapping.get("elements")
-    if elements is not None:
-        elements = check_elements(elements)
-    history_interval = mapping.get("history_interval")
-    if history_interval is False:
-        history_interval = None
-    if history_interval is not None:
-        history_interval = positive_finite("history_interval", history_interval, "s")
+    options, keys = _run_options(mapping, support, formulations)
+    dt, history_interval = options["dt"], options["output_interval"]
+    interval_key = keys.get("output_interval", "output_interval")
     interval = DEFAULT_OUTPUT_INTERVAL if history_interval is None else history_interval
     if dt == "auto":  # a fixed dt fits its own interval: checked with the steps (_plan)
-        whole_intervals(t_end, interval, "history_interval" if history_interval is not None
+        whole_intervals(t_end, interval, interval_key if history_interval is not None
                         else "the default output interval")
+    elif history_interval is not None:
+        whole_steps(history_interval, dt, interval_key)
     spin, table, bending, fixed, axes = _scene_axes(mapping, support)
     n_scenes = len(formulations) * math.prod(len(values) for values in axes.values())
     if n_scenes > MAX_SCENES:
@@ -432,22 +441,11 @@ def parse_config(mapping):
         raise ValueError(f"the grid has {n_scenes:.3g} scenes ({names} = {sizes}), more than a "
                          f"sweep may hold ({MAX_SCENES:.0e}); use fewer values or split the "
                          f"sweep")
-    try:
-        tolerance = check_tolerance(mapping.get("tolerance", DEFAULT_TOLERANCE))
-    except ValueError as err:
-        raise ValueError(f"{err} (the config's tolerance key)") from None
-    if AUTO in formulations:
-        if dt != "auto":
-            raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
-                             f"each scene's step; formulations default to ['auto']: give "
-                             f"formulations = ['proposed'] for a fixed step); got {dt!r}")
-        if not constant_strain:
-            raise ValueError("constant_strain = false is an ablation of a fixed model, not for "
-                             "formulation 'auto'")
-    config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
-                         history_interval, axes=axes, fixed=fixed, spin=spin, spin_table=table,
-                         bending=bending, axial=axial, specialize=specialize, elements=elements,
-                         tolerance=tolerance)
+    config = SweepConfig(support, formulations, options["integrator"], dt, t_end,
+                         options["modes"], options["constant_strain"], history_interval,
+                         axes=axes, fixed=fixed, spin=spin, spin_table=table, bending=bending,
+                         axial=options["axial"], specialize=options["specialize"],
+                         elements=options["elements"], tolerance=options["tolerance"])
     given = {**{n: f"scene.{n}" for n in mapping.get("scene", {})},
              **{n: f"material.{n}" for n in mapping.get("material", {})}}
     _check_scenes(config, given)
@@ -456,9 +454,9 @@ def parse_config(mapping):
     # Dataset made at the end holds a second copy.
     check_memory(2 * config.n_scenes * (64 + 2 * 8 * n_history),
                  f"the results of {config.n_scenes} scenes"
-                 + (f" with histories every history_interval = {history_interval} s"
+                 + (f" with histories every {interval_key} = {history_interval} s"
                     if n_history else ""),
-                 "use a coarser history_interval (or none), a smaller grid, or a shorter t_end")
+                 f"use a coarser {interval_key} (or none), a smaller grid, or a shorter t_end")
     return config
 
 
@@ -476,6 +474,10 @@ def diff_configs(old, new):
             return f"{len(value)} values from {value[0]} to {value[-1]}"
         return repr(value)
 
+    # A config written before output_interval had its name (HASHED_NAMES) compares by the new one.
+    renamed = {new_name: old_name for new_name, old_name in HASHED_NAMES.items()}
+    old = {next((n for n, o in renamed.items() if o == key), key): value
+           for key, value in old.items()}
     a, b = dict(flat(old)), dict(flat(new))
     return [f"{key}: {short(a.get(key))} -> {short(b.get(key))}"
             for key in sorted(set(a) | set(b)) if a.get(key) != b.get(key)]
