@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from .auto._choice import AUTO, DEFAULT_TOLERANCE, TOLERANCE_RANGE, check_tolerance
-from .exact import DEFAULT_ELEMENTS, MAX_ELEMENTS
+from .exact import DEFAULT_ELEMENTS, MAX_ELEMENTS, check_elements
 from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, FORMULATIONS
 from .modal import INTEGRATORS
 from .scenes import MAX_MODES
@@ -142,6 +142,7 @@ class Option:
     # On the command line: the flags (empty: ``--name``; None: no flag) and argparse settings.
     flags: tuple | None = ()
     cli: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    flag_text: str = ""  # the flag's help where it says another thing than ``help``
     # A deprecated name: the option that replaces it, and whether it is the same option renamed
     # (its value passes on as it is) or another meaning kept for old callers.
     deprecated_for: str | None = None
@@ -226,7 +227,8 @@ OPTIONS = (
                        "to keep the summaries only"),
     Option("constant_strain", MODAL, "keep the constant axial strain function of the pinned "
            "beam (an ablation switch)", check=boolean, default=True, accepts="True or False",
-           flags=("--no-constant-strain",),
+           flags=("--no-constant-strain",), flag_text="drop the constant axial strain function "
+                                                       "of the pinned beam (an ablation)",
            cli=MappingProxyType(dict(action="store_const", const=False))),
     Option("initial_state", MODAL, "initial modal coordinates and rates (q1, q2, q1', q2')",
            unit="m, m/s", default_text="the beam at rest, undeformed",
@@ -243,7 +245,8 @@ OPTIONS = (
            config_applies=MODAL, config_text="fixed formulations (auto decides by the sweep's "
                                              "workload)",
            cli=MappingProxyType(dict(action="store_const", const=True))),
-    Option("elements", (EXACT,), "cable elements of the exact beam", check=_count(2, MAX_ELEMENTS),
+    Option("elements", (EXACT,), "cable elements of the exact beam",
+           check=lambda name, value: check_elements(value),
            default_text=f"converged ({DEFAULT_ELEMENTS})", unit="1",
            accepts=f"an integer in [2, {MAX_ELEMENTS}]",
            cli=MappingProxyType(dict(type=int, metavar="N"))),
@@ -252,9 +255,9 @@ OPTIONS = (
            default=DEFAULT_TOLERANCE, unit="1",
            accepts=f"a number in [{TOLERANCE_RANGE[0]:g}, {TOLERANCE_RANGE[1]:g}]",
            cli=MappingProxyType(dict(type=float))),
-    Option("max_steps", EVERY + (SWEEP,), "refuse a run (a sweep: the whole sweep, estimated "
-           "before it starts) of more integration steps than this: a typo in t_end, dt or L "
-           "costs a message, not days; raise it if you mean it", check=_max_steps,
+    Option("max_steps", EVERY + (SWEEP,), "the most integration steps a run may take, a sweep's "
+           "scenes together; more is refused before anything runs, so that a typo in t_end, dt "
+           "or L costs a message, not days (raise it if you mean it)", check=_max_steps,
            default_text=f"{DEFAULT_MAX_STEPS:.0e} (hours of computing)", unit="steps",
            accepts="an integer >= 1", config=False,
            cli=MappingProxyType(dict(type=_max_steps_flag, metavar="N"))),
@@ -283,10 +286,12 @@ OPTIONS = (
     Option("progress", (SWEEP,), "True: a progress bar; False: nothing (--quiet: no summary "
            "either); None: a bar on a terminal, else a line to stderr every 10 s",
            check=_progress, default_text="None", accepts="True, False or None", config=False,
-           flags=("--quiet", "-q"), cli=MappingProxyType(dict(action="store_const", const=False))),
+           flags=("--quiet", "-q"), cli=MappingProxyType(dict(action="store_const", const=False)),
+           flag_text="no progress (a bar on a terminal, else a line every 10 s to stderr) and "
+                     "no summary"),
     # --- deprecated names, kept for old callers ---
-    Option("output_every", STEPPED, "output stride in steps (with no dt the default step is "
-           "shortened to fit a whole number of samples into t_end, by at most 2x)",
+    Option("output_every", STEPPED, "output stride; with no dt the default step is shortened "
+           "to fit a whole number of samples into t_end, by at most 2x",
            check=_count(1, 10**9), unit="steps", accepts="an integer in [1, 1e9]",
            default_text="none (output_interval)", config=False,
            deprecated_for="output_interval", cli=MappingProxyType(dict(type=int, metavar="N"))),
@@ -476,22 +481,30 @@ def refuse_inapplicable(name, key, formulations):
 
 # --- the command line -----------------------------------------------------------------------
 
+def _with_unit(text, unit):
+    """``text`` with `` (unit)`` after its first clause (up to a colon or semicolon)."""
+    if not unit or unit == "1":
+        return text
+    cut = min((i for i in (text.find(":"), text.find(";")) if i >= 0), default=len(text))
+    return f"{text[:cut]} ({unit}){text[cut:]}"
+
+
 def flag_help(name, context=""):
     row = rows(name)[0]
-    unit = f" ({row.unit})" if row.unit and row.unit not in ("1",) else ""
     applies = tuple(f for f in applies_of(name) if f != SWEEP)
     only = "" if not applies or set(applies) == set(EVERY) else (
         f"; --formulation {', '.join(applies)} only")
+    text = _with_unit(row.flag_text or row.help, row.unit)
     if row.deprecated_for:
-        new = rows(row.deprecated_for)[0].flag
-        return f"deprecated: use {new}; {row.help}{unit}{only}"
-    default = "" if row.cli.get("action") == "store_const" else f"; default {row.default_words}"
-    return f"{row.help}{context}{unit}{default}{only}"
+        return f"deprecated: use {rows(row.deprecated_for)[0].flag}; {text}{only}"
+    if row.cli.get("action") == "store_const":
+        return f"{context}{text}{only}"
+    return f"{context}{text}; default {row.default_words}{only}"
 
 
 def add_flags(parser, names, context=None):
     """A flag for each option of ``names`` that has one (the table's flags, types, choices and
-    help; ``context``: name -> words added to its help); every default None: not given."""
+    help; ``context``: name -> words in front of its help); every default None: not given."""
     context = context or {}
     for name in names:
         row = rows(name)[0]
@@ -612,13 +625,13 @@ def docstring(names, indent=""):
     lines = []
     for name in names:
         row = rows(name)[0]
-        unit = f" ({row.unit})" if row.unit and row.unit != "1" else ""
         applies = _applies_words(applies_of(name))
         where = "" if applies in ("all", "") else f" [{applies}]"
+        text = _with_unit(row.help, row.unit)
         if row.deprecated_for:
-            text = f"deprecated: use {row.deprecated_for}; {row.help}{unit}"
+            text = f"deprecated: use {row.deprecated_for}; {text}"
         else:
-            text = f"{row.help}{unit}; default {row.default_words}"
+            text = f"{text}; default {row.default_words}"
         lines.append(textwrap.fill(f"{name}{where} : {text}", 96, initial_indent=indent,
                                    subsequent_indent=indent + "    "))
     return "\n".join(lines).lstrip()

@@ -134,13 +134,14 @@ def reference_sweep(result, modes=None, formulation=EXACT, **sweep_options):
     support = result.attrs["support"]
     interval = result.attrs.get("history_interval", np.nan)
     config = dict(
-        support=support, formulations=[formulation], integrator="rk4", dt="auto",
-        t_end=float(result.attrs["t_end"]), modes=list(modes or REFERENCE_MODES[support]),
-        constant_strain=bool(result.attrs.get("constant_strain", 1)),
+        support=support, formulations=[formulation], t_end=float(result.attrs["t_end"]),
         grid={axis: [float(v) for v in result[axis].values] for axis in ("omega_s", "T_s", "L")},
         material={name: float(result.attrs[name]) for name in ("rho", "E", "A", "I")})
+    if formulation == "proposed":  # a modal model's options (the exact beam takes none of them)
+        config.update(integrator="rk4", dt="auto", modes=list(modes or REFERENCE_MODES[support]),
+                      constant_strain=bool(result.attrs.get("constant_strain", 1)))
     if np.isfinite(interval):
-        config["history_interval"] = float(interval)
+        config["output_interval"] = float(interval)
     sweep_options.setdefault("progress", False)
     return sweep(config, **sweep_options)
 
@@ -214,7 +215,7 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
     unstable_step / unverified, and the variables that decided it.
 
     reference : None (sweep the exact beam at its converged defaults; keyword ``sweep_options``
-        such as ``executor``, ``workers`` go to that sweep), the name of a formulation in
+        such as ``scheduler``, ``workers`` go to that sweep), the name of a formulation in
         ``result``, or a sweep Dataset on the same grid (its "exact" row if it has one, else
         its "proposed" row, else its only one).
     tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.

@@ -36,7 +36,9 @@ def main(argv=None):
     warnings.showwarning = _warning_line(args.command)
     try:
         return args.func(args) or 0
-    except ValueError as err:  # bad input found at the edge: a message, not a traceback
+    # Bad input found at the edge (a wrong value, or a wrong type: _validation's
+    # ParameterTypeError is both): a message and exit 2, not a traceback.
+    except (ValueError, TypeError) as err:
         parser.exit(2, f"sweepbeam {args.command}: error: {err}\n")
     finally:
         warnings.showwarning = shown

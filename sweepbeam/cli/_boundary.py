@@ -7,7 +7,7 @@ import numpy as np
 from ..boundaries import BOUNDARY_STATUS_NAMES, TRACED, trace_boundaries
 from ..engine._config import GRID_AXES, GRID_UNITS
 from ..netcdf import write_netcdf
-from ._options import HelpFormatter
+from ._help import HelpFormatter
 
 
 def add_parser(sub):

@@ -8,9 +8,13 @@ from ..maps import STATUS_COLOURS, plot_maps
 from ..plots import new_figure
 from ..netcdf import open_dataset, write_netcdf
 from ..status import STATUS_NAMES
-from ..engine import EXECUTORS
+from .._options import add_flags, given_flags
 from .._validation import output_path
-from ._options import HelpFormatter
+from ._help import HelpFormatter
+
+
+# The options of the reference sweep (sweepbeam/_options.py).
+REFERENCE_FLAGS = ("workers", "scheduler", "executor")
 
 
 def add_parser(sub):
@@ -40,10 +44,7 @@ def add_parser(sub):
                    help="draw the statuses as stored (a classified file, or ok/diverged only)")
     p.add_argument("--save", default=None, metavar="FILE.nc",
                    help="also write the classified dataset to this netCDF file")
-    p.add_argument("--workers", type=int, default=None,
-                   help="worker threads of the reference sweep; default all usable cores")
-    p.add_argument("--executor", choices=EXECUTORS, default="auto",
-                   help="execution of the reference sweep")
+    add_flags(p, REFERENCE_FLAGS, {name: "the reference sweep: " for name in REFERENCE_FLAGS})
     p.set_defaults(func=run)
 
 
@@ -102,8 +103,8 @@ def run(args):
         if reference is not None and reference.endswith(".nc"):
             reference = _open(reference)
         # progress=None: a bar for the reference sweep on a terminal, lines in a log.
-        ds = classify(ds, reference=reference, tolerance=args.tolerance, workers=args.workers,
-                      executor=args.executor, progress=None, label="reference sweep")
+        ds = classify(ds, reference=reference, tolerance=args.tolerance, progress=None,
+                      label="reference sweep", **given_flags(args, REFERENCE_FLAGS))
         if args.save:
             write_netcdf(ds, args.save)
             print(f"classified dataset -> {args.save}")

@@ -1,16 +1,16 @@
 """``sweepbeam simulate``: one scene to a netCDF file and a PNG of the probe history."""
 import os
 
-from ..auto import AUTO, DEFAULT_TOLERANCE
-from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT
 from ..netcdf import write_netcdf
 from ..plots import plot_histories
 from ..engine._grid import (SPIN_KINDS, applicable, defaults, first_bad_scalar, load_table,
                             make_scene)
 from ..scenes import BENDING_PLANES, PAPER_MATERIAL, PAPER_T_END, paper_example
-from ..simulate import INTEGRATORS, simulate
+from ..simulate import simulate
+from .._options import (AUTO, EVERY, SIMULATE_OPTIONS, add_flags, given_flags,
+                        options_for_each)
 from .._validation import output_path
-from ._options import HelpFormatter, add_max_steps
+from ._help import HelpFormatter
 
 
 def add_parser(sub):
@@ -66,40 +66,15 @@ def add_parser(sub):
                    help="angular frequency of the base acceleration, a(t) = a cos(w t) "
                         "(rad/s); default 0 (constant)")
     p.add_argument("--t-end", type=float, default=PAPER_T_END, help="end time (s)")
-    p.add_argument("--formulation", choices=ALL_FORMULATIONS + (AUTO,), action="append",
+    p.add_argument("--formulation", choices=EVERY, action="append",
                    dest="formulations",
                    help="elastic model, default auto (it chooses the modes, axial model, "
                         "integrator and step, or the exact beam, to meet --tolerance); repeat "
-                        "the option to run several (all on one plot); exact is the fully "
-                        "nonlinear beam (docs/exact.md)")
-    p.add_argument("--elements", type=int, default=None,
-                   help="cable elements of the exact beam; default converged (16)")
-    p.add_argument("--tolerance", type=float, default=None,
-                   help="relative error of the probe's peak and history that auto aims at "
-                        f"(default {DEFAULT_TOLERANCE:g}); auto only")
-    p.add_argument("--modes", type=int, nargs=4, metavar=("MU1", "MU2", "NU1", "NU2"),
-                   help="axial modes, bending modes, axial strain and curvature functions; "
-                        "default the paper's (2 3 2 3 cantilever, 2 3 3 3 pinned)")
-    p.add_argument("--no-constant-strain", action="store_true",
-                   help="drop the constant axial strain function (pinned beam ablation)")
-    p.add_argument("--integrator", choices=tuple(INTEGRATORS), default=None,
-                   help="fixed formulations only, default rk4; rk4: fixed-step classical "
-                        "Runge-Kutta (stable for dt * omega_max < "
-                        "2.785, omega_max the model's highest frequency); newmark: average "
-                        "acceleration with Newton iterations (unconditionally stable)")
-    p.add_argument("--axial", choices=AXIAL_MODELS, default=None,
-                   help="axial modes with their inertia (the default), or condensed "
-                        "quasi-statically (the RK4 step is then set by the bending alone); "
-                        "fixed formulations only")
-    p.add_argument("--specialize", action="store_true",
-                   help="compile the step loop for the mode counts: same results, faster steps, "
-                        "one compilation (cached on disk) per mode set")
-    p.add_argument("--dt", type=float, default=None,
-                   help="time step (s); default from the model's highest frequency")
-    p.add_argument("--output-every", type=int, default=None,
-                   help="output stride in steps; default one sample per 10 ms (t_end must be a "
-                        "whole number of samples)")
-    add_max_steps(p, "a run")
+                        "the option to run several (all on one plot; each gets the options "
+                        "below that apply to it); exact is the fully nonlinear beam "
+                        "(docs/exact.md)")
+    # The run options from the table (sweepbeam/_options.py; docs/options.md).
+    add_flags(p, SIMULATE_OPTIONS)
     p.add_argument("--out", default="sweepbeam-simulate.nc", help="netCDF file (one per "
                    "formulation: -FORMULATION is inserted before the extension when several "
                    "run)")
@@ -178,30 +153,11 @@ def run(args):
     scene = scene_from_args(args)
     formulations = list(dict.fromkeys(args.formulations or [AUTO]))
     files, plot = output_paths(args.out, formulations, args.plot)
+    # Only the options given pass on, to the formulations they apply to.
+    options = options_for_each(given_flags(args, SIMULATE_OPTIONS), formulations)
     results = []
-    if args.tolerance is not None and AUTO not in formulations:
-        raise ValueError("--tolerance applies to --formulation auto only")
-    if formulations == [AUTO]:
-        fixed = [f"--{name.replace('_', '-')}" for name in ("modes", "integrator", "axial", "dt",
-                                                            "output_every", "elements")
-                 if getattr(args, name) is not None]
-        fixed += ["--no-constant-strain"] if args.no_constant_strain else []
-        if fixed:
-            raise ValueError(f"{', '.join(fixed)} fix a model: they do not apply to --formulation "
-                             f"auto (the default); add --formulation proposed (or another)")
     for formulation in formulations:
-        if formulation == AUTO:
-            # auto chooses modes, step and axial model itself: the fixed models' options stay out
-            ds = simulate(scene, formulation=AUTO, tolerance=args.tolerance,
-                          specialize=True if args.specialize else None, max_steps=args.max_steps)
-        else:
-            ds = simulate(scene, formulation=formulation, modes=args.modes,
-                          integrator=args.integrator or "rk4", dt=args.dt,
-                          output_every=args.output_every,
-                          constant_strain=not args.no_constant_strain,
-                          axial=args.axial or "dynamic",
-                          specialize=args.specialize, max_steps=args.max_steps,
-                          elements=args.elements if formulation == EXACT else None)
+        ds = simulate(scene, formulation, **options[formulation])
         out = files[formulation]
         write_netcdf(ds, out)
         results.append(ds)

@@ -3,9 +3,13 @@ import os
 import sys
 import time
 
-from ..engine import (EXECUTORS, SweepFailed, quiet_cancellation_for_good, resolve_config,
-                      sweep)
-from ._options import HelpFormatter, add_max_steps
+from ..engine import SweepFailed, quiet_cancellation_for_good, resolve_config, sweep
+from .._options import add_flags, given_flags
+from ._help import HelpFormatter
+
+# sweep's own options (sweepbeam/_options.py, "How a sweep runs"), as flags; client is Python's.
+FLAGS = ("address", "scheduler", "workers", "batch_size", "restart", "max_steps", "progress",
+         "executor")
 
 
 def add_parser(sub):
@@ -26,39 +30,20 @@ def add_parser(sub):
     p.add_argument("--out", "-o", default=None,
                    help="netCDF file to write; default CONFIG's name with .nc, in the current "
                         "directory")
-    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                   help="address of a running dask.distributed scheduler (e.g. "
-                        "tcp://host:8786); default: a local cluster on this machine")
-    p.add_argument("--workers", type=int, default=None,
-                   help="local worker threads (or processes); default: all usable cores")
-    p.add_argument("--executor", choices=EXECUTORS, default="auto",
-                   help="local execution: threads (nogil kernels, the 'auto' choice) or "
-                        "processes")
-    p.add_argument("--batch-size", type=int, default=None,
-                   help="scenes per dask task; default 8 to 256, so that every worker thread "
-                        "gets ~16 tasks (results do not depend on it)")
-    p.add_argument("--restart", "--overwrite", action="store_true",
-                   help="discard checkpoints of an earlier run and overwrite OUT, even if they "
-                        "come from a different config")
-    add_max_steps(p, "a sweep")
-    p.add_argument("--quiet", "-q", action="store_true",
-                   help="no progress (a bar on a terminal, else a line every 10 s to stderr) "
-                        "and no summary")
+    add_flags(p, FLAGS)
     p.set_defaults(func=run)
 
 
 def run(args):
     config = resolve_config(args.config)  # every config error before any work
+    quiet = args.progress is False
     out = args.out or os.path.splitext(os.path.basename(args.config))[0] + ".nc"
     started = time.perf_counter()
     # The command ends with the sweep: the cancellation noise of a Ctrl-C stays hidden to the
     # end, even what the event loop thread logs after the sweep has returned.
     quiet_cancellation_for_good()
     try:
-        ds = sweep(config.canonical(), out, scheduler=args.scheduler, executor=args.executor,
-                   workers=args.workers, batch_size=args.batch_size,
-                   progress=False if args.quiet else None, restart=args.restart,
-                   max_steps=args.max_steps)
+        ds = sweep(config.canonical(), out, **given_flags(args, FLAGS))
     except SweepFailed as err:
         print(f"sweepbeam sweep: {err}", file=sys.stderr)
         return 1
@@ -66,7 +51,7 @@ def run(args):
         print(f"\nsweepbeam sweep: interrupted; finished batches are kept in {out}.partial/: "
               f"run the same command again to resume", file=sys.stderr)
         return 130
-    if not args.quiet:
+    if not quiet:
         counts = {name: int((ds.status == code).sum())
                   for code, name in zip(ds.status.attrs["flag_values"],
                                         ds.status.attrs["flag_meanings"].split())}

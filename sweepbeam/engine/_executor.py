@@ -1,4 +1,4 @@
-"""Running batches on dask: the local default, a given client or a scheduler address, all alike.
+"""Running batches on dask: the local default, a given client or a scheduler's address, all alike.
 
 Every sweep runs through a dask.distributed Client, so the default local run and a cluster run
 are the same code: the default is a LocalCluster made for the sweep and closed after it.  Tasks are
@@ -12,14 +12,15 @@ import traceback
 from contextlib import contextmanager
 
 from ._batch import integrate_job, warm_job
+from .._options import SCHEDULERS
 from .._version import code_changes, provenance
 
-EXECUTORS = ("auto", "threads", "processes")
+EXECUTORS = SCHEDULERS  # the names by which ``executor=`` (now ``scheduler=``) was imported
 # Threads (measured with sweeps/bench_scaling.py; figures in docs/speed.md, "Sweep throughput"): the
 # kernels release the GIL, so threads in one process scale like processes, and they skip what
 # processes pay on every sweep: spawning interpreters that import sweepbeam and load the Numba
 # cache, and pickling every job and result.
-DEFAULT_EXECUTOR = "threads"
+DEFAULT_SCHEDULER = "threads"
 TASKS_IN_FLIGHT_PER_THREAD = 2
 # After Ctrl-C run_batches cancels the tasks in flight: a worker then logs a warning for each
 # task it was running, and a nanny one for a worker process still busy in a compiled loop (it is
@@ -84,24 +85,25 @@ def local_cores():
 
 
 @contextmanager
-def dask_client(client=None, scheduler=None, executor="auto", workers=None):
-    """The Client a sweep runs on: ``client`` as given, one connected to ``scheduler``, or a
-    LocalCluster of ``workers`` threads (or processes) that lives as long as the sweep."""
+def dask_client(client=None, address=None, scheduler="auto", workers=None):
+    """The Client a sweep runs on: ``client`` as given, one connected to the dask scheduler at
+    ``address``, or a LocalCluster of ``workers`` threads (``scheduler`` "threads" or "auto") or
+    processes that lives as long as the sweep."""
     from distributed import Client, LocalCluster  # imported late: `sweepbeam` imports fast
 
     if client is not None:
         yield client
         return
-    if scheduler is not None:
+    if address is not None:
         try:
-            remote = Client(scheduler, timeout="10s")
+            remote = Client(address, timeout="10s")
         except (OSError, TimeoutError) as err:
-            raise ValueError(f"cannot connect to the dask scheduler at {scheduler!r}: "
+            raise ValueError(f"cannot connect to the dask scheduler at {address!r}: "
                              f"{err}") from None
         with remote:
             yield remote
         return
-    kind = DEFAULT_EXECUTOR if executor == "auto" else executor
+    kind = DEFAULT_SCHEDULER if scheduler == "auto" else scheduler
     # ":0": the scheduler's HTTP server takes any free port, so concurrent sweeps do not collide
     # on 8787.
     n = workers or local_cores()

@@ -22,10 +22,11 @@ from ._checkpoint import MANIFEST, Checkpoints, checkpoint_folder
 from ._config import diff_configs, load_config, parse_config
 from ._grid import SCALARS
 from ._dataset import SceneResults
-from ._executor import (EXECUTORS, dask_client, run_batches, warm_workers, worker_threads)
+from ._executor import dask_client, run_batches, warm_workers, worker_threads
 from ._batch import warm_job
 from ._plan import ScenePlan
-from .._validation import integer_in_range, max_steps_setting, one_of, output_path
+from .._options import rows, warn_deprecated
+from .._validation import ParameterTypeError, output_path
 
 # A batch should keep a worker busy for a good while (dask and the checkpoint cost a fixed
 # amount per task, comparable to a scene) yet leave every thread many batches: the last ones
@@ -68,27 +69,6 @@ def resolve_config(config=None, **settings):
         grid = mapping.get("grid", {})
         mapping["grid"] = {**grid, **axes} if isinstance(grid, Mapping) else grid
     return parse_config(mapping)
-
-
-def _scheduler_address(scheduler):
-    """Check a dask scheduler address before any work (dask's own errors come late and do not
-    say which setting they are about)."""
-    if not isinstance(scheduler, str) or not scheduler.strip() or any(c.isspace()
-                                                                        for c in scheduler):
-        raise ValueError(f"scheduler must be the address of a dask scheduler, e.g. "
-                         f"'tcp://host:8786'; got {scheduler!r}")
-    from distributed.comm import registry
-    from distributed.comm.addressing import parse_address, parse_host_port
-
-    try:
-        scheme, location = parse_address(scheduler)
-        registry.get_backend(scheme)
-        if scheme in ("tcp", "tls", "ws", "wss"):
-            parse_host_port(location)
-    except ValueError as err:
-        raise ValueError(f"scheduler must be the address of a dask scheduler, e.g. "
-                         f"'tcp://host:8786'; got {scheduler!r} ({err})") from None
-    return scheduler
 
 
 def _check_output(out):
@@ -276,7 +256,7 @@ def _failure_report(plan, failed, checkpoints):
     return "\n".join(lines)
 
 
-def _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
+def _compute(plan, results, checkpoints, client, address, scheduler, workers, batch_size,
              progress, label):
     # Compile or load the kernels here, before any worker starts: each formulation's (the exact
     # beam runs other kernels than the modal ones).
@@ -298,7 +278,7 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
     try:
         for job in warm:
             warm_job(job)
-        with dask_client(client, scheduler, executor, workers) as dask:
+        with dask_client(client, address, scheduler, workers) as dask:
             for job in warm:
                 warm_workers(dask, job)
             n_todo = int((~results.done).sum())
@@ -311,77 +291,80 @@ def _compute(plan, results, checkpoints, client, scheduler, executor, workers, b
         raise SweepFailed(_failure_report(plan, failed, checkpoints), failed)
 
 
-def sweep(config=None, out=None, *, client=None, scheduler=None, executor="auto", workers=None,
-          batch_size=None, progress=None, restart=False, max_steps=None, label="sweep",
-          **settings):
+def sweep(config=None, out=None, *, client=None, address: str | None = None,
+          scheduler: str = "auto", workers: int | None = None, batch_size: int | None = None,
+          progress: bool | None = None, restart: bool = False, max_steps: int | None = None,
+          label: str = "sweep", executor: str | None = None, **settings) -> "xarray.Dataset":  # noqa: F821
     """Run every scene of a grid and return the results as an ``xarray.Dataset``.
 
     Parameters
     ----------
-    config : path of a TOML file, or a mapping with the same keys (see :mod:`._config`);
-        keyword ``settings`` override its keys (``omega_s=``, ``T_s=``, ``L=`` set grid axes).
+    config : path of a TOML file, or a mapping with the same keys (see :mod:`._config`; the
+        run options among them are docs/options.md's); keyword ``settings`` override its keys
+        (``omega_s=``, ``T_s=``, ``L=`` and any scalar of a scene set grid axes).
     out : netCDF file to write (atomically).  With ``out``, finished batches are checkpointed
         in ``OUT.partial/`` and calling again with the same config resumes: only missing scenes
         are computed.  A different config is refused unless ``restart=True``, which discards the
         checkpoints and overwrites ``out``.  If ``out`` already holds this very sweep it is
         returned without computing.
-    client : a ``distributed.Client`` to run on; or ``scheduler``: the address of one.  By
-        default a LocalCluster of ``workers`` (default: the usable cores) threads, or processes
-        with ``executor="processes"``, is made for the sweep.
-    batch_size : scenes per dask task; default 8 to 256, so that each thread gets ~16 tasks.
-    progress : True: a tqdm bar; False: nothing; None: a bar when stderr is a terminal, else a
-        line to stderr every 10 s (logs, CI, nohup never see a silent sweep).
-    restart : discard checkpoints and an existing ``out`` of another config.
-    max_steps : refuse a sweep of more integration steps in all than this (default
-        ``DEFAULT_MAX_STEPS``: hours of computing), estimated before anything runs.
-    label : the name of the sweep in progress lines and messages (e.g. "reference sweep").
+
+    How the sweep runs (``client``, ``address``, ``scheduler``, ``workers``, ``batch_size``,
+    ``progress``, ``restart``, ``max_steps``: results do not depend on them) is the table of
+    docs/options.md, "How a sweep runs": by default a LocalCluster of ``workers`` threads
+    (``scheduler="processes"``: processes) made for the sweep; ``client`` a
+    ``distributed.Client`` or ``address`` a dask scheduler's address run it elsewhere.
+    ``executor`` is the deprecated name of ``scheduler``.  ``label``: the name of the sweep in
+    progress lines and messages (e.g. "reference sweep").
 
     While it writes ``out`` the sweep holds ``OUT.lock`` (naming its pid): a second sweep on the
     same output is refused; the lock of a process that died is taken over.
 
-    Returns the Dataset with dims (formulation, omega_s, T_s, L): the summaries ``u2_min``,
-    ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags ok,
-    diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``, ``kernel_time``
-    (the compiled loop's clock per scene), the step ``dt`` and frequency bounds over (formulation,
-    omega_s, L), and with ``history_interval`` the probe histories ``u2_probe``, ``u1_probe`` over
-    an extra ``time`` dim; attrs with the settings and the code that ran (see
-    :mod:`sweepbeam._variables`).  With the formulation "auto" (sweepbeam/auto.py, at the
-    config's ``tolerance``) every scene of it is decided before the sweep runs (in this process,
-    on ``workers`` threads or every core it may use, a few runs of generic kernels each; the
-    decisions do not depend on the threads), scenes that end with the same model run in the same
-    batches, and ``model``, ``error_estimate`` and ``error_estimate_strain`` are variables over
-    all four dims (``dt`` too).  Raises ValueError for a bad config (before computing anything)
+    Returns the Dataset with dims (formulation, omega_s, T_s, L, the other axes): the summaries
+    ``u2_min``, ``u2_max``, ``t_u2_min``, ``steady_mean``, ``steady_std``, ``status`` (CF flags
+    ok, diverged, inaccurate, unstable_step, unverified), ``t_diverged``, ``steps``,
+    ``kernel_time`` (the compiled loop's clock per scene), the step ``dt`` and frequency bounds
+    over (formulation, omega_s, L), and with the config's ``output_interval`` the probe
+    histories ``u2_probe``, ``u1_probe`` over an extra ``time`` dim; attrs with the settings and
+    the code that ran (see :mod:`sweepbeam._variables`).  With the formulation "auto"
+    (sweepbeam/auto/, at the config's ``tolerance``) every scene of it is decided before the
+    sweep runs (in this process, on ``workers`` threads or every core it may use, a few runs of
+    generic kernels each; the decisions do not depend on the threads), scenes that end with the
+    same model run in the same batches, and ``model``, ``error_estimate`` and
+    ``error_estimate_strain`` are variables over all the dims (``dt`` too).  Raises ValueError
+    for a bad config or option (before computing anything; a wrong type is also a TypeError)
     and :class:`SweepFailed` if some batch raised.
     """
+    if executor is not None:
+        warn_deprecated("executor")
+        if scheduler != "auto":
+            raise ValueError(f"give scheduler or executor (its deprecated name), not both; got "
+                             f"scheduler = {scheduler!r} and executor = {executor!r}")
+        scheduler = rows("executor")[0].check("executor", executor)
     cfg = resolve_config(config, **settings)
-    one_of("executor", executor, EXECUTORS)
-    if workers is not None:
-        integer_in_range("workers", workers, 1, 4096)
-    if batch_size is not None:
-        integer_in_range("batch_size", batch_size, 1, 10**7)
-    if client is not None and scheduler is not None:
-        raise ValueError("give either client or scheduler, not both")
-    if scheduler is not None:
-        _scheduler_address(scheduler)
-    if (client is not None or scheduler is not None) and (workers is not None
-                                                          or executor != "auto"):
-        raise ValueError("workers and executor choose the local cluster; with a client or "
-                         "scheduler the cluster's own workers run the sweep")
-    if progress is not None and not isinstance(progress, bool):
-        raise ValueError(f"progress must be True, False or None; got {progress!r}")
+    execution = dict(client=client, address=address, scheduler=scheduler, workers=workers,
+                     batch_size=batch_size, progress=progress, restart=restart,
+                     max_steps=max_steps)
+    for name, value in execution.items():
+        if value is not None:
+            rows(name)[0].check(name, value)
+    if client is not None and address is not None:
+        raise ValueError("give either client or address, not both")
+    if (client is not None or address is not None) and (workers is not None
+                                                         or scheduler != "auto"):
+        raise ValueError("workers and scheduler choose the local cluster; with a client or "
+                         "address the cluster's own workers run the sweep")
     if not isinstance(label, str):
-        raise ValueError(f"label must be a str; got {label!r}")
-    max_steps_setting(max_steps)
+        raise ParameterTypeError(f"label must be a str; got {label!r}")
     if out is None:
-        return _run(cfg, None, client, scheduler, executor, workers, batch_size, progress,
+        return _run(cfg, None, client, address, scheduler, workers, batch_size, progress,
                     restart, max_steps, label)
     out = _check_output(out)
     with output_lock(out):
-        return _run(cfg, out, client, scheduler, executor, workers, batch_size, progress,
+        return _run(cfg, out, client, address, scheduler, workers, batch_size, progress,
                     restart, max_steps, label)
 
 
-def _run(cfg, out, client, scheduler, executor, workers, batch_size, progress, restart,
+def _run(cfg, out, client, address, scheduler, workers, batch_size, progress, restart,
          max_steps, label):
     # A finished output is known before any planning: an "auto" sweep's plan is its decisions.
     finished = None if out is None else _finished_output(out, cfg, restart)
@@ -399,7 +382,7 @@ def _run(cfg, out, client, scheduler, executor, workers, batch_size, progress, r
     results = SceneResults(plan)
     checkpoints = None if out is None else _resume(out, cfg, restart, results)
     if not results.done.all():
-        _compute(plan, results, checkpoints, client, scheduler, executor, workers, batch_size,
+        _compute(plan, results, checkpoints, client, address, scheduler, workers, batch_size,
                  progress, label)
     ds = results.to_dataset()
     if out is not None:
