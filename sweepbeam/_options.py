@@ -422,6 +422,8 @@ def _config_value(key, row, raw):
     token = row.config_none
     if raw is None or raw is token or (isinstance(token, str) and raw == token):
         return None
+    if row.check is boolean and not isinstance(raw, bool):  # TOML spells them true and false
+        raise ParameterTypeError(f"{key} must be true or false; got {raw!r}")
     if isinstance(token, str) and isinstance(raw, str):
         unit = f" ({row.unit})" if row.unit else ""
         raise ParameterTypeError(f"{key} must be {token!r} or {row.accepts.split(';')[0]}{unit}; "

@@ -82,7 +82,7 @@ def run_cost(ds):
 def exact_run(scene, elements, fraction):
     dt, stride = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s)
     return simulate(scene, formulation="exact", elements=elements, dt=dt / fraction,
-                    output_every=stride * fraction)
+                    output_interval=dt * stride)
 
 
 def truth(scene):
@@ -119,7 +119,7 @@ def _oracle(scene, reference, tolerance):
         modes = auto.mode_set(scene.support, *counts)
         for dt in ORACLE_STEPS:
             ds = simulate(scene, formulation="proposed", modes=modes, axial="condensed", dt=dt,
-                          output_every=max(1, int(round(0.01 / dt))))
+                          output_interval=dt * max(1, round(0.01 / dt)))
             if consider(ds, f"{','.join(map(str, modes))} cond dt={dt}"):
                 break  # smaller steps of these modes only cost more
         if scene.spin.T_s == 0:  # a dynamic run costs 20-100x a condensed one: only here

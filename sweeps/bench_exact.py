@@ -47,7 +47,7 @@ def main():
     fine_elements, fine_dt = 4 * 16, default.dt / 4
     # Samples every 10 ms in every run, so histories compare sample by sample.
     reference = sb.simulate(scene, "exact", elements=fine_elements, dt=fine_dt,
-                            output_every=int(round(0.01 / fine_dt)))
+                            output_interval=fine_dt * round(0.01 / fine_dt))
     ref_peak = peak(reference)
     print(f"example 1, t_end = {T_END:g} s; reference: {fine_elements} elements, dt = "
           f"{fine_dt * 1e3:.4g} ms, peak |u2| = {ref_peak:.7f} m")

@@ -9,7 +9,7 @@ that every scene costs about the same):
 - ``sweepbeam.sweep`` end to end (local cluster start, planning, dask tasks, the dataset) with
   1 and 2 workers, the 2/1 throughput ratio (target >= 1.8) and the ratio of time per scene in
   the 1-worker sweep to the bare loop (target <= 1.10);
-- the same 2-worker sweep on processes instead of threads (the default executor is the faster).
+- the same 2-worker sweep on processes instead of threads (the default scheduler is the faster).
 Targets are quoted, not asserted: other work on the machine moves these numbers.
 """
 import argparse
@@ -67,9 +67,9 @@ def main(argv=None):
     print(f"  bare integrate_batch loop   {bare:7.2f} s  {n / bare:7.1f} scenes/s  "
           f"{bare / n * 1e3:6.2f} ms/scene")
     rows, kernels = {}, {}
-    for label, options in (("sweep, 1 worker, threads", dict(workers=1, executor="threads")),
-                           ("sweep, 2 workers, threads", dict(workers=2, executor="threads")),
-                           ("sweep, 2 workers, processes", dict(workers=2, executor="processes"))):
+    for label, options in (("sweep, 1 worker, threads", dict(workers=1, scheduler="threads")),
+                           ("sweep, 2 workers, threads", dict(workers=2, scheduler="threads")),
+                           ("sweep, 2 workers, processes", dict(workers=2, scheduler="processes"))):
         elapsed, kernel = best(args.repeat, lambda: timed_sweep(config, **options))
         rows[label], kernels[label] = elapsed, kernel
         print(f"  {label:27s} {elapsed:7.2f} s  {n / elapsed:7.1f} scenes/s  "

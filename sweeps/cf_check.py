@@ -20,7 +20,7 @@ import sweepbeam as sb
 from sweepbeam.netcdf import write_netcdf
 
 SWEEP = dict(support="cantilever", formulations=["linear", "proposed"], t_end=1.0,
-             history_interval=0.05, grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 0.5], L=[10.0]))
+             output_interval=0.05, grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 0.5], L=[10.0]))
 
 
 def write_examples(folder):

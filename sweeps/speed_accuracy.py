@@ -119,7 +119,7 @@ def scipy_run(scene, solver, rtol):
 def sweepbeam_plan(support, quick):
     """(method label, parameter name, parameter value, simulate kwargs) of every sweepbeam run."""
     pick = (lambda xs: xs[::2]) if quick else (lambda xs: xs)
-    plan = [("sweepbeam RK4", "dt", 0.01 / s, dict(dt=0.01 / s, output_every=s))
+    plan = [("sweepbeam RK4", "dt", 0.01 / s, dict(dt=0.01 / s, output_interval=0.01))
             for s in pick(RK4_STRIDES)]
     plan += [("sweepbeam Newmark", "dt", dt, dict(integrator="newmark", dt=dt))
              for dt in pick(NEWMARK_STEPS)]

@@ -75,7 +75,7 @@ def config(support, n, over, formulations=sb.FORMULATIONS, dt="auto"):
         grid.update(T_s={"start": SPIN_UP_TIMES[0], "stop": SPIN_UP_TIMES[1],
                          "num": max(2, n // T_S_SHARE)}, L=PAPER[support]["L"])
     return dict(support=support, formulations=list(formulations), t_end=T_END,
-                history_interval=HISTORY_INTERVAL, grid=grid, material=MATERIAL, **{**RUN, "dt": dt})
+                output_interval=HISTORY_INTERVAL, grid=grid, material=MATERIAL, **{**RUN, "dt": dt})
 
 
 def grouped(run, support, n, over):

@@ -16,9 +16,9 @@ from sweepbeam.classify import status_fractions
 from sweepbeam.maps import plot_maps
 
 DT = 8e-4  # s: at the 10 m beam dt * omega_max = 1.8; the RK4 limit is crossed at L = 6.4 m
-# history_interval: a whole number of steps (50), so that t_end is a whole number of samples.
+# output_interval: a whole number of steps (50), so that t_end is a whole number of samples.
 CONFIG = dict(support="cantilever", formulations=["linear", "proposed"], dt=DT, t_end=15.0,
-              history_interval=0.04,
+              output_interval=0.04,
               grid=dict(omega_s=list(np.arange(1.0, 11.0)), T_s=[10.0],
                         L=[3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 14.0]))
 

@@ -41,7 +41,7 @@ DOC_MAPS = {"cantilever": dict(lengths=[10.0], spin_up_times=[15.0]),
 
 def config(support):
     return dict(support=support, formulations=list(sb.FORMULATIONS), integrator="rk4",
-                dt="auto", t_end=T_END, history_interval=0.05, grid=GRIDS[support],
+                dt="auto", t_end=T_END, output_interval=0.05, grid=GRIDS[support],
                 material=MATERIAL)
 
 

@@ -34,7 +34,7 @@ DIVERGED_AT = 3.0  # where diverged scenes are drawn (error axis)
 
 def config():
     return dict(support="cantilever", formulations=list(sb.FORMULATIONS) + ["exact"],
-                t_end=T_END, history_interval=0.05, grid=GRID)
+                t_end=T_END, output_interval=0.05, grid=GRID)
 
 
 def errors(workers):

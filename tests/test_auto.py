@@ -71,7 +71,7 @@ def test_a_cached_decision_gives_the_same_run():
 def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
     grid = dict(omega_s=[2.0, 5.0], T_s=[4.0], L=[8.0, 10.0])
     ds = sweep(dict(support="cantilever", formulations=["auto"], t_end=6.0,
-                    history_interval=0.01, grid=grid), progress=False)
+                    output_interval=0.01, grid=grid), progress=False)
     assert ds.model.dims == ds.error_estimate.dims == ("formulation", "omega_s", "T_s", "L")
     assert np.isfinite(ds.error_estimate).all()
     for w in grid["omega_s"]:
@@ -195,9 +195,9 @@ def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():
     assert ds.attrs["error_estimate"] <= tolerance
     # Against the exact beam at 4x the elements and a quarter of the chosen step: the estimate
     # (step halving + the mesh's bound) is not optimistic by more than the 3x.
-    dt, stride = ds.attrs["dt"], ds.attrs["output_every"]
+    dt = ds.attrs["dt"]
     fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
-                    output_every=4 * stride)
+                    output_interval=ds.attrs["output_interval"])
     actual = auto.history_error(ds, fine, scene.beam.L)
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
 

@@ -260,9 +260,9 @@ def test_the_exact_fallback_beyond_the_paper_meets_a_finer_exact_run(drive):
     ds = simulate(scene, tolerance=0.05)
     assert ds.attrs["formulation"] == "exact", ds.attrs["model"]
     assert ds.attrs["error_estimate_basis"].startswith("extrapolated: ")
-    dt, stride = ds.attrs["dt"], ds.attrs["output_every"]
+    dt = ds.attrs["dt"]
     fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
-                    output_every=4 * stride)
+                    output_interval=ds.attrs["output_interval"])
     actual = auto.history_error(ds, fine, scene.beam.L)
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
 

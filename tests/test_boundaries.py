@@ -229,7 +229,7 @@ def test_boundary_is_drawn_on_the_map(tmp_path):
     grid = dict(omega_s=[2.0, 4.0, 6.0], T_s=0.0, L=[8.0, 10.0, 12.0])
     cfg = dict(support="cantilever", formulations=["linear", "hdv"], t_end=30.0, axial="condensed",
                grid=grid)
-    result = sb.sweep(cfg, progress=False, executor="threads", workers=1)
+    result = sb.sweep(cfg, progress=False, scheduler="threads", workers=1)
     bounds = sb.trace_boundaries({**cfg, "grid": {**grid, "omega_s": SCAN}}, perturbation=EPS,
                            resolution=1e-2)
     paths = plot_maps(result, str(tmp_path / "map"), boundaries=bounds)

@@ -144,11 +144,11 @@ def test_newmark_on_the_condensed_model_converges_and_stays_stable_at_small_step
     errors = []
     for dt, every in ((0.001, 10), (0.0005, 20)):
         run = simulate(scene, "proposed", integrator="newmark", axial="condensed", dt=dt,
-                       output_every=every)
+                       output_interval=dt * every)
         assert run.attrs["status"] == "ok"
         errors.append(max_change(run.u2_probe, reference.u2_probe))
     assert errors[1] < errors[0] < 2e-6
-    rk4 = simulate(scene, "proposed", axial="condensed", dt=0.0025, output_every=4)
+    rk4 = simulate(scene, "proposed", axial="condensed", dt=0.0025, output_interval=0.01)
     assert max_change(rk4.u2_probe, run.u2_probe) < 3e-5
 
 

@@ -30,5 +30,5 @@ def test_batch_flags_the_unstable_scene_and_finishes_the_others():
     assert np.isnan(summary[1]).all() and np.isfinite(summary[[0, 2]]).all()
     # The stable scenes are not disturbed by sharing the batch: same values as alone.
     alone = sb.simulate(sb.Scene(beam, "cantilever", sb.SpinUp(2.0, 15.0), 20.0),
-                        formulation="linear", dt=5e-4, output_every=200)
+                        formulation="linear", dt=5e-4, output_interval=0.1)
     np.testing.assert_array_equal(alone.u2_probe.values, hist_u2[0])

@@ -13,9 +13,9 @@ def classified():
     # high (measured); at 14 m, 4 rad/s the proposed model diverges while the exact beam swings
     # 8 m and survives.
     config = dict(support="cantilever", formulations=["proposed"], t_end=10.0,
-                  history_interval=0.05, grid=dict(omega_s=[2.0, 4.0], T_s=[5.0], L=[10.0, 14.0]))
-    result = sb.sweep(config, executor="threads", workers=2, progress=False)
-    return sb.classify(result, executor="threads", workers=2)
+                  output_interval=0.05, grid=dict(omega_s=[2.0, 4.0], T_s=[5.0], L=[10.0, 14.0]))
+    result = sb.sweep(config, scheduler="threads", workers=2, progress=False)
+    return sb.classify(result, scheduler="threads", workers=2)
 
 
 def status(ds, omega, length):
@@ -41,7 +41,7 @@ def test_proposed_model_error_is_called_where_the_beam_swings_far(classified):
 def test_a_sweep_with_the_exact_formulation_classifies_it_ok_against_itself(classified):
     config = dict(support="cantilever", formulations=["proposed", "exact"], t_end=2.0,
                   grid=dict(omega_s=[2.0], T_s=[1.0], L=[10.0]))
-    result = sb.sweep(config, executor="threads", workers=1, progress=False)
+    result = sb.sweep(config, scheduler="threads", workers=1, progress=False)
     out = sb.classify(result, reference="exact")
     assert int(out.status.sel(formulation="exact").item()) == OK
     assert float(out.error.sel(formulation="exact").item()) == 0.0

@@ -55,7 +55,7 @@ def test_jacobi_integral_is_conserved_at_constant_spin():
 
 def tip_history(elements, dt, t_end=8.0):
     scene = sb.paper_example(1, t_end=t_end)
-    return sb.simulate(scene, "exact", elements=elements, dt=dt, output_every=int(round(0.04 / dt)))
+    return sb.simulate(scene, "exact", elements=elements, dt=dt, output_interval=0.04)
 
 
 def test_second_order_in_the_step():

@@ -37,7 +37,7 @@ def test_sweep_config_checks_elements():
 
 def test_sweep_runs_exact_scenes_as_simulate_does():
     config = dict(support="pinned", formulations=["exact"], t_end=1.0, elements=8,
-                  history_interval=0.01, grid=dict(omega_s=[4.0, 6.0], T_s=[2.0], L=[20.0]))
+                  output_interval=0.01, grid=dict(omega_s=[4.0, 6.0], T_s=[2.0], L=[20.0]))
     result = sb.sweep(config, progress=False)
     for omega in (4.0, 6.0):
         scene = sb.Scene(sb.Beam(L=20.0, **sb.scenes.PAPER_MATERIAL), "pinned",

@@ -69,7 +69,7 @@ def test_fourth_order_against_a_converged_run():
     """Halving the step cuts the error by 2^4 = 16 in the asymptotic range; measured 25 and 30
     from 50 ms down (the 2.5 ms RK4 run is converged to ~1e-10 m).  Larger steps are not yet
     asymptotic (the ratios there are 7-9)."""
-    ref = sb.simulate(EXAMPLE, **CONDENSED, dt=0.0025, output_every=1)
+    ref = sb.simulate(EXAMPLE, **CONDENSED, dt=0.0025, output_interval=0.0025)
     errors = []
     for dt in (0.05, 0.025, 0.0125):
         run = sb.simulate(EXAMPLE, **CONDENSED, integrator="etdrk4", dt=dt)
@@ -123,7 +123,7 @@ def test_past_the_pinned_beams_buckling_speed_it_linearizes_about_the_buckled_st
     np.testing.assert_allclose(np.sort(np.abs(buckled.imag))[::2],
                                np.sort(diagram.frequency.values[0][bending]), rtol=2e-6)
     run = sb.simulate(scene, **CONDENSED, integrator="etdrk4", dt=0.02)
-    ref = sb.simulate(scene, **CONDENSED, dt=0.005, output_every=1)
+    ref = sb.simulate(scene, **CONDENSED, dt=0.005, output_interval=0.005)
     error = np.abs(run.u2_probe.values - ref.u2_probe.sel(time=run.time.values, method="nearest",
                                                           tolerance=1e-9).values).max()
     assert error < 1e-5
@@ -155,7 +155,7 @@ def test_a_sweep_gives_simulates_bits():
     config = dict(support="cantilever", formulations=["proposed"], axial="condensed",
                   integrator="etdrk4", dt=0.05, t_end=3.0,
                   grid=dict(omega_s=[4.0, 6.0], T_s=2.0, L=[8.0, 10.0]))
-    ds = sb.sweep(config, history_interval=0.05, progress=False, batch_size=3)
+    ds = sb.sweep(config, output_interval=0.05, progress=False, batch_size=3)
     assert ds.attrs["integrator"] == "etdrk4"
     for omega_s in (4.0, 6.0):
         for length in (8.0, 10.0):

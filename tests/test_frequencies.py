@@ -66,7 +66,7 @@ def test_free_vibration_period_of_the_first_bending_mode(integrator):
     # About five periods, as a whole number of steps (simulate refuses to round t_end).
     t_end = round(5 * 2 * np.pi / omega1 / dt) * dt
     scene = sb.Scene(beam, "cantilever", sb.ConstantSpin(0.0), t_end=t_end)
-    ds = sb.simulate(scene, "proposed", integrator=integrator, dt=dt, output_every=1,
+    ds = sb.simulate(scene, "proposed", integrator=integrator, dt=dt, output_interval=dt,
                      initial_state=y0)
     u = ds.u2_probe.values
     t = ds.time.values

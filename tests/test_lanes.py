@@ -281,5 +281,5 @@ def test_a_sweep_runs_its_batches_at_the_lane_count_of_the_moment(monkeypatch, w
                         or real(*args, lanes=lanes, **options))
     monkeypatch.setattr(batch, "LANES", width)
     sb.sweep(dict(support="cantilever", formulations=["linear"], t_end=0.2,
-                  grid=dict(omega_s=[1.0, 2.0])), workers=1, executor="threads", progress=False)
+                  grid=dict(omega_s=[1.0, 2.0])), workers=1, scheduler="threads", progress=False)
     assert seen and set(seen) == {width}

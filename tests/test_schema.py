@@ -23,7 +23,7 @@ from sweepbeam.status import STATUS_NAMES, Status
 # L = 10 m) at about 0.6 s at constant spin 12 rad/s; proposed runs to the end.  Histories every
 # 10 ms, like simulate's: divergence is looked for at each sample, so steps match it exactly.
 SMALL = dict(support="cantilever", formulations=["linear", "proposed"], t_end=1.0,
-             history_interval=0.01, grid=dict(omega_s=[2.0, 12.0], T_s=[0.0], L=[10.0]))
+             output_interval=0.01, grid=dict(omega_s=[2.0, 12.0], T_s=[0.0], L=[10.0]))
 # The netCDF types of CF 1.8 (section 2.2): no 64-bit integers, no unsigned types.
 CF_18_TYPES = {np.dtype(t) for t in ("S1", "i1", "i2", "i4", "f4", "f8")}
 # Variables whose own dims differ from the table's, by builder (``variable(..., dims=)``).

@@ -23,9 +23,9 @@ GRIDS = {
 def classified(request):
     support = request.param
     config = dict(support=support, formulations=list(sb.FORMULATIONS), t_end=20.0,
-                  history_interval=0.05, grid=GRIDS[support])
-    result = sb.sweep(config, executor="threads", workers=2, progress=False)
-    return sb.classify(result, executor="threads", workers=2)
+                  output_interval=0.05, grid=GRIDS[support])
+    result = sb.sweep(config, scheduler="threads", workers=2, progress=False)
+    return sb.classify(result, scheduler="threads", workers=2)
 
 
 def beam(length):

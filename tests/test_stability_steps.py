@@ -29,7 +29,7 @@ def test_newmark_stays_bounded_past_the_rk4_limit():
     for ratio in (3.0, 10.0):
         dt = ratio / omega_max
         scene = sb.Scene(b, "cantilever", sb.ConstantSpin(0.0), 5000 * dt)
-        run = sb.simulate(scene, "linear", integrator="newmark", dt=dt, output_every=10,
+        run = sb.simulate(scene, "linear", integrator="newmark", dt=dt, output_interval=10 * dt,
                           initial_state=y0)
         assert run.attrs["status"] == "ok"
         # The trapezoidal rule conserves each mode's energy on a linear system: the probe stays
@@ -40,11 +40,11 @@ def test_newmark_stays_bounded_past_the_rk4_limit():
 @pytest.fixture(scope="module")
 def fixed_step_sweeps():
     """A fixed 0.8 ms step over L: dt * omega_max = 18.2 m / L crosses the RK4 limit at 6.4 m."""
-    # history_interval 0.04 s is 50 steps: t_end is a whole number of samples (0.05 s would be
+    # output_interval 0.04 s is 50 steps: t_end is a whole number of samples (0.05 s would be
     # 62.5 steps, which the sweep refuses rather than rounding).
     common = dict(support="cantilever", formulations=["proposed", "linear"], dt=8e-4, t_end=6.0,
-                  history_interval=0.04, grid=dict(omega_s=[2.0, 8.0], T_s=[5.0], L=[4.0, 6.0, 8.0]))
-    return {name: sb.sweep(dict(common, integrator=name), executor="threads", workers=2,
+                  output_interval=0.04, grid=dict(omega_s=[2.0, 8.0], T_s=[5.0], L=[4.0, 6.0, 8.0]))
+    return {name: sb.sweep(dict(common, integrator=name), scheduler="threads", workers=2,
                            progress=False) for name in ("rk4", "newmark")}
 
 

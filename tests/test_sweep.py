@@ -71,7 +71,7 @@ def test_divergence_is_flagged_and_the_rest_continue(reference):
 
 @pytest.mark.parametrize("formulation, omega_s", [("proposed", 2.0), ("linear", 12.0)])
 def test_a_scene_matches_simulate_bit_for_bit(formulation, omega_s):
-    ds = sb.sweep(SMALL, history_interval=0.01, progress=False)
+    ds = sb.sweep(SMALL, output_interval=0.01, progress=False)
     scene = sb.Scene(sb.Beam(L=12.0, **sb.scenes.PAPER_MATERIAL), "cantilever",
                      sb.SpinUp(omega_s, 1.0), 2.0)
     alone = sb.simulate(scene, formulation=formulation)
@@ -92,7 +92,7 @@ def test_condensed_axial_modes_match_simulate(specialize):
     """Also with kernels compiled for the mode counts (the sweep's ``specialize``): the same
     bits as the generic simulate."""
     ds = sb.sweep(SMALL, axial="condensed", formulations=["proposed"], omega_s=[2.0], L=[12.0],
-                  history_interval=0.01, progress=False, specialize=specialize)
+                  output_interval=0.01, progress=False, specialize=specialize)
     scene = sb.Scene(sb.Beam(L=12.0, **sb.scenes.PAPER_MATERIAL), "cantilever",
                      sb.SpinUp(2.0, 1.0), 2.0)
     alone = sb.simulate(scene, formulation="proposed", axial="condensed")
@@ -103,7 +103,7 @@ def test_condensed_axial_modes_match_simulate(specialize):
 
 
 @pytest.mark.parametrize("options", [dict(batch_size=1, workers=1), dict(batch_size=5, workers=2),
-                                     dict(batch_size=7, executor="processes", workers=2)],
+                                     dict(batch_size=7, scheduler="processes", workers=2)],
                          ids=["1x1", "5x2-threads", "7x2-processes"])
 def test_results_do_not_depend_on_batches_workers_or_executor(reference, options):
     xr.testing.assert_identical(comparable(sb.sweep(SMALL, progress=False, **options)),
@@ -116,7 +116,7 @@ def test_a_local_cluster_gives_the_same_dataset(reference):
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=":0") as cluster, Client(cluster) as client:
         on_cluster = sb.sweep(SMALL, client=client, batch_size=4, progress=False)
-        by_address = sb.sweep(SMALL, scheduler=cluster.scheduler_address, progress=False)
+        by_address = sb.sweep(SMALL, address=cluster.scheduler_address, progress=False)
     xr.testing.assert_identical(comparable(on_cluster), comparable(reference))
     xr.testing.assert_identical(comparable(by_address), comparable(reference))
 

@@ -21,7 +21,7 @@ MATERIAL = sb.scenes.PAPER_MATERIAL
 # Paper scenes over new axes (material, a zero hub radius): the kernels run them today.  Short:
 # the proposed method's generic RK4 loop, compiled for the rest of the suite too.
 PAPER_AXES = dict(support="cantilever", formulations=["proposed", "hdv"], t_end=0.5,
-                  history_interval=0.01,
+                  output_interval=0.01,
                   grid=dict(rho=[1.2, 2.0], omega_s=[3.0, 5.0], hub_radius=[0.0], T_s=[1.0],
                             E=[7.0e10, 9.0e10]))
 
@@ -138,7 +138,7 @@ def test_classify_plot_and_boundaries_refuse_other_dims(paper_axes, tmp_path):
 
 
 CANTILEVER = dict(support="cantilever", formulations=["proposed"], t_end=0.5,
-                  history_interval=0.01)
+                  output_interval=0.01)
 # New physics over its own axes (issue 15): each a sweep whose scenes must equal simulate's.
 NEW_PHYSICS = {
     "tip_mass": dict(CANTILEVER, grid=dict(omega_s=[3.0], tip_mass=[0.0, 0.6],

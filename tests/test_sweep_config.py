@@ -81,8 +81,8 @@ def test_bad_execution_options_are_named(option, value, monkeypatch):
 
 def test_local_options_with_a_cluster_are_refused(monkeypatch):
     monkeypatch.setattr(SWEEP_MODULE, "_compute", lambda *a, **k: pytest.fail("computed"))
-    with pytest.raises(ValueError, match="workers and executor"):
-        sb.sweep(GOOD, scheduler="tcp://127.0.0.1:8786", workers=2)
+    with pytest.raises(ValueError, match="workers and scheduler"):
+        sb.sweep(GOOD, address="tcp://127.0.0.1:8786", workers=2)
 
 
 def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
