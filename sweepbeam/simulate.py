@@ -75,7 +75,10 @@ def simulate(scene: Scene, formulation: str = "auto", *, modes=None, integrator:
                  constant_strain=constant_strain, initial_state=initial_state, axial=axial,
                  specialize=specialize, max_steps=max_steps, elements=elements,
                  tolerance=tolerance, output_every=output_every)
-    ds = _RUNS[formulation](scene, formulation, resolve(formulation, given), started)
+    # Called here, not inside the preparation: a warning of the run (an RK4 step past its
+    # limit) points at the caller's line, two frames up from the run.
+    run, arguments = _RUNS[formulation](scene, formulation, resolve(formulation, given), started)
+    ds = run(**arguments)
     # The time between samples as it ran (a given interval, or the default's 10 ms, or auto's
     # max(dt, interval)).
     ds.attrs["output_interval"] = ds.attrs["dt"] * ds.attrs["output_every"]
@@ -83,6 +86,7 @@ def simulate(scene: Scene, formulation: str = "auto", *, modes=None, integrator:
 
 
 def _run_modal(scene, formulation, options, started):
+    """(the run, its arguments) of a modal formulation's options."""
     integrator, axial, constant_strain = (options["integrator"], options["axial"],
                                           options["constant_strain"])
     check_axial(integrator, axial)
@@ -101,9 +105,11 @@ def _run_modal(scene, formulation, options, started):
                 every = whole_steps(interval, dt)
         else:
             _check_shortening(scene, every, default_step(integrator, w_axial, w_bend))
-    return simulate_checked(scene, formulation, modes, integrator, dt, every, constant_strain,
-                            axial, options["specialize"], max_steps_setting(options["max_steps"]),
-                            options["initial_state"], started)
+    return simulate_checked, dict(
+        scene=scene, formulation=formulation, modes=modes, integrator=integrator, dt=dt,
+        output_every=every, constant_strain=constant_strain, axial=axial,
+        specialize=options["specialize"], max_steps=max_steps_setting(options["max_steps"]),
+        initial_state=options["initial_state"], started=started)
 
 
 def _check_shortening(scene, every, dt_max):
@@ -123,6 +129,7 @@ def _check_shortening(scene, every, dt_max):
 
 
 def _run_exact(scene, formulation, options, started):
+    """(the run, its arguments) of the exact beam's options."""
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
     if interval is not None:
         whole_intervals(scene.t_end, interval, "output_interval")
@@ -131,16 +138,20 @@ def _run_exact(scene, formulation, options, started):
             dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval)
         else:
             every = whole_steps(interval, exact.check_step(dt, beam, scene.support, omega_ref))
-    return exact.simulate_exact(scene, elements=options["elements"], dt=dt, output_every=every,
-                                max_steps=options["max_steps"])
+    return exact.simulate_exact, dict(scene=scene, elements=options["elements"], dt=dt,
+                                      output_every=every, max_steps=options["max_steps"])
 
 
 def _run_auto(scene, formulation, options, started):
-    return auto.simulate_auto(scene, options["tolerance"], options["output_interval"],
-                              options["specialize"], max_steps=options["max_steps"])
+    """(the run, its arguments) of auto's options."""
+    return auto.simulate_auto, dict(scene=scene, tolerance=options["tolerance"],
+                                    output_interval=options["output_interval"],
+                                    specialize=options["specialize"],
+                                    max_steps=options["max_steps"])
 
 
-# How each formulation runs (a new formulation: its rows in sweepbeam/_options.py and a line here).
+# How each formulation's options become its run (a new formulation: its rows in
+# sweepbeam/_options.py and a line here).
 _RUNS = {**{name: _run_modal for name in MODAL}, EXACT: _run_exact, AUTO: _run_auto}
 
 if simulate.__doc__:  # python -OO drops docstrings
