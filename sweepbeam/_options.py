@@ -528,14 +528,13 @@ def given_flags(args, names):
         value = getattr(args, name, None)
         if value is None or row.flags is None:
             continue
-        if row.deprecated_for is not None:
-            warnings.warn(f"{row.flag} is deprecated: use {rows(row.deprecated_for)[0].flag}",
-                          FutureWarning, stacklevel=_outside_sweepbeam())
-            if row.renamed:
-                if getattr(args, row.deprecated_for, None) is not None:
-                    raise ValueError(f"give {rows(row.deprecated_for)[0].flag} or {row.flag}, "
-                                     f"not both")
-                name = row.deprecated_for
+        if row.renamed:  # (another meaning passes on, and the API says it is deprecated)
+            new = rows(row.deprecated_for)[0].flag
+            warnings.warn(f"{row.flag} is deprecated: use {new}", FutureWarning,
+                          stacklevel=_outside_sweepbeam())
+            if getattr(args, row.deprecated_for, None) is not None:
+                raise ValueError(f"give {new} or {row.flag}, not both")
+            name = row.deprecated_for
         given[name] = check_flag(name, value)
     return given
 
