@@ -184,6 +184,10 @@ def _by_formulation(**defaults):
     return MappingProxyType(table)
 
 
+# A flag whose names the table's check takes, not argparse's choices: an address given as a
+# scheduler gets the check's hint to use --address.
+_NAMES_CHECKED = MappingProxyType({"metavar": "|".join(SCHEDULERS), "choices": None})
+
 _AUTO_CHOOSES = ("cannot be set with formulation='auto' (it chooses the model; name a "
                  "formulation, e.g. formulation={example!r}, to fix it)")
 
@@ -202,10 +206,6 @@ OPTIONS = (
            f"linearization at the highest spin rate integrated exactly: a step past RK4's "
            f"limit stays stable, its accuracy that of the slow motion)",
            check=_choice(tuple(INTEGRATORS)), default="rk4", choices=tuple(INTEGRATORS)),
-    Option("axial", MODAL, "dynamic: axial modes with their inertia; condensed: they follow the "
-           "bending quasi-statically (q1 solves the axial equation without inertia, so the "
-           "default RK4 step is set by the bending alone; q1, q1' of initial_state are then "
-           "ignored)", check=_choice(AXIAL_MODELS), default="dynamic", choices=AXIAL_MODELS),
     Option("dt", STEPPED, "time step", check=_positive("s"), unit="s",
            cli=MappingProxyType(dict(type=float, metavar="SECONDS")),
            default_text="from the model's highest frequency (rk4, etdrk4: half RK4's stability "
@@ -236,6 +236,10 @@ OPTIONS = (
            refusals=MappingProxyType({EXACT: "is not supported for formulation='exact' (it "
                                              "holds modal coordinates; the exact beam starts "
                                              "straight and at rest)"})),
+    Option("axial", MODAL, "dynamic: axial modes with their inertia; condensed: they follow the "
+           "bending quasi-statically (q1 solves the axial equation without inertia, so the "
+           "default RK4 step is set by the bending alone; q1, q1' of initial_state are then "
+           "ignored)", check=_choice(AXIAL_MODELS), default="dynamic", choices=AXIAL_MODELS),
     Option("specialize", MODAL + (AUTO,), "compile the step loop for the model's mode counts: "
            "the same results to the last bit, cheaper steps, one compilation (then cached on "
            "disk) per mode set, axial model and integrator", check=boolean,
@@ -245,6 +249,12 @@ OPTIONS = (
            config_applies=MODAL, config_text="fixed formulations (auto decides by the sweep's "
                                              "workload)",
            cli=MappingProxyType(dict(action="store_const", const=True))),
+    Option("max_steps", EVERY + (SWEEP,), "the most integration steps a run may take, a sweep's "
+           "scenes together; more is refused before anything runs, so that a typo in t_end, dt "
+           "or L costs a message, not days (raise it if you mean it)", check=_max_steps,
+           default_text=f"{DEFAULT_MAX_STEPS:.0e} (hours of computing)", unit="steps",
+           accepts="an integer >= 1", config=False,
+           cli=MappingProxyType(dict(type=_max_steps_flag, metavar="N"))),
     Option("elements", (EXACT,), "cable elements of the exact beam",
            check=lambda name, value: check_elements(value),
            default_text=f"converged ({DEFAULT_ELEMENTS})", unit="1",
@@ -255,12 +265,6 @@ OPTIONS = (
            default=DEFAULT_TOLERANCE, unit="1",
            accepts=f"a number in [{TOLERANCE_RANGE[0]:g}, {TOLERANCE_RANGE[1]:g}]",
            cli=MappingProxyType(dict(type=float))),
-    Option("max_steps", EVERY + (SWEEP,), "the most integration steps a run may take, a sweep's "
-           "scenes together; more is refused before anything runs, so that a typo in t_end, dt "
-           "or L costs a message, not days (raise it if you mean it)", check=_max_steps,
-           default_text=f"{DEFAULT_MAX_STEPS:.0e} (hours of computing)", unit="steps",
-           accepts="an integer >= 1", config=False,
-           cli=MappingProxyType(dict(type=_max_steps_flag, metavar="N"))),
     # --- how a sweep runs: sweep's keyword options, sweepbeam sweep's flags ---
     Option("client", (SWEEP,), "a distributed.Client to run on (Python only)", config=False,
            flags=None, default_text="none: a local cluster made for the sweep"),
@@ -270,7 +274,8 @@ OPTIONS = (
            cli=MappingProxyType(dict(metavar="ADDRESS"))),
     Option("scheduler", (SWEEP,), "how the local cluster runs the tasks, as dask names it: "
            "threads (one process; the kernels release the GIL) or processes; auto: threads",
-           check=_scheduler, default="auto", choices=SCHEDULERS, config=False),
+           check=_scheduler, default="auto", choices=SCHEDULERS, config=False,
+           cli=_NAMES_CHECKED),
     Option("workers", (SWEEP,), "local worker threads (or processes)", check=_count(1, 4096),
            default_text="all usable cores", unit="1", accepts="an integer in [1, 4096]",
            config=False, cli=MappingProxyType(dict(type=int, metavar="N"))),
@@ -300,7 +305,7 @@ OPTIONS = (
            renamed=True),
     Option("executor", (SWEEP,), "the name of scheduler before it took dask's name",
            check=_scheduler, default_text="none (scheduler)", choices=SCHEDULERS, config=False,
-           deprecated_for="scheduler", renamed=True),
+           cli=_NAMES_CHECKED, deprecated_for="scheduler", renamed=True),
 )
 
 _BY_NAME = {}
@@ -357,12 +362,13 @@ def refusal(name, formulation, value):
     if reason is None and formulation == AUTO:
         example = "proposed" if "proposed" in applies else applies[0]
         reason = _AUTO_CHOOSES.format(example=example)
-    elif reason is None and applies == (AUTO,):
+    listed = reason is None  # the reasons below name the formulations
+    if reason is None and applies == (AUTO,):
         reason = "applies to formulation='auto' only"
     elif reason is None:
         reason = f"applies to {_listed(applies)} only"
     return (f"{name} {reason}; got {name} = {_short(value)} with formulation {formulation!r}"
-            + (f" ({name} applies to {_listed(applies)})" if formulation == AUTO else ""))
+            + ("" if listed else f" ({name} applies to {_listed(applies)})"))
 
 
 def deprecation(name, where="option"):
@@ -513,8 +519,10 @@ def add_flags(parser, names, context=None):
         if row.flags is None:
             continue
         kwargs = dict(row.cli)
-        if row.choices is not None:
+        if row.choices is not None and "choices" not in kwargs:
             kwargs["choices"] = row.choices
+        if kwargs.get("choices", 0) is None:
+            del kwargs["choices"]
         parser.add_argument(*row.flag_names, dest=name, default=None,
                             help=flag_help(name, context.get(name, "")), **kwargs)
 
@@ -613,7 +621,7 @@ def _flag_cell(name):
         shown = ""
     elif isinstance(metavar, tuple):
         shown = " " + " ".join(metavar)
-    elif row.choices:
+    elif row.choices and metavar is None:
         shown = " " + "|".join(row.choices)
     else:
         shown = " " + (metavar or name.upper())
