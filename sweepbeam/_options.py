@@ -114,7 +114,7 @@ def _max_steps_flag(text):
     try:
         number = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number of steps; got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a whole number of steps; got {text!r}") from None
     if not number.is_integer() or number < 1:
         raise argparse.ArgumentTypeError(f"must be a whole number of steps >= 1; got {text!r}")
     return int(number)

@@ -197,7 +197,7 @@ def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3
 
     config : a sweep config (TOML path or mapping, as for :func:`sweepbeam.sweep`); its values of
         ``along`` are the scan that brackets the boundary (at least two), the other axes give
-        the lines.  ``history_interval`` only sets the steps, as in a sweep.
+        the lines.  ``output_interval`` only sets the steps, as in a sweep.
     status : "diverged" | "buckled" | "unstable" (the module docstring says what each means).
     resolution : the widest bracket accepted, in the units of ``along`` (rad/s, s or m).
     perturbation : initial lateral deflection of the probe (m) along the first bending mode,
