@@ -519,6 +519,10 @@ def add_flags(parser, names, context=None):
         if row.flags is None:
             continue
         kwargs = dict(row.cli)
+        if len({tuple(sorted(map(str, r.cli.items()))) for r in rows(name)}) > 1:
+            # rows that read the flag differently (four counts, one count): it takes values,
+            # and each formulation's row reads them (check_flag)
+            kwargs = {"nargs": "+", "type": row.cli.get("type", str), "metavar": "N"}
         if row.choices is not None and "choices" not in kwargs:
             kwargs["choices"] = row.choices
         if kwargs.get("choices", 0) is None:
@@ -543,18 +547,26 @@ def given_flags(args, names):
             if getattr(args, row.deprecated_for, None) is not None:
                 raise ValueError(f"give {new} or {row.flag}, not both")
             name = row.deprecated_for
-        given[name] = check_flag(name, value)
+        # one row: checked here; several: by each formulation's (options_for_each)
+        given[name] = check_flag(name, value) if len(rows(name)) == 1 else value
     return given
 
 
 def check_flag(name, value, formulation=None):
-    """``value`` of option ``name`` checked by its row (the formulation's, where rows differ);
-    a bad one is refused naming the flag."""
+    """``value`` of option ``name`` as its row reads it (the formulation's, where rows differ:
+    a row of one value takes one of the flag's values), checked; a bad one is refused naming
+    the flag."""
     row = rows(name)[0] if formulation is None else row_for(name, formulation)
+    flag = rows(name)[0].flag
+    if isinstance(value, list) and "nargs" not in row.cli:
+        if len(value) != 1:
+            raise ValueError(f"{flag} takes one value for --formulation {formulation}; got "
+                             f"{' '.join(map(str, value))}")
+        value = value[0]
     try:
         row.check(name, value)
     except (TypeError, ValueError) as err:
-        raise type(err)(f"{rows(name)[0].flag}: {err}") from None
+        raise type(err)(f"{flag}: {err}") from None
     return value
 
 

@@ -342,3 +342,12 @@ def test_a_formulation_may_read_an_option_its_own_way(monkeypatch):
         _options.resolve("proposed", dict(modes=(2, 3, 2, 3)))
     assert applies_of("modes") == ("linear", "hdv", "naive", "proposed")
     assert AUTO not in applies_of("modes")
+    # on the command line: one flag, each formulation's row reads its values
+    args = _parse("--modes", "3")
+    given = _options.given_flags(args, SIMULATE_OPTIONS)
+    assert _options.options_for_each(given, ["proposed"]) == {"proposed": dict(modes=3)}
+    args = _parse("--modes", "2", "3", "2", "3")
+    given = _options.given_flags(args, SIMULATE_OPTIONS)
+    assert _options.options_for_each(given, ["linear"]) == {"linear": dict(modes=[2, 3, 2, 3])}
+    with pytest.raises(ValueError, match="--modes takes one value for --formulation proposed"):
+        _options.options_for_each(given, ["linear", "proposed"])

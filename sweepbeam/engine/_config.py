@@ -61,8 +61,8 @@ from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
 from ..steps import DEFAULT_OUTPUT_INTERVAL
 from .._options import (CONFIG_NAMES, CONFIG_OPTIONS, config_default, config_settings,
                         refuse_inapplicable)
-from .._validation import (MAX_SCENES, check_memory, one_of, positive_finite, whole_intervals,
-                           whole_steps)
+from .._validation import (MAX_SCENES, ParameterTypeError, check_memory, one_of, positive_finite,
+                           whole_intervals, whole_steps)
 from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY, UNITS, SceneGrid,
                     applicable, defaults, first_bad_scalar, load_table)
 
@@ -216,7 +216,7 @@ def load_config(path):
 
 def _number(key, value):
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{key} must be a number; got {value!r}")
+        raise ParameterTypeError(f"{key} must be a number; got {value!r}")
     value = float(value)
     if not math.isfinite(value):
         raise ValueError(f"{key} must be finite; got {value!r}")
@@ -225,8 +225,8 @@ def _number(key, value):
 
 def _check_keys(where, mapping, accepted):
     if not isinstance(mapping, Mapping):
-        raise ValueError(f"{where} must be a table (mapping) of {', '.join(accepted)}; "
-                         f"got {mapping!r}")
+        raise ParameterTypeError(f"{where} must be a table (mapping) of "
+                                 f"{', '.join(accepted)}; got {mapping!r}")
     unknown = [k for k in mapping if k not in accepted]
     if unknown:
         raise ValueError(f"unknown key {unknown[0]!r} in {where}; accepted keys: "
@@ -293,8 +293,9 @@ def grid_axis(axis, spec, key=None):
 def _formulations(value):
     names = [value] if isinstance(value, str) else value
     if not isinstance(names, (list, tuple)) or not names:
-        raise ValueError(f"formulations must be a non-empty list of "
-                         f"{', '.join(ALL_FORMULATIONS + (AUTO,))}; got {value!r}")
+        error = ParameterTypeError if not isinstance(names, (list, tuple)) else ValueError
+        raise error(f"formulations must be a non-empty list of "
+                    f"{', '.join(ALL_FORMULATIONS + (AUTO,))}; got {value!r}")
     for name in names:
         one_of("formulations", name, ALL_FORMULATIONS + (AUTO,))
     if len(set(names)) != len(names):

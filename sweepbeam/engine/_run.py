@@ -62,7 +62,8 @@ def resolve_config(config=None, **settings):
     elif isinstance(config, Mapping):
         mapping = dict(config)
     else:
-        raise ValueError(f"config must be a TOML file path or a mapping; got {config!r}")
+        raise ParameterTypeError(f"config must be a TOML file path or a mapping; got "
+                                 f"{config!r}")
     axes = {axis: settings.pop(axis) for axis in SCALARS if axis in settings}
     mapping.update(settings)
     if axes:
