@@ -306,7 +306,7 @@ def step_limit(beam=None, support="cantilever", steps=20000, low=2.6, high=3.0, 
     def diverges(ratio):
         dt = ratio / omega_max
         scene = Scene(beam, support, ConstantSpin(0.0), steps * dt)
-        run = simulate(scene, "linear", integrator=integrator, dt=dt, output_every=steps,
+        run = simulate(scene, "linear", integrator=integrator, dt=dt, output_interval=steps * dt,
                        initial_state=y0)
         return run.attrs["status"] != "ok"
 

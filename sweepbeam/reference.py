@@ -62,8 +62,8 @@ def step_converged(scene, formulation="proposed", modes=None, tolerance=REFERENC
     rows = [Refinement("rk4", ds.attrs["dt"], modes, ds.attrs["kernel_time"], peak(ds.u2_probe),
                        np.nan)]
     for halving in range(1, MAX_HALVINGS + 1):
-        dt, stride = ds.attrs["dt"] / 2, 2 * ds.attrs["output_every"]
-        finer = simulate(scene, dt=dt, output_every=stride, **kwargs)
+        dt = ds.attrs["dt"] / 2  # sampled as before: twice the steps an interval
+        finer = simulate(scene, dt=dt, output_interval=ds.attrs["output_interval"], **kwargs)
         change = max_change(finer.u2_probe, ds.u2_probe)
         rows.append(Refinement("rk4", dt, modes, finer.attrs["kernel_time"], peak(finer.u2_probe),
                                change))
