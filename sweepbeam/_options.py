@@ -39,7 +39,7 @@ EVERY = ALL_FORMULATIONS + (AUTO,)  # what ``formulation=`` accepts, "auto" last
 SWEEP = "sweep"  # the applies-to of the options of ``sweep`` itself (how the scenes are run)
 # How the local cluster of a sweep runs its tasks, by dask's names (engine/_executor.py).
 SCHEDULERS = ("auto", "threads", "processes")
-_NO_TOKEN = object()  # a row whose config has no spelling of "not given" but leaving it out
+_NO_TOKEN = object()  # config_none of a key whose only "not given" is leaving it out
 
 
 def _any(name, value):
@@ -61,8 +61,8 @@ def _count(low, high):
 def _mode_counts(name, value):
     """Four counts or a Modes; their ranges and the support's rules are the run's check
     (sweepbeam.scenes.as_modes), which needs the support."""
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__") and not hasattr(
-            value, "as_tuple"):
+    if isinstance(value, (str, bytes)) or not (hasattr(value, "__iter__")
+                                               or hasattr(value, "as_tuple")):
         raise ParameterTypeError(f"{name} must be (mu1, mu2, nu1, nu2); got {value!r}")
     return value
 
@@ -114,7 +114,8 @@ def _max_steps_flag(text):
     try:
         number = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number of steps; got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be a whole number of steps; got "
+                                         f"{text!r}") from None
     if not number.is_integer() or number < 1:
         raise argparse.ArgumentTypeError(f"must be a whole number of steps >= 1; got {text!r}")
     return int(number)
@@ -122,19 +123,21 @@ def _max_steps_flag(text):
 
 @dataclass(frozen=True)
 class Option:
+    """One row of the table: an option as simulate, a sweep config, sweep and the CLI see it."""
+
     name: str
     applies: tuple  # formulations (and SWEEP for sweep's own options)
     help: str
     check: object = _any  # (name, value) -> the value, checked; raises naming ``name``
-    default: object = None  # used when not given; a mapping of formulation -> default if they differ
+    default: object = None  # when not given; a mapping formulation -> default where they differ
     default_text: str | None = None  # the default in words (where the run decides it)
     unit: str = ""
     accepts: str = ""  # the accepted values in words
     choices: tuple | None = None  # the accepted names, for a flag's choices
-    # In a sweep config: the key is the name (None: not a config key); ``config_none`` is the
-    # config's spelling of "not given" (TOML has no null), ``config_applies`` the formulations
-    # a sweep honours it for where they differ from ``applies``, ``config_text`` what the key
-    # does in a sweep where it differs from simulate.
+    # In a sweep config: the key is the name (config False: not a config key); ``config_none``
+    # is the config's spelling of "not given" (TOML has no null), ``config_applies`` the
+    # formulations a sweep honours it for where they differ from ``applies``, ``config_text``
+    # what the key does in a sweep where it differs from simulate.
     config: bool = True
     config_none: object = _NO_TOKEN
     config_applies: tuple | None = None
@@ -594,7 +597,7 @@ def options_for_each(given, formulations):
     return each
 
 
-# --- the docs: simulate's docstring and docs/options.md -------------------------------------------------------------------------
+# --- the docs: simulate's docstring and docs/options.md --------------------------------------
 
 def _applies_words(applies):
     applies = [f for f in applies if f != SWEEP]

@@ -67,7 +67,8 @@ from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY
                     applicable, defaults, first_bad_scalar, load_table)
 
 # The scene's keys, then the run options' (sweepbeam/_options.py).
-TOP_KEYS = ("support", "formulations", "t_end", "grid", "material", "scene", "dims") + CONFIG_OPTIONS
+TOP_KEYS = ("support", "formulations", "t_end", "grid", "material", "scene",
+            "dims") + CONFIG_OPTIONS
 # The hash is of the canonical form as first written, when output_interval was history_interval:
 # the files and checkpoints of sweeps run before keep being reused and resumed.
 HASHED_NAMES = {"output_interval": "history_interval"}

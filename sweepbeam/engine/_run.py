@@ -295,7 +295,8 @@ def _compute(plan, results, checkpoints, client, address, scheduler, workers, ba
 def sweep(config=None, out=None, *, client=None, address: str | None = None,
           scheduler: str = "auto", workers: int | None = None, batch_size: int | None = None,
           progress: bool | None = None, restart: bool = False, max_steps: int | None = None,
-          label: str = "sweep", executor: str | None = None, **settings) -> "xarray.Dataset":  # noqa: F821
+          label: str = "sweep", executor: str | None = None,
+          **settings) -> "xarray.Dataset":  # noqa: F821
     """Run every scene of a grid and return the results as an ``xarray.Dataset``.
 
     Parameters
