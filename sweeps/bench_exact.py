@@ -49,7 +49,7 @@ def main(argv=None):
     fine_elements, fine_dt = 4 * 16, default.dt / 4
     # Samples every 10 ms in every run, so histories compare sample by sample.
     reference = sb.simulate(scene, "exact", elements=fine_elements, dt=fine_dt,
-                            output_every=int(round(0.01 / fine_dt)))
+                            output_interval=fine_dt * round(0.01 / fine_dt))
     ref_peak = peak(reference)
     length = scene.beam.L
     report.line(f"Example 1, t_end = {T_END:g} s; the whole `simulate` call, warm, best of "

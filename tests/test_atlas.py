@@ -65,7 +65,7 @@ def test_recomputed_cells_give_the_atlas_errors(support, counts, i, j):
     def run(modes):
         return sb.simulate(scene, "proposed", modes=modes, axial="condensed",
                            integrator="etdrk4", dt=dt,
-                           output_every=steps_per_sample).u2_probe.values
+                           output_interval=interval).u2_probe.values
 
     full = atlas_module.mode_set(support, *counts)
     n_ref = int(math.floor((ramp + horizon) / (interval * w1))) + 1

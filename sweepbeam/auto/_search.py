@@ -240,7 +240,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     decided before).
     """
     tolerance = check_tolerance(tolerance)
-    key = decision_key(scene, tolerance, max_dt)
+    key = (decision_key(scene, tolerance, max_dt), output_interval)
     started = time.perf_counter()
     decisions = PROCESS_DECISIONS if decisions is None else decisions
     decision = decisions.get(key)
