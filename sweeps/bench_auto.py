@@ -2,21 +2,22 @@
 estimate and the tolerance, and its cost against today's fixed default and against the oracle;
 and the calibration of auto's strain-model estimate.
 
-Two grids, disjoint in every value but T_s = 0 (a spin from t = 0, which both must hold); no
-random draw, so no seed: the grids are the whole record.
+The grids are sweeps/_auto_grids.py's, disjoint in every value but the spin from t = 0 (which
+both must hold) and the supports; no random draw, so no seed: the grids are the whole record.
 
-- **validation** (issue 12): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in {0, 12, 30} s,
-  L in {4, 9, 16} m; 54 scenes.  Nothing of auto is fitted on it.
-- **calibration** (``--calibration``): both supports, Omega_s in {2, 7} rad/s, T_s in {0, 6, 20}
-  s, L in {6, 12} m; 24 scenes.  The strain-model coefficients of sweepbeam/auto.py
-  (STRAIN_SLOPE_COEFFICIENT, STRAIN_SCALE_COEFFICIENT) are the ones this mode prints.
-
-t_end = T_s + 10 s, paper material, on both grids.
+- **validation**: both supports' spin-ups of the paper's beam (Omega_s 0.5, 4, 12 rad/s, T_s 0,
+  12, 30 s, L 4, 9, 16 m: 54 scenes) and every addition a scene may carry (a hub, a tip body,
+  damping, flapwise bending, a slew, a ripple, a table, a base acceleration: 60 scenes).
+  Nothing of auto is fitted on it.
+- **calibration** (``--calibration``): the same kinds on other values (24 + 60 scenes); the
+  strain-model coefficients of sweepbeam/auto/strain_calibration.json are this mode's fit
+  (``--write`` writes them).
 
 - truth: formulation="exact", converged: its defaults (within ~5e-5 of a 4x finer mesh and step,
-  docs/exact.md) for T_s > 0, 32 elements where the beam swings beyond half its length; for
-  T_s = 0 (a spin from t = 0, whose step load sets the axial waves ringing) 32 elements and an
-  eighth of the default step, since the defaults are several % off there.  The column ``truth?``
+  docs/exact.md), 32 elements where the beam swings beyond half its length; for a load that
+  starts abruptly (a spin from t = 0, a base acceleration: step_load_share over a half, whose
+  axial waves ring) 32 elements and an eighth of the default step, since the defaults are
+  several % off there.  Kept in scratch/auto_truth/ between runs.  The column ``truth?``
   is the defaults' distance from the truth: what the truth's own uncertainty is at most about.
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
   its cost is the chosen run's kernel time (the decision is printed apart);
@@ -34,10 +35,10 @@ modal model at CALIBRATION_MODAL_TOLERANCE (auto's modal decision, the exact bea
 less that model's own modal estimate; the coefficients (all >= 0) of auto.strain_model_error
 are the least-overestimating upper envelope of those errors (a linear programme).
 
-    python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
-    python sweeps/bench_auto.py --quick          # 8 of them
+    python sweeps/bench_auto.py                  # the 114 validation scenes
+    python sweeps/bench_auto.py --quick          # every 7th of them
     python sweeps/bench_auto.py --example-1      # example 1 decided and run warm, 300 calls
-    python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
+    python sweeps/bench_auto.py --calibration    # the 84 calibration scenes, and the fit
     NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py --compile-cost
                                                  # auto.COMPILE_COST, SPECIALIZED_SAVING_PER_STEP
 
@@ -45,58 +46,65 @@ With --write-docs each mode replaces its own section of docs/benchmarks.md (auto
 auto-example-1, auto-calibration, auto-compile-cost).
 """
 import argparse
+import hashlib
 import os
 import warnings
 
 import numpy as np
 
-from sweepbeam import (Beam, ConstantSpin, Scene, SpinUp, __version__, auto, exact, paper_example,
+from sweepbeam import (__version__, auto, exact, paper_example,
                        simulate)
-from sweepbeam.scenes import PAPER_MATERIAL
+import sweepbeam as sb
+from sweepbeam.kernels.accelerate import KERNEL_SOURCES_DIGEST
+from sweepbeam.netcdf import write_netcdf
 
+import _auto_grids as auto_grids
 import _harness as harness
 
-VALIDATION = dict(omegas=(0.5, 4.0, 12.0), t_ss=(0.0, 12.0, 30.0), lengths=(4.0, 9.0, 16.0))
-CALIBRATION = dict(omegas=(2.0, 7.0), t_ss=(0.0, 6.0, 20.0), lengths=(6.0, 12.0))
-AFTER_SPIN_UP = 10.0
 ORACLE_COUNTS = [(1, 2), (2, 2), (2, 3), (3, 3), (4, 3), (3, 4), (4, 5), (5, 6), (6, 7)]
 ORACLE_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025]
 # (elements, fraction of the default step) of the exact beam, cheapest first
 ORACLE_EXACT = [(16, 1), (16, 2), (32, 2), (32, 4), (32, 8)]
 OPTIMISM = 3.0
 CALIBRATION_MODAL_TOLERANCE = 1e-3
-# The truth at T_s = 0: 32 elements at an eighth of the default step.
+# The truth of a load that starts abruptly: 32 elements at an eighth of the default step.
 STEP_LOAD_TRUTH = (32, 8)
+# The truths are kept here between runs (the calibration's and the validation's scenes are the
+# same on every run: sweeps/_auto_grids.py), keyed by the scene and the kernels' digest.
+TRUTHS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scratch", "auto_truth")
 
 
 def scenes(grid, quick=False):
-    supports = ("cantilever", "pinned")
-    cells = [(s, w, t, length) for s in supports for w in grid["omegas"] for t in grid["t_ss"]
-             for length in grid["lengths"]]
-    if quick:
-        cells = cells[::7]
-    for support, omega, t_s, length in cells:
-        spin = SpinUp(omega, t_s) if t_s > 0 else ConstantSpin(omega)
-        yield Scene(Beam(L=length, **PAPER_MATERIAL), support, spin, t_s + AFTER_SPIN_UP)
+    """The Scenes of the "validation" or "calibration" grid (sweeps/_auto_grids.py)."""
+    return [scene for _, scene in auto_grids.scenes(grid, quick)]
 
 
 run_cost = harness.kernel_time
 
 
 def exact_run(scene, elements, fraction):
-    dt, stride = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s)
+    dt, stride = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene))
     return simulate(scene, formulation="exact", elements=elements, dt=dt / fraction,
                     output_interval=dt * stride)
 
 
 def truth(scene):
-    """(truth, the exact beam at its defaults)."""
+    """(truth, the exact beam at its defaults), kept on disk between runs (TRUTHS)."""
+    key = hashlib.sha256(f"{scene!r} {KERNEL_SOURCES_DIGEST}".encode()).hexdigest()[:20]
+    paths = [os.path.join(TRUTHS, f"{key}-{name}.nc") for name in ("truth", "default")]
+    if all(os.path.exists(p) for p in paths):
+        return tuple(sb.open_dataset(p).load() for p in paths)
     default = simulate(scene, formulation="exact")
-    if scene.spin.T_s == 0:
-        return exact_run(scene, *STEP_LOAD_TRUTH), default
-    if not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
-        return exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1), default
-    return default, default
+    if auto.step_load_share(scene) > 0.5:
+        reference = exact_run(scene, *STEP_LOAD_TRUTH)
+    elif not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
+        reference = exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1)
+    else:
+        reference = default
+    os.makedirs(TRUTHS, exist_ok=True)
+    for ds, path in zip((reference, default), paths):
+        write_netcdf(ds, path)
+    return reference, default
 
 
 def oracle(scene, reference, tolerance):
@@ -148,8 +156,10 @@ def example_1_warm(report, repeats=20):
 
 
 def label(scene):
-    return (f"{scene.support[:4]} W={scene.spin.omega_s:g} Ts={scene.spin.T_s:g} "
-            f"L={scene.beam.L:g}")
+    kind = auto.calibration_basis(scene).replace("extrapolated: ", "")
+    kind = "" if kind == "calibrated" else f" [{kind}]"
+    return (f"{scene.support[:4]} W={scene.spin.omega_max:g} Ts={scene.spin.T_s:g} "
+            f"L={scene.beam.L:g}{kind}")
 
 
 def calibrate(report, quick, write=False):
@@ -160,7 +170,7 @@ def calibrate(report, quick, write=False):
     rows = []
     table = report.table(["scene", "modal model", "error", "modal", "slope^2", "W2 ratio",
                           "truth?"], widths=[30, 44, 8, 8, 8, 8, 8])
-    for scene in scenes(CALIBRATION, quick):
+    for scene in scenes("calibration", quick):
         decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
         reference, default = truth(scene)
         error = harness.relative_error(main, reference, scene.beam.L)
@@ -208,7 +218,7 @@ def validate(report, tol, quick):
     table = report.table(["scene", "auto model", "actual", "estim.", "strain", "truth?",
                           "auto ms", "dec. ms", "dflt ms", "dflt err", "oracle", "orc ms"],
                          widths=[30, 46, 8, 8, 8, 8, 8, 8, 8, 8, 24, 7])
-    for scene in scenes(VALIDATION, quick):
+    for scene in scenes("validation", quick):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
         reference, at_defaults = truth(scene)
