@@ -16,10 +16,7 @@ Matrices", 2008, sec. 10.7.4):
 
     expm([[Z, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]]) = [[e^Z, phi1, phi2, phi3], ...]
 """
-from functools import lru_cache
-
 import numpy as np
-from scipy.linalg import expm
 
 from .formulations import build_model
 from .kernels.exponential import (F_END, F_MIDDLE, F_START, HALF, HALF_PHI, LINEAR, PROPAGATORS,
@@ -51,23 +48,142 @@ def batch_propagators(integrator, support, formulation, modes, constant_strain, 
                       c_bending, omega_max, dt):
     """The propagators of a batch's scenes (arrays over it of c_axial, c_bending, the highest
     spin rate and the step) for kernels/batch.integrate_batch, or None for an integrator that
-    takes none."""
+    takes none: one (PROPAGATORS, m, m) block a scene, in a fresh array (writeable: Numba would
+    compile the loop again for a read-only one).
+
+    Scenes that differ only in what drives them (T_s: a sweep's scenes over the drive's timing)
+    share their propagators; the distinct ones not seen before are made together, with their
+    matrix exponentials in one stack (:func:`expm_stack`).  A scene's propagators are a function
+    of its own inputs only, whatever else is in its batch, so a sweep gives simulate's bits."""
     if integrator != EXPONENTIAL_RK4:
         return None
-    return np.stack([scene_propagators(support, formulation, tuple(modes), bool(constant_strain),
-                                       body, float(a), float(b), float(w), float(h))
-                     for a, b, w, h in zip(c_axial, c_bending, omega_max, dt)])
+    model = (support, formulation, tuple(modes), bool(constant_strain), body)
+    rows = np.column_stack([np.asarray(v, dtype=np.float64).reshape(-1)
+                            for v in (c_axial, c_bending, omega_max, dt)])
+    distinct, scene_row = np.unique(rows, axis=0, return_inverse=True)
+    found = [_REMEMBERED.get(model + tuple(row)) for row in distinct]
+    missing = [i for i, block in enumerate(found) if block is None]
+    if missing:
+        fresh = _propagators(model, distinct[missing])
+        for i, block in zip(missing, fresh):
+            block.flags.writeable = False
+            found[i] = _remember(model + tuple(distinct[i]), block)
+    return np.stack(found)[scene_row.reshape(-1)]
+
+
+# The propagators of the last REMEMBERED scenes' (model, c_axial, c_bending, omega, dt), oldest
+# first (7 x 36 doubles an entry for the paper's modes): a warm simulate of a scene with a new
+# drive, and a sweep's batches over T_s, make none again.
+REMEMBERED = 1024
+_REMEMBERED = {}
+
+
+def _remember(key, block):
+    _REMEMBERED[key] = block
+    while len(_REMEMBERED) > REMEMBERED:
+        _REMEMBERED.pop(next(iter(_REMEMBERED)))
+    return block
+
+
+def _propagators(model_key, rows):
+    """The propagators (n, PROPAGATORS, m, m) of the rows (c_axial, c_bending, omega, dt) of one
+    model's scenes."""
+    support, formulation, modes, constant_strain, body = model_key
+    model = build_model(support, formulation, *modes, constant_strain, axial="condensed",
+                        body=body)
+    linear = np.stack([lateral_linearization(model, a, b, w) for a, b, w, _ in rows])
+    # The straight state is an equilibrium of every scene at constant spin; only where it grows
+    # is the settled state another (the search for it costs ~1 ms, the straight A 0.02 ms).
+    roots = np.linalg.eigvals(linear)
+    growing = roots.real.max(axis=-1) > STRAIGHT_GROWTH * np.abs(roots).max(axis=-1)
+    for i in np.flatnonzero(growing):
+        a, b, w, _ = rows[i]
+        settled = settled_lateral(support, formulation, modes, constant_strain, body, a, b, w)
+        linear[i] = lateral_linearization(model, a, b, w, settled)
+    return propagators_of(linear, rows[:, 3])
+
+
+# Pade approximant r13 of degree 13 (Higham 2005, eq. 2.5 of Al-Mohy and Higham 2009), the
+# constants of its scaling rule (theta_13 as scipy.sparse.linalg.expm takes it) and of the
+# rounding bound that may add squarings (their eq. 5.1 / scipy's _ell: c = 1 / |C_27|).
+PADE13 = (64764752532480000., 32382376266240000., 7771770303897600., 1187353796428800.,
+          129060195264000., 10559470521600., 670442572800., 33522128640., 1323241920.,
+          40840800., 960960., 16380., 182., 1.)
+THETA13 = 4.25
+PADE13_ERROR = 113250775606021113483283660800000000.
+UNIT_ROUNDOFF = 2.0**-53
+
+
+def expm_stack(a):
+    """e^A of each matrix of a stack ``a`` (n, m, m): the scaling and squaring algorithm of
+    Al-Mohy and Higham (2009, "A new scaling and squaring algorithm for the matrix exponential",
+    SIAM J. Matrix Anal. Appl. 31, 970) at Pade degree 13 with exact 1-norms of the powers, as
+    scipy.sparse.linalg.expm takes it for such matrices, in NumPy's stacked products and solves.
+
+    Every matrix has its own scaling 2^-s: its exponential does not depend on the others in the
+    stack.  Degree 13 is what the algorithm picks for the propagators' steps (dt omega of 1 and
+    more); smaller norms, where it would pick a lower degree, lose no accuracy to it.  Why not
+    scipy.linalg.expm on the stack: it loops over the matrices in Python, and on two busy cores
+    its LAPACK calls waited 11-20 ms each for OpenBLAS's threads (0.07 ms with one thread)."""
+    a = np.asarray(a, dtype=np.float64)
+    n, m, _ = a.shape
+    a2 = a @ a
+    a4 = a2 @ a2
+    a6 = a4 @ a2
+
+    def norm(x):
+        return np.abs(x).sum(axis=-2).max(axis=-1)
+
+    d8 = norm(a4 @ a4) ** (1 / 8)
+    eta = np.minimum(np.maximum(norm(a6) ** (1 / 6), d8), np.maximum(d8, norm(a4 @ a6) ** (1 / 10)))
+    with np.errstate(divide="ignore"):
+        s = np.where(eta > 0, np.ceil(np.log2(eta / THETA13)), 0.0).clip(0).astype(np.int64)
+    s += _rounding_squarings(a * np.ldexp(1.0, -s)[:, None, None])
+    scale = np.ldexp(1.0, -s)[:, None, None]
+    b = PADE13
+    x, x2, x4, x6 = a * scale, a2 * scale**2, a4 * scale**4, a6 * scale**6
+    eye = np.eye(m)
+    u = x @ (x6 @ (b[13] * x6 + b[11] * x4 + b[9] * x2)
+             + b[7] * x6 + b[5] * x4 + b[3] * x2 + b[1] * eye)
+    v = x6 @ (b[12] * x6 + b[10] * x4 + b[8] * x2) + b[6] * x6 + b[4] * x4 + b[2] * x2 + b[0] * eye
+    out = np.linalg.solve(v - u, u + v)
+    for k in range(int(s.max(initial=0))):
+        more = s > k
+        out[more] = out[more] @ out[more]
+    return out
+
+
+def _rounding_squarings(x):
+    """Extra squarings so that the Pade approximant's evaluation error stays below the unit
+    roundoff (Al-Mohy and Higham 2009, eq. 5.1: ||C_27|| |||x|^27||_1 / ||x||_1 <= u); the
+    1-norm of the non-negative |x|^27 is the largest entry of (|x|^27)^T 1, with
+    |x|^27 = |x|^16 |x|^8 |x|^2 |x|."""
+    transposed = np.swapaxes(np.abs(x), -1, -2)
+    v = transposed @ np.ones(x.shape[:-1] + (1,))
+    square = transposed
+    for power in (2, 4, 8, 16):
+        square = square @ square
+        if power != 4:
+            v = square @ v
+    power_norm = v.max(axis=(-2, -1))
+    x_norm = transposed.sum(axis=-1).max(axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        extra = np.ceil(np.log2(power_norm / (x_norm * PADE13_ERROR) / UNIT_ROUNDOFF) / (2 * 13))
+    return np.where(power_norm > 0, np.nan_to_num(extra, neginf=0.0), 0.0).clip(0).astype(np.int64)
 
 
 def phi_functions(z, count=3):
-    """(e^Z, phi_1(Z), ..., phi_count(Z)) of a square matrix Z."""
-    m = z.shape[0]
-    block = np.zeros(((count + 1) * m, (count + 1) * m))
-    block[:m, :m] = z
+    """(e^Z, phi_1(Z), ..., phi_count(Z)) of a square matrix Z, or of each of a stack
+    (..., m, m), from one exponential of a block matrix each."""
+    z = np.asarray(z, dtype=np.float64)
+    stack = z.reshape((-1,) + z.shape[-2:])
+    n, m = stack.shape[:2]
+    block = np.zeros((n, (count + 1) * m, (count + 1) * m))
+    block[:, :m, :m] = stack
     for k in range(count):
-        block[k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
-    top = expm(block)[:m]
-    return tuple(top[:, k * m:(k + 1) * m] for k in range(count + 1))
+        block[:, k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
+    top = expm_stack(block)[:, :m]
+    return tuple(top[:, :, k * m:(k + 1) * m].reshape(z.shape) for k in range(count + 1))
 
 
 def lateral_linearization(model, c_axial, c_bending, omega, q2=None):
@@ -92,37 +208,29 @@ def settled_lateral(support, formulation, modes, constant_strain, body, c_axial,
 
 
 def propagators_of(linear, dt):
-    """The scheme's matrices for the step ``dt`` (s), in the kernel's order."""
-    z = dt * linear
+    """The scheme's matrices for the step ``dt`` (s), in the kernel's order: (PROPAGATORS, m, m)
+    of a matrix ``linear``, or (n, PROPAGATORS, m, m) of a stack of n with n steps."""
+    linear = np.asarray(linear, dtype=np.float64)
+    stack = linear.reshape((-1,) + linear.shape[-2:])
+    h = np.broadcast_to(np.asarray(dt, dtype=np.float64), stack.shape[:1])[:, None, None]
+    z = h * stack
     whole, phi1, phi2, phi3 = phi_functions(z)
     half, half_phi1 = phi_functions(0.5 * z, 1)
-    out = np.empty((PROPAGATORS,) + linear.shape)
-    out[LINEAR] = linear
-    out[HALF] = half
-    out[HALF_PHI] = 0.5 * dt * half_phi1
-    out[WHOLE] = whole
-    out[F_START] = dt * (phi1 - 3.0 * phi2 + 4.0 * phi3)
-    out[F_MIDDLE] = 2.0 * dt * (phi2 - 2.0 * phi3)
-    out[F_END] = dt * (4.0 * phi3 - phi2)
-    return out
+    out = np.empty((stack.shape[0], PROPAGATORS) + stack.shape[1:])
+    out[:, LINEAR] = stack
+    out[:, HALF] = half
+    out[:, HALF_PHI] = 0.5 * h * half_phi1
+    out[:, WHOLE] = whole
+    out[:, F_START] = h * (phi1 - 3.0 * phi2 + 4.0 * phi3)
+    out[:, F_MIDDLE] = 2.0 * h * (phi2 - 2.0 * phi3)
+    out[:, F_END] = h * (4.0 * phi3 - phi2)
+    return out[0] if linear.ndim == 2 else out
 
 
-@lru_cache(maxsize=1024)  # 7 x 36 doubles an entry for the paper's modes
 def scene_propagators(support, formulation, modes, constant_strain, body, c_axial, c_bending,
                       omega, dt):
-    """The propagators of a scene's condensed model (the arguments of build_model, the scene's
-    c_axial, c_bending, highest spin rate and step), read-only: remembered, as the scenes of a
-    sweep over the drive's timing share them."""
-    model = build_model(support, formulation, *modes, constant_strain, axial="condensed",
-                        body=body)
-    linear = lateral_linearization(model, c_axial, c_bending, omega)
-    # The straight state is an equilibrium of every scene at constant spin; only where it grows
-    # is the settled state another (the search for it costs ~1 ms, the straight A 0.02 ms).
-    roots = np.linalg.eigvals(linear)
-    if roots.real.max() > STRAIGHT_GROWTH * np.abs(roots).max():
-        settled = settled_lateral(support, formulation, modes, constant_strain, body, c_axial,
-                                  c_bending, omega)
-        linear = lateral_linearization(model, c_axial, c_bending, omega, settled)
-    out = propagators_of(linear, dt)
-    out.flags.writeable = False
-    return out
+    """The propagators (PROPAGATORS, m, m) of one scene's condensed model (the arguments of
+    build_model, the scene's c_axial, c_bending, highest spin rate and step): the batch of one
+    of :func:`batch_propagators`."""
+    return batch_propagators(EXPONENTIAL_RK4, support, formulation, modes, constant_strain, body,
+                             [c_axial], [c_bending], [omega], [dt])[0]

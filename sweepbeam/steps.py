@@ -3,7 +3,6 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import eigh
 
 from .body import as_body, body_of, centrifugal_tension_stiffness, rotation_correction
 from .formulations import build_model
@@ -34,20 +33,50 @@ def highest_frequencies(model, c_axial, c_bending, omega_max, support, modes, co
     root near -2 zeta_n omega_n, which an explicit step must also hold inside its stability
     region (RK4's reaches a radius of at least 2.62 in every direction of the left half-plane,
     above RK4_SAFETY * RK4_STABILITY_LIMIT = 1.39).
+
+    The scene of one of :func:`frequency_bounds`, so that a sweep's steps are simulate's.
+    """
+    w_axial, w_bend = frequency_bounds(model, [c_axial], [c_bending], [omega_max], support, modes,
+                                       constant_strain, body)
+    return float(w_axial[0]), float(w_bend[0])
+
+
+def frequency_bounds(model, c_axial, c_bending, omega_max, support, modes, constant_strain,
+                     body=None):
+    """:func:`highest_frequencies` of many scenes of one model (arrays of c_axial, c_bending
+    and omega_max): arrays (w_axial, w_bend).
+
+    Both eigenproblems are reduced once per call with the Cholesky factor L of the mass
+    (K x = lambda M x  ->  L^-1 K L^-T y = lambda y), which does not depend on the scene: the
+    axial stiffness is c_a times a fixed matrix, so its highest eigenvalue is c_a times that
+    matrix's; the bending one is c_b L^-1 k2 L^-T + omega_max^2 L^-1 T L^-T, formed entrywise
+    and solved as a stack.  Each scene's numbers are its own whatever else is in the call.
     """
     body = as_body(body)
+    c_axial, c_bending, omega_max = (np.asarray(v, dtype=np.float64).reshape(-1)
+                                     for v in (c_axial, c_bending, omega_max))
     ints = modal_integrals(support, *modes, constant_strain, body.tip_mass_ratio)
-    k_axial = c_axial * (model.k1 + model.g.T @ model.g)
-    w_axial = math.sqrt(max(eigh(k_axial, model.m11, eigvals_only=True)[-1], 0.0))
+    axial = _reduced(model.k1 + model.g.T @ model.g, model.m11)
+    w_axial = np.sqrt(np.maximum(c_axial * np.linalg.eigvalsh(axial)[-1], 0.0))
     tension = centrifugal_tension_stiffness(ints, body)
     if body.tip_inertia_ratio or body.bending == "flapwise":
         tension = tension + rotation_correction(ints, body, model.m22)
-    k_bend = c_bending * model.k2 + omega_max**2 * tension
-    w_bend = math.sqrt(max(eigh(k_bend, model.m22, eigvals_only=True)[-1], 0.0))
+    bending = (c_bending[:, None, None] * _reduced(model.k2, model.m22)
+               + (omega_max**2)[:, None, None] * _reduced(tension, model.m22))
+    w_bend = np.sqrt(np.maximum(np.linalg.eigvalsh(bending)[:, -1], 0.0))
     if model.damping.shape[0]:
-        w_bend = max(w_bend, damped_highest_rate(k_bend, math.sqrt(c_bending) * model.damping,
-                                                 model.m22))
+        rates = [damped_highest_rate(c_b * model.k2 + w**2 * tension,
+                                     math.sqrt(c_b) * model.damping, model.m22)
+                 for c_b, w in zip(c_bending, omega_max)]
+        w_bend = np.maximum(w_bend, rates)
     return w_axial, w_bend
+
+
+def _reduced(stiffness, mass):
+    """L^-1 K L^-T with M = L L^T (symmetric to the bit: eigvalsh reads one triangle)."""
+    inverse = np.linalg.inv(np.linalg.cholesky(mass))
+    reduced = inverse @ stiffness @ inverse.T
+    return 0.5 * (reduced + reduced.T)
 
 
 def damped_highest_rate(stiffness, damping, mass):
@@ -79,6 +108,15 @@ def step_frequencies(model, c_axial, c_bending, omega_max, support, modes, const
     w_axial, w_bend = highest_frequencies(model, c_axial, c_bending, omega_max, support, modes,
                                           constant_strain, body)
     return (0.0 if axial == "condensed" else w_axial), w_bend
+
+
+def step_frequency_bounds(model, c_axial, c_bending, omega_max, support, modes, constant_strain,
+                          axial, body=None):
+    """:func:`step_frequencies` of many scenes of one model (arrays of c_axial, c_bending and
+    omega_max): arrays (w_axial, w_bend), each scene's the numbers step_frequencies gives it."""
+    w_axial, w_bend = frequency_bounds(model, c_axial, c_bending, omega_max, support, modes,
+                                       constant_strain, body)
+    return (np.zeros_like(w_axial) if axial == "condensed" else w_axial), w_bend
 
 
 def scene_step_frequencies(support, formulation, modes, constant_strain, axial, c_axial,

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import auto, exact
 from ..formulations import EXACT
-from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
+from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
@@ -77,7 +77,6 @@ class ScenePlan:
         self.dims = config.dims
         self.step_dims = ("formulation",) + tuple(a for a in config.axes if a in STEP_SCALARS)
         self._fixed = fixed_dt
-        self._steps = {}  # (formulation, model, scales, peak spin) -> (dt, stride, w_a, w_b)
         self._plan_steps(n_intervals, max_steps)
         self._decide()
         self._check_work(self.n_steps, max_steps,
@@ -111,10 +110,10 @@ class ScenePlan:
                 continue
             choice = auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
                                       np.nan, cfg.specialize)
-            for sub in np.ndindex(shape[1:]):
-                scene = self.grid.scene(self._step_index(sub))
-                key = model_key(choice, scene)
-                dt, stride, w_a, w_b = self._step(key, scene)
+            subs = list(np.ndindex(shape[1:]))
+            scenes = [self.grid.scene(self._step_index(sub)) for sub in subs]
+            keys = [model_key(choice, scene) for scene in scenes]
+            for sub, key, (dt, stride, w_a, w_b) in zip(subs, keys, self._steps(keys, scenes)):
                 # One point past the limit is refused by name (and before its stride could
                 # overflow int64).
                 where = ", ".join(f"{a} = {cfg.axes[a][i]:g} {UNITS[a]}"
@@ -133,28 +132,35 @@ class ScenePlan:
             self.models.append((f,) + key)
         return self._model_index[f, key]
 
-    def _step(self, key, scene):
-        """(dt, stride, omega_axial_max, omega_bending_max) of a scene of model ``key``, by
-        simulate's rules; cached by everything it depends on."""
-        cfg, beam = self.config, scene.beam
-        cached = (key, beam.c_axial, beam.c_bending, scene.spin.omega_max)
-        if cached not in self._steps:
-            choice, body = key
+    def _steps(self, keys, scenes):
+        """(dt, stride, omega_axial_max, omega_bending_max) of each scene (of model ``keys[i]``)
+        by simulate's rules: the frequencies of a model's scenes in one call (steps.py's
+        frequency_bounds, which gives each scene simulate's numbers)."""
+        cfg = self.config
+        out = [None] * len(scenes)
+        by_model = {}
+        for i, key in enumerate(keys):
+            by_model.setdefault(key, []).append(i)
+        for (choice, body), points in by_model.items():
             if choice.formulation == EXACT:  # no modal frequencies
-                dt, stride = exact.step_and_stride(self._fixed, beam, cfg.support,
-                                                   exact.string_speed(scene),
-                                                   cfg.output_interval)
-                self._steps[cached] = (dt, stride, np.nan, np.nan)
-            else:
-                model = model_of(cfg.support, choice.formulation, choice.modes,
-                                 cfg.constant_strain, choice.axial, False, body)
-                w_a, w_b = step_frequencies(model, beam.c_axial, beam.c_bending,
-                                            scene.spin.omega_max, cfg.support, cfg.modes,
-                                            cfg.constant_strain, cfg.axial, body)
-                dt, stride = step_and_stride(cfg.integrator, self._fixed, w_a, w_b,
-                                             cfg.output_interval)
-                self._steps[cached] = (dt, stride, w_a, w_b)
-        return self._steps[cached]
+                for i in points:
+                    scene = scenes[i]
+                    dt, stride = exact.step_and_stride(self._fixed, scene.beam, cfg.support,
+                                                       exact.string_speed(scene),
+                                                       cfg.output_interval)
+                    out[i] = (dt, stride, np.nan, np.nan)
+                continue
+            model = model_of(cfg.support, choice.formulation, choice.modes, cfg.constant_strain,
+                             choice.axial, False, body)
+            beams = [scenes[i].beam for i in points]
+            w_a, w_b = step_frequency_bounds(
+                model, [b.c_axial for b in beams], [b.c_bending for b in beams],
+                [scenes[i].spin.omega_max for i in points], cfg.support, cfg.modes,
+                cfg.constant_strain, cfg.axial, body)
+            for i, a, b in zip(points, w_a.tolist(), w_b.tolist()):
+                out[i] = step_and_stride(cfg.integrator, self._fixed, a, b,
+                                         cfg.output_interval) + (a, b)
+        return out
 
     def over_grid(self, step_array):
         """A per-scene (flat) copy of an array over the step grid."""
