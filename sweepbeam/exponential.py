@@ -60,15 +60,17 @@ def batch_propagators(integrator, support, formulation, modes, constant_strain, 
     model = (support, formulation, tuple(modes), bool(constant_strain), body)
     rows = np.column_stack([np.asarray(v, dtype=np.float64).reshape(-1)
                             for v in (c_axial, c_bending, omega_max, dt)])
-    distinct, scene_row = np.unique(rows, axis=0, return_inverse=True)
-    found = [_REMEMBERED.get(model + tuple(row)) for row in distinct]
+    distinct = {}  # (c_axial, c_bending, omega, dt) -> its index among the batch's distinct
+    scene_row = [distinct.setdefault(row, len(distinct)) for row in map(tuple, rows.tolist())]
+    found = [_REMEMBERED.get(model + row) for row in distinct]
     missing = [i for i, block in enumerate(found) if block is None]
     if missing:
-        fresh = _propagators(model, distinct[missing])
+        keys = list(distinct)
+        fresh = _propagators(model, np.array([keys[i] for i in missing]))
         for i, block in zip(missing, fresh):
             block.flags.writeable = False
-            found[i] = _remember(model + tuple(distinct[i]), block)
-    return np.stack(found)[scene_row.reshape(-1)]
+            found[i] = _remember(model + keys[i], block)
+    return np.stack(found)[scene_row]
 
 
 # The propagators of the last REMEMBERED scenes' (model, c_axial, c_bending, omega, dt), oldest
@@ -131,13 +133,12 @@ def expm_stack(a):
     a4 = a2 @ a2
     a6 = a4 @ a2
 
-    def norm(x):
-        return np.abs(x).sum(axis=-2).max(axis=-1)
-
-    d8 = norm(a4 @ a4) ** (1 / 8)
-    eta = np.minimum(np.maximum(norm(a6) ** (1 / 6), d8), np.maximum(d8, norm(a4 @ a6) ** (1 / 10)))
-    with np.errstate(divide="ignore"):
-        s = np.where(eta > 0, np.ceil(np.log2(eta / THETA13)), 0.0).clip(0).astype(np.int64)
+    # ||A^k||_1^(1/k) for k = 6, 8, 10 (their eta_3, eta_4 and eta_5 = min of the two)
+    d6, d8, d10 = (np.abs(np.stack([a6, a4 @ a4, a4 @ a6])).sum(axis=-2).max(axis=-1)
+                   ** np.array([[1 / 6], [1 / 8], [1 / 10]]))
+    eta = np.minimum(np.maximum(d6, d8), np.maximum(d8, d10))
+    with np.errstate(divide="ignore"):  # eta = 0 (a nilpotent A): no squaring
+        s = np.fmax(np.ceil(np.log2(eta / THETA13)), 0.0).astype(np.int64)
     s += _rounding_squarings(a * np.ldexp(1.0, -s)[:, None, None])
     scale = np.ldexp(1.0, -s)[:, None, None]
     b = PADE13
@@ -156,20 +157,19 @@ def expm_stack(a):
 def _rounding_squarings(x):
     """Extra squarings so that the Pade approximant's evaluation error stays below the unit
     roundoff (Al-Mohy and Higham 2009, eq. 5.1: ||C_27|| |||x|^27||_1 / ||x||_1 <= u); the
-    1-norm of the non-negative |x|^27 is the largest entry of (|x|^27)^T 1, with
-    |x|^27 = |x|^16 |x|^8 |x|^2 |x|."""
-    transposed = np.swapaxes(np.abs(x), -1, -2)
-    v = transposed @ np.ones(x.shape[:-1] + (1,))
-    square = transposed
+    1-norm of a non-negative matrix is its largest column sum, so that of
+    |x|^27 = |x| |x|^2 |x|^8 |x|^16 is the largest entry of the row 1^T |x| times the others."""
+    absolute = np.abs(x)
+    columns = absolute.sum(axis=-2)[:, None, :]  # 1^T |x|
+    row, square = columns, absolute
     for power in (2, 4, 8, 16):
         square = square @ square
         if power != 4:
-            v = square @ v
-    power_norm = v.max(axis=(-2, -1))
-    x_norm = transposed.sum(axis=-1).max(axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        extra = np.ceil(np.log2(power_norm / (x_norm * PADE13_ERROR) / UNIT_ROUNDOFF) / (2 * 13))
-    return np.where(power_norm > 0, np.nan_to_num(extra, neginf=0.0), 0.0).clip(0).astype(np.int64)
+            row = row @ square
+    with np.errstate(divide="ignore", invalid="ignore"):  # x = 0: no extra squaring
+        extra = np.ceil(np.log2(row.max(axis=(-2, -1)) / (columns.max(axis=(-2, -1))
+                                                          * PADE13_ERROR) / UNIT_ROUNDOFF) / 26)
+    return np.fmax(extra, 0.0).astype(np.int64)
 
 
 def phi_functions(z, count=3):
@@ -213,14 +213,18 @@ def propagators_of(linear, dt):
     linear = np.asarray(linear, dtype=np.float64)
     stack = linear.reshape((-1,) + linear.shape[-2:])
     h = np.broadcast_to(np.asarray(dt, dtype=np.float64), stack.shape[:1])[:, None, None]
-    z = h * stack
-    whole, phi1, phi2, phi3 = phi_functions(z)
-    half, half_phi1 = phi_functions(0.5 * z, 1)
+    # The half step's functions from one exponential, the whole step's from them by the
+    # doubling rule phi_k(2X) = 2^-k (e^X phi_k(X) + sum_{j=1..k} phi_j(X) / (k-j)!)
+    # (Skaflestad and Wright 2009, eq. 3.3): one squaring more of the same block matrix.
+    half, half1, half2, half3 = phi_functions(0.5 * (h * stack))
+    phi1 = 0.5 * (half @ half1 + half1)
+    phi2 = 0.25 * (half @ half2 + half1 + half2)
+    phi3 = 0.125 * (half @ half3 + 0.5 * half1 + half2 + half3)
     out = np.empty((stack.shape[0], PROPAGATORS) + stack.shape[1:])
     out[:, LINEAR] = stack
     out[:, HALF] = half
-    out[:, HALF_PHI] = 0.5 * h * half_phi1
-    out[:, WHOLE] = whole
+    out[:, HALF_PHI] = 0.5 * h * half1
+    out[:, WHOLE] = half @ half
     out[:, F_START] = h * (phi1 - 3.0 * phi2 + 4.0 * phi3)
     out[:, F_MIDDLE] = 2.0 * h * (phi2 - 2.0 * phi3)
     out[:, F_END] = h * (4.0 * phi3 - phi2)
