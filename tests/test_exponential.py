@@ -9,7 +9,8 @@ import pytest
 import sweepbeam as sb
 from sweepbeam.campbell import campbell
 from sweepbeam.drive import drive_rows
-from sweepbeam.exponential import (lateral_linearization, phi_functions, propagators_of,
+from sweepbeam.exponential import (batch_propagators, expm_stack, lateral_linearization,
+                                   phi_functions, propagators_of, scene_propagators,
                                    settled_lateral)
 from sweepbeam.formulations import build_model
 from sweepbeam.kernels.batch import ETDRK4, N_SUMMARY, RK4, integrate_batch
@@ -46,6 +47,92 @@ def test_phi_functions_satisfy_their_recurrence_and_the_scalar_formulas():
             expected = (math.exp(x), math.expm1(x) / x, (math.expm1(x) - x) / x**2,
                         (math.expm1(x) - x - x * x / 2) / x**3)
         np.testing.assert_allclose((e, p1, p2, p3), expected, rtol=1e-12)
+
+
+def _block(z, count=3):
+    """The block matrix whose exponential's first block row is (e^Z, phi_1 .. phi_count)."""
+    m = z.shape[0]
+    block = np.zeros(((count + 1) * m, (count + 1) * m))
+    block[:m, :m] = z
+    for k in range(count):
+        block[k * m:(k + 1) * m, (k + 1) * m:(k + 2) * m] = np.eye(m)
+    return block
+
+
+def test_expm_stack_is_the_exponential_to_round_off():
+    """Against 40 digits (mpmath): the propagators' block matrices of example 1 at steps of
+    10 ms to 0.3 s (dt omega_max up to 21, 1-norms up to 1.8e3) and nonnormal random ones.
+    The algorithm's backward error is below the unit roundoff, so the forward error is the
+    exponential's condition times 1e-16: measured 2e-17 to 3e-15 relative to the largest entry
+    (scipy.linalg.expm's: up to 8e-15 on the same blocks)."""
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 40
+    beam = EXAMPLE.beam
+    a = lateral_linearization(condensed_model(), beam.c_axial, beam.c_bending, 6.0)
+    rng = np.random.default_rng(7)
+    triangular = np.triu(rng.normal(size=(8, 8)), 1) * 30.0 + np.diag(rng.normal(size=8))
+    matrices = [_block(dt * a) for dt in (0.01, 0.15, 0.3)] + [
+        rng.normal(size=(8, 8)) * 4.0, triangular]
+    for matrix in matrices:
+        exact = np.array(mpmath.expm(mpmath.matrix(matrix.tolist())).tolist(), dtype=float)
+        ours = expm_stack(matrix[None])[0]
+        assert np.abs(ours - exact).max() <= 1e-14 * np.abs(exact).max()
+
+
+def test_each_exponential_of_a_stack_is_its_own():
+    """Every matrix is scaled by its own power of two (norms from 1e-3 to 1e3 here, and the
+    zero matrix, which needs none): its exponential in any stack is the one it has alone, to
+    the bit, which is what lets a sweep's batch give each scene simulate's propagators."""
+    rng = np.random.default_rng(11)
+    r = rng.normal(size=(6, 12, 12))
+    # skew-symmetric (oscillators, as the propagators' A) plus a decaying part: no overflow
+    stack = (r - np.swapaxes(r, 1, 2) - 2.0 * np.eye(12)) * np.array(
+        [1e-3, 0.1, 1.0, 10.0, 1e2, 1e3])[:, None, None]
+    stack[2] = 0.0
+    together = expm_stack(stack)
+    # e^0 = I to the Pade solve's round-off (it divides by its constant term: 1 - 1e-16)
+    np.testing.assert_allclose(together[2], np.eye(12), rtol=0, atol=2.3e-16)
+    for i in range(len(stack)):
+        np.testing.assert_array_equal(expm_stack(stack[i:i + 1])[0], together[i])
+        np.testing.assert_array_equal(expm_stack(stack[::-1])[len(stack) - 1 - i], together[i])
+
+
+def test_the_propagators_are_the_phi_functions_to_round_off():
+    """propagators_of takes the whole step's e^Z, phi_k(Z) from the half step's by the doubling
+    rule; against the 40-digit exponential of Z's own block matrix (mpmath) its matrices are
+    right to 1e-14 of their largest entry (measured 2e-16 to 4e-15; the direct combination of
+    the whole step's functions in double precision was 1.4e-14 off for F_END at 10 ms)."""
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 40
+    beam = EXAMPLE.beam
+    a = lateral_linearization(condensed_model(), beam.c_axial, beam.c_bending, 6.0)
+    for dt in (0.01, 0.15, 1.0):
+        top = mpmath.expm(mpmath.matrix(_block(dt * a).tolist()))[:6, :]
+        whole, phi1, phi2, phi3 = (top[:, 6 * k:6 * (k + 1)] for k in range(4))
+        h = mpmath.mpf(dt)
+        expected = {"whole": whole, "start": h * (phi1 - 3 * phi2 + 4 * phi3),
+                    "middle": 2 * h * (phi2 - 2 * phi3), "end": h * (4 * phi3 - phi2)}
+        for got, name in zip(propagators_of(a, dt)[3:], expected):
+            exact = np.array(expected[name].tolist(), dtype=float)
+            assert np.abs(got - exact).max() <= 1e-14 * np.abs(exact).max(), (dt, name)
+
+
+def test_a_batchs_propagators_are_each_scenes_own():
+    """Scenes repeated, reordered and mixed with others (spins, lengths, steps) get the
+    propagators each has alone, to the bit, and the batch's array is writeable (the kernel's
+    one compiled signature)."""
+    modes = as_modes(None, "cantilever").as_tuple()
+    beams = [sb.Beam(L=length, **sb.scenes.PAPER_MATERIAL) for length in (9.0, 10.0, 10.75)]
+    rows = [(b.c_axial, b.c_bending, omega, dt) for b in beams for omega in (3.0, 9.0)
+            for dt in (0.05, 0.15)]
+    rows = np.array(rows + rows[::-3])
+    batch = batch_propagators("etdrk4", "cantilever", "proposed", modes, True, None, *rows.T)
+    assert batch.flags.writeable and batch.shape == (len(rows), 7, 6, 6)
+    for row, got in zip(rows, batch):
+        alone = scene_propagators("cantilever", "proposed", modes, True, None, *row)
+        np.testing.assert_array_equal(got, alone)
+    assert batch_propagators("rk4", "cantilever", "proposed", modes, True, None,
+                             *rows.T) is None
 
 
 def test_linearization_has_the_campbell_diagrams_bending_frequencies():
@@ -164,6 +251,8 @@ def test_a_sweep_gives_simulates_bits():
             alone = sb.simulate(scene, **CONDENSED, integrator="etdrk4", dt=0.05)
             swept = ds.sel(formulation="proposed", omega_s=omega_s, T_s=2.0, L=length)
             np.testing.assert_array_equal(swept.u2_probe.values, alone.u2_probe.values)
+            # the step frequencies too: the plan's stack of them gives simulate's own
+            assert float(swept.omega_bending_max) == alone.attrs["omega_bending_max"]
 
 
 def test_refused_without_condensed_axial_modes():

@@ -77,3 +77,40 @@ def test_free_vibration_period_of_the_first_bending_mode(integrator):
     # Interpolation error ~ (omega dt)^2 / 8 per crossing, and Newmark lengthens the period by
     # (omega dt)^2 / 12: both ~1e-7 here; 1e-5 leaves room.
     assert period == pytest.approx(2 * np.pi / omega1, rel=1e-5)
+
+
+@pytest.mark.parametrize("body", [dict(), dict(hub_radius=0.5), dict(tip_mass=3.0, tip_inertia=0.1),
+                                  dict(bending="flapwise"), dict(damping_ratio=0.02)])
+def test_the_step_frequencies_of_a_stack_are_each_scenes_own(body):
+    """steps.frequency_bounds reduces the eigenproblems by the mass's Cholesky factor, once for a
+    whole stack of scenes: each scene's bounds are the ones highest_frequencies gives it alone
+    (to the bit), and SciPy's generalized eigh on K x = lambda M x (independent code) gives the
+    same to round-off: at most 4 ulp of the frequency (measured 2)."""
+    from sweepbeam import steps
+    from sweepbeam.body import body_of, centrifugal_tension_stiffness, rotation_correction
+    from sweepbeam.integrals import modal_integrals
+
+    scenes = [sb.Scene(sb.Beam(L=length, **BEAM), "cantilever", sb.SpinUp(omega, 15.0), 20.0,
+                       **body) for omega in (1.0, 3.0, 9.0) for length in (5.0, 10.75)]
+    modes, key = (2, 3, 2, 3), body_of(scenes[0])
+    model = build_model("cantilever", "proposed", *modes, body=key)
+    w_axial, w_bend = steps.frequency_bounds(
+        model, [s.beam.c_axial for s in scenes], [s.beam.c_bending for s in scenes],
+        [s.spin.omega_max for s in scenes], "cantilever", modes, True, key)
+    ints = modal_integrals("cantilever", *modes, True, key.tip_mass_ratio)
+    tension = centrifugal_tension_stiffness(ints, key)
+    if key.tip_inertia_ratio or key.bending == "flapwise":
+        tension = tension + rotation_correction(ints, key, model.m22)
+    for scene, a, b in zip(scenes, w_axial, w_bend):
+        c_a, c_b, omega = scene.beam.c_axial, scene.beam.c_bending, scene.spin.omega_max
+        assert steps.highest_frequencies(model, c_a, c_b, omega, "cantilever", modes, True,
+                                         key) == (a, b)
+        axial = np.sqrt(eigh(c_a * (model.k1 + model.g.T @ model.g), model.m11,
+                             eigvals_only=True)[-1])
+        bending = np.sqrt(eigh(c_b * model.k2 + omega**2 * tension, model.m22,
+                               eigvals_only=True)[-1])
+        np.testing.assert_allclose(a, axial, rtol=8.9e-16)
+        if not key.damping_ratio:  # damped: the companion's largest |lambda| is above it
+            np.testing.assert_allclose(b, bending, rtol=8.9e-16)
+        else:
+            assert b >= bending * (1 - 8.9e-16)
