@@ -1,4 +1,5 @@
-"""The exponential integrator's matrices of one scene (kernels/exponential.py has the scheme).
+"""The exponential integrator's matrices of a batch of scenes (kernels/exponential.py has the
+scheme); simulate's scene is a batch of one.
 
 A is the lateral block of the condensed model's state derivative linearized at the scene's
 highest spin rate (the steady rate of a spin-up, where the bending modes are stiffest and the
@@ -12,10 +13,17 @@ N = f - A z carries the rest); this one leaves in N only what varies on the slow
 scale: the spin's change and the motion about the settled state.
 
 The phi functions come from one matrix exponential of a block matrix (Higham, "Functions of
-Matrices", 2008, sec. 10.7.4):
+Matrices", 2008, sec. 10.7.4), that of the half step Z/2 (the whole step's follow by the
+doubling rule, :func:`propagators_of`):
 
     expm([[Z, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]]) = [[e^Z, phi1, phi2, phi3], ...]
+
+A batch's scenes that differ only in their drive share their matrices, and the distinct ones
+take their exponentials as one stack (:func:`expm_stack`), each matrix with its own scaling:
+a scene's matrices are the same to the bit in any batch, alone (simulate) or in a sweep's.
 """
+import threading
+
 import numpy as np
 
 from .formulations import build_model
@@ -75,15 +83,17 @@ def batch_propagators(integrator, support, formulation, modes, constant_strain, 
 
 # The propagators of the last REMEMBERED scenes' (model, c_axial, c_bending, omega, dt), oldest
 # first (7 x 36 doubles an entry for the paper's modes): a warm simulate of a scene with a new
-# drive, and a sweep's batches over T_s, make none again.
+# drive, and a sweep's batches over T_s, make none again.  Worker threads share them.
 REMEMBERED = 1024
 _REMEMBERED = {}
+_REMEMBERING = threading.Lock()
 
 
 def _remember(key, block):
-    _REMEMBERED[key] = block
-    while len(_REMEMBERED) > REMEMBERED:
-        _REMEMBERED.pop(next(iter(_REMEMBERED)))
+    with _REMEMBERING:
+        _REMEMBERED[key] = block
+        while len(_REMEMBERED) > REMEMBERED:
+            del _REMEMBERED[next(iter(_REMEMBERED))]
     return block
 
 
