@@ -16,13 +16,14 @@ best of its rounds, so that the ratios come from one run on the same machine.
 
     python sweeps/bench_distinct.py              # about 2 min
     python sweeps/bench_distinct.py --breakdown  # also where a sweep's time goes, per scene
+    python sweeps/bench_distinct.py --write-docs # and its section of docs/benchmarks.md
 """
 import argparse
 import functools
-import time
 
 import sweepbeam as sb
-from sweepbeam.baseline import solve_scene
+
+import _harness as harness
 
 T_END = 30.0
 ROUNDS = 3
@@ -41,17 +42,13 @@ SCIPY = dict(method="Radau", rtol=1e-2)
 def sweep_seconds(grid, repeat):
     """(s a scene, kernel s a scene) of one whole sweep of ``grid``, one worker."""
     config = dict(SETTING, grid=GRIDS[grid](1.0 + 1e-9 * repeat))
-    started = time.perf_counter()
-    ds = sb.sweep(config, workers=1, progress=False)
-    seconds = time.perf_counter() - started
-    assert int((ds.status != 0).sum()) == 0, "a scene did not run to its end"
-    return seconds / ds.status.size, float(ds.kernel_time.sum()) / ds.status.size
+    run = harness.time_sweep(config, warm=False)
+    assert run.ok == run.scenes, "a scene did not run to its end"
+    return run.per_scene, run.kernel / run.scenes
 
 
 def scipy_seconds():
-    started = time.perf_counter()
-    solve_scene(sb.paper_example(1, t_end=T_END), **SCIPY)
-    return time.perf_counter() - started
+    return harness.time_baseline(sb.paper_example(1, t_end=T_END), repeats=1, **SCIPY).best
 
 
 # The parts of a sweep timed by --breakdown: (module, attribute, label); the client's and the
@@ -78,21 +75,24 @@ def timed_parts():
         inner = getattr(owner, name)
 
         def timed(*args, _inner=inner, _label=label, **kwargs):
-            started = time.perf_counter()
+            started = harness.CLOCK()
             try:
                 return _inner(*args, **kwargs)
             finally:
-                totals[_label] = totals.get(_label, 0.0) + time.perf_counter() - started
+                totals[_label] = totals.get(_label, 0.0) + harness.CLOCK() - started
         setattr(owner, name, functools.wraps(inner)(timed))
     return totals
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--breakdown", action="store_true",
                         help="time the parts of each sweep (the clocks add a little)")
     parser.add_argument("--rounds", type=int, default=ROUNDS)
-    args = parser.parse_args()
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    report = harness.Report("distinct", "A sweep of distinct scenes against SciPy's best",
+                            script=__file__, argv=argv)
     totals = timed_parts() if args.breakdown else None
     # warm: compile or load the kernels, and SciPy's first call
     sb.sweep(dict(SETTING, grid=GRIDS["distinct"](1.0)), workers=1, progress=False,
@@ -108,15 +108,20 @@ def main():
             if whole < best.get(grid, (float("inf"),))[0]:
                 best[grid] = (whole, kernel, dict(totals or {}))
     scipy = best["scipy"]
-    print(f"SciPy {SCIPY['method']} rtol {SCIPY['rtol']:g}, example 1 over {T_END:g} s: "
-          f"{scipy * 1e3:.1f} ms a scene (best of {args.rounds})")
+    report.line(f"SciPy {SCIPY['method']} rtol {SCIPY['rtol']:g}, example 1 over {T_END:g} s: "
+                f"{scipy * 1e3:.1f} ms a scene (best of {args.rounds}).")
+    table = report.table(["grid (4096 scenes, 1 worker)", "whole sweep (ms a scene)",
+                          "kernel (ms a scene)", "SciPy's best / sweepbeam"])
     for grid in GRIDS:
-        whole, kernel, parts = best[grid]
-        print(f"{grid:8s} grid, 4096 scenes, 1 worker: {whole * 1e3:.3f} ms a scene "
-              f"(kernel {kernel * 1e3:.3f}): {scipy / whole:.0f}x SciPy's best "
-              f"(target >= 1000x, stretch 3000x)")
-        for label, seconds in parts.items():
-            print(f"    {label:40s} {seconds / 4096 * 1e3:.3f} ms a scene")
+        whole, kernel, _ = best[grid]
+        table.row(grid, f"{whole * 1e3:.3f}", f"{kernel * 1e3:.3f}", f"{scipy / whole:.0f}x")
+    for grid in GRIDS:
+        parts = best[grid][2]
+        if parts:
+            block = "\n".join(f"{label:40s} {seconds / 4096 * 1e3:.3f} ms a scene"
+                               for label, seconds in parts.items())
+            report.block(f"{grid} grid, where the time goes:\n{block}")
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

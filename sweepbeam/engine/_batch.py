@@ -4,6 +4,8 @@ A job is a plain dict of small arrays (cheap to pickle to another process or mac
 rebuilds the modal model from its cached builder, so no model crosses the wire.  Every scene is
 integrated from its own inputs only, which is why results do not depend on how scenes are batched.
 """
+import os
+
 import numpy as np
 
 from .. import auto
@@ -62,6 +64,11 @@ def warm_job(job):
     compile in the tasks, the generic loops once); returns the worker's code (sweepbeam
     version, kernel digest, Numba version) so that a cluster's workers can be checked against
     the parent."""
+    pid = job.get("client_pid")
+    if pid is not None and pid != os.getpid():
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(1, user_api="blas")
     if job["formulation"] == auto.AUTO:
         job = auto_warm_job(job)
         if job is None:

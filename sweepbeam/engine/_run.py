@@ -7,6 +7,7 @@ result.  Results depend only on the config: not on batch size, workers, schedule
 many times the sweep was interrupted and resumed (only ``kernel_time``, ``created`` and ``history``
 differ).
 """
+import functools
 import json
 import math
 import os
@@ -358,12 +359,29 @@ def sweep(config=None, out=None, *, client=None, address: str | None = None,
     if not isinstance(label, str):
         raise ParameterTypeError(f"label must be a str; got {label!r}")
     if out is None:
-        return _run(cfg, None, client, address, scheduler, workers, batch_size, progress,
-                    restart, max_steps, label)
+        with single_threaded_blas():
+            return _run(cfg, None, client, address, scheduler, workers, batch_size, progress,
+                        restart, max_steps, label)
     out = _check_output(out)
-    with output_lock(out):
+    with output_lock(out), single_threaded_blas():
         return _run(cfg, out, client, address, scheduler, workers, batch_size, progress,
                     restart, max_steps, label)
+
+
+def single_threaded_blas():
+    """BLAS on one thread for the sweep's duration (this process's: the local cluster's threads
+    and the client's planning): a sweep's matrices are tiny (6 x 6 to 50 x 50), and OpenBLAS's
+    own threads, spinning beside the sweep's workers on the same cores, made a 24 x 24 matrix
+    exponential cost 11-20 ms instead of 0.01-0.07 ms on a loaded 2-core machine, and slowed
+    the kernels beside them (docs/speed.md).  Restored when the sweep ends."""
+    return _blas_controller().limit(limits=1, user_api="blas")
+
+
+@functools.lru_cache(maxsize=1)
+def _blas_controller():
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()  # inspects the loaded libraries once (~10 ms)
 
 
 def _run(cfg, out, client, address, scheduler, workers, batch_size, progress, restart,
