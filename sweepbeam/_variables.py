@@ -109,28 +109,41 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
-    # the choice of formulation "auto" (sweepbeam/auto.py), per scene
+    # the choice of formulation "auto" (sweepbeam/auto/), per scene of a sweep with an auto row
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
-                            "integrator, dt): auto's choice at the tolerance"),
+                            "integrator, dt): auto's choice at its tolerance; a fixed "
+                            "formulation's own settings (dt=default: steps.py's, per scene)"),
     "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
                                     "history (auto only; NaN for fixed formulations)", "1",
-                           comment="step + mode truncation + axial condensation + strain model "
-                                   "(the strain part uncalibrated, pending the exact formulation)"),
-    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (a rotation "
-                                           "measure, pending calibration against the exact "
-                                           "formulation)", "1"),
+                           comment="step + mode truncation + axial condensation + strain "
+                                   "model, relative to the probe's peak (docs/auto.md)"),
+    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (auto only; NaN "
+                                           "for fixed formulations)", "1"),
+    "within_tolerance": Spec((), _I1, "whether auto's error estimate meets its tolerance (the "
+                                      "attr tolerance: the relative error of the probe history "
+                                      "auto aims at)", "1",
+                             flags=("beyond_tolerance", "within_tolerance", "fixed_formulation"),
+                             comment="0 and 1 as simulate's attr within_tolerance; 2 for the "
+                                     "scenes of a fixed formulation, which auto did not choose. "
+                                     "Not classify's peak_tolerance, which judges a run against "
+                                     "a reference"),
     # added by classify
-    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model", "rad/s"),
-    "stable_physics": Spec((), _I1, "the steady state at omega_s is stable (linearized)", "1",
-                           flags=("unstable", "stable")),
+    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model the scene ran",
+                      "rad/s", comment="over the spin from rest to the scene's peak speed; NaN "
+                                       "where the scene ran the exact beam (its implicit "
+                                       "integrator has no step limit)"),
+    "stable_physics": Spec((), _I1, "the steady state at the scene's peak spin speed is stable "
+                                    "(linearized)", "1", flags=("unstable", "stable"),
+                           comment="of the scene's own modal model; where it ran the exact "
+                                   "beam, of the proposed method with converged modes"),
     "dt_omega_max": Spec((), _F8, "time step times the highest frequency", "1"),
     "peak_deflection": Spec((), _F8, "peak lateral deflection of the probe", "m"),
-    "error": Spec((), _F8, "error of the probe deflection against the reference", "1",
-                  comment=_VS_REFERENCE),
-    "error_spin_up": Spec((), _F8, "error of the probe history during the spin-up", "1",
-                          comment=_VS_REFERENCE),
-    "error_steady": Spec((), _F8, "error of the extremes and of the steady mean and std", "1",
-                         comment=_VS_REFERENCE),
+    "error": Spec((), _F8, "departure of the probe deflection from the reference (judged "
+                           "against the attr peak_tolerance)", "1", comment=_VS_REFERENCE),
+    "error_spin_up": Spec((), _F8, "departure of the probe history from the reference's during "
+                                   "the spin-up", "1", comment=_VS_REFERENCE),
+    "error_steady": Spec((), _F8, "departure of the extremes and of the steady mean and std "
+                                  "from the reference's", "1", comment=_VS_REFERENCE),
     # Campbell diagrams and critical speeds (over constant spin speeds "omega")
     "frequency": Spec(("omega", "mode"), _F8, "natural frequency in the spinning frame", "rad/s"),
     "growth_rate": Spec(("omega", "mode"), _F8, "growth rate |Re(lambda)| of unstable modes",

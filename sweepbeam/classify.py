@@ -1,36 +1,54 @@
 """Classification of sweep scenes: ok, diverged, inaccurate, unstable_step, unverified.
 
 A sweep (:func:`sweepbeam.sweep`) marks a scene ok or diverged.  :func:`classify` refines that
-after the fact:
+after the fact, scene by scene, for any sweep the engine writes: fixed formulations, "auto" rows
+(whose scenes ran different models: the variables ``model`` and ``dt``) and mixed ones, over any
+grid of scene scalars (fixed values in ``[scene]`` included):
 
 - ``unstable_step`` (3): the scene diverged because the integrator, not the physics, blew up:
   RK4 with dt * omega_max beyond its stability limit.  omega_max is the highest frequency of the
-  modal model (linearized about its steady state, :mod:`sweepbeam.stability`), not an estimate.
+  modal model the scene ran (linearized about its steady state, :mod:`sweepbeam.stability`), not
+  an estimate; only scenes that ran RK4 are judged by it (Newmark is unconditionally stable, the
+  exponential RK4 integrates the linear part exactly, the exact beam is implicit).
 - ``diverged`` (1): the remaining divergences, those of the model itself: the linear model above
   its first bending frequency, and transients beyond any model's range (a fast spin-up of a long
   beam deflects it by several lengths: every integrator and step then diverges alike, although
   the steady state at Omega_s is stable; ``stable_physics`` tells these apart).
 - ``inaccurate`` (2): the scene ran but its probe history departs from a reference by more than
-  a tolerance (relative to the reference's peak deflection): this is what shows the naive
-  method's membrane locking, HDV's missing tension, and the proposed method's own model error
-  where the von Karman strain no longer holds.  The default reference is the exact beam
+  ``peak_tolerance`` of the reference's peak deflection: this is what shows the naive method's
+  membrane locking, HDV's missing tension, and the proposed method's own model error where the
+  von Karman strain no longer holds.  The default reference is the exact beam
   (``formulation="exact"``, sweepbeam/exact.py: nothing truncated, converged discretization),
-  swept over the same grid.
+  swept over the result's own scenes (:func:`reference_config`).
 - ``unverified`` (4): the scene ran but the reference diverged there, so nothing can be said of
   its accuracy (it is not counted ok).
+
+Two tolerances meet here and are named apart: auto's ``tolerance`` (the relative error of the
+probe history that auto aims at in each scene, by its own a posteriori estimate: the variables
+``error_estimate`` and ``within_tolerance``) and classify's ``peak_tolerance`` (the departure from
+a reference, measured, that a scene may show and still be ok).
 """
 import json
 import math
+import numbers
+import os
+import warnings
 
 import numpy as np
 import xarray as xr
 
+from ._variables import make_dataset, now, variable
+from .auto import AUTO, ModelChoice
+from .body import body_of
+from .engine._config import diff_configs, parse_config
+from .engine._grid import MATERIAL, SCALARS, SceneGrid
+from .engine._plan import STEP_SCALARS
 from .formulations import EXACT
+from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Scene
 from .simulate import simulate
 from .stability import settled_state, straight_state
 from .status import STATUS_NAMES, Status
-from ._variables import make_dataset, now, variable
 
 OK, DIVERGED, INACCURATE, UNSTABLE_STEP, UNVERIFIED = Status
 
@@ -44,6 +62,7 @@ RK4_STEP_LIMIT = 2.0 * math.sqrt(2.0)
 # paper's axial and bending modes.  Refining further to (6, 8, 6, 8) / (6, 8, 7, 8) moves the
 # paper examples' probe histories by 0.04 % (cantilever) and 1.3 % (pinned) of their peak.
 REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
+REFERENCE_FORMULATIONS = (EXACT, "proposed")
 # A scene is inaccurate when it departs from the reference by more than this fraction of the
 # reference's peak deflection (:func:`probe_error`).  The reference is the truth (the exact beam,
 # converged to ~1e-4 of its peak), so the tolerance only says how wrong is wrong: 5 % is what a
@@ -51,121 +70,396 @@ REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
 # method where a 12 m beam swings 3 m (issue 11); the paper's own claims of agreement hold well
 # inside it (its two examples: proposed 0.6 % and 0.2 % off the exact beam's peak), and its
 # failures are far outside (naive locking, HDV on the held beam: tens of per cent).
-DEFAULT_TOLERANCE = 0.05
+DEFAULT_PEAK_TOLERANCE = 0.05
 # Reference peaks below this fraction of L count as "no deflection" (a beam at rest): the error
 # is then measured against this floor instead of dividing by ~0.
 DEFLECTION_FLOOR = 1e-6
+SWEEP_KINDS = ("an xarray.Dataset made by sweepbeam.sweep or the path (str or os.PathLike) of "
+               "its netCDF file")
+# The settings of a sweep's config that say how its formulations run, not what its scenes are.
+RUN_SETTINGS = ("formulations", "integrator", "dt", "modes", "constant_strain", "axial",
+                "elements", "tolerance", "history_interval", "dims")
 
 
-CLASSIC_DIMS = ("formulation", "omega_s", "T_s", "L")
+# --- reading a sweep ------------------------------------------------------------------------
+
+def open_sweep(name, path):
+    """The sweep in the netCDF file ``path``, loaded; a ValueError naming ``name`` if the file is
+    missing, a folder, not netCDF, or holds something else than a sweep."""
+    path = os.fspath(path)
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if os.path.isdir(path):
+        raise ValueError(f"{name} = {path!r} is a folder; give the path of a sweep's netCDF file")
+    if not os.path.exists(path):
+        raise ValueError(f"{name} = {path!r} does not exist")
+    try:
+        with open_dataset(path) as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{name} = {path!r} cannot be read as netCDF: {err}") from None
+    return check_sweep(name, ds, where=f" ({path})")
 
 
-def require_classic(result, what):
-    """Refuse, by a ValueError that says why, a sweep ``what`` cannot read: one over other
-    dims than (formulation, omega_s, T_s, L), or with more of a scene set than the paper's
-    spin-up (the reference sweep, the linearization and the maps know only those)."""
-    dims = tuple(result["status"].dims) if "status" in result else ()
-    scene = json.loads(result.attrs.get("config", "{}")).get("scene")
-    if dims != CLASSIC_DIMS or scene:
-        raise ValueError(f"{what} reads sweeps over (formulation, omega_s, T_s, L) of the "
-                         f"paper's spin-up only; this one is over ({', '.join(dims)})"
-                         + (f" with {', '.join(scene)} set in its [scene]" if scene else "")
-                         + ": select a classic slice (ds.isel(tip_mass=0), say) and analyse "
-                           "it with your own reference, or sweep the classic grid")
+def as_sweep(name, value):
+    """``value`` as a sweep Dataset: a Dataset (checked) or the path of a sweep file (opened);
+    a TypeError naming ``name`` for anything else."""
+    if isinstance(value, (str, os.PathLike)):
+        return open_sweep(name, value)
+    if not isinstance(value, xr.Dataset):
+        raise TypeError(f"{name} must be {SWEEP_KINDS}; got {type(value).__name__}")
+    return check_sweep(name, value)
 
 
-def _scene_beams(result):
-    material = {name: float(result.attrs[name]) for name in ("rho", "E", "A", "I")}
-    return [Beam(L=float(length), **material) for length in result.L.values]
+def check_sweep(name, ds, where=""):
+    """Refuse, by name and saying what it is instead, a Dataset that is no sweep: a simulate
+    Dataset (one scene over time), one without status over formulation, one without the config
+    its scenes are rebuilt from."""
+    status = ds.get("status")
+    if status is None or "formulation" not in status.dims:
+        if "time" in ds.dims and "u2_probe" in ds and ds.u2_probe.dims == ("time",):
+            raise ValueError(
+                f"{name}{where} is a simulate Dataset (one scene's history over time, formulation "
+                f"{ds.attrs.get('formulation', '?')!r}), not a sweep: classify judges the scenes "
+                f"of a sweep (sweepbeam.sweep) against a sweep over the same grid")
+        raise ValueError(f"{name}{where} is not a sweep Dataset (it has no status over "
+                         f"formulation); give {SWEEP_KINDS}")
+    if "config" not in ds.attrs:
+        raise ValueError(f"{name}{where} has no 'config' attr, from which its scenes are rebuilt: "
+                         f"give the Dataset sweepbeam.sweep returned or wrote (selections with "
+                         f".sel/.isel keep it; operations that drop attrs do not)")
+    return ds
 
 
-def _modes(result):
-    return tuple(int(m) for m in result.attrs["modes"])
+class SweepScenes:
+    """The scenes of a sweep Dataset: its config (attr ``config``) for what they share, its
+    coordinates for its grid, so that a selection (``ds.sel(tip_mass=1.0)``) is the sweep of what
+    it selected: an axis that is no longer a dim is fixed at its scalar coordinate."""
+
+    def __init__(self, ds, name="result"):
+        try:
+            self.config = cfg = parse_config(json.loads(ds.attrs["config"]))
+        except (ValueError, TypeError) as err:
+            raise ValueError(f"{name}'s config attr cannot be read by this sweepbeam: "
+                             f"{err}") from None
+        dims = tuple(d for d in ds.status.dims if d != "formulation")
+        unknown = [d for d in dims if d not in SCALARS]
+        if unknown:
+            raise ValueError(f"{name} has the dim {unknown[0]!r}, no scalar of a scene "
+                             f"({', '.join(SCALARS)}): select one of its values first")
+        fixed = dict(cfg.fixed)
+        self.selected = {}
+        for axis in cfg.axes:
+            if axis in dims:
+                continue
+            if axis in ds.coords and ds[axis].ndim == 0:
+                fixed[axis] = self.selected[axis] = float(ds[axis])
+            else:
+                raise ValueError(f"{name} was swept over {axis} but has neither that dim nor "
+                                 f"a single {axis} value (a scalar coordinate): select a value "
+                                 f"(ds.sel({axis}=...)) rather than reduce over it")
+        self.fixed = fixed
+        self.axes = {d: tuple(float(v) for v in ds[d].values) for d in dims}
+        self.grid = SceneGrid(cfg.support, cfg.t_end, cfg.spin, cfg.spin_table, cfg.bending,
+                              fixed, self.axes)
+
+    @property
+    def support(self):
+        return self.config.support
+
+    def scene(self, at):
+        """The Scene at ``at`` (axis -> index); the axes not given at their first value."""
+        return self.grid.scene(tuple(at.get(axis, 0) for axis in self.axes))
+
+    def description(self):
+        """What the scenes are, as config keys (the config less how its formulations run): two
+        sweeps over the same scenes have the same description."""
+        canonical = self.config.canonical()
+        scene = dict(canonical.get("scene", {}))
+        material = dict(canonical["material"])
+        for axis, value in self.selected.items():
+            (material if axis in MATERIAL else scene)[axis] = value
+        described = {key: value for key, value in canonical.items()
+                     if key not in RUN_SETTINGS + ("grid", "material", "scene")}
+        described.update(grid={axis: list(values) for axis, values in self.axes.items()},
+                         material=material)
+        if scene:
+            described["scene"] = scene
+        return described
+
+
+# --- the models the scenes ran --------------------------------------------------------------
+
+def parse_model(name):
+    """The :class:`sweepbeam.auto.ModelChoice` (its dt NaN) of a ``model`` string of a sweep
+    (``ModelChoice.name``: 'proposed modes=2,3,2,3 axial=condensed rk4 dt=0.02', 'exact
+    elements=16 generalized_alpha dt=0.00333')."""
+    words = str(name).split()
+    try:
+        fields = dict(word.split("=", 1) for word in words[1:] if "=" in word)
+        bare = [word for word in words[1:] if "=" not in word]
+        if words[0] == EXACT:
+            return ModelChoice(EXACT, (), "dynamic", bare[0], math.nan,
+                               elements=int(fields["elements"]))
+        return ModelChoice(words[0], tuple(int(m) for m in fields["modes"].split(",")),
+                           fields["axial"], bare[0], math.nan)
+    except (IndexError, KeyError, ValueError):
+        raise ValueError(f"model {name!r} is not a model name of a sweep (e.g. 'proposed "
+                         f"modes=2,3,2,3 axial=condensed rk4 dt=0.02')") from None
+
+
+def _dynamics_dims(result):
+    """The dims the linearized dynamics vary over: those of the step (``dt``): formulation and
+    the step's scalars of a grid of fixed formulations; every dim where auto chose per scene."""
+    dims = result.status.dims
+    if AUTO in result.formulation.values:
+        return dims
+    return tuple(d for d in dims if d == "formulation" or d in STEP_SCALARS)
+
+
+def scene_models(result, dims=None):
+    """The ModelChoice of every scene over ``dims`` (default :func:`_dynamics_dims`): the
+    config's settings for a fixed formulation (from the attrs), the ``model`` variable parsed
+    for an auto row.  An object array over dims."""
+    dims = _dynamics_dims(result) if dims is None else dims
+    shape = tuple(result[d].size for d in dims)
+    table = np.empty(shape, object)
+    attrs = result.attrs
+    axis = dims.index("formulation")
+    for i, formulation in enumerate(result.formulation.values):
+        row = (slice(None),) * axis + (i,)
+        if formulation == AUTO:
+            if "model" not in result:
+                raise ValueError("an auto row needs the variable 'model' (the model each scene "
+                                 "ran): give the Dataset the sweep wrote")
+            names = result.model.sel(formulation=formulation)
+            names = names.isel({d: 0 for d in names.dims if d not in dims})
+            names = names.transpose(*(d for d in dims if d != "formulation")).values
+            parsed = {name: parse_model(name) for name in np.unique(names.astype(str))}
+            table[row] = np.vectorize(parsed.__getitem__, otypes=[object])(names.astype(str))
+        else:
+            table[row] = ModelChoice(str(formulation), tuple(int(m) for m in attrs["modes"]),
+                                     attrs.get("axial", "dynamic"), attrs["integrator"],
+                                     math.nan)
+    return table
+
+
+# --- the linearized dynamics ----------------------------------------------------------------
+
+def _highest(state, condensed):
+    """Highest frequency of a linearized state; with condensed axial modes the bending ones'
+    (the axial frequencies are not in the model that ran)."""
+    f = state.modes.frequency
+    return f[state.modes.bending_share > 0.5].max() if condensed else f.max()
+
+
+def _linearized(scene, support, model, constant_strain, cache):
+    """(omega_max, stable) of one scene's model: at rest and at its peak spin.  The exact beam
+    has no modal model: no step limit applies to its implicit integrator (omega_max NaN), and the
+    proposed method with converged modes stands in for its steady states (the two
+    linearizations agree to the order of the axial strain: tests/test_exact_linear.py)."""
+    exact = model.formulation == EXACT
+    form, modes, condensed = (("proposed", REFERENCE_MODES[support], False) if exact else
+                              (model.formulation, model.modes, model.axial == "condensed"))
+    body, beam, omega = body_of(scene), scene.beam, float(scene.spin.omega_max)
+    rest_key = (form, modes, condensed, beam, body, constant_strain)
+    if rest_key not in cache:
+        cache[rest_key] = _highest(straight_state(beam, support, form, 0.0, modes,
+                                                  constant_strain, body), condensed)
+    key = rest_key + (omega,)
+    if key not in cache:
+        settled = settled_state(beam, support, form, omega, modes, constant_strain, body)
+        cache[key] = (max(cache[rest_key], _highest(settled, condensed)), settled.stable)
+    omega_max, stable = cache[key]
+    return (math.nan if exact else omega_max), stable
 
 
 def linearized_dynamics(result):
-    """Per (formulation, omega_s, L): the highest frequency omega_max (rad/s) of the linearized
-    modal model over the spin range (at rest and at Omega_s; the axial frequencies that bound the
-    step barely change with spin) and whether the state settled in at Omega_s is stable.  A sweep
-    whose axial modes are condensed quasi-statically (attr ``axial``) has no axial frequencies:
-    omega_max is then its highest bending frequency."""
-    support, modes = result.attrs["support"], _modes(result)
-    condensed = result.attrs.get("axial", "dynamic") == "condensed"
-
-    def highest(state):
-        f = state.modes.frequency
-        return f[state.modes.bending_share > 0.5].max() if condensed else f.max()
-
+    """Per scene of the model it ran (over the dims of the step, ``dt``: (formulation, omega_s,
+    L) on a classic grid of fixed formulations, every dim with an auto row): the highest
+    frequency omega_max (rad/s) of the linearized modal model over the spin range (at rest and
+    at the scene's peak spin; the axial frequencies that bound the step barely change with spin)
+    and whether the state settled in at the peak spin is stable.  A model whose axial modes are
+    condensed quasi-statically has no axial frequencies: omega_max is then its highest bending
+    frequency.  The linearization carries the scene's body (hub, tip body, damping, bending
+    plane); its drive (the spin's history after its peak, a base acceleration) loads the beam
+    without changing its frequencies, and is not in it.  ``result``: a sweep Dataset or the path
+    of its file."""
+    result = as_sweep("result", result)
+    scenes = SweepScenes(result)
+    dims = _dynamics_dims(result)
+    models = scene_models(result, dims)
     constant_strain = bool(result.attrs.get("constant_strain", 1))
-    beams = _scene_beams(result)
-    shape = (result.formulation.size, result.omega_s.size, result.L.size)
-    omega_max = np.empty(shape)
-    stable = np.empty(shape, np.int8)
-    for i, formulation in enumerate(result.formulation.values):
-        # The exact beam has no modal model: no step limit applies to its implicit integrator
-        # (omega_max NaN), and the proposed method with converged modes stands in for its
-        # steady states (the two linearizations agree to the order of the axial strain:
-        # tests/test_exact_linear.py).
-        exact = formulation == EXACT
-        form, form_modes = ("proposed", REFERENCE_MODES[support]) if exact else (str(formulation), modes)
-        for k, beam in enumerate(beams):
-            at_rest = highest(straight_state(beam, support, form, 0.0, form_modes,
-                                             constant_strain))
-            for j, omega in enumerate(result.omega_s.values):
-                settled = settled_state(beam, support, form, float(omega), form_modes,
-                                        constant_strain)
-                omega_max[i, j, k] = np.nan if exact else max(at_rest, highest(settled))
-                stable[i, j, k] = settled.stable
-    dims = ("formulation", "omega_s", "L")
+    omega_max = np.empty(models.shape)
+    stable = np.empty(models.shape, np.int8)
+    cache = {}
+    for index in np.ndindex(models.shape):
+        at = {d: i for d, i in zip(dims, index) if d != "formulation"}
+        omega_max[index], stable[index] = _linearized(scenes.scene(at), scenes.support,
+                                                      models[index], constant_strain, cache)
     return make_dataset({"omega_max": variable("omega_max", omega_max, over=dims),
                          "stable_physics": variable("stable_physics", stable, over=dims)},
                         coords={name: result[name] for name in dims})
 
 
+def _ran_rk4(result, dims):
+    """Whether each scene (over ``dims``) ran classical RK4: the only integrator with a step
+    limit of its own here."""
+    models = scene_models(result, dims)
+    ran = np.vectorize(lambda m: m.integrator == "rk4", otypes=[bool])(models)
+    return xr.DataArray(ran, dims=dims, coords={d: result[d] for d in dims})
+
+
+# --- the reference --------------------------------------------------------------------------
+
+def reference_config(result, formulation=EXACT, modes=None):
+    """The config of ``result``'s reference sweep: the result's own scenes (its config less how
+    its formulations run, over the grid of its coordinates, with what a selection fixed) run by
+    ``formulation``: the exact beam at its converged defaults, or the proposed method with
+    converged modes (``modes``, default REFERENCE_MODES) and RK4 at its default step.  Its
+    histories are kept at the result's interval (the spin-up's error compares them)."""
+    result = as_sweep("result", result)
+    if formulation not in REFERENCE_FORMULATIONS:
+        raise ValueError(f"reference formulation must be one of "
+                         f"{', '.join(map(repr, REFERENCE_FORMULATIONS))}; got {formulation!r}")
+    if modes is not None and formulation != "proposed":
+        raise ValueError("modes set the proposed reference's mode counts; the exact beam has "
+                         "none")
+    scenes = SweepScenes(result)
+    cfg = scenes.config
+    config = dict(scenes.description(), formulations=[formulation],
+                  dims=["formulation", *scenes.axes])
+    if cfg.history_interval is not None:
+        config["history_interval"] = cfg.history_interval
+    if formulation == "proposed":
+        config.update(integrator="rk4", dt="auto", constant_strain=cfg.constant_strain,
+                      modes=list(modes or REFERENCE_MODES[cfg.support]))
+    return config
+
+
 def reference_sweep(result, modes=None, formulation=EXACT, **sweep_options):
-    """The default reference: the exact beam at its converged defaults on ``result``'s grid,
-    spin profiles, material, end time and history interval.  ``formulation="proposed"`` gives the
-    earlier reference, the proposed method with converged modes (``modes``, default
-    REFERENCE_MODES) and RK4 at its default step."""
+    """Sweep ``result``'s reference (:func:`reference_config`); ``sweep_options`` go to
+    :func:`sweepbeam.sweep` (``out``, ``workers``, ``executor``, ``progress``, or config
+    settings such as ``axial``)."""
     from .engine import sweep
 
-    if formulation not in (EXACT, "proposed"):
-        raise ValueError(f"reference formulation must be 'exact' or 'proposed'; got {formulation!r}")
-    support = result.attrs["support"]
-    interval = result.attrs.get("history_interval", np.nan)
-    config = dict(
-        support=support, formulations=[formulation], integrator="rk4", dt="auto",
-        t_end=float(result.attrs["t_end"]), modes=list(modes or REFERENCE_MODES[support]),
-        constant_strain=bool(result.attrs.get("constant_strain", 1)),
-        grid={axis: [float(v) for v in result[axis].values] for axis in ("omega_s", "T_s", "L")},
-        material={name: float(result.attrs[name]) for name in ("rho", "E", "A", "I")})
-    if np.isfinite(interval):
-        config["history_interval"] = float(interval)
+    config = reference_config(result, formulation, modes)
     sweep_options.setdefault("progress", False)
-    return sweep(config, **sweep_options)
+    try:
+        return sweep(config, **sweep_options)
+    except ValueError as err:
+        raise ValueError(f"the reference ({formulation}) cannot sweep the result's scenes: "
+                         f"{err}") from None
 
 
-def _reference(result, reference, sweep_options):
-    if reference is None:
-        reference = reference_sweep(result, **sweep_options)
-    if isinstance(reference, str):
-        if reference not in result.formulation.values:
+def cached_reference(result, path, recompute=False, formulation=EXACT, **sweep_options):
+    """``result``'s reference sweep kept in the file ``path``: the file's own if it holds the
+    reference of these very scenes (the same config hash), else swept now and written there
+    (``recompute``: always).  Returns (reference, a sentence saying which file and whether it
+    was reused)."""
+    from .engine import resolve_config
+
+    result = as_sweep("result", result)
+    config = reference_config(result, formulation)
+    expected = resolve_config(config)
+    why = "recomputed (asked)" if recompute else "computed"
+    if os.path.exists(path) and not os.path.isdir(path) and not recompute:
+        try:
+            with open_dataset(path) as kept:
+                hash_, old, created = (kept.attrs.get("config_hash"), kept.attrs.get("config"),
+                                       kept.attrs.get("created", "?"))
+        except (OSError, ValueError):
+            hash_, old, created = None, None, None
+        if hash_ == expected.hash:
+            return (open_sweep("reference", path),
+                    f"reused {path} (the same scenes, config_hash {hash_[:12]}, made {created})")
+        changes = ("; ".join(diff_configs(json.loads(old), expected.canonical())) if old else
+                   "not a sweep")
+        why = f"recomputed: {path} held another sweep ({changes})"
+    reference = reference_sweep(result, formulation=formulation, out=path,
+                                restart=os.path.exists(path), **sweep_options)
+    return reference, f"{why} -> {path}"
+
+
+def _reference_row(reference):
+    """The row of a reference sweep to judge by: "exact" if it has one, else "proposed", else
+    its only one."""
+    names = [str(f) for f in reference.formulation.values]
+    preferred = next((name for name in REFERENCE_FORMULATIONS if name in names), None)
+    if preferred is None and len(names) != 1:
+        raise ValueError(f"reference sweep has formulations {names}: give one, or one with "
+                         f"'exact' or 'proposed'")
+    return reference.sel(formulation=preferred or names[0])
+
+
+def _short(values):
+    values = list(values)
+    return (", ".join(f"{v:g}" for v in values) if len(values) <= 4 else
+            f"{len(values)} values from {values[0]:g} to {values[-1]:g}")
+
+
+def _same_scenes(scenes, reference, ref_scenes):
+    """Refuse a reference sweep over other scenes than the result's, saying what differs."""
+    mine, theirs = scenes.axes, ref_scenes.axes
+    for axis in mine:
+        if axis not in theirs:
+            raise ValueError(f"reference has no {axis} dim, which the result is over: sweep the "
+                             f"reference over the result's grid (classify.reference_sweep)")
+        if not np.array_equal(mine[axis], theirs[axis]):
+            raise ValueError(f"reference's {axis} values ({_short(theirs[axis])}) differ from "
+                             f"the result's ({_short(mine[axis])}): the grids must be the same")
+    extra = [axis for axis in theirs if axis not in mine]
+    if extra:
+        raise ValueError(f"reference is also over {', '.join(extra)}, which the result is not: "
+                         f"select the result's value (reference.sel({extra[0]}=...))")
+    changes = diff_configs(ref_scenes.description(), scenes.description())
+    if changes:
+        raise ValueError(f"reference's scenes differ from the result's (reference -> result: "
+                         f"{'; '.join(changes)}): its error would not be the result's")
+
+
+def _reference(result, scenes, reference, sweep_options):
+    """(the reference's row, attrs that say what it is)."""
+    if reference is not None and sweep_options:
+        raise ValueError(f"{', '.join(sweep_options)} set the reference sweep that classify "
+                         f"runs with reference=None; with a given reference nothing would "
+                         f"use them")
+    if isinstance(reference, str) and not reference.endswith(".nc"):
+        names = [str(f) for f in result.formulation.values]
+        if reference not in names:
             raise ValueError(f"reference formulation {reference!r} is not in the sweep "
-                             f"({', '.join(result.formulation.values)})")
-        return result.sel(formulation=reference)
-    if not isinstance(reference, xr.Dataset):
-        raise ValueError("reference must be None, a formulation of the sweep, or a sweep Dataset")
-    if "formulation" in reference.dims:
-        names = list(reference.formulation.values)
-        preferred = next((name for name in (EXACT, "proposed") if name in names), None)
-        if preferred is None and len(names) != 1:
-            raise ValueError(f"reference sweep has formulations {names}: give one, or one "
-                             f"with 'exact' or 'proposed'")
-        reference = reference.sel(formulation=preferred or names[0])
-    for axis in ("omega_s", "T_s", "L"):
-        if not np.array_equal(reference[axis].values, result[axis].values):
-            raise ValueError(f"reference sweep's {axis} grid differs from the result's")
-    return reference
+                             f"({', '.join(names)}); or give a sweep Dataset over the same "
+                             f"grid, the path of its file, or None (the exact beam)")
+        return (result.sel(formulation=reference),
+                {"reference": reference, "reference_source": f"the result's own {reference!r} row"})
+    if reference is None:
+        ref = reference_sweep(result, **sweep_options)
+        source = "swept by classify"
+    elif isinstance(reference, (str, os.PathLike)):
+        source = os.fspath(reference)
+        ref = open_sweep("reference", reference)
+    elif isinstance(reference, xr.Dataset):
+        if "formulation" not in reference.dims and reference.get("formulation") is not None:
+            reference = reference.expand_dims("formulation")  # one row, selected
+        ref = check_sweep("reference", reference)
+        source = "a sweep Dataset given to classify"
+    else:
+        raise TypeError(f"reference must be None (the exact beam, swept now), the name of a "
+                        f"formulation of the result, a sweep Dataset over the result's grid, or "
+                        f"the path of a sweep file; got {type(reference).__name__}")
+    _same_scenes(scenes, ref, SweepScenes(ref, "reference"))
+    row = _reference_row(ref)
+    attrs = {"reference": _reference_name(row), "reference_source": source}
+    if "config_hash" in ref.attrs:
+        attrs["reference_config_hash"] = ref.attrs["config_hash"]
+    return row, attrs
+
+
+def _reference_name(ref):
+    formulation = str(ref.formulation.values)
+    if formulation in (EXACT, AUTO):
+        return formulation
+    return f"{formulation}, modes " + " ".join(map(str, ref.attrs.get("modes", ())))
 
 
 def _blew_up(status):
@@ -208,28 +502,72 @@ def probe_error(result, reference):
             variable("error_steady", steady.where(ran)))
 
 
-def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_STEP_LIMIT,
-             dynamics=None, **sweep_options):
+def _positive(name, value, meaning):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number ({meaning}); got {type(value).__name__} "
+                        f"{value!r}")
+    if not 0 < value < math.inf:
+        raise ValueError(f"{name} must be a finite number > 0 ({meaning}); got {value!r}")
+    return float(value)
+
+
+def _peak_tolerance(peak_tolerance, tolerance):
+    """classify's tolerance by its name, or by its deprecated alias (with a FutureWarning)."""
+    meaning = "the largest accepted departure from the reference, a fraction of its peak |u2|"
+    if tolerance is None:
+        value = DEFAULT_PEAK_TOLERANCE if peak_tolerance is None else peak_tolerance
+        return _positive("peak_tolerance", value, meaning)
+    if peak_tolerance is not None:
+        raise TypeError("give peak_tolerance or its deprecated alias tolerance, not both")
+    warnings.warn("classify(tolerance=) is now peak_tolerance= (the departure from the reference "
+                  "as a fraction of its peak, not auto's tolerance of the history); tolerance= "
+                  "will be removed", FutureWarning, stacklevel=3)
+    return _positive("tolerance", tolerance, meaning)
+
+
+def _check_dynamics(dynamics):
+    if not isinstance(dynamics, xr.Dataset):
+        raise TypeError(f"dynamics must be None or the Dataset of linearized_dynamics(result); "
+                        f"got {type(dynamics).__name__}")
+    missing = [name for name in ("omega_max", "stable_physics") if name not in dynamics]
+    if missing:
+        raise ValueError(f"dynamics lacks {', '.join(missing)}: give the Dataset of "
+                         f"linearized_dynamics(result) (or one like it)")
+    return dynamics
+
+
+def classify(result, reference=None, peak_tolerance=None, rk4_limit=RK4_STEP_LIMIT,
+             dynamics=None, *, tolerance=None, **sweep_options):
     """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
     unstable_step / unverified, and the variables that decided it.
 
-    reference : None (sweep the exact beam at its converged defaults; keyword ``sweep_options``
-        such as ``executor``, ``workers`` go to that sweep), the name of a formulation in
-        ``result``, or a sweep Dataset on the same grid (its "exact" row if it has one, else
-        its "proposed" row, else its only one).
-    tolerance : largest accepted probe error, as a fraction of the reference's peak deflection.
-    rk4_limit : dt * omega_max beyond which RK4 is unstable.
+    result : a sweep Dataset (any the engine writes: fixed, auto or mixed rows, any grid of scene
+        scalars, or a selection of one), or the path of its netCDF file.
+    reference : None (sweep the exact beam over the result's scenes at its converged defaults,
+        :func:`reference_config`; keyword ``sweep_options`` such as ``executor``, ``workers``,
+        ``out`` go to that sweep), the name of a formulation in ``result``, or a sweep Dataset
+        over the same scenes, or the path of its file (its "exact" row if it has one, else its
+        "proposed" row, else its only one).
+    peak_tolerance : largest accepted departure from the reference, as a fraction of the
+        reference's peak deflection (default 5 %).  Not auto's ``tolerance``, which is the error
+        of the history that auto aims at in each scene; ``tolerance=`` is this one's deprecated
+        old name.
+    rk4_limit : dt * omega_max beyond which RK4 is unstable (judged on the scenes that ran RK4).
     dynamics : :func:`linearized_dynamics` of ``result`` if already at hand (e.g. computed on a
         coarser grid and interpolated, for a map of 10^4-10^5 scenes); default computed here.
 
     Adds ``error``, ``error_spin_up``, ``error_steady`` (see :func:`probe_error`),
-    ``peak_deflection`` (m), ``omega_max`` (rad/s),
-    ``dt_omega_max``, ``stable_physics``; attrs record the tolerance and the reference.
+    ``peak_deflection`` (m), ``omega_max`` (rad/s), ``dt_omega_max``, ``stable_physics``; attrs
+    record the judgement: ``peak_tolerance``, ``rk4_step_limit``, ``reference`` (what it is),
+    ``reference_source`` (where it came from) and ``reference_config_hash``.
     """
-    if not 0 < tolerance < np.inf:
-        raise ValueError(f"tolerance must be a number > 0 (fraction of the peak); got {tolerance!r}")
-    require_classic(result, "classify")
-    ref = _reference(result, reference, sweep_options)
+    peak_tolerance = _peak_tolerance(peak_tolerance, tolerance)
+    rk4_limit = _positive("rk4_limit", rk4_limit, "the RK4 step limit on dt * omega_max")
+    if dynamics is not None:
+        _check_dynamics(dynamics)
+    result = as_sweep("result", result)
+    scenes = SweepScenes(result)
+    ref, described = _reference(result, scenes, reference, sweep_options)
     out = result.copy()
     dynamics = linearized_dynamics(result) if dynamics is None else dynamics
     out.update(dynamics)
@@ -238,32 +576,27 @@ def classify(result, reference=None, tolerance=DEFAULT_TOLERANCE, rk4_limit=RK4_
                                       np.maximum(abs(result.u2_min), abs(result.u2_max)))
     out["error"], out["error_spin_up"], out["error_steady"] = probe_error(result, ref)
     diverged = _blew_up(result.status)
-    step_limited = (out.dt_omega_max > rk4_limit) if result.attrs["integrator"] == "rk4" else False
+    step_limited = (out.dt_omega_max > rk4_limit) & _ran_rk4(result, _dynamics_dims(result))
     # Only the step decides: a diverged scene whose steady state is stable is not evidence of
     # the integrator (measured: the proposed 14 m cantilever spun up to 6 rad/s in 5 s reaches
     # u2 = -45 m at t = 3.6 s with RK4 at 0.83 and 0.2 ms and with Newmark at 2 and 1 ms).
     integrator_failed = diverged & step_limited
-    status = xr.where(out.error > tolerance, INACCURATE, OK)
+    status = xr.where(out.error > peak_tolerance, INACCURATE, OK)
     status = xr.where(out.error.isnull(), UNVERIFIED, status)  # ran, but the reference did not
     status = xr.where(diverged, DIVERGED, status)
     status = xr.where(integrator_failed, UNSTABLE_STEP, status)
     out["status"] = variable("status", status.transpose(*result.status.dims)).assign_attrs(
-        comment="classified by sweepbeam.classify")
+        comment=f"classified by sweepbeam.classify against {described['reference']} at "
+                f"peak_tolerance {peak_tolerance:g}")
     # xr.where keeps no attrs, not even its coordinates', and assigning its result replaced them.
     out = out.assign_coords({name: result[name] for name in result.coords})
     history = result.attrs.get("history", "")
     out.attrs.update(
         history=(history + "\n" if history else "") + f"{now()} sweepbeam classify "
-                f"(tolerance {tolerance:g}, rk4_step_limit {rk4_limit:g})",
-        classification_tolerance=tolerance, rk4_step_limit=rk4_limit,
-        reference=(reference if isinstance(reference, str) else _reference_name(ref)))
+                f"(against {described['reference']}, peak_tolerance {peak_tolerance:g} of its "
+                f"peak |u2|, rk4_step_limit {rk4_limit:g})",
+        peak_tolerance=peak_tolerance, rk4_step_limit=rk4_limit, **described)
     return out
-
-
-def _reference_name(ref):
-    if "formulation" in ref.coords and str(ref.formulation.values) == EXACT:
-        return "exact"
-    return "proposed, modes " + " ".join(map(str, _modes(ref) if "modes" in ref.attrs else ()))
 
 
 def validity_limit(error, measure, limit):

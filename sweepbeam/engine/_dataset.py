@@ -75,7 +75,8 @@ class SceneResults:
                 model=over_grid("model", plan.model_names().astype(str)),
                 error_estimate=over_grid("error_estimate", plan.error_estimate),
                 error_estimate_strain=over_grid("error_estimate_strain",
-                                                plan.error_estimate_strain))
+                                                plan.error_estimate_strain),
+                within_tolerance=over_grid("within_tolerance", plan.within_tolerance))
         coords = {"formulation": list(cfg.formulations),
                   **{axis: np.array(values) for axis, values in cfg.axes.items()}}
         if cfg.history_interval is not None:

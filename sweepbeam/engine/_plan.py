@@ -23,6 +23,7 @@ from .. import auto, exact
 from ..formulations import EXACT
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
 from .._validation import check_work, whole_intervals
+from .._variables import VARIABLES
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
 from ..body import body_of
@@ -34,6 +35,10 @@ from ..body import body_of
 # and amplitudes) only drive the beam.
 STEP_SCALARS = ("omega_s", "L", "rho", "E", "A", "I", "hub_radius", "tip_mass", "tip_inertia",
                 "damping_ratio", "ripple_amplitude")
+
+# within_tolerance of a fixed formulation's scenes: auto did not choose them, so nothing says
+# whether they meet its tolerance.
+FIXED_FORMULATION = VARIABLES["within_tolerance"].flags.index("fixed_formulation")
 
 
 def model_key(choice, scene):
@@ -213,6 +218,7 @@ class ScenePlan:
         self.scene_model = self.over_grid(self.step_model)
         self.error_estimate = np.full(n, np.nan)
         self.error_estimate_strain = np.full(n, np.nan)
+        self.within_tolerance = np.full(n, FIXED_FORMULATION, np.int8)
         steps_of = {}
         per_formulation = n // len(cfg.formulations)
         for f, name in enumerate(cfg.formulations):
@@ -224,6 +230,9 @@ class ScenePlan:
                 self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
                 self.error_estimate[flat] = est.total
                 self.error_estimate_strain[flat] = est.strain
+                # simulate's verdict, from the one place that states it
+                self.within_tolerance[flat] = auto.auto_attrs(
+                    choice, est, cfg.tolerance, 0.0, False)["within_tolerance"]
                 m = self._model_id(f, model_key(choice, scene))
                 self.scene_model[flat] = m
                 steps_of[m] = steps_of.get(m, 0) + cfg.t_end / self.scene_dt[flat]
