@@ -184,6 +184,13 @@ def _check(cfg, along, status, resolution, perturbation, deflection):
         if deflection <= perturbation:
             raise ValueError(f"deflection must exceed the perturbation ({perturbation:g} m); "
                              f"got {deflection!r}")
+    if status != "buckled" and deflection is not None:
+        raise ValueError(f"deflection sets what counts as buckled (status 'buckled'); with status "
+                         f"{status!r} nothing would use it: drop it or trace 'buckled'")
+    if status == "unstable" and perturbation != 0:
+        raise ValueError("perturbation starts the integrated scenes; status 'unstable' is the "
+                         "linearized analysis, which integrates none: drop it or trace "
+                         "'diverged' or 'buckled'")
     if status == "unstable" and along == "T_s":
         raise ValueError("along must be 'omega_s' or 'L' for status 'unstable' (the linearized "
                          "analysis is at constant spin: it does not depend on T_s)")

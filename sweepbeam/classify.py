@@ -378,6 +378,7 @@ def cached_reference(result, path, recompute=False, formulation=EXACT, **sweep_o
         why = f"recomputed: {path} held another sweep ({changes})"
     reference = reference_sweep(result, formulation=formulation, out=path,
                                 restart=os.path.exists(path), **sweep_options)
+    reference.encoding["source"] = path  # what classify records as the reference's source
     return reference, f"{why} -> {path}"
 
 
@@ -436,13 +437,14 @@ def _reference(result, scenes, reference, sweep_options):
         ref = reference_sweep(result, **sweep_options)
         source = "swept by classify"
     elif isinstance(reference, (str, os.PathLike)):
-        source = os.fspath(reference)
+        source = f"the sweep in {os.fspath(reference)}"
         ref = open_sweep("reference", reference)
     elif isinstance(reference, xr.Dataset):
         if "formulation" not in reference.dims and reference.get("formulation") is not None:
             reference = reference.expand_dims("formulation")  # one row, selected
         ref = check_sweep("reference", reference)
-        source = "a sweep Dataset given to classify"
+        kept = reference.encoding.get("source")
+        source = f"the sweep in {kept}" if kept else "a sweep Dataset given to classify"
     else:
         raise TypeError(f"reference must be None (the exact beam, swept now), the name of a "
                         f"formulation of the result, a sweep Dataset over the result's grid, or "
@@ -511,18 +513,26 @@ def _positive(name, value, meaning):
     return float(value)
 
 
+PEAK_TOLERANCE_MEANING = ("the largest accepted departure from the reference, a fraction of its "
+                          "peak |u2|")
+
+
+def check_peak_tolerance(value, name="peak_tolerance"):
+    """classify's tolerance, checked (TypeError for a non-number, ValueError out of (0, inf))."""
+    return _positive(name, value, PEAK_TOLERANCE_MEANING)
+
+
 def _peak_tolerance(peak_tolerance, tolerance):
     """classify's tolerance by its name, or by its deprecated alias (with a FutureWarning)."""
-    meaning = "the largest accepted departure from the reference, a fraction of its peak |u2|"
     if tolerance is None:
-        value = DEFAULT_PEAK_TOLERANCE if peak_tolerance is None else peak_tolerance
-        return _positive("peak_tolerance", value, meaning)
+        return check_peak_tolerance(DEFAULT_PEAK_TOLERANCE if peak_tolerance is None
+                                    else peak_tolerance)
     if peak_tolerance is not None:
         raise TypeError("give peak_tolerance or its deprecated alias tolerance, not both")
     warnings.warn("classify(tolerance=) is now peak_tolerance= (the departure from the reference "
                   "as a fraction of its peak, not auto's tolerance of the history); tolerance= "
                   "will be removed", FutureWarning, stacklevel=3)
-    return _positive("tolerance", tolerance, meaning)
+    return check_peak_tolerance(tolerance, "tolerance")
 
 
 def _check_dynamics(dynamics):

@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 
+from .._validation import output_path
 from ..boundaries import BOUNDARY_STATUS_NAMES, TRACED, trace_boundaries
 from ..engine._config import GRID_AXES, GRID_UNITS
 from ..netcdf import write_netcdf
@@ -43,10 +44,12 @@ def add_parser(sub):
 
 def run(args):
     started = time.perf_counter()
+    # Where the result goes is checked before the trace runs (it would be lost after it).
+    out = output_path("--out", args.out or
+                      os.path.splitext(os.path.basename(args.config))[0] + "-boundary.nc")
     ds = trace_boundaries(args.config, along=args.along, status=args.status,
                     resolution=args.resolution, perturbation=args.perturbation,
                     deflection=args.deflection, workers=args.workers)
-    out = args.out or os.path.splitext(os.path.basename(args.config))[0] + "-boundary.nc"
     write_netcdf(ds, out)
     unit = GRID_UNITS[args.along]
     others = [a for a in ds.boundary.dims if a != "formulation"]
