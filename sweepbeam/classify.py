@@ -373,8 +373,8 @@ def cached_reference(result, path, recompute=False, formulation=EXACT, **sweep_o
         if hash_ == expected.hash:
             return (open_sweep("reference", path),
                     f"reused {path} (the same scenes, config_hash {hash_[:12]}, made {created})")
-        changes = ("; ".join(diff_configs(json.loads(old), expected.canonical())) if old else
-                   "not a sweep")
+        changes = ("changed: " + "; ".join(diff_configs(json.loads(old), expected.canonical()))
+                   if old else "not a sweep of sweepbeam")
         why = f"recomputed: {path} held another sweep ({changes})"
     reference = reference_sweep(result, formulation=formulation, out=path,
                                 restart=os.path.exists(path), **sweep_options)

@@ -334,12 +334,12 @@ def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None, sel
     ds, scenes, selected = map_view(ds, select)
     folder = os.path.dirname(os.path.abspath(prefix))
     os.makedirs(folder, exist_ok=True)
+    lengths = _on_grid(ds, "L", "lengths", lengths)
+    spin_up_times = _on_grid(ds, "T_s", "spin_up_times", spin_up_times)
     if ds.T_s.size == 1 and ds.L.size == 1:
         if ds.omega_s.size == 1:
             raise ValueError("the sweep needs several values of omega_s, T_s or L to map")
         return [plot_line(ds, f"{prefix}-omega_s.png", selected)]
-    lengths = _on_grid(ds, "L", "lengths", lengths)
-    spin_up_times = _on_grid(ds, "T_s", "spin_up_times", spin_up_times)
     omega = ds.omega_s.values
     paths = []
     if ds.T_s.size > 1:

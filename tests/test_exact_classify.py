@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import sweepbeam as sb
-from sweepbeam.classify import DEFAULT_TOLERANCE, DIVERGED, INACCURATE, OK
+from sweepbeam.classify import DEFAULT_PEAK_TOLERANCE, DIVERGED, INACCURATE, OK
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +24,7 @@ def status(ds, omega, length):
 
 def test_the_default_reference_is_the_exact_beam(classified):
     assert classified.attrs["reference"] == "exact"
-    assert classified.attrs["classification_tolerance"] == DEFAULT_TOLERANCE == 0.05
+    assert classified.attrs["peak_tolerance"] == DEFAULT_PEAK_TOLERANCE == 0.05
 
 
 def test_proposed_model_error_is_called_where_the_beam_swings_far(classified):

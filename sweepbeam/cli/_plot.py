@@ -137,6 +137,10 @@ def run(args):
     # What cannot be drawn, and where nothing can be written, is found before the reference runs.
     map_view(ds, select)
     prefix = args.out or os.path.splitext(args.result)[0]
+    if os.path.isdir(prefix):
+        raise ValueError(f"--out = {prefix!r} is a folder; --out is the path prefix of the maps "
+                         f"(PREFIX-L<L>.png): give one inside it, e.g. "
+                         f"{os.path.join(prefix, 'map')!r}")
     output_path("--out", prefix + ".png")
     if args.save:
         output_path("--save", args.save)
