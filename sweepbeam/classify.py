@@ -45,7 +45,7 @@ from .engine._grid import MATERIAL, SCALARS, SceneGrid
 from .engine._plan import STEP_SCALARS
 from .formulations import EXACT
 from .netcdf import open_dataset
-from .scenes import Beam, ConstantSpin, Scene
+from .scenes import Beam, ConstantSpin, Scene, TabulatedSpin
 from .simulate import simulate
 from .stability import settled_state, straight_state
 from .status import STATUS_NAMES, Status
@@ -90,14 +90,14 @@ def open_sweep(name, path):
     if isinstance(path, bytes):
         path = os.fsdecode(path)
     if os.path.isdir(path):
-        raise ValueError(f"{name} = {path!r} is a folder; give the path of a sweep's netCDF file")
+        raise ValueError(f"{name} {path} is a folder; give the path of a sweep's netCDF file")
     if not os.path.exists(path):
-        raise ValueError(f"{name} = {path!r} does not exist")
+        raise ValueError(f"{name} {path} does not exist")
     try:
         with open_dataset(path) as ds:
             ds = ds.load()
     except (OSError, ValueError) as err:
-        raise ValueError(f"{name} = {path!r} cannot be read as netCDF: {err}") from None
+        raise ValueError(f"{name} {path} cannot be read as netCDF: {err}") from None
     return check_sweep(name, ds, where=f" ({path})")
 
 
@@ -253,6 +253,12 @@ def _highest(state, condensed):
     return f[state.modes.bending_share > 0.5].max() if condensed else f.max()
 
 
+def _peak_spin(spin):
+    """The highest speed a spin history reaches (a table's own values: its omega_max is the
+    step rules' bound on the spline's overshoot)."""
+    return float(spin.omega.max()) if isinstance(spin, TabulatedSpin) else float(spin.omega_max)
+
+
 def _linearized(scene, support, model, constant_strain, cache):
     """(omega_max, stable) of one scene's model: at rest and at its peak spin.  The exact beam
     has no modal model: no step limit applies to its implicit integrator (omega_max NaN), and the
@@ -261,7 +267,7 @@ def _linearized(scene, support, model, constant_strain, cache):
     exact = model.formulation == EXACT
     form, modes, condensed = (("proposed", REFERENCE_MODES[support], False) if exact else
                               (model.formulation, model.modes, model.axial == "condensed"))
-    body, beam, omega = body_of(scene), scene.beam, float(scene.spin.omega_max)
+    body, beam, omega = body_of(scene), scene.beam, _peak_spin(scene.spin)
     rest_key = (form, modes, condensed, beam, body, constant_strain)
     if rest_key not in cache:
         cache[rest_key] = _highest(straight_state(beam, support, form, 0.0, modes,
@@ -393,13 +399,14 @@ def _reference_row(reference):
     return reference.sel(formulation=preferred or names[0])
 
 
-def _short(values):
+def listed(values, at_most=6):
+    """Grid values for a message: all of a few, the count and the ends of many."""
     values = list(values)
-    return (", ".join(f"{v:g}" for v in values) if len(values) <= 4 else
+    return (", ".join(f"{v:g}" for v in values) if len(values) <= at_most else
             f"{len(values)} values from {values[0]:g} to {values[-1]:g}")
 
 
-def _same_scenes(scenes, reference, ref_scenes):
+def _same_scenes(scenes, ref_scenes):
     """Refuse a reference sweep over other scenes than the result's, saying what differs."""
     mine, theirs = scenes.axes, ref_scenes.axes
     for axis in mine:
@@ -407,8 +414,8 @@ def _same_scenes(scenes, reference, ref_scenes):
             raise ValueError(f"reference has no {axis} dim, which the result is over: sweep the "
                              f"reference over the result's grid (classify.reference_sweep)")
         if not np.array_equal(mine[axis], theirs[axis]):
-            raise ValueError(f"reference's {axis} values ({_short(theirs[axis])}) differ from "
-                             f"the result's ({_short(mine[axis])}): the grids must be the same")
+            raise ValueError(f"reference's {axis} values ({listed(theirs[axis])}) differ from "
+                             f"the result's ({listed(mine[axis])}): the grids must be the same")
     extra = [axis for axis in theirs if axis not in mine]
     if extra:
         raise ValueError(f"reference is also over {', '.join(extra)}, which the result is not: "
@@ -449,7 +456,7 @@ def _reference(result, scenes, reference, sweep_options):
         raise TypeError(f"reference must be None (the exact beam, swept now), the name of a "
                         f"formulation of the result, a sweep Dataset over the result's grid, or "
                         f"the path of a sweep file; got {type(reference).__name__}")
-    _same_scenes(scenes, ref, SweepScenes(ref, "reference"))
+    _same_scenes(scenes, SweepScenes(ref, "reference"))
     row = _reference_row(ref)
     attrs = {"reference": _reference_name(row), "reference_source": source}
     if "config_hash" in ref.attrs:

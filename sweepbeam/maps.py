@@ -28,7 +28,7 @@ from matplotlib.patches import Patch
 
 from .auto import AUTO
 from .body import body_of
-from .classify import SweepScenes, as_sweep
+from .classify import SweepScenes, as_sweep, listed
 from .engine._grid import UNITS, make_scene
 from .formulations import EXACT
 from .plots import new_figure
@@ -48,12 +48,6 @@ BOUNDARY_STYLE = {"color": "#1f78b4", "lw": 1.4, "marker": "o", "ms": 3.0, "mfc"
 BEYOND_STYLE = {"marker": "x", "color": "k", "s": 22, "linewidths": 0.9}
 EXACT_STYLE = {"marker": ".", "color": "0.15", "s": 14}
 MAP_DIMS = ("formulation", "omega_s", "T_s", "L")
-
-
-def _values(values):
-    values = list(values)
-    return (", ".join(f"{v:g}" for v in values) if len(values) <= 6 else
-            f"{len(values)} values from {values[0]:g} to {values[-1]:g}")
 
 
 def map_view(ds, select=None):
@@ -84,8 +78,10 @@ def map_view(ds, select=None):
         hit = np.flatnonzero(np.isclose(values, float(value), rtol=1e-9, atol=0.0))
         if hit.size == 0:
             raise ValueError(f"select {dim} = {value!r} is not on the sweep's grid ({dim}: "
-                             f"{_values(values)} {UNITS.get(dim, '')})")
+                             f"{listed(values)} {UNITS.get(dim, '')})")
         picked[dim] = int(hit[0])
+    # A dim of one value has one slice: drawn without asking.
+    picked.update({d: 0 for d in dims if d not in MAP_DIMS and ds[d].size == 1})
     part = ds.isel(picked)
     extra = [d for d in part.status.dims if d not in MAP_DIMS]
     if extra:
@@ -295,10 +291,20 @@ def judged_by(ds):
     return text
 
 
+def _setting(name, value):
+    if isinstance(value, str):
+        return f"{name} = {value}"
+    return f"{name} = {value:g} {UNITS.get(name, '')}".rstrip()
+
+
 def _title(ds, what, selected=None):
+    """What the figure shows (its slice, the scenes' settings beyond the paper's, how the rows
+    ran) and what judged it."""
     a = ds.attrs
-    where = ", ".join([what] + [f"{dim} = {value:g} {UNITS.get(dim, '')}".rstrip()
-                                for dim, value in (selected or {}).items()])
+    shared = SweepScenes(ds, "ds").config.canonical().get("scene", {})
+    where = ", ".join([what] + [_setting(name, value) for name, value in
+                                {**shared, **(selected or {})}.items()
+                                if name not in ("omega_s", "T_s", "L", "spin_table")])
     runs = []
     if any(map(_fixed_modal, ds.formulation.values)):
         modes = " ".join(str(int(m)) for m in a["modes"])
@@ -402,7 +408,7 @@ def _on_grid(ds, axis, name, values):
     missing = [v for v in chosen if not np.isclose(grid, v, rtol=1e-9, atol=0.0).any()]
     if missing:
         raise ValueError(f"{name} = {missing[0]:g} is not on the sweep's {axis} grid "
-                         f"({_values(grid)} {UNITS[axis]})")
+                         f"({listed(grid)} {UNITS[axis]})")
     return chosen
 
 

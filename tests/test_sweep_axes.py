@@ -123,16 +123,27 @@ def test_the_canonical_form_keeps_the_order_of_new_axes():
     assert other.dims[-3:] == ("E", "hub_radius", "rho") and other.hash != cfg.hash
 
 
-def test_classify_plot_and_boundaries_refuse_other_dims(paper_axes, tmp_path):
-    with pytest.raises(ValueError, match=r"classify reads sweeps over \(formulation, omega_s, "
-                                         r"T_s, L\).*rho, hub_radius, E"):
-        sb.classify(paper_axes)
+def test_classify_and_plot_read_other_dims_and_boundaries_refuse_them(paper_axes, tmp_path,
+                                                                      capsys):
+    classified = sb.classify(paper_axes, reference="proposed")
+    assert classified.status.dims == paper_axes.status.dims
+    # The linearization follows each scene's material: the top axial frequency (dynamic axial
+    # modes) scales as sqrt(E / rho), and the spin of 3-5 rad/s moves it by (Omega / omega)^2
+    # ~ 1e-6 of itself (omega ~ 2300 rad/s).
+    w = classified.omega_max.sel(formulation="proposed", omega_s=3.0, L=10.0, hub_radius=0.0)
+    ratio = w.sel(rho=2.0, E=9.0e10) / w.sel(rho=1.2, E=7.0e10)
+    assert float(ratio) == pytest.approx((9.0 / 7.0 * 1.2 / 2.0) ** 0.5, rel=1e-5)
     path = tmp_path / "axes.nc"
-    sb.netcdf.write_netcdf(paper_axes, str(path))
+    sb.netcdf.write_netcdf(classified, str(path))
     from sweepbeam.cli import main
     with pytest.raises(SystemExit) as exited:
         main(["plot", str(path), "--no-classify"])
     assert exited.value.code == 2
+    # hub_radius has one value: nothing to choose there
+    assert "also over rho, E: choose one value of each" in capsys.readouterr().err
+    assert main(["plot", str(path), "--no-classify", "--select", "rho=2", "--select", "E=9e10",
+                 "-o", str(tmp_path / "m")]) == 0
+    assert (tmp_path / "m-omega_s.png").exists()  # one T_s, one L: the peak over omega_s
     with pytest.raises(ValueError, match="trace_boundaries takes grids over omega_s, T_s and L"):
         sb.trace_boundaries(PAPER_AXES, along="omega_s")
 

@@ -108,6 +108,10 @@ def _classified(ds, args, peak_tolerance):
     reference = args.reference
     if reference is None:
         path = output_path("--reference-file", args.reference_file or reference_file(args.result))
+        for flag, other in (("RESULT", args.result), ("--save", args.save)):
+            if other and os.path.abspath(other) == os.path.abspath(path):
+                raise ValueError(f"--reference-file = {path!r} is {flag}'s path: the reference "
+                                 f"sweep would overwrite it; give another file")
         # progress=None: a bar for the reference sweep on a terminal, lines in a log.
         reference, said = cached_reference(ds, path, args.recompute_reference,
                                            workers=args.workers, executor=args.executor,
