@@ -41,7 +41,7 @@ from ._variables import make_dataset, now, variable
 from .auto import AUTO, ModelChoice
 from .body import body_of
 from .engine._config import diff_configs, parse_config
-from .engine._grid import MATERIAL, SCALARS, SceneGrid
+from .engine._grid import CLASSIC_AXES, MATERIAL, SCALARS, SceneGrid, defaults
 from .engine._plan import STEP_SCALARS
 from .formulations import EXACT
 from .netcdf import open_dataset
@@ -177,8 +177,12 @@ class SweepScenes:
         canonical = self.config.canonical()
         scene = dict(canonical.get("scene", {}))
         material = dict(canonical["material"])
+        paper = defaults(self.support)
         for axis, value in self.selected.items():
-            (material if axis in MATERIAL else scene)[axis] = value
+            if axis in MATERIAL:
+                material[axis] = value
+            elif axis in CLASSIC_AXES or value != paper[axis]:  # the canonical form's rule
+                scene[axis] = value
         described = {key: value for key, value in canonical.items()
                      if key not in RUN_SETTINGS + ("grid", "material", "scene")}
         described.update(grid={axis: list(values) for axis, values in self.axes.items()},

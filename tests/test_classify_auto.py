@@ -25,6 +25,7 @@ from sweepbeam.classify import (
     linearized_dynamics,
     parse_model,
     reference_config,
+    reference_sweep,
 )
 from sweepbeam.cli import main
 from sweepbeam.engine import resolve_config
@@ -227,6 +228,12 @@ def test_a_selection_is_classified_against_its_own_scenes(tip):
         formulation=["exact"]))  # a stand-in row over the same scenes
     assert out.attrs["reference"] == "exact"
     assert (out.status == OK).all()
+    # A selection at the paper's value (no tip mass) is the sweep of the bare beam: its
+    # reference's config drops the value, as the canonical form does, and still matches.
+    bare = ds.sel(tip_mass=0.0)
+    assert reference_config(bare)["scene"] == {"L": 8.0}
+    proposed = sb.classify(bare, reference=reference_sweep(bare, formulation="proposed"))
+    assert proposed.attrs["reference"] == "proposed, modes 4 6 4 6"
 
 
 SCENE_KINDS = {
