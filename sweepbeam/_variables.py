@@ -109,24 +109,26 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
-    # the choice of formulation "auto" (sweepbeam/auto/), per scene of a sweep with an auto row
+    # the choice of formulation "auto" (sweepbeam/auto/), per scene
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
                             "integrator, dt): auto's choice at its tolerance; a fixed "
                             "formulation's own settings (dt=default: steps.py's, per scene)"),
     "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
-                                    "history (auto only; NaN for fixed formulations)", "1",
-                           comment="step + mode truncation + axial condensation + strain "
-                                   "model, relative to the probe's peak (docs/auto.md)"),
-    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (auto only; NaN "
-                                           "for fixed formulations)", "1"),
-    "within_tolerance": Spec((), _I1, "whether auto's error estimate meets its tolerance (the "
-                                      "attr tolerance: the relative error of the probe history "
-                                      "auto aims at)", "1",
-                             flags=("beyond_tolerance", "within_tolerance", "fixed_formulation"),
-                             comment="0 and 1 as simulate's attr within_tolerance; 2 for the "
-                                     "scenes of a fixed formulation, which auto did not choose. "
-                                     "Not classify's peak_tolerance, which judges a run against "
-                                     "a reference"),
+                                    "history against the exact beam, to its peak (auto only; "
+                                    "NaN for fixed formulations)", "1",
+                           comment="step + mode truncation + axial condensation + strain model "
+                                   "(sweepbeam/auto/, docs/auto.md)"),
+    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (the von "
+                                           "Karman strain against the exact beam; auto only)",
+                                  "1"),
+    "within_tolerance": Spec((), _I1, "the run's error estimate is within auto's tolerance "
+                                      "(auto only)", "1", flags=("no", "yes", "not_auto"),
+                             comment="auto's tolerance (the attr tolerance) is of the probe "
+                                     "history; not classify's peak_tolerance, which judges a "
+                                     "run against a reference"),
+    "decision_kernel_time": Spec((), _F8, "time the compiled loops spent on the runs that "
+                                          "decided the scene besides its own (auto only; "
+                                          "measured)", "s"),
     # added by classify
     "omega_max": Spec((), _F8, "highest frequency of the linearized modal model the scene ran",
                       "rad/s", comment="over the spin from rest to the scene's peak speed; NaN "

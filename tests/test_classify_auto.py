@@ -68,7 +68,7 @@ def test_an_auto_sweep_stores_what_simulate_decides(mixed):
         assert "long_name" in ds[name].attrs
     assert ds.error_estimate.attrs["units"] == ds.within_tolerance.attrs["units"] == "1"
     flags = ds.within_tolerance.attrs
-    assert flags["flag_meanings"] == "beyond_tolerance within_tolerance fixed_formulation"
+    assert flags["flag_meanings"] == "no yes not_auto"
     np.testing.assert_array_equal(flags["flag_values"], [0, 1, 2])
     for w in MIXED["grid"]["omega_s"]:
         for length in MIXED["grid"]["L"]:
@@ -82,7 +82,7 @@ def test_an_auto_sweep_stores_what_simulate_decides(mixed):
             assert int(row.within_tolerance) == alone.attrs["within_tolerance"]
             fixed = ds.sel(formulation="proposed", **at)
             assert np.isnan(float(fixed.error_estimate))
-            assert int(fixed.within_tolerance) == 2  # fixed_formulation: auto did not choose it
+            assert int(fixed.within_tolerance) == 2  # not_auto: auto did not choose it
             assert fixed.model.item().startswith("proposed modes=2,3,2,3 axial=dynamic rk4")
 
 

@@ -8,7 +8,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from .. import exact
 from ..accuracy import history_error, peak_deflection as _peak
 from ..exact import simulate_exact
 from ..modal import simulate_checked
@@ -17,20 +16,13 @@ from ..steps import MAX_STEP_DIVISIONS, stable_step
 from .._validation import DEFAULT_MAX_STEPS
 from ._cache import PROCESS_DECISIONS
 from ._choice import DEFAULT_TOLERANCE, EXACT, Decision, ModelChoice, check_tolerance, mode_set
-from ._estimates import (axial_condensation_error, estimate, starts_abruptly, step_error,
-                         step_load_share)
+from ._estimates import (axial_condensation_error, estimate, starts_abruptly, step_error)
 from ._numbers import decision_key
+from ._flow import (EXACT_LARGE_SWING, EXACT_LARGE_SWING_ELEMENTS, EXACT_MESH_ERROR,  # noqa: F401
+                    Run, atlas_flow, exact_flow, stride)
+from ._propose import AXIAL_SHARE, MODES_SHARE, STEP_SHARE
 from ._specialize import should_specialize
 
-# Shares of the tolerance that each refinable source may spend.  Their sum, 0.8, leaves the
-# run within tolerance when the estimate is optimistic by up to 1.25x (docs/auto.md says how
-# they were set).
-STEP_SHARE = 0.3
-MODES_SHARE = 0.4
-AXIAL_SHARE = 0.1
-# The strain model may spend what the modal estimates leave of the tolerance (0.2 of it when
-# each spends its whole share, usually more): where the whole estimate is over the tolerance,
-# the exact beam runs instead, since no modal refinement reduces the strain model's error.
 # Mode counts are refined one direction at a time (axial or bending, whichever shadow moves the
 # probe more), from FIRST_MODES up to MAX_COUNT each: on example 1 the axial count decides
 # ((4,3,4,3) is 5.8e-4 from a 7,8,7,8 run, (2,5,2,5) 4.4e-3), on example 2 both do.
@@ -41,22 +33,6 @@ MAX_COUNT = 10
 MAX_MODE_RATIO = 0.9
 # The rate given to the first move (no previous one to measure it against).
 FIRST_MODE_RATIO = 0.9
-# The exact beam: its defaults (16 elements, a step of 0.025 rad of the first bending frequency at
-# speed) are within 5.4e-5 of a 4x finer mesh and step where the beam swings less than ~0.6 L,
-# and a 14 m cantilever swinging 0.87 L is 4e-4 off at 16 elements (docs/exact.md): beyond
-# EXACT_LARGE_SWING of L it runs EXACT_LARGE_SWING_ELEMENTS, whose order ~5 convergence puts the
-# mesh error near 1e-5 there.  A spin from t = 0 (step_load_share over a half) runs them too: the
-# axial waves of its step load are resolved differently by 16 and 32 elements, up to 6 % of the
-# tiny lateral motion they drive apart (a 6 m cantilever at 7 rad/s, measured).
-# EXACT_MESH_ERROR bounds the mesh's part of the error otherwise.
-EXACT_LARGE_SWING = 0.5
-EXACT_LARGE_SWING_ELEMENTS = 32
-EXACT_MESH_ERROR = 1e-4
-# generalized-alpha is second order: a run at dt / 2 is 4 times closer, so the error of u_dt is
-# 4/3 of u_dt - u_dt/2.
-EXACT_RICHARDSON_FACTOR = 2**2 / (2**2 - 1)
-# Halvings of the exact beam's default step tried before the estimate stands as it is.
-EXACT_MAX_HALVINGS = 3
 
 
 def _run(scene, choice, output_every):
@@ -68,11 +44,6 @@ def _run(scene, choice, output_every):
     return simulate_checked(scene, choice.formulation, as_modes(choice.modes, scene.support),
                             choice.integrator, float(choice.dt), int(output_every), True,
                             choice.axial, bool(choice.specialize), DEFAULT_MAX_STEPS)
-
-
-def _stride(dt, output_interval):
-    """Output stride in steps: one sample per output interval (one per step above it)."""
-    return max(1, int(round(output_interval / dt)))
 
 
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
@@ -98,37 +69,13 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
 
 
 def decide_exact(scene, tolerance, output_interval, modal_peak):
-    """The exact beam at its default step, halved until step halving (generalized-alpha is
-    second order) puts its step error within STEP_SHARE of the tolerance (at most
-    EXACT_MAX_HALVINGS times); EXACT_LARGE_SWING_ELEMENTS elements where the modal run swung
-    beyond EXACT_LARGE_SWING of L (or diverged) or the load starts abruptly (step_load_share over
-    a half).  The default step is the exact beam's own for the scene (exact.string_speed: the
-    peak speed, raised by a hub's and a tip mass's tension).  Returns (Decision, main, fine) as
-    decide."""
+    """The exact beam's decision (sweepbeam/auto/_flow.exact_flow), its runs made here: returns
+    (Decision, main, None) as decide (the half-step run is the flow's own)."""
     started = time.perf_counter()
-    length = scene.beam.L
-    elements = (EXACT_LARGE_SWING_ELEMENTS
-                if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
-                else exact.DEFAULT_ELEMENTS)
-    dt, _ = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
-                                  output_interval)
-    runs = {}
-
-    def run(h):
-        if h not in runs:
-            choice = ModelChoice(EXACT, (), "exact", "generalized_alpha", h, elements=elements)
-            runs[h] = choice, _run(scene, choice, _stride(h, output_interval))
-        return runs[h]
-
-    for halving in range(EXACT_MAX_HALVINGS + 1):
-        choice, main = run(dt)
-        fine = run(dt / 2)[1]
-        error = history_error(main, fine, length) * EXACT_RICHARDSON_FACTOR
-        if error <= STEP_SHARE * tolerance or halving == EXACT_MAX_HALVINGS:
-            break
-        dt /= 2
+    decision, main, _ = drive(exact_flow(scene, tolerance, output_interval, modal_peak), scene,
+                              output_interval)
     cost = time.perf_counter() - started - main.attrs["wall_time"]
-    return Decision(choice, EXACT_MESH_ERROR, error, _peak(main) / length, cost), main, fine
+    return replace(decision, cost=cost), main, None
 
 
 def _whole_estimate_meets(scene, main, decision, tolerance):
@@ -179,7 +126,7 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
         """The candidate's run at one step (each run at most once per decision)."""
         choice = ModelChoice(formulation, mode_set(scene.support, *counts), axial, "rk4", dt)
         if (counts, dt) not in runs:
-            runs[counts, dt] = _run(scene, choice, _stride(dt, output_interval))
+            runs[counts, dt] = _run(scene, choice, stride(dt, output_interval))
         return choice, runs[counts, dt]
 
     def stable(counts):
@@ -244,16 +191,53 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 
+def drive(flow, scene, output_interval):
+    """Run a decision flow (sweepbeam/auto/_flow.py) for one scene, each request as it comes
+    (each choice at most once): its result, with the main run as a simulate Dataset."""
+    runs = {}
+    try:
+        request = next(flow)
+        while True:
+            if request not in runs:
+                ds = _run(scene, request, stride(request.dt, output_interval))
+                runs[request] = ds, Run(ds.variables["u2_probe"].values, _peak(ds),
+                                        ds.attrs["status"] == "ok",
+                                        ds.attrs["dt"] * ds.attrs["output_every"])
+            request = flow.send(runs[request][1])
+    except StopIteration as stop:
+        result = stop.value
+    if result is None:
+        return None
+    decision, main, est = result
+    return decision, next(ds for ds, run in runs.values() if run is main), est
+
+
+def decide_by_atlas(scene, tolerance, max_dt, output_interval):
+    """(Decision, main run, ErrorEstimate) of ``scene`` by the atlas (sweepbeam/auto/_flow.py
+    atlas_flow), or None where it has no answer."""
+    started = time.perf_counter()
+    result = drive(atlas_flow(scene, tolerance, max_dt, output_interval), scene,
+                   output_interval)
+    if result is None:
+        return None
+    decision, main, est = result
+    return replace(decision, cost=time.perf_counter() - started - main.attrs["wall_time"]), \
+        main, est
+
+
 def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
            specialize=None, decisions=None):
     """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
 
-    A scene whose numbers were decided before runs that choice once (specialized when it pays,
-    ``specialize=None``) and reuses the decision's step and truncation estimates, provided its
-    peak deflection over L matches the decision's to the tolerance (the check that the two
-    scenes are the same dimensionless problem); otherwise it is decided afresh.  ``decisions``
-    is the cache to use (default the process's; a sweep passes its own, so that its results
-    depend on its config only, not on what the process decided before).
+    The atlas decides first (:func:`decide_by_atlas`: its model, one shadow run, escalations
+    where a check fails); where it has no answer the scene is decided by runs
+    (:func:`decide`).  A scene whose numbers were decided before runs that choice once
+    (specialized when it pays, ``specialize=None``) and reuses the decision's step and
+    truncation estimates, provided its peak deflection over L matches the decision's to the
+    tolerance (the check that the two scenes are the same dimensionless problem); otherwise it
+    is decided afresh.  ``decisions`` is the cache to use (default the process's; a sweep
+    passes its own, so that its results depend on its config only, not on what the process
+    decided before).
     """
     tolerance = check_tolerance(tolerance)
     key = decision_key(scene, tolerance, max_dt)
@@ -266,13 +250,18 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
                 else specialize and choice.formulation != EXACT)
         choice = _specialized(choice, bool(spec))
-        main = _run(scene, choice, _stride(choice.dt, output_interval))
+        main = _run(scene, choice, stride(choice.dt, output_interval))
         peak = _peak(main)
         if abs(peak / scene.beam.L - decision.peak) <= tolerance * decision.peak:
             est = estimate(scene, main, decision, "decision cache (a scene with the same "
                                                   "numbers and peak)", peak)
             return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
-    fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
+    by_atlas = decide_by_atlas(scene, tolerance, max_dt, output_interval)
+    if by_atlas is not None:
+        fresh, main, est = by_atlas
+    else:
+        fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
+        est = estimate(scene, main, fresh, "this run's own decision")
     if decision is None:
         decisions[key] = fresh
     choice = fresh.choice
@@ -280,13 +269,11 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = _specialized(choice, True)
-        main = _run(scene, choice, _stride(choice.dt, output_interval))
-    return choice, main, estimate(scene, main, fresh, "this run's own decision"), \
-        time.perf_counter() - started - main.attrs["wall_time"], False
+        main = _run(scene, choice, stride(choice.dt, output_interval))
+    return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], False
 
 
 @lru_cache(maxsize=256)
 def _specialized(choice, specialize):
     """The choice with ``specialize`` set (one object per choice: a warm call builds none)."""
     return replace(choice, specialize=specialize)
-
