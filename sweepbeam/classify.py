@@ -78,7 +78,7 @@ SWEEP_KINDS = ("an xarray.Dataset made by sweepbeam.sweep or the path (str or os
                "its netCDF file")
 # The settings of a sweep's config that say how its formulations run, not what its scenes are.
 RUN_SETTINGS = ("formulations", "integrator", "dt", "modes", "constant_strain", "axial",
-                "elements", "tolerance", "history_interval", "dims")
+                "elements", "tolerance", "output_interval", "dims")
 
 
 # --- reading a sweep ------------------------------------------------------------------------
@@ -339,8 +339,8 @@ def reference_config(result, formulation=EXACT, modes=None):
     cfg = scenes.config
     config = dict(scenes.description(), formulations=[formulation],
                   dims=["formulation", *scenes.axes])
-    if cfg.history_interval is not None:
-        config["history_interval"] = cfg.history_interval
+    if cfg.history_interval is not None:  # the config's output_interval: histories kept
+        config["output_interval"] = cfg.history_interval
     if formulation == "proposed":
         config.update(integrator="rk4", dt="auto", constant_strain=cfg.constant_strain,
                       modes=list(modes or REFERENCE_MODES[cfg.support]))
@@ -349,7 +349,7 @@ def reference_config(result, formulation=EXACT, modes=None):
 
 def reference_sweep(result, modes=None, formulation=EXACT, **sweep_options):
     """Sweep ``result``'s reference (:func:`reference_config`); ``sweep_options`` go to
-    :func:`sweepbeam.sweep` (``out``, ``workers``, ``executor``, ``progress``, or config
+    :func:`sweepbeam.sweep` (``out``, ``workers``, ``scheduler``, ``progress``, or config
     settings such as ``axial``)."""
     from .engine import sweep
 
@@ -565,7 +565,7 @@ def classify(result, reference=None, peak_tolerance=None, rk4_limit=RK4_STEP_LIM
     result : a sweep Dataset (any the engine writes: fixed, auto or mixed rows, any grid of scene
         scalars, or a selection of one), or the path of its netCDF file.
     reference : None (sweep the exact beam over the result's scenes at its converged defaults,
-        :func:`reference_config`; keyword ``sweep_options`` such as ``executor``, ``workers``,
+        :func:`reference_config`; keyword ``sweep_options`` such as ``scheduler``, ``workers``,
         ``out`` go to that sweep), the name of a formulation in ``result``, or a sweep Dataset
         over the same scenes, or the path of its file (its "exact" row if it has one, else its
         "proposed" row, else its only one).
@@ -659,7 +659,7 @@ def step_limit(beam=None, support="cantilever", steps=20000, low=2.6, high=3.0, 
     def diverges(ratio):
         dt = ratio / omega_max
         scene = Scene(beam, support, ConstantSpin(0.0), steps * dt)
-        run = simulate(scene, "linear", integrator=integrator, dt=dt, output_every=steps,
+        run = simulate(scene, "linear", integrator=integrator, dt=dt, output_interval=steps * dt,
                        initial_state=y0)
         return run.attrs["status"] != "ok"
 

@@ -40,7 +40,7 @@ from sweepbeam.scenes import PAPER_MATERIAL
 # one and the same scene is decided alike (at t_end = 2 s simulate may take 20 ms steps).
 T_END = 2.01
 MIXED = dict(support="cantilever", formulations=["auto", "proposed"], t_end=T_END,
-             history_interval=0.01, grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0, 8.0]))
+             output_interval=0.01, grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0, 8.0]))
 # beta_i L of the clamped-free beam (1 + cos b cosh b = 0), textbook values.
 CANTILEVER_BETA = (1.875104, 4.694091, 7.854757, 10.995541)
 
@@ -53,7 +53,7 @@ def mixed(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def classified(mixed):
-    return sb.classify(mixed[0], executor="threads", workers=2)
+    return sb.classify(mixed[0], scheduler="threads", workers=2)
 
 
 def _scene(omega_s, length):
@@ -170,20 +170,20 @@ def test_a_kept_reference_of_other_scenes_is_recomputed_and_said(mixed, tmp_path
     ds, _ = mixed
     part = ds.isel(omega_s=[0])  # a selection is the sweep of what it selected
     path = str(tmp_path / "ref.nc")
-    _, said = cached_reference(part, path, executor="threads", workers=1)
+    _, said = cached_reference(part, path, scheduler="threads", workers=1)
     assert said == f"computed -> {path}"
-    again, said = cached_reference(ds.isel(omega_s=[1]), path, executor="threads", workers=1)
+    again, said = cached_reference(ds.isel(omega_s=[1]), path, scheduler="threads", workers=1)
     assert said.startswith(f"recomputed: {path} held another sweep (changed: grid.omega_s: "
                            f"[1.0] -> [2.0]")
     assert again.omega_s.values.tolist() == [2.0]
-    _, said = cached_reference(ds.isel(omega_s=[1]), path, recompute=True, executor="threads",
+    _, said = cached_reference(ds.isel(omega_s=[1]), path, recompute=True, scheduler="threads",
                                workers=1)
     assert said.startswith("recomputed (asked)")
 
 
 # --- any sweep: fixed values in [scene], other dims, other spins ------------------------------
 
-TIP = dict(support="cantilever", formulations=["proposed"], t_end=2.0, history_interval=0.05,
+TIP = dict(support="cantilever", formulations=["proposed"], t_end=2.0, output_interval=0.05,
            grid=dict(omega_s=[1.0, 2.0], T_s=[1.0, 2.0], tip_mass=[0.0, 0.5]),
            scene=dict(L=8.0))
 
@@ -250,7 +250,7 @@ SCENE_KINDS = {
 @pytest.mark.parametrize("kind", SCENE_KINDS, ids=list(SCENE_KINDS))
 def test_the_reference_sweeps_the_results_own_scenes(kind):
     config = dict(support="cantilever", formulations=["proposed"], t_end=1.0, **SCENE_KINDS[kind])
-    ds = sb.sweep(config, progress=False, executor="threads", workers=1)
+    ds = sb.sweep(config, progress=False, scheduler="threads", workers=1)
     reference = resolve_config(reference_config(ds))
     mine = SweepScenes(ds)
     assert reference.dims[1:] == tuple(mine.axes) and reference.formulations == ("exact",)
@@ -262,14 +262,14 @@ def test_the_reference_sweeps_the_results_own_scenes(kind):
 def test_a_constant_spin_is_mapped_at_t_s_zero_and_a_table_is_refused(tmp_path):
     config = dict(support="cantilever", formulations=["proposed"], t_end=1.0,
                   scene=dict(spin="constant"), grid=dict(omega_s=[1.0, 2.0], L=[6.0, 8.0]))
-    ds = sb.sweep(config, progress=False, executor="threads", workers=1)
+    ds = sb.sweep(config, progress=False, scheduler="threads", workers=1)
     view, _, _ = map_view(ds)
     assert view.T_s.values.tolist() == [0.0]
     assert [p.split("/")[-1] for p in plot_maps(ds, str(tmp_path / "c"))] == ["c-Ts0.png"]
     table = tmp_path / "spin.csv"
     table.write_text("0,0\n0.3,0.5\n0.6,1\n1,1\n")
     tabulated = sb.sweep(dict(config, scene=dict(spin="tabulated", spin_table=str(table)),
-                              grid=dict(L=[6.0, 8.0])), progress=False, executor="threads",
+                              grid=dict(L=[6.0, 8.0])), progress=False, scheduler="threads",
                          workers=1)
     with pytest.raises(ValueError, match=r"spin = 'tabulated' has no omega_s"):
         plot_maps(tabulated, str(tmp_path / "t"))
@@ -285,11 +285,11 @@ def small(tmp_path_factory):
     folder = tmp_path_factory.mktemp("bad")
     base = dict(support="cantilever", formulations=["proposed"], t_end=0.5,
                 grid=dict(omega_s=[1.0, 2.0], T_s=[0.5], L=[8.0]))
-    ds = sb.sweep(base, out=folder / "s.nc", progress=False, executor="threads", workers=1)
+    ds = sb.sweep(base, out=folder / "s.nc", progress=False, scheduler="threads", workers=1)
     other_grid = sb.sweep(dict(base, grid=dict(base["grid"], L=[9.0])), progress=False,
-                          executor="threads", workers=1)
+                          scheduler="threads", workers=1)
     other_scenes = sb.sweep(dict(base, scene=dict(hub_radius=0.5)), progress=False,
-                            executor="threads", workers=1)
+                            scheduler="threads", workers=1)
     simulated = sb.simulate(_scene(1.0, 8.0), "proposed", axial="condensed")
     write_netcdf(simulated, folder / "sim.nc")
     (folder / "junk.nc").write_bytes(b"not netCDF")

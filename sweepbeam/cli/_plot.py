@@ -2,6 +2,7 @@
 import os
 import warnings
 
+from .._options import add_flags, given_flags
 from .._validation import output_path
 from ..classify import (
     DEFAULT_PEAK_TOLERANCE,
@@ -10,10 +11,12 @@ from ..classify import (
     classify,
     open_sweep,
 )
-from ..engine import EXECUTORS
 from ..maps import map_view, plot_maps
 from ..netcdf import write_netcdf
-from ._options import HelpFormatter
+from ._help import HelpFormatter
+
+# The options of the reference sweep (sweepbeam/_options.py).
+REFERENCE_FLAGS = ("workers", "scheduler", "executor")
 
 
 def add_parser(sub):
@@ -60,10 +63,7 @@ def add_parser(sub):
                    help="draw the statuses as stored (a classified file, or ok/diverged only)")
     p.add_argument("--save", default=None, metavar="FILE.nc",
                    help="also write the classified dataset to this netCDF file")
-    p.add_argument("--workers", type=int, default=None,
-                   help="worker threads of the reference sweep; default all usable cores")
-    p.add_argument("--executor", choices=EXECUTORS, default="auto",
-                   help="execution of the reference sweep")
+    add_flags(p, REFERENCE_FLAGS, {name: "the reference sweep: " for name in REFERENCE_FLAGS})
     p.set_defaults(func=run)
 
 
@@ -102,6 +102,11 @@ def reference_file(result_path):
     return os.path.splitext(result_path)[0] + ".reference-exact.nc"
 
 
+def _reference_flags(args):
+    """The reference sweep's flags given on the command line."""
+    return [f"--{name}" for name in REFERENCE_FLAGS if getattr(args, name, None) is not None]
+
+
 def _classified(ds, args, peak_tolerance):
     """RESULT classified against --reference, or against the exact beam kept in (and reused
     from) --reference-file; says which reference judged it."""
@@ -113,16 +118,14 @@ def _classified(ds, args, peak_tolerance):
                 raise ValueError(f"--reference-file = {path!r} is {flag}'s path: the reference "
                                  f"sweep would overwrite it; give another file")
         # progress=None: a bar for the reference sweep on a terminal, lines in a log.
-        reference, said = cached_reference(ds, path, args.recompute_reference,
-                                           workers=args.workers, executor=args.executor,
-                                           progress=None, label="reference sweep")
+        reference, said = cached_reference(ds, path, args.recompute_reference, progress=None,
+                                           label="reference sweep",
+                                           **given_flags(args, REFERENCE_FLAGS))
         print(f"reference: the exact beam, {said}")
         return classify(ds, reference=reference, peak_tolerance=peak_tolerance)
     ignored = [flag for flag, value in (
-        ("--reference-file", args.reference_file), ("--recompute-reference",
-                                                    args.recompute_reference),
-        ("--workers", args.workers), ("--executor", args.executor != "auto"))
-        if value not in (None, False)]
+        ("--reference-file", args.reference_file),
+        ("--recompute-reference", args.recompute_reference)) if value] + _reference_flags(args)
     if ignored:
         raise ValueError(f"{', '.join(ignored)} set the exact beam's reference sweep; with "
                          f"--reference {reference} none runs: drop them or --reference")
@@ -153,8 +156,7 @@ def run(args):
             ("--reference", args.reference), ("--reference-file", args.reference_file),
             ("--recompute-reference", args.recompute_reference),
             ("--peak-tolerance", args.peak_tolerance), ("--tolerance", args.old_tolerance),
-            ("--save", args.save), ("--workers", args.workers),
-            ("--executor", args.executor != "auto")) if value not in (None, False)]
+            ("--save", args.save)) if value not in (None, False)] + _reference_flags(args)
         if given:
             raise ValueError(f"{', '.join(given)} set the classification, which --no-classify "
                              f"skips: drop them or --no-classify")
