@@ -55,6 +55,7 @@ def add_parser(sub):
                         f"reference's peak deflection (default {DEFAULT_PEAK_TOLERANCE:g}); not "
                         f"auto's --tolerance of a sweep, the error of the history it aims at")
     p.add_argument("--tolerance", type=float, default=None, dest="old_tolerance",
+                   metavar="PEAK_TOLERANCE",
                    help="deprecated name of --peak-tolerance")
     p.add_argument("--select", action="append", default=[], metavar="DIM=VALUE",
                    help="the value of a dim beyond (omega_s, T_s, L) to draw, e.g. "
