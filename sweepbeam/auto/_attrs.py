@@ -15,7 +15,6 @@ def auto_attrs(choice, est, tolerance, decision_cost, cached, basis="calibrated"
 
 @lru_cache(maxsize=4096)
 def _estimate_attrs(choice, est, tolerance, cached, basis):
-    modal_ok = est.modal <= tolerance
     strain_ok = est.strain <= tolerance
     if choice.formulation == EXACT:
         strain_note = (f"exact beam: the von Karman strain was out of its depth here (its "
@@ -34,7 +33,8 @@ def _estimate_attrs(choice, est, tolerance, cached, basis):
         error_estimate_modal=est.modal, error_estimate_step=est.step,
         error_estimate_modes=est.modes, error_estimate_axial=est.axial,
         error_estimate_strain=est.strain, error_estimate_modes_source=est.modes_source,
-        within_tolerance=int(modal_ok and strain_ok), strain_model_check=strain_note,
+        within_tolerance=estimate_values(est, tolerance)["within_tolerance"],
+        strain_model_check=strain_note,
         decision_cached=int(cached), error_estimate_basis=basis,
     )
 
