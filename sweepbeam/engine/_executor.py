@@ -135,7 +135,7 @@ def warm_workers(client, job):
     # A worker in another process (processes, a cluster) takes BLAS on one thread for good: the
     # parent's limit (engine/_run.single_threaded_blas) does not reach it, and it is the
     # sweep's own process.
-    job = dict(job, client_pid=os.getpid())
+    job = None if job is None else dict(job, client_pid=os.getpid())
     versions = dict(client.run(warm_job, job, workers=workers[:1]))
     if len(workers) > 1:
         versions.update(client.run(warm_job, job, workers=workers[1:]))
