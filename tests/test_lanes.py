@@ -272,11 +272,11 @@ def test_the_dynamic_scheme_in_lanes_equals_its_one_scene_loop():
 def test_a_sweep_runs_its_batches_at_the_lane_count_of_the_moment(monkeypatch, width):
     """A sweep reads batch.LANES when a batch runs, so that setting it (sweeps/bench_lanes.py:
     lanes against none) reaches the sweep (a generic model here: nothing to compile)."""
-    from sweepbeam.engine import _batch
+    from sweepbeam import modal
 
     seen = []
-    real = _batch.integrate_batch
-    monkeypatch.setattr(_batch, "integrate_batch",
+    real = modal.integrate_batch
+    monkeypatch.setattr(modal, "integrate_batch",
                         lambda *args, lanes=None, **options: seen.append(lanes)
                         or real(*args, lanes=lanes, **options))
     monkeypatch.setattr(batch, "LANES", width)
