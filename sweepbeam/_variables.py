@@ -111,7 +111,8 @@ VARIABLES = {
                                        "omega_s", "rad/s"),
     # the choice of formulation "auto" (sweepbeam/auto/), per scene
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
-                            "integrator, dt): auto's choice at the tolerance"),
+                            "integrator, dt): auto's choice at its tolerance; a fixed "
+                            "formulation's own settings (dt=default: steps.py's, per scene)"),
     "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
                                     "history against the exact beam, to its peak (auto only; "
                                     "NaN for fixed formulations)", "1",
@@ -121,22 +122,30 @@ VARIABLES = {
                                            "Karman strain against the exact beam; auto only)",
                                   "1"),
     "within_tolerance": Spec((), _I1, "the run's error estimate is within auto's tolerance "
-                                      "(auto only)", "1", flags=("no", "yes", "not_auto")),
+                                      "(auto only)", "1", flags=("no", "yes", "not_auto"),
+                             comment="auto's tolerance (the attr tolerance) is of the probe "
+                                     "history; not classify's peak_tolerance, which judges a "
+                                     "run against a reference"),
     "decision_kernel_time": Spec((), _F8, "time the compiled loops spent on the runs that "
                                           "decided the scene besides its own (auto only; "
                                           "measured)", "s"),
     # added by classify
-    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model", "rad/s"),
-    "stable_physics": Spec((), _I1, "the steady state at omega_s is stable (linearized)", "1",
-                           flags=("unstable", "stable")),
+    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model the scene ran",
+                      "rad/s", comment="over the spin from rest to the scene's peak speed; NaN "
+                                       "where the scene ran the exact beam (its implicit "
+                                       "integrator has no step limit)"),
+    "stable_physics": Spec((), _I1, "the steady state at the scene's peak spin speed is stable "
+                                    "(linearized)", "1", flags=("unstable", "stable"),
+                           comment="of the scene's own modal model; where it ran the exact "
+                                   "beam, of the proposed method with converged modes"),
     "dt_omega_max": Spec((), _F8, "time step times the highest frequency", "1"),
     "peak_deflection": Spec((), _F8, "peak lateral deflection of the probe", "m"),
-    "error": Spec((), _F8, "error of the probe deflection against the reference", "1",
-                  comment=_VS_REFERENCE),
-    "error_spin_up": Spec((), _F8, "error of the probe history during the spin-up", "1",
-                          comment=_VS_REFERENCE),
-    "error_steady": Spec((), _F8, "error of the extremes and of the steady mean and std", "1",
-                         comment=_VS_REFERENCE),
+    "error": Spec((), _F8, "departure of the probe deflection from the reference (judged "
+                           "against the attr peak_tolerance)", "1", comment=_VS_REFERENCE),
+    "error_spin_up": Spec((), _F8, "departure of the probe history from the reference's during "
+                                   "the spin-up", "1", comment=_VS_REFERENCE),
+    "error_steady": Spec((), _F8, "departure of the extremes and of the steady mean and std "
+                                  "from the reference's", "1", comment=_VS_REFERENCE),
     # Campbell diagrams and critical speeds (over constant spin speeds "omega")
     "frequency": Spec(("omega", "mode"), _F8, "natural frequency in the spinning frame", "rad/s"),
     "growth_rate": Spec(("omega", "mode"), _F8, "growth rate |Re(lambda)| of unstable modes",

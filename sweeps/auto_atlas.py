@@ -62,7 +62,7 @@ def grid_histories(support, modes, dt_w, speeds, ramps, t_end_w, sample_w, worke
         warnings.simplefilter("ignore")
         ds = sb.sweep(support=support, formulations=["proposed"], modes=list(modes),
                       axial="condensed", integrator="etdrk4", dt=dt, t_end=t_end,
-                      history_interval=interval, omega_s=[float(s * w1) for s in speeds],
+                      output_interval=interval, omega_s=[float(s * w1) for s in speeds],
                       T_s=[float(r / w1) for r in ramps], L=beam.L,
                       material=dict(rho=beam.rho, E=beam.E, A=beam.A, I=beam.I),
                       workers=workers, progress=False)

@@ -10,7 +10,7 @@ that every scene costs about the same):
 - ``sweepbeam.sweep`` end to end (local cluster start, planning, dask tasks, the dataset) with
   1 and 2 workers, the 2/1 throughput ratio (target >= 1.8) and the ratio of time per scene in
   the 1-worker sweep to the bare loop (target <= 1.10);
-- the same 2-worker sweep on processes instead of threads (the default executor is the faster).
+- the same 2-worker sweep on processes instead of threads (the default scheduler is the faster).
 Targets are quoted, not asserted: other work on the machine moves these numbers.  Every sweep
 is sweeps/_harness.time_sweep's: the whole call, after a warm sweep of a few scenes.
 """
@@ -41,9 +41,9 @@ def bare_loop(config, repeats=1):
     return harness.timed(lambda: integrate_job(job), repeats).best
 
 
-SWEEPS = {"sweep, 1 worker, threads": dict(workers=1, executor="threads"),
-          "sweep, 2 workers, threads": dict(workers=2, executor="threads"),
-          "sweep, 2 workers, processes": dict(workers=2, executor="processes")}
+SWEEPS = {"sweep, 1 worker, threads": dict(workers=1, scheduler="threads"),
+          "sweep, 2 workers, threads": dict(workers=2, scheduler="threads"),
+          "sweep, 2 workers, processes": dict(workers=2, scheduler="processes")}
 
 
 def main(argv=None):
