@@ -104,10 +104,10 @@ def build(support, speeds, ramps, candidates, steps, workers):
     for counts in candidates:
         u, _ = grid_histories(support, counts, STEP_REFERENCE, speeds, ramps, t_end_w, SAMPLE,
                               workers)
-        modes[",".join(map(str, counts))] = horizon_errors(u, reference, 1, ramps, sample_w,
-                                                            beam.L)
-        print(f"  modes {counts}: max error {np.nanmax(np.where(np.isinf(modes[','.join(map(str, counts))]), np.nan, modes[','.join(map(str, counts))])):.2g}",
-              flush=True)
+        errors = horizon_errors(u, reference, 1, ramps, sample_w, beam.L)
+        modes[",".join(map(str, counts))] = errors
+        print(f"  modes {counts}: max error "
+              f"{np.nanmax(np.where(np.isinf(errors), np.nan, errors)):.2g}", flush=True)
     fine, _ = grid_histories(support, STEP_SET[support], STEP_REFERENCE, speeds, ramps, t_end_w,
                              SAMPLE, workers)
     step_errors = {}

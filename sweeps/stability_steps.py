@@ -40,7 +40,7 @@ def main(argv=None):
             fractions = status_fractions(ds, formulation=formulation)
             print(f"{name:8s} {formulation:9s} " + "  ".join(f"{k} {v:5.1%}" for k, v in fractions.items()))
         limited = ds.dt_omega_max.sel(formulation="proposed", omega_s=1.0)
-        print("  dt * omega_max by L: " + ", ".join(f"{l:g} m: {r:.2f}" for l, r in
+        print("  dt * omega_max by L: " + ", ".join(f"{length:g} m: {r:.2f}" for length, r in
                                                     zip(limited.L.values, limited.values)))
         for path in plot_maps(ds, str(docs / f"stability-steps-{name}")):
             print(f"  map -> {path}")

@@ -105,7 +105,8 @@ HANG_CASES = [
      "'--formulation', 'proposed', "
      "'--out', path('x.nc')])", r"sweepbeam simulate: error: .*t_end = 1e\+09 s.*--max-steps"),
     ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
-     "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
+     "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])",
+     r"sweepbeam sweep: error: .*dt = 1e-12 s"),
 ]
 
 # Refused before any work: run here.

@@ -77,7 +77,8 @@ def test_simulate_output_names_replace_only_the_extension(tmp_path):
     assert files == {"proposed": str(tmp_path / "run")} and plot == str(tmp_path / "run.png")
 
 
-TINY = 'support = "cantilever"\nformulations = ["proposed"]\nt_end = 0.5\n[grid]\nomega_s = [2.0, 4.0, 6.0]\nT_s = [0.2]\nL = [10.0]\n'
+TINY = ('support = "cantilever"\nformulations = ["proposed"]\nt_end = 0.5\n[grid]\n'
+        'omega_s = [2.0, 4.0, 6.0]\nT_s = [0.2]\nL = [10.0]\n')
 
 
 def test_sweep_reports_progress_without_a_terminal_and_reuse(tmp_path, capsys, monkeypatch):

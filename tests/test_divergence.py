@@ -18,7 +18,8 @@ def test_batch_flags_the_unstable_scene_and_finishes_the_others():
     summary, status = np.empty((n, N_SUMMARY)), np.empty(n, np.int8)
     steps, wall = np.empty(n, np.int64), np.empty(n)
     integrate_batch(model, RK4, np.full(n, beam.c_axial), np.full(n, beam.c_bending),
-                    spin_up_rows(omega_s, 15.0), EMPTY_TABLE, np.full(n, 5e-4), np.full(n, 200, np.int64), np.full(n, 10.0),
+                    spin_up_rows(omega_s, 15.0), EMPTY_TABLE, np.full(n, 5e-4),
+                    np.full(n, 200, np.int64), np.full(n, 10.0),
                     np.zeros((n, 10)), n_out, hist_u2, hist_u1, summary, status, steps, wall)
     assert list(status) == [STATUS_OK, STATUS_DIVERGED, STATUS_OK]
     assert steps[1] < 200 * (n_out - 1) and steps[0] == steps[2] == 200 * (n_out - 1)

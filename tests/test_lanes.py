@@ -252,8 +252,9 @@ def _comparable(ds):
 @pytest.mark.compile_heavy
 def test_the_dynamic_scheme_in_lanes_equals_its_one_scene_loop():
     """The model with axial inertia (dynamic RK4 at steps of 0.1-0.2 ms: 0.5 ms diverged on the
-    shortest beams, whose axial modes are the stiffest) through the lanes' other derivative: the same scenes, refills and the
-    diverging scene, bit for bit; W = 4 and a batch that leaves lanes idle."""
+    shortest beams, whose axial modes are the stiffest) through the lanes' other derivative: the
+    same scenes, refills and the diverging scene, bit for bit; W = 4 and a batch that leaves
+    lanes idle."""
     dynamic = build_model("cantilever", "proposed", 2, 2, 2, 2, True, specialize=True)
     inputs = _scenes()
     inputs["dt"] = np.where(inputs["dt"] == 0.02, 2e-4, np.where(inputs["dt"] == 0.01, 1e-4,

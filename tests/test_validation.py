@@ -51,7 +51,8 @@ def test_mode_counts_out_of_range(modes, pattern):
 
 
 def test_pinned_beam_needs_the_constant_strain_function_counted():
-    with pytest.raises(ValueError, match=r"nu1 must be an integer in \[3, 16\] .* pinned beam with the constant strain"):
+    with pytest.raises(ValueError,
+                       match=r"nu1 must be an integer in \[3, 16\] .* pinned beam with the constant strain"):
         sb.simulate(sb.paper_example(2), "proposed", modes=(2, 3, 2, 3))
 
 

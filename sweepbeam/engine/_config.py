@@ -379,11 +379,11 @@ def _check_scenes(cfg, fixed_keys):
             grid.scene(index)
         except ValueError as err:
             if axis is None:  # the first scene: find the first scalar that breaks it
-                name, err = first_bad_scalar(cfg.support, cfg.t_end, cfg.spin, cfg.spin_table,
+                name, why = first_bad_scalar(cfg.support, cfg.t_end, cfg.spin, cfg.spin_table,
                                              cfg.bending, grid.values(index))
                 key = "[scene]" if name is None else fixed_keys.get(name, f"grid.{name}")
                 shown = "" if name is None else f" = {grid.values(index)[name]!r}"
-                raise ValueError(f"{key}{shown}: {err}") from None
+                raise ValueError(f"{key}{shown}: {why}") from None
             if axis == "beam":
                 beam_axes = [f"grid.{n}" for n in grid.names if n in BEAM]
                 raise ValueError(f"{' x '.join(beam_axes)} (the beam's extremes): {err}") from None

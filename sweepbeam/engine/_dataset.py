@@ -5,10 +5,10 @@ from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX
 from ..modes import SUPPORTS
 from ..auto import AUTO
 from ..status import Status
+from .._variables import dataset_attrs, make_dataset, variable
 
 # within_tolerance of a fixed formulation's scene (its flags: no, yes, not_auto).
 NOT_AUTO = 2
-from .._variables import dataset_attrs, make_dataset, variable
 
 
 # Columns of the kernels' summary array, by variable name.
