@@ -26,6 +26,8 @@ exceeds acosh(bound / perturbation): the traced boundary sits above the lineariz
 speed at which sigma reaches that value (tests/test_boundaries.py derives it).
 """
 import math
+import os
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -197,8 +199,10 @@ def _check(cfg, along, status, resolution, perturbation, deflection):
     return np.sort(scan.astype(float)), resolution, float(perturbation), deflection
 
 
-def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3, perturbation=0.0,
-               deflection=None, workers=None):
+def trace_boundaries(config: "str | os.PathLike[str] | Mapping[str, object]",
+                     along: str = "omega_s", status: str = "diverged", resolution: float = 1e-3,
+                     perturbation: float = 0.0, deflection: float | None = None,
+                     workers: int | None = None) -> xr.Dataset:
     """Trace where ``status`` sets in along the axis ``along``, for every formulation and every
     value of the other two grid axes.
 

@@ -4,6 +4,10 @@
 over a range of constant spin speeds and returns its rotating-frame frequencies; ``critical_speeds``
 puts each formulation's loss of stability of the straight state side by side over beam lengths.
 """
+import os
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .body import as_body
@@ -12,6 +16,13 @@ from .modes import SUPPORTS, clamped_free_roots
 from .scenes import PAPER_MATERIAL, Beam, as_modes
 from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
 from ._variables import dataset_attrs, make_dataset, variable
+
+if TYPE_CHECKING:
+    import xarray
+    from numpy.typing import ArrayLike
+
+    from .body import Body
+    from .scenes import Modes
 
 # The paper's beams: the default length of each support (docs/model.md, Table 1).
 PAPER_LENGTH = {"cantilever": 10.0, "pinned": 20.0}
@@ -30,8 +41,11 @@ def _beam(beam, support):
     return beam if beam is not None else Beam(L=PAPER_LENGTH[support], **PAPER_MATERIAL)
 
 
-def campbell(formulation="proposed", support="cantilever", omega=None, beam=None, modes=None,
-             constant_strain=True, path=None, body=None):
+def campbell(formulation: str = "proposed", support: str = "cantilever",
+             omega: "ArrayLike | None" = None, beam: Beam | None = None,
+             modes: "Modes | Sequence[int] | None" = None, constant_strain: bool = True,
+             path: "str | os.PathLike[str] | None" = None,
+             body: "Body | None" = None) -> "xarray.Dataset":
     """Rotating-frame frequencies of ``formulation`` against constant spin speed.
 
     Parameters
@@ -84,7 +98,7 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
     return ds
 
 
-def plot_campbell(ds, path):
+def plot_campbell(ds: "xarray.Dataset", path: "str | os.PathLike[str]") -> "str | os.PathLike[str]":
     """Bending frequencies (bottom) and axial frequencies (top) against spin speed, the unstable
     range shaded, the critical speed and the buckling of the followed state marked."""
     from .plots import new_figure
@@ -128,9 +142,11 @@ def plot_campbell(ds, path):
     return path
 
 
-def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulations=FORMULATIONS,
-                    modes=None, material=None, constant_strain=True, search_up_to=4.0,
-                    body=None):
+def critical_speeds(support: str = "cantilever", lengths: "ArrayLike" = (5.0, 10.0, 20.0),
+                    formulations: Sequence[str] = FORMULATIONS,
+                    modes: "Modes | Sequence[int] | None" = None,
+                    material: Mapping[str, float] | None = None, constant_strain: bool = True,
+                    search_up_to: float = 4.0, body: "Body | None" = None) -> "xarray.Dataset":
     """Each formulation's critical speed of the straight state, side by side over beam lengths.
 
     ``search_up_to``: the search range in multiples of omega_1(L), the first bending frequency at

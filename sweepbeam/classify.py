@@ -557,8 +557,11 @@ def _check_dynamics(dynamics):
     return dynamics
 
 
-def classify(result, reference=None, peak_tolerance=None, rk4_limit=RK4_STEP_LIMIT,
-             dynamics=None, *, tolerance=None, **sweep_options):
+def classify(result: "xr.Dataset | str | os.PathLike[str]",
+             reference: "xr.Dataset | str | os.PathLike[str] | None" = None,
+             peak_tolerance: float | None = None, rk4_limit: float = RK4_STEP_LIMIT,
+             dynamics: "xr.Dataset | None" = None, *, tolerance: float | None = None,
+             **sweep_options: object) -> xr.Dataset:
     """A copy of the sweep ``result`` with ``status`` set to ok / diverged / inaccurate /
     unstable_step / unverified, and the variables that decided it.
 

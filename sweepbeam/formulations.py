@@ -9,8 +9,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve, eigh, solve_triangular
 
-from .body import (as_body, centrifugal_tension_stiffness, damping_matrix, inertia_and_loads,
-                   rotation_correction)
+from .body import (Body, as_body, centrifugal_tension_stiffness, damping_matrix,
+                   inertia_and_loads, rotation_correction)
 from .integrals import modal_integrals
 from .kernels.a122 import a122
 from .kernels.model import ModalModel, counts_for
@@ -85,8 +85,9 @@ def _condensed_axial_basis(m11, m12, s1, k1, g, translation1):
                 condensed_s1=modes.T @ s1, condensed_translation1=modes.T @ translation1)
 
 
-def build_model(support, formulation, mu1, mu2, nu1, nu2, constant_strain=True, axial="dynamic",
-                specialize=False, body=None):
+def build_model(support: str, formulation: str, mu1: int, mu2: int, nu1: int, nu2: int,
+                constant_strain: bool = True, axial: str = "dynamic", specialize: bool = False,
+                body: Body | None = None) -> ModalModel:
     """The kernel model of one formulation (cached: scenes of a sweep share it).
 
     ``axial="condensed"`` gives the same model with its axial modes condensed quasi-statically.

@@ -95,7 +95,8 @@ class ModalIntegrals:
 
 
 @lru_cache(maxsize=64)
-def modal_integrals(support, mu1, mu2, nu1, nu2, constant_strain=True, tip_mass_ratio=0.0):
+def modal_integrals(support: str, mu1: int, mu2: int, nu1: int, nu2: int,
+                    constant_strain: bool = True, tip_mass_ratio: float = 0.0) -> "ModalIntegrals":
     """The integrals of one support and mode set; ``tip_mass_ratio`` m_t / (rho L) chooses the
     cantilever's axial modes (those of the bar with that tip mass, sweepbeam/modes.py), so a
     sweep over L with a tip mass has integrals per L, a few ms each."""

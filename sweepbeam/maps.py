@@ -19,7 +19,8 @@ picks, or refused naming the dims to select.
 import numbers
 import os
 import textwrap
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
@@ -34,6 +35,10 @@ from .formulations import EXACT
 from .plots import new_figure
 from .stability import critical_speed
 from .status import STATUS_NAMES
+
+if TYPE_CHECKING:
+    import xarray
+    from matplotlib.axes import Axes
 
 # ok, diverged, inaccurate, unstable_step, unverified (the reference diverged)
 STATUS_COLOURS = ("#cfe8cf", "#d7301f", "#fdae61", "#7b3294", "#bdbdbd")
@@ -50,7 +55,9 @@ EXACT_STYLE = {"marker": ".", "color": "0.15", "s": 14}
 MAP_DIMS = ("formulation", "omega_s", "T_s", "L")
 
 
-def map_view(ds, select=None):
+def map_view(ds: "xarray.Dataset | str | os.PathLike[str]",
+             select: Mapping[str, float] | None = None,
+             ) -> "tuple[xarray.Dataset, SweepScenes, dict[str, float]]":
     """(view, scenes, selected): the part of the sweep ``ds`` the maps draw, over exactly
     (formulation, omega_s, T_s, L); the :class:`~sweepbeam.classify.SweepScenes` of that part;
     and the values ``select`` (dim -> value) fixed, for the titles.
@@ -157,7 +164,8 @@ def _panel(ax, status, x, y, peak, error, marks):
             ax.scatter(gx[mask], gy[mask], zorder=3, **style)
 
 
-def draw_boundary(ax, bounds, formulation, x="omega_s", y="L", **selection):
+def draw_boundary(ax: "Axes", bounds: "xarray.Dataset", formulation: str, x: str = "omega_s",
+                  y: str = "L", **selection: float) -> Line2D | None:
     """Draw the traced boundary of ``formulation`` on a map panel over (x, y).
 
     ``bounds``: a Dataset of :func:`sweepbeam.trace_boundaries` traced along x or y; ``selection``
@@ -325,7 +333,11 @@ def _boundary_label(bounds):
             f"(\u00b1{0.5 * a['resolution']:.1g} {bounds.boundary.attrs['units']})")
 
 
-def plot_maps(ds, prefix, lengths=None, spin_up_times=None, boundaries=None, select=None):
+def plot_maps(ds: "xarray.Dataset | str | os.PathLike[str]", prefix: str,
+              lengths: Sequence[float] | None = None,
+              spin_up_times: Sequence[float] | None = None,
+              boundaries: "xarray.Dataset | None" = None,
+              select: Mapping[str, float] | None = None) -> list[str]:
     """Write the stability maps of the (classified) sweep ``ds``; returns the PNG paths.
 
     ``prefix``: path prefix; files are PREFIX-L{L}.png over (Omega_s, T_s) for each L (when
@@ -412,7 +424,8 @@ def _on_grid(ds, axis, name, values):
     return chosen
 
 
-def plot_line(ds, path, selected=None):
+def plot_line(ds: "xarray.Dataset", path: "str | os.PathLike[str]",
+              selected: Mapping[str, float] | None = None) -> "str | os.PathLike[str]":
     """The peak deflection of each formulation over Omega_s, marked by status: the map of a
     view (:func:`map_view`) with a single T_s and a single L."""
     fig, ax = new_figure(figsize=(7.5, 4.6))

@@ -94,7 +94,7 @@ def process_alive(pid):
     return True
 
 
-def open_dataset(path, **options):
+def open_dataset(path: "str | os.PathLike[str]", **options: object) -> xr.Dataset:
     """A file written by :func:`write_netcdf` as the Dataset that was written: ``time`` in s.
     Lazy like ``xr.open_dataset`` (use it in a ``with`` block, or ``.load()``)."""
     stored = xr.open_dataset(path, engine="netcdf4", decode_times=False, **options)

@@ -1,8 +1,18 @@
 """PNG figures: probe histories (more figures live with the analyses that make them)."""
+import os
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
+
 from matplotlib.figure import Figure
 
+if TYPE_CHECKING:
+    import numpy as np
+    import xarray
+    from matplotlib.axes import Axes
 
-def new_figure(nrows=1, ncols=1, figsize=(7.5, 4.2), **subplots):
+
+def new_figure(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (7.5, 4.2),
+               **subplots: object) -> "tuple[Figure, Axes | np.ndarray]":
     """A figure outside pyplot: it needs no GUI backend, switches none (a notebook's inline
     backend keeps working), holds no global state (safe in worker threads) and is freed with its
     last reference.  Returns (figure, axes) like ``plt.subplots``."""
@@ -10,7 +20,9 @@ def new_figure(nrows=1, ncols=1, figsize=(7.5, 4.2), **subplots):
     return fig, fig.subplots(nrows, ncols, **subplots)
 
 
-def plot_histories(datasets, path, title=None, labels=None):
+def plot_histories(datasets: "Iterable[xarray.Dataset]", path: "str | os.PathLike[str]",
+                   title: str | None = None,
+                   labels: Sequence[str] | None = None) -> "str | os.PathLike[str]":
     """Plot u2_probe against time for one or more ``simulate`` datasets into ``path``.
 
     A diverged run is drawn up to where it left the plot's range and labelled as diverged.

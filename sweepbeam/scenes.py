@@ -7,6 +7,7 @@ paper's scene.  Everything is validated where it is made, so a bad value is repo
 before any work.
 """
 import math
+import os
 import sys
 from dataclasses import dataclass
 from functools import lru_cache
@@ -60,20 +61,20 @@ class Beam:
                     f"{sys.float_info.max:.3g}]")
 
     @property
-    def EA(self):
+    def EA(self) -> float:
         return self.E * self.A
 
     @property
-    def EI(self):
+    def EI(self) -> float:
         return self.E * self.I
 
     @property
-    def c_axial(self):
+    def c_axial(self) -> float:
         """EA / (rho L^2) in rad^2/s^2: the scale of the axial stiffness per unit mass."""
         return self.EA / (self.rho * self.L**2)
 
     @property
-    def c_bending(self):
+    def c_bending(self) -> float:
         """EI / (rho L^4) in rad^2/s^2: the scale of the bending stiffness per unit mass."""
         return self.EI / (self.rho * self.L**4)
 
@@ -92,7 +93,7 @@ class SpinUp:
     kind = "spin_up"
 
     @property
-    def omega_max(self):
+    def omega_max(self) -> float:
         """The highest spin speed of the history (the step rules use it)."""
         return self.omega_s
 
@@ -107,17 +108,17 @@ class ConstantSpin:
         object.__setattr__(self, "omega", non_negative_finite("omega", self.omega, "rad/s"))
 
     @property
-    def omega_s(self):
+    def omega_s(self) -> float:
         return self.omega
 
     @property
-    def T_s(self):
+    def T_s(self) -> float:
         return 0.0
 
     kind = "constant"
 
     @property
-    def omega_max(self):
+    def omega_max(self) -> float:
         return self.omega
 
 
@@ -139,11 +140,11 @@ class Slew:
     kind = "slew"
 
     @property
-    def omega_max(self):
+    def omega_max(self) -> float:
         return self.omega_s
 
     @property
-    def T_stop(self):
+    def T_stop(self) -> float:
         """The time the base comes to rest."""
         return 2.0 * self.T_s + self.T_coast
 
@@ -181,7 +182,7 @@ class Ripple:
     kind = "ripple"
 
     @property
-    def omega_max(self):
+    def omega_max(self) -> float:
         return self.omega_s * (1.0 + self.amplitude)
 
 
@@ -218,7 +219,7 @@ class TabulatedSpin:
     kind = "tabulated"
 
     @classmethod
-    def from_csv(cls, path):
+    def from_csv(cls, path: "str | os.PathLike[str]") -> "TabulatedSpin":
         """Two columns, t (s) and omega (rad/s); a header line is skipped."""
         try:
             table = np.loadtxt(path, delimiter=",", ndmin=2,
@@ -231,17 +232,17 @@ class TabulatedSpin:
         return cls(table[:, 0], table[:, 1])
 
     @property
-    def omega_s(self):
+    def omega_s(self) -> float:
         """The final speed: the table's steady value."""
         return float(self.omega[-1])
 
     @property
-    def T_s(self):
+    def T_s(self) -> float:
         """The table's end: the spin is steady after it."""
         return float(self.times[-1])
 
     @property
-    def omega_max(self):
+    def omega_max(self) -> float:
         # A spline can overshoot its data between points; 1.5x bounds any overshoot of a
         # monotone-ish table and only lowers the step a little.
         return 1.5 * float(self.omega.max())
@@ -300,7 +301,7 @@ class BaseAcceleration:
                            non_negative_finite("frequency", self.frequency, "rad/s"))
 
     @property
-    def is_rest(self):
+    def is_rest(self) -> bool:
         return self.ax == 0.0 and self.ay == 0.0 and self.az == 0.0
 
 
@@ -323,7 +324,7 @@ class Modes:
         for name in ("mu1", "mu2", "nu1", "nu2"):
             integer_in_range(name, getattr(self, name), 1, MAX_MODES)
 
-    def check_for(self, support, constant_strain=True):
+    def check_for(self, support: str, constant_strain: bool = True) -> "Modes":
         """span{psi1} must contain span{phi1,x} (else axial modes lose their stiffness), and
         span{psi2} the curvatures of the bending modes."""
         need = SUPPORTS[support].min_axial_strain_count(self.mu1, constant_strain)
@@ -338,7 +339,7 @@ class Modes:
                 f"got {self.nu2}")
         return self
 
-    def as_tuple(self):
+    def as_tuple(self) -> tuple[int, int, int, int]:
         return (self.mu1, self.mu2, self.nu1, self.nu2)
 
 
@@ -433,26 +434,26 @@ class Scene:
                                  f"bending='flapwise' or az = 0")
 
     @property
-    def probe_xi(self):
+    def probe_xi(self) -> float:
         return SUPPORTS[self.support].probe_xi
 
     @property
-    def hub_ratio(self):
+    def hub_ratio(self) -> float:
         """delta = R / L, the rotating-beam literature's hub radius ratio."""
         return self.hub_radius / self.beam.L
 
     @property
-    def tip_mass_ratio(self):
+    def tip_mass_ratio(self) -> float:
         """m_t / (rho L): the tip body's mass per the beam's."""
         return self.tip_mass / (self.beam.rho * self.beam.L)
 
     @property
-    def tip_inertia_ratio(self):
+    def tip_inertia_ratio(self) -> float:
         """J_t / (rho L^3): the tip body's inertia per the beam's about its root."""
         return self.tip_inertia / (self.beam.rho * self.beam.L**3)
 
     @property
-    def is_paper_scene(self):
+    def is_paper_scene(self) -> bool:
         """True when nothing beyond the paper's scene is set (the kernels' fast paths)."""
         return (self.hub_radius == 0.0 and self.tip_mass == 0.0 and self.tip_inertia == 0.0
                 and self.damping_ratio == 0.0 and self.bending == "chordwise"
@@ -471,7 +472,7 @@ PAPER_SPIN = SpinUp(omega_s=6.0, T_s=15.0)
 PAPER_T_END = 20.0
 
 
-def paper_example(number, t_end=PAPER_T_END):
+def paper_example(number: int, t_end: float = PAPER_T_END) -> Scene:
     """Example 1: cantilever, L = 10 m; example 2: pinned-pinned, L = 20 m; spin-up 6 rad/s in 15 s."""
     integer_in_range("example", number, 1, 2)
     support, length = (("cantilever", 10.0), ("pinned", 20.0))[number - 1]

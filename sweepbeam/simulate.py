@@ -4,6 +4,7 @@ formulations run in sweepbeam/modal.py, the exact beam in sweepbeam/exact.py, "a
 among them in sweepbeam/auto/)."""
 import math
 import time
+from typing import TYPE_CHECKING
 
 from . import auto, exact
 from .body import body_of
@@ -16,6 +17,14 @@ from ._options import (AUTO, MODAL, SIMULATE_OPTIONS, check_formulation, docstri
                        warn_deprecated)
 from ._validation import ParameterTypeError, max_steps_setting, whole_intervals, whole_steps
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import xarray
+    from numpy.typing import ArrayLike
+
+    from .scenes import Modes
+
 __all__ = ["INTEGRATORS", "simulate"]
 
 # A stride in steps (output_every, deprecated) may shorten the default step to fit a whole number
@@ -24,12 +33,14 @@ __all__ = ["INTEGRATORS", "simulate"]
 MAX_STEP_SHORTENING = 2.0
 
 
-def simulate(scene: Scene, formulation: str = "auto", *, modes=None, integrator: str | None = None,
+def simulate(scene: Scene, formulation: str = "auto", *,
+             modes: "Modes | Sequence[int] | None" = None, integrator: str | None = None,
              dt: float | None = None, output_interval: float | None = None,
-             constant_strain: bool | None = None, initial_state=None, axial: str | None = None,
-             specialize: bool | None = None, max_steps: int | None = None,
-             elements: int | None = None, tolerance: float | None = None,
-             output_every: int | None = None) -> "xarray.Dataset":  # noqa: F821
+             constant_strain: bool | None = None, initial_state: "ArrayLike | None" = None,
+             axial: str | None = None, specialize: bool | None = None,
+             max_steps: int | None = None, elements: int | None = None,
+             tolerance: float | None = None,
+             output_every: int | None = None) -> "xarray.Dataset":
     """Integrate ``scene`` with one formulation and return its probe history.
 
     formulation : "auto" (the default: the cheapest model meeting ``tolerance``, the proposed

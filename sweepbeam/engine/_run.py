@@ -17,6 +17,7 @@ import time
 import warnings
 from collections.abc import Mapping
 from contextlib import contextmanager
+from typing import TYPE_CHECKING
 
 from ..netcdf import open_dataset, process_alive, write_netcdf
 from ._checkpoint import MANIFEST, Checkpoints, checkpoint_folder
@@ -28,6 +29,10 @@ from ._batch import warm_job
 from ._plan import ScenePlan
 from .._options import rows, warn_deprecated
 from .._validation import ParameterTypeError, output_path
+
+if TYPE_CHECKING:
+    import distributed
+    import xarray
 
 # A batch should keep a worker busy for a good while (dask and the checkpoint cost a fixed
 # amount per task, comparable to a scene) yet leave every thread many batches: the last ones
@@ -45,7 +50,7 @@ class SweepFailed(RuntimeError):
     """Some batches raised.  ``failed`` lists (start, stop, scenes, message) for each; the other
     batches are checkpointed (when the sweep has an output file), so a rerun retries only these."""
 
-    def __init__(self, message, failed):
+    def __init__(self, message: str, failed: list[tuple[int, int, list[str], str]]) -> None:
         super().__init__(message)
         self.failed = failed
 
@@ -293,11 +298,13 @@ def _compute(plan, results, checkpoints, client, address, scheduler, workers, ba
         raise SweepFailed(_failure_report(plan, failed, checkpoints), failed)
 
 
-def sweep(config=None, out=None, *, client=None, address: str | None = None,
+def sweep(config: "str | os.PathLike[str] | Mapping[str, object] | None" = None,
+          out: "str | os.PathLike[str] | None" = None, *,
+          client: "distributed.Client | None" = None, address: str | None = None,
           scheduler: str = "auto", workers: int | None = None, batch_size: int | None = None,
           progress: bool | None = None, restart: bool = False, max_steps: int | None = None,
           label: str = "sweep", executor: str | None = None,
-          **settings) -> "xarray.Dataset":  # noqa: F821
+          **settings: object) -> "xarray.Dataset":
     """Run every scene of a grid and return the results as an ``xarray.Dataset``.
 
     Parameters
