@@ -40,6 +40,7 @@ def jacobi_integral_spread(dt, elements=8, omega=6.0, t_s=3.0, t_end=8.0):
     return np.ptp(jacobi), np.max(elastic)
 
 
+@pytest.mark.slow  # two exact runs at fine steps: about 2 min on the loaded 2-core machine
 def test_jacobi_integral_is_conserved_at_constant_spin():
     """At constant spin the rotating-frame energy T2 - T0 + V is a first integral; the
     generalized-alpha step keeps it to O(dt^2) (its damping acts on unresolved modes, which a
