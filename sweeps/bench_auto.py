@@ -55,6 +55,7 @@ import numpy as np
 from sweepbeam import (__version__, auto, exact, paper_example,
                        simulate)
 import sweepbeam as sb
+from sweepbeam.auto import _estimates
 from sweepbeam.kernels.accelerate import KERNEL_SOURCES_DIGEST
 from sweepbeam.netcdf import write_netcdf
 
@@ -170,22 +171,33 @@ def calibrate(report, quick, write=False):
     rows = []
     table = report.table(["scene", "modal model", "error", "modal", "slope^2", "W2 ratio",
                           "truth?"], widths=[30, 44, 8, 8, 8, 8, 8])
-    for scene in scenes("calibration", quick):
+    calibration_scenes = list(scenes("calibration", quick))
+    # The modal decisions are made on the law alone (every kind's factor 1): the factors are what
+    # this fit measures.
+    _estimates.STRAIN_KIND_FACTORS = {kind: 1.0 for scene in calibration_scenes
+                                      for kind in auto.scene_kinds(scene)}
+    for scene in calibration_scenes:
         decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
         reference, default = truth(scene)
         error = harness.relative_error(main, reference, scene.beam.L)
         modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
         uncertainty = harness.relative_error(default, reference, scene.beam.L)
-        rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever"))
+        rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever",
+                     auto.scene_kinds(scene), scene.support))
         table.row(label(scene), decision.choice.name.replace("proposed ", ""), f"{error:.1e}",
                   f"{modal:.1e}", f"{slope2:.1e}", f"{ratio:.1e}", f"{uncertainty:.1e}")
-    err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*rows))
+    kinds = [row[4] for row in rows]
+    supports = [row[5] for row in rows]
+    err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*(r[:4] for r in rows)))
     # The features of auto.strain_model_error: C1 s^2 and C3 ratio per support, C2 s^4, FLOOR.
     features = np.column_stack([s2 * cantilever, s2 * (1 - cantilever), s2**2,
                                 ratio * cantilever, ratio * (1 - cantilever), np.ones_like(s2)])
     finite = np.isfinite(err) & np.isfinite(features).all(axis=1)
-    err, features = err[finite], features[finite]
+    # The law is fitted on the paper's scenes (no kind), each kind's factor on its own scenes.
+    bare = finite & np.array([not k for k in kinds])
+    all_err, all_features = err, features
+    err, features = err[bare], features[bare]
     # Minimize the summed overestimate (relative to each error, floored at 1e-4 so that scenes
     # without a measurable strain error do not dominate) with the estimate above every error.
     weight = 1 / np.maximum(err, 1e-4)
@@ -193,7 +205,20 @@ def calibrate(report, quick, write=False):
                   bounds=[(0, None)] * features.shape[1])
     c_cant, c_pin, c2, c3_cant, c3_pin, floor = fit.x
     estimate = features @ fit.x
-    report.line(f"Strain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
+    # Each kind's factor: the most its scenes' errors exceed the law (at least 1).
+    law = all_features @ fit.x
+    factors = {}
+    for i in np.flatnonzero(finite):
+        for kind in kinds[i]:
+            factors[kind] = max(factors.get(kind, 1.0), float(all_err[i] / law[i]))
+    ratios = report.table(["kind", "scenes", "factor", "worst scene's error"])
+    for kind in sorted(factors):
+        members = [i for i in np.flatnonzero(finite) if kind in kinds[i]]
+        worst = max(members, key=lambda i: all_err[i] / law[i])
+        ratios.row(kind, str(len(members)), f"{factors[kind]:.3g}",
+                   f"{all_err[worst]:.1e} ({supports[worst]})")
+    report.line(f"Strain-law fit on the {err.size} calibration scenes of the paper's kind: "
+                f"STRAIN_SLOPE_COEFFICIENT = "
                 f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, "
                 f"STRAIN_QUARTIC_COEFFICIENT = {c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = "
                 f"{{'cantilever': {c3_cant:.3g}, 'pinned': {c3_pin:.3g}}}, STRAIN_FLOOR = "
@@ -209,7 +234,8 @@ def calibrate(report, quick, write=False):
         auto.write_strain_calibration({"cantilever": float(c_cant), "pinned": float(c_pin)},
                                       float(c2), {"cantilever": float(c3_cant),
                                                   "pinned": float(c3_pin)}, float(floor),
-                                      dict(scenes=int(err.size), software=__version__))
+                                      factors, dict(scenes=int(finite.sum()),
+                                                    software=__version__))
         report.line(f"Wrote {auto.STRAIN_CALIBRATION_FILE}.")
 
 

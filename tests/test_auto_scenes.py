@@ -13,6 +13,7 @@ import pytest
 from scipy.optimize import brentq
 
 from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, simulate
+from sweepbeam.auto import _estimates
 from sweepbeam.scenes import PAPER_MATERIAL, BaseAcceleration, Ripple, Slew, TabulatedSpin
 
 BEAM = Beam(L=7.0, **PAPER_MATERIAL)
@@ -144,16 +145,31 @@ def test_a_table_ramps_as_fast_as_its_steepest_rate():
     assert auto.load_ramp_time(scene) == pytest.approx(4.0, rel=1e-9)
 
 
-def test_calibration_basis_names_what_lies_beyond():
+def test_calibration_basis_names_each_kind_and_its_factor(monkeypatch):
     assert auto.calibration_basis(_scene()) == "calibrated"
     assert auto.calibration_basis(_scene(ConstantSpin(3.0))) == "calibrated"
-    basis = auto.calibration_basis(_scene(Slew(4.0, 2.0), tip_mass=1.0,
-                                          base=BaseAcceleration(1.0, 0.0, 0.0, 0.0)))
-    assert basis == "extrapolated: tip mass, slew spin, base acceleration"
-    # Beyond the calibration the strain estimate is widened, never narrowed.
+    scene = _scene(Slew(4.0, 2.0), tip_mass=1.0, base=BaseAcceleration(1.0, 0.0, 0.0, 0.0))
+    assert auto.scene_kinds(scene) == ("tip mass", "slew spin", "base acceleration")
+    monkeypatch.setattr(_estimates, "STRAIN_KIND_FACTORS", {"tip mass": 1.5, "slew spin": 3.0})
+    assert auto.calibration_basis(scene) == ("calibrated per kind: tip mass x1.5, slew spin x3, "
+                                             "base acceleration not calibrated")
+    # The largest factor of a scene's kinds multiplies the law; a kind without one is not
+    # trusted to it at all.
     plain, hub = _scene(), _scene(hub_radius=1.0)
-    assert auto.scene_strain_error(hub, 0.1) == auto.EXTRAPOLATION_FACTOR * \
-        auto.scene_strain_error(plain, 0.1)
+    monkeypatch.setattr(_estimates, "STRAIN_KIND_FACTORS", {"hub radius": 2.5})
+    assert auto.scene_strain_error(hub, 0.1) == 2.5 * auto.scene_strain_error(plain, 0.1)
+    assert auto.scene_strain_error(scene, 0.1) == math.inf
+
+
+def test_every_kind_of_the_calibration_grid_has_its_factor():
+    """The shipped calibration covers every kind a scene may add (sweeps/_auto_grids.py): none
+    falls to the exact beam for want of a factor, and none narrows the law."""
+    import _auto_grids
+
+    kinds = {kind for _, scene in _auto_grids.kind_scenes("calibration")
+             for kind in auto.scene_kinds(scene)}
+    assert kinds and kinds <= set(auto.STRAIN_KIND_FACTORS)
+    assert all(factor >= 1.0 for factor in auto.STRAIN_KIND_FACTORS.values())
 
 
 @pytest.mark.parametrize("options, name", [(dict(tolerance=0.9), "tolerance"),

@@ -30,10 +30,11 @@ The error of a run has four sources; each has its own estimate here:
   the stretch, which matter where the lateral motion is that small: spins from t = 0).  Its
   coefficients are calibrated against the exact beam on the calibration grid of
   sweeps/bench_auto.py and validated on its validation grid, which they were not fitted on:
-  the paper's beam, spun up or at constant speed.  Beyond those scenes (:func:`calibration_basis`:
-  a hub, a tip body, damping, flapwise bending, a slew, ripple or table, a moving base) the same
-  law runs at the peak speed with a base acceleration's load added, widened by
-  EXTRAPOLATION_FACTOR, and the attrs say "extrapolated: <what>".
+  the paper's beam, spun up or at constant speed.  Each kind a scene adds (:func:`scene_kinds`:
+  a hub, a tip body, damping, flapwise bending, a slew, ripple or table, a moving base) has its
+  own factor on that law, calibrated on the kind's calibration scenes (STRAIN_KIND_FACTORS); the
+  law runs at the peak speed with a base acceleration's load added, and the attrs say which
+  factors applied (``error_estimate_basis``).
   Where this estimate and the modal ones are over the tolerance (or the modal model diverges),
   no modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
   and estimates its error by step halving (generalized-alpha is second order) plus its mesh
@@ -63,10 +64,11 @@ from ._batch import decide_batch
 from ._cache import PROCESS_DECISIONS, DecisionCache
 from ._choice import (AUTO, DEFAULT_TOLERANCE, EXACT, TOLERANCE_RANGE, Decision, ErrorEstimate,
                       ModelChoice, check_tolerance, mode_set)
-from ._estimates import (EXTRAPOLATION_FACTOR, RICHARDSON_FACTOR, STRAIN_CALIBRATION,
+from ._estimates import (RICHARDSON_FACTOR, STRAIN_CALIBRATION, STRAIN_KIND_FACTORS,
                          STRAIN_FLOOR, STRAIN_QUARTIC_COEFFICIENT, STRAIN_SLOPE_COEFFICIENT,
                          STRAIN_STEP_LOAD_COEFFICIENT, axial_condensation_error,
-                         axial_strain_scale, calibration_basis, estimate, load_ramp_time,
+                         axial_strain_scale, calibration_basis, estimate, kind_factor,
+                         load_ramp_time, scene_kinds,
                          peak_slope, scene_strain_error, starts_abruptly, step_error,
                          step_load_share, step_ringing_deflection, strain_measures,
                          strain_model_error, write_strain_calibration)

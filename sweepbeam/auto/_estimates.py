@@ -43,30 +43,27 @@ STRAIN_SLOPE_COEFFICIENT = _CALIBRATION["slope"]
 STRAIN_QUARTIC_COEFFICIENT = _CALIBRATION["quartic"]
 STRAIN_STEP_LOAD_COEFFICIENT = _CALIBRATION["step_load"]  # per (rad/s)^2
 STRAIN_FLOOR = _CALIBRATION["floor"]
+# What each kind of scene beyond the paper's (scene_kinds) multiplies that law by: fitted with
+# it, the most by which the errors of the kind's calibration scenes exceed the law (at least 1).
+# A kind the calibration has no factor for is not trusted to the law at all (an infinite
+# estimate: auto runs the exact beam there).
+STRAIN_KIND_FACTORS = _CALIBRATION.get("kind_factors", {})
 STRAIN_CALIBRATION = ("fitted against the exact beam on the calibration grid of "
                       "sweeps/bench_auto.py")
 
 
-def write_strain_calibration(slope, quartic, step_load, floor, provenance):
-    """Replace the strain model's coefficients (sweeps/bench_auto.py --calibration --write),
-    ``provenance`` updating the file's own: written to a temporary file and renamed, so that a
-    reader never sees half a file."""
+def write_strain_calibration(slope, quartic, step_load, floor, kind_factors, provenance):
+    """Replace the strain model's coefficients and kind factors (sweeps/bench_auto.py
+    --calibration --write), ``provenance`` updating the file's own: written to a temporary file
+    and renamed, so that a reader never sees half a file."""
     data = dict(_CALIBRATION, slope=slope, quartic=quartic, step_load=step_load, floor=floor,
+                kind_factors=kind_factors,
                 provenance=dict(_CALIBRATION["provenance"], **provenance))
     temporary = STRAIN_CALIBRATION_FILE + ".tmp"
     with open(temporary, "w") as f:
         json.dump(data, f, indent=2)
         f.write("\n")
     os.replace(temporary, STRAIN_CALIBRATION_FILE)
-
-
-# Beyond the calibrated scenes (a hub, a tip body, damping, flapwise bending, a slew, ripple or
-# table, a moving base: calibration_basis) the strain estimate is the same law, widened by this
-# factor: no exact-beam comparison set its coefficients there.  2 keeps it above the actual
-# error where the law holds to within the 1.5x optimism seen on the validation grid, and costs
-# only scenes near the tolerance a move to the exact beam, which carries the body and the
-# drive.  Damping only lowers the response: the undamped law stands for it.
-EXTRAPOLATION_FACTOR = 2.0
 
 
 def axial_condensation_error(scene, u2_peak=0.0):
@@ -258,28 +255,45 @@ def strain_measures(scene, u2_peak):
 
 
 @lru_cache(maxsize=4096)
-def calibration_basis(scene):
-    """"calibrated" for the scenes the strain model's coefficients were fitted and validated on
-    (the paper's beam, spun up or at constant speed, at rest otherwise), else "extrapolated: "
-    and what lies beyond them (the estimate is then widened by EXTRAPOLATION_FACTOR)."""
-    beyond = [name for name, value in (("hub radius", scene.hub_radius),
-                                       ("tip mass", scene.tip_mass),
-                                       ("tip inertia", scene.tip_inertia),
-                                       ("damping", scene.damping_ratio)) if value]
+def scene_kinds(scene):
+    """What ``scene`` adds to the paper's beam spun up or at constant speed, at rest otherwise
+    (the scenes the strain law is fitted on): each a kind with its own calibrated factor."""
+    kinds = [name for name, value in (("hub radius", scene.hub_radius),
+                                      ("tip mass", scene.tip_mass),
+                                      ("tip inertia", scene.tip_inertia),
+                                      ("damping", scene.damping_ratio)) if value]
     if scene.bending != "chordwise":
-        beyond.append(f"{scene.bending} bending")
+        kinds.append(f"{scene.bending} bending")
     if scene.spin.kind not in ("spin_up", "constant"):
-        beyond.append(f"{scene.spin.kind} spin")
+        kinds.append(f"{scene.spin.kind} spin")
     if _moving_base(scene):
-        beyond.append("base acceleration")
-    return "extrapolated: " + ", ".join(beyond) if beyond else "calibrated"
+        kinds.append("base acceleration")
+    return tuple(kinds)
+
+
+def kind_factor(scene):
+    """The factor of the strain law for ``scene``: the largest of its kinds' (1 for none; inf
+    for a kind the calibration did not reach)."""
+    return max((STRAIN_KIND_FACTORS.get(kind, math.inf) for kind in scene_kinds(scene)),
+               default=1.0)
+
+
+def calibration_basis(scene):
+    """"calibrated" on the scenes the strain law is fitted on, else "calibrated per kind: " and
+    each kind's factor (or "not calibrated" for a kind without one)."""
+    kinds = scene_kinds(scene)
+    if not kinds:
+        return "calibrated"
+    return "calibrated per kind: " + ", ".join(
+        f"{kind} x{STRAIN_KIND_FACTORS[kind]:.3g}" if kind in STRAIN_KIND_FACTORS
+        else f"{kind} not calibrated" for kind in kinds)
 
 
 def scene_strain_error(scene, u2_peak):
-    """strain_model_error of a modal run of ``scene`` whose probe peaked at u2_peak, widened by
-    EXTRAPOLATION_FACTOR beyond the calibrated scenes (calibration_basis)."""
+    """strain_model_error of a modal run of ``scene`` whose probe peaked at u2_peak, times the
+    factor of its kinds (kind_factor)."""
     error = strain_model_error(scene.support, *strain_measures(scene, u2_peak))
-    return error if calibration_basis(scene) == "calibrated" else EXTRAPOLATION_FACTOR * error
+    return error * kind_factor(scene)
 
 
 def strain_model_error(support, peak_squared_slope, step_load_ratio=0.0):
