@@ -242,7 +242,11 @@ OPTIONS = (
     Option("axial", MODAL, "dynamic: axial modes with their inertia; condensed: they follow the "
            "bending quasi-statically (q1 solves the axial equation without inertia, so the "
            "default RK4 step is set by the bending alone; q1, q1' of initial_state are then "
-           "ignored)", check=_choice(AXIAL_MODELS), default="dynamic", choices=AXIAL_MODELS),
+           "ignored)", check=_choice(AXIAL_MODELS), choices=AXIAL_MODELS,
+           default_text="per scene: condensed where auto's condensation bound is <= 1e-4 of the "
+                        "peak (a smooth spin-up), dynamic where a load starts abruptly or an "
+                        "initial_state is given; condensed with etdrk4 "
+                        "(sweepbeam.condensation)"),
     Option("specialize", MODAL + (AUTO,), "compile the step loop for the model's mode counts: "
            "the same results to the last bit, cheaper steps, one compilation (then cached on "
            "disk) per mode set, axial model and integrator", check=boolean,

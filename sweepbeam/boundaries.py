@@ -63,13 +63,21 @@ def _workers(workers):
     return local_cores() if workers is None else integer_in_range("workers", workers, 1, 4096)
 
 
+def boundary_axial(cfg):
+    """The axial model of a trace: the config's, else the dynamic modes (a trace's lines run one
+    model, and only the dynamic modes are right for every scene of them: a sweep's per-scene
+    default, sweepbeam.condensation, would need each scene's model)."""
+    return cfg.axial or "dynamic"
+
+
 class _Lines:
     """The scenes of one formulation's lines, given as (omega_s, T_s, L) arrays, integrated."""
 
     def __init__(self, cfg, formulation, perturbation, workers):
         self.cfg, self.workers, self.formulation = cfg, workers, formulation
+        self.axial = boundary_axial(cfg)
         self.model = build_model(cfg.support, formulation, *cfg.modes, cfg.constant_strain,
-                                 axial=cfg.axial, specialize=cfg.specialize)
+                                 axial=self.axial, specialize=cfg.specialize)
         self.n1, self.n2 = self.model.m11.shape[0], self.model.m22.shape[0]
         self.perturbation = perturbation
         # The initial lateral state along the first bending mode, scaled so that the probe is
@@ -85,7 +93,7 @@ class _Lines:
             beam = Beam(L=length, **self.cfg.material)
             w_a, w_b = step_frequencies(self.model, beam.c_axial, beam.c_bending, omega,
                                         self.cfg.support, self.cfg.modes,
-                                        self.cfg.constant_strain, self.cfg.axial)
+                                        self.cfg.constant_strain, self.axial)
             dt, stride = step_and_stride(self.cfg.integrator,
                                          None if self.cfg.dt == "auto" else self.cfg.dt,
                                          w_a, w_b, self.cfg.output_interval)
@@ -305,7 +313,7 @@ def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3
         deflection=np.nan if deflection is None else deflection,
         scan_low=float(scan[0]), scan_high=float(scan[-1]), scan_points=n_scan,
         rounds=rounds, kernel_calls=batches, support=cfg.support, integrator=cfg.integrator,
-        axial=cfg.axial, t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
+        axial=boundary_axial(cfg), t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
         constant_strain=int(cfg.constant_strain), software="sweepbeam " + __version__,
         **cfg.material)
     return ds

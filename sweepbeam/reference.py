@@ -54,9 +54,7 @@ def step_converged(scene, formulation="proposed", modes=None, tolerance=REFERENC
 
     Returns (final dataset, list of :class:`Refinement`).  Raises if MAX_HALVINGS do not suffice.
     """
-    kwargs = dict(formulation=formulation, modes=modes, integrator="rk4")
-    if axial != "dynamic":
-        kwargs["axial"] = axial
+    kwargs = dict(formulation=formulation, modes=modes, integrator="rk4", axial=axial)
     ds = simulate(scene, **kwargs)
     modes = tuple(int(m) for m in ds.attrs["modes"])
     rows = [Refinement("rk4", ds.attrs["dt"], modes, ds.attrs["kernel_time"], peak(ds.u2_probe),

@@ -7,6 +7,7 @@ import time
 
 from . import auto, exact
 from .body import body_of
+from .condensation import default_axial
 from .exponential import check_axial
 from .formulations import EXACT
 from .modal import INTEGRATORS, simulate_checked
@@ -89,6 +90,8 @@ def _run_modal(scene, formulation, options, started):
     """(the run, its arguments) of a modal formulation's options."""
     integrator, axial, constant_strain = (options["integrator"], options["axial"],
                                           options["constant_strain"])
+    if axial is None:
+        axial = default_axial(scene, integrator, options["initial_state"])
     check_axial(integrator, axial)
     modes = as_modes(options["modes"], scene.support, constant_strain)
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]

@@ -8,7 +8,10 @@ and let RK4 take steps set by the bending alone.
 import numpy as np
 import pytest
 
-from sweepbeam import ConstantSpin, build_model, paper_example, simulate
+from sweepbeam import (ConstantSpin, Scene, Slew, SpinUp, build_model, paper_example, simulate,
+                       sweep)
+from sweepbeam.auto import axial_condensation_error, history_error
+from sweepbeam.condensation import CONDENSED_BY_DEFAULT
 from sweepbeam.baseline import ModalEquations
 from sweepbeam.kernels.batch import RK4
 from sweepbeam.kernels.motion import condensed_state_derivative
@@ -117,7 +120,7 @@ def test_condensed_agrees_with_dynamic_on_the_paper_examples(example, expected):
 
 def test_condensation_allows_a_much_larger_rk4_step():
     scene = paper_example(1)
-    dynamic = simulate(scene, "proposed")
+    dynamic = simulate(scene, "proposed", axial="dynamic")
     condensed = simulate(scene, "proposed", axial="condensed")
     # The default steps: dynamic is held by the 2277 rad/s axial mode, condensed by the bending.
     assert condensed.attrs["dt"] >= 10 * dynamic.attrs["dt"]
@@ -125,7 +128,8 @@ def test_condensation_allows_a_much_larger_rk4_step():
     # one stays within its model error of the converged dynamic solution.
     # (dt * omega_max = 23 > 2.785: simulate warns and names the status unstable_step)
     with pytest.warns(RuntimeWarning, match="past RK4's stability limit"):
-        assert simulate(scene, "proposed", dt=0.01).attrs["status"] == "unstable_step"
+        assert (simulate(scene, "proposed", axial="dynamic", dt=0.01).attrs["status"]
+                == "unstable_step")
     fast = simulate(scene, "proposed", axial="condensed", dt=0.01)
     assert fast.attrs["status"] == "ok"
     assert max_change(fast.u2_probe, dynamic.u2_probe) < 3e-4
@@ -152,16 +156,67 @@ def test_newmark_on_the_condensed_model_converges_and_stays_stable_at_small_step
     assert max_change(rk4.u2_probe, run.u2_probe) < 3e-5
 
 
-def test_dynamic_is_the_default_and_bad_values_are_named():
+@pytest.mark.parametrize("scene", [
+    paper_example(1),
+    paper_example(2),
+    Scene(paper_example(1).beam, "pinned", Slew(omega_s=3.0, T_s=4.0, T_coast=2.0), t_end=10.0),
+], ids=["example 1", "example 2", "pinned slew"])
+def test_a_smooth_spin_up_runs_condensed_by_default_within_the_bound(scene):
+    """Without an axial model given, a load that goes on smoothly runs condensed: the same run as
+    axial="condensed" to the bit, and its history within the condensation bound (relative to the
+    peak, sweepbeam.auto.axial_condensation_error, read before any run) of the dynamic modes'
+    (measured 2.6e-5, 2.9e-5, 1.5e-5 against bounds 8.8e-5, 7.5e-5, 5.4e-5): the default stays
+    as accurate as the dynamic one, whose own error against the exact beam is 3e-4 to 1e-2."""
+    bound = axial_condensation_error(scene)
+    assert bound <= CONDENSED_BY_DEFAULT
+    default = simulate(scene, "proposed")
+    assert default.attrs["axial"] == "condensed"
+    np.testing.assert_array_equal(default.u2_probe,
+                                  simulate(scene, "proposed", axial="condensed").u2_probe)
+    dynamic = simulate(scene, "proposed", axial="dynamic")
+    assert history_error(default, dynamic, scene.beam.L) <= bound
+
+
+def test_an_abrupt_start_runs_the_dynamic_modes_by_default():
+    """A spin already turning at t = 0 rings axial waves that condensed modes cannot carry (their
+    bound is 1, all of the motion, and so is their error): the default is the dynamic modes."""
+    scene = Scene(paper_example(1).beam, "cantilever", ConstantSpin(4.0), t_end=2.0)
+    assert axial_condensation_error(scene) == 1.0
+    default = simulate(scene, "proposed")
+    assert default.attrs["axial"] == "dynamic"
+    dynamic = simulate(scene, "proposed", axial="dynamic")
+    np.testing.assert_array_equal(default.u2_probe, dynamic.u2_probe)
+    condensed = simulate(scene, "proposed", axial="condensed")
+    assert history_error(condensed, dynamic, scene.beam.L) > 0.5
+
+
+def test_the_default_axial_model_follows_the_integrator_and_the_initial_state():
+    """The exponential RK4 runs condensed modes only; an initial state holds axial coordinates,
+    which only the dynamic modes carry."""
     scene = paper_example(1, t_end=1.0)
-    a = simulate(scene, "proposed")
-    b = simulate(scene, "proposed", axial="dynamic")
-    np.testing.assert_array_equal(a.u2_probe, b.u2_probe)
-    assert b.attrs["axial"] == "dynamic"
+    assert simulate(scene, "proposed", integrator="etdrk4").attrs["axial"] == "condensed"
+    state = np.zeros(2 * (2 + 3))
+    assert simulate(scene, "proposed", initial_state=state).attrs["axial"] == "dynamic"
     with pytest.raises(ValueError, match="axial"):
         simulate(scene, "proposed", axial="static")
     with pytest.raises(ValueError, match="axial"):
         build_model("cantilever", "proposed", 2, 3, 2, 3, axial="quasi")
+
+
+def test_a_sweep_gives_each_scene_the_axial_model_simulate_gives_it():
+    """A sweep without an axial model decides it per scene as simulate does (T_s 0: dynamic,
+    T_s 15 s: condensed), says which in its model variable, and runs each scene as simulate."""
+    ds = sweep(support="cantilever", formulations=["proposed"], omega_s=[4.0], T_s=[0.0, 15.0],
+               L=[10.0], t_end=3.0, output_interval=0.01, workers=1, progress=False)
+    assert ds.attrs["axial"] == "per_scene"
+    for t_s, axial in ((0.0, "dynamic"), (15.0, "condensed")):
+        at = ds.sel(formulation="proposed", omega_s=4.0, T_s=t_s, L=10.0)
+        assert f"axial={axial}" in str(at.model.values)
+        alone = simulate(Scene(paper_example(1).beam, "cantilever",
+                               SpinUp(omega_s=4.0, T_s=t_s) if t_s else ConstantSpin(4.0),
+                               t_end=3.0), "proposed", output_interval=0.01)
+        assert alone.attrs["axial"] == axial
+        np.testing.assert_array_equal(at.u2_probe.values, alone.u2_probe.values)
 
 
 def test_condensed_constant_spin_starts_from_the_static_stretch():

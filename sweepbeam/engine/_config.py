@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..auto import AUTO, DEFAULT_TOLERANCE
-from ..exponential import check_axial
+from ..exponential import EXPONENTIAL_RK4, check_axial
 from ..formulations import ALL_FORMULATIONS
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
@@ -72,6 +72,9 @@ TOP_KEYS = ("support", "formulations", "t_end", "grid", "material", "scene",
 # The hash is of the canonical form as first written, when output_interval was history_interval:
 # the files and checkpoints of sweeps run before keep being reused and resumed.
 HASHED_NAMES = {"output_interval": "history_interval"}
+# The axial model of a config that gives none, in its hash and attrs: each scene's by
+# sweepbeam.condensation.default_axial (the model variable says which ran).
+PER_SCENE = "per_scene"
 SCENE_KEYS = tuple(SCALARS) + ("spin", "spin_table", "bending")
 # The axes of the classic grid (and of trace_boundaries); every scalar is a grid axis now.
 GRID_AXES = CLASSIC_AXES
@@ -99,7 +102,7 @@ class SweepConfig:
     spin: str = "spin_up"
     spin_table: object = None  # the TabulatedSpin of spin "tabulated"
     bending: str = "chordwise"
-    axial: str = "dynamic"
+    axial: str | None = None  # None: per scene (sweepbeam.condensation.default_axial)
     # How the scenes are run, not what they give (bit-identical results): not in the hash.
     specialize: bool = False
     # Cable elements of the exact formulation (None: its converged default).
@@ -180,7 +183,8 @@ class SweepConfig:
             material=self.material,
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
-            **({} if self.axial == "dynamic" else {"axial": self.axial}),
+            # "dynamic" was the default before the per-scene one: its configs keep their hash.
+            **({} if self.axial == "dynamic" else {"axial": self.axial or PER_SCENE}),
             **({} if self.elements is None else {"elements": self.elements}),
             **({"tolerance": self.tolerance} if AUTO in self.formulations else {}),
             **({"scene": scene} if scene else {}),
@@ -402,7 +406,10 @@ def _run_options(mapping, support, formulations):
                                     options["constant_strain"]).as_tuple()
     except ValueError as err:
         raise type(err)(f"modes = {given.get('modes')!r}: {err}") from None
-    check_axial(options["integrator"], options["axial"])
+    if options["axial"] is None and options["integrator"] == EXPONENTIAL_RK4:
+        options["axial"] = "condensed"  # the only axial model it runs (a per-scene choice else)
+    if options["axial"] is not None:
+        check_axial(options["integrator"], options["axial"])
     if AUTO in formulations:
         if options["dt"] != "auto":
             raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "

@@ -4,6 +4,7 @@ import numpy as np
 from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN
 from ..modes import SUPPORTS
 from ..auto import AUTO
+from ._config import PER_SCENE
 from ..status import Status
 
 # within_tolerance of a fixed formulation's scene (its flags: no, yes, not_auto).
@@ -85,9 +86,10 @@ class SceneResults:
             omega_axial_max=over_step("omega_axial_max", plan.omega_axial_max),
             omega_bending_max=over_step("omega_bending_max", plan.omega_bending_max),
         )
+        if has_auto or plan.per_scene_axial:  # the models differ from scene to scene
+            variables["model"] = over_grid("model", self.model.astype(str))
         if has_auto:
             variables.update(
-                model=over_grid("model", self.model.astype(str)),
                 **{name: over_grid(name, getattr(self, name))
                    for name in ("error_estimate", "error_estimate_strain", "within_tolerance",
                                 "decision_kernel_time")})
@@ -112,7 +114,7 @@ def settings_attrs(cfg):
         dt_setting=np.nan if cfg.dt == "auto" else cfg.dt,
         t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
         mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
-        constant_strain=int(cfg.constant_strain), axial=cfg.axial,
+        constant_strain=int(cfg.constant_strain), axial=cfg.axial or PER_SCENE,
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
         **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),

@@ -24,6 +24,7 @@ from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
 from ..body import body_of
+from ..condensation import default_axial
 
 # The scalars a scene's step depends on: the model's body (hub_radius, tip body, damping, and
 # rho and L through the ratios), the frequency scales EA/(rho L^2), EI/(rho L^4), and the peak
@@ -73,7 +74,12 @@ class ScenePlan:
                          at_least=fixed_dt is None)
         self.grid = config.grid()
         self.dims = config.dims
-        self.step_dims = ("formulation",) + tuple(a for a in config.axes if a in STEP_SCALARS)
+        # A per-scene axial model (the config gives none) depends on how the load goes on (T_s,
+        # a ripple, the base), not only on the step's scalars: every axis is a step axis then.
+        self.per_scene_axial = config.axial is None and any(
+            f not in (auto.AUTO, EXACT) for f in config.formulations)
+        self.step_dims = ("formulation",) + tuple(
+            a for a in config.axes if self.per_scene_axial or a in STEP_SCALARS)
         self._fixed = fixed_dt
         self._plan_steps(n_intervals, max_steps)
         self._decide()
@@ -106,11 +112,9 @@ class ScenePlan:
                 self.dt[f] = self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
                 self.stride[f] = 0
                 continue
-            choice = auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
-                                      np.nan, cfg.specialize)
             subs = list(np.ndindex(shape[1:]))
             scenes = [self.grid.scene(self._step_index(sub)) for sub in subs]
-            keys = [model_key(choice, scene) for scene in scenes]
+            keys = [model_key(self._choice(formulation, scene), scene) for scene in scenes]
             for sub, key, (dt, stride, w_a, w_b) in zip(subs, keys, self._steps(keys, scenes)):
                 # One point past the limit is refused by name (and before its stride could
                 # overflow int64).
@@ -123,6 +127,16 @@ class ScenePlan:
                 self.dt[point], self.stride[point] = dt, stride
                 self.omega_axial_max[point], self.omega_bending_max[point] = w_a, w_b
                 self.step_model[point] = self._model_id(f, key)
+
+    def _choice(self, formulation, scene):
+        """The ModelChoice of a fixed formulation's scene: the config's, its axial model the
+        scene's own default where the config gives none (sweepbeam.condensation)."""
+        cfg = self.config
+        axial = cfg.axial
+        if axial is None:
+            axial = "dynamic" if formulation == EXACT else default_axial(scene, cfg.integrator)
+        return auto.ModelChoice(formulation, tuple(cfg.modes), axial, cfg.integrator, np.nan,
+                                cfg.specialize)
 
     def _model_id(self, f, key):
         if (f, key) not in self._model_index:
@@ -154,7 +168,7 @@ class ScenePlan:
             w_a, w_b = step_frequency_bounds(
                 model, [b.c_axial for b in beams], [b.c_bending for b in beams],
                 [scenes[i].spin.omega_max for i in points], cfg.support, cfg.modes,
-                cfg.constant_strain, cfg.axial, body)
+                cfg.constant_strain, choice.axial, body)
             for i, a, b in zip(points, w_a.tolist(), w_b.tolist()):
                 out[i] = step_and_stride(cfg.integrator, self._fixed, a, b,
                                          cfg.output_interval) + (a, b)
