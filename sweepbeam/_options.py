@@ -246,7 +246,9 @@ OPTIONS = (
            default_text="per scene: condensed where auto's condensation bound is <= 1e-4 of the "
                         "peak (a smooth spin-up), dynamic where a load starts abruptly or an "
                         "initial_state is given; condensed with etdrk4 "
-                        "(sweepbeam.condensation)"),
+                        "(sweepbeam.condensation)",
+           config_none="per_scene", config_text='"per_scene" (the default: each scene its own, '
+                                                'the model variable says which) or a model'),
     Option("specialize", MODAL + (AUTO,), "compile the step loop for the model's mode counts: "
            "the same results to the last bit, cheaper steps, one compilation (then cached on "
            "disk) per mode set, axial model and integrator", check=boolean,
@@ -437,7 +439,7 @@ def _config_value(key, row, raw):
         return None
     if row.check is boolean and not isinstance(raw, bool):  # TOML spells them true and false
         raise ParameterTypeError(f"{key} must be true or false; got {raw!r}")
-    if isinstance(token, str) and isinstance(raw, str):
+    if isinstance(token, str) and isinstance(raw, str) and not row.choices:
         unit = f" ({row.unit})" if row.unit else ""
         raise ParameterTypeError(f"{key} must be {token!r} or {row.accepts.split(';')[0]}{unit}; "
                                  f"got {raw!r}")

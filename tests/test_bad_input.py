@@ -332,9 +332,9 @@ def test_max_steps_override_lets_a_long_run_through():
     is then refused by the next bound, memory, which no override lifts)."""
     scene = sb.paper_example(1, t_end=1e8)  # 1.7e11 steps of 0.59 ms
     with pytest.raises(ValueError, match="GiB"):
-        sb.simulate(scene, "proposed", output_every=1, max_steps=10**12)
+        sb.simulate(scene, "proposed", axial="dynamic", output_every=1, max_steps=10**12)
     with pytest.raises(ValueError, match="max_steps"):
-        sb.simulate(scene, "proposed", output_every=1)
+        sb.simulate(scene, "proposed", axial="dynamic", output_every=1)
 
 
 def test_stale_temporaries_of_the_same_output_are_removed(tmp_path):
@@ -380,7 +380,7 @@ def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
     from sweepbeam.engine._plan import ScenePlan
 
     plan = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
-                                     "t_end": 4.0, "dt": 0.01,
+                                     "t_end": 4.0, "dt": 0.01, "axial": "dynamic",
                                      "grid": {"T_s": [2.0, 5.0, 8.0], "L": [10.0]}}))
     late, step = plan.warnings()
     assert late.startswith("T_s = 5, 8 s > t_end = 4 s") and "steady_mean" in late
@@ -395,7 +395,7 @@ def test_plan_warns_of_late_spin_up_and_of_rk4_steps_past_the_limit():
 def test_rk4_past_its_step_limit_warns_and_marks_unstable_step():
     """The issue's case (example 2, dt = 10 ms): dt * omega_max = 15, far past 2.785."""
     with pytest.warns(RuntimeWarning, match=r"dt \* omega_max = 15.2 > 2.785"):
-        ds = sb.simulate(sb.paper_example(2, t_end=2.0), "proposed", dt=0.01)
+        ds = sb.simulate(sb.paper_example(2, t_end=2.0), "proposed", axial="dynamic", dt=0.01)
     assert ds.attrs["status"] == "unstable_step"
     # Newmark is not step-limited: the same step runs without a warning.
     with warnings.catch_warnings():

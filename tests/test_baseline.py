@@ -94,7 +94,7 @@ def test_probe_history_agrees_with_sweepbeam_rk4():
     """
     scene = paper_example(1, t_end=4.0)
     rtol = 1e-9
-    rk4 = simulate(scene, "proposed", integrator="rk4")
+    rk4 = simulate(scene, "proposed", integrator="rk4", axial="dynamic")  # the baseline's model
     ivp = solve_scene(scene, "proposed", method="DOP853", rtol=rtol)
     assert ivp.attrs["status"] == "ok"
     np.testing.assert_allclose(ivp.time, rk4.time, rtol=0, atol=1e-12)

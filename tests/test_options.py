@@ -207,7 +207,7 @@ def test_a_key_at_its_default_passes_whatever_the_formulations():
     """TOML has no null and a canonical form writes every key: the defaults are "not given"."""
     exact = dict(CONFIG, formulations=["exact"])
     assert parse_config(dict(exact, integrator="rk4", dt="auto", modes=[2, 3, 2, 3],
-                             constant_strain=True, axial="dynamic", specialize=False,
+                             constant_strain=True, axial="per_scene", specialize=False,
                              tolerance=0.01)) == parse_config(exact)
     cfg = parse_config(exact)
     assert parse_config(cfg.canonical()) == cfg

@@ -41,15 +41,18 @@ def test_dataset_layout_and_metadata(reference):
     assert ds.status.dims == ("formulation", "omega_s", "T_s", "L")
     assert list(ds.formulation.values) == ["linear", "proposed"]
     for name, var in ds.data_vars.items():
-        assert "units" in var.attrs and "long_name" in var.attrs, name
+        # a string (the model each scene ran) has a name, no unit
+        assert "long_name" in var.attrs and ("units" in var.attrs or var.dtype.kind in "OU"), name
     assert ds.status.dtype == np.int8
     assert list(ds.status.attrs["flag_values"]) == [0, 1, 2, 3, 4]
     assert ds.status.attrs["flag_meanings"] == "ok diverged inaccurate unstable_step unverified"
     for key in ("support", "integrator", "t_end", "modes", "config", "config_hash", "software",
                 "created", "rho", "E", "A", "I"):
         assert key in ds.attrs, key
-    # The step depends on L (axial frequencies ~ 1/L) and is the same for every T_s.
-    assert ds.dt.dims == ("formulation", "omega_s", "L") and np.all(np.diff(ds.dt[0, 0]) > 0)
+    # The step depends on T_s through the per-scene axial model (a spin from t = 0 runs the
+    # dynamic modes, sweepbeam.condensation) and then on L (axial frequencies ~ 1/L).
+    assert ds.dt.dims == ("formulation", "omega_s", "T_s", "L")
+    assert np.all(np.diff(ds.dt.sel(T_s=0.0)[0, 0]) > 0)
 
 
 def test_divergence_is_flagged_and_the_rest_continue(reference):

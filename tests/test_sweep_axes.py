@@ -39,10 +39,11 @@ def test_dims_are_named_after_the_axes_with_units(paper_axes):
     for axis, unit in (("rho", "kg/m"), ("hub_radius", "m"), ("E", "Pa"), ("omega_s", "rad/s")):
         assert ds[axis].attrs["units"] == unit and ds[axis].attrs["long_name"], axis
     for name, var in ds.variables.items():
-        if name != "formulation":
+        if name not in ("formulation", "model"):  # strings: a name, no unit
             assert "units" in var.attrs and "long_name" in var.attrs, name
-    # The step depends on the material and omega_s, not on T_s; the fixed material is in attrs.
-    assert ds.dt.dims == ("formulation", "omega_s", "L", "rho", "hub_radius", "E")
+    # The step depends on the material and omega_s, and on T_s through the per-scene axial
+    # model (sweepbeam.condensation: how the load goes on); the fixed material is in attrs.
+    assert ds.dt.dims == ("formulation", "omega_s", "T_s", "L", "rho", "hub_radius", "E")
     assert "rho" not in ds.attrs and "E" not in ds.attrs
     assert ds.attrs["A"] == MATERIAL["A"] and ds.attrs["I"] == MATERIAL["I"]
     assert json.loads(ds.attrs["config"])["dims"] == list(ds.status.dims)
@@ -93,15 +94,18 @@ def test_resume_over_new_axes_is_bit_identical(paper_axes, tmp_path, monkeypatch
 
 
 # The config of tests/test_sweep.py and its hash as the code before issue 15 wrote it: a
-# changed canonical form would orphan every checkpoint and file of an existing sweep.
+# changed canonical form would orphan every checkpoint and file of an existing sweep.  Those
+# sweeps ran the dynamic axial modes, then the default: said explicitly, they keep their hash,
+# while the per-scene default (sweepbeam.condensation) computes other results and hashes apart.
 SMALL = dict(support="cantilever", formulations=["linear", "proposed"], t_end=2.0,
-             grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 1.0], L=[10.0, 12.0, 14.0]))
+             axial="dynamic", grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 1.0], L=[10.0, 12.0, 14.0]))
 SMALL_HASH = "21bba365baccd72365c559d3ace10266f4c27b8596a21685c10ba3914c295d3a"
 
 
 def test_todays_configs_keep_their_hash_and_layout():
     cfg = parse_config(SMALL)
     assert cfg.hash == SMALL_HASH and cfg.is_classic
+    assert parse_config({k: v for k, v in SMALL.items() if k != "axial"}).hash != SMALL_HASH
     assert cfg.dims == ("formulation", "omega_s", "T_s", "L")
     # The axes in another order, or given in [scene] defaults: the same scenes, the same dims.
     swapped = dict(SMALL, grid=dict(L=SMALL["grid"]["L"], T_s=[0.0, 1.0], omega_s=[2.0, 12.0]),

@@ -94,9 +94,12 @@ def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():
                               grid_T_s=[0.0]))
     assert same.hash == cfg.hash
     assert parse_config(with_(t_end=2.0)).hash != parse_config(GOOD).hash
-    # The default axial model leaves the hash as it was before the key existed.
-    assert parse_config(with_(axial="dynamic")).hash == parse_config(GOOD).hash
-    assert parse_config(with_(axial="condensed")).hash != parse_config(GOOD).hash
+    # The dynamic axial model leaves the hash as it was before the key existed (it was the
+    # default then); the per-scene default (sweepbeam.condensation) runs other models.
+    dynamic = parse_config(with_(axial="dynamic")).hash
+    assert len({dynamic, parse_config(with_(axial="condensed")).hash,
+                parse_config(GOOD).hash}) == 3
+    assert parse_config(with_(axial="per_scene")).hash == parse_config(GOOD).hash
     # Specialized kernels give the same bits: how a sweep runs, not what it gives.
     assert parse_config(with_(specialize=True)).hash == parse_config(GOOD).hash
     # Keyword settings and grid axes override the mapping.

@@ -302,7 +302,7 @@ def test_a_too_long_step_is_warned_about_on_every_call():
     scene = sb.paper_example(1, **SHORT)
     for _ in range(2):  # the second from the remembered plan
         with pytest.warns(RuntimeWarning, match="past RK4's stability limit") as record:
-            sb.simulate(scene, formulation="proposed", dt=0.01)
+            sb.simulate(scene, formulation="proposed", axial="dynamic", dt=0.01)
         assert record[0].filename == __file__  # the caller's line, not sweepbeam's
 
 
@@ -328,7 +328,8 @@ def test_a_long_run_plan_keeps_no_samples_and_gives_the_same_run(monkeypatch):
     SIMULATE._plan.cache_clear()
     long_runs = [sb.simulate(scene, formulation="linear") for _ in range(2)]
     plan = SIMULATE._plan(scene, "linear", sb.scenes.as_modes(None, "cantilever"), "rk4", None,
-                          None, True, "dynamic", False, sb._validation.DEFAULT_MAX_STEPS)
+                          None, True, kept.attrs["axial"], False,
+                          sb._validation.DEFAULT_MAX_STEPS)
     assert SIMULATE._plan.cache_info().currsize == 1  # the runs' own plan, looked up
     assert plan.kept_samples is None and plan.n_out > 1
     for ds in long_runs:

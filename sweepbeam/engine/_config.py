@@ -406,6 +406,8 @@ def _run_options(mapping, support, formulations):
                                     options["constant_strain"]).as_tuple()
     except ValueError as err:
         raise type(err)(f"modes = {given.get('modes')!r}: {err}") from None
+    if options["axial"] == PER_SCENE:
+        options["axial"] = None
     if options["axial"] is None and options["integrator"] == EXPONENTIAL_RK4:
         options["axial"] = "condensed"  # the only axial model it runs (a per-scene choice else)
     if options["axial"] is not None:
