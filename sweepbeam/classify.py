@@ -40,10 +40,10 @@ import xarray as xr
 from ._variables import make_dataset, now, variable
 from .auto import AUTO, ModelChoice
 from .body import body_of
-from .engine._config import diff_configs, parse_config
+from .engine._config import PER_SCENE, diff_configs, parse_config
 from .engine._grid import CLASSIC_AXES, MATERIAL, SCALARS, SceneGrid, defaults
 from .engine._plan import STEP_SCALARS
-from .formulations import EXACT
+from .formulations import EXACT, PROPOSED
 from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Scene, TabulatedSpin
 from .simulate import simulate
@@ -214,17 +214,19 @@ def parse_model(name):
 
 def _dynamics_dims(result):
     """The dims the linearized dynamics vary over: those of the step (``dt``): formulation and
-    the step's scalars of a grid of fixed formulations; every dim where auto chose per scene."""
+    the step's scalars of a grid of fixed formulations; every dim where the models were chosen
+    per scene (auto, or a fixed formulation's per-scene axial model: the ``model`` variable)."""
     dims = result.status.dims
-    if AUTO in result.formulation.values:
+    if AUTO in result.formulation.values or "model" in result:
         return dims
     return tuple(d for d in dims if d == "formulation" or d in STEP_SCALARS)
 
 
 def scene_models(result, dims=None):
     """The ModelChoice of every scene over ``dims`` (default :func:`_dynamics_dims`): the
-    config's settings for a fixed formulation (from the attrs), the ``model`` variable parsed
-    for an auto row.  An object array over dims."""
+    ``model`` variable parsed where the sweep wrote one (auto's choices, a per-scene axial
+    model), else the config's settings for a fixed formulation (from the attrs).  An object
+    array over dims."""
     dims = _dynamics_dims(result) if dims is None else dims
     shape = tuple(result[d].size for d in dims)
     table = np.empty(shape, object)
@@ -232,7 +234,7 @@ def scene_models(result, dims=None):
     axis = dims.index("formulation")
     for i, formulation in enumerate(result.formulation.values):
         row = (slice(None),) * axis + (i,)
-        if formulation == AUTO:
+        if formulation == AUTO or (formulation == PROPOSED and attrs.get("axial") == PER_SCENE):
             if "model" not in result:
                 raise ValueError("an auto row needs the variable 'model' (the model each scene "
                                  "ran): give the Dataset the sweep wrote")
@@ -242,9 +244,11 @@ def scene_models(result, dims=None):
             parsed = {name: parse_model(name) for name in np.unique(names.astype(str))}
             table[row] = np.vectorize(parsed.__getitem__, otypes=[object])(names.astype(str))
         else:
+            # per scene, the other formulations run the dynamic modes (sweepbeam.condensation)
+            axial = attrs.get("axial", "dynamic")
             table[row] = ModelChoice(str(formulation), tuple(int(m) for m in attrs["modes"]),
-                                     attrs.get("axial", "dynamic"), attrs["integrator"],
-                                     math.nan)
+                                     "dynamic" if axial == PER_SCENE else axial,
+                                     attrs["integrator"], math.nan)
     return table
 
 

@@ -11,6 +11,7 @@ before any run (sweepbeam.auto.axial_condensation_error).
 """
 from .auto._estimates import axial_condensation_error
 from .exponential import EXPONENTIAL_RK4
+from .formulations import PROPOSED
 
 # The largest condensation bound (relative to the peak) at which a named formulation condenses by
 # default: below the default model's own error against the exact beam on every scene measured
@@ -19,12 +20,14 @@ from .exponential import EXPONENTIAL_RK4
 CONDENSED_BY_DEFAULT = 1e-4
 
 
-def default_axial(scene, integrator, initial_state=None):
-    """"condensed" or "dynamic": the axial model of ``scene`` when none is given.  The exponential
-    RK4 runs condensed modes only; a given initial state holds axial coordinates and rates, which
-    only the dynamic modes carry."""
+def default_axial(scene, formulation, integrator, initial_state=None):
+    """"condensed" or "dynamic": the axial model of ``scene`` run by ``formulation`` when none is
+    given.  The exponential RK4 runs condensed modes only; a given initial state holds axial
+    coordinates and rates, which only the dynamic modes carry; the bound is the proposed
+    method's (derived and validated on it, docs/auto.md): the paper's other formulations, whose
+    failures the stability maps show, keep the dynamic modes they are known by."""
     if integrator == EXPONENTIAL_RK4:
         return "condensed"
-    if initial_state is not None:
+    if initial_state is not None or formulation != PROPOSED:
         return "dynamic"
     return "condensed" if axial_condensation_error(scene) <= CONDENSED_BY_DEFAULT else "dynamic"

@@ -19,6 +19,7 @@ FORMULATIONS = ("linear", "hdv", "naive", "proposed")
 # Every formulation simulate and sweep run: the modal ones above and the fully nonlinear beam of
 # cable elements (sweepbeam/exact.py), which has no modal model.
 EXACT = "exact"
+PROPOSED = "proposed"  # the seed paper's mode approximation method
 ALL_FORMULATIONS = FORMULATIONS + (EXACT,)
 # "dynamic": axial modes with their inertia.  "condensed": axial modes solved quasi-statically
 # from the axial equation at every evaluation (kernels/motion.py): their frequencies sit far

@@ -91,7 +91,7 @@ def _run_modal(scene, formulation, options, started):
     integrator, axial, constant_strain = (options["integrator"], options["axial"],
                                           options["constant_strain"])
     if axial is None:
-        axial = default_axial(scene, integrator, options["initial_state"])
+        axial = default_axial(scene, formulation, integrator, options["initial_state"])
     check_axial(integrator, axial)
     modes = as_modes(options["modes"], scene.support, constant_strain)
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]

@@ -83,7 +83,8 @@ def test_an_auto_sweep_stores_what_simulate_decides(mixed):
             fixed = ds.sel(formulation="proposed", **at)
             assert np.isnan(float(fixed.error_estimate))
             assert int(fixed.within_tolerance) == 2  # not_auto: auto did not choose it
-            assert fixed.model.item().startswith("proposed modes=2,3,2,3 axial=dynamic rk4")
+            # a smooth spin-up: the proposed method's default condenses (sweepbeam.condensation)
+            assert fixed.model.item().startswith("proposed modes=2,3,2,3 axial=condensed rk4")
 
 
 def _rest_frequency(model, length):
@@ -213,7 +214,7 @@ def test_a_tip_mass_grid_with_a_fixed_length_is_classified_and_mapped(tip, tmp_p
     assert classified.attrs["reference"] == "exact"
     # A tip mass lowers every frequency (Rayleigh: more mass, same stiffness): the
     # linearization carries the body.
-    w = classified.omega_max.sel(formulation="proposed", omega_s=1.0)
+    w = classified.omega_max.sel(formulation="proposed", omega_s=1.0).isel(T_s=0)
     assert w.dims == ("tip_mass",) and float(w.sel(tip_mass=0.5)) < float(w.sel(tip_mass=0.0))
     view, _, selected = map_view(classified, {"tip_mass": 0.5})
     assert view.status.dims == ("formulation", "omega_s", "T_s", "L") and selected == {"tip_mass": 0.5}

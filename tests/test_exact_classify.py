@@ -12,7 +12,8 @@ def classified():
     # von Karman's strain holds; at 14 m it swings 4.8 m and the proposed method's peak is 9 %
     # high (measured); at 14 m, 4 rad/s the proposed model diverges while the exact beam swings
     # 8 m and survives.
-    config = dict(support="cantilever", formulations=["proposed"], t_end=10.0,
+    # the dynamic axial modes, whose divergence at a far swing is read below
+    config = dict(support="cantilever", formulations=["proposed"], t_end=10.0, axial="dynamic",
                   output_interval=0.05, grid=dict(omega_s=[2.0, 4.0], T_s=[5.0], L=[10.0, 14.0]))
     result = sb.sweep(config, scheduler="threads", workers=2, progress=False)
     return sb.classify(result, scheduler="threads", workers=2)

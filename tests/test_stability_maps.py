@@ -22,8 +22,9 @@ GRIDS = {
 @pytest.fixture(scope="module", params=["cantilever", "pinned"])
 def classified(request):
     support = request.param
+    # every formulation on the dynamic axial modes (the fixture's steps are read below)
     config = dict(support=support, formulations=list(sb.FORMULATIONS), t_end=20.0,
-                  output_interval=0.05, grid=GRIDS[support])
+                  output_interval=0.05, axial="dynamic", grid=GRIDS[support])
     result = sb.sweep(config, scheduler="threads", workers=2, progress=False)
     return sb.classify(result, scheduler="threads", workers=2)
 

@@ -42,7 +42,9 @@ def fixed_step_sweeps():
     """A fixed 0.8 ms step over L: dt * omega_max = 18.2 m / L crosses the RK4 limit at 6.4 m."""
     # output_interval 0.04 s is 50 steps: t_end is a whole number of samples (0.05 s would be
     # 62.5 steps, which the sweep refuses rather than rounding).
+    # the dynamic axial modes: their top frequency sets the step limit read below
     common = dict(support="cantilever", formulations=["proposed", "linear"], dt=8e-4, t_end=6.0,
+                  axial="dynamic",
                   output_interval=0.04, grid=dict(omega_s=[2.0, 8.0], T_s=[5.0], L=[4.0, 6.0, 8.0]))
     return {name: sb.sweep(dict(common, integrator=name), scheduler="threads", workers=2,
                            progress=False) for name in ("rk4", "newmark")}

@@ -20,8 +20,9 @@ SWEEP_RUN = importlib.import_module("sweepbeam.engine._run")
 MATERIAL = sb.scenes.PAPER_MATERIAL
 # Paper scenes over new axes (material, a zero hub radius): the kernels run them today.  Short:
 # the proposed method's generic RK4 loop, compiled for the rest of the suite too.
+# The dynamic axial modes: the material's scaling of the top axial frequency is read below.
 PAPER_AXES = dict(support="cantilever", formulations=["proposed", "hdv"], t_end=0.5,
-                  output_interval=0.01,
+                  output_interval=0.01, axial="dynamic",
                   grid=dict(rho=[1.2, 2.0], omega_s=[3.0, 5.0], hub_radius=[0.0], T_s=[1.0],
                             E=[7.0e10, 9.0e10]))
 
@@ -39,11 +40,10 @@ def test_dims_are_named_after_the_axes_with_units(paper_axes):
     for axis, unit in (("rho", "kg/m"), ("hub_radius", "m"), ("E", "Pa"), ("omega_s", "rad/s")):
         assert ds[axis].attrs["units"] == unit and ds[axis].attrs["long_name"], axis
     for name, var in ds.variables.items():
-        if name not in ("formulation", "model"):  # strings: a name, no unit
+        if name != "formulation":
             assert "units" in var.attrs and "long_name" in var.attrs, name
-    # The step depends on the material and omega_s, and on T_s through the per-scene axial
-    # model (sweepbeam.condensation: how the load goes on); the fixed material is in attrs.
-    assert ds.dt.dims == ("formulation", "omega_s", "T_s", "L", "rho", "hub_radius", "E")
+    # The step depends on the material and omega_s, not on T_s; the fixed material is in attrs.
+    assert ds.dt.dims == ("formulation", "omega_s", "L", "rho", "hub_radius", "E")
     assert "rho" not in ds.attrs and "E" not in ds.attrs
     assert ds.attrs["A"] == MATERIAL["A"] and ds.attrs["I"] == MATERIAL["I"]
     assert json.loads(ds.attrs["config"])["dims"] == list(ds.status.dims)
@@ -58,7 +58,7 @@ def test_every_scene_equals_simulate_of_its_scene(paper_axes, formulation):
             for omega in (3.0, 5.0):
                 beam = sb.Beam(rho=rho, E=E, A=MATERIAL["A"], I=MATERIAL["I"], L=10.0)
                 alone = sb.simulate(sb.Scene(beam, "cantilever", sb.SpinUp(omega, 1.0), 0.5),
-                                    formulation=formulation)
+                                    formulation=formulation, axial="dynamic")
                 swept = paper_axes.sel(formulation=formulation, rho=rho, E=E, omega_s=omega)
                 np.testing.assert_array_equal(swept.u2_probe.values.reshape(-1),
                                               alone.u2_probe.values)

@@ -183,8 +183,7 @@ class SweepConfig:
             material=self.material,
             # Only when not the default, so that configs written before the key existed keep
             # their hash (and their checkpoints stay resumable).
-            # "dynamic" was the default before the per-scene one: its configs keep their hash.
-            **({} if self.axial == "dynamic" else {"axial": self.axial or PER_SCENE}),
+            axial=self.axial or PER_SCENE,
             **({} if self.elements is None else {"elements": self.elements}),
             **({"tolerance": self.tolerance} if AUTO in self.formulations else {}),
             **({"scene": scene} if scene else {}),
@@ -196,7 +195,10 @@ class SweepConfig:
 
     @property
     def hash(self):
-        hashed = {HASHED_NAMES.get(key, key): value for key, value in self.canonical().items()}
+        hashed = {HASHED_NAMES.get(key, key): value for key, value in self.canonical().items()
+                  # the dynamic axial modes were the default, left out of the hash: their
+                  # sweeps' checkpoints stay resumable
+                  if (key, value) != ("axial", "dynamic")}
         return hashlib.sha256(json.dumps(hashed, sort_keys=True).encode()).hexdigest()
 
 

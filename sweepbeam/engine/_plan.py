@@ -18,7 +18,7 @@ import os
 import numpy as np
 
 from .. import auto, exact
-from ..formulations import EXACT
+from ..formulations import EXACT, PROPOSED
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
@@ -76,8 +76,7 @@ class ScenePlan:
         self.dims = config.dims
         # A per-scene axial model (the config gives none) depends on how the load goes on (T_s,
         # a ripple, the base), not only on the step's scalars: every axis is a step axis then.
-        self.per_scene_axial = config.axial is None and any(
-            f not in (auto.AUTO, EXACT) for f in config.formulations)
+        self.per_scene_axial = config.axial is None and PROPOSED in config.formulations
         self.step_dims = ("formulation",) + tuple(
             a for a in config.axes if self.per_scene_axial or a in STEP_SCALARS)
         self._fixed = fixed_dt
@@ -134,7 +133,7 @@ class ScenePlan:
         cfg = self.config
         axial = cfg.axial
         if axial is None:
-            axial = "dynamic" if formulation == EXACT else default_axial(scene, cfg.integrator)
+            axial = default_axial(scene, formulation, cfg.integrator)
         return auto.ModelChoice(formulation, tuple(cfg.modes), axial, cfg.integrator, np.nan,
                                 cfg.specialize)
 
@@ -275,9 +274,16 @@ class ScenePlan:
         """The model string of every scene (flat order); a fixed formulation's step is the
         config's (or steps.py's default, per point of the step grid)."""
         dt = "default" if self.config.dt == "auto" else f"{self.config.dt:.6g}"
-        names = np.array([m.name if not np.isnan(m.dt) else
-                          m.name.replace("dt=nan", f"dt={dt}") for _, m, _ in self.models],
-                         dtype=object)
+        elements = self.config.elements or "default"
+
+        def name(model):
+            if not np.isnan(model.dt):
+                return model.name
+            if model.formulation == EXACT:  # the exact beam's own integrator and mesh
+                return f"exact elements={elements} generalized_alpha dt={dt}"
+            return model.name.replace("dt=nan", f"dt={dt}")
+
+        names = np.array([name(m) for _, m, _ in self.models], dtype=object)
         return names[self.scene_model]
 
     @property
