@@ -7,8 +7,9 @@ OUTPUT = 0.01  # s; every run samples the same times so that histories subtract 
 
 
 def histories(integrator, per_output, variable):
-    scene = sb.paper_example(1)
-    return [sb.simulate(scene, "proposed", integrator=integrator, dt=OUTPUT / k, output_interval=OUTPUT)[variable].values
+    scene = sb.paper_example(1)  # the dynamic axial modes, whose frequencies show the order
+    return [sb.simulate(scene, "proposed", integrator=integrator, axial="dynamic", dt=OUTPUT / k,
+                        output_interval=OUTPUT)[variable].values
             for k in per_output]
 
 

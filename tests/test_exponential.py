@@ -256,11 +256,16 @@ def test_a_sweep_gives_simulates_bits():
 
 
 def test_refused_without_condensed_axial_modes():
+    """The dynamic axial modes are refused by name; without an axial model given, the
+    exponential RK4 runs the condensed ones (its only model)."""
     with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial = 'condensed'"):
-        sb.simulate(EXAMPLE, formulation="proposed", integrator="etdrk4")
+        sb.simulate(EXAMPLE, formulation="proposed", integrator="etdrk4", axial="dynamic")
     with pytest.raises(ValueError, match="integrator 'etdrk4' needs axial = 'condensed'"):
         sb.sweep(dict(support="cantilever", formulations=["proposed"], integrator="etdrk4",
-                      grid=dict(omega_s=6.0, T_s=15.0, L=10.0)), progress=False)
+                      axial="dynamic", grid=dict(omega_s=6.0, T_s=15.0, L=10.0)),
+                 progress=False)
+    assert sb.simulate(EXAMPLE, formulation="proposed",
+                       integrator="etdrk4").attrs["axial"] == "condensed"
     # the kernel's own check: propagators go with the exponential integrator and only with it
     with pytest.raises(ValueError, match="propagators"):
         integrate_batch(condensed_model(), ETDRK4, *([None] * 17))
