@@ -20,8 +20,9 @@ SWEEP_RUN = importlib.import_module("sweepbeam.engine._run")
 MATERIAL = sb.scenes.PAPER_MATERIAL
 # Paper scenes over new axes (material, a zero hub radius): the kernels run them today.  Short:
 # the proposed method's generic RK4 loop, compiled for the rest of the suite too.
+# The dynamic axial modes: the material's scaling of the top axial frequency is read below.
 PAPER_AXES = dict(support="cantilever", formulations=["proposed", "hdv"], t_end=0.5,
-                  output_interval=0.01,
+                  output_interval=0.01, axial="dynamic",
                   grid=dict(rho=[1.2, 2.0], omega_s=[3.0, 5.0], hub_radius=[0.0], T_s=[1.0],
                             E=[7.0e10, 9.0e10]))
 
@@ -57,7 +58,7 @@ def test_every_scene_equals_simulate_of_its_scene(paper_axes, formulation):
             for omega in (3.0, 5.0):
                 beam = sb.Beam(rho=rho, E=E, A=MATERIAL["A"], I=MATERIAL["I"], L=10.0)
                 alone = sb.simulate(sb.Scene(beam, "cantilever", sb.SpinUp(omega, 1.0), 0.5),
-                                    formulation=formulation)
+                                    formulation=formulation, axial="dynamic")
                 swept = paper_axes.sel(formulation=formulation, rho=rho, E=E, omega_s=omega)
                 np.testing.assert_array_equal(swept.u2_probe.values.reshape(-1),
                                               alone.u2_probe.values)
@@ -93,15 +94,18 @@ def test_resume_over_new_axes_is_bit_identical(paper_axes, tmp_path, monkeypatch
 
 
 # The config of tests/test_sweep.py and its hash as the code before issue 15 wrote it: a
-# changed canonical form would orphan every checkpoint and file of an existing sweep.
+# changed canonical form would orphan every checkpoint and file of an existing sweep.  Those
+# sweeps ran the dynamic axial modes, then the default: said explicitly, they keep their hash,
+# while the per-scene default (sweepbeam.condensation) computes other results and hashes apart.
 SMALL = dict(support="cantilever", formulations=["linear", "proposed"], t_end=2.0,
-             grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 1.0], L=[10.0, 12.0, 14.0]))
+             axial="dynamic", grid=dict(omega_s=[2.0, 12.0], T_s=[0.0, 1.0], L=[10.0, 12.0, 14.0]))
 SMALL_HASH = "21bba365baccd72365c559d3ace10266f4c27b8596a21685c10ba3914c295d3a"
 
 
 def test_todays_configs_keep_their_hash_and_layout():
     cfg = parse_config(SMALL)
     assert cfg.hash == SMALL_HASH and cfg.is_classic
+    assert parse_config({k: v for k, v in SMALL.items() if k != "axial"}).hash != SMALL_HASH
     assert cfg.dims == ("formulation", "omega_s", "T_s", "L")
     # The axes in another order, or given in [scene] defaults: the same scenes, the same dims.
     swapped = dict(SMALL, grid=dict(L=SMALL["grid"]["L"], T_s=[0.0, 1.0], omega_s=[2.0, 12.0]),
