@@ -1,11 +1,13 @@
-"""A formulation named without options, against its faster settings: is there one that is as
-accurate as the default on every scene?
+"""A formulation named without options, against its other settings: which is as accurate as
+the dynamic axial modes on every scene, and how much faster?
 
-For each scene (example 1, a slow spin-up, a spin already turning at t = 0 on both supports, a
-ripple), the whole warm ``simulate(scene, formulation="proposed", **setting)`` call of:
+For each scene (the paper's two examples, a slow spin-up, a spin already turning at t = 0 on
+both supports), the whole warm ``simulate(scene, formulation="proposed", **setting)`` call of:
 
-- the default: dynamic axial modes, RK4 at its default step (half the stability limit of the
-  axial modes' frequency), generic kernel;
+- the dynamic axial modes, RK4 at its default step (half the stability limit of the axial
+  modes' frequency), generic kernel;
+- the default: the axial model per scene (sweepbeam.condensation: condensed where the bound
+  below is <= 1e-4, dynamic elsewhere);
 - condensed axial modes (the step is then set by the bending modes alone), RK4 at its default step;
 - the same compiled for the mode counts (specialize=True);
 - condensed with the exponential RK4 at its default step;
@@ -31,7 +33,8 @@ import _harness as harness
 T_END = 10.0
 REPEATS = 5
 SETTINGS = {
-    "default (dynamic, rk4)": {},
+    "dynamic, rk4": dict(axial="dynamic"),
+    "default (axial per scene), rk4": {},
     "condensed, rk4": dict(axial="condensed"),
     "condensed, rk4, specialized": dict(axial="condensed", specialize=True),
     "condensed, etdrk4": dict(axial="condensed", integrator="etdrk4"),
@@ -63,21 +66,21 @@ def main(argv=None):
     report.line(f"formulation='proposed' (the paper's modes), t_end {T_END:g} s; the whole warm "
                 f"simulate call, best of {REPEATS}; error: max |u2 - u2_exact| / max |u2_exact| "
                 f"against formulation='exact' at its defaults.")
-    table = report.table(["scene", "bound", "setting", "dt (s)", "call (ms)", "x default",
-                          "error"], widths=[30, 8, 28, 9, 9, 9, 8])
+    table = report.table(["scene", "bound", "setting", "dt (s)", "call (ms)", "x dynamic",
+                          "error"], widths=[30, 8, 31, 9, 9, 9, 8])
     warnings.simplefilter("ignore")
     for name, scene in scenes():
         truth = sb.simulate(scene, formulation="exact")
         bound = auto.axial_condensation_error(scene)
-        default_call = None
+        dynamic_call = None
         for setting_name, setting in SETTINGS.items():
             timing = harness.timed(lambda: sb.simulate(scene, formulation="proposed", **setting),
                                    REPEATS, warm=True)
             ds = timing.best_result
-            default_call = default_call or timing.best
+            dynamic_call = dynamic_call or timing.best
             error = auto.history_error(ds, truth, scene.beam.L)
             table.row(name, f"{bound:.1e}", setting_name, f"{ds.attrs['dt']:.3g}",
-                      f"{timing.best * 1e3:.2f}", f"{default_call / timing.best:.1f}",
+                      f"{timing.best * 1e3:.2f}", f"{dynamic_call / timing.best:.1f}",
                       f"{error:.1e}")
     report.line("bound: the condensation error bound before any run; where a load starts "
                 "abruptly it is 1 (all of the motion), and the condensed runs' error says so.")
