@@ -43,6 +43,7 @@ from .body import body_of
 from .engine._config import diff_configs, parse_config
 from .engine._grid import CLASSIC_AXES, MATERIAL, SCALARS, SceneGrid, defaults
 from .engine._plan import STEP_SCALARS
+from .exact import INTEGRATOR as EXACT_INTEGRATOR
 from .formulations import EXACT
 from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Scene, TabulatedSpin
@@ -241,6 +242,9 @@ def scene_models(result, dims=None):
             names = names.transpose(*(d for d in dims if d != "formulation")).values
             parsed = {name: parse_model(name) for name in np.unique(names.astype(str))}
             table[row] = np.vectorize(parsed.__getitem__, otypes=[object])(names.astype(str))
+        elif formulation == EXACT:
+            table[row] = ModelChoice(EXACT, (), "dynamic", EXACT_INTEGRATOR, math.nan,
+                                     elements=attrs.get("elements"))
         else:
             table[row] = ModelChoice(str(formulation), tuple(int(m) for m in attrs["modes"]),
                                      attrs.get("axial", "dynamic"), attrs["integrator"],

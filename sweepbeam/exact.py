@@ -46,6 +46,8 @@ NEWTON_MAX_ITER = 25
 # of a run with 4x the elements and a quarter of the step on both paper examples and on three
 # faster spin-ups (up to an 8 m swing of a 14 m beam); swings of about L need more elements.
 DEFAULT_ELEMENTS = 16
+# The exact beam's one integrator (the name its Datasets and auto's model names give it).
+INTEGRATOR = "generalized_alpha"
 # The default step is STEP_PHASE / omega_ref with omega_ref = sqrt(omega_1^2 + Omega_s^2), an
 # upper estimate of the first bending frequency at speed (omega_1 at rest, raised at most by the
 # centrifugal stiffening of a string, Omega_s^2): generalized-alpha's relative period error is
@@ -257,7 +259,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         dt = (default_step(beam, scene.support, omega_ref) if dt is None
               else check_step(dt, beam, scene.support, omega_ref))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
-    n_out = check_run(scene, "generalized_alpha", dt, stride, 0.0, 8, max_steps, dt_given)
+    n_out = check_run(scene, INTEGRATOR, dt, stride, 0.0, 8, max_steps, dt_given)
     mesh = build_mesh(scene.support, n_el, body=body_of(scene))
     drives, table = drive_rows([scene])
     out = integrate_exact(mesh, beam.c_axial, beam.c_bending, drives, table, dt, stride, beam.L,
@@ -271,7 +273,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
                             f"simulate(formulation='exact', elements={n_el})"))
     code = Status(int(out["status"][0]))
     ds.attrs.update(
-        formulation="exact", support=scene.support, integrator="generalized_alpha",
+        formulation="exact", support=scene.support, integrator=INTEGRATOR,
         rho_inf=float(rho_inf), elements=n_el, axial_points=AXIAL_POINTS, bending_points=BENDING_POINTS,
         dt=dt, output_every=stride, t_end=float(times[-1]),
         # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.

@@ -116,7 +116,7 @@ def _critical_curve(ds, scenes, formulation, lengths):
     view's scenes (the other scalars at their first value)."""
     cfg = scenes.config
     values = scenes.grid.values((0,) * len(scenes.axes))
-    modes = tuple(int(m) for m in ds.attrs["modes"])
+    modes = tuple(cfg.modes)  # the config's: an auto or exact sweep records none that ran
     top = 1.5 * float(ds.omega_s.max())
     speeds = []
     for length in lengths:

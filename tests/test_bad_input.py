@@ -255,6 +255,27 @@ FAST_CASES = [
      r"sweepbeam sweep: error: config file .*cd' is a folder"),
     ("cli plot not netCDF", "main(['plot', make('r.nc', b'x')])",
      r"sweepbeam plot: error: .*r\.nc cannot be read as netCDF"),
+    # issue 25, item 1: every option honoured or refused by name
+    ("exact integrator etdrk4", "sb.simulate(scene(t_end=0.1), 'exact', integrator='etdrk4')",
+     r"^integrator applies to formulations 'linear', 'hdv', 'naive' and 'proposed' only; got "
+     r"integrator = 'etdrk4' with formulation 'exact'"),
+    ("exact axial condensed", "sb.simulate(scene(t_end=0.1), 'exact', axial='condensed')",
+     r"^axial applies to formulations .* only; got axial = 'condensed' with formulation 'exact'"),
+    ("exact integrator typo", "sb.simulate(scene(t_end=0.1), 'exact', integrator='rk5')",
+     r"^integrator applies to formulations .* only"),
+    ("proposed integrator typo", "sb.simulate(scene(t_end=0.1), 'proposed', integrator='rk5')",
+     r"^integrator must be one of 'rk4', 'newmark', 'etdrk4'; got 'rk5'"),
+    ("auto integrator", "sb.simulate(scene(t_end=0.1), 'auto', integrator='rk4')",
+     r"^integrator cannot be set with formulation='auto'"),
+    ("sweep exact integrator etdrk4", "sb.sweep(grid(formulations=['exact'], integrator='etdrk4'))",
+     r"^integrator applies to formulations .* only, not to the sweep's formulation 'exact'"),
+    ("sweep exact axial condensed", "sb.sweep(grid(formulations=['exact'], axial='condensed'))",
+     r"^axial applies to formulations .* only, not to the sweep's formulation 'exact'"),
+    ("sweep integrator typo", "sb.sweep(grid(integrator='RK4'))",
+     r"^integrator must be one of 'rk4', 'newmark', 'etdrk4'; got 'RK4'"),
+    ("cli simulate exact --integrator", "main(['simulate', '--example', '1', '--formulation', "
+     "'exact', '--integrator', 'etdrk4', '--out', path('e.nc')])",
+     r"error: --integrator applies to --formulation linear, hdv, naive, proposed only"),
 ]
 
 namespace_code = SETUP + RUNNER
@@ -434,3 +455,26 @@ def test_an_unwritable_folder_is_refused_even_for_root(tmp_path, monkeypatch):
         _validation.output_path("out", tmp_path / "x.nc")
     with pytest.raises(ValueError, match=r"^out = .*not writable"):  # missing folders: the first
         _validation.output_path("out", tmp_path / "new" / "x.nc")     # existing one is tried
+
+
+# --- issue 25: options honoured or refused, attrs of what ran -------------------------------
+
+@pytest.mark.parametrize("formulations,integrator,modes,run_settings", [
+    (["auto"], None, None, "auto ran each scene's choice"),
+    (["exact"], "generalized_alpha", None, "exact ran the exact beam"),
+    (["auto", "proposed"], "rk4", [2, 3, 2, 3], "those of proposed; auto ran"),
+    (["proposed"], "rk4", [2, 3, 2, 3], None),
+])
+def test_a_sweeps_attrs_record_what_ran(formulations, integrator, modes, run_settings):
+    """An auto or exact row did not run the config's modal integrator and modes: the attrs say
+    so rather than record them (issue 25: an auto sweep recorded integrator 'rk4')."""
+    ds = sb.sweep({"support": "cantilever", "formulations": formulations, "t_end": 0.1,
+                   "grid": {"omega_s": [2.0], "T_s": [0.0], "L": [10.0]}}, progress=False)
+    assert ds.attrs.get("integrator") == integrator
+    assert (None if "modes" not in ds.attrs else list(ds.attrs["modes"])) == modes
+    if run_settings is None:
+        assert "run_settings" not in ds.attrs
+    else:
+        assert run_settings in ds.attrs["run_settings"]
+    if "exact" in formulations:
+        assert ds.attrs["elements"] == 16

@@ -402,7 +402,6 @@ def _run_options(mapping, support, formulations):
                                     options["constant_strain"]).as_tuple()
     except ValueError as err:
         raise type(err)(f"modes = {given.get('modes')!r}: {err}") from None
-    check_axial(options["integrator"], options["axial"])
     if AUTO in formulations:
         if options["dt"] != "auto":
             raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
@@ -415,6 +414,9 @@ def _run_options(mapping, support, formulations):
     for name in given:
         if options[name] != defaults[name]:
             refuse_inapplicable(name, keys[name], formulations)
+    # After the keys that apply to none of the formulations are refused: an exact sweep given
+    # integrator = "etdrk4" hears that integrator is not its option, not which axial it needs.
+    check_axial(options["integrator"], options["axial"])
     return options, keys
 
 

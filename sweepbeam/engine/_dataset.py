@@ -4,6 +4,8 @@ import numpy as np
 from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN
 from ..modes import SUPPORTS
 from ..auto import AUTO
+from ..exact import DEFAULT_ELEMENTS, INTEGRATOR as EXACT_INTEGRATOR
+from ..formulations import EXACT, FORMULATIONS
 from ..status import Status
 
 # within_tolerance of a fixed formulation's scene (its flags: no, yes, not_auto).
@@ -103,16 +105,43 @@ class SceneResults:
         return make_dataset(variables, coords, {**settings_attrs(cfg), **attrs})
 
 
+def run_attrs(cfg):
+    """The attrs of how the rows ran, as they ran: the modal settings (integrator, modes, axial,
+    constant_strain) only where a fixed modal formulation ran them, the exact beam's integrator
+    and mesh for a sweep of it alone, and for rows that ran something else (auto's model per
+    scene, the exact beam) a ``run_settings`` that says so."""
+    modal = [f for f in cfg.formulations if f in FORMULATIONS]
+    others = [f for f in cfg.formulations if f not in FORMULATIONS]
+    attrs = {}
+    if modal:
+        attrs.update(integrator=cfg.integrator, modes=np.array(cfg.modes, np.int32),
+                     mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
+                     constant_strain=int(cfg.constant_strain), axial=cfg.axial)
+    elif set(others) == {EXACT}:
+        attrs.update(integrator=EXACT_INTEGRATOR)
+    if EXACT in others:
+        attrs.update(elements=cfg.elements or DEFAULT_ELEMENTS)
+    if others:
+        said = []
+        if modal:
+            said.append(f"integrator, modes, axial and constant_strain are those of "
+                        f"{', '.join(modal)}")
+        if EXACT in others:
+            said.append(f"exact ran the exact beam ({EXACT_INTEGRATOR}, elements)")
+        if AUTO in others:
+            said.append("auto ran each scene's choice, in the variable model")
+        attrs["run_settings"] = "; ".join(said)
+    return attrs
+
+
 def settings_attrs(cfg):
     """Every setting as netCDF-storable attributes (no None or bool), plus the config itself."""
     return dict(
         support=cfg.support, probe_xi=SUPPORTS[cfg.support].probe_xi,
-        formulations=" ".join(cfg.formulations), integrator=cfg.integrator,
+        formulations=" ".join(cfg.formulations),
         dt_rule="auto" if cfg.dt == "auto" else "fixed",
         dt_setting=np.nan if cfg.dt == "auto" else cfg.dt,
-        t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
-        mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
-        constant_strain=int(cfg.constant_strain), axial=cfg.axial,
+        t_end=cfg.t_end, **run_attrs(cfg),
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
         **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),
