@@ -478,3 +478,14 @@ def test_a_sweeps_attrs_record_what_ran(formulations, integrator, modes, run_set
         assert run_settings in ds.attrs["run_settings"]
     if "exact" in formulations:
         assert ds.attrs["elements"] == 16
+
+
+def test_auto_honours_max_steps_in_every_run_of_its_decision():
+    """The ladder's top takes 50 steps here (t_end / 0.04 s), within max_steps = 100, but the
+    decision runs this 3 m beam at 10 ms (200 steps): max_steps bounds each of its runs, as it
+    bounds a fixed formulation's (issue 25: it was checked against the ladder and then ignored)."""
+    scene = sb.Scene(sb.Beam(1.2, 7e10, 4e-4, 2e-7, 3.0), "cantilever", sb.SpinUp(6.0, 1.0), 2.0)
+    sb.auto.clear_decisions()
+    with pytest.raises(ValueError, match=r"would take \d+ integration steps .* more than "
+                                         r"max_steps = 100"):
+        sb.simulate(scene, "auto", max_steps=100)

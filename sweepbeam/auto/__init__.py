@@ -55,7 +55,7 @@ from dataclasses import replace  # noqa: F401 (tests replace a cached Decision's
 
 from ..accuracy import ZERO_DEFLECTION, history_error, relative_error
 from ..accuracy import peak_deflection as _peak  # noqa: F401
-from .._validation import check_work, positive_finite
+from .._validation import check_work, max_steps_setting, positive_finite
 from ..steps import (DEFAULT_OUTPUT_INTERVAL, MAX_STEP_DIVISIONS, MAX_STEP_DOUBLINGS,
                      RK4_STABILITY_SHARE, largest_dividing_step, on_ladder, stable_step)
 from ._attrs import auto_attrs, estimate_values
@@ -96,8 +96,8 @@ def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_interval=None, spec
     fill (default the process's; a decision is kept under its interval too: its ladder is the
     interval's).
     ``max_steps``: refuse a scene whose longest step (the ladder's top) already takes more
-    steps than this, before anything runs (the decision's runs are bounded by the ladder:
-    at most MAX_STEP_DIVISIONS steps an interval)."""
+    steps than this, before anything runs; then it bounds each run of the decision, which is
+    refused before it starts if it would take more (the default: DEFAULT_MAX_STEPS)."""
     tolerance = check_tolerance(tolerance)
     interval = (DEFAULT_OUTPUT_INTERVAL if output_interval is None
                 else positive_finite("output_interval", output_interval, "s"))
@@ -106,7 +106,7 @@ def simulate_auto(scene, tolerance=DEFAULT_TOLERANCE, output_interval=None, spec
                f"t_end = {scene.t_end:g} s in steps of at most {max_dt:g} s, the top of auto's "
                f"step ladder", at_least=True)
     choice, ds, est, cost, cached = choose(scene, tolerance, max_dt, interval, specialize,
-                                           decisions)
+                                           decisions, max_steps_setting(max_steps))
     ds.attrs.update(auto_attrs(choice, est, tolerance, cost, cached, calibration_basis(scene)))
     ds.attrs["formulation_requested"] = "auto"
     return ds

@@ -35,19 +35,21 @@ MAX_MODE_RATIO = 0.9
 FIRST_MODE_RATIO = 0.9
 
 
-def _run(scene, choice, output_every):
+def _run(scene, choice, output_every, max_steps=DEFAULT_MAX_STEPS):
+    """The run of ``choice``; ``max_steps`` bounds each run of a decision, as simulate's does
+    a run (a run past it is refused before it starts)."""
     if choice.formulation == EXACT:
         return simulate_exact(scene, elements=choice.elements, dt=choice.dt,
-                              output_every=output_every)
+                              output_every=output_every, max_steps=max_steps)
     # A choice is made of checked values: its run skips simulate's checks (a share of a warm
     # call).
     return simulate_checked(scene, choice.formulation, as_modes(choice.modes, scene.support),
                             choice.integrator, float(choice.dt), int(output_every), True,
-                            choice.axial, bool(choice.specialize), DEFAULT_MAX_STEPS)
+                            choice.axial, bool(choice.specialize), max_steps)
 
 
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
-           allow_exact=True):
+           allow_exact=True, max_steps=DEFAULT_MAX_STEPS):
     """The cheapest model meeting ``tolerance`` on ``scene`` and the runs that show it: the
     cheapest modal one (:func:`decide_modal`), or the exact beam where the modal model's whole
     estimate (step, modes, axial and strain model) is over the tolerance or it diverges
@@ -58,22 +60,22 @@ def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     """
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
-    decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
+    decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval, max_steps)
     meets, strain = _whole_estimate_meets(scene, main, decision, tolerance)
     if not allow_exact or meets:
         return replace(decision, modal_strain=strain), main, fine
     exact_decision, main, fine = decide_exact(scene, tolerance, output_interval,
-                                              decision.peak)
+                                              decision.peak, max_steps)
     cost = time.perf_counter() - started - main.attrs["wall_time"]
     return replace(exact_decision, cost=cost, modal_strain=strain), main, fine
 
 
-def decide_exact(scene, tolerance, output_interval, modal_peak):
+def decide_exact(scene, tolerance, output_interval, modal_peak, max_steps=DEFAULT_MAX_STEPS):
     """The exact beam's decision (sweepbeam/auto/_flow.exact_flow), its runs made here: returns
     (Decision, main, None) as decide (the half-step run is the flow's own)."""
     started = time.perf_counter()
     decision, main, _ = drive(exact_flow(scene, tolerance, output_interval, modal_peak), scene,
-                              output_interval)
+                              output_interval, max_steps)
     cost = time.perf_counter() - started - main.attrs["wall_time"]
     return replace(decision, cost=cost), main, None
 
@@ -85,7 +87,8 @@ def _whole_estimate_meets(scene, main, decision, tolerance):
     return main.attrs["status"] == "ok" and est.modal + est.strain <= tolerance, est.strain
 
 
-def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01):
+def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
+                 max_steps=DEFAULT_MAX_STEPS):
     """The cheapest modal model meeting ``tolerance`` on ``scene`` and the runs that show it.
 
     Condensed axial modes where their bound is within AXIAL_SHARE of the tolerance before any
@@ -102,20 +105,21 @@ def decide_modal(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interva
     """
     tolerance = check_tolerance(tolerance)
     if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance:
-        return _decide_modal(scene, tolerance, max_dt, output_interval, "condensed")
+        return _decide_modal(scene, tolerance, max_dt, output_interval, "condensed", max_steps)
     if starts_abruptly(scene):
-        condensed = _decide_modal(scene, tolerance, max_dt, output_interval, "condensed")
+        condensed = _decide_modal(scene, tolerance, max_dt, output_interval, "condensed",
+                                  max_steps)
         decision, main, _ = condensed
         if _whole_estimate_meets(scene, main, decision, tolerance)[0]:
             return condensed
-        dynamic = _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic")
+        dynamic = _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic", max_steps)
         # the condensed attempt is part of what the decision cost
         return (replace(dynamic[0], cost=dynamic[0].cost + decision.cost
                         + main.attrs["wall_time"]),) + dynamic[1:]
-    return _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic")
+    return _decide_modal(scene, tolerance, max_dt, output_interval, "dynamic", max_steps)
 
 
-def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
+def _decide_modal(scene, tolerance, max_dt, output_interval, axial, max_steps=DEFAULT_MAX_STEPS):
     """decide_modal with the axial model given."""
     started = time.perf_counter()
     formulation = "proposed"
@@ -126,7 +130,7 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
         """The candidate's run at one step (each run at most once per decision)."""
         choice = ModelChoice(formulation, mode_set(scene.support, *counts), axial, "rk4", dt)
         if (counts, dt) not in runs:
-            runs[counts, dt] = _run(scene, choice, stride(dt, output_interval))
+            runs[counts, dt] = _run(scene, choice, stride(dt, output_interval), max_steps)
         return choice, runs[counts, dt]
 
     def stable(counts):
@@ -191,7 +195,7 @@ def _decide_modal(scene, tolerance, max_dt, output_interval, axial):
 
 
 
-def drive(flow, scene, output_interval):
+def drive(flow, scene, output_interval, max_steps=DEFAULT_MAX_STEPS):
     """Run a decision flow (sweepbeam/auto/_flow.py) for one scene, each request as it comes
     (each choice at most once): its result, with the main run as a simulate Dataset."""
     runs = {}
@@ -199,7 +203,7 @@ def drive(flow, scene, output_interval):
         request = next(flow)
         while True:
             if request not in runs:
-                ds = _run(scene, request, stride(request.dt, output_interval))
+                ds = _run(scene, request, stride(request.dt, output_interval), max_steps)
                 runs[request] = ds, Run(ds.variables["u2_probe"].values, _peak(ds),
                                         ds.attrs["status"] == "ok",
                                         ds.attrs["dt"] * ds.attrs["output_every"])
@@ -212,12 +216,12 @@ def drive(flow, scene, output_interval):
     return decision, next(ds for ds, run in runs.values() if run is main), est
 
 
-def decide_by_atlas(scene, tolerance, max_dt, output_interval):
+def decide_by_atlas(scene, tolerance, max_dt, output_interval, max_steps=DEFAULT_MAX_STEPS):
     """(Decision, main run, ErrorEstimate) of ``scene`` by the atlas (sweepbeam/auto/_flow.py
     atlas_flow), or None where it has no answer."""
     started = time.perf_counter()
     result = drive(atlas_flow(scene, tolerance, max_dt, output_interval), scene,
-                   output_interval)
+                   output_interval, max_steps)
     if result is None:
         return None
     decision, main, est = result
@@ -226,7 +230,7 @@ def decide_by_atlas(scene, tolerance, max_dt, output_interval):
 
 
 def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
-           specialize=None, decisions=None):
+           specialize=None, decisions=None, max_steps=DEFAULT_MAX_STEPS):
     """(choice, main run, ErrorEstimate, decision cost in s, cached?) of one scene.
 
     The atlas decides first (:func:`decide_by_atlas`: its model, one shadow run, escalations
@@ -250,17 +254,17 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
                 else specialize and choice.formulation != EXACT)
         choice = _specialized(choice, bool(spec))
-        main = _run(scene, choice, stride(choice.dt, output_interval))
+        main = _run(scene, choice, stride(choice.dt, output_interval), max_steps)
         peak = _peak(main)
         if abs(peak / scene.beam.L - decision.peak) <= tolerance * decision.peak:
             est = estimate(scene, main, decision, "decision cache (a scene with the same "
                                                   "numbers and peak)", peak)
             return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], True
-    by_atlas = decide_by_atlas(scene, tolerance, max_dt, output_interval)
+    by_atlas = decide_by_atlas(scene, tolerance, max_dt, output_interval, max_steps)
     if by_atlas is not None:
         fresh, main, est = by_atlas
     else:
-        fresh, main, _ = decide(scene, tolerance, max_dt, output_interval)
+        fresh, main, _ = decide(scene, tolerance, max_dt, output_interval, max_steps=max_steps)
         est = estimate(scene, main, fresh, "this run's own decision")
     if decision is None:
         decisions[key] = fresh
@@ -269,7 +273,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = _specialized(choice, True)
-        main = _run(scene, choice, stride(choice.dt, output_interval))
+        main = _run(scene, choice, stride(choice.dt, output_interval), max_steps)
     return choice, main, est, time.perf_counter() - started - main.attrs["wall_time"], False
 
 
