@@ -417,6 +417,7 @@ class Scene:
             raise ValueError(f"tip_mass and tip_inertia need a free end (support "
                              f"'cantilever'); got tip_mass = {self.tip_mass!r} kg, tip_inertia "
                              f"= {self.tip_inertia!r} kg m^2 on a {self.support} beam")
+        self._check_tip_body()
         object.__setattr__(self, "damping_ratio",
                            non_negative_finite("damping_ratio", self.damping_ratio))
         if not self.damping_ratio < MAX_DAMPING_RATIO:
@@ -431,6 +432,26 @@ class Scene:
                 raise ValueError(f"base.az = {self.base.az!r} m/s^2 loads the beam along the "
                                  f"spin axis, which chordwise bending does not carry; use "
                                  f"bending='flapwise' or az = 0")
+
+    def _check_tip_body(self):
+        """A tip body heavier than MAX_TIP_MASS_RATIO (or with more inertia than
+        MAX_TIP_INERTIA_RATIO) times the beam's is refused: the modal masses would be too ill
+        conditioned to solve (see the constants)."""
+        beam = self.beam
+        mass, inertia = beam.rho * beam.L, beam.rho * beam.L**3
+        for name, value, scale, ratio, unit, words in (
+                ("tip_mass", self.tip_mass, mass, MAX_TIP_MASS_RATIO, "kg",
+                 "the beam's mass rho L"),
+                ("tip_inertia", self.tip_inertia, inertia, MAX_TIP_INERTIA_RATIO, "kg m^2",
+                 "the beam's inertia about its root rho L^3")):
+            if value > ratio * scale:
+                raise ValueError(
+                    f"{name} must be in [0, {ratio * scale:.4g}] {unit} for this beam, "
+                    f"{ratio:g} times {words} = {scale:.4g} {unit}; got {value!r} {unit} "
+                    f"(a heavier tip body makes the modal mass matrix too ill "
+                    f"conditioned, its condition number past {MAX_MASS_CONDITION:.0e}, to "
+                    f"solve for the motion; it is then a point body on a massless spring, "
+                    f"not a beam)")
 
     @property
     def probe_xi(self):
@@ -458,6 +479,19 @@ class Scene:
                 and self.damping_ratio == 0.0 and self.bending == "chordwise"
                 and (self.base is None or self.base.is_rest)
                 and isinstance(self.spin, (SpinUp, ConstantSpin)))
+
+
+# The tip body adds rank-one terms to the modal masses (sweepbeam/body.py): with the modes
+# normalized to unit modal mass, m22 = I + mu t t^T with t = phi2(1) (|phi2_n(1)| = 2 for every
+# clamped-free mode, so |t|^2 = 4 mu2) and m11 = I/2 + mu s s^T (|phi1_n(1)| = 1, |s|^2 = mu1), and
+# the tip inertia adds j r r^T, r = phi2'(1) (|r|^2 = 5.4e4 for MAX_MODES = 16 bending modes).
+# Their condition numbers are 1 + 4 mu2 mu, 1 + 2 mu1 mu and 1 + |r|^2 j.  Kept below
+# MAX_MASS_CONDITION for the largest mode set (mu <= 1e8 / 64, j <= 1e8 / 5.4e4), the Cholesky
+# reductions and solves of the model keep about half of the float's 16 digits; a 1e300 kg tip
+# mass made m22 singular in floats (tests/test_bad_input.py holds the bounds to the matrices).
+MAX_MASS_CONDITION = 1e8
+MAX_TIP_MASS_RATIO = 1e6  # m_t / (rho L)
+MAX_TIP_INERTIA_RATIO = 1e3  # J_t / (rho L^3)
 
 
 # Above critical damping of the first mode the response is a creep, not a vibration; the

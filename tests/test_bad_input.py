@@ -255,6 +255,16 @@ FAST_CASES = [
      r"sweepbeam sweep: error: config file .*cd' is a folder"),
     ("cli plot not netCDF", "main(['plot', make('r.nc', b'x')])",
      r"sweepbeam plot: error: .*r\.nc cannot be read as netCDF"),
+    # issue 25, item 3: a tip body the modal masses cannot carry, refused at Scene
+    ("Scene tip_mass 1e300", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 1.0, tip_mass=1e300)",
+     r"^tip_mass must be in \[0, 1.2e\+07\] kg for this beam, 1e\+06 times the beam's mass "
+     r"rho L = 12 kg; got 1e\+300 kg"),
+    ("Scene tip_inertia 1e300", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 1.0, "
+     "tip_inertia=1e300)", r"^tip_inertia must be in \[0, 1.2e\+06\] kg m\^2 for this beam"),
+    ("sweep grid.tip_mass 1e300", "sb.sweep(grid(grid={'tip_mass': [0.0, 1e300]}))",
+     r"^grid\.tip_mass = 1e\+300: tip_mass must be in \[0, 1.2e\+07\] kg"),
+    ("cli simulate --tip-mass 1e300", "main(['simulate', '--example', '1', '--tip-mass', "
+     "'1e300', '--out', path('t.nc')])", r"error: --tip-mass = 1e\+300: tip_mass must be in"),
     # issue 25, item 1: every option honoured or refused by name
     ("exact integrator etdrk4", "sb.simulate(scene(t_end=0.1), 'exact', integrator='etdrk4')",
      r"^integrator applies to formulations 'linear', 'hdv', 'naive' and 'proposed' only; got "
@@ -489,3 +499,26 @@ def test_auto_honours_max_steps_in_every_run_of_its_decision():
     with pytest.raises(ValueError, match=r"would take \d+ integration steps .* more than "
                                          r"max_steps = 100"):
         sb.simulate(scene, "auto", max_steps=100)
+
+
+@pytest.mark.parametrize("body", ["tip_mass", "tip_inertia"])
+def test_the_tip_body_bound_keeps_the_modal_masses_well_conditioned(body):
+    """At the bound, with the most modes a run may have, the modal masses' condition numbers
+    are within MAX_MASS_CONDITION (the bound's derivation, sweepbeam/scenes.py), and a step
+    past it would leave that; the bound is where the comment says, not an arbitrary cut."""
+    from sweepbeam.body import Body, inertia_and_loads
+    from sweepbeam.integrals import modal_integrals
+    from sweepbeam.scenes import (MAX_MASS_CONDITION, MAX_MODES, MAX_TIP_INERTIA_RATIO,
+                                  MAX_TIP_MASS_RATIO)
+
+    ints = modal_integrals("cantilever", MAX_MODES, MAX_MODES, MAX_MODES, MAX_MODES, True, 0.0)
+
+    def condition(ratio):
+        mu, j = (ratio, 0.0) if body == "tip_mass" else (0.0, ratio)
+        m11, m22, *_ = inertia_and_loads(ints, Body(0.0, mu, j, 0.0, "chordwise"))
+        return max(np.linalg.cond(m11), np.linalg.cond(m22))
+
+    bound = MAX_TIP_MASS_RATIO if body == "tip_mass" else MAX_TIP_INERTIA_RATIO
+    assert condition(bound) <= MAX_MASS_CONDITION
+    # within a factor 100 of the limit: the bound is not far more cautious than it says
+    assert condition(100 * bound) > MAX_MASS_CONDITION
