@@ -213,8 +213,10 @@ OPTIONS = (
            cli=MappingProxyType(dict(type=float, metavar="SECONDS")),
            default_text="from the model's highest frequency (rk4, etdrk4: half RK4's stability "
                         "limit; newmark: 0.1 rad a step of the stiffest bending mode; exact: "
-                        "0.025 rad of the first bending frequency at speed), shortened to divide "
-                        "the output interval",
+                        "0.025 rad of the first bending frequency at speed) and the drive's "
+                        "(0.1 rad a step of a ripple's, the base's or a table's frequency; "
+                        "exact: 0.025 rad), shortened to divide the output interval; attrs "
+                        "dt_set_by say which",
            accepts="a finite number > 0; exact: at most 1 rad of its first bending frequency "
                    "at speed",
            config_none="auto", config_text='"auto" (the default) or a step in s'),

@@ -109,6 +109,9 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
+    "omega_drive": Spec((), _F8, "highest frequency of the drive's loads (a ripple's twice its "
+                                 "frequency, the base's, a table's pieces), which the default "
+                                 "step resolves too (sweepbeam.drive.drive_frequency)", "rad/s"),
     # the choice of formulation "auto" (sweepbeam/auto/), per scene
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
                             "integrator, dt): auto's choice at its tolerance; a fixed "

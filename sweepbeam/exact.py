@@ -14,13 +14,13 @@ import numpy as np
 from scipy.linalg import eigh
 
 from .body import as_body, body_of
-from .drive import drive_attrs, drive_rows
+from .drive import drive_attrs, drive_frequency, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
 from .kernels.exact_beam import BAND, MASS_BAND, WIDTH, elastic_state, static_solve
 from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
 from .modes import clamped_free_roots
-from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step
+from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step, step_attrs
 from ._run_limits import check_run
 from .status import Status
 from ._validation import integer_in_range, max_steps_setting, positive_finite
@@ -163,9 +163,17 @@ def first_frequency(beam, support):
     return root**2 * math.sqrt(beam.c_bending)
 
 
-def default_step(beam, support, omega_s):
-    """The largest default step (s) of a scene: STEP_PHASE / sqrt(omega_1^2 + Omega_s^2)."""
-    return STEP_PHASE / math.hypot(first_frequency(beam, support), omega_s)
+def default_step(beam, support, omega_s, w_drive=0.0):
+    """The largest default step (s) of a scene: STEP_PHASE / sqrt(omega_1^2 + Omega_s^2), or
+    STEP_PHASE over the drive's frequency ``w_drive`` (rad/s, sweepbeam.drive.drive_frequency)
+    where that is higher: the drive is resolved as finely as the beam's first mode."""
+    return STEP_PHASE / max(math.hypot(first_frequency(beam, support), omega_s), w_drive)
+
+
+def step_source(beam, support, omega_s, w_drive=0.0):
+    """(what set the default step, its frequency in rad/s), as sweepbeam.steps.step_rule."""
+    w_ref = math.hypot(first_frequency(beam, support), omega_s)
+    return ("drive frequency", w_drive) if w_drive > w_ref else ("bending frequency", w_ref)
 
 
 def string_speed(scene):
@@ -180,11 +188,12 @@ def string_speed(scene):
     return scene.spin.omega_max * math.sqrt(1.0 + 2.0 * delta + 2.0 * mu * (1.0 + delta))
 
 
-def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL):
+def step_and_stride(dt, beam, support, omega_s, output_interval=DEFAULT_OUTPUT_INTERVAL,
+                    w_drive=0.0):
     """(dt, stride): the default step fitted to the output interval when dt is None, else the
     checked step with the nearest whole stride (as the modal formulations)."""
     if dt is None:
-        return dividing_step(default_step(beam, support, omega_s), output_interval)
+        return dividing_step(default_step(beam, support, omega_s, w_drive), output_interval)
     dt = check_step(dt, beam, support, omega_s)
     return dt, max(1, round(output_interval / dt))
 
@@ -230,7 +239,7 @@ def integrate_exact(mesh, c_axial, c_bending, drives, table, dt, stride, length,
 
 
 def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_state=None,
-                   rho_inf=RHO_INF, max_steps=None):
+                   rho_inf=RHO_INF, max_steps=None, dt_from_default=False):
     """``sweepbeam.simulate(scene, formulation="exact")``: the same Dataset contract.
 
     elements : number of equal cable elements, an integer in [2, MAX_ELEMENTS]; default
@@ -240,6 +249,8 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     initial_state : not supported (the modal coordinates have no meaning here): must be None
     rho_inf : generalized-alpha's spectral radius at infinite frequency, in [0, 1]
     max_steps : the step budget of ``simulate``
+    dt_from_default : ``dt`` is the default step fitted by the caller (to an output interval):
+        the attrs say what set it, not "given"
     """
     started = time.perf_counter()
     if initial_state is not None:
@@ -252,11 +263,13 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
     beam = scene.beam
     dt_given = dt is not None
     omega_ref = string_speed(scene)
+    w_drive = drive_frequency(scene)
+    rule = step_source(beam, scene.support, omega_ref, w_drive)
     if output_every is None:
-        dt, stride = step_and_stride(dt, beam, scene.support, omega_ref)
+        dt, stride = step_and_stride(dt, beam, scene.support, omega_ref, w_drive=w_drive)
     else:
         stride = integer_in_range("output_every", output_every, 1, 10**9)
-        dt = (default_step(beam, scene.support, omega_ref) if dt is None
+        dt = (default_step(beam, scene.support, omega_ref, w_drive) if dt is None
               else check_step(dt, beam, scene.support, omega_ref))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
     n_out = check_run(scene, INTEGRATOR, dt, stride, 0.0, 8, max_steps, dt_given)
@@ -287,6 +300,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         probe_xi=float(mesh.probe_xi[0]),
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
         damping_ratio=scene.damping_ratio, bending=scene.bending,
+        **step_attrs(dt_given and not dt_from_default, (dt,) + rule),
         # The whole call as a user waits for it: mesh, step choice, kernel and this Dataset.
         wall_time=time.perf_counter() - started,
     )

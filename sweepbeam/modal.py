@@ -9,7 +9,7 @@ from functools import lru_cache
 import numpy as np
 
 from .body import body_of
-from .drive import drive_attrs, drive_rows
+from .drive import drive_attrs, drive_frequency, drive_rows
 from .exponential import EXPONENTIAL_RK4, batch_propagators
 from .formulations import build_model
 from .kernels import batch as kernel_batch
@@ -17,7 +17,8 @@ from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
 from ._run_limits import check_run, rk4_step_too_long, warn_if_step_too_long
 from .status import STATUS_NAMES, Status
-from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies, step_and_stride
+from .steps import (DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride, step_attrs,
+                    step_rule)
 from ._variables import dataset_attrs, history_dataset
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK, EXPONENTIAL_RK4: ETDRK4}
@@ -38,12 +39,14 @@ def _initial_state(initial_state, n_state):
 
 
 def simulate_checked(scene, formulation, modes, integrator, dt, output_every, constant_strain,
-                     axial, specialize, max_steps, initial_state=None, started=None):
+                     axial, specialize, max_steps, initial_state=None, started=None,
+                     dt_rule=None):
     """:func:`simulate` of a modal formulation with options already checked and canonical
     (``modes`` a checked Modes, ``max_steps`` an int, the rest as simulate leaves them): the
     caller vouches for them (sweepbeam/auto.py runs the choices it made), so the plan's key
     holds checked values only (a refused value never reaches it, nor one equal to an accepted
-    one)."""
+    one).  ``dt_rule``: the :func:`sweepbeam.steps.step_rule` of a ``dt`` the caller derived from
+    the default step (fitted to an output interval), for the attrs that say what set it."""
     started = time.perf_counter() if started is None else started
     options = (scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
                specialize, max_steps)
@@ -70,6 +73,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
         code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
     ds.attrs.update(plan.attrs)
+    if dt_rule is not None:
+        ds.attrs.update(step_attrs(False, dt_rule))
     for name, array in plan.array_attrs.items():
         ds.attrs[name] = array.copy()  # the caller's own, as the histories are
     ds.attrs.update(
@@ -134,12 +139,15 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
                                              constant_strain, axial, beam.c_axial,
                                              beam.c_bending, spin.omega_max, body)
     dt_given = dt is not None
+    w_drive = drive_frequency(scene)
+    rule = step_rule(integrator, w_axial, w_bend, w_drive)
     if output_every is None:
-        dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
+        dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL,
+                                     w_drive)
     else:
         stride = output_every
         if dt is None:  # the default step, shortened to end exactly at t_end
-            dt_max = default_step(integrator, w_axial, w_bend)
+            dt_max = rule[0]
             dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
                                                          - 1e-9)))
     omega_max = max(w_axial, w_bend)
@@ -168,7 +176,8 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
         **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
-        damping_ratio=scene.damping_ratio, bending=scene.bending)
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
+        **step_attrs(dt_given, rule))
     arrays = {name: value for name, value in attrs.items() if isinstance(value, np.ndarray)}
     for name in arrays:
         del attrs[name]

@@ -7,11 +7,12 @@ import time
 
 from . import auto, exact
 from .body import body_of
+from .drive import drive_frequency
 from .exponential import check_axial
 from .formulations import EXACT
 from .modal import INTEGRATORS, simulate_checked
 from .scenes import Scene, as_modes
-from .steps import default_step, scene_step_frequencies, step_and_stride
+from .steps import default_step, dividing_step, scene_step_frequencies, step_rule
 from ._options import (AUTO, MODAL, SIMULATE_OPTIONS, check_formulation, docstring, resolve,
                        warn_deprecated)
 from ._validation import ParameterTypeError, max_steps_setting, whole_intervals, whole_steps
@@ -92,24 +93,27 @@ def _run_modal(scene, formulation, options, started):
     check_axial(integrator, axial)
     modes = as_modes(options["modes"], scene.support, constant_strain)
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
+    rule = None
     if interval is not None or (every is not None and dt is None):
         beam = scene.beam
         w_axial, w_bend = scene_step_frequencies(
             scene.support, formulation, modes.as_tuple(), constant_strain, axial, beam.c_axial,
             beam.c_bending, scene.spin.omega_max, body_of(scene))
+        w_drive = drive_frequency(scene)
         if interval is not None:
             whole_intervals(scene.t_end, interval, "output_interval")
             if dt is None:  # the default step, shortened to divide the interval
-                dt, every = step_and_stride(integrator, None, w_axial, w_bend, interval)
+                rule = step_rule(integrator, w_axial, w_bend, w_drive)
+                dt, every = dividing_step(rule[0], interval)
             else:
                 every = whole_steps(interval, dt)
         else:
-            _check_shortening(scene, every, default_step(integrator, w_axial, w_bend))
+            _check_shortening(scene, every, default_step(integrator, w_axial, w_bend, w_drive))
     return simulate_checked, dict(
         scene=scene, formulation=formulation, modes=modes, integrator=integrator, dt=dt,
         output_every=every, constant_strain=constant_strain, axial=axial,
         specialize=options["specialize"], max_steps=max_steps_setting(options["max_steps"]),
-        initial_state=options["initial_state"], started=started)
+        initial_state=options["initial_state"], started=started, dt_rule=rule)
 
 
 def _check_shortening(scene, every, dt_max):
@@ -131,15 +135,19 @@ def _check_shortening(scene, every, dt_max):
 def _run_exact(scene, formulation, options, started):
     """(the run, its arguments) of the exact beam's options."""
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
+    from_default = False
     if interval is not None:
         whole_intervals(scene.t_end, interval, "output_interval")
         beam, omega_ref = scene.beam, exact.string_speed(scene)
         if dt is None:
-            dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval)
+            dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval,
+                                              drive_frequency(scene))
+            from_default = True
         else:
             every = whole_steps(interval, exact.check_step(dt, beam, scene.support, omega_ref))
     return exact.simulate_exact, dict(scene=scene, elements=options["elements"], dt=dt,
-                                      output_every=every, max_steps=options["max_steps"])
+                                      output_every=every, max_steps=options["max_steps"],
+                                      dt_from_default=from_default)
 
 
 def _run_auto(scene, formulation, options, started):

@@ -16,6 +16,12 @@ RK4_SAFETY = 0.5
 # Newmark's average acceleration rule lengthens a period by (omega dt)^2 / 12; at omega dt = 0.1
 # that is 0.08 % for the stiffest bending mode, and far less for the modes that carry the motion.
 NEWMARK_OMEGA_DT = 0.1
+# A drive's frequency f (a ripple's, the base's, a table's pieces) is resolved when dt f is at
+# most this: RK4's phase error (f dt)^4 / 120 is then 7e-7 a radian, Newmark's (f dt)^2 / 12 its
+# 0.08 % of the stiffest bending mode (NEWMARK_OMEGA_DT), and the exponential RK4 treats the
+# drive explicitly, as RK4 does.  A default step of the model's frequencies alone ran a ripple
+# at 2e4 rad/s at 0.59 ms (12 rad of the drive a step) to a peak 190 times the converged one.
+DRIVE_PHASE = 0.1
 # Output samples every 10 ms unless asked otherwise: a tenth of the fastest period that the
 # paper's examples show.
 DEFAULT_OUTPUT_INTERVAL = 0.01
@@ -87,13 +93,35 @@ def damped_highest_rate(stiffness, damping, mass):
     return float(np.max(np.abs(np.linalg.eigvals(companion))))
 
 
-def default_step(integrator, w_axial, w_bend):
+def default_step(integrator, w_axial, w_bend, w_drive=0.0):
     """The largest step each integrator should take without being told (s); the exponential
     RK4 takes RK4's (stable for it by a wide margin, and accurate as RK4's; a longer one is
-    the caller's to choose, within the error they accept)."""
+    the caller's to choose, within the error they accept).  ``w_drive``: the drive's highest
+    frequency (sweepbeam.drive.drive_frequency), which the step resolves too."""
+    return step_rule(integrator, w_axial, w_bend, w_drive)[0]
+
+
+def step_rule(integrator, w_axial, w_bend, w_drive=0.0):
+    """(default step in s, what set it: "axial frequency", "bending frequency" or "drive
+    frequency", that frequency in rad/s): :func:`default_step` and the frequency it resolves."""
     if integrator in ("rk4", "etdrk4"):
-        return RK4_SAFETY * RK4_STABILITY_LIMIT / max(w_axial, w_bend)
-    return NEWMARK_OMEGA_DT / w_bend
+        w_max = max(w_axial, w_bend)
+        dt = RK4_SAFETY * RK4_STABILITY_LIMIT / w_max
+        source = ("axial frequency", w_axial) if w_axial > w_bend else ("bending frequency",
+                                                                        w_bend)
+    else:
+        dt, source = NEWMARK_OMEGA_DT / w_bend, ("bending frequency", w_bend)
+    if w_drive > 0.0 and DRIVE_PHASE / w_drive < dt:
+        dt, source = DRIVE_PHASE / w_drive, ("drive frequency", w_drive)
+    return (dt,) + source
+
+
+def step_attrs(dt_given, rule):
+    """The attrs that say what set a run's step: ``dt_set_by`` ("given", or a :func:`step_rule`
+    source) and ``dt_set_by_frequency`` (rad/s; NaN for a given step)."""
+    if dt_given:
+        return dict(dt_set_by="given", dt_set_by_frequency=np.nan)
+    return dict(dt_set_by=rule[1], dt_set_by_frequency=float(rule[2]))
 
 
 def dividing_step(dt_max, output_interval):
@@ -151,11 +179,12 @@ def _frequencies(support, formulation, modes, constant_strain, c_axial, c_bendin
                                constant_strain, body)
 
 
-def step_and_stride(integrator, dt, w_axial, w_bend, output_interval):
+def step_and_stride(integrator, dt, w_axial, w_bend, output_interval, w_drive=0.0):
     """(dt, stride) of a scene: the default step fitted to the output interval when dt is None,
     else the given step with the nearest whole stride."""
     if dt is None:
-        return dividing_step(default_step(integrator, w_axial, w_bend), output_interval)
+        return dividing_step(default_step(integrator, w_axial, w_bend, w_drive),
+                             output_interval)
     return dt, max(1, round(output_interval / dt))
 
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import exact
 from ..accuracy import relative_error
+from ..drive import drive_frequency
 from ._choice import EXACT, Decision, ModelChoice
 from ._estimates import estimate, scene_strain_error, starts_abruptly, step_load_share
 from ._propose import (AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose,
@@ -124,7 +125,7 @@ def exact_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.0):
                 if not modal_peak <= EXACT_LARGE_SWING or step_load_share(scene) > 0.5
                 else exact.DEFAULT_ELEMENTS)
     dt, steps = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene),
-                                      output_interval)
+                                      output_interval, drive_frequency(scene))
     steps += steps % 2  # an even count, so that twice the step divides the interval too
     dt = output_interval / steps
     coarse = yield exact_choice(2 * dt, elements)

@@ -21,7 +21,7 @@ import numpy as np
 from ..accuracy import ZERO_DEFLECTION, relative_error
 from ..body import body_of
 from ..drive import drive_frequency
-from ..steps import MAX_STEP_DIVISIONS, on_ladder, stable_step
+from ..steps import DRIVE_PHASE, MAX_STEP_DIVISIONS, on_ladder, stable_step
 from ._atlas import MODE_COUNTS, STEPS, cell_indices, interpolate, least, load_atlas
 from ._choice import ErrorEstimate, ModelChoice, mode_set
 from ._estimates import (axial_condensation_error, load_ramp_time, scene_strain_error,
@@ -38,10 +38,6 @@ AXIAL_SHARE = 0.1
 # The exponential RK4 costs 1.41x RK4's step (docs/benchmarks.md): it runs only where its step is
 # longer than RK4's stable one by more than that.
 EXPONENTIAL_STEP_COST = 1.41
-# A drive's frequency f (a ripple's, the base's, a table's pieces) is resolved when dt f is at
-# most this: RK4's phase error (f dt)^4 / 120 is then 7e-7 a radian, and the exponential RK4
-# treats the drive explicitly, as RK4 does.
-DRIVE_PHASE = 0.1
 
 
 @dataclass(frozen=True)

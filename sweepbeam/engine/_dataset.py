@@ -87,6 +87,8 @@ class SceneResults:
             omega_axial_max=over_step("omega_axial_max", plan.omega_axial_max),
             omega_bending_max=over_step("omega_bending_max", plan.omega_bending_max),
         )
+        if np.any(plan.omega_drive > 0):  # a drive with a frequency of its own
+            variables["omega_drive"] = over_step("omega_drive", plan.omega_drive)
         if has_auto:
             variables.update(
                 model=over_grid("model", self.model.astype(str)),

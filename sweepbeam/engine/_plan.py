@@ -24,6 +24,7 @@ from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
 from ..body import body_of
+from ..drive import drive_frequency
 
 # The scalars a scene's step depends on: the model's body (hub_radius, tip body, damping, and
 # rho and L through the ratios), the frequency scales EA/(rho L^2), EI/(rho L^4), and the peak
@@ -31,7 +32,9 @@ from ..body import body_of
 # frequency belongs here; the others (T_s, T_coast, the ripple's and the base's frequencies
 # and amplitudes) only drive the beam.
 STEP_SCALARS = ("omega_s", "L", "rho", "E", "A", "I", "hub_radius", "tip_mass", "tip_inertia",
-                "damping_ratio", "ripple_amplitude")
+                "damping_ratio", "ripple_amplitude",
+                # the drive's frequency, which the default step resolves (drive_frequency)
+                "ripple_frequency", "base_ax", "base_ay", "base_az", "base_frequency")
 
 
 def model_key(choice, scene):
@@ -97,6 +100,7 @@ class ScenePlan:
         self.stride = np.empty(shape, np.int64)
         self.omega_axial_max = np.empty(shape)
         self.omega_bending_max = np.empty(shape)
+        self.omega_drive = np.zeros(shape)  # the drive's frequency the default step resolves
         self.step_model = np.zeros(shape, np.int64)  # index into self.models
         self.models = []  # distinct (formulation index, ModelChoice, body) of the scenes
         self._model_index = {}
@@ -111,7 +115,8 @@ class ScenePlan:
             subs = list(np.ndindex(shape[1:]))
             scenes = [self.grid.scene(self._step_index(sub)) for sub in subs]
             keys = [model_key(choice, scene) for scene in scenes]
-            for sub, key, (dt, stride, w_a, w_b) in zip(subs, keys, self._steps(keys, scenes)):
+            for sub, key, scene, (dt, stride, w_a, w_b) in zip(subs, keys, scenes,
+                                                               self._steps(keys, scenes)):
                 # One point past the limit is refused by name (and before its stride could
                 # overflow int64).
                 where = ", ".join(f"{a} = {cfg.axes[a][i]:g} {UNITS[a]}"
@@ -122,6 +127,7 @@ class ScenePlan:
                 point = (f,) + sub
                 self.dt[point], self.stride[point] = dt, stride
                 self.omega_axial_max[point], self.omega_bending_max[point] = w_a, w_b
+                self.omega_drive[point] = drive_frequency(scene)
                 self.step_model[point] = self._model_id(f, key)
 
     def _model_id(self, f, key):
@@ -145,7 +151,8 @@ class ScenePlan:
                     scene = scenes[i]
                     dt, stride = exact.step_and_stride(self._fixed, scene.beam, cfg.support,
                                                        exact.string_speed(scene),
-                                                       cfg.output_interval)
+                                                       cfg.output_interval,
+                                                       drive_frequency(scene))
                     out[i] = (dt, stride, np.nan, np.nan)
                 continue
             model = model_of(cfg.support, choice.formulation, choice.modes, cfg.constant_strain,
@@ -157,7 +164,8 @@ class ScenePlan:
                 cfg.constant_strain, cfg.axial, body)
             for i, a, b in zip(points, w_a.tolist(), w_b.tolist()):
                 out[i] = step_and_stride(cfg.integrator, self._fixed, a, b,
-                                         cfg.output_interval) + (a, b)
+                                         cfg.output_interval,
+                                         drive_frequency(scenes[i])) + (a, b)
         return out
 
     def over_grid(self, step_array):
