@@ -1,6 +1,8 @@
 """What every formulation's ``simulate`` refuses or warns about before it integrates: the run
 must end exactly at t_end, stay within a step budget and within memory, and a fixed RK4 step
 past its stability limit is flagged."""
+import os
+import sys
 import warnings
 
 from .steps import RK4_STABILITY_LIMIT
@@ -48,3 +50,50 @@ def warn_if_step_too_long(integrator, dt, omega_max, stacklevel=3):
             f"the model's highest frequency); the run will blow up numerically (status "
             f"'unstable_step'). Use dt < {RK4_STABILITY_LIMIT / omega_max:.3g} s, "
             f"axial='condensed' or integrator='newmark'", RuntimeWarning, stacklevel=stacklevel)
+
+
+# A run predicted to take longer than this is announced before it starts: simulate shows no
+# progress while the compiled loop runs, and a minute is where a user starts to wonder.
+LONG_RUN_SECONDS = 60.0
+# Seconds a step, on one quiet core, of the modal loop per 5 coordinates (mu1 + mu2; the
+# paper's 2 + 3 take ~250 ns, docs/speed.md, and 16 + 16 about 6 times that) and of the exact
+# beam per 16 elements (~2.5 us, ten times the modal loop's, measured side by side): a
+# prediction to the factor of 2 that says minutes from hours, not a benchmark.
+MODAL_STEP_SECONDS = 250e-9
+EXACT_STEP_SECONDS = 2.5e-6
+
+
+def step_seconds(formulation, size):
+    """The predicted seconds of one step: ``size`` the modal coordinates mu1 + mu2, or the
+    exact beam's elements."""
+    if formulation == "exact":
+        return EXACT_STEP_SECONDS * max(1.0, size / 16)
+    return MODAL_STEP_SECONDS * max(1.0, size / 5)
+
+
+def _duration(seconds):
+    if seconds < 3600:
+        return f"{seconds / 60:.2g} min"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.2g} h"
+    return f"{seconds / 86400:.2g} days"
+
+
+def warn_if_long(n_steps, seconds_a_step, dt, t_end):
+    """Warn (at the user's line: the first frame outside sweepbeam) before a run predicted to
+    take over LONG_RUN_SECONDS: its steps, its predicted time, and what sets them."""
+    seconds = n_steps * seconds_a_step
+    if seconds <= LONG_RUN_SECONDS:
+        return
+    frame, stacklevel = sys._getframe(1), 2
+    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE):
+        frame, stacklevel = frame.f_back, stacklevel + 1
+    warnings.warn(
+        f"this simulation will take {n_steps:.3g} integration steps (t_end = {t_end:g} s in "
+        f"steps of dt = {dt:.3g} s), about {_duration(seconds)} on one core at ~"
+        f"{seconds_a_step * 1e9:.3g} ns a step, with no progress shown until it ends; a "
+        f"shorter t_end, a lower spin or a longer dt (the step's rules: docs/options.md) cut it",
+        RuntimeWarning, stacklevel=stacklevel)
+
+
+_PACKAGE = os.path.dirname(os.path.abspath(__file__)) + os.sep

@@ -21,7 +21,7 @@ from .kernels.exact_integrator import (ExactMesh, alpha_parameters,
                                        integrate_exact_batch, make_work)
 from .modes import clamped_free_roots
 from .steps import DEFAULT_OUTPUT_INTERVAL, dividing_step, step_attrs
-from ._run_limits import check_run
+from ._run_limits import check_run, step_seconds, warn_if_long
 from .status import Status
 from ._validation import integer_in_range, max_steps_setting, positive_finite
 from ._variables import dataset_attrs, make_dataset
@@ -273,6 +273,7 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
               else check_step(dt, beam, scene.support, omega_ref))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
     n_out = check_run(scene, INTEGRATOR, dt, stride, 0.0, 8, max_steps, dt_given)
+    warn_if_long((n_out - 1) * stride, step_seconds("exact", n_el), dt, scene.t_end)
     mesh = build_mesh(scene.support, n_el, body=body_of(scene))
     drives, table = drive_rows([scene])
     out = integrate_exact(mesh, beam.c_axial, beam.c_bending, drives, table, dt, stride, beam.L,

@@ -15,7 +15,8 @@ from .formulations import build_model
 from .kernels import batch as kernel_batch
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
-from ._run_limits import check_run, rk4_step_too_long, warn_if_step_too_long
+from ._run_limits import (check_run, rk4_step_too_long, step_seconds, warn_if_long,
+                          warn_if_step_too_long)
 from .status import STATUS_NAMES, Status
 from .steps import (DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride, step_attrs,
                     step_rule)
@@ -53,6 +54,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     plan = _plan(*options)  # a Scene is frozen and made of checked values: hashable
     # on every call, at the caller's line (past simulate and this function)
     warn_if_step_too_long(integrator, plan.dt, plan.omega_max, stacklevel=4)
+    warn_if_long((plan.n_out - 1) * plan.stride, step_seconds(formulation, modes.mu1 + modes.mu2),
+                 plan.dt, scene.t_end)
     n_out, dt = plan.n_out, plan.dt
     y0 = (np.zeros((1, plan.n_state)) if initial_state is None
           else _initial_state(initial_state, plan.n_state) / scene.beam.L)

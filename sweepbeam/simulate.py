@@ -4,6 +4,7 @@ formulations run in sweepbeam/modal.py, the exact beam in sweepbeam/exact.py, "a
 among them in sweepbeam/auto/)."""
 import math
 import time
+import warnings
 
 from . import auto, exact
 from .body import body_of
@@ -105,6 +106,7 @@ def _run_modal(scene, formulation, options, started):
             if dt is None:  # the default step, shortened to divide the interval
                 rule = step_rule(integrator, w_axial, w_bend, w_drive)
                 dt, every = dividing_step(rule[0], interval)
+                warn_if_shortened(rule[0], dt, interval)
             else:
                 every = whole_steps(interval, dt)
         else:
@@ -132,6 +134,20 @@ def _check_shortening(scene, every, dt_max):
                      f"output_interval (s) in place of output_every, or give dt")
 
 
+def warn_if_shortened(dt_max, dt, interval):
+    """Warn where an output interval shortens the default step ``dt_max`` to ``dt`` by more
+    than MAX_STEP_SHORTENING (samples closer than the step the model needs): the run takes that
+    many times the steps, and the intervals that would not are said."""
+    if dt * MAX_STEP_SHORTENING >= dt_max * (1 - 1e-12):
+        return
+    warnings.warn(f"output_interval = {interval:g} s shortens the default step dt = "
+                  f"{dt_max:.3g} s {dt_max / dt:.3g}x, to {dt:.3g} s (the samples are closer "
+                  f"than the step the model needs): the run takes {dt_max / dt:.3g} times the "
+                  f"steps; output_interval >= {dt_max / MAX_STEP_SHORTENING:.3g} s shortens it "
+                  f"{MAX_STEP_SHORTENING:g}x at most, a multiple of {dt_max:.3g} s not at all",
+                  RuntimeWarning, stacklevel=4)
+
+
 def _run_exact(scene, formulation, options, started):
     """(the run, its arguments) of the exact beam's options."""
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
@@ -140,8 +156,11 @@ def _run_exact(scene, formulation, options, started):
         whole_intervals(scene.t_end, interval, "output_interval")
         beam, omega_ref = scene.beam, exact.string_speed(scene)
         if dt is None:
+            w_drive = drive_frequency(scene)
             dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval,
-                                              drive_frequency(scene))
+                                              w_drive)
+            warn_if_shortened(exact.default_step(beam, scene.support, omega_ref, w_drive), dt,
+                              interval)
             from_default = True
         else:
             every = whole_steps(interval, exact.check_step(dt, beam, scene.support, omega_ref))

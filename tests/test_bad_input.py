@@ -104,6 +104,20 @@ HANG_CASES = [
     ("cli simulate t_end 1e9", "main(['simulate', '--example', '1', '--t-end', '1e9', "
      "'--formulation', 'proposed', "
      "'--out', path('x.nc')])", r"sweepbeam simulate: error: .*t_end = 1e\+09 s.*--max-steps"),
+    # issue 25, item 5: a spin to 1e9 rad/s and a stride of 1e9 steps are refused before work
+    ("simulate spin-up to 1e9 rad/s", "sb.simulate(scene(omega_s=1e9), 'proposed')",
+     r"would take 6.08e\+10 integration steps .*omega_s.*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, auto", "sb.simulate(scene(omega_s=1e9))",
+     r"would take 4e\+11 integration steps .*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, exact", "sb.simulate(scene(omega_s=1e9), 'exact')",
+     r"would take 8e\+11 integration steps .*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, newmark", "sb.simulate(scene(omega_s=1e9), 'proposed', "
+     "integrator='newmark')", r"would take 8.46e\+11 integration steps"),
+    ("simulate output_every 1e9", "sb.simulate(scene(), 'proposed', output_every=10**9)",
+     r"^output_every = 1000000000 steps would shorten the default step .*use output_every <= "
+     r"\d+, or output_interval"),
+    ("simulate output_interval 1e-9", "sb.simulate(scene(), 'proposed', output_interval=1e-9)",
+     r"history of t_end = 20 s every 1e-09 s .*GiB"),
     ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
      "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
 ]
@@ -522,3 +536,46 @@ def test_the_tip_body_bound_keeps_the_modal_masses_well_conditioned(body):
     assert condition(bound) <= MAX_MASS_CONDITION
     # within a factor 100 of the limit: the bound is not far more cautious than it says
     assert condition(100 * bound) > MAX_MASS_CONDITION
+
+
+class _Ran(Exception):
+    """Raised in place of the integration: what was said before it is what is tested."""
+
+
+@pytest.mark.parametrize("formulation,kernel", [("proposed", "sweepbeam.modal.integrate_batch"),
+                                                ("exact", "sweepbeam.exact.integrate_exact")])
+def test_a_long_run_says_its_steps_and_time_before_it_starts(monkeypatch, formulation, kernel):
+    """A spin-up to 3e8 rad/s is within the step budget (1.8e10 of 2e10 steps) and would run for
+    an hour: the warning comes before the integration (replaced here by a raise), at the
+    caller's line, with the steps and the predicted time."""
+    def ran(*args, **kwargs):
+        raise _Ran
+
+    monkeypatch.setattr(kernel, ran)
+    omega_s, t_end = (3e8, 20.0) if formulation == "proposed" else (1e7, 20.0)
+    scene = sb.Scene(sb.Beam(1.2, 7e10, 4e-4, 2e-7, 10.0), "cantilever",
+                     sb.SpinUp(omega_s, 15.0), t_end)
+    with pytest.warns(RuntimeWarning, match=r"this simulation will take [\d.e+]+ integration "
+                                            r"steps .*about [\d.]+ (min|h|days) on one core") as w:
+        with pytest.raises(_Ran):
+            sb.simulate(scene, formulation)
+    assert any(r.filename == __file__ for r in w)
+    # the paper's example, a second's run, says nothing
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.raises(_Ran):
+            sb.simulate(sb.paper_example(1), formulation)
+
+
+@pytest.mark.parametrize("formulation", ["proposed", "exact"])
+def test_an_output_interval_that_shrinks_the_step_warns_with_the_intervals_that_do_not(
+        formulation):
+    with pytest.warns(RuntimeWarning, match=r"output_interval = 1e-05 s shortens the default "
+                                            r"step dt = [\d.e-]+ s [\d.]+x, to 1e-05 s.*"
+                                            r"output_interval >= [\d.e-]+ s shortens it 2x at "
+                                            r"most, a multiple of [\d.e-]+ s not at all"):
+        ds = sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=1e-5)
+    assert ds.attrs["dt"] == pytest.approx(1e-5)
+    with warnings.catch_warnings():  # an interval above half the step: shortened 2x at most
+        warnings.simplefilter("error", RuntimeWarning)
+        sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=0.005)
