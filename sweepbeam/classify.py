@@ -605,7 +605,9 @@ def classify(result, reference=None, peak_tolerance=None, rk4_limit=RK4_STEP_LIM
     # Only the step decides: a diverged scene whose steady state is stable is not evidence of
     # the integrator (measured: the proposed 14 m cantilever spun up to 6 rad/s in 5 s reaches
     # u2 = -45 m at t = 3.6 s with RK4 at 0.83 and 0.2 ms and with Newmark at 2 and 1 ms).
-    integrator_failed = diverged & step_limited
+    # ... or the sweep's own flag: an exponential RK4 scene whose step its check flags
+    # (sweepbeam/exponential_stability.py) and that diverged.
+    integrator_failed = diverged & (step_limited | (result.status == UNSTABLE_STEP))
     status = xr.where(out.error > peak_tolerance, INACCURATE, OK)
     status = xr.where(out.error.isnull(), UNVERIFIED, status)  # ran, but the reference did not
     status = xr.where(diverged, DIVERGED, status)

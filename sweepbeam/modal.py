@@ -3,6 +3,7 @@ drive rows, kernel inputs, attrs; remembered), its run through the batch kernel 
 ``simulate`` checks a call's options and comes here; auto runs its choices here directly."""
 import math
 import time
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -11,6 +12,7 @@ import numpy as np
 from .body import body_of
 from .drive import drive_attrs, drive_frequency, drive_rows
 from .exponential import EXPONENTIAL_RK4, batch_propagators
+from .exponential_stability import growth_words, is_stable, step_growth
 from .formulations import build_model
 from .kernels import batch as kernel_batch
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
@@ -54,6 +56,10 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     plan = _plan(*options)  # a Scene is frozen and made of checked values: hashable
     # on every call, at the caller's line (past simulate and this function)
     warn_if_step_too_long(integrator, plan.dt, plan.omega_max, stacklevel=4)
+    unstable_etd = integrator == EXPONENTIAL_RK4 and not is_stable(plan.attrs["step_growth"])
+    if unstable_etd:
+        warnings.warn(growth_words(plan.attrs["step_growth"], plan.dt), RuntimeWarning,
+                      stacklevel=3)
     warn_if_long((plan.n_out - 1) * plan.stride, step_seconds(formulation, modes.mu1 + modes.mu2),
                  plan.dt, scene.t_end)
     n_out, dt = plan.n_out, plan.dt
@@ -73,7 +79,8 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": omega}, times,
         dataset_attrs(plan.title, plan.action))
     code = int(status[0])
-    if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
+    if code == Status.DIVERGED and (rk4_step_too_long(integrator, dt, plan.omega_max)
+                                    or unstable_etd):
         code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
     ds.attrs.update(plan.attrs)
     if dt_rule is not None:
@@ -181,6 +188,9 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
         damping_ratio=scene.damping_ratio, bending=scene.bending,
         **step_attrs(dt_given, rule))
+    if integrator == EXPONENTIAL_RK4:  # its step's check, as RK4's is dt * omega_max
+        attrs["step_growth"] = step_growth(scene, formulation, modes.as_tuple(),
+                                           constant_strain, dt)
     arrays = {name: value for name, value in attrs.items() if isinstance(value, np.ndarray)}
     for name in arrays:
         del attrs[name]

@@ -21,6 +21,7 @@ import numpy as np
 from ..accuracy import ZERO_DEFLECTION, relative_error
 from ..body import body_of
 from ..drive import drive_frequency
+from ..exponential_stability import is_stable, step_growth
 from ..steps import DRIVE_PHASE, MAX_STEP_DIVISIONS, on_ladder, stable_step
 from ._atlas import MODE_COUNTS, STEPS, cell_indices, interpolate, least, load_atlas
 from ._choice import ErrorEstimate, ModelChoice, mode_set
@@ -112,10 +113,10 @@ def propose(scene, tolerance, max_dt, output_interval, at_least=(1, 1), axial=No
         ratio = min(1.0, modes_prior / theirs)
     axial = axial or _axial(scene, tolerance)
     modes = mode_set(scene.support, *counts)
-    dt, integrator, step_bound = _step(scene, modes, axial, tables, cell, tolerance, max_dt,
-                                       output_interval)
-    choice = ModelChoice("proposed", modes, axial, integrator, dt)
     shadow_modes = mode_set(scene.support, *shadow_counts)
+    dt, integrator, step_bound = _step(scene, modes, axial, tables, cell, tolerance, max_dt,
+                                       output_interval, shadow_modes)
+    choice = ModelChoice("proposed", modes, axial, integrator, dt)
     double_error = step_error(tables, cell, 2 * dt * first_frequencies(scene)[0])
     shadow = ModelChoice("proposed", shadow_modes, axial, integrator,
                          _shadow_step(scene, shadow_modes, axial, integrator, dt, max_dt,
@@ -166,10 +167,13 @@ def _axial(scene, tolerance):
     return "dynamic"
 
 
-def _step(scene, modes, axial, tables, cell, tolerance, max_dt, output_interval):
+def _step(scene, modes, axial, tables, cell, tolerance, max_dt, output_interval,
+          shadow_modes=None):
     """(dt, integrator, its error): the longest ladder step whose atlas error meets the step's
     share and which resolves the drive's frequencies; RK4 where that is within its stable step
-    or the exponential RK4 would not pay, the exponential RK4 past it (condensed only)."""
+    or the exponential RK4 would not pay, the exponential RK4 past it (condensed only) at the
+    longest such step its stability check passes for the choice and its shadow
+    (``shadow_modes``; sweepbeam/exponential_stability.py), else RK4."""
     w1 = first_frequencies(scene)[0]
     stable = stable_step(scene, modes, axial, max_dt, output_interval)
     frequency = drive_frequency(scene)
@@ -181,8 +185,15 @@ def _step(scene, modes, axial, tables, cell, tolerance, max_dt, output_interval)
         if error <= STEP_SHARE * tolerance or smallest:
             break
         dt = on_ladder(dt * (1 - 1e-9), max_dt, output_interval)
-    if axial == "condensed" and dt > EXPONENTIAL_STEP_COST * stable:
-        return dt, "etdrk4", error
+    while axial == "condensed" and dt > EXPONENTIAL_STEP_COST * stable:
+        if all(is_stable(step_growth(scene, "proposed", m, True, dt))
+               for m in {modes, shadow_modes or modes}):
+            return dt, "etdrk4", error
+        shorter = on_ladder(dt * (1 - 1e-9), max_dt, output_interval)
+        if not shorter < dt:  # the ladder's foot
+            break
+        dt = shorter
+        error = step_error(tables, cell, dt * w1)
     dt = min(stable, dt)
     return dt, "rk4", step_error(tables, cell, dt * w1)
 

@@ -5,6 +5,8 @@ from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX
 from ..modes import SUPPORTS
 from ..auto import AUTO
 from ..exact import DEFAULT_ELEMENTS, INTEGRATOR as EXACT_INTEGRATOR
+from ..exponential import EXPONENTIAL_RK4
+from ..exponential_stability import is_stable, step_growth
 from ..formulations import EXACT, FORMULATIONS
 from ..status import Status
 
@@ -62,7 +64,8 @@ class SceneResults:
 
     @property
     def n_diverged(self):
-        return int(np.count_nonzero(self.status[self.done] == Status.DIVERGED))
+        return int(np.count_nonzero(np.isin(self.status[self.done],
+                                            (Status.DIVERGED, Status.UNSTABLE_STEP))))
 
     def to_dataset(self, created=None):
         # Over the config's dims; the step's variables over the plan's step dims (the step
@@ -73,7 +76,8 @@ class SceneResults:
         over_grid = lambda name, a: variable(name, grid(a), over=plan.dims)  # noqa: E731
         over_step = lambda name, a: variable(name, a, over=plan.step_dims)  # noqa: E731
         step_dt = grid(self.dt)
-        diverged = grid(self.status) == Status.DIVERGED
+        self.status = unstable_exponential(plan, self.status, self.dt)
+        diverged = np.isin(grid(self.status), (Status.DIVERGED, Status.UNSTABLE_STEP))
         has_auto = AUTO in cfg.formulations
         variables = {name: over_grid(name, self.summary[:, col]) for name, col in SUMMARIES.items()}
         variables.update(
@@ -105,6 +109,26 @@ class SceneResults:
         attrs = dataset_attrs(f"sweepbeam sweep: {cfg.support} beam, {cfg.n_scenes} scenes",
                               f"sweep (config_hash {cfg.hash})", created)
         return make_dataset(variables, coords, {**settings_attrs(cfg), **attrs})
+
+
+def unstable_exponential(plan, status, dt):
+    """``status`` (flat) with the diverged scenes of fixed exponential RK4 rows whose step the
+    check flags (sweepbeam/exponential_stability.py) as unstable_step, as simulate flags them:
+    the integrator, not the physics, blew up.  Only the diverged are checked (~10 ms each)."""
+    cfg = plan.config
+    if cfg.integrator != EXPONENTIAL_RK4:
+        return status
+    status = status.copy()
+    for flat in np.flatnonzero(status == Status.DIVERGED):
+        f, *index = np.unravel_index(flat, plan.shape)
+        formulation = cfg.formulations[f]
+        if formulation not in FORMULATIONS:  # auto's rows: its own choice, its own escalation
+            continue
+        scene = plan.grid.scene(tuple(int(i) for i in index))
+        if not is_stable(step_growth(scene, formulation, cfg.modes, cfg.constant_strain,
+                                     float(dt[flat]))):
+            status[flat] = Status.UNSTABLE_STEP
+    return status
 
 
 def run_attrs(cfg):
