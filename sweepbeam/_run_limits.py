@@ -16,19 +16,23 @@ def rk4_step_too_long(integrator, dt, omega_max):
 
 
 def check_run(scene, integrator, dt, stride, omega_max, n_series, max_steps=None,
-              dt_given=True, warn=True):
+              dt_given=True, warn=True, drive_frequency=None):
     """The number of output samples of a run of ``scene`` with steps ``dt`` every ``stride``
     of which is recorded, after refusing what would not be the run asked for: an end time that
     is not a whole number of output intervals, more than ``max_steps`` steps, or ``n_series``
     float histories larger than memory allows.  Warns when a fixed RK4 step is past its
     stability limit at ``omega_max`` (rad/s), unless ``warn`` is False (the caller warns on each
-    call of a remembered plan).  Shared by every formulation's ``simulate``."""
+    call of a remembered plan).  ``drive_frequency``: the drive's frequency (rad/s) where it,
+    not the model, set the default step.  Shared by every formulation's ``simulate``."""
     interval = dt * stride
     n_intervals = whole_intervals(scene.t_end, interval, "dt * output_every")
     n_steps = n_intervals * stride
     rule = "" if dt_given or omega_max <= 0 else (
         f", the default step for the model's highest frequency {omega_max:.3g} rad/s, which L, "
         f"the material, omega_s and the modes set")
+    if not dt_given and drive_frequency:  # the drive, not the model, set the step
+        rule = (f", the default step for the drive's frequency {drive_frequency:.3g} rad/s "
+                f"(its ripple, base or table)")
     check_work(n_steps, max_steps, "this simulation",
                f"t_end = {scene.t_end:g} s in steps of dt = {dt:.3g} s{rule}")
     n_out = n_intervals + 1

@@ -43,7 +43,7 @@ from .modal import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state
 from .steps import step_and_stride, step_frequencies
-from ._validation import integer_in_range, one_of, positive_finite
+from ._validation import integer_in_range, non_negative_finite, one_of, positive_finite
 from ._version import __version__
 
 TRACED = ("diverged", "buckled", "unstable")
@@ -171,9 +171,7 @@ def _check(cfg, along, status, resolution, perturbation, deflection):
     if resolution >= span:
         raise ValueError(f"resolution must be below the scanned span of grid.{along} "
                          f"({span:g} {GRID_UNITS[along]}); got {resolution!r}")
-    if isinstance(perturbation, bool) or not isinstance(perturbation, (int, float)) \
-            or not math.isfinite(perturbation) or perturbation < 0:
-        raise ValueError(f"perturbation must be a finite number >= 0 (m); got {perturbation!r}")
+    perturbation = non_negative_finite("perturbation", perturbation, "m")
     if status == "buckled":
         if deflection is None:
             if perturbation == 0:

@@ -4,6 +4,8 @@
 over a range of constant spin speeds and returns its rotating-frame frequencies; ``critical_speeds``
 puts each formulation's loss of stability of the straight state side by side over beam lengths.
 """
+from collections.abc import Mapping
+
 import numpy as np
 
 from .body import as_body
@@ -11,6 +13,7 @@ from .formulations import FORMULATIONS
 from .modes import SUPPORTS, clamped_free_roots
 from .scenes import PAPER_MATERIAL, Beam, as_modes
 from .stability import (BUCKLED, INSTABILITY_NAMES, NONE, critical_speed, settled_branch)
+from ._validation import ParameterTypeError, one_of, positive_finite
 from ._variables import dataset_attrs, make_dataset, variable
 
 # The paper's beams: the default length of each support (docs/model.md, Table 1).
@@ -26,8 +29,25 @@ def first_bending_frequency(beam, support):
     return root**2 * np.sqrt(beam.c_bending)
 
 
+def _numbers(name, values, unit):
+    """``values`` as a float array; a TypeError naming ``name`` for what is no number."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterTypeError(f"{name} must be a sequence of numbers ({unit}); got "
+                                 f"{values!r}") from None
+
+
 def _beam(beam, support):
-    return beam if beam is not None else Beam(L=PAPER_LENGTH[support], **PAPER_MATERIAL)
+    """The beam of a diagram, its support and type checked first (by name, not a KeyError or an
+    AttributeError from inside)."""
+    one_of("support", support, tuple(SUPPORTS))
+    if beam is None:
+        return Beam(L=PAPER_LENGTH[support], **PAPER_MATERIAL)
+    if not isinstance(beam, Beam):
+        raise ParameterTypeError(f"beam must be a sweepbeam.Beam or None (the paper's); got "
+                                 f"{beam!r}")
+    return beam
 
 
 def campbell(formulation="proposed", support="cantilever", omega=None, beam=None, modes=None,
@@ -54,7 +74,7 @@ def campbell(formulation="proposed", support="cantilever", omega=None, beam=None
     modes = as_modes(modes, support, constant_strain)
     omega_1 = first_bending_frequency(beam, support)
     omega = (np.linspace(0.0, 3.0 * omega_1, 121) if omega is None
-             else np.sort(np.asarray(omega, dtype=float)))
+             else np.sort(_numbers("omega", omega, "rad/s")))
     if omega.ndim != 1 or omega.size < 1 or not np.all(np.isfinite(omega)) or omega[0] < 0:
         raise ValueError("omega must be a 1-d array of finite spin speeds >= 0 (rad/s)")
     states = settled_branch(beam, support, formulation, omega, modes, constant_strain, body)
@@ -138,10 +158,13 @@ def critical_speeds(support="cantilever", lengths=(5.0, 10.0, 20.0), formulation
     straight state stays stable), its ``instability`` kind and ``ratio`` = critical_speed / omega_1,
     plus ``omega_1`` over L (of the bare beam: ``body``'s tip body lowers the frequencies).
     """
+    if material is not None and not isinstance(material, Mapping):
+        raise ParameterTypeError(f"material must be a mapping of rho, E, A, I (SI units) or None "
+                                 f"(the paper's); got {material!r}")
     material = dict(PAPER_MATERIAL if material is None else material)
-    if support not in SUPPORTS:
-        raise ValueError(f"support must be one of {tuple(SUPPORTS)}; got {support!r}")
-    lengths = np.asarray(lengths, dtype=float)
+    one_of("support", support, tuple(SUPPORTS))
+    search_up_to = positive_finite("search_up_to", search_up_to, "omega_1")
+    lengths = _numbers("lengths", lengths, "m")
     beams = [Beam(L=float(length), **material) for length in lengths]
     omega_1 = np.array([first_bending_frequency(b, support) for b in beams])
     speed = np.full((len(formulations), lengths.size), np.nan)

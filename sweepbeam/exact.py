@@ -272,7 +272,8 @@ def simulate_exact(scene, elements=None, dt=None, output_every=None, initial_sta
         dt = (default_step(beam, scene.support, omega_ref, w_drive) if dt is None
               else check_step(dt, beam, scene.support, omega_ref))
     # The implicit rule has no stability limit: no frequency to warn about (omega_max 0).
-    n_out = check_run(scene, INTEGRATOR, dt, stride, 0.0, 8, max_steps, dt_given)
+    n_out = check_run(scene, INTEGRATOR, dt, stride, 0.0, 8, max_steps, dt_given,
+                      drive_frequency=rule[1] if rule[0] == "drive frequency" else None)
     warn_if_long((n_out - 1) * stride, step_seconds("exact", n_el), dt, scene.t_end)
     mesh = build_mesh(scene.support, n_el, body=body_of(scene))
     drives, table = drive_rows([scene])

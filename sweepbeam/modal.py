@@ -163,7 +163,8 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
     omega_max = max(w_axial, w_bend)
     # u2, u1, omega and time, each held twice while the Dataset is built.
     n_out = check_run(scene, integrator, dt, stride, omega_max, 8, max_steps, dt_given,
-                      warn=False)
+                      warn=False,
+                      drive_frequency=rule[2] if rule[1] == "drive frequency" else None)
     drives, table = drive_rows([scene])
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))

@@ -15,7 +15,8 @@ from typing import Optional, Union
 import numpy as np
 
 from .modes import SUPPORTS
-from ._validation import integer_in_range, non_negative_finite, one_of, positive_finite
+from ._validation import (ParameterTypeError, integer_in_range, non_negative_finite, one_of,
+                          positive_finite)
 
 # Mode counts are accurate well past this (tests check 16); more would only cost time.
 MAX_MODES = 16
@@ -258,7 +259,8 @@ def _table(name, values):
     try:
         array = np.array(values, dtype=float).reshape(-1)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a sequence of finite numbers; got {values!r}") from None
+        raise ParameterTypeError(f"{name} must be a sequence of finite numbers; got "
+                                 f"{values!r}") from None
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must hold finite numbers only")
     return array
@@ -401,10 +403,10 @@ class Scene:
 
     def __post_init__(self):
         if not isinstance(self.beam, Beam):
-            raise ValueError(f"beam must be a sweepbeam.Beam; got {self.beam!r}")
+            raise ParameterTypeError(f"beam must be a sweepbeam.Beam; got {self.beam!r}")
         one_of("support", self.support, tuple(SUPPORTS))
         if not isinstance(self.spin, SPINS):
-            raise ValueError(f"spin must be SpinUp(omega_s, T_s), ConstantSpin(omega), "
+            raise ParameterTypeError(f"spin must be SpinUp(omega_s, T_s), ConstantSpin(omega), "
                              f"Slew(omega_s, T_s, T_coast), Ripple(omega_s, amplitude, "
                              f"frequency, T_s) or TabulatedSpin(times, omega); got {self.spin!r}")
         object.__setattr__(self, "t_end", positive_finite("t_end", self.t_end, "s"))
@@ -426,7 +428,7 @@ class Scene:
         one_of("bending", self.bending, BENDING_PLANES)
         if self.base is not None:
             if not isinstance(self.base, BaseAcceleration):
-                raise ValueError(f"base must be a sweepbeam.BaseAcceleration or None; got "
+                raise ParameterTypeError(f"base must be a sweepbeam.BaseAcceleration or None; got "
                                  f"{self.base!r}")
             if self.bending == "chordwise" and self.base.az != 0.0:
                 raise ValueError(f"base.az = {self.base.az!r} m/s^2 loads the beam along the "

@@ -4,7 +4,9 @@
 Every case is a line of code run against a small namespace (SETUP).  The cases that would run
 for hours if their bound were lost run together in one subprocess with a timeout, which reports
 each case as a JSON line (one Python start-up for all of them); the others run in this process.
-None of them reaches a compiled kernel: they are refused before any integration starts.
+None of them reaches a compiled kernel: they are refused before any integration starts (the
+analysis cases read a small sweep that their fixture runs once; the cases that warn before a
+long run replace the kernel by a raise).
 """
 import json
 import os
@@ -60,13 +62,17 @@ import contextlib, io, warnings
 
 
 def outcome(code, namespace):
-    """(kind, message): kind is 'ValueError', 'exit N' (the CLI's SystemExit), 'accepted', or
-    the name of any other exception (which the user would see as a traceback)."""
+    """(kind, message): kind is 'TypeError' (a wrong type: sweepbeam's ParameterTypeError is
+    also a ValueError, and is reported as the TypeError it is), 'ValueError', 'exit N' (the
+    CLI's SystemExit), 'accepted', or the name of any other exception (which the user would
+    see as a traceback)."""
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err), warnings.catch_warnings():
             warnings.simplefilter("ignore")
             exec(code, namespace)
+    except TypeError as e:
+        return "TypeError", str(e)
     except ValueError as e:
         return "ValueError", str(e)
     except SystemExit as e:
@@ -302,6 +308,117 @@ FAST_CASES = [
      r"error: --integrator applies to --formulation linear, hdv, naive, proposed only"),
 ]
 
+# issue 25, item 8: an adversarial list of a new user's mistakes, surface by surface.  A wrong
+# type is a TypeError (sweepbeam's ParameterTypeError, also a ValueError for old callers).
+TYPE_CASES = [
+    ("Scene beam a str", "sb.Scene('beam', 'cantilever', sb.SpinUp(6.0, 15.0), 20.0)",
+     r"^beam must be a sweepbeam\.Beam; got 'beam'"),
+    ("Scene spin a str", "sb.Scene(beam(), 'cantilever', 'spin', 20.0)",
+     r"^spin must be SpinUp\(omega_s, T_s\), ConstantSpin\(omega\)"),
+    ("Scene base a str", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 20.0, base='x')",
+     r"^base must be a sweepbeam\.BaseAcceleration or None"),
+    ("Scene tip_mass a str", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 20.0, tip_mass='1')",
+     r"^tip_mass must be a finite number >= 0 \(kg\); got '1'"),
+    ("TabulatedSpin a str in omega", "sb.TabulatedSpin([0, 1, 2, 3], [0, 1, 'x', 3])",
+     r"^omega must be a sequence of finite numbers"),
+    ("Beam L a str", "beam(L='10')", r"^L must be a finite number > 0 \(m\); got '10'"),
+    ("simulate scene a str", "sb.simulate('scene', 'proposed')", r"^scene must be a sweepbeam\.Scene"),
+    ("simulate formulation 3", "sb.simulate(scene(), 3)", r"^formulation must be one of 'linear'"),
+    ("simulate modes a str", "sb.simulate(scene(), 'proposed', modes='abcd')",
+     r"^modes must be \(mu1, mu2, nu1, nu2\)"),
+    ("simulate exact elements '8'", "sb.simulate(scene(), 'exact', elements='8')",
+     r"^elements must be an integer in \[2, 512\]; got '8'"),
+    ("simulate auto tolerance 'x'", "sb.simulate(scene(), 'auto', tolerance='x')",
+     r"^tolerance must be a finite number > 0; got 'x'"),
+    ("sweep workers 2.5", "sb.sweep(grid(), workers=2.5)", r"^workers must be an integer in \[1, 4096\]"),
+    ("sweep grid.omega_s a str", "sb.sweep(grid(grid={'omega_s': 'abc'}))",
+     r"^grid\.omega_s must be a number; got 'abc'"),
+    ("campbell beam 5", "sb.campbell(beam=5)", r"^beam must be a sweepbeam\.Beam or None"),
+    ("campbell omega a str", "sb.campbell(omega='abc')",
+     r"^omega must be a sequence of numbers \(rad/s\); got 'abc'"),
+    ("critical_speeds lengths a str", "sb.critical_speeds(lengths='abc')",
+     r"^lengths must be a sequence of numbers \(m\)"),
+    ("critical_speeds material a str", "sb.critical_speeds(lengths=[10.0], material='x')",
+     r"^material must be a mapping of rho, E, A, I"),
+    ("trace_boundaries perturbation a str", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, "
+     "2.0]}), perturbation='a')", r"^perturbation must be a finite number >= 0 \(m\); got 'a'"),
+    ("trace_boundaries config 123", "sb.trace_boundaries(123)",
+     r"^config must be a TOML file path or a mapping; got 123"),
+    ("classify a number", "sb.classify(123)",
+     r"^result must be an xarray\.Dataset made by sweepbeam\.sweep or the path"),
+    ("linearized_dynamics a number", "from sweepbeam.classify import linearized_dynamics; "
+     "linearized_dynamics(123)", r"^result must be an xarray\.Dataset"),
+]
+
+FAST_CASES += [
+    ("campbell support 'free'", "sb.campbell(support='free')",
+     r"^support must be one of 'cantilever', 'pinned'; got 'free'"),
+    ("critical_speeds search_up_to -1", "sb.critical_speeds(search_up_to=-1)",
+     r"^search_up_to must be a finite number > 0"),
+    ("trace_boundaries along 'x'", "sb.trace_boundaries(grid(), along='x')",
+     r"^along must be one of 'omega_s', 'T_s', 'L'"),
+    ("trace_boundaries status 'foo'", "sb.trace_boundaries(grid(), status='foo')",
+     r"^status must be one of 'diverged', 'buckled', 'unstable'"),
+    ("trace_boundaries resolution -1", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "resolution=-1)", r"^resolution must be a finite number > 0 \(rad/s\)"),
+    ("trace_boundaries perturbation nan", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, "
+     "2.0]}), perturbation=float('nan'))", r"^perturbation must be a finite number >= 0"),
+    ("trace_boundaries workers 0", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "workers=0)", r"^workers must be an integer in \[1, 4096\]"),
+    ("trace_boundaries deflection -1", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "deflection=-1, status='buckled')", r"^deflection must be a finite number > 0 \(m\)"),
+    ("simulate formulation 'Proposed'", "sb.simulate(scene(), 'Proposed')",
+     r"^formulation must be one of .*got 'Proposed'"),
+    ("simulate modes of two", "sb.simulate(scene(), 'proposed', modes=(2, 3))",
+     r"^modes must be four integers"),
+    ("simulate mu1 17", "sb.simulate(scene(), 'proposed', modes=(17, 3, 17, 3))",
+     r"^mu1 must be an integer in \[1, 16\]; got 17"),
+    ("simulate auto tolerance 0.9", "sb.simulate(scene(), 'auto', tolerance=0.9)",
+     r"^tolerance must be a relative error in \[1e-06, 0\.5\]; got 0\.9"),
+    ("simulate exact elements 1", "sb.simulate(scene(), 'exact', elements=1)",
+     r"^elements must be an integer in \[2, 512\]; got 1"),
+    ("simulate exact dt 1 s", "sb.simulate(scene(), 'exact', dt=1.0)",
+     r"^dt must be in \(0, 0\.1408\] s for the exact beam of this scene"),
+    ("simulate exact specialize", "sb.simulate(scene(), 'exact', specialize=True)",
+     r"^specialize applies to formulations .* only; got specialize = True with formulation "
+     r"'exact'"),
+    ("simulate exact constant_strain", "sb.simulate(scene(), 'exact', constant_strain=False)",
+     r"^constant_strain applies to formulations .* only"),
+    ("simulate ripple at 1e12 rad/s", "sb.simulate(sb.Scene(beam(), 'cantilever', "
+     "sb.Ripple(6.0, 0.1, 1e12), 1.0), 'proposed')",
+     r"would take 2e\+13 integration steps .*the default step for the drive's frequency 2e\+12 "
+     r"rad/s .*max_steps"),
+    ("sweep formulations []", "sb.sweep(grid(formulations=[]))",
+     r"^formulations must be a non-empty list"),
+    ("sweep grid.omega_s repeated", "sb.sweep(grid(grid={'omega_s': [1.0, 1.0]}))",
+     r"^grid\.omega_s has repeated values"),
+    ("sweep grid.L nan", "sb.sweep(grid(grid={'L': [10.0, float('nan')]}))",
+     r"^grid\.L\[1\] must be finite; got nan"),
+    ("sweep elements with proposed", "sb.sweep(grid(elements=8))",
+     r"^elements applies to formulation 'exact' only, not to the sweep's formulation 'proposed'"),
+    ("sweep auto with a dt", "sb.sweep(grid(formulations=['auto'], dt=0.01))",
+     r"^dt must be 'auto' when formulations include 'auto'"),
+    ("cli boundary --out a folder", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--out', make('bd', folder=True)])",
+     r"sweepbeam boundary: error: --out = .*bd' is a folder"),
+    ("cli boundary --out under a file", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--out', os.path.join(make('bf'), 'x.nc')])",
+     r"sweepbeam boundary: error: --out = .* is a file, not a folder"),
+    ("cli boundary --resolution -1", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--resolution', '-1', '--out', path('b.nc')])",
+     r"sweepbeam boundary: error: resolution must be a finite number > 0"),
+    ("cli plot a missing file", "main(['plot', path('nothere.nc')])",
+     r"sweepbeam plot: error: RESULT .*nothere\.nc does not exist"),
+    ("cli plot a folder", "main(['plot', make('d2', folder=True)])",
+     r"sweepbeam plot: error: RESULT .*d2 is a folder"),
+    ("classify a missing file", "sb.classify(path('none.nc'))",
+     r"^result .*none\.nc does not exist"),
+    ("classify a folder", "sb.classify(make('cd', folder=True))", r"^result .*cd is a folder"),
+]
+
 namespace_code = SETUP + RUNNER
 
 
@@ -341,7 +458,7 @@ for name, code in json.loads(sys.argv[1]):
 
 
 def _check(kind, message, pattern):
-    assert kind in ("ValueError", "exit 2"), f"{kind}: {message}"
+    assert kind in ("ValueError", "TypeError", "exit 2"), f"{kind}: {message}"
     assert "Traceback" not in message
     assert re.search(pattern, message, re.S), message
 
@@ -357,6 +474,71 @@ def test_unbounded_work_is_refused(hang_outcomes, name, code, pattern):
 def test_bad_input_is_refused_by_name(tmp_path, name, code, pattern):
     ns = _namespace(tmp_path)
     _check(*ns["outcome"](code, ns), pattern)
+
+
+@pytest.mark.parametrize("name,code,pattern", TYPE_CASES, ids=[c[0] for c in TYPE_CASES])
+def test_a_wrong_type_is_a_type_error_by_name(tmp_path, name, code, pattern):
+    ns = _namespace(tmp_path)
+    kind, message = ns["outcome"](code, ns)
+    assert kind == "TypeError", f"{kind}: {message}"
+    assert re.search(pattern, message, re.S), message
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """A small sweep's file and a simulate Dataset's file, for the analysis cases."""
+    tmp = tmp_path_factory.mktemp("files")
+    sweep, single = tmp / "sweep.nc", tmp / "simulate.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sb.sweep({"support": "cantilever", "formulations": ["proposed"], "t_end": 0.1,
+                  "grid": {"omega_s": [2.0, 3.0], "T_s": [0.0], "L": [10.0]}}, out=sweep,
+                 progress=False)
+    sb.simulate(sb.paper_example(1, t_end=0.1), "proposed").to_netcdf(single)
+    return str(sweep), str(single)
+
+
+# The analysis surface given the wrong things: (id, code, kind, pattern); SWEEP and SIM are a
+# sweep's file and a simulate Dataset's.
+ANALYSIS_CASES = [
+    ("classify a simulate file", "sb.classify(SIM)", "ValueError",
+     r"^result \(.*simulate\.nc\) is a simulate Dataset .*not a sweep"),
+    ("classify peak_tolerance a str", "sb.classify(SWEEP, reference='proposed', "
+     "peak_tolerance='0.1')", "TypeError", r"^peak_tolerance must be a number"),
+    ("classify peak_tolerance -1", "sb.classify(SWEEP, reference='proposed', "
+     "peak_tolerance=-1)", "ValueError", r"^peak_tolerance must be a finite number > 0"),
+    ("classify rk4_limit a str", "sb.classify(SWEEP, reference='proposed', rk4_limit='3')",
+     "TypeError", r"^rk4_limit must be a number"),
+    ("classify reference 123", "sb.classify(SWEEP, reference=123)", "TypeError",
+     r"^reference must be"),
+    ("classify reference not in the sweep", "sb.classify(SWEEP, reference='linear')",
+     "ValueError", r"linear"),
+    ("classify reference a simulate file", "sb.classify(SWEEP, reference=SIM)", "ValueError",
+     r"^reference \(.*simulate\.nc\) is a simulate Dataset"),
+    ("classify dynamics 5", "sb.classify(SWEEP, reference='proposed', dynamics=5)",
+     "TypeError", r"^dynamics must be None or the Dataset of linearized_dynamics"),
+    ("cli plot --reference a simulate file", "main(['plot', SWEEP, '--reference', SIM, "
+     "'--out', path('p')])", "exit 2",
+     r"sweepbeam plot: error: --reference \(.*simulate\.nc\) is a simulate Dataset"),
+    ("cli plot --peak-tolerance -1", "main(['plot', SWEEP, '--reference', 'proposed', "
+     "'--peak-tolerance', '-1', '--out', path('p')])", "exit 2",
+     r"error: --peak-tolerance must be a finite number > 0"),
+    ("cli plot --out a folder", "main(['plot', SWEEP, '--reference', 'proposed', '--out', "
+     "make('pd', folder=True)])", "exit 2", r"error: --out = .*pd' is a folder"),
+    ("cli plot --select bad", "main(['plot', SWEEP, '--select', 'tip_mass', '--out', "
+     "path('p')])", "exit 2", r"error: --select must be DIM=VALUE"),
+]
+
+
+@pytest.mark.parametrize("name,code,kind,pattern", ANALYSIS_CASES,
+                         ids=[c[0] for c in ANALYSIS_CASES])
+def test_the_analysis_surface_refuses_by_name(tmp_path, files, name, code, kind, pattern):
+    ns = _namespace(tmp_path)
+    ns["SWEEP"], ns["SIM"] = files
+    got, message = ns["outcome"](code, ns)
+    assert got == kind, f"{got}: {message}"
+    assert "Traceback" not in message
+    assert re.search(pattern, message, re.S), message
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
