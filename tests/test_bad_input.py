@@ -761,3 +761,22 @@ def test_an_output_interval_that_shrinks_the_step_warns_with_the_intervals_that_
     with warnings.catch_warnings():  # an interval above half the step: shortened 2x at most
         warnings.simplefilter("error", RuntimeWarning)
         sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=0.005)
+
+
+def test_plot_and_classify_read_a_sweep_that_fixes_L_in_its_scene_table(tmp_path):
+    """Issue 25, item 7, as a new user tries it: L fixed in [scene] (no L dim), an auto row
+    beside a fixed one; classify judges it and plot draws it, without a hint about tip_mass."""
+    from sweepbeam.cli import main
+
+    out = tmp_path / "fixed.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sb.sweep({"support": "cantilever", "formulations": ["auto", "proposed"], "t_end": 0.2,
+                  "scene": {"L": 10.0}, "grid": {"omega_s": [2.0, 3.0], "T_s": [0.0]}},
+                 out=out, progress=False)
+        classified = sb.classify(out, reference="proposed")
+        assert "L" not in classified.status.dims
+        assert set(np.unique(classified.status.values)) <= {sb.Status.OK, sb.Status.INACCURATE}
+        assert main(["plot", str(out), "--reference", "proposed", "--out",
+                     str(tmp_path / "map")]) in (0, None)
+    assert list(tmp_path.glob("map*.png"))
