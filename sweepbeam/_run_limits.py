@@ -75,7 +75,7 @@ def step_seconds(formulation, size):
     return MODAL_STEP_SECONDS * max(1.0, size / 5)
 
 
-def _duration(seconds):
+def describe_duration(seconds):
     if seconds < 3600:
         return f"{seconds / 60:.2g} min"
     if seconds < 2 * 86400:
@@ -94,7 +94,7 @@ def warn_if_long(n_steps, seconds_a_step, dt, t_end):
         frame, stacklevel = frame.f_back, stacklevel + 1
     warnings.warn(
         f"this simulation will take {n_steps:.3g} integration steps (t_end = {t_end:g} s in "
-        f"steps of dt = {dt:.3g} s), about {_duration(seconds)} on one core at ~"
+        f"steps of dt = {dt:.3g} s), about {describe_duration(seconds)} on one core at ~"
         f"{seconds_a_step * 1e9:.3g} ns a step, with no progress shown until it ends; a "
         f"shorter t_end, a lower spin or a longer dt (the step's rules: docs/options.md) cut it",
         RuntimeWarning, stacklevel=stacklevel)

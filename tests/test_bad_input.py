@@ -780,3 +780,22 @@ def test_plot_and_classify_read_a_sweep_that_fixes_L_in_its_scene_table(tmp_path
         assert main(["plot", str(out), "--reference", "proposed", "--out",
                      str(tmp_path / "map")]) in (0, None)
     assert list(tmp_path.glob("map*.png"))
+
+
+def test_a_long_sweep_says_its_steps_and_time_before_it_starts():
+    """4e10 steps fit max_steps if raised, and would take hours: the plan says so (the sweep
+    warns before any work; its progress shows the rest); the paper's sweep says nothing."""
+    from sweepbeam.engine import resolve_config
+    from sweepbeam.engine._plan import ScenePlan
+
+    long = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                     "t_end": 20000.0,
+                                     "grid": {"omega_s": [float(w) for w in range(1, 21)],
+                                              "T_s": [1.0], "L": [5.0, 10.0]}}),
+                     max_steps=10**12, threads=2)
+    said = [m for m in long.warnings() if m.startswith("this sweep will take")]
+    assert len(said) == 1 and re.search(r"take 2e\+09 integration steps .*about [\d.]+ min on "
+                                        r"2 core", said[0]), said
+    short = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                      "t_end": 20.0}), threads=2)
+    assert not [m for m in short.warnings() if m.startswith("this sweep will take")]

@@ -20,6 +20,7 @@ import numpy as np
 from .. import auto, exact
 from ..formulations import EXACT
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
+from .._run_limits import LONG_RUN_SECONDS, MODAL_STEP_SECONDS, describe_duration
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
@@ -204,6 +205,13 @@ class ScenePlan:
                     f"{int(past.sum()) * self.scenes_per_step} of {self.n_scenes} scenes: they will "
                     f"blow up numerically (classify marks them unstable_step); use a smaller "
                     f"dt, dt = \"auto\", axial = \"condensed\" or integrator = \"newmark\"")
+        seconds = self.n_steps * MODAL_STEP_SECONDS / self.threads
+        if seconds > LONG_RUN_SECONDS:  # said before it starts; the progress shows the rest
+            found.append(f"this sweep will take {self.n_steps:.3g} integration steps of its "
+                         f"fixed formulations, about {describe_duration(seconds)} on "
+                         f"{self.threads} core(s) at ~{MODAL_STEP_SECONDS * 1e9:.3g} ns a step "
+                         f"(more with many modes or the exact beam, ~10x a step; auto's rows "
+                         f"besides)")
         return found
 
     def first_jobs(self, done):
