@@ -26,13 +26,13 @@ from sweepbeam.status import Status
 DT = 0.1
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=64, help="values of each axis")
     parser.add_argument("--auto", type=int, default=4, help="flagged scenes to run auto on")
     parser.add_argument("--errors", type=int, default=40,
                         help="scenes of each class whose history error is measured")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     omega_s, lengths = np.linspace(3.0, 9.0, args.n), np.linspace(9.0, 10.75, args.n)
     config = {"support": "cantilever", "formulations": ["proposed"], "t_end": 20.0, "dt": DT,
               "integrator": "etdrk4", "axial": "condensed",
