@@ -125,7 +125,8 @@ HANG_CASES = [
     ("simulate output_interval 1e-9", "sb.simulate(scene(), 'proposed', output_interval=1e-9)",
      r"history of t_end = 20 s every 1e-09 s .*GiB"),
     ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
-     "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])", r"sweepbeam sweep: error: .*dt = 1e-12 s"),
+     "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])",
+     r"sweepbeam sweep: error: .*dt = 1e-12 s"),
 ]
 
 # Refused before any work: run here.

@@ -9,10 +9,10 @@ from ..exponential import EXPONENTIAL_RK4
 from ..exponential_stability import is_stable, step_growth
 from ..formulations import EXACT, FORMULATIONS
 from ..status import Status
+from .._variables import dataset_attrs, make_dataset, variable
 
 # within_tolerance of a fixed formulation's scene (its flags: no, yes, not_auto).
 NOT_AUTO = 2
-from .._variables import dataset_attrs, make_dataset, variable
 
 
 # Columns of the kernels' summary array, by variable name.
