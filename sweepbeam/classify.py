@@ -43,6 +43,7 @@ from .body import body_of
 from .engine._config import PER_SCENE, diff_configs, parse_config
 from .engine._grid import CLASSIC_AXES, MATERIAL, SCALARS, SceneGrid, defaults
 from .engine._plan import STEP_SCALARS
+from .exact import INTEGRATOR as EXACT_INTEGRATOR
 from .formulations import EXACT, PROPOSED
 from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Scene, TabulatedSpin
@@ -243,6 +244,9 @@ def scene_models(result, dims=None):
             names = names.transpose(*(d for d in dims if d != "formulation")).values
             parsed = {name: parse_model(name) for name in np.unique(names.astype(str))}
             table[row] = np.vectorize(parsed.__getitem__, otypes=[object])(names.astype(str))
+        elif formulation == EXACT:
+            table[row] = ModelChoice(EXACT, (), "dynamic", EXACT_INTEGRATOR, math.nan,
+                                     elements=attrs.get("elements"))
         else:
             # per scene, the other formulations run the dynamic modes (sweepbeam.condensation)
             axial = attrs.get("axial", "dynamic")
@@ -608,7 +612,9 @@ def classify(result: "xr.Dataset | str | os.PathLike[str]",
     # Only the step decides: a diverged scene whose steady state is stable is not evidence of
     # the integrator (measured: the proposed 14 m cantilever spun up to 6 rad/s in 5 s reaches
     # u2 = -45 m at t = 3.6 s with RK4 at 0.83 and 0.2 ms and with Newmark at 2 and 1 ms).
-    integrator_failed = diverged & step_limited
+    # ... or the sweep's own flag: an exponential RK4 scene whose step its check flags
+    # (sweepbeam/exponential_stability.py) and that diverged.
+    integrator_failed = diverged & (step_limited | (result.status == UNSTABLE_STEP))
     status = xr.where(out.error > peak_tolerance, INACCURATE, OK)
     status = xr.where(out.error.isnull(), UNVERIFIED, status)  # ran, but the reference did not
     status = xr.where(diverged, DIVERGED, status)

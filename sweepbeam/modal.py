@@ -3,21 +3,25 @@ drive rows, kernel inputs, attrs; remembered), its run through the batch kernel 
 ``simulate`` checks a call's options and comes here; auto runs its choices here directly."""
 import math
 import time
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
 from .body import body_of
-from .drive import drive_attrs, drive_rows
+from .drive import drive_attrs, drive_frequency, drive_rows
 from .exponential import EXPONENTIAL_RK4, batch_propagators
+from .exponential_stability import growth_words, is_stable, step_growth
 from .formulations import build_model
 from .kernels import batch as kernel_batch
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
-from ._run_limits import check_run, rk4_step_too_long, warn_if_step_too_long
+from ._run_limits import (check_run, rk4_step_too_long, step_seconds, warn_if_long,
+                          warn_if_step_too_long)
 from .status import STATUS_NAMES, Status
-from .steps import DEFAULT_OUTPUT_INTERVAL, default_step, scene_step_frequencies, step_and_stride
+from .steps import (DEFAULT_OUTPUT_INTERVAL, scene_step_frequencies, step_and_stride, step_attrs,
+                    step_rule)
 from ._variables import dataset_attrs, history_dataset
 
 INTEGRATORS = {"rk4": RK4, "newmark": NEWMARK, EXPONENTIAL_RK4: ETDRK4}
@@ -38,18 +42,26 @@ def _initial_state(initial_state, n_state):
 
 
 def simulate_checked(scene, formulation, modes, integrator, dt, output_every, constant_strain,
-                     axial, specialize, max_steps, initial_state=None, started=None):
+                     axial, specialize, max_steps, initial_state=None, started=None,
+                     dt_rule=None):
     """:func:`simulate` of a modal formulation with options already checked and canonical
     (``modes`` a checked Modes, ``max_steps`` an int, the rest as simulate leaves them): the
     caller vouches for them (sweepbeam/auto.py runs the choices it made), so the plan's key
     holds checked values only (a refused value never reaches it, nor one equal to an accepted
-    one)."""
+    one).  ``dt_rule``: the :func:`sweepbeam.steps.step_rule` of a ``dt`` the caller derived from
+    the default step (fitted to an output interval), for the attrs that say what set it."""
     started = time.perf_counter() if started is None else started
     options = (scene, formulation, modes, integrator, dt, output_every, constant_strain, axial,
                specialize, max_steps)
     plan = _plan(*options)  # a Scene is frozen and made of checked values: hashable
     # on every call, at the caller's line (past simulate and this function)
     warn_if_step_too_long(integrator, plan.dt, plan.omega_max, stacklevel=4)
+    unstable_etd = integrator == EXPONENTIAL_RK4 and not is_stable(plan.attrs["step_growth"])
+    if unstable_etd:
+        warnings.warn(growth_words(plan.attrs["step_growth"], plan.dt), RuntimeWarning,
+                      stacklevel=3)
+    warn_if_long((plan.n_out - 1) * plan.stride, step_seconds(formulation, modes.mu1 + modes.mu2),
+                 plan.dt, scene.t_end)
     n_out, dt = plan.n_out, plan.dt
     y0 = (np.zeros((1, plan.n_state)) if initial_state is None
           else _initial_state(initial_state, plan.n_state) / scene.beam.L)
@@ -67,9 +79,12 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
         {"u2_probe": hist_u2[0], "u1_probe": hist_u1[0], "omega": omega}, times,
         dataset_attrs(plan.title, plan.action))
     code = int(status[0])
-    if code == Status.DIVERGED and rk4_step_too_long(integrator, dt, plan.omega_max):
+    if code == Status.DIVERGED and (rk4_step_too_long(integrator, dt, plan.omega_max)
+                                    or unstable_etd):
         code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
     ds.attrs.update(plan.attrs)
+    if dt_rule is not None:
+        ds.attrs.update(step_attrs(False, dt_rule))
     for name, array in plan.array_attrs.items():
         ds.attrs[name] = array.copy()  # the caller's own, as the histories are
     ds.attrs.update(
@@ -134,18 +149,22 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
                                              constant_strain, axial, beam.c_axial,
                                              beam.c_bending, spin.omega_max, body)
     dt_given = dt is not None
+    w_drive = drive_frequency(scene)
+    rule = step_rule(integrator, w_axial, w_bend, w_drive)
     if output_every is None:
-        dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL)
+        dt, stride = step_and_stride(integrator, dt, w_axial, w_bend, DEFAULT_OUTPUT_INTERVAL,
+                                     w_drive)
     else:
         stride = output_every
         if dt is None:  # the default step, shortened to end exactly at t_end
-            dt_max = default_step(integrator, w_axial, w_bend)
+            dt_max = rule[0]
             dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
                                                          - 1e-9)))
     omega_max = max(w_axial, w_bend)
     # u2, u1, omega and time, each held twice while the Dataset is built.
     n_out = check_run(scene, integrator, dt, stride, omega_max, 8, max_steps, dt_given,
-                      warn=False)
+                      warn=False,
+                      drive_frequency=rule[2] if rule[1] == "drive frequency" else None)
     drives, table = drive_rows([scene])
     scene_inputs = (np.array([beam.c_axial]), np.array([beam.c_bending]), drives, table,
                     np.array([dt]), np.array([stride], np.int64), np.array([beam.L]))
@@ -168,7 +187,11 @@ def _make_plan(scene, formulation, modes, integrator, dt, output_every, constant
         **drive_attrs(scene),
         probe_xi=scene.probe_xi, omega_axial_max=w_axial, omega_bending_max=w_bend,
         hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
-        damping_ratio=scene.damping_ratio, bending=scene.bending)
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
+        **step_attrs(dt_given, rule))
+    if integrator == EXPONENTIAL_RK4:  # its step's check, as RK4's is dt * omega_max
+        attrs["step_growth"] = step_growth(scene, formulation, modes.as_tuple(),
+                                           constant_strain, dt)
     arrays = {name: value for name, value in attrs.items() if isinstance(value, np.ndarray)}
     for name in arrays:
         del attrs[name]

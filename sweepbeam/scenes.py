@@ -16,7 +16,8 @@ from typing import Optional, Union
 import numpy as np
 
 from .modes import SUPPORTS
-from ._validation import integer_in_range, non_negative_finite, one_of, positive_finite
+from ._validation import (ParameterTypeError, integer_in_range, non_negative_finite, one_of,
+                          positive_finite)
 
 # Mode counts are accurate well past this (tests check 16); more would only cost time.
 MAX_MODES = 16
@@ -259,7 +260,8 @@ def _table(name, values):
     try:
         array = np.array(values, dtype=float).reshape(-1)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a sequence of finite numbers; got {values!r}") from None
+        raise ParameterTypeError(f"{name} must be a sequence of finite numbers; got "
+                                 f"{values!r}") from None
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must hold finite numbers only")
     return array
@@ -402,10 +404,10 @@ class Scene:
 
     def __post_init__(self):
         if not isinstance(self.beam, Beam):
-            raise ValueError(f"beam must be a sweepbeam.Beam; got {self.beam!r}")
+            raise ParameterTypeError(f"beam must be a sweepbeam.Beam; got {self.beam!r}")
         one_of("support", self.support, tuple(SUPPORTS))
         if not isinstance(self.spin, SPINS):
-            raise ValueError(f"spin must be SpinUp(omega_s, T_s), ConstantSpin(omega), "
+            raise ParameterTypeError(f"spin must be SpinUp(omega_s, T_s), ConstantSpin(omega), "
                              f"Slew(omega_s, T_s, T_coast), Ripple(omega_s, amplitude, "
                              f"frequency, T_s) or TabulatedSpin(times, omega); got {self.spin!r}")
         object.__setattr__(self, "t_end", positive_finite("t_end", self.t_end, "s"))
@@ -418,6 +420,7 @@ class Scene:
             raise ValueError(f"tip_mass and tip_inertia need a free end (support "
                              f"'cantilever'); got tip_mass = {self.tip_mass!r} kg, tip_inertia "
                              f"= {self.tip_inertia!r} kg m^2 on a {self.support} beam")
+        self._check_tip_body()
         object.__setattr__(self, "damping_ratio",
                            non_negative_finite("damping_ratio", self.damping_ratio))
         if not self.damping_ratio < MAX_DAMPING_RATIO:
@@ -426,12 +429,32 @@ class Scene:
         one_of("bending", self.bending, BENDING_PLANES)
         if self.base is not None:
             if not isinstance(self.base, BaseAcceleration):
-                raise ValueError(f"base must be a sweepbeam.BaseAcceleration or None; got "
+                raise ParameterTypeError(f"base must be a sweepbeam.BaseAcceleration or None; got "
                                  f"{self.base!r}")
             if self.bending == "chordwise" and self.base.az != 0.0:
                 raise ValueError(f"base.az = {self.base.az!r} m/s^2 loads the beam along the "
                                  f"spin axis, which chordwise bending does not carry; use "
                                  f"bending='flapwise' or az = 0")
+
+    def _check_tip_body(self):
+        """A tip body heavier than MAX_TIP_MASS_RATIO (or with more inertia than
+        MAX_TIP_INERTIA_RATIO) times the beam's is refused: the modal masses would be too ill
+        conditioned to solve (see the constants)."""
+        beam = self.beam
+        mass, inertia = beam.rho * beam.L, beam.rho * beam.L**3
+        for name, value, scale, ratio, unit, words in (
+                ("tip_mass", self.tip_mass, mass, MAX_TIP_MASS_RATIO, "kg",
+                 "the beam's mass rho L"),
+                ("tip_inertia", self.tip_inertia, inertia, MAX_TIP_INERTIA_RATIO, "kg m^2",
+                 "the beam's inertia about its root rho L^3")):
+            if value > ratio * scale:
+                raise ValueError(
+                    f"{name} must be in [0, {ratio * scale:.4g}] {unit} for this beam, "
+                    f"{ratio:g} times {words} = {scale:.4g} {unit}; got {value!r} {unit} "
+                    f"(a heavier tip body makes the modal mass matrix too ill "
+                    f"conditioned, its condition number past {MAX_MASS_CONDITION:.0e}, to "
+                    f"solve for the motion; it is then a point body on a massless spring, "
+                    f"not a beam)")
 
     @property
     def probe_xi(self) -> float:
@@ -459,6 +482,19 @@ class Scene:
                 and self.damping_ratio == 0.0 and self.bending == "chordwise"
                 and (self.base is None or self.base.is_rest)
                 and isinstance(self.spin, (SpinUp, ConstantSpin)))
+
+
+# The tip body adds rank-one terms to the modal masses (sweepbeam/body.py): with the modes
+# normalized to unit modal mass, m22 = I + mu t t^T with t = phi2(1) (|phi2_n(1)| = 2 for every
+# clamped-free mode, so |t|^2 = 4 mu2) and m11 = I/2 + mu s s^T (|phi1_n(1)| = 1, |s|^2 = mu1), and
+# the tip inertia adds j r r^T, r = phi2'(1) (|r|^2 = 5.4e4 for MAX_MODES = 16 bending modes).
+# Their condition numbers are 1 + 4 mu2 mu, 1 + 2 mu1 mu and 1 + |r|^2 j.  Kept below
+# MAX_MASS_CONDITION for the largest mode set (mu <= 1e8 / 64, j <= 1e8 / 5.4e4), the Cholesky
+# reductions and solves of the model keep about half of the float's 16 digits; a 1e300 kg tip
+# mass made m22 singular in floats (tests/test_bad_input.py holds the bounds to the matrices).
+MAX_MASS_CONDITION = 1e8
+MAX_TIP_MASS_RATIO = 1e6  # m_t / (rho L)
+MAX_TIP_INERTIA_RATIO = 1e3  # J_t / (rho L^3)
 
 
 # Above critical damping of the first mode the response is a creep, not a vibration; the

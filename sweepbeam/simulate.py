@@ -4,16 +4,18 @@ formulations run in sweepbeam/modal.py, the exact beam in sweepbeam/exact.py, "a
 among them in sweepbeam/auto/)."""
 import math
 import time
+import warnings
 from typing import TYPE_CHECKING
 
 from . import auto, exact
 from .body import body_of
 from .condensation import default_axial
+from .drive import drive_frequency
 from .exponential import check_axial
 from .formulations import EXACT
 from .modal import INTEGRATORS, simulate_checked
 from .scenes import Scene, as_modes
-from .steps import default_step, scene_step_frequencies, step_and_stride
+from .steps import default_step, dividing_step, scene_step_frequencies, step_rule
 from ._options import (AUTO, MODAL, SIMULATE_OPTIONS, check_formulation, docstring, resolve,
                        warn_deprecated)
 from ._validation import ParameterTypeError, max_steps_setting, whole_intervals, whole_steps
@@ -106,24 +108,28 @@ def _run_modal(scene, formulation, options, started):
     check_axial(integrator, axial)
     modes = as_modes(options["modes"], scene.support, constant_strain)
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
+    rule = None
     if interval is not None or (every is not None and dt is None):
         beam = scene.beam
         w_axial, w_bend = scene_step_frequencies(
             scene.support, formulation, modes.as_tuple(), constant_strain, axial, beam.c_axial,
             beam.c_bending, scene.spin.omega_max, body_of(scene))
+        w_drive = drive_frequency(scene)
         if interval is not None:
             whole_intervals(scene.t_end, interval, "output_interval")
             if dt is None:  # the default step, shortened to divide the interval
-                dt, every = step_and_stride(integrator, None, w_axial, w_bend, interval)
+                rule = step_rule(integrator, w_axial, w_bend, w_drive)
+                dt, every = dividing_step(rule[0], interval)
+                warn_if_shortened(rule[0], dt, interval)
             else:
                 every = whole_steps(interval, dt)
         else:
-            _check_shortening(scene, every, default_step(integrator, w_axial, w_bend))
+            _check_shortening(scene, every, default_step(integrator, w_axial, w_bend, w_drive))
     return simulate_checked, dict(
         scene=scene, formulation=formulation, modes=modes, integrator=integrator, dt=dt,
         output_every=every, constant_strain=constant_strain, axial=axial,
         specialize=options["specialize"], max_steps=max_steps_setting(options["max_steps"]),
-        initial_state=options["initial_state"], started=started)
+        initial_state=options["initial_state"], started=started, dt_rule=rule)
 
 
 def _check_shortening(scene, every, dt_max):
@@ -142,18 +148,39 @@ def _check_shortening(scene, every, dt_max):
                      f"output_interval (s) in place of output_every, or give dt")
 
 
+def warn_if_shortened(dt_max, dt, interval):
+    """Warn where an output interval shortens the default step ``dt_max`` to ``dt`` by more
+    than MAX_STEP_SHORTENING (samples closer than the step the model needs): the run takes that
+    many times the steps, and the intervals that would not are said."""
+    if dt * MAX_STEP_SHORTENING >= dt_max * (1 - 1e-12):
+        return
+    warnings.warn(f"output_interval = {interval:g} s shortens the default step dt = "
+                  f"{dt_max:.3g} s {dt_max / dt:.3g}x, to {dt:.3g} s (the samples are closer "
+                  f"than the step the model needs): the run takes {dt_max / dt:.3g} times the "
+                  f"steps; output_interval >= {dt_max / MAX_STEP_SHORTENING:.3g} s shortens it "
+                  f"{MAX_STEP_SHORTENING:g}x at most, a multiple of {dt_max:.3g} s not at all",
+                  RuntimeWarning, stacklevel=4)
+
+
 def _run_exact(scene, formulation, options, started):
     """(the run, its arguments) of the exact beam's options."""
     dt, every, interval = options["dt"], options["output_every"], options["output_interval"]
+    from_default = False
     if interval is not None:
         whole_intervals(scene.t_end, interval, "output_interval")
         beam, omega_ref = scene.beam, exact.string_speed(scene)
         if dt is None:
-            dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval)
+            w_drive = drive_frequency(scene)
+            dt, every = exact.step_and_stride(None, beam, scene.support, omega_ref, interval,
+                                              w_drive)
+            warn_if_shortened(exact.default_step(beam, scene.support, omega_ref, w_drive), dt,
+                              interval)
+            from_default = True
         else:
             every = whole_steps(interval, exact.check_step(dt, beam, scene.support, omega_ref))
     return exact.simulate_exact, dict(scene=scene, elements=options["elements"], dt=dt,
-                                      output_every=every, max_steps=options["max_steps"])
+                                      output_every=every, max_steps=options["max_steps"],
+                                      dt_from_default=from_default)
 
 
 def _run_auto(scene, formulation, options, started):

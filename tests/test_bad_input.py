@@ -4,7 +4,9 @@
 Every case is a line of code run against a small namespace (SETUP).  The cases that would run
 for hours if their bound were lost run together in one subprocess with a timeout, which reports
 each case as a JSON line (one Python start-up for all of them); the others run in this process.
-None of them reaches a compiled kernel: they are refused before any integration starts.
+None of them reaches a compiled kernel: they are refused before any integration starts (the
+analysis cases read a small sweep that their fixture runs once; the cases that warn before a
+long run replace the kernel by a raise).
 """
 import json
 import os
@@ -60,13 +62,17 @@ import contextlib, io, warnings
 
 
 def outcome(code, namespace):
-    """(kind, message): kind is 'ValueError', 'exit N' (the CLI's SystemExit), 'accepted', or
-    the name of any other exception (which the user would see as a traceback)."""
+    """(kind, message): kind is 'TypeError' (a wrong type: sweepbeam's ParameterTypeError is
+    also a ValueError, and is reported as the TypeError it is), 'ValueError', 'exit N' (the
+    CLI's SystemExit), 'accepted', or the name of any other exception (which the user would
+    see as a traceback)."""
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err), warnings.catch_warnings():
             warnings.simplefilter("ignore")
             exec(code, namespace)
+    except TypeError as e:
+        return "TypeError", str(e)
     except ValueError as e:
         return "ValueError", str(e)
     except SystemExit as e:
@@ -104,6 +110,20 @@ HANG_CASES = [
     ("cli simulate t_end 1e9", "main(['simulate', '--example', '1', '--t-end', '1e9', "
      "'--formulation', 'proposed', "
      "'--out', path('x.nc')])", r"sweepbeam simulate: error: .*t_end = 1e\+09 s.*--max-steps"),
+    # issue 25, item 5: a spin to 1e9 rad/s and a stride of 1e9 steps are refused before work
+    ("simulate spin-up to 1e9 rad/s", "sb.simulate(scene(omega_s=1e9), 'proposed')",
+     r"would take 6.08e\+10 integration steps .*omega_s.*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, auto", "sb.simulate(scene(omega_s=1e9))",
+     r"would take 4e\+11 integration steps .*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, exact", "sb.simulate(scene(omega_s=1e9), 'exact')",
+     r"would take 8e\+11 integration steps .*max_steps"),
+    ("simulate spin-up to 1e9 rad/s, newmark", "sb.simulate(scene(omega_s=1e9), 'proposed', "
+     "integrator='newmark')", r"would take 8.46e\+11 integration steps"),
+    ("simulate output_every 1e9", "sb.simulate(scene(), 'proposed', output_every=10**9)",
+     r"^output_every = 1000000000 steps would shorten the default step .*use output_every <= "
+     r"\d+, or output_interval"),
+    ("simulate output_interval 1e-9", "sb.simulate(scene(), 'proposed', output_interval=1e-9)",
+     r"history of t_end = 20 s every 1e-09 s .*GiB"),
     ("cli sweep dt 1e-12", "main(['sweep', make('dt.toml', b'support = \"cantilever\"\\n"
      "formulations = [\"proposed\"]\\ndt = 1e-12\\n'), '--out', path('dt.nc')])",
      r"sweepbeam sweep: error: .*dt = 1e-12 s"),
@@ -256,6 +276,148 @@ FAST_CASES = [
      r"sweepbeam sweep: error: config file .*cd' is a folder"),
     ("cli plot not netCDF", "main(['plot', make('r.nc', b'x')])",
      r"sweepbeam plot: error: .*r\.nc cannot be read as netCDF"),
+    # issue 25, item 3: a tip body the modal masses cannot carry, refused at Scene
+    ("Scene tip_mass 1e300", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 1.0, tip_mass=1e300)",
+     r"^tip_mass must be in \[0, 1.2e\+07\] kg for this beam, 1e\+06 times the beam's mass "
+     r"rho L = 12 kg; got 1e\+300 kg"),
+    ("Scene tip_inertia 1e300", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 1.0, "
+     "tip_inertia=1e300)", r"^tip_inertia must be in \[0, 1.2e\+06\] kg m\^2 for this beam"),
+    ("sweep grid.tip_mass 1e300", "sb.sweep(grid(grid={'tip_mass': [0.0, 1e300]}))",
+     r"^grid\.tip_mass = 1e\+300: tip_mass must be in \[0, 1.2e\+07\] kg"),
+    ("cli simulate --tip-mass 1e300", "main(['simulate', '--example', '1', '--tip-mass', "
+     "'1e300', '--out', path('t.nc')])", r"error: --tip-mass = 1e\+300: tip_mass must be in"),
+    # issue 25, item 1: every option honoured or refused by name
+    ("exact integrator etdrk4", "sb.simulate(scene(t_end=0.1), 'exact', integrator='etdrk4')",
+     r"^integrator applies to formulations 'linear', 'hdv', 'naive' and 'proposed' only; got "
+     r"integrator = 'etdrk4' with formulation 'exact'"),
+    ("exact axial condensed", "sb.simulate(scene(t_end=0.1), 'exact', axial='condensed')",
+     r"^axial applies to formulations .* only; got axial = 'condensed' with formulation 'exact'"),
+    ("exact integrator typo", "sb.simulate(scene(t_end=0.1), 'exact', integrator='rk5')",
+     r"^integrator applies to formulations .* only"),
+    ("proposed integrator typo", "sb.simulate(scene(t_end=0.1), 'proposed', integrator='rk5')",
+     r"^integrator must be one of 'rk4', 'newmark', 'etdrk4'; got 'rk5'"),
+    ("auto integrator", "sb.simulate(scene(t_end=0.1), 'auto', integrator='rk4')",
+     r"^integrator cannot be set with formulation='auto'"),
+    ("sweep exact integrator etdrk4", "sb.sweep(grid(formulations=['exact'], integrator='etdrk4'))",
+     r"^integrator applies to formulations .* only, not to the sweep's formulation 'exact'"),
+    ("sweep exact axial condensed", "sb.sweep(grid(formulations=['exact'], axial='condensed'))",
+     r"^axial applies to formulations .* only, not to the sweep's formulation 'exact'"),
+    ("sweep integrator typo", "sb.sweep(grid(integrator='RK4'))",
+     r"^integrator must be one of 'rk4', 'newmark', 'etdrk4'; got 'RK4'"),
+    ("cli simulate exact --integrator", "main(['simulate', '--example', '1', '--formulation', "
+     "'exact', '--integrator', 'etdrk4', '--out', path('e.nc')])",
+     r"error: --integrator applies to --formulation linear, hdv, naive, proposed only"),
+]
+
+# issue 25, item 8: an adversarial list of a new user's mistakes, surface by surface.  A wrong
+# type is a TypeError (sweepbeam's ParameterTypeError, also a ValueError for old callers).
+TYPE_CASES = [
+    ("Scene beam a str", "sb.Scene('beam', 'cantilever', sb.SpinUp(6.0, 15.0), 20.0)",
+     r"^beam must be a sweepbeam\.Beam; got 'beam'"),
+    ("Scene spin a str", "sb.Scene(beam(), 'cantilever', 'spin', 20.0)",
+     r"^spin must be SpinUp\(omega_s, T_s\), ConstantSpin\(omega\)"),
+    ("Scene base a str", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 20.0, base='x')",
+     r"^base must be a sweepbeam\.BaseAcceleration or None"),
+    ("Scene tip_mass a str", "sb.Scene(beam(), 'cantilever', sb.SpinUp(6.0, 15.0), 20.0, tip_mass='1')",
+     r"^tip_mass must be a finite number >= 0 \(kg\); got '1'"),
+    ("TabulatedSpin a str in omega", "sb.TabulatedSpin([0, 1, 2, 3], [0, 1, 'x', 3])",
+     r"^omega must be a sequence of finite numbers"),
+    ("Beam L a str", "beam(L='10')", r"^L must be a finite number > 0 \(m\); got '10'"),
+    ("simulate scene a str", "sb.simulate('scene', 'proposed')", r"^scene must be a sweepbeam\.Scene"),
+    ("simulate formulation 3", "sb.simulate(scene(), 3)", r"^formulation must be one of 'linear'"),
+    ("simulate modes a str", "sb.simulate(scene(), 'proposed', modes='abcd')",
+     r"^modes must be \(mu1, mu2, nu1, nu2\)"),
+    ("simulate exact elements '8'", "sb.simulate(scene(), 'exact', elements='8')",
+     r"^elements must be an integer in \[2, 512\]; got '8'"),
+    ("simulate auto tolerance 'x'", "sb.simulate(scene(), 'auto', tolerance='x')",
+     r"^tolerance must be a finite number > 0; got 'x'"),
+    ("sweep workers 2.5", "sb.sweep(grid(), workers=2.5)", r"^workers must be an integer in \[1, 4096\]"),
+    ("sweep grid.omega_s a str", "sb.sweep(grid(grid={'omega_s': 'abc'}))",
+     r"^grid\.omega_s must be a number; got 'abc'"),
+    ("campbell beam 5", "sb.campbell(beam=5)", r"^beam must be a sweepbeam\.Beam or None"),
+    ("campbell omega a str", "sb.campbell(omega='abc')",
+     r"^omega must be a sequence of numbers \(rad/s\); got 'abc'"),
+    ("critical_speeds lengths a str", "sb.critical_speeds(lengths='abc')",
+     r"^lengths must be a sequence of numbers \(m\)"),
+    ("critical_speeds material a str", "sb.critical_speeds(lengths=[10.0], material='x')",
+     r"^material must be a mapping of rho, E, A, I"),
+    ("trace_boundaries perturbation a str", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, "
+     "2.0]}), perturbation='a')", r"^perturbation must be a finite number >= 0 \(m\); got 'a'"),
+    ("trace_boundaries config 123", "sb.trace_boundaries(123)",
+     r"^config must be a TOML file path or a mapping; got 123"),
+    ("classify a number", "sb.classify(123)",
+     r"^result must be an xarray\.Dataset made by sweepbeam\.sweep or the path"),
+    ("linearized_dynamics a number", "from sweepbeam.classify import linearized_dynamics; "
+     "linearized_dynamics(123)", r"^result must be an xarray\.Dataset"),
+]
+
+FAST_CASES += [
+    ("campbell support 'free'", "sb.campbell(support='free')",
+     r"^support must be one of 'cantilever', 'pinned'; got 'free'"),
+    ("critical_speeds search_up_to -1", "sb.critical_speeds(search_up_to=-1)",
+     r"^search_up_to must be a finite number > 0"),
+    ("trace_boundaries along 'x'", "sb.trace_boundaries(grid(), along='x')",
+     r"^along must be one of 'omega_s', 'T_s', 'L'"),
+    ("trace_boundaries status 'foo'", "sb.trace_boundaries(grid(), status='foo')",
+     r"^status must be one of 'diverged', 'buckled', 'unstable'"),
+    ("trace_boundaries resolution -1", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "resolution=-1)", r"^resolution must be a finite number > 0 \(rad/s\)"),
+    ("trace_boundaries perturbation nan", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, "
+     "2.0]}), perturbation=float('nan'))", r"^perturbation must be a finite number >= 0"),
+    ("trace_boundaries workers 0", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "workers=0)", r"^workers must be an integer in \[1, 4096\]"),
+    ("trace_boundaries deflection -1", "sb.trace_boundaries(grid(grid={'omega_s': [1.0, 2.0]}), "
+     "deflection=-1, status='buckled')", r"^deflection must be a finite number > 0 \(m\)"),
+    ("simulate formulation 'Proposed'", "sb.simulate(scene(), 'Proposed')",
+     r"^formulation must be one of .*got 'Proposed'"),
+    ("simulate modes of two", "sb.simulate(scene(), 'proposed', modes=(2, 3))",
+     r"^modes must be four integers"),
+    ("simulate mu1 17", "sb.simulate(scene(), 'proposed', modes=(17, 3, 17, 3))",
+     r"^mu1 must be an integer in \[1, 16\]; got 17"),
+    ("simulate auto tolerance 0.9", "sb.simulate(scene(), 'auto', tolerance=0.9)",
+     r"^tolerance must be a relative error in \[1e-06, 0\.5\]; got 0\.9"),
+    ("simulate exact elements 1", "sb.simulate(scene(), 'exact', elements=1)",
+     r"^elements must be an integer in \[2, 512\]; got 1"),
+    ("simulate exact dt 1 s", "sb.simulate(scene(), 'exact', dt=1.0)",
+     r"^dt must be in \(0, 0\.1408\] s for the exact beam of this scene"),
+    ("simulate exact specialize", "sb.simulate(scene(), 'exact', specialize=True)",
+     r"^specialize applies to formulations .* only; got specialize = True with formulation "
+     r"'exact'"),
+    ("simulate exact constant_strain", "sb.simulate(scene(), 'exact', constant_strain=False)",
+     r"^constant_strain applies to formulations .* only"),
+    ("simulate ripple at 1e12 rad/s", "sb.simulate(sb.Scene(beam(), 'cantilever', "
+     "sb.Ripple(6.0, 0.1, 1e12), 1.0), 'proposed')",
+     r"would take 2e\+13 integration steps .*the default step for the drive's frequency 2e\+12 "
+     r"rad/s .*max_steps"),
+    ("sweep formulations []", "sb.sweep(grid(formulations=[]))",
+     r"^formulations must be a non-empty list"),
+    ("sweep grid.omega_s repeated", "sb.sweep(grid(grid={'omega_s': [1.0, 1.0]}))",
+     r"^grid\.omega_s has repeated values"),
+    ("sweep grid.L nan", "sb.sweep(grid(grid={'L': [10.0, float('nan')]}))",
+     r"^grid\.L\[1\] must be finite; got nan"),
+    ("sweep elements with proposed", "sb.sweep(grid(elements=8))",
+     r"^elements applies to formulation 'exact' only, not to the sweep's formulation 'proposed'"),
+    ("sweep auto with a dt", "sb.sweep(grid(formulations=['auto'], dt=0.01))",
+     r"^dt must be 'auto' when formulations include 'auto'"),
+    ("cli boundary --out a folder", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--out', make('bd', folder=True)])",
+     r"sweepbeam boundary: error: --out = .*bd' is a folder"),
+    ("cli boundary --out under a file", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--out', os.path.join(make('bf'), 'x.nc')])",
+     r"sweepbeam boundary: error: --out = .* is a file, not a folder"),
+    ("cli boundary --resolution -1", "main(['boundary', make('b.toml', b'support = "
+     "\"cantilever\"\\nformulations = [\"proposed\"]\\nt_end = 0.5\\n[grid]\\nomega_s = [1.0, "
+     "2.0]\\n'), '--resolution', '-1', '--out', path('b.nc')])",
+     r"sweepbeam boundary: error: resolution must be a finite number > 0"),
+    ("cli plot a missing file", "main(['plot', path('nothere.nc')])",
+     r"sweepbeam plot: error: RESULT .*nothere\.nc does not exist"),
+    ("cli plot a folder", "main(['plot', make('d2', folder=True)])",
+     r"sweepbeam plot: error: RESULT .*d2 is a folder"),
+    ("classify a missing file", "sb.classify(path('none.nc'))",
+     r"^result .*none\.nc does not exist"),
+    ("classify a folder", "sb.classify(make('cd', folder=True))", r"^result .*cd is a folder"),
 ]
 
 namespace_code = SETUP + RUNNER
@@ -297,7 +459,7 @@ for name, code in json.loads(sys.argv[1]):
 
 
 def _check(kind, message, pattern):
-    assert kind in ("ValueError", "exit 2"), f"{kind}: {message}"
+    assert kind in ("ValueError", "TypeError", "exit 2"), f"{kind}: {message}"
     assert "Traceback" not in message
     assert re.search(pattern, message, re.S), message
 
@@ -313,6 +475,71 @@ def test_unbounded_work_is_refused(hang_outcomes, name, code, pattern):
 def test_bad_input_is_refused_by_name(tmp_path, name, code, pattern):
     ns = _namespace(tmp_path)
     _check(*ns["outcome"](code, ns), pattern)
+
+
+@pytest.mark.parametrize("name,code,pattern", TYPE_CASES, ids=[c[0] for c in TYPE_CASES])
+def test_a_wrong_type_is_a_type_error_by_name(tmp_path, name, code, pattern):
+    ns = _namespace(tmp_path)
+    kind, message = ns["outcome"](code, ns)
+    assert kind == "TypeError", f"{kind}: {message}"
+    assert re.search(pattern, message, re.S), message
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    """A small sweep's file and a simulate Dataset's file, for the analysis cases."""
+    tmp = tmp_path_factory.mktemp("files")
+    sweep, single = tmp / "sweep.nc", tmp / "simulate.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sb.sweep({"support": "cantilever", "formulations": ["proposed"], "t_end": 0.1,
+                  "grid": {"omega_s": [2.0, 3.0], "T_s": [0.0], "L": [10.0]}}, out=sweep,
+                 progress=False)
+    sb.simulate(sb.paper_example(1, t_end=0.1), "proposed").to_netcdf(single)
+    return str(sweep), str(single)
+
+
+# The analysis surface given the wrong things: (id, code, kind, pattern); SWEEP and SIM are a
+# sweep's file and a simulate Dataset's.
+ANALYSIS_CASES = [
+    ("classify a simulate file", "sb.classify(SIM)", "ValueError",
+     r"^result \(.*simulate\.nc\) is a simulate Dataset .*not a sweep"),
+    ("classify peak_tolerance a str", "sb.classify(SWEEP, reference='proposed', "
+     "peak_tolerance='0.1')", "TypeError", r"^peak_tolerance must be a number"),
+    ("classify peak_tolerance -1", "sb.classify(SWEEP, reference='proposed', "
+     "peak_tolerance=-1)", "ValueError", r"^peak_tolerance must be a finite number > 0"),
+    ("classify rk4_limit a str", "sb.classify(SWEEP, reference='proposed', rk4_limit='3')",
+     "TypeError", r"^rk4_limit must be a number"),
+    ("classify reference 123", "sb.classify(SWEEP, reference=123)", "TypeError",
+     r"^reference must be"),
+    ("classify reference not in the sweep", "sb.classify(SWEEP, reference='linear')",
+     "ValueError", r"linear"),
+    ("classify reference a simulate file", "sb.classify(SWEEP, reference=SIM)", "ValueError",
+     r"^reference \(.*simulate\.nc\) is a simulate Dataset"),
+    ("classify dynamics 5", "sb.classify(SWEEP, reference='proposed', dynamics=5)",
+     "TypeError", r"^dynamics must be None or the Dataset of linearized_dynamics"),
+    ("cli plot --reference a simulate file", "main(['plot', SWEEP, '--reference', SIM, "
+     "'--out', path('p')])", "exit 2",
+     r"sweepbeam plot: error: --reference \(.*simulate\.nc\) is a simulate Dataset"),
+    ("cli plot --peak-tolerance -1", "main(['plot', SWEEP, '--reference', 'proposed', "
+     "'--peak-tolerance', '-1', '--out', path('p')])", "exit 2",
+     r"error: --peak-tolerance must be a finite number > 0"),
+    ("cli plot --out a folder", "main(['plot', SWEEP, '--reference', 'proposed', '--out', "
+     "make('pd', folder=True)])", "exit 2", r"error: --out = .*pd' is a folder"),
+    ("cli plot --select bad", "main(['plot', SWEEP, '--select', 'tip_mass', '--out', "
+     "path('p')])", "exit 2", r"error: --select must be DIM=VALUE"),
+]
+
+
+@pytest.mark.parametrize("name,code,kind,pattern", ANALYSIS_CASES,
+                         ids=[c[0] for c in ANALYSIS_CASES])
+def test_the_analysis_surface_refuses_by_name(tmp_path, files, name, code, kind, pattern):
+    ns = _namespace(tmp_path)
+    ns["SWEEP"], ns["SIM"] = files
+    got, message = ns["outcome"](code, ns)
+    assert got == kind, f"{got}: {message}"
+    assert "Traceback" not in message
+    assert re.search(pattern, message, re.S), message
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
@@ -435,3 +662,141 @@ def test_an_unwritable_folder_is_refused_even_for_root(tmp_path, monkeypatch):
         _validation.output_path("out", tmp_path / "x.nc")
     with pytest.raises(ValueError, match=r"^out = .*not writable"):  # missing folders: the first
         _validation.output_path("out", tmp_path / "new" / "x.nc")     # existing one is tried
+
+
+# --- issue 25: options honoured or refused, attrs of what ran -------------------------------
+
+@pytest.mark.parametrize("formulations,integrator,modes,run_settings", [
+    (["auto"], None, None, "auto ran each scene's choice"),
+    (["exact"], "generalized_alpha", None, "exact ran the exact beam"),
+    (["auto", "proposed"], "rk4", [2, 3, 2, 3], "those of proposed; auto ran"),
+    (["proposed"], "rk4", [2, 3, 2, 3], None),
+])
+def test_a_sweeps_attrs_record_what_ran(formulations, integrator, modes, run_settings):
+    """An auto or exact row did not run the config's modal integrator and modes: the attrs say
+    so rather than record them (issue 25: an auto sweep recorded integrator 'rk4')."""
+    ds = sb.sweep({"support": "cantilever", "formulations": formulations, "t_end": 0.1,
+                   "grid": {"omega_s": [2.0], "T_s": [0.0], "L": [10.0]}}, progress=False)
+    assert ds.attrs.get("integrator") == integrator
+    assert (None if "modes" not in ds.attrs else list(ds.attrs["modes"])) == modes
+    if run_settings is None:
+        assert "run_settings" not in ds.attrs
+    else:
+        assert run_settings in ds.attrs["run_settings"]
+    if "exact" in formulations:
+        assert ds.attrs["elements"] == 16
+
+
+def test_auto_honours_max_steps_in_every_run_of_its_decision():
+    """The ladder's top takes 50 steps here (t_end / 0.04 s), within max_steps = 100, but the
+    decision runs this 3 m beam at 10 ms (200 steps): max_steps bounds each of its runs, as it
+    bounds a fixed formulation's (issue 25: it was checked against the ladder and then ignored)."""
+    scene = sb.Scene(sb.Beam(1.2, 7e10, 4e-4, 2e-7, 3.0), "cantilever", sb.SpinUp(6.0, 1.0), 2.0)
+    sb.auto.clear_decisions()
+    with pytest.raises(ValueError, match=r"would take \d+ integration steps .* more than "
+                                         r"max_steps = 100"):
+        sb.simulate(scene, "auto", max_steps=100)
+
+
+@pytest.mark.parametrize("body", ["tip_mass", "tip_inertia"])
+def test_the_tip_body_bound_keeps_the_modal_masses_well_conditioned(body):
+    """At the bound, with the most modes a run may have, the modal masses' condition numbers
+    are within MAX_MASS_CONDITION (the bound's derivation, sweepbeam/scenes.py), and a step
+    past it would leave that; the bound is where the comment says, not an arbitrary cut."""
+    from sweepbeam.body import Body, inertia_and_loads
+    from sweepbeam.integrals import modal_integrals
+    from sweepbeam.scenes import (MAX_MASS_CONDITION, MAX_MODES, MAX_TIP_INERTIA_RATIO,
+                                  MAX_TIP_MASS_RATIO)
+
+    ints = modal_integrals("cantilever", MAX_MODES, MAX_MODES, MAX_MODES, MAX_MODES, True, 0.0)
+
+    def condition(ratio):
+        mu, j = (ratio, 0.0) if body == "tip_mass" else (0.0, ratio)
+        m11, m22, *_ = inertia_and_loads(ints, Body(0.0, mu, j, 0.0, "chordwise"))
+        return max(np.linalg.cond(m11), np.linalg.cond(m22))
+
+    bound = MAX_TIP_MASS_RATIO if body == "tip_mass" else MAX_TIP_INERTIA_RATIO
+    assert condition(bound) <= MAX_MASS_CONDITION
+    # within a factor 100 of the limit: the bound is not far more cautious than it says
+    assert condition(100 * bound) > MAX_MASS_CONDITION
+
+
+class _Ran(Exception):
+    """Raised in place of the integration: what was said before it is what is tested."""
+
+
+@pytest.mark.parametrize("formulation,kernel", [("proposed", "sweepbeam.modal.integrate_batch"),
+                                                ("exact", "sweepbeam.exact.integrate_exact")])
+def test_a_long_run_says_its_steps_and_time_before_it_starts(monkeypatch, formulation, kernel):
+    """A spin-up to 3e8 rad/s is within the step budget (1.8e10 of 2e10 steps) and would run for
+    an hour: the warning comes before the integration (replaced here by a raise), at the
+    caller's line, with the steps and the predicted time."""
+    def ran(*args, **kwargs):
+        raise _Ran
+
+    monkeypatch.setattr(kernel, ran)
+    omega_s, t_end = (3e8, 20.0) if formulation == "proposed" else (1e7, 20.0)
+    scene = sb.Scene(sb.Beam(1.2, 7e10, 4e-4, 2e-7, 10.0), "cantilever",
+                     sb.SpinUp(omega_s, 15.0), t_end)
+    with pytest.warns(RuntimeWarning, match=r"this simulation will take [\d.e+]+ integration "
+                                            r"steps .*about [\d.]+ (min|h|days) on one core") as w:
+        with pytest.raises(_Ran):
+            sb.simulate(scene, formulation)
+    assert any(r.filename == __file__ for r in w)
+    # the paper's example, a second's run, says nothing
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        with pytest.raises(_Ran):
+            sb.simulate(sb.paper_example(1), formulation)
+
+
+@pytest.mark.parametrize("formulation", ["proposed", "exact"])
+def test_an_output_interval_that_shrinks_the_step_warns_with_the_intervals_that_do_not(
+        formulation):
+    with pytest.warns(RuntimeWarning, match=r"output_interval = 1e-05 s shortens the default "
+                                            r"step dt = [\d.e-]+ s [\d.]+x, to 1e-05 s.*"
+                                            r"output_interval >= [\d.e-]+ s shortens it 2x at "
+                                            r"most, a multiple of [\d.e-]+ s not at all"):
+        ds = sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=1e-5)
+    assert ds.attrs["dt"] == pytest.approx(1e-5)
+    with warnings.catch_warnings():  # an interval above half the step: shortened 2x at most
+        warnings.simplefilter("error", RuntimeWarning)
+        sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=0.005)
+
+
+def test_plot_and_classify_read_a_sweep_that_fixes_L_in_its_scene_table(tmp_path):
+    """Issue 25, item 7, as a new user tries it: L fixed in [scene] (no L dim), an auto row
+    beside a fixed one; classify judges it and plot draws it, without a hint about tip_mass."""
+    from sweepbeam.cli import main
+
+    out = tmp_path / "fixed.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sb.sweep({"support": "cantilever", "formulations": ["auto", "proposed"], "t_end": 0.2,
+                  "scene": {"L": 10.0}, "grid": {"omega_s": [2.0, 3.0], "T_s": [0.0]}},
+                 out=out, progress=False)
+        classified = sb.classify(out, reference="proposed")
+        assert "L" not in classified.status.dims
+        assert set(np.unique(classified.status.values)) <= {sb.Status.OK, sb.Status.INACCURATE}
+        assert main(["plot", str(out), "--reference", "proposed", "--out",
+                     str(tmp_path / "map")]) in (0, None)
+    assert list(tmp_path.glob("map*.png"))
+
+
+def test_a_long_sweep_says_its_steps_and_time_before_it_starts():
+    """4e10 steps fit max_steps if raised, and would take hours: the plan says so (the sweep
+    warns before any work; its progress shows the rest); the paper's sweep says nothing."""
+    from sweepbeam.engine import resolve_config
+    from sweepbeam.engine._plan import ScenePlan
+
+    long = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                     "t_end": 20000.0,
+                                     "grid": {"omega_s": [float(w) for w in range(1, 21)],
+                                              "T_s": [1.0], "L": [5.0, 10.0]}}),
+                     max_steps=10**12, threads=2)
+    said = [m for m in long.warnings() if m.startswith("this sweep will take")]
+    assert len(said) == 1 and re.search(r"take 2e\+09 integration steps .*about [\d.]+ min on "
+                                        r"2 core", said[0]), said
+    short = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
+                                      "t_end": 20.0}), threads=2)
+    assert not [m for m in short.warnings() if m.startswith("this sweep will take")]

@@ -412,8 +412,6 @@ def _run_options(mapping, support, formulations):
         options["axial"] = None
     if options["axial"] is None and options["integrator"] == EXPONENTIAL_RK4:
         options["axial"] = "condensed"  # the only axial model it runs (a per-scene choice else)
-    if options["axial"] is not None:
-        check_axial(options["integrator"], options["axial"])
     if AUTO in formulations:
         if options["dt"] != "auto":
             raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
@@ -426,6 +424,10 @@ def _run_options(mapping, support, formulations):
     for name in given:
         if options[name] != defaults[name]:
             refuse_inapplicable(name, keys[name], formulations)
+    # After the keys that apply to none of the formulations are refused: an exact sweep given
+    # integrator = "etdrk4" hears that integrator is not its option, not which axial it needs.
+    if options["axial"] is not None:
+        check_axial(options["integrator"], options["axial"])
     return options, keys
 
 

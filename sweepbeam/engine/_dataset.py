@@ -5,6 +5,10 @@ from ..kernels.batch import N_SUMMARY, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX
 from ..modes import SUPPORTS
 from ..auto import AUTO
 from ._config import PER_SCENE
+from ..exact import DEFAULT_ELEMENTS, INTEGRATOR as EXACT_INTEGRATOR
+from ..exponential import EXPONENTIAL_RK4
+from ..exponential_stability import is_stable, step_growth
+from ..formulations import EXACT, FORMULATIONS
 from ..status import Status
 from .._variables import dataset_attrs, make_dataset, variable
 
@@ -61,7 +65,8 @@ class SceneResults:
 
     @property
     def n_diverged(self):
-        return int(np.count_nonzero(self.status[self.done] == Status.DIVERGED))
+        return int(np.count_nonzero(np.isin(self.status[self.done],
+                                            (Status.DIVERGED, Status.UNSTABLE_STEP))))
 
     def to_dataset(self, created=None):
         # Over the config's dims; the step's variables over the plan's step dims (the step
@@ -72,7 +77,8 @@ class SceneResults:
         over_grid = lambda name, a: variable(name, grid(a), over=plan.dims)  # noqa: E731
         over_step = lambda name, a: variable(name, a, over=plan.step_dims)  # noqa: E731
         step_dt = grid(self.dt)
-        diverged = grid(self.status) == Status.DIVERGED
+        self.status = unstable_exponential(plan, self.status, self.dt)
+        diverged = np.isin(grid(self.status), (Status.DIVERGED, Status.UNSTABLE_STEP))
         has_auto = AUTO in cfg.formulations
         variables = {name: over_grid(name, self.summary[:, col]) for name, col in SUMMARIES.items()}
         variables.update(
@@ -88,6 +94,8 @@ class SceneResults:
         )
         if has_auto or plan.per_scene_axial:  # the models differ from scene to scene
             variables["model"] = over_grid("model", self.model.astype(str))
+        if np.any(plan.omega_drive > 0):  # a drive with a frequency of its own
+            variables["omega_drive"] = over_step("omega_drive", plan.omega_drive)
         if has_auto:
             variables.update(
                 **{name: over_grid(name, getattr(self, name))
@@ -105,16 +113,63 @@ class SceneResults:
         return make_dataset(variables, coords, {**settings_attrs(cfg), **attrs})
 
 
+def unstable_exponential(plan, status, dt):
+    """``status`` (flat) with the diverged scenes of fixed exponential RK4 rows whose step the
+    check flags (sweepbeam/exponential_stability.py) as unstable_step, as simulate flags them:
+    the integrator, not the physics, blew up.  Only the diverged are checked (~10 ms each)."""
+    cfg = plan.config
+    if cfg.integrator != EXPONENTIAL_RK4:
+        return status
+    status = status.copy()
+    for flat in np.flatnonzero(status == Status.DIVERGED):
+        f, *index = np.unravel_index(flat, plan.shape)
+        formulation = cfg.formulations[f]
+        if formulation not in FORMULATIONS:  # auto's rows: its own choice, its own escalation
+            continue
+        scene = plan.grid.scene(tuple(int(i) for i in index))
+        if not is_stable(step_growth(scene, formulation, cfg.modes, cfg.constant_strain,
+                                     float(dt[flat]))):
+            status[flat] = Status.UNSTABLE_STEP
+    return status
+
+
+def run_attrs(cfg):
+    """The attrs of how the rows ran, as they ran: the modal settings (integrator, modes, axial,
+    constant_strain) only where a fixed modal formulation ran them, the exact beam's integrator
+    and mesh for a sweep of it alone, and for rows that ran something else (auto's model per
+    scene, the exact beam) a ``run_settings`` that says so."""
+    modal = [f for f in cfg.formulations if f in FORMULATIONS]
+    others = [f for f in cfg.formulations if f not in FORMULATIONS]
+    attrs = {}
+    if modal:
+        attrs.update(integrator=cfg.integrator, modes=np.array(cfg.modes, np.int32),
+                     mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
+                     constant_strain=int(cfg.constant_strain), axial=cfg.axial or PER_SCENE)
+    elif set(others) == {EXACT}:
+        attrs.update(integrator=EXACT_INTEGRATOR)
+    if EXACT in others:
+        attrs.update(elements=cfg.elements or DEFAULT_ELEMENTS)
+    if others:
+        said = []
+        if modal:
+            said.append(f"integrator, modes, axial and constant_strain are those of "
+                        f"{', '.join(modal)}")
+        if EXACT in others:
+            said.append(f"exact ran the exact beam ({EXACT_INTEGRATOR}, elements)")
+        if AUTO in others:
+            said.append("auto ran each scene's choice, in the variable model")
+        attrs["run_settings"] = "; ".join(said)
+    return attrs
+
+
 def settings_attrs(cfg):
     """Every setting as netCDF-storable attributes (no None or bool), plus the config itself."""
     return dict(
         support=cfg.support, probe_xi=SUPPORTS[cfg.support].probe_xi,
-        formulations=" ".join(cfg.formulations), integrator=cfg.integrator,
+        formulations=" ".join(cfg.formulations),
         dt_rule="auto" if cfg.dt == "auto" else "fixed",
         dt_setting=np.nan if cfg.dt == "auto" else cfg.dt,
-        t_end=cfg.t_end, modes=np.array(cfg.modes, np.int32),
-        mu1=cfg.modes[0], mu2=cfg.modes[1], nu1=cfg.modes[2], nu2=cfg.modes[3],
-        constant_strain=int(cfg.constant_strain), axial=cfg.axial or PER_SCENE,
+        t_end=cfg.t_end, **run_attrs(cfg),
         history_interval=np.nan if cfg.history_interval is None else cfg.history_interval,
         output_interval=cfg.output_interval,
         **({"tolerance": cfg.tolerance} if AUTO in cfg.formulations else {}),

@@ -20,11 +20,13 @@ import numpy as np
 from .. import auto, exact
 from ..formulations import EXACT, PROPOSED
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
+from .._run_limits import LONG_RUN_SECONDS, MODAL_STEP_SECONDS, describe_duration
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
 from ..body import body_of
 from ..condensation import default_axial
+from ..drive import drive_frequency
 
 # The scalars a scene's step depends on: the model's body (hub_radius, tip body, damping, and
 # rho and L through the ratios), the frequency scales EA/(rho L^2), EI/(rho L^4), and the peak
@@ -32,7 +34,9 @@ from ..condensation import default_axial
 # frequency belongs here; the others (T_s, T_coast, the ripple's and the base's frequencies
 # and amplitudes) only drive the beam.
 STEP_SCALARS = ("omega_s", "L", "rho", "E", "A", "I", "hub_radius", "tip_mass", "tip_inertia",
-                "damping_ratio", "ripple_amplitude")
+                "damping_ratio", "ripple_amplitude",
+                # the drive's frequency, which the default step resolves (drive_frequency)
+                "ripple_frequency", "base_ax", "base_ay", "base_az", "base_frequency")
 
 
 def model_key(choice, scene):
@@ -102,6 +106,7 @@ class ScenePlan:
         self.stride = np.empty(shape, np.int64)
         self.omega_axial_max = np.empty(shape)
         self.omega_bending_max = np.empty(shape)
+        self.omega_drive = np.zeros(shape)  # the drive's frequency the default step resolves
         self.step_model = np.zeros(shape, np.int64)  # index into self.models
         self.models = []  # distinct (formulation index, ModelChoice, body) of the scenes
         self._model_index = {}
@@ -114,7 +119,8 @@ class ScenePlan:
             subs = list(np.ndindex(shape[1:]))
             scenes = [self.grid.scene(self._step_index(sub)) for sub in subs]
             keys = [model_key(self._choice(formulation, scene), scene) for scene in scenes]
-            for sub, key, (dt, stride, w_a, w_b) in zip(subs, keys, self._steps(keys, scenes)):
+            for sub, key, scene, (dt, stride, w_a, w_b) in zip(subs, keys, scenes,
+                                                               self._steps(keys, scenes)):
                 # One point past the limit is refused by name (and before its stride could
                 # overflow int64).
                 where = ", ".join(f"{a} = {cfg.axes[a][i]:g} {UNITS[a]}"
@@ -125,6 +131,7 @@ class ScenePlan:
                 point = (f,) + sub
                 self.dt[point], self.stride[point] = dt, stride
                 self.omega_axial_max[point], self.omega_bending_max[point] = w_a, w_b
+                self.omega_drive[point] = drive_frequency(scene)
                 self.step_model[point] = self._model_id(f, key)
 
     def _choice(self, formulation, scene):
@@ -158,7 +165,8 @@ class ScenePlan:
                     scene = scenes[i]
                     dt, stride = exact.step_and_stride(self._fixed, scene.beam, cfg.support,
                                                        exact.string_speed(scene),
-                                                       cfg.output_interval)
+                                                       cfg.output_interval,
+                                                       drive_frequency(scene))
                     out[i] = (dt, stride, np.nan, np.nan)
                 continue
             model = model_of(cfg.support, choice.formulation, choice.modes, cfg.constant_strain,
@@ -170,7 +178,8 @@ class ScenePlan:
                 cfg.constant_strain, choice.axial, body)
             for i, a, b in zip(points, w_a.tolist(), w_b.tolist()):
                 out[i] = step_and_stride(cfg.integrator, self._fixed, a, b,
-                                         cfg.output_interval) + (a, b)
+                                         cfg.output_interval,
+                                         drive_frequency(scenes[i])) + (a, b)
         return out
 
     def over_grid(self, step_array):
@@ -209,6 +218,13 @@ class ScenePlan:
                     f"{int(past.sum()) * self.scenes_per_step} of {self.n_scenes} scenes: they will "
                     f"blow up numerically (classify marks them unstable_step); use a smaller "
                     f"dt, dt = \"auto\", axial = \"condensed\" or integrator = \"newmark\"")
+        seconds = self.n_steps * MODAL_STEP_SECONDS / self.threads
+        if seconds > LONG_RUN_SECONDS:  # said before it starts; the progress shows the rest
+            found.append(f"this sweep will take {self.n_steps:.3g} integration steps of its "
+                         f"fixed formulations, about {describe_duration(seconds)} on "
+                         f"{self.threads} core(s) at ~{MODAL_STEP_SECONDS * 1e9:.3g} ns a step "
+                         f"(more with many modes or the exact beam, ~10x a step; auto's rows "
+                         f"besides)")
         return found
 
     def first_jobs(self, done):
