@@ -754,14 +754,14 @@ def test_a_long_run_says_its_steps_and_time_before_it_starts(monkeypatch, formul
 def test_an_output_interval_that_shrinks_the_step_warns_with_the_intervals_that_do_not(
         formulation):
     with pytest.warns(RuntimeWarning, match=r"output_interval = 1e-05 s shortens the default "
-                                            r"step dt = [\d.e-]+ s [\d.]+x, to 1e-05 s.*"
+                                            r"step dt = [\d.e-]+ s [\d.e+]+x, to 1e-05 s.*"
                                             r"output_interval >= [\d.e-]+ s shortens it 2x at "
                                             r"most, a multiple of [\d.e-]+ s not at all"):
         ds = sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=1e-5)
     assert ds.attrs["dt"] == pytest.approx(1e-5)
     with warnings.catch_warnings():  # an interval above half the step: shortened 2x at most
         warnings.simplefilter("error", RuntimeWarning)
-        sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=0.005)
+        sb.simulate(sb.paper_example(1, t_end=0.01), formulation, output_interval=0.01)
 
 
 def test_plot_and_classify_read_a_sweep_that_fixes_L_in_its_scene_table(tmp_path):
@@ -795,7 +795,7 @@ def test_a_long_sweep_says_its_steps_and_time_before_it_starts():
                                               "T_s": [1.0], "L": [5.0, 10.0]}}),
                      max_steps=10**12, threads=2)
     said = [m for m in long.warnings() if m.startswith("this sweep will take")]
-    assert len(said) == 1 and re.search(r"take 2e\+09 integration steps .*about [\d.]+ min on "
+    assert len(said) == 1 and re.search(r"take [\d.]+e\+09 integration steps .*about [\d.]+ min on "
                                         r"2 core", said[0]), said
     short = ScenePlan(resolve_config({"support": "cantilever", "formulations": ["proposed"],
                                       "t_end": 20.0}), threads=2)

@@ -56,10 +56,13 @@ def test_the_default_step_resolves_the_drive_and_says_so(spin, frequency, formul
 
 
 def test_a_scene_without_a_drive_frequency_keeps_its_step():
-    """Example 1's step stays the model's: the paper's numbers do not move."""
-    ds = sb.simulate(sb.paper_example(1, t_end=0.1), "proposed")
+    """Example 1's step stays the model's: the paper's numbers do not move (the dynamic axial
+    modes' step, and the condensed default's, set by the bending modes)."""
+    ds = sb.simulate(sb.paper_example(1, t_end=0.1), "proposed", axial="dynamic")
     assert ds.attrs["dt_set_by"] == "axial frequency"
     assert ds.attrs["dt"] == pytest.approx(0.01 / 17)
+    assert sb.simulate(sb.paper_example(1, t_end=0.1),
+                       "proposed").attrs["dt_set_by"] == "bending frequency"
 
 
 def test_a_sweeps_step_follows_the_drive_frequency_on_its_grid():
