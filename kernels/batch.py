@@ -11,7 +11,6 @@ from numba.extending import overload
 
 from .accelerate import jit
 from .borrow import borrowed
-from .clock import wall_clock
 from .drive import T_STEADY
 from .integrators import (ETD_CONDENSED, ETDRK4, NEWMARK, NEWMARK_CONDENSED,  # noqa: F401
                           NEWMARK_SCHEME, RK4, RK4_CONDENSED, RK4_SCHEME, condensed_settle,
@@ -20,16 +19,12 @@ from .integrators import (ETD_CONDENSED, ETDRK4, NEWMARK, NEWMARK_CONDENSED,  # 
                           rk4_advance, rk4_advance_inlined, rk4_condensed_advance,
                           rk4_condensed_advance_inlined, scheme, skip)
 from .lanes import lane_buffers, rk4_condensed_lanes, rk4_lanes
+from .modal_probe import axial_probe, lateral_probe
 from .model import mode_counts
-from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK, STEADY_MEAN,  # noqa: F401
-                            STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN, add_sample, close_scene,
-                            summary_start)
+from .scene_record import (DIVERGENCE_BOUND, N_SUMMARY, STATUS_DIVERGED,  # noqa: F401
+                           STATUS_OK, STEADY_MEAN, STEADY_STD, T_U2_MIN, U2_MAX, U2_MIN,
+                           diverging, scene_closed, scene_observed, scene_opened)
 from .workspace import workspace_buffer, workspace_views
-
-
-# A run is called diverged when any modal amplitude (in units of L) exceeds this bound: every
-# mode shape is O(1), so the beam would then be deflected by some ten lengths.
-DIVERGENCE_BOUND = 10.0
 
 # Scenes side by side in SIMD lanes (kernels/lanes.py): the RK4 schemes (dynamic and condensed)
 # of a model compiled for its mode counts run W scenes at a time when a batch has at least W (a
@@ -76,8 +71,7 @@ def integrate_batch(model, method, c_axial, c_bending, drives, table, dt, stride
     if exponential:
         owned += (np.array(propagators, np.float64),)  # writable: one compiled type
     if width:
-        loop(owned + lane_buffers(model, width), scenes, int(n_out), results, (0,) * width,
-             DIVERGENCE_BOUND)
+        loop(owned + lane_buffers(model, width), scenes, int(n_out), results, (0,) * width)
     else:
         loop(owned, scenes, int(n_out), results)
 
@@ -114,10 +108,8 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
     hist_u2, hist_u1, summary, status, steps_done, wall_time = results
     n1, n2, _ = mode_counts(model)
     n = n1 + n2
-    record = hist_u2.shape[1] > 0
-    pu1, pu2, pq = model.probe_u1, model.probe_u2, model.probe_u1_quadratic
     for s in range(c_axial.shape[0]):
-        started = wall_clock()
+        record = scene_opened()
         h = dt[s]
         n_steps = stride[s] * (n_out - 1)
         for i in range(2 * n):
@@ -125,7 +117,6 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
         drive = drives[s]
         load_propagators(owned, s, ws)
         begin(model, y, 0.0, drive, table, c_axial[s], c_bending[s], ws)
-        u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
         step = 0
         while True:
@@ -136,30 +127,13 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
             # leaves out (Newmark's solve the axial equation themselves).  u1 reads them as
             # they are; an evaluation per sample to make them exact would cost a fraction of a
             # step per sample (measured: docs/speed.md).
-            sample = record and step % stride[s] == 0
-            big = 0.0
-            for i in range(n):
-                big = max(big, abs(y[i]))
-            if not big <= DIVERGENCE_BOUND:
+            if diverging(y, n):
                 diverged = True
                 break
-            # The lateral probe deflection feeds the statistics at every step; the axial one is
-            # only recorded.
-            u2 = 0.0
-            for j in range(n2):
-                u2 += pu2[j] * y[n1 + j]
-            u2 *= length[s]
-            u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
-                u2, t, drive[T_STEADY], u2_min, u2_max, t_min, n_steady, mean, m2)
-            if sample:
-                u1 = 0.0
-                for j in range(n1):
-                    u1 += pu1[j] * y[j]
-                for j in range(n2):
-                    for m in range(n2):
-                        u1 -= 0.5 * pq[j, m] * y[n1 + j] * y[n1 + m]
-                hist_u2[s, step // stride[s]] = u2
-                hist_u1[s, step // stride[s]] = u1 * length[s]
+            record, j = scene_observed(record, s, step, t, drive[T_STEADY], stride[s],
+                                       lateral_probe(model, y) * length[s], hist_u2)
+            if j >= 0:
+                hist_u1[s, j] = axial_probe(model, y) * length[s]
             if step == n_steps:
                 break
             if not advance(model, y, t, h, drive, table, c_axial[s], c_bending[s], ws):
@@ -167,10 +141,8 @@ def _scene_loop(begin, advance, owned, scenes, n_out, results):
                 diverged = True
                 break
             step += 1
-        steps_done[s] = step
-        close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
-                    mean, m2, hist_u2, hist_u1, summary, status)
-        wall_time[s] = wall_clock() - started
+        scene_closed(record, s, diverged, step, stride[s], n_out, hist_u2, hist_u1, summary,
+                     status, steps_done, wall_time, 1)
 
 
 def load_propagators(owned, s, ws):

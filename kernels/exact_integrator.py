@@ -37,16 +37,14 @@ from collections import namedtuple
 import numpy as np
 
 from .accelerate import jit
-from .clock import wall_clock
 from .exact_beam import (BAND, WIDTH, add_lateral_mass, add_mass_block, band_factor, band_solve,
                          constrain, curvature_rate_damping, elastic_force_and_tangent, mass_times)
 from .drive import T_STEADY, base_load, drive_rates
-from .probe_summary import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK,  # noqa: F401
-                            add_sample, close_scene, summary_start)
+from .scene_record import (N_SUMMARY, STATUS_DIVERGED, STATUS_OK,  # noqa: F401
+                           diverging, scene_closed, scene_observed, scene_opened)
 
-# A run is called diverged when any coordinate exceeds ten beam lengths (as the modal models),
-# or when Newton fails to converge within a step.
-DIVERGENCE_BOUND = 10.0
+# A run is called diverged when any coordinate exceeds kernels/scene_record.DIVERGENCE_BOUND (ten
+# beam lengths, as the modal models), or when Newton fails to converge within a step.
 # Newton iterations of a step that reuse its first tangent before it is rebuilt at each.
 FROZEN_ITERATIONS = 4
 
@@ -258,9 +256,8 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, dr
     and its summaries.
     """
     n = ws.q.shape[0]
-    record = hist_u2.shape[1] > 0
     for s in range(c_axial.shape[0]):
-        started = wall_clock()
+        record = scene_opened()
         h = dt[s]
         n_steps = stride[s] * (n_out - 1)
         for i in range(n):
@@ -271,26 +268,20 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, dr
         base1, base2 = base_load(drive, table, 0.0)
         diverged = not _begin(mesh, ws, omega0, omega_dot0, c_axial[s], c_bending[s], base1,
                               base2)
-        u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         step = 0
         total = 0
         turn = 0.0
         while not diverged:
             t = step * h
-            big = 0.0
-            for i in range(n):
-                big = max(big, abs(ws.q[i]))
-            if not big <= DIVERGENCE_BOUND:
+            if diverging(ws.q, n):
                 diverged = True
                 break
             u1, u2 = _probe(mesh, ws.q)
             turn = max(turn, abs(_probe_rotation(mesh, ws.q)))
-            u2 *= length[s]
-            u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
-                u2, t, drive[T_STEADY], u2_min, u2_max, t_min, n_steady, mean, m2)
-            if record and step % stride[s] == 0:
-                hist_u2[s, step // stride[s]] = u2
-                hist_u1[s, step // stride[s]] = u1 * length[s]
+            record, j = scene_observed(record, s, step, t, drive[T_STEADY], stride[s],
+                                       u2 * length[s], hist_u2)
+            if j >= 0:
+                hist_u1[s, j] = u1 * length[s]
             if step == n_steps:
                 break
             used = _advance(mesh, ws, t, h, drive, table, c_axial[s], c_bending[s], alpha, tol,
@@ -300,9 +291,7 @@ def integrate_exact_batch(mesh, ws, alpha, tol, max_iter, c_axial, c_bending, dr
                 diverged = True
                 break
             total += used
-        steps_done[s] = step
         iterations[s] = total
         rotation_peak[s] = np.nan if diverged else turn
-        close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
-                    mean, m2, hist_u2, hist_u1, summary, status)
-        wall_time[s] = wall_clock() - started
+        scene_closed(record, s, diverged, step, stride[s], n_out, hist_u2, hist_u1, summary,
+                     status, steps_done, wall_time, 1)

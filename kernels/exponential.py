@@ -30,7 +30,7 @@ that of the index constants below.
 from .accelerate import jit
 from .drive import drive_of_step
 from .model import mode_counts
-from .stages import stage_derivative
+from .stages import rk4_update, stage_derivative
 
 LINEAR, HALF, HALF_PHI, WHOLE, F_START, F_MIDDLE, F_END = range(7)
 PROPAGATORS = 7
@@ -106,6 +106,5 @@ def etd_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
         j = lateral_index(n1, n2, i)
         y[j] = x[j]
     for j in range(n1):
-        y[j] += dt / 6.0 * (d1[j] + 2.0 * d2[j] + 2.0 * d3[j] + d4[j])
-        k = n + j
-        y[k] += dt / 6.0 * (d1[k] + 2.0 * d2[k] + 2.0 * d3[k] + d4[k])
+        rk4_update(y, j, dt, d1, d2, d3, d4)
+        rk4_update(y, n + j, dt, d1, d2, d3, d4)

@@ -14,7 +14,7 @@ from .motion import (axial_inertia_of_bending, condensed_state_derivative, dampi
                      generalized_forces, state_derivative)
 from .drive import base_load, drive_of_step, drive_rates
 from .exponential import etd_step
-from .stages import stage_derivative
+from .stages import rk4_stages
 
 NEWTON_MAX_ITERATIONS = 30
 # The Newton correction is accepted at a relative size near round-off of the coordinates; the
@@ -40,22 +40,8 @@ def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy, base1
 def rk4_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
     """One RK4 step; ``derivative`` is dynamic_state_derivative or condensed_state_derivative;
     ``drive`` the scene's row and ``table`` the batch's spline pieces (kernels/drive.py)."""
-    d1, d2, d3, d4, stage = ws.stage1, ws.stage2, ws.stage3, ws.stage4, ws.stage_state
-    n1, n2, _ = mode_counts(model)
-    n = 2 * (n1 + n2)
-    spin = ws.spin
-    drive_of_step(drive, table, t, dt, spin)
-    # One call of the derivative in a loop over the stages, not four calls: Numba copies and
-    # re-types the whole inlined IR of a callee at each of its call sites, and four sites of the
-    # condensed derivative made a specialized loop's compilation several minutes long.
-    for k in range(4):
-        _, out = stage_derivative(derivative, model, k, y, stage, c_a, c_b, ws)
-        if k < 3:
-            h = dt if k == 2 else 0.5 * dt
-            for i in range(n):
-                stage[i] = y[i] + h * out[i]
-    for i in range(n):
-        y[i] += dt / 6.0 * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i])
+    drive_of_step(drive, table, t, dt, ws.spin)
+    rk4_stages(derivative, model, y, dt, c_a, c_b, ws)
 
 
 @jit(inline="always")

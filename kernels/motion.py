@@ -25,6 +25,7 @@ import math
 from .accelerate import jit
 from .elastic import strain_and_forces
 from .model import mode_counts
+from .simd import any_nonzero, where_nonzero
 
 
 @jit(inline="always")
@@ -41,10 +42,7 @@ def generalized_forces(model, q1, q2, v1, v2, omega, omega_dot, c_a, c_b, e, hq,
         for j in range(n2):
             s += m12[i, j] * (2.0 * omega * v2[j] + omega_dot * q2[j])
         r1[i] = s
-    if base1 != 0.0:
-        translation1 = model.translation1
-        for i in range(n1):
-            r1[i] -= base1 * translation1[i]
+    subtract_base_load(r1, base1, model.translation1, n1)
     lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, False, base2)
     damping_forces(model, v2, c_b, r2)
 
@@ -93,10 +91,16 @@ def lateral_forces(model, q1, q2, v1, omega, omega_dot, f2, r2, axial_at_rest=Fa
             for j in range(n1):
                 s -= m12[j, i] * (2.0 * omega * v1[j] + omega_dot * q1[j])
         r2[i] = s
-    if base2 != 0.0:
-        translation2 = model.translation2
-        for i in range(n2):
-            r2[i] -= base2 * translation2[i]
+    subtract_base_load(r2, base2, model.translation2, n2)
+
+
+@jit(inline="always")
+def subtract_base_load(r, base, translation, count):
+    """r[i] -= base translation[i], i < count, where the base moves (base != 0.0, lane by lane
+    for the lane vectors of kernels/simd.py); a fixed base leaves r and its arithmetic alone."""
+    if any_nonzero(base):
+        for i in range(count):
+            r[i] = where_nonzero(base, r[i] - base * translation[i], r[i])
 
 
 @jit(inline="always")
@@ -161,10 +165,10 @@ def condense_axial(model, q2, v2, omega, omega_dot, c_a, e, hq, r2, q1, v1, ws, 
             mq += m12[i, j] * q2[j]
         p[i] = compliance[i] * (w2 * s1[i] - c_a * s + 2.0 * omega * mv + omega_dot * mq)
         pv[i] = 2.0 * omega * omega_dot * s1[i] + 3.0 * omega_dot * mv
-    if base1 != 0.0:
+    if any_nonzero(base1):
         translation1 = model.condensed_translation1
         for i in range(n1):
-            p[i] -= compliance[i] * base1 * translation1[i]
+            p[i] = where_nonzero(base1, p[i] - compliance[i] * base1 * translation1[i], p[i])
     for k in range(nu):
         rate = 0.0
         for j in range(n2):

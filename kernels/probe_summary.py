@@ -1,4 +1,5 @@
-"""The per-scene summary of the probe's lateral deflection, shared by every step loop.
+"""The per-scene summary of the probe's lateral deflection, part of every scene's record
+(kernels/scene_record.py).
 
 Statistics are accumulated on the fly, at every step (so that a sweep without histories keeps no
 time series): the extremes, the time of the minimum, and the mean and standard deviation over the
@@ -42,22 +43,10 @@ def add_sample(u2, t, t_steady, u2_min, u2_max, t_min, n_steady, mean, m2):
 
 
 @jit(inline="always")
-def close_scene(s, diverged, step, stride, n_out, record, u2_min, u2_max, t_min, n_steady, mean,
-                m2, hist_u2, hist_u1, summary, status):
-    """Write scene s's status and summary (NaN, and NaN samples from ``step`` on, if diverged)."""
-    if diverged:
-        status[s] = STATUS_DIVERGED
-        for j in range(N_SUMMARY):
-            summary[s, j] = np.nan
-        if record:
-            # Samples at or after the first bad step are NaN.
-            for j in range((step + stride - 1) // stride, n_out):
-                hist_u2[s, j] = np.nan
-                hist_u1[s, j] = np.nan
-    else:
-        status[s] = STATUS_OK
-        summary[s, U2_MIN] = u2_min
-        summary[s, U2_MAX] = u2_max
-        summary[s, T_U2_MIN] = t_min
-        summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
-        summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
+def summarize(s, u2_min, u2_max, t_min, n_steady, mean, m2, summary):
+    """Row s of the summary columns from the running statistics of a scene that ended ok."""
+    summary[s, U2_MIN] = u2_min
+    summary[s, U2_MAX] = u2_max
+    summary[s, T_U2_MIN] = t_min
+    summary[s, STEADY_MEAN] = mean if n_steady > 0 else np.nan
+    summary[s, STEADY_STD] = math.sqrt(m2 / n_steady) if n_steady > 0 else np.nan
