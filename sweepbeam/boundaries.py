@@ -39,7 +39,7 @@ from .drive import EMPTY_TABLE, spin_up_rows
 from .kernels.batch import N_SUMMARY, STATUS_DIVERGED, U2_MAX, U2_MIN, integrate_batch
 from .exponential import batch_propagators
 from .scenes import Beam
-from .simulate import INTEGRATORS
+from .modal import INTEGRATORS
 from .status import STATUS_NAMES
 from .stability import NONE, straight_state
 from .steps import step_and_stride, step_frequencies
@@ -184,6 +184,13 @@ def _check(cfg, along, status, resolution, perturbation, deflection):
         if deflection <= perturbation:
             raise ValueError(f"deflection must exceed the perturbation ({perturbation:g} m); "
                              f"got {deflection!r}")
+    if status != "buckled" and deflection is not None:
+        raise ValueError(f"deflection sets what counts as buckled (status 'buckled'); with status "
+                         f"{status!r} nothing would use it: drop it or trace 'buckled'")
+    if status == "unstable" and perturbation != 0:
+        raise ValueError("perturbation starts the integrated scenes; status 'unstable' is the "
+                         "linearized analysis, which integrates none: drop it or trace "
+                         "'diverged' or 'buckled'")
     if status == "unstable" and along == "T_s":
         raise ValueError("along must be 'omega_s' or 'L' for status 'unstable' (the linearized "
                          "analysis is at constant spin: it does not depend on T_s)")
@@ -197,7 +204,7 @@ def trace_boundaries(config, along="omega_s", status="diverged", resolution=1e-3
 
     config : a sweep config (TOML path or mapping, as for :func:`sweepbeam.sweep`); its values of
         ``along`` are the scan that brackets the boundary (at least two), the other axes give
-        the lines.  ``history_interval`` only sets the steps, as in a sweep.
+        the lines.  ``output_interval`` only sets the steps, as in a sweep.
     status : "diverged" | "buckled" | "unstable" (the module docstring says what each means).
     resolution : the widest bracket accepted, in the units of ``along`` (rad/s, s or m).
     perturbation : initial lateral deflection of the probe (m) along the first bending mode,

@@ -23,9 +23,9 @@ GRIDS = {
 def classified(request):
     support = request.param
     config = dict(support=support, formulations=list(sb.FORMULATIONS), t_end=20.0,
-                  history_interval=0.05, grid=GRIDS[support])
-    result = sb.sweep(config, executor="threads", workers=2, progress=False)
-    return sb.classify(result, executor="threads", workers=2)
+                  output_interval=0.05, grid=GRIDS[support])
+    result = sb.sweep(config, scheduler="threads", workers=2, progress=False)
+    return sb.classify(result, scheduler="threads", workers=2)
 
 
 def beam(length):
@@ -114,14 +114,9 @@ def test_classifying_twice_changes_nothing(classified):
 
 
 def _maps_script():
-    import importlib.util
-    import pathlib
+    import stability_maps  # sweeps/ is on pytest's pythonpath (pyproject.toml)
 
-    path = pathlib.Path(__file__).parent.parent / "sweeps" / "stability_maps.py"
-    spec = importlib.util.spec_from_file_location("stability_maps", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return stability_maps
 
 
 def test_classify_takes_given_dynamics_unchanged(classified):
