@@ -167,8 +167,8 @@ def _load_propagators(owned, s, ws):
 # The scheme's functions reach the loop as constants of these thin drivers, where _scene_loop is
 # inlined: a compiled function taking them as arguments is keyed in the disk cache by their
 # in-process identity, misses the cache in every new process and cannot save its index.  Each
-# scheme has a driver that calls its step (generic models) and one with the step inlined
-# (models compiled for their mode counts; kernels/integrators.py says why).
+# scheme has a driver whose step calls the state derivative (generic models) and one whose step
+# inlines it (models compiled for their mode counts; kernels/integrators.py says why).
 @jit
 def _rk4_scenes(owned, scenes, n_out, results):
     _scene_loop(skip, rk4_advance, owned, scenes, n_out, results)

@@ -36,6 +36,18 @@ def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy, base1
                      ws.r2, dy, base1, base2)
 
 
+# The state derivatives compiled once as functions of their own, for the steps of generic models
+# and for the once-a-scene evaluations (begin, settle) of every loop.  Inlined, the whole motion
+# was compiled again at each site (Numba copies and re-types an inlined function at each of its
+# call sites): a generic loop's start and its step held it twice, in two compiled functions,
+# and the first default simulate call of example 1 compiled for 31-48 s of CPU, 22-26 s with
+# the derivative called (Numba 0.68.1, a loaded 2-core machine).  Called, each evaluation
+# passes the model and the workspace (a few hundred words), a small share of a generic step; the
+# steps of models compiled for their mode counts keep the motion inlined.
+called_dynamic_state_derivative = jit(dynamic_state_derivative.py_func)
+called_condensed_state_derivative = jit(condensed_state_derivative.py_func)
+
+
 @jit(inline="always")
 def rk4_step(derivative, model, y, t, dt, drive, table, c_a, c_b, ws):
     """One RK4 step; ``derivative`` is dynamic_state_derivative or condensed_state_derivative;
@@ -158,47 +170,70 @@ def newmark_step(model, y, t, dt, drive, table, c_a, c_b, ws):
 #                                  driver only t = 0, as begin)
 
 
-@jit
+@jit(inline="always")
 def skip(model, y, t, drive, table, c_a, c_b, ws):
     """Nothing to prepare or settle."""
 
 
-@jit
+# A generic model's steps call the derivative (above); the *_inlined steps inline it, for the
+# loops of models compiled for their mode counts, where the call would be a large share of a step
+# (kernels/batch.py).  The once-a-scene functions call it in every loop.
+@jit(inline="always")
 def rk4_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    rk4_step(called_dynamic_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
+    return True
+
+
+@jit(inline="always")
+def rk4_advance_inlined(model, y, t, dt, drive, table, c_a, c_b, ws):
     rk4_step(dynamic_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
     return True
 
 
-@jit
+@jit(inline="always")
 def rk4_condensed_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    rk4_step(called_condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
+    return True
+
+
+@jit(inline="always")
+def rk4_condensed_advance_inlined(model, y, t, dt, drive, table, c_a, c_b, ws):
     rk4_step(condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
     return True
 
 
-@jit
+@jit(inline="always")
 def etd_condensed_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
+    etd_step(called_condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
+    return True
+
+
+@jit(inline="always")
+def etd_condensed_advance_inlined(model, y, t, dt, drive, table, c_a, c_b, ws):
     etd_step(condensed_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
     return True
 
 
-@jit
+@jit(inline="always")
 def condensed_settle(model, y, t, drive, table, c_a, c_b, ws):
     """RK4 fills the condensed q1, q1' exactly only where it evaluates the state derivative (a
     step's start); after a step they hold an RK4 update of q1 by q1', accurate to the step's
     order.  Newmark's Newton solve satisfies the static axial equation itself."""
     w, wd = drive_rates(drive, table, t)
     b1, b2 = base_load(drive, table, t)
-    condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates, b1, b2)
+    called_condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates, b1, b2)
 
 
-@jit
+@jit(inline="always")
 def newmark_begin(model, y, t, drive, table, c_a, c_b, ws):
-    newmark_acceleration(dynamic_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
+    newmark_acceleration(called_dynamic_state_derivative, model, y, t, drive, table, c_a, c_b,
+                         ws)
 
 
-@jit
+@jit(inline="always")
 def newmark_condensed_begin(model, y, t, drive, table, c_a, c_b, ws):
-    newmark_acceleration(condensed_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
+    newmark_acceleration(called_condensed_state_derivative, model, y, t, drive, table, c_a, c_b,
+                         ws)
 
 
 @jit
@@ -206,16 +241,13 @@ def newmark_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
     return newmark_step(model, y, t, dt, drive, table, c_a, c_b, ws)
 
 
-# The same steps inlined into the batch loops of models compiled for their mode counts
+# Newmark's step inlined into the batch loops of models compiled for their mode counts
 # (kernels/model.py).  Called, a step receives the whole model and workspace as some 300 words
 # on the stack every step (seen in the loop's assembly), a large share of a specialized step.
 # Inlined into the loop of a generic model, it makes the loop's compilation several times
 # dearer in memory and time for a small share of a step that costs several times more, so
 # generic loops call (docs/speed.md, "The step inlined into the batch loop", has the figures).
-rk4_advance_inlined = jit(inline="always")(rk4_advance.py_func)
-rk4_condensed_advance_inlined = jit(inline="always")(rk4_condensed_advance.py_func)
 newmark_advance_inlined = jit(inline="always")(newmark_advance.py_func)
-etd_condensed_advance_inlined = jit(inline="always")(etd_condensed_advance.py_func)
 
 
 RK4_SCHEME, RK4_CONDENSED, NEWMARK_SCHEME, NEWMARK_CONDENSED, ETD_CONDENSED = range(5)

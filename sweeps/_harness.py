@@ -273,10 +273,12 @@ relative_error = auto.history_error
 
 # --- arithmetic bounds --------------------------------------------------------------------
 
-# The compiled batch loops of the specialized RK4 schemes (kernels/batch.py), and the function
-# that holds one state derivative compiled for the same model (kernels/integrators.py).
+# The compiled batch loops of the specialized RK4 schemes (kernels/batch.py), and the state
+# derivative compiled as a function of its own for the same model (kernels/integrators.py:
+# called_condensed_state_derivative, called_dynamic_state_derivative), as (module, function).
 RK4_LOOPS = {True: "_rk4_condensed_scenes_inlined", False: "_rk4_scenes_inlined"}
-ONE_DERIVATIVE = {True: "condensed_settle", False: "newmark_begin"}
+ONE_DERIVATIVE = {True: ("motion", "condensed_state_derivative"),
+                  False: ("integrators", "dynamic_state_derivative")}
 
 
 @numba.njit(cache=True, fastmath=False)
@@ -390,22 +392,22 @@ def rk4_step_flops(model):
     counters and two models.  Its limits: specialized models only (their loops over modes are
     unrolled, so the static count is the executed one; a generic model's step does the same
     IEEE operations, as their bit-identical results show); it includes the code run once a
-    scene or once a sample, and the three added derivatives carry the spin rates and base
-    loads at one time, which the step evaluates once for all stages: an upper estimate of a
-    step's flops, so the bound errs high (by those few tens of flops) rather than low.
+    scene or once a sample: an upper estimate of a step's flops, so the bound errs high rather
+    than low.
 
     kernels/integrators.rk4_step calls the derivative once, in a loop over the four stages,
     which LLVM may keep or unroll: a loop whose static count is below twice one derivative's
-    (kernels/integrators.condensed_settle for a condensed model, newmark_begin for a dynamic
-    one: a derivative, and the spin rates and base loads at one time, compiled for the same
-    model once a specialized run of that scheme has been made) kept it, and the other three
+    (kernels/integrators.called_condensed_state_derivative for a condensed model, compiled for
+    the same model by a specialized run's start, called_dynamic_state_derivative for a dynamic
+    one, by a specialized Newmark run's) kept it, and the other three
     evaluations are added (seen both ways: 722 + 3 x 516 and 2448 flops for example 1's
     condensed model)."""
     condensed = bool(is_condensed(model))
     step = step_flops(model, RK4_LOOPS[condensed])
     if step is None:
         return None
-    one = step_flops(model, ONE_DERIVATIVE[condensed], module="integrators")
+    module, function = ONE_DERIVATIVE[condensed]
+    one = step_flops(model, function, module=module)
     if one is not None and step[0] >= 2 * one[0]:
         return step
     if one is None:

@@ -55,14 +55,15 @@ def _array_count(value):
 @pytest.mark.compile_heavy
 def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
     """The compiled loop itself: every array that the generic condensed RK4 loop passes to its
-    step (a called function, kernels/integrators.py): the model, the workspace's views of the
-    borrowed buffer and the state, has a null meminfo and parent, so the step's reference
-    counting on them is a test and a return, not an atomic.
+    state derivative (a called function, kernels/integrators.py, at a scene's start and in the
+    step): the model, the workspace's views of the borrowed buffer and the state, has a null
+    meminfo and parent, so the derivative's reference counting on them is a test and a return,
+    not an atomic.
 
     Read from the LLVM IR of a fresh, uncached compilation of the driver (Numba does not keep
     the IR of code loaded from its disk cache).  Checked to fail: with ``borrowed`` made a
     ref-counted identity, the loop passes the owners' meminfo pointers and none is null.  The
-    loops of specialized models inline the step, and there Numba's pruner already keeps the
+    loops of specialized models inline the derivative in the step, and there Numba's pruner already keeps the
     reference counts out of the loop (seen in their IR on a (1, 2, 1, 2) model, with and
     without borrowing), so this is the loop where borrowing is what keeps them out.
     """
@@ -73,16 +74,19 @@ def test_the_batch_loop_hands_its_step_no_reference_counts(monkeypatch):
     ir = fresh.inspect_llvm(fresh.signatures[0])
     model = build_model("cantilever", "proposed", 2, 3, 2, 3, axial="condensed")
     owned = (model, make_workspace(model), np.empty(10))
-    # The loop's own function (not its CPython wrapper): its calls of the step, one per loop.
+    # The loop's own function (not its CPython wrapper): its calls of the derivative, one at a
+    # scene's start (condensed_settle) and one in the step's loop over its stages.
     loop = re.search(r"^define [^\n]*@_ZN9sweepbeam7kernels5batch21_rk4_condensed_scenes.*?^\}",
                      ir, flags=re.S | re.M).group(0)
-    calls = re.findall(r"@_ZN9sweepbeam7kernels11integrators21rk4_condensed_advance[\w.$]*"
+    calls = re.findall(r"@_ZN9sweepbeam7kernels6motion26condensed_state_derivative[\w.$]*"
                        r"\(([^\n]*)\)", loop)
-    assert len(calls) == 1
+    assert len(calls) == 2
     # An array travels as (meminfo, parent, nitems, itemsize, data, shape, strides): two null
-    # pointers per array when borrowed.  The call's other pointers (return slot, exception
-    # info, data) are never null.
-    assert calls[0].count("ptr null") == 2 * _array_count(owned)
+    # pointers per array when borrowed: the owned ones and the derivative's output, a field of
+    # the workspace.  The call's other pointers (return slot, exception info, data) are never
+    # null.
+    for call in calls:
+        assert call.count("ptr null") == 2 * (_array_count(owned) + 1)
 
 
 def test_the_workspace_fields_tile_one_buffer():
