@@ -9,6 +9,7 @@ from functools import lru_cache
 import numpy as np
 
 from .body import body_of
+from ._compile_notice import announce_compilation
 from .drive import drive_attrs, drive_rows
 from .exponential import EXPONENTIAL_RK4, batch_propagators
 from .formulations import build_model
@@ -59,6 +60,7 @@ def simulate_checked(scene, formulation, modes, integrator, dt, output_every, co
     status = np.empty(1, np.int8)
     steps_done = np.empty(1, np.int64)
     wall = np.empty(1)
+    announce_compilation(plan.model, INTEGRATORS[integrator])
     integrate_batch(plan.model, INTEGRATORS[integrator], *plan.scene_inputs, y0, n_out,
                     hist_u2, hist_u1, summary, status, steps_done, wall,
                     propagators=plan.propagators)
