@@ -37,7 +37,7 @@ def dynamic_state_derivative(model, y, omega, omega_dot, c_a, c_b, ws, dy, base1
 
 
 # The state derivatives compiled once as functions of their own, for the steps of generic models
-# and for the once-a-scene evaluations (begin, settle) of every loop.  Inlined, the whole motion
+# and for the condensed models' settle in every loop.  Inlined, the whole motion
 # was compiled again at each site (Numba copies and re-types an inlined function at each of its
 # call sites): a generic loop's start and its step held it twice, in two compiled functions,
 # and the first default simulate call of example 1 compiled for 31-48 s of CPU, 22-26 s with
@@ -177,7 +177,7 @@ def skip(model, y, t, drive, table, c_a, c_b, ws):
 
 # A generic model's steps call the derivative (above); the *_inlined steps inline it, for the
 # loops of models compiled for their mode counts, where the call would be a large share of a step
-# (kernels/batch.py).  The once-a-scene functions call it in every loop.
+# (kernels/batch.py).  condensed_settle calls it in every loop.
 @jit(inline="always")
 def rk4_advance(model, y, t, dt, drive, table, c_a, c_b, ws):
     rk4_step(called_dynamic_state_derivative, model, y, t, dt, drive, table, c_a, c_b, ws)
@@ -224,16 +224,17 @@ def condensed_settle(model, y, t, drive, table, c_a, c_b, ws):
     called_condensed_state_derivative(model, y, w, wd, c_a, c_b, ws, ws.rates, b1, b2)
 
 
-@jit(inline="always")
+# Newmark's starts stay called functions with the derivative inlined: inlined into the driver
+# and calling the derivative, the condensed one read an unset starting acceleration (a 1 ms run
+# of example 1 diverged at its first step in two of three fresh processes; not understood).
+@jit
 def newmark_begin(model, y, t, drive, table, c_a, c_b, ws):
-    newmark_acceleration(called_dynamic_state_derivative, model, y, t, drive, table, c_a, c_b,
-                         ws)
+    newmark_acceleration(dynamic_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
 
 
-@jit(inline="always")
+@jit
 def newmark_condensed_begin(model, y, t, drive, table, c_a, c_b, ws):
-    newmark_acceleration(called_condensed_state_derivative, model, y, t, drive, table, c_a, c_b,
-                         ws)
+    newmark_acceleration(condensed_state_derivative, model, y, t, drive, table, c_a, c_b, ws)
 
 
 @jit
