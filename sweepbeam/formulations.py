@@ -19,7 +19,10 @@ FORMULATIONS = ("linear", "hdv", "naive", "proposed")
 # Every formulation simulate and sweep run: the modal ones above and the fully nonlinear beam of
 # cable elements (sweepbeam/exact.py), which has no modal model.
 EXACT = "exact"
-ALL_FORMULATIONS = FORMULATIONS + (EXACT,)
+# The reduced geometrically exact beam on tangent-angle modes (sweepbeam/elastica.py): no modal
+# model of these arrays either.
+ELASTICA = "elastica"
+ALL_FORMULATIONS = FORMULATIONS + (EXACT, ELASTICA)
 # "dynamic": axial modes with their inertia.  "condensed": axial modes solved quasi-statically
 # from the axial equation at every evaluation (kernels/motion.py): their frequencies sit far
 # above the excitation, and dropping them removes the stiffness that limits an explicit step.

@@ -8,8 +8,9 @@ import numpy as np
 
 from . import auto
 from .drive import drive_attrs, drive_rows
+from .elastica import simulate_elastica
 from .exact import simulate_exact
-from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, build_model
+from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, ELASTICA, EXACT, build_model
 from .exponential import EXPONENTIAL_RK4, batch_propagators, check_axial
 from .kernels.batch import ETDRK4, N_SUMMARY, NEWMARK, RK4, integrate_batch
 from .kernels.drive import omega_history
@@ -40,7 +41,7 @@ def _initial_state(initial_state, n_state):
 
 def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
-             specialize=None, max_steps=None, elements=None, tolerance=None):
+             specialize=None, max_steps=None, elements=None, tolerance=None, quadrature=None):
     """Integrate ``scene`` with one formulation and return its probe history.
 
     Parameters
@@ -56,7 +57,10 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         scene lies within the strain model's calibration ("calibrated") or beyond it
         ("extrapolated: <what>", the strain estimate then widened)) | "linear" | "hdv" | "naive" | "proposed" | "exact"
         (the fully nonlinear beam of cable elements, sweepbeam/exact.py: modes, integrator,
-        axial, specialize and constant_strain do not apply to it)
+        axial, specialize and constant_strain do not apply to it) | "elastica" (the reduced
+        geometrically exact cantilever on tangent-angle modes, sweepbeam/elastica.py: ``modes``
+        is one mode count, ``quadrature`` its Gauss points; integrator, axial and
+        constant_strain do not apply to it)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
     integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration) |
@@ -85,6 +89,8 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         message, not days)
     elements : number of cable elements of the exact beam (formulation "exact" only); default
         converged (sweepbeam/exact.py)
+    quadrature : Gauss points of the elastica (formulation "elastica" only); default
+        sweepbeam/elastica.py's
 
     t_end must be a whole number of output intervals (dt * output_every): the run ends exactly
     at t_end or is refused, never rounded to a nearby end time.  A fixed RK4 step past the
@@ -106,6 +112,9 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     if elements is not None and formulation != EXACT:
         raise ValueError(f"elements applies to formulation 'exact' only; got elements = "
                          f"{elements!r} with formulation {formulation!r}")
+    if quadrature is not None and formulation != ELASTICA:
+        raise ValueError(f"quadrature applies to formulation 'elastica' only; got quadrature = "
+                         f"{quadrature!r} with formulation {formulation!r}")
     if formulation == "auto":
         max_steps_setting(max_steps)
         return _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state,
@@ -115,6 +124,10 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     if formulation == EXACT:
         return simulate_exact(scene, elements=elements, dt=dt, output_every=output_every,
                               initial_state=initial_state, max_steps=max_steps)
+    if formulation == ELASTICA:
+        return simulate_elastica(scene, modes=modes, quadrature=quadrature, dt=dt,
+                                 output_every=output_every, initial_state=initial_state,
+                                 max_steps=max_steps, specialize=specialize)
     specialize = False if specialize is None else specialize
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)

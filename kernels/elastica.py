@@ -1,0 +1,403 @@
+"""The reduced geometrically exact beam: tangent-angle coordinates, exact kinematics, few modes.
+
+A section of the inextensible planar beam is fixed by its tangent angle theta(xi, t) in the frame
+spinning with the base (xi = x / L, lengths per L as in every kernel).  With theta = sum_i q_i
+phi_i(xi), phi_i(0) = 0 at the clamped root, the centreline is
+
+    r(xi) = (delta, 0) + int_0^xi t(eta) d eta,     t = (cos theta, sin theta),  n = (-sin, cos),
+
+so the curvature theta' is exact and V = 1/2 c_b q^T K q with K = int phi' phi'^T constant.  The
+velocity and the derivative of r in q are running integrals too,
+
+    r' = int_0^xi theta' n,   J_i = dr / dq_i = int_0^xi phi_i n,
+    r'' = sum_j J_j q_j'' - int_0^xi theta'^2 t      (theta' here the rate d theta / dt),
+
+and d'Alembert's principle, int a . dr / dq_i = -dV / dq_i with the inertial acceleration seen
+in the spinning frame
+
+    a = r'' + c (2 Omega a3 x r' + Omega' a3 x r) + Omega^2 (a3 x (a3 x r))_c + a_b,
+
+gives M(q) q'' = b(q, q', t):
+
+    M = int J J^T + mu J(1) J(1)^T + j phi(1) phi(1)^T,
+    b = -int J f - mu J(1) f(1) - j (c Omega' + (1 - c) Omega^2 sin th cos th) phi(1)
+        - c_b K (q + beta q'),
+    f = -int_0^xi theta'^2 t + c (2 Omega a3 x r' + Omega' a3 x r) - Omega^2 (x, c y) + a_b.
+
+mu, j are the tip body's mass and inertia (per rho L, rho L^3) at xi = 1, th = theta(1) its exact
+rotation: chordwise its rotary energy is 1/2 j (Omega + th')^2, flapwise (slender body pitching
+about the in-plane axis) 1/2 j (th'^2 + Omega^2 cos^2 th).  c = 1 for chordwise bending (the beam
+in the spin plane) and c = 0 for flapwise (the beam in the plane of a1 and the spin axis: no
+Coriolis or Euler term in that plane, the centrifugal field on the radial component only).
+beta c_b = d sqrt(c_b) is Kelvin-Voigt damping on the curvature rate, a_b the base's acceleration
+per L in the spinning frame (kernels/drive.base_load).
+
+Quadrature (sweepbeam/elastica.py builds the tables): every integral over [0, 1] by a G-point
+Gauss-Legendre rule, and every running integral int_0^xi by the cumulative rule on the same
+points (the interpolating polynomial of degree G - 1 integrated exactly).  ``cumulative`` holds
+G + 1 rows: the running integral at the G points, and the whole integral (the Gauss weights) that
+places the tip; ``outer`` the weights of the outer integral at those G + 1 places: the Gauss
+weights and the tip mass mu.  One product ``cumulative @ columns`` then gives r, r', the
+convective term and every J_i at once, with the tip as one more point.
+
+The columns of an evaluation (``COLUMNS + 2 n`` of them) are t, theta' n, theta'^2 t, then
+phi_i n for each mode.
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba.extending import overload
+
+from .accelerate import jit
+from .clock import wall_clock
+from .drive import T_STEADY, drive_of_step
+from .probe_summary import N_SUMMARY, add_sample, close_scene, summary_start  # noqa: F401
+
+# A run is called diverged when a coordinate (a mode's amplitude of the tangent angle, rad)
+# exceeds this bound or is not finite: the mode slopes are O(1) to O(beta_n), so the beam would
+# be coiled on itself several times, which no spinning beam does; an unstable step grows
+# exponentially and crosses it within a few steps.  The modal models' bound is the same number.
+DIVERGENCE_BOUND = 10.0
+
+# Columns of an evaluation: t (2), theta' n (2), theta'^2 t (2), then phi_i n (2 per mode).
+TANGENT, VELOCITY, CONVECTIVE, MODE = 0, 2, 4, 6
+COLUMNS = 6
+
+# body: delta = R / L, j = J_t / (rho L^3), d (beta c_b = d sqrt(c_b)), c (1 chordwise, 0
+# flapwise); the tip mass mu is the last outer weight.
+HUB, ROTARY, DAMPING, CHORDWISE = 0, 1, 2, 3
+BODY = 4
+
+ElasticaModel = namedtuple("ElasticaModel", ["phi", "cumulative", "outer", "phi_tip",
+                                             "stiffness", "body", "counts"])
+ElasticaModel.__doc__ = """The tables of one basis and quadrature with one body.
+
+phi (G x n): the modes at the Gauss points; cumulative ((G + 1) x G): the running integral at the
+points and the whole integral; outer (G + 1): the Gauss weights and mu; phi_tip (n): the modes at
+xi = 1; stiffness (n x n): K = int phi' phi'^T (per c_b); body (BODY); counts: () for loops that
+read (n, G) from the arrays, or (zeros(n), zeros(G)) as tuples to compile them in."""
+
+
+def elastica_counts(model):
+    """(n, G): modes and Gauss points."""
+    return model.phi.shape[1], model.phi.shape[0]
+
+
+@overload(elastica_counts, inline="always")
+def _elastica_counts(model):
+    counts = model.types[model.fields.index("counts")]
+    if len(counts) == 0:
+        return elastica_counts
+    n, points = (len(c) for c in counts)
+    return lambda model: (n, points)
+
+
+def counts_for(n, points):
+    """The ``counts`` entry of a model compiled for its mode and point counts."""
+    return ((0,) * n, (0,) * points)
+
+
+ElasticaWork = namedtuple("ElasticaWork", ["columns", "running", "force", "mass", "rhs", "k1",
+                                           "k2", "k3", "k4", "stage", "spin"])
+
+
+def make_work(n, points):
+    """Scratch of one batch (the loop allocates nothing)."""
+    width = COLUMNS + 2 * n
+    spin = np.zeros(15)
+    spin[0] = np.nan  # kernels/spin.spin_rates_of_step: no phase cached yet
+    return ElasticaWork(np.empty((points, width)), np.empty((points + 1, width)),
+                        np.empty((points + 1, 2)), np.empty((n, n)), np.empty(n),
+                        *(np.empty(2 * n) for _ in range(5)), spin)
+
+
+@jit(inline="always")
+def _columns(model, y, ws):
+    """The integrands at the Gauss points of the state y = (q, q')."""
+    n, points = elastica_counts(model)
+    phi, columns = model.phi, ws.columns
+    for g in range(points):
+        angle = 0.0
+        rate = 0.0
+        for i in range(n):
+            angle += phi[g, i] * y[i]
+            rate += phi[g, i] * y[n + i]
+        c = math.cos(angle)
+        s = math.sin(angle)
+        columns[g, TANGENT] = c
+        columns[g, TANGENT + 1] = s
+        columns[g, VELOCITY] = -rate * s
+        columns[g, VELOCITY + 1] = rate * c
+        columns[g, CONVECTIVE] = rate * rate * c
+        columns[g, CONVECTIVE + 1] = rate * rate * s
+        for i in range(n):
+            columns[g, MODE + 2 * i] = -phi[g, i] * s
+            columns[g, MODE + 2 * i + 1] = phi[g, i] * c
+
+
+@jit(inline="always")
+def _running(model, ws):
+    """running = cumulative @ columns: the running integrals at the points and at the tip."""
+    n, points = elastica_counts(model)
+    width = COLUMNS + 2 * n
+    cumulative, columns, running = model.cumulative, ws.columns, ws.running
+    for g in range(points + 1):
+        for k in range(width):
+            running[g, k] = 0.0
+        for h in range(points):
+            weight = cumulative[g, h]
+            for k in range(width):
+                running[g, k] += weight * columns[h, k]
+
+
+@jit(inline="always")
+def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
+    """M(q) (its lower triangle) into ws.mass and b(q, q', t) into ws.rhs at the state
+    y = (q, q'); ws.running and ws.force keep the running integrals and f at the points and the
+    tip (the axial probe reads them)."""
+    n, points = elastica_counts(model)
+    _columns(model, y, ws)
+    _running(model, ws)
+    body, outer, running, force = model.body, model.outer, ws.running, ws.force
+    mass, rhs = ws.mass, ws.rhs
+    delta, c = body[HUB], body[CHORDWISE]
+    spin2 = omega * omega
+    for i in range(n):
+        rhs[i] = 0.0
+        for k in range(n):
+            mass[i, k] = 0.0
+    for g in range(points + 1):
+        weight = outer[g]
+        rx = delta + running[g, TANGENT]
+        ry = running[g, TANGENT + 1]
+        vx = running[g, VELOCITY]
+        vy = running[g, VELOCITY + 1]
+        # a3 x (x, y) = (-y, x)
+        fx = -running[g, CONVECTIVE] - c * (2.0 * omega * vy + omega_dot * ry) - spin2 * rx + base1
+        fy = (-running[g, CONVECTIVE + 1] + c * (2.0 * omega * vx + omega_dot * rx - spin2 * ry)
+              + base2)
+        force[g, 0] = fx
+        force[g, 1] = fy
+        if weight == 0.0:
+            continue
+        for i in range(n):
+            jx = running[g, MODE + 2 * i]
+            jy = running[g, MODE + 2 * i + 1]
+            rhs[i] -= weight * (jx * fx + jy * fy)
+            for k in range(i + 1):
+                mass[i, k] += weight * (jx * running[g, MODE + 2 * k]
+                                        + jy * running[g, MODE + 2 * k + 1])
+    phi_tip, stiffness = model.phi_tip, model.stiffness
+    j_tip = body[ROTARY]
+    if j_tip != 0.0:
+        tip_angle = 0.0
+        for i in range(n):
+            tip_angle += phi_tip[i] * y[i]
+        load = j_tip * (c * omega_dot
+                        + (1.0 - c) * spin2 * math.sin(tip_angle) * math.cos(tip_angle))
+        for i in range(n):
+            rhs[i] -= load * phi_tip[i]
+            for k in range(i + 1):
+                mass[i, k] += j_tip * phi_tip[i] * phi_tip[k]
+    damping = body[DAMPING] * math.sqrt(c_b)
+    for i in range(n):
+        elastic = 0.0
+        for k in range(n):
+            elastic += stiffness[i, k] * (c_b * y[k] + damping * y[n + k])
+        rhs[i] -= elastic
+
+
+@jit(inline="always")
+def acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out):
+    """out = (q', q'') at the state y = (q, q'): the equations of motion of the module docstring
+    solved for q'' by a Cholesky factorization of M (symmetric positive definite: the kinetic
+    energy of the relative motion)."""
+    n, _ = elastica_counts(model)
+    assemble(model, y, omega, omega_dot, base1, base2, c_b, ws)
+    mass, rhs = ws.mass, ws.rhs
+    # Cholesky M = L L^T in the lower triangle, then the two triangular solves into out[n:].
+    for i in range(n):
+        for k in range(i + 1):
+            s = mass[i, k]
+            for m in range(k):
+                s -= mass[i, m] * mass[k, m]
+            if k == i:
+                mass[i, i] = math.sqrt(s)
+            else:
+                mass[i, k] = s / mass[k, k]
+    for i in range(n):
+        s = rhs[i]
+        for m in range(i):
+            s -= mass[i, m] * out[n + m]
+        out[n + i] = s / mass[i, i]
+    for i in range(n - 1, -1, -1):
+        s = out[n + i]
+        for m in range(i + 1, n):
+            s -= mass[m, i] * out[n + m]
+        out[n + i] = s / mass[i, i]
+    for i in range(n):
+        out[i] = y[n + i]
+
+
+@jit(inline="always")
+def axial_stretch(model, qdd, c_a, ws):
+    """The tip's axial displacement (per L) by the stretch of the beam, to first order in the
+    strain: eps = N / EA with the tension N = -t . (int_xi^1 a + mu a(1)) that the inextensible
+    motion carries, and du1 = int_0^1 eps cos theta.  Reads the running integrals and f of the
+    last :func:`acceleration` at this state and its q'' (``qdd``)."""
+    n, points = elastica_counts(model)
+    cumulative, running, force, columns, outer = (model.cumulative, ws.running, ws.force,
+                                                   ws.columns, model.outer)
+    # The inertial acceleration a = J q'' + f at the points (rows 0..G-1) and the tip (row G),
+    # into force (f is not needed after this).
+    for g in range(points + 1):
+        ax = force[g, 0]
+        ay = force[g, 1]
+        for i in range(n):
+            ax += running[g, MODE + 2 * i] * qdd[i]
+            ay += running[g, MODE + 2 * i + 1] * qdd[i]
+        force[g, 0] = ax
+        force[g, 1] = ay
+    mu = outer[points]
+    total_x = mu * force[points, 0]
+    total_y = mu * force[points, 1]
+    for h in range(points):
+        total_x += cumulative[points, h] * force[h, 0]
+        total_y += cumulative[points, h] * force[h, 1]
+    stretch = 0.0
+    for g in range(points):
+        tail_x = total_x
+        tail_y = total_y
+        for h in range(points):
+            tail_x -= cumulative[g, h] * force[h, 0]
+            tail_y -= cumulative[g, h] * force[h, 1]
+        c = columns[g, TANGENT]
+        tension = -(c * tail_x + columns[g, TANGENT + 1] * tail_y)
+        stretch += outer[g] * tension * c
+    return stretch / c_a
+
+
+@jit(inline="always")
+def rk4_finish(model, y, h, c_b, ws):
+    """The rest of an RK4 step from y, whose first stage ws.k1 is already evaluated at the
+    step's start; the rates and base loads of the step are in ws.spin
+    (kernels/drive.drive_of_step).  Updates y in place."""
+    n2 = y.shape[0]
+    spin, stage = ws.spin, ws.stage
+    for i in range(n2):
+        stage[i] = y[i] + 0.5 * h * ws.k1[i]
+    acceleration(model, stage, spin[5], spin[6], spin[11], spin[12], c_b, ws, ws.k2)
+    for i in range(n2):
+        stage[i] = y[i] + 0.5 * h * ws.k2[i]
+    acceleration(model, stage, spin[5], spin[6], spin[11], spin[12], c_b, ws, ws.k3)
+    for i in range(n2):
+        stage[i] = y[i] + h * ws.k3[i]
+    acceleration(model, stage, spin[7], spin[8], spin[13], spin[14], c_b, ws, ws.k4)
+    for i in range(n2):
+        y[i] += h / 6.0 * (ws.k1[i] + 2.0 * (ws.k2[i] + ws.k3[i]) + ws.k4[i])
+
+
+@jit(inline="always")
+def _tip_angle(model, y):
+    n, _ = elastica_counts(model)
+    angle = 0.0
+    for i in range(n):
+        angle += model.phi_tip[i] * y[i]
+    return angle
+
+
+@jit(inline="always")
+def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length, y0, n_out,
+                hist_u2, hist_u1, summary, status, steps_done, wall_time, rotation_peak):
+    n, points = elastica_counts(model)
+    record = hist_u2.shape[1] > 0
+    for s in range(c_axial.shape[0]):
+        started = wall_clock()
+        h = dt[s]
+        n_steps = stride[s] * (n_out - 1)
+        for i in range(2 * n):
+            y[i] = y0[s, i]
+        drive = drives[s]
+        ws.spin[0] = np.nan
+        u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
+        diverged = False
+        turn = 0.0
+        step = 0
+        while True:
+            t = step * h
+            for i in range(n):
+                # written so that NaN fails it
+                if not (abs(y[i]) <= DIVERGENCE_BOUND and abs(y[n + i]) < np.inf):
+                    diverged = True
+            if diverged:
+                break
+            # The step's first stage at its start gives the tip's position for the probe.
+            drive_of_step(drive, table, t, h, ws.spin)
+            acceleration(model, y, ws.spin[3], ws.spin[4], ws.spin[9], ws.spin[10],
+                         c_bending[s], ws, ws.k1)
+            u2 = ws.running[points, TANGENT + 1] * length[s]
+            turn = max(turn, abs(_tip_angle(model, y)))
+            u2_min, u2_max, t_min, n_steady, mean, m2 = add_sample(
+                u2, t, drive[T_STEADY], u2_min, u2_max, t_min, n_steady, mean, m2)
+            if record and step % stride[s] == 0:
+                # u1: the tip's foreshortening, 1 - int cos theta (as a sum of -2 sin^2(theta/2)
+                # it would keep more digits; the sum of the weights is 1 to round-off, far
+                # below the stretch added to it), and the stretch of the moving beam.
+                u1 = (ws.running[points, TANGENT] - 1.0
+                      + axial_stretch(model, ws.k1[n:], c_axial[s], ws))
+                hist_u2[s, step // stride[s]] = u2
+                hist_u1[s, step // stride[s]] = u1 * length[s]
+            if step == n_steps:
+                break
+            rk4_finish(model, y, h, c_bending[s], ws)
+            step += 1
+        steps_done[s] = step
+        rotation_peak[s] = np.nan if diverged else turn
+        close_scene(s, diverged, step, stride[s], n_out, record, u2_min, u2_max, t_min, n_steady,
+                    mean, m2, hist_u2, hist_u1, summary, status)
+        wall_time[s] = wall_clock() - started
+
+
+@jit
+def integrate_elastica_batch(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length,
+                             y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time,
+                             rotation_peak):
+    """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt by RK4.
+
+    The per-scene inputs and outputs of kernels/batch.integrate_batch (``y0`` rows hold q then
+    q', the tangent-angle coordinates and their rates; ``y`` is the state's scratch), plus
+    ``rotation_peak``: the largest |rotation| of the tip section (rad; NaN if diverged).  A
+    diverged scene keeps NaN for the rest of its history and its summaries."""
+    _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length, y0, n_out,
+                hist_u2, hist_u1, summary, status, steps_done, wall_time, rotation_peak)
+
+
+@jit
+def state_derivative(model, y, omega, omega_dot, base1, base2, c_b, ws, out):
+    """:func:`acceleration` for Python callers (tests, linearizations, the statics)."""
+    acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out)
+
+
+@jit
+def mass_and_load(model, y, omega, omega_dot, base1, base2, c_b, ws, mass, rhs):
+    """M(q) (whole) into ``mass`` and b(q, q', t) into ``rhs``, for Python callers (the Jacobi
+    integral, the mass at rest)."""
+    n, _ = elastica_counts(model)
+    assemble(model, y, omega, omega_dot, base1, base2, c_b, ws)
+    for i in range(n):
+        rhs[i] = ws.rhs[i]
+        for k in range(i + 1):
+            mass[i, k] = ws.mass[i, k]
+            mass[k, i] = ws.mass[i, k]
+
+
+@jit
+def probe_state(model, y, omega, omega_dot, base1, base2, c_a, c_b, ws, out):
+    """(x, y) of the tip per L relative to the root, and its axial stretch, at the state y (the
+    acceleration is evaluated into ``out``, as :func:`state_derivative`)."""
+    n, points = elastica_counts(model)
+    acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out)
+    x = ws.running[points, TANGENT]
+    lateral = ws.running[points, TANGENT + 1]
+    return x, lateral, axial_stretch(model, out[n:], c_a, ws)

@@ -1,0 +1,319 @@
+"""The reduced geometrically exact beam, ``formulation="elastica"``: the tangent angle on a few
+modes, exact kinematics, inextensible (kernels/elastica.py has the equations; docs/elastica.md
+argues the basis, the quadrature, the stretch and the step, with the measurements).
+
+The basis is the slopes of the clamped-free beam's modes, phi_i = W_i' (W_i normalized to
+int W_i^2 = 1): at small amplitude the model is then the Euler-Bernoulli beam in its own modes
+(M(0) = I, K = diag (beta_i L)^4), and of every basis of n functions this one has the lowest
+highest frequency (the modal basis meets the Rayleigh-Ritz bound of the n-th eigenvalue), which
+sets RK4's step.
+"""
+import math
+import numbers
+import time
+from functools import lru_cache
+
+import numpy as np
+from numpy.polynomial import legendre
+from scipy.linalg import eigh
+
+from .body import as_body, body_of
+from .drive import drive_attrs, drive_rows
+from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
+from .kernels.elastica import (BODY, CHORDWISE, DAMPING, HUB, ROTARY, ElasticaModel, counts_for,
+                               integrate_elastica_batch, make_work, mass_and_load,
+                               state_derivative)
+from .modes import clamped_free_modes
+from ._run_limits import check_run
+from .status import Status
+from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_SAFETY, RK4_STABILITY_LIMIT, dividing_step
+from ._validation import integer_in_range, max_steps_setting, positive_finite
+from ._variables import dataset_attrs, make_dataset
+
+ELASTICA = "elastica"
+# Mode counts accepted: the clamped-free modes are accurate to 16 (sweepbeam/modes.py), far past
+# the 8 that the accuracy targets need (docs/elastica.md).
+MIN_MODES, MAX_MODES = 1, 16
+DEFAULT_MODES = 6
+# Gauss points: at least n + 2 (fewer cannot carry the highest mode's slope: the mass matrix
+# is then far off or singular), at most MAX_QUADRATURE (past converged for 16 modes).
+MAX_QUADRATURE = 96
+# Default points: 2 n + 6 (docs/elastica.md, "Quadrature").
+QUADRATURE_PER_MODE, QUADRATURE_EXTRA = 2, 6
+# The stiffness K = int W_i'' W_j'' is constant: integrated once on a rule far finer than any
+# mode needs (its entries are beta_i^4 delta_ij to round-off).
+STIFFNESS_POINTS = 160
+# The finite-difference step of the linearization (per unit of a coordinate): central
+# differences are then accurate to ~1e-10 of the derivative.
+LINEARIZATION_STEP = 1e-6
+# A supports the elastica does not take, and why (docs/elastica.md, "The pinned beam").
+REFUSED_SUPPORTS = {
+    "pinned": "the held beam carries its load by membrane tension, which an inextensible beam "
+              "cannot have; on the validity and stability grids (Omega_s up to 12 rad/s, L 4-20 "
+              "m, T_s 0-30 s) its swing stays where the proposed method is within 1 % of the "
+              "exact beam (docs/elastica.md): use formulation='proposed' or 'exact'",
+}
+
+
+class ElasticaTypeError(TypeError, ValueError):
+    """A wrong type for an elastica option: a TypeError, and a ValueError as every other option
+    that ``simulate`` refuses."""
+
+
+def _count(name, value, low, high):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ElasticaTypeError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
+    if not low <= value <= high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
+    return int(value)
+
+
+def check_modes(modes):
+    """The elastica's mode count: one integer in [MIN_MODES, MAX_MODES]; None is the default."""
+    if modes is None:
+        return DEFAULT_MODES
+    if isinstance(modes, (tuple, list, np.ndarray)):
+        raise ElasticaTypeError(f"modes must be one integer in [{MIN_MODES}, {MAX_MODES}] for "
+                                f"formulation 'elastica' (the tangent angle's modes, not "
+                                f"(mu1, mu2, nu1, nu2)); got {modes!r}")
+    return _count("modes", modes, MIN_MODES, MAX_MODES)
+
+
+def default_quadrature(modes):
+    return QUADRATURE_PER_MODE * modes + QUADRATURE_EXTRA
+
+
+def check_quadrature(quadrature, modes):
+    """Gauss points for ``modes`` modes: an integer in [modes + 2, MAX_QUADRATURE]; None is the
+    default 2 modes + 6."""
+    if quadrature is None:
+        return default_quadrature(modes)
+    return _count("quadrature", quadrature, modes + 2, MAX_QUADRATURE)
+
+
+def check_support(scene):
+    reason = REFUSED_SUPPORTS.get(scene.support)
+    if reason is not None:
+        raise ValueError(f"formulation 'elastica' does not take support {scene.support!r}: "
+                         f"{reason}")
+
+
+def gauss_tables(points):
+    """(xi, weights, cumulative) of the Gauss-Legendre rule on [0, 1]: ``cumulative``
+    ((points + 1) x points) integrates the interpolating polynomial through the points from 0 to
+    each point (rows 0 .. points - 1) and to 1 (the last row: the weights themselves)."""
+    x, w = legendre.leggauss(points)
+    # Lagrange polynomial h in Legendre coefficients: a[k, h] = (2k + 1)/2 w_h P_k(x_h) (the
+    # rule is exact for P_k l_h, of degree < 2 points).
+    vander = legendre.legvander(x, points - 1)
+    coefficients = (2.0 * np.arange(points)[:, None] + 1.0) / 2.0 * (vander.T * w[None, :])
+    integrals = legendre.legint(coefficients, lbnd=-1.0, axis=0)
+    running = 0.5 * legendre.legval(np.append(x, 1.0), integrals).T  # d xi = dx / 2
+    return 0.5 * (x + 1.0), 0.5 * w, np.ascontiguousarray(running)
+
+
+def stiffness_matrix(modes):
+    """K = int_0^1 phi_i' phi_j' = int W_i'' W_j'' (per c_b)."""
+    x, w = legendre.leggauss(STIFFNESS_POINTS)
+    curvature = clamped_free_modes(0.5 * (x + 1.0), modes, 2)
+    return (curvature * (0.5 * w)[:, None]).T @ curvature
+
+
+def build_model(modes=None, quadrature=None, body=None, specialize=False):
+    """The :class:`~sweepbeam.kernels.elastica.ElasticaModel` of ``modes`` modes on
+    ``quadrature`` Gauss points with the scene's ``body`` (sweepbeam.body.body_of; None the
+    paper's); ``specialize`` compiles the loop for the two counts (cached: scenes of a sweep
+    share it)."""
+    n = check_modes(modes)
+    return _models(n, check_quadrature(quadrature, n), as_body(body))[1 if specialize else 0]
+
+
+@lru_cache(maxsize=64)
+def _models(n, points, body):
+    xi, weights, cumulative = gauss_tables(points)
+    array = np.zeros(BODY)
+    array[HUB] = body.hub_ratio
+    array[ROTARY] = body.tip_inertia_ratio
+    array[CHORDWISE] = 0.0 if body.bending == "flapwise" else 1.0
+    f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
+    stiffness = stiffness_matrix(n)
+    model = ElasticaModel(f64(clamped_free_modes(xi, n, 1)), f64(cumulative),
+                          f64(np.append(weights, body.tip_mass_ratio)),
+                          f64(clamped_free_modes(np.array([1.0]), n, 1)[0]), f64(stiffness),
+                          array, ())
+    if body.damping_ratio:
+        # beta = 2 zeta / omega_1, omega_1 = sqrt(c_b lambda_1) of this model at rest with its
+        # tip body: the kernel multiplies d = 2 zeta / sqrt(lambda_1) by sqrt(c_b).
+        lam = eigh(stiffness, mass_at_rest(model), eigvals_only=True)[0]
+        array[DAMPING] = 2.0 * body.damping_ratio / math.sqrt(lam)
+    return model, model._replace(counts=counts_for(n, points))
+
+
+def _work(model):
+    n, points = model.phi.shape[1], model.phi.shape[0]
+    return make_work(n, points)
+
+
+def mass_and_rhs(model, y, omega=0.0, omega_dot=0.0, base=(0.0, 0.0), c_bending=1.0):
+    """(M(q), b(q, q', t)) at the state y = (q, q') (the equations M q'' = b)."""
+    n = model.phi.shape[1]
+    mass, rhs = np.empty((n, n)), np.empty(n)
+    mass_and_load(model, np.ascontiguousarray(y, dtype=np.float64), float(omega),
+                  float(omega_dot), float(base[0]), float(base[1]), float(c_bending),
+                  _work(model), mass, rhs)
+    return mass, rhs
+
+
+def mass_at_rest(model):
+    """M(0): the mass matrix of the straight beam, with the tip body."""
+    return mass_and_rhs(model, np.zeros(2 * model.phi.shape[1]))[0]
+
+
+def derivative(model, y, omega=0.0, omega_dot=0.0, base=(0.0, 0.0), c_bending=1.0):
+    """(q', q'') at the state y (kernels/elastica.acceleration)."""
+    out = np.empty(2 * model.phi.shape[1])
+    state_derivative(model, np.ascontiguousarray(y, dtype=np.float64), float(omega),
+                     float(omega_dot), float(base[0]), float(base[1]), float(c_bending),
+                     _work(model), out)
+    return out
+
+
+def linearization(model, c_bending, omega, q=None):
+    """(M, C, K) of the small motions x about the state q at rest in the spinning frame
+    (default straight) at constant spin omega: M x'' + C x' + K x = 0, by central differences
+    of b(q, q') (the equations are M(q) q'' = b; at a state of rest b = 0, so M(q) is the
+    whole inertia of the perturbation)."""
+    n = model.phi.shape[1]
+    q = np.zeros(n) if q is None else np.asarray(q, dtype=float)
+    y = np.concatenate([q, np.zeros(n)])
+    mass = mass_and_rhs(model, y, omega, 0.0, (0.0, 0.0), c_bending)[0]
+    jac = np.empty((n, 2 * n))
+    for k in range(2 * n):
+        e = np.zeros(2 * n)
+        e[k] = LINEARIZATION_STEP
+        plus = mass_and_rhs(model, y + e, omega, 0.0, (0.0, 0.0), c_bending)[1]
+        minus = mass_and_rhs(model, y - e, omega, 0.0, (0.0, 0.0), c_bending)[1]
+        jac[:, k] = -(plus - minus) / (2.0 * LINEARIZATION_STEP)
+    return mass, jac[:, n:], jac[:, :n]
+
+
+def frequencies(model, c_bending, omega, q=None):
+    """The eigenvalues lambda of the linearization (first-order companion form), sorted by
+    |Im lambda|: rotating-frame frequencies Im lambda (rad/s) and growth rates Re lambda."""
+    mass, damping, stiffness = linearization(model, c_bending, omega, q)
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    companion = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiffness, -minv @ damping]])
+    values = np.linalg.eigvals(companion)
+    return values[np.argsort(np.abs(values.imag) + 1e-300 * np.abs(values.real))]
+
+
+def highest_frequency(model, c_bending, omega_max):
+    """The largest |lambda| of the straight state's linearization at the highest spin (rad/s):
+    the frequency that bounds RK4's step (with damping, the fastest damped rate)."""
+    return float(np.max(np.abs(frequencies(model, c_bending, omega_max))))
+
+
+def default_step(model, beam, omega_max):
+    """RK4's default step (s): half its stability limit 2.785 / omega_max at the highest
+    frequency of the straight state at the highest spin (the same rule as the modal models')."""
+    return RK4_SAFETY * RK4_STABILITY_LIMIT / highest_frequency(model, beam.c_bending, omega_max)
+
+
+def integrate_elastica(model, c_axial, c_bending, drives, table, dt, stride, length, n_out,
+                       record=True, y0=None):
+    """Run a batch of scenes on one model; returns a dict of the kernel's output arrays.
+    ``drives`` (scenes x kernels/drive.WIDTH) and ``table``: sweepbeam/drive.py."""
+    c_axial = np.array(c_axial, dtype=np.float64, ndmin=1)
+    n_scenes = c_axial.shape[0]
+    as_batch = lambda a, dtype=np.float64: np.array(np.broadcast_to(a, (n_scenes,)),  # noqa: E731
+                                                    dtype=dtype, order="C")
+    n = model.phi.shape[1]
+    y0 = np.zeros((n_scenes, 2 * n)) if y0 is None else y0
+    n_hist = n_out if record else 0
+    out = dict(u2_probe=np.empty((n_scenes, n_hist)), u1_probe=np.empty((n_scenes, n_hist)),
+               summary=np.empty((n_scenes, 5)), status=np.empty(n_scenes, np.int8),
+               steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
+               rotation_peak=np.empty(n_scenes))
+    integrate_elastica_batch(model, _work(model), np.empty(2 * n), c_axial, as_batch(c_bending),
+                             np.array(np.broadcast_to(drives, (n_scenes, WIDTH_DRIVE)),
+                                      dtype=np.float64, order="C"),
+                             np.array(table, dtype=np.float64, order="C"), as_batch(dt),
+                             as_batch(stride, np.int64), as_batch(length),
+                             np.ascontiguousarray(y0, dtype=np.float64), int(n_out),
+                             out["u2_probe"], out["u1_probe"], out["summary"], out["status"],
+                             out["steps"], out["kernel_time"], out["rotation_peak"])
+    return out
+
+
+def simulate_elastica(scene, modes=None, quadrature=None, dt=None, output_every=None,
+                      initial_state=None, max_steps=None, specialize=False):
+    """``sweepbeam.simulate(scene, formulation="elastica")``: the same Dataset contract.
+
+    modes : the tangent angle's mode count, an integer in [MIN_MODES, MAX_MODES]; default
+        DEFAULT_MODES
+    quadrature : Gauss points, an integer in [modes + 2, MAX_QUADRATURE]; default 2 modes + 6
+    dt : step (s); default :func:`default_step`, rounded down to divide the output interval
+    output_every : output stride in steps; default one sample per 10 ms
+    initial_state : not supported (the modal models' coordinates have no meaning here)
+    max_steps : the step budget of ``simulate``
+    specialize : compile the loop for the mode and point counts
+    """
+    started = time.perf_counter()
+    check_support(scene)
+    if initial_state is not None:
+        raise ValueError("initial_state is not supported for formulation='elastica' (it holds "
+                         "the modal models' coordinates); the beam starts straight and at rest")
+    max_steps_setting(max_steps)
+    n = check_modes(modes)
+    points = check_quadrature(quadrature, n)
+    model = build_model(n, points, body_of(scene), bool(specialize))
+    beam = scene.beam
+    dt_given = dt is not None
+    if dt is not None:
+        dt = positive_finite("dt", dt, "s")
+    omega_max = highest_frequency(model, beam.c_bending, scene.spin.omega_max)
+    if output_every is None:
+        if dt is None:
+            dt, stride = dividing_step(default_step(model, beam, scene.spin.omega_max),
+                                       DEFAULT_OUTPUT_INTERVAL)
+        else:
+            stride = max(1, round(DEFAULT_OUTPUT_INTERVAL / dt))
+    else:
+        stride = integer_in_range("output_every", output_every, 1, 10**9)
+        if dt is None:  # the default step, shortened to end exactly at t_end
+            dt_max = default_step(model, beam, scene.spin.omega_max)
+            dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
+                                                         - 1e-9)))
+    n_out = check_run(scene, "rk4", dt, stride, omega_max, 8, max_steps, dt_given)
+    drives, table = drive_rows([scene])
+    out = integrate_elastica(model, beam.c_axial, beam.c_bending, drives, table, dt, stride,
+                             beam.L, n_out)
+    times = np.arange(n_out) * (dt * stride)
+    ds = make_dataset(
+        {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
+         "omega": omega_history(drives[0], table, times)},
+        coords={"time": times},
+        attrs=dataset_attrs(f"sweepbeam simulate: elastica, {scene.support} beam, "
+                            f"L = {beam.L:g} m",
+                            f"simulate(formulation='elastica', modes={n}, quadrature={points})"))
+    code = Status(int(out["status"][0]))
+    if code == Status.DIVERGED and dt * omega_max > RK4_STABILITY_LIMIT:
+        code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
+    ds.attrs.update(
+        formulation=ELASTICA, support=scene.support, integrator="rk4", modes=n,
+        quadrature=points, specialize=int(bool(specialize)),
+        dt=dt, output_every=stride, t_end=float(times[-1]),
+        status=code.meaning, steps=int(out["steps"][0]),
+        t_diverged=float(out["steps"][0] * dt) if code != Status.OK else np.nan,
+        kernel_time=float(out["kernel_time"][0]),
+        peak_rotation=float(out["rotation_peak"][0]),
+        omega_bending_max=omega_max,
+        rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
+        **drive_attrs(scene),
+        probe_xi=scene.probe_xi,
+        hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
+        damping_ratio=scene.damping_ratio, bending=scene.bending,
+        wall_time=time.perf_counter() - started,
+    )
+    return ds
