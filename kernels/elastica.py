@@ -401,3 +401,12 @@ def probe_state(model, y, omega, omega_dot, base1, base2, c_a, c_b, ws, out):
     x = ws.running[points, TANGENT]
     lateral = ws.running[points, TANGENT + 1]
     return x, lateral, axial_stretch(model, out[n:], c_a, ws)
+
+
+@jit
+def advance(model, ws, y, t, h, drive, table, c_b):
+    """One RK4 step of the state y (in place) from t, for Python callers (tests that follow the
+    whole state)."""
+    drive_of_step(drive, table, t, h, ws.spin)
+    acceleration(model, y, ws.spin[3], ws.spin[4], ws.spin[9], ws.spin[10], c_b, ws, ws.k1)
+    rk4_finish(model, y, h, c_b, ws)

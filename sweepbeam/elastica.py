@@ -20,8 +20,8 @@ from scipy.linalg import eigh
 from .body import as_body, body_of
 from .drive import drive_attrs, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
-from .kernels.elastica import (BODY, CHORDWISE, DAMPING, HUB, ROTARY, ElasticaModel, counts_for,
-                               integrate_elastica_batch, make_work, mass_and_load,
+from .kernels.elastica import (BODY, CHORDWISE, DAMPING, HUB, ROTARY, ElasticaModel, advance,
+                               counts_for, integrate_elastica_batch, make_work, mass_and_load,
                                state_derivative)
 from .modes import clamped_free_modes
 from ._run_limits import check_run
@@ -317,3 +317,14 @@ def simulate_elastica(scene, modes=None, quadrature=None, dt=None, output_every=
         wall_time=time.perf_counter() - started,
     )
     return ds
+
+
+def advance_state(model, y, t, dt, scene, steps=1):
+    """The state y = (q, q') after ``steps`` RK4 steps of dt from t under ``scene``'s drive
+    (a copy; for tests and analyses that follow the whole state)."""
+    y = np.array(y, dtype=np.float64)
+    drives, table = drive_rows([scene])
+    ws = _work(model)
+    for k in range(steps):
+        advance(model, ws, y, t + k * dt, dt, drives[0], table, scene.beam.c_bending)
+    return y
