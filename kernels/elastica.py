@@ -60,21 +60,34 @@ from .probe_summary import N_SUMMARY, add_sample, close_scene, summary_start  # 
 # exponentially and crosses it within a few steps.  The modal models' bound is the same number.
 DIVERGENCE_BOUND = 10.0
 
-# Columns of an evaluation: t (2), theta' n (2), theta'^2 t (2), then phi_i n (2 per mode).
+# Columns of an evaluation: t (2), theta' n (2), theta'^2 t (2), then the x components of
+# phi_i n for every mode and their y components (J_i = dr / dq_i at the rows of the running
+# integrals: x at MODE + i, y at MODE + n + i).
 TANGENT, VELOCITY, CONVECTIVE, MODE = 0, 2, 4, 6
 COLUMNS = 6
+
+# The integration schemes (sweepbeam/elastica.py argues the choice): classical RK4, and the
+# exponential Adams-Bashforth scheme of order 3 (one evaluation a step).
+RK4, EXPONENTIAL_AB3 = 0, 1
+# The exponential scheme's matrices of a scene (sweepbeam/elastica.py forms them), each stored
+# transposed (row j is column j, so that a product is a sum of contiguous columns), in this
+# order: the linear part A, e^{hA}, and the weights of the remainders at t_n, t_{n-1}, t_{n-2}.
+LINEAR, WHOLE, WEIGHT_0, WEIGHT_1, WEIGHT_2 = range(5)
+PROPAGATORS = 5
+HISTORY = 3
 
 # body: delta = R / L, j = J_t / (rho L^3), d (beta c_b = d sqrt(c_b)), c (1 chordwise, 0
 # flapwise); the tip mass mu is the last outer weight.
 HUB, ROTARY, DAMPING, CHORDWISE = 0, 1, 2, 3
 BODY = 4
 
-ElasticaModel = namedtuple("ElasticaModel", ["phi", "cumulative", "outer", "phi_tip",
-                                             "stiffness", "body", "counts"])
+ElasticaModel = namedtuple("ElasticaModel", ["phi", "cumulative", "outer", "root_outer",
+                                             "phi_tip", "stiffness", "body", "counts"])
 ElasticaModel.__doc__ = """The tables of one basis and quadrature with one body.
 
 phi (G x n): the modes at the Gauss points; cumulative ((G + 1) x G): the running integral at the
-points and the whole integral; outer (G + 1): the Gauss weights and mu; phi_tip (n): the modes at
+points and the whole integral; outer (G + 1): the Gauss weights and mu, root_outer their square
+roots; phi_tip (n): the modes at
 xi = 1; stiffness (n x n): K = int phi' phi'^T (per c_b); body (BODY); counts: () for loops that
 read (n, G) from the arrays, or (zeros(n), zeros(G)) as tuples to compile them in."""
 
@@ -98,8 +111,9 @@ def counts_for(n, points):
     return ((0,) * n, (0,) * points)
 
 
-ElasticaWork = namedtuple("ElasticaWork", ["columns", "running", "force", "mass", "rhs", "k1",
-                                           "k2", "k3", "k4", "stage", "spin"])
+ElasticaWork = namedtuple("ElasticaWork", ["columns", "running", "force", "scaled", "mass",
+                                           "rhs", "k1", "k2", "k3", "k4", "stage", "spin",
+                                           "remainders", "propagator"])
 
 
 def make_work(n, points):
@@ -108,8 +122,10 @@ def make_work(n, points):
     spin = np.zeros(15)
     spin[0] = np.nan  # kernels/spin.spin_rates_of_step: no phase cached yet
     return ElasticaWork(np.empty((points, width)), np.empty((points + 1, width)),
-                        np.empty((points + 1, 2)), np.empty((n, n)), np.empty(n),
-                        *(np.empty(2 * n) for _ in range(5)), spin)
+                        np.empty((points + 1, 2)), np.empty((2 * points + 2, n)),
+                        np.empty((n, n)), np.empty(n),
+                        *(np.empty(2 * n) for _ in range(5)), spin,
+                        np.empty((HISTORY, n)), np.empty((PROPAGATORS, 2 * n, 2 * n)))
 
 
 @jit(inline="always")
@@ -132,41 +148,38 @@ def _columns(model, y, ws):
         columns[g, CONVECTIVE] = rate * rate * c
         columns[g, CONVECTIVE + 1] = rate * rate * s
         for i in range(n):
-            columns[g, MODE + 2 * i] = -phi[g, i] * s
-            columns[g, MODE + 2 * i + 1] = phi[g, i] * c
+            columns[g, MODE + i] = -phi[g, i] * s
+        for i in range(n):
+            columns[g, MODE + n + i] = phi[g, i] * c
 
 
 @jit(inline="always")
 def _running(model, ws):
-    """running = cumulative @ columns: the running integrals at the points and at the tip."""
-    n, points = elastica_counts(model)
-    width = COLUMNS + 2 * n
-    cumulative, columns, running = model.cumulative, ws.columns, ws.running
-    for g in range(points + 1):
-        for k in range(width):
-            running[g, k] = 0.0
-        for h in range(points):
-            weight = cumulative[g, h]
-            for k in range(width):
-                running[g, k] += weight * columns[h, k]
+    """running = cumulative @ columns: the running integrals at the points and at the tip.
+
+    The one dense product of an evaluation ((G + 1) x G by G x (6 + 2 n)), by BLAS: Numba's
+    loops reach a quarter of its speed on these short rows (the vectorized body is longer than
+    a row, so the scalar remainder loop does the work; measured in docs/elastica.md).  OpenBLAS
+    computes a product this small in the calling thread with a fixed kernel, so the result does
+    not depend on the batch or the worker (tests/test_elastica_engine.py)."""
+    np.dot(model.cumulative, ws.columns, ws.running)
 
 
 @jit(inline="always")
 def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
-    """M(q) (its lower triangle) into ws.mass and b(q, q', t) into ws.rhs at the state
-    y = (q, q'); ws.running and ws.force keep the running integrals and f at the points and the
-    tip (the axial probe reads them)."""
+    """M(q) into ws.mass and b(q, q', t) into ws.rhs at the state y = (q, q'); ws.running and
+    ws.force keep the running integrals and f at the points and the tip (the axial probe reads
+    them)."""
     n, points = elastica_counts(model)
     _columns(model, y, ws)
     _running(model, ws)
-    body, outer, running, force = model.body, model.outer, ws.running, ws.force
-    mass, rhs = ws.mass, ws.rhs
+    body, outer, root, running, force = (model.body, model.outer, model.root_outer, ws.running,
+                                         ws.force)
+    scaled, mass, rhs = ws.scaled, ws.mass, ws.rhs
     delta, c = body[HUB], body[CHORDWISE]
     spin2 = omega * omega
     for i in range(n):
         rhs[i] = 0.0
-        for k in range(n):
-            mass[i, k] = 0.0
     for g in range(points + 1):
         weight = outer[g]
         rx = delta + running[g, TANGENT]
@@ -179,15 +192,17 @@ def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
               + base2)
         force[g, 0] = fx
         force[g, 1] = fy
-        if weight == 0.0:
-            continue
+        wx = weight * fx
+        wy = weight * fy
+        w = root[g]
         for i in range(n):
-            jx = running[g, MODE + 2 * i]
-            jy = running[g, MODE + 2 * i + 1]
-            rhs[i] -= weight * (jx * fx + jy * fy)
-            for k in range(i + 1):
-                mass[i, k] += weight * (jx * running[g, MODE + 2 * k]
-                                        + jy * running[g, MODE + 2 * k + 1])
+            jx = running[g, MODE + i]
+            jy = running[g, MODE + n + i]
+            rhs[i] -= wx * jx + wy * jy
+            scaled[2 * g, i] = w * jx
+            scaled[2 * g + 1, i] = w * jy
+    # M = sum_g w_g J_g^T J_g = S^T S with S the rows sqrt(w_g) J_g, by BLAS (as _running).
+    np.dot(scaled.T, scaled, mass)
     phi_tip, stiffness = model.phi_tip, model.stiffness
     j_tip = body[ROTARY]
     if j_tip != 0.0:
@@ -198,7 +213,7 @@ def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
                         + (1.0 - c) * spin2 * math.sin(tip_angle) * math.cos(tip_angle))
         for i in range(n):
             rhs[i] -= load * phi_tip[i]
-            for k in range(i + 1):
+            for k in range(n):
                 mass[i, k] += j_tip * phi_tip[i] * phi_tip[k]
     damping = body[DAMPING] * math.sqrt(c_b)
     for i in range(n):
@@ -208,7 +223,9 @@ def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
         rhs[i] -= elastic
 
 
-@jit(inline="always")
+# Called, not inlined (as the evaluations below): a step loop holds it up to five times, and an
+# inlined copy each would multiply the compilation; a call costs nanoseconds of a microsecond.
+@jit
 def acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out):
     """out = (q', q'') at the state y = (q, q'): the equations of motion of the module docstring
     solved for q'' by a Cholesky factorization of M (symmetric positive definite: the kinetic
@@ -216,31 +233,32 @@ def acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out):
     n, _ = elastica_counts(model)
     assemble(model, y, omega, omega_dot, base1, base2, c_b, ws)
     mass, rhs = ws.mass, ws.rhs
-    # Cholesky M = L L^T in the lower triangle, then the two triangular solves into out[n:].
+    # Cholesky M = L L^T in the lower triangle, its diagonal holding 1 / L_ii (the solves then
+    # multiply: a division costs a dozen multiplications), then the two triangular solves.
     for i in range(n):
         for k in range(i + 1):
             s = mass[i, k]
             for m in range(k):
                 s -= mass[i, m] * mass[k, m]
             if k == i:
-                mass[i, i] = math.sqrt(s)
+                mass[i, i] = 1.0 / math.sqrt(s)  # the diagonal holds its reciprocal
             else:
-                mass[i, k] = s / mass[k, k]
+                mass[i, k] = s * mass[k, k]
     for i in range(n):
         s = rhs[i]
         for m in range(i):
             s -= mass[i, m] * out[n + m]
-        out[n + i] = s / mass[i, i]
+        out[n + i] = s * mass[i, i]
     for i in range(n - 1, -1, -1):
         s = out[n + i]
         for m in range(i + 1, n):
             s -= mass[m, i] * out[n + m]
-        out[n + i] = s / mass[i, i]
+        out[n + i] = s * mass[i, i]
     for i in range(n):
         out[i] = y[n + i]
 
 
-@jit(inline="always")
+@jit
 def axial_stretch(model, qdd, c_a, ws):
     """The tip's axial displacement (per L) by the stretch of the beam, to first order in the
     strain: eps = N / EA with the tension N = -t . (int_xi^1 a + mu a(1)) that the inextensible
@@ -255,8 +273,8 @@ def axial_stretch(model, qdd, c_a, ws):
         ax = force[g, 0]
         ay = force[g, 1]
         for i in range(n):
-            ax += running[g, MODE + 2 * i] * qdd[i]
-            ay += running[g, MODE + 2 * i + 1] * qdd[i]
+            ax += running[g, MODE + i] * qdd[i]
+            ay += running[g, MODE + n + i] * qdd[i]
         force[g, 0] = ax
         force[g, 1] = ay
     mu = outer[points]
@@ -278,7 +296,7 @@ def axial_stretch(model, qdd, c_a, ws):
     return stretch / c_a
 
 
-@jit(inline="always")
+@jit
 def rk4_finish(model, y, h, c_b, ws):
     """The rest of an RK4 step from y, whose first stage ws.k1 is already evaluated at the
     step's start; the rates and base loads of the step are in ws.spin
@@ -307,9 +325,61 @@ def _tip_angle(model, y):
     return angle
 
 
+@jit
+def _rk4_substeps(model, y, t, h, substeps, drive, table, c_b, ws):
+    """``substeps`` RK4 steps of h / substeps from y at t (in place); ws.k1 holds the derivative
+    at (t, y), evaluated with the rates of ws.spin for the first substep."""
+    sub = h / substeps
+    for k in range(substeps):
+        if k > 0:
+            drive_of_step(drive, table, t + k * sub, sub, ws.spin)
+            acceleration(model, y, ws.spin[3], ws.spin[4], ws.spin[9], ws.spin[10], c_b, ws,
+                         ws.k1)
+        rk4_finish(model, y, sub, c_b, ws)
+
+
 @jit(inline="always")
-def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length, y0, n_out,
-                hist_u2, hist_u1, summary, status, steps_done, wall_time, rotation_peak):
+def _remainder(p, y, derivative, out):
+    """out = (f - A y)[n:]: the part of the derivative that the exponential scheme extrapolates.
+    Its upper half is zero: A's upper rows are (0, I), and f's upper half is q' itself."""
+    n = out.shape[0]
+    for i in range(n):
+        out[i] = derivative[n + i]
+    for j in range(2 * n):
+        x = y[j]
+        for i in range(n):
+            out[i] -= p[LINEAR, j, n + i] * x
+
+
+@jit(inline="always")
+def _exponential_ab3(p, y, step, ws):
+    """y_{n+1} = e^{hA} y_n + W0 N_n + W1 N_{n-1} + W2 N_{n-2} (in place; the remainders N,
+    their lower halves, are ws.remainders, a ring over the step number)."""
+    m = y.shape[0]
+    n = m // 2
+    now = step % HISTORY
+    before = (step + HISTORY - 1) % HISTORY
+    earlier = (step + HISTORY - 2) % HISTORY
+    remainders, out = ws.remainders, ws.stage
+    for i in range(m):
+        out[i] = 0.0
+    for j in range(m):
+        x = y[j]
+        for i in range(m):
+            out[i] += p[WHOLE, j, i] * x
+    for j in range(n):
+        a, b, c = remainders[now, j], remainders[before, j], remainders[earlier, j]
+        for i in range(m):
+            out[i] += (p[WEIGHT_0, n + j, i] * a + p[WEIGHT_1, n + j, i] * b
+                       + p[WEIGHT_2, n + j, i] * c)
+    for i in range(m):
+        y[i] = out[i]
+
+
+@jit(inline="always")
+def _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending, drives, table,
+                dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                wall_time, rotation_peak):
     n, points = elastica_counts(model)
     record = hist_u2.shape[1] > 0
     for s in range(c_axial.shape[0]):
@@ -320,6 +390,12 @@ def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, len
             y[i] = y0[s, i]
         drive = drives[s]
         ws.spin[0] = np.nan
+        if scheme == EXPONENTIAL_AB3:
+            p = ws.propagator
+            for k in range(PROPAGATORS):
+                for i in range(2 * n):
+                    for j in range(2 * n):
+                        p[k, i, j] = propagators[s, k, i, j]
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
         turn = 0.0
@@ -332,8 +408,9 @@ def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, len
                     diverged = True
             if diverged:
                 break
-            # The step's first stage at its start gives the tip's position for the probe.
-            drive_of_step(drive, table, t, h, ws.spin)
+            # The derivative at the step's start: the first stage of RK4, the newest remainder
+            # of the exponential scheme, and the tip's position for the probe.
+            drive_of_step(drive, table, t, h / substeps[s], ws.spin)
             acceleration(model, y, ws.spin[3], ws.spin[4], ws.spin[9], ws.spin[10],
                          c_bending[s], ws, ws.k1)
             u2 = ws.running[points, TANGENT + 1] * length[s]
@@ -350,7 +427,14 @@ def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, len
                 hist_u1[s, step // stride[s]] = u1 * length[s]
             if step == n_steps:
                 break
-            rk4_finish(model, y, h, c_bending[s], ws)
+            if scheme == EXPONENTIAL_AB3:
+                _remainder(ws.propagator, y, ws.k1, ws.remainders[step % HISTORY])
+            if scheme == RK4 or step < HISTORY - 1:
+                # RK4 starts the exponential scheme's history, in substeps within its
+                # stability limit (sweepbeam/elastica.py sets them).
+                _rk4_substeps(model, y, t, h, substeps[s], drive, table, c_bending[s], ws)
+            else:
+                _exponential_ab3(ws.propagator, y, step, ws)
             step += 1
         steps_done[s] = step
         rotation_peak[s] = np.nan if diverged else turn
@@ -360,17 +444,22 @@ def _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, len
 
 
 @jit
-def integrate_elastica_batch(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length,
-                             y0, n_out, hist_u2, hist_u1, summary, status, steps_done, wall_time,
-                             rotation_peak):
-    """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt by RK4.
+def integrate_elastica_batch(model, ws, y, scheme, propagators, substeps, c_axial, c_bending,
+                             drives, table, dt, stride, length, y0, n_out, hist_u2, hist_u1,
+                             summary, status, steps_done, wall_time, rotation_peak):
+    """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
-    The per-scene inputs and outputs of kernels/batch.integrate_batch (``y0`` rows hold q then
-    q', the tangent-angle coordinates and their rates; ``y`` is the state's scratch), plus
-    ``rotation_peak``: the largest |rotation| of the tip section (rad; NaN if diverged).  A
-    diverged scene keeps NaN for the rest of its history and its summaries."""
-    _scene_loop(model, ws, y, c_axial, c_bending, drives, table, dt, stride, length, y0, n_out,
-                hist_u2, hist_u1, summary, status, steps_done, wall_time, rotation_peak)
+    ``scheme``: RK4 or EXPONENTIAL_AB3; ``propagators`` (scenes x PROPAGATORS x 2n x 2n) the
+    exponential scheme's matrices of each scene, each transposed (unread by RK4); ``substeps`` (scenes) the RK4
+    substeps a step takes (RK4: its steps; the exponential scheme: its first two, which start
+    its history).  The other per-scene inputs and outputs are those of
+    kernels/batch.integrate_batch (``y0`` rows hold q then q', the tangent-angle coordinates and
+    their rates; ``y`` is the state's scratch), plus ``rotation_peak``: the largest |rotation|
+    of the tip section (rad; NaN if diverged).  A diverged scene keeps NaN for the rest of its
+    history and its summaries."""
+    _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending, drives, table,
+                dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
+                wall_time, rotation_peak)
 
 
 @jit

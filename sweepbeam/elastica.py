@@ -20,15 +20,17 @@ from scipy.linalg import eigh
 from .body import as_body, body_of
 from .drive import drive_attrs, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
-from .kernels.elastica import (BODY, CHORDWISE, DAMPING, HUB, ROTARY, ElasticaModel, advance,
-                               counts_for, integrate_elastica_batch, make_work, mass_and_load,
-                               state_derivative)
+from .exponential import phi_functions
+from .kernels.elastica import (BODY, CHORDWISE, DAMPING, EXPONENTIAL_AB3, HUB, LINEAR,
+                               PROPAGATORS, ROTARY, RK4, WEIGHT_0, WEIGHT_1, WEIGHT_2, WHOLE,
+                               ElasticaModel, advance, counts_for, integrate_elastica_batch,
+                               make_work, mass_and_load, state_derivative)
 from .modes import clamped_free_modes
-from ._run_limits import check_run
+from ._run_limits import check_run, warn_if_step_too_long
 from .status import Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_SAFETY, RK4_STABILITY_LIMIT, dividing_step
-from ._validation import integer_in_range, max_steps_setting, positive_finite
-from ._variables import dataset_attrs, make_dataset
+from ._validation import boolean, integer_in_range, max_steps_setting, positive_finite
+from ._variables import dataset_attrs, history_dataset
 
 ELASTICA = "elastica"
 # Mode counts accepted: the clamped-free modes are accurate to 16 (sweepbeam/modes.py), far past
@@ -137,8 +139,9 @@ def _models(n, points, body):
     array[CHORDWISE] = 0.0 if body.bending == "flapwise" else 1.0
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     stiffness = stiffness_matrix(n)
-    model = ElasticaModel(f64(clamped_free_modes(xi, n, 1)), f64(cumulative),
-                          f64(np.append(weights, body.tip_mass_ratio)),
+    outer = np.append(weights, body.tip_mass_ratio)
+    model = ElasticaModel(f64(clamped_free_modes(xi, n, 1)), f64(cumulative), f64(outer),
+                          f64(np.sqrt(outer)),
                           f64(clamped_free_modes(np.array([1.0]), n, 1)[0]), f64(stiffness),
                           array, ())
     if body.damping_ratio:
@@ -208,37 +211,173 @@ def frequencies(model, c_bending, omega, q=None):
     return values[np.argsort(np.abs(values.imag) + 1e-300 * np.abs(values.real))]
 
 
+def straight_linearization(model, c_bending, omega):
+    """(M, C, K) of the small motions about the straight beam at constant spin omega, in closed
+    form on the model's tables (:func:`linearization` takes the kernel's central differences):
+
+    M = M(0), C = beta c_b K, K = c_b K + omega^2 (int N phi phi^T - c M_t) + (1 - c) omega^2
+    j phi(1) phi(1)^T,
+
+    N = (1 - xi^2)/2 + delta (1 - xi) + mu (1 + delta) the straight beam's centrifugal tension
+    per rho omega^2 L^2, M_t = M(0) - j phi(1) phi(1)^T the translational inertia (chordwise
+    softening; a body turning with the frame has no centrifugal force of its own rotation), and
+    flapwise the slender tip body's pitch stiffening.  The Coriolis force of the straight beam's
+    motion is axial, which the inextensible beam does not move in: no gyroscopic term."""
+    n, points = model.phi.shape[1], model.phi.shape[0]
+    xi = gauss_tables(points)[0]
+    delta, j, d, chordwise = (model.body[HUB], model.body[ROTARY], model.body[DAMPING],
+                              model.body[CHORDWISE])
+    mu = model.outer[points]
+    tension = (1.0 - xi**2) / 2.0 + delta * (1.0 - xi) + mu * (1.0 + delta)
+    stiffening = (model.phi * (model.outer[:points] * tension)[:, None]).T @ model.phi
+    mass = mass_at_rest(model)
+    rotary = j * np.outer(model.phi_tip, model.phi_tip)
+    stiffness = (c_bending * model.stiffness + omega**2 * (stiffening - chordwise * (mass - rotary))
+                 + (1.0 - chordwise) * omega**2 * rotary)
+    return mass, d * math.sqrt(c_bending) * model.stiffness, stiffness
+
+
+def linear_part(model, c_bending, omega):
+    """A (2n x 2n): d(q', q'')/d(q, q') of the straight beam at constant spin omega."""
+    mass, damping, stiffness = straight_linearization(model, c_bending, omega)
+    n = mass.shape[0]
+    return np.block([[np.zeros((n, n)), np.eye(n)],
+                     [-np.linalg.solve(mass, stiffness), -np.linalg.solve(mass, damping)]])
+
+
 def highest_frequency(model, c_bending, omega_max):
     """The largest |lambda| of the straight state's linearization at the highest spin (rad/s):
     the frequency that bounds RK4's step (with damping, the fastest damped rate)."""
-    return float(np.max(np.abs(frequencies(model, c_bending, omega_max))))
+    return float(np.max(np.abs(np.linalg.eigvals(linear_part(model, c_bending, omega_max)))))
 
 
-def default_step(model, beam, omega_max):
-    """RK4's default step (s): half its stability limit 2.785 / omega_max at the highest
-    frequency of the straight state at the highest spin (the same rule as the modal models')."""
-    return RK4_SAFETY * RK4_STABILITY_LIMIT / highest_frequency(model, beam.c_bending, omega_max)
+def spin_stiffening(model):
+    """sqrt of the largest eigenvalue of M(0)^-1 int N phi phi^T: the highest mode's centrifugal
+    stiffening is omega^2 times its square (rad per unit of spin)."""
+    mass, _, stiffness = straight_linearization(model, 0.0, 1.0)
+    chordwise = model.body[CHORDWISE]
+    rotary = model.body[ROTARY] * np.outer(model.phi_tip, model.phi_tip)
+    stiffening = stiffness + chordwise * (mass - rotary) - (1.0 - chordwise) * rotary
+    return math.sqrt(max(eigh(stiffening, mass, eigvals_only=True)[-1], 0.0))
+
+
+# The integrators: "etdab3" (the default), the exponential Adams-Bashforth scheme of order 3 on
+# the straight beam's linearization at the highest spin (one evaluation a step; docs/elastica.md
+# measures it against RK4), and "rk4".
+INTEGRATORS = {"etdab3": EXPONENTIAL_AB3, "rk4": RK4}
+DEFAULT_INTEGRATOR = "etdab3"
+# The exponential scheme's step: the remainder it extrapolates carries the centrifugal
+# stiffening of the modes as the spin changes, omega^2 s_max at most for the highest mode; the
+# scheme stays stable and accurate while dt * omega_max * sqrt(s_max) <= AB3_SPIN_STEP (measured
+# on spin-ups to 12 rad/s of 6-14 m beams: stable up to 1.24 with 6 modes, diverging at 1.85
+# with 8; docs/elastica.md), and its step is at most the output interval.
+AB3_SPIN_STEP = 1.0
+
+
+def default_step(model, beam, omega_max, integrator=DEFAULT_INTEGRATOR,
+                 interval=DEFAULT_OUTPUT_INTERVAL):
+    """The largest default step (s): RK4's half its stability limit 2.785 / omega_max at the
+    highest frequency of the straight state at the highest spin (the modal models' rule); the
+    exponential scheme's AB3_SPIN_STEP / (omega_max sqrt(s_max)), the output ``interval`` at
+    most."""
+    if integrator == "rk4":
+        return RK4_SAFETY * RK4_STABILITY_LIMIT / highest_frequency(model, beam.c_bending,
+                                                                    omega_max)
+    if omega_max <= 0.0:
+        return interval
+    return min(interval, AB3_SPIN_STEP / (omega_max * spin_stiffening(model)))
+
+
+def startup_substeps(model, beam, omega_max, dt):
+    """RK4 substeps of a step of dt within half RK4's stability limit (the exponential scheme's
+    first two steps, which fill its history)."""
+    return max(1, math.ceil(dt / default_step(model, beam, omega_max, "rk4") - 1e-9))
+
+
+def ab3_propagators(linear, dt):
+    """(PROPAGATORS, m, m): A, e^{hA} and the weights W_k = h int_0^1 e^{(1 - s) hA} l_k(s) ds of
+    the remainders at t_n, t_{n-1}, t_{n-2} (l_k the Lagrange polynomials on s = 0, -1, -2):
+    W0 = h (phi1 + 3/2 phi2 + phi3), W1 = -2 h (phi2 + phi3), W2 = h (phi2 / 2 + phi3) of hA,
+    which at A = 0 are Adams-Bashforth's 23/12, -16/12, 5/12 h."""
+    whole, phi1, phi2, phi3 = phi_functions(dt * linear, 3)
+    out = np.empty((PROPAGATORS,) + linear.shape)
+    out[LINEAR] = linear
+    out[WHOLE] = whole
+    out[WEIGHT_0] = dt * (phi1 + 1.5 * phi2 + phi3)
+    out[WEIGHT_1] = -2.0 * dt * (phi2 + phi3)
+    out[WEIGHT_2] = dt * (0.5 * phi2 + phi3)
+    return out
+
+
+def kernel_propagators(propagators):
+    """The matrices as the kernel takes them: each transposed (kernels/elastica.py)."""
+    return np.ascontiguousarray(np.swapaxes(propagators, -1, -2))
+
+
+@lru_cache(maxsize=1024)
+def scene_propagators(modes, quadrature, body, c_bending, omega_max, dt):
+    """The exponential scheme's matrices of a scene (read-only; remembered: the scenes of a sweep
+    over the drive's timing share them)."""
+    model = build_model(modes, quadrature, body)
+    out = kernel_propagators(ab3_propagators(linear_part(model, c_bending, omega_max), dt))
+    out.flags.writeable = False
+    return out
+
+
+def check_integrator(integrator):
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(map(repr, INTEGRATORS))} for "
+                         f"formulation 'elastica'; got {integrator!r}")
+    return integrator
+
+
+def batch_inputs(model, modes, quadrature, body, c_bending, omega_max, dt, integrator):
+    """(scheme, propagators, substeps) of a batch's scenes for the kernel: the exponential
+    scheme's matrices of each scene (zeros for RK4) and the RK4 substeps of a step (RK4's own
+    steps take one; the exponential scheme's first two, which start its history, as many as
+    RK4's stability needs at the scene's highest spin)."""
+    scheme = INTEGRATORS[check_integrator(integrator)]
+    n_scenes, n = len(dt), model.phi.shape[1]
+    propagators = np.zeros((n_scenes, PROPAGATORS, 2 * n, 2 * n))
+    substeps = np.ones(n_scenes, np.int64)
+    for s in range(n_scenes):
+        if scheme == EXPONENTIAL_AB3:
+            propagators[s] = scene_propagators(modes, quadrature, body, float(c_bending[s]),
+                                               float(omega_max[s]), float(dt[s]))
+            substeps[s] = startup_substeps(model, _Scales(c_bending[s]), float(omega_max[s]),
+                                           float(dt[s]))
+    return scheme, propagators, substeps
 
 
 def integrate_elastica(model, c_axial, c_bending, drives, table, dt, stride, length, n_out,
-                       record=True, y0=None):
+                       record=True, y0=None, integrator=DEFAULT_INTEGRATOR, omega_max=None,
+                       body=None, inputs=None):
     """Run a batch of scenes on one model; returns a dict of the kernel's output arrays.
-    ``drives`` (scenes x kernels/drive.WIDTH) and ``table``: sweepbeam/drive.py."""
+    ``drives`` (scenes x kernels/drive.WIDTH) and ``table``: sweepbeam/drive.py; ``omega_max``
+    (scenes) each scene's highest spin, where the exponential scheme linearizes and the RK4
+    substeps are set; ``body`` the model's (sweepbeam.body.body_of); ``inputs`` the
+    :func:`batch_inputs` of the call when the caller has them (a remembered plan)."""
     c_axial = np.array(c_axial, dtype=np.float64, ndmin=1)
     n_scenes = c_axial.shape[0]
     as_batch = lambda a, dtype=np.float64: np.array(np.broadcast_to(a, (n_scenes,)),  # noqa: E731
                                                     dtype=dtype, order="C")
-    n = model.phi.shape[1]
+    n, points = model.phi.shape[1], model.phi.shape[0]
+    c_bending, dt = as_batch(c_bending), as_batch(dt)
+    if inputs is None:
+        inputs = batch_inputs(model, n, points, as_body(body), c_bending, as_batch(omega_max),
+                              dt, integrator)
+    scheme, propagators, substeps = inputs
     y0 = np.zeros((n_scenes, 2 * n)) if y0 is None else y0
     n_hist = n_out if record else 0
     out = dict(u2_probe=np.empty((n_scenes, n_hist)), u1_probe=np.empty((n_scenes, n_hist)),
                summary=np.empty((n_scenes, 5)), status=np.empty(n_scenes, np.int8),
                steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
                rotation_peak=np.empty(n_scenes))
-    integrate_elastica_batch(model, _work(model), np.empty(2 * n), c_axial, as_batch(c_bending),
+    integrate_elastica_batch(model, _work(model), np.empty(2 * n), scheme, propagators, substeps,
+                             c_axial, c_bending,
                              np.array(np.broadcast_to(drives, (n_scenes, WIDTH_DRIVE)),
                                       dtype=np.float64, order="C"),
-                             np.array(table, dtype=np.float64, order="C"), as_batch(dt),
+                             np.array(table, dtype=np.float64, order="C"), dt,
                              as_batch(stride, np.int64), as_batch(length),
                              np.ascontiguousarray(y0, dtype=np.float64), int(n_out),
                              out["u2_probe"], out["u1_probe"], out["summary"], out["status"],
@@ -246,77 +385,124 @@ def integrate_elastica(model, c_axial, c_bending, drives, table, dt, stride, len
     return out
 
 
+class _Scales:
+    """What the step rules read of a beam: its c_bending."""
+
+    def __init__(self, c_bending):
+        self.c_bending = c_bending
+
+
+def step_and_stride(model, beam, omega_max, integrator, dt, output_every, t_end,
+                    interval=DEFAULT_OUTPUT_INTERVAL):
+    """(dt, stride) by simulate's rules: the default step fitted to the output ``interval`` (or
+    to t_end with output_every), a given step with the nearest whole stride."""
+    if output_every is None:
+        if dt is None:
+            return dividing_step(default_step(model, beam, omega_max, integrator, interval),
+                                 interval)
+        return dt, max(1, round(interval / dt))
+    if dt is None:  # the default step, shortened to end exactly at t_end
+        dt_max = default_step(model, beam, omega_max, integrator)
+        dt = t_end / (output_every * max(1, math.ceil(t_end / (output_every * dt_max) - 1e-9)))
+    return dt, output_every
+
+
 def simulate_elastica(scene, modes=None, quadrature=None, dt=None, output_every=None,
-                      initial_state=None, max_steps=None, specialize=False):
+                      initial_state=None, max_steps=None, specialize=None,
+                      integrator=DEFAULT_INTEGRATOR):
     """``sweepbeam.simulate(scene, formulation="elastica")``: the same Dataset contract.
 
     modes : the tangent angle's mode count, an integer in [MIN_MODES, MAX_MODES]; default
         DEFAULT_MODES
-    quadrature : Gauss points, an integer in [modes + 2, MAX_QUADRATURE]; default 2 modes + 6
+    quadrature : Gauss points, an integer in [modes + 2, MAX_QUADRATURE]; default
+        :func:`default_quadrature`
+    integrator : "etdab3" (default: exponential Adams-Bashforth of order 3) | "rk4"
     dt : step (s); default :func:`default_step`, rounded down to divide the output interval
     output_every : output stride in steps; default one sample per 10 ms
     initial_state : not supported (the modal models' coordinates have no meaning here)
     max_steps : the step budget of ``simulate``
-    specialize : compile the loop for the mode and point counts
+    specialize : compile the loop for the mode and point counts (None: yes)
     """
     started = time.perf_counter()
     check_support(scene)
     if initial_state is not None:
         raise ValueError("initial_state is not supported for formulation='elastica' (it holds "
                          "the modal models' coordinates); the beam starts straight and at rest")
-    max_steps_setting(max_steps)
+    check_integrator(integrator)
+    max_steps = max_steps_setting(max_steps)
     n = check_modes(modes)
     points = check_quadrature(quadrature, n)
-    model = build_model(n, points, body_of(scene), bool(specialize))
-    beam = scene.beam
-    dt_given = dt is not None
+    specialize = True if specialize is None else boolean("specialize", specialize)
     if dt is not None:
         dt = positive_finite("dt", dt, "s")
-    omega_max = highest_frequency(model, beam.c_bending, scene.spin.omega_max)
-    if output_every is None:
-        if dt is None:
-            dt, stride = dividing_step(default_step(model, beam, scene.spin.omega_max),
-                                       DEFAULT_OUTPUT_INTERVAL)
-        else:
-            stride = max(1, round(DEFAULT_OUTPUT_INTERVAL / dt))
-    else:
-        stride = integer_in_range("output_every", output_every, 1, 10**9)
-        if dt is None:  # the default step, shortened to end exactly at t_end
-            dt_max = default_step(model, beam, scene.spin.omega_max)
-            dt = scene.t_end / (stride * max(1, math.ceil(scene.t_end / (stride * dt_max)
-                                                         - 1e-9)))
-    n_out = check_run(scene, "rk4", dt, stride, omega_max, 8, max_steps, dt_given)
-    drives, table = drive_rows([scene])
-    out = integrate_elastica(model, beam.c_axial, beam.c_bending, drives, table, dt, stride,
-                             beam.L, n_out)
-    times = np.arange(n_out) * (dt * stride)
-    ds = make_dataset(
-        {"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
-         "omega": omega_history(drives[0], table, times)},
-        coords={"time": times},
-        attrs=dataset_attrs(f"sweepbeam simulate: elastica, {scene.support} beam, "
-                            f"L = {beam.L:g} m",
-                            f"simulate(formulation='elastica', modes={n}, quadrature={points})"))
+    if output_every is not None:
+        output_every = integer_in_range("output_every", output_every, 1, 10**9)
+    plan = _plan(scene, n, points, integrator, dt, output_every, max_steps, specialize)
+    # A fixed RK4 step past its limit is warned about on every call, at the caller's line.
+    warn_if_step_too_long(integrator, plan.dt, plan.omega_bending_max, stacklevel=4)
+    beam = scene.beam
+    out = integrate_elastica(plan.model, beam.c_axial, beam.c_bending, plan.drives, plan.table,
+                             plan.dt, plan.stride, beam.L, plan.n_out, inputs=plan.inputs)
+    times, omega = plan.samples
+    ds = history_dataset({"u2_probe": out["u2_probe"][0], "u1_probe": out["u1_probe"][0],
+                          "omega": omega.copy()}, times, dataset_attrs(plan.title, plan.action))
     code = Status(int(out["status"][0]))
-    if code == Status.DIVERGED and dt * omega_max > RK4_STABILITY_LIMIT:
-        code = Status.UNSTABLE_STEP  # the integrator, not the physics, blew up
+    if code == Status.DIVERGED:
+        # An inextensible beam under a bounded drive keeps a bounded energy: only the integrator
+        # can blow it up.
+        code = Status.UNSTABLE_STEP
+    ds.attrs.update(plan.attrs)
+    for name, value in plan.array_attrs.items():
+        ds.attrs[name] = value.copy()
     ds.attrs.update(
-        formulation=ELASTICA, support=scene.support, integrator="rk4", modes=n,
-        quadrature=points, specialize=int(bool(specialize)),
-        dt=dt, output_every=stride, t_end=float(times[-1]),
+        # The outcomes a sweep stores per scene (_variables.SCENE_OUTCOMES), by the same names.
         status=code.meaning, steps=int(out["steps"][0]),
-        t_diverged=float(out["steps"][0] * dt) if code != Status.OK else np.nan,
+        t_diverged=float(out["steps"][0] * plan.dt) if code != Status.OK else np.nan,
         kernel_time=float(out["kernel_time"][0]),
         peak_rotation=float(out["rotation_peak"][0]),
-        omega_bending_max=omega_max,
-        rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L,
-        **drive_attrs(scene),
-        probe_xi=scene.probe_xi,
-        hub_radius=scene.hub_radius, tip_mass=scene.tip_mass, tip_inertia=scene.tip_inertia,
-        damping_ratio=scene.damping_ratio, bending=scene.bending,
+        # The whole call as a user waits for it: plan, kernel and this Dataset.
         wall_time=time.perf_counter() - started,
     )
     return ds
+
+
+class _Plan:
+    """What a run of one scene with one set of options needs before its kernel (remembered: a
+    warm call builds no model, step, propagators or spin history again)."""
+
+    def __init__(self, scene, n, points, integrator, dt, output_every, max_steps, specialize):
+        body = body_of(scene)
+        self.model = build_model(n, points, body, specialize)
+        beam, omega_max = scene.beam, scene.spin.omega_max
+        dt_given = dt is not None
+        self.dt, self.stride = step_and_stride(self.model, beam, omega_max, integrator, dt,
+                                               output_every, scene.t_end)
+        self.omega_bending_max = highest_frequency(self.model, beam.c_bending, omega_max)
+        self.n_out = check_run(scene, integrator, self.dt, self.stride, self.omega_bending_max,
+                               8, max_steps, dt_given, warn=False)
+        self.drives, self.table = drive_rows([scene])
+        self.inputs = batch_inputs(self.model, n, points, body, np.array([beam.c_bending]),
+                                   np.array([omega_max]), np.array([self.dt]), integrator)
+        times = np.arange(self.n_out) * (self.dt * self.stride)
+        omega = omega_history(self.drives[0], self.table, times)
+        times.flags.writeable = False
+        self.samples = (times, omega)
+        self.title = f"sweepbeam simulate: elastica, {scene.support} beam, L = {beam.L:g} m"
+        self.action = (f"simulate(formulation='elastica', modes={n}, quadrature={points}, "
+                       f"integrator={integrator!r})")
+        attrs = dict(
+            formulation=ELASTICA, support=scene.support, integrator=integrator, modes=n,
+            quadrature=points, specialize=int(specialize), dt=self.dt, output_every=self.stride,
+            t_end=float(times[-1]), omega_bending_max=self.omega_bending_max,
+            rho=beam.rho, E=beam.E, A=beam.A, I=beam.I, L=beam.L, **drive_attrs(scene),
+            probe_xi=scene.probe_xi, hub_radius=scene.hub_radius, tip_mass=scene.tip_mass,
+            tip_inertia=scene.tip_inertia, damping_ratio=scene.damping_ratio,
+            bending=scene.bending)
+        self.array_attrs = {k: v for k, v in attrs.items() if isinstance(v, np.ndarray)}
+        self.attrs = {k: v for k, v in attrs.items() if k not in self.array_attrs}
+
+
+_plan = lru_cache(maxsize=64)(_Plan)
 
 
 def advance_state(model, y, t, dt, scene, steps=1):

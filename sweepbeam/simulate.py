@@ -39,7 +39,7 @@ def _initial_state(initial_state, n_state):
     return y0[None, :]
 
 
-def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
+def simulate(scene, formulation="auto", modes=None, integrator=None, dt=None,
              output_every=None, constant_strain=True, initial_state=None, axial="dynamic",
              specialize=None, max_steps=None, elements=None, tolerance=None, quadrature=None):
     """Integrate ``scene`` with one formulation and return its probe history.
@@ -63,7 +63,8 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
         constant_strain do not apply to it)
     tolerance : relative error of the probe's peak and history for "auto" (default 0.01)
     modes : (mu1, mu2, nu1, nu2); default the paper's, (2, 3, 2, 3) cantilever, (2, 3, 3, 3) pinned
-    integrator : "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration) |
+    integrator : None (the formulation's default: "rk4", or "etdab3" for "elastica") |
+        "rk4" (fixed-step classical Runge-Kutta) | "newmark" (average acceleration) |
         "etdrk4" (exponential RK4, with ``axial="condensed"`` only: the bending modes'
         linearization at the highest spin rate is integrated exactly, so a step past RK4's
         stability limit stays stable and its accuracy is that of the slow motion;
@@ -117,6 +118,7 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
                          f"{quadrature!r} with formulation {formulation!r}")
     if formulation == "auto":
         max_steps_setting(max_steps)
+        integrator = "rk4" if integrator is None else integrator
         return _simulate_auto(scene, modes, dt, output_every, constant_strain, initial_state,
                               specialize, tolerance, integrator, axial)
     if tolerance is not None:
@@ -127,7 +129,9 @@ def simulate(scene, formulation="auto", modes=None, integrator="rk4", dt=None,
     if formulation == ELASTICA:
         return simulate_elastica(scene, modes=modes, quadrature=quadrature, dt=dt,
                                  output_every=output_every, initial_state=initial_state,
-                                 max_steps=max_steps, specialize=specialize)
+                                 max_steps=max_steps, specialize=specialize,
+                                 **({} if integrator is None else {"integrator": integrator}))
+    integrator = "rk4" if integrator is None else integrator
     specialize = False if specialize is None else specialize
     one_of("integrator", integrator, tuple(INTEGRATORS))
     one_of("axial", axial, AXIAL_MODELS)

@@ -7,9 +7,10 @@ integrated from its own inputs only, which is why results do not depend on how s
 import numpy as np
 
 from ..drive import drive_rows
+from .. import elastica
 from ..exact import build_mesh, check_elements, integrate_exact
 from ..exponential import batch_propagators
-from ..formulations import EXACT, build_model
+from ..formulations import ELASTICA, EXACT, build_model
 from ..kernels import batch as kernel_batch
 from ..kernels.batch import N_SUMMARY, integrate_batch
 from ..simulate import INTEGRATORS
@@ -47,6 +48,8 @@ def integrate_job(job):
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
+    if job["formulation"] == ELASTICA:
+        return _integrate_elastica_job(job)
     model = model_of(job["support"], job["formulation"], job["modes"], job["constant_strain"],
                      job["axial"], job.get("specialize", False), job.get("body"))
     n = len(job["L"])
@@ -84,6 +87,18 @@ def _integrate_exact_job(job):
                           record=bool(job["record"]))
     for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
         out.pop(extra)
+    return dict(out, start=job["start"], stop=job["stop"])
+
+
+def _integrate_elastica_job(job):
+    """An elastica job: ``modes`` holds its (mode count, Gauss points), ``integrator`` its own."""
+    model = elastica.build_model(*job["modes"], job.get("body"), specialize=True)
+    out = elastica.integrate_elastica(model, job["c_axial"], job["c_bending"], job["drive"],
+                                      job["table"], job["dt"], job["stride"], job["L"],
+                                      int(job["n_out"]), record=bool(job["record"]),
+                                      integrator=job["integrator"], omega_max=job["omega_max"],
+                                      body=job.get("body"))
+    out.pop("rotation_peak")  # not (yet) in the sweep's dataset
     return dict(out, start=job["start"], stop=job["stop"])
 
 

@@ -14,6 +14,8 @@ A config is a small nested mapping (the same keys in a TOML file and in ``sweep(
     axial = "dynamic"                           # or "condensed" (quasi-static axial modes)
     specialize = false                          # compile for the mode counts (faster steps)
     elements = 16                               # cable elements of the "exact" formulation
+    elastica_modes = 6                          # tangent-angle modes of "elastica"
+    quadrature = 10                             # and its Gauss points (default its own)
     history_interval = 0.05                     # s; omit (or false) to keep no histories
     [grid]                                      # each axis: a number, a list, or a range table
     omega_s = { start = 1, stop = 12, num = 12 }   # rad/s, >= 0
@@ -53,6 +55,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..auto import AUTO, DEFAULT_TOLERANCE, check_tolerance
+from ..elastica import (ELASTICA, REFUSED_SUPPORTS, check_modes as check_elastica_modes,
+                        check_quadrature)
 from ..exact import check_elements
 from ..exponential import check_axial
 from ..formulations import ALL_FORMULATIONS, AXIAL_MODELS
@@ -66,7 +70,7 @@ from ._grid import (BEAM, CLASSIC_AXES, MATERIAL, SCALARS, SPIN_KINDS, SPIN_ONLY
 
 TOP_KEYS = ("support", "formulations", "integrator", "dt", "t_end", "modes", "constant_strain",
             "axial", "specialize", "history_interval", "grid", "material", "elements",
-            "tolerance", "scene", "dims")
+            "tolerance", "scene", "dims", "elastica_modes", "quadrature")
 SCENE_KEYS = tuple(SCALARS) + ("spin", "spin_table", "bending")
 # The axes of the classic grid (and of trace_boundaries); every scalar is a grid axis now.
 GRID_AXES = CLASSIC_AXES
@@ -100,6 +104,9 @@ class SweepConfig:
     # Cable elements of the exact formulation (None: its converged default).
     elements: object = None
     tolerance: float = DEFAULT_TOLERANCE  # of the "auto" formulation
+    # The elastica's mode count and Gauss points (None: its defaults, sweepbeam/elastica.py).
+    elastica_modes: object = None
+    quadrature: object = None
 
     @property
     def dims(self):
@@ -176,6 +183,8 @@ class SweepConfig:
             # their hash (and their checkpoints stay resumable).
             **({} if self.axial == "dynamic" else {"axial": self.axial}),
             **({} if self.elements is None else {"elements": self.elements}),
+            **({} if self.elastica_modes is None else {"elastica_modes": self.elastica_modes}),
+            **({} if self.quadrature is None else {"quadrature": self.quadrature}),
             **({"tolerance": self.tolerance} if AUTO in self.formulations else {}),
             **({"scene": scene} if scene else {}),
             # JSON sorts the grid's keys: the order of the dims is kept here.
@@ -296,6 +305,13 @@ def _formulations(value):
     return tuple(names)
 
 
+def _elastica_option(key, check, value, *args):
+    try:
+        return check(value, *args)
+    except ValueError as err:  # the elastica's own message, under the config's key
+        raise type(err)(f"{key}: {err}") from None
+
+
 def _material(value):
     _check_keys("material", value, MATERIAL)
     return {name: positive_finite(f"material.{name}", v, MATERIAL_UNITS[name])
@@ -396,6 +412,9 @@ def parse_config(mapping):
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
     formulations = _formulations(mapping.get("formulations", AUTO))
+    if ELASTICA in formulations and support in REFUSED_SUPPORTS:
+        raise ValueError(f"formulations: 'elastica' does not take support {support!r}: "
+                         f"{REFUSED_SUPPORTS[support]}")
     integrator = one_of("integrator", mapping.get("integrator", "rk4"), tuple(INTEGRATORS))
     dt = mapping.get("dt", "auto")
     if dt != "auto":
@@ -415,6 +434,13 @@ def parse_config(mapping):
     elements = mapping.get("elements")
     if elements is not None:
         elements = check_elements(elements)
+    elastica_modes = mapping.get("elastica_modes")
+    if elastica_modes is not None:
+        elastica_modes = _elastica_option("elastica_modes", check_elastica_modes, elastica_modes)
+    quadrature = mapping.get("quadrature")
+    if quadrature is not None:
+        quadrature = _elastica_option("quadrature", check_quadrature, quadrature,
+                                      check_elastica_modes(elastica_modes))
     history_interval = mapping.get("history_interval")
     if history_interval is False:
         history_interval = None
@@ -447,6 +473,7 @@ def parse_config(mapping):
     config = SweepConfig(support, formulations, integrator, dt, t_end, modes, constant_strain,
                          history_interval, axes=axes, fixed=fixed, spin=spin, spin_table=table,
                          bending=bending, axial=axial, specialize=specialize, elements=elements,
+                         elastica_modes=elastica_modes, quadrature=quadrature,
                          tolerance=tolerance)
     given = {**{n: f"scene.{n}" for n in mapping.get("scene", {})},
              **{n: f"material.{n}" for n in mapping.get("material", {})}}

@@ -19,8 +19,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .. import auto, exact
-from ..formulations import EXACT
+from .. import auto, elastica, exact
+from ..formulations import ELASTICA, EXACT
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
@@ -40,6 +40,14 @@ def model_key(choice, scene):
     """The model a scene runs: its formulation, modes, axial model (``choice``) and body
     (sweepbeam.body.body_of: hub ratio, tip ratios, damping, bending plane)."""
     return (choice, body_of(scene))
+
+
+def _elastica_choice(cfg):
+    """The elastica's model in a sweep: its mode count and Gauss points in ``modes``, its own
+    integrator (the config's integrator names the modal formulations')."""
+    n = elastica.check_modes(cfg.elastica_modes)
+    return auto.ModelChoice(ELASTICA, (n, elastica.check_quadrature(cfg.quadrature, n)),
+                            "inextensible", elastica.DEFAULT_INTEGRATOR, np.nan, True)
 
 
 def _usable_cores():
@@ -109,8 +117,9 @@ class ScenePlan:
                 self.dt[f] = self.omega_axial_max[f] = self.omega_bending_max[f] = np.nan
                 self.stride[f] = 0
                 continue
-            choice = auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
-                                      np.nan, cfg.specialize)
+            choice = (_elastica_choice(cfg) if formulation == ELASTICA else
+                      auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
+                                       np.nan, cfg.specialize))
             for sub in np.ndindex(shape[1:]):
                 scene = self.grid.scene(self._step_index(sub))
                 key = model_key(choice, scene)
@@ -145,6 +154,13 @@ class ScenePlan:
                                                    exact.string_speed(scene),
                                                    cfg.output_interval)
                 self._steps[cached] = (dt, stride, np.nan, np.nan)
+            elif choice.formulation == ELASTICA:  # no axial frequencies
+                model = elastica.build_model(*choice.modes, body)
+                dt, stride = elastica.step_and_stride(
+                    model, beam, scene.spin.omega_max, choice.integrator, self._fixed, None,
+                    cfg.t_end, cfg.output_interval)
+                self._steps[cached] = (dt, stride, np.nan, elastica.highest_frequency(
+                    model, beam.c_bending, scene.spin.omega_max))
             else:
                 model = model_of(cfg.support, choice.formulation, choice.modes,
                                  cfg.constant_strain, choice.axial, False, body)
