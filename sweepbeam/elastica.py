@@ -6,7 +6,8 @@ The basis is the slopes of the clamped-free beam's modes, phi_i = W_i' (W_i norm
 int W_i^2 = 1): at small amplitude the model is then the Euler-Bernoulli beam in its own modes
 (M(0) = I, K = diag (beta_i L)^4), and of every basis of n functions this one has the lowest
 highest frequency (the modal basis meets the Rayleigh-Ritz bound of the n-th eigenvalue), which
-sets RK4's step.
+bounds the step.  With a tip body two polynomial shapes take the last modes' places
+(:func:`tip_functions`).
 """
 import math
 import numbers
@@ -17,7 +18,7 @@ import numpy as np
 from numpy.polynomial import legendre
 from scipy.linalg import eigh
 
-from .body import as_body, body_of
+from .body import PAPER_BODY, as_body, body_of
 from .drive import drive_attrs, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
 from .exponential import phi_functions
@@ -114,10 +115,41 @@ def gauss_tables(points):
     return 0.5 * (x + 1.0), 0.5 * w, np.ascontiguousarray(running)
 
 
-def stiffness_matrix(modes):
-    """K = int_0^1 phi_i' phi_j' = int W_i'' W_j'' (per c_b)."""
+def tip_functions(body):
+    """The exponents of the polynomial shapes that replace the last modes when the beam carries
+    a tip body: every clamped-free slope has phi'(1) = 0 (no moment at the tip) and phi''(1) = 0
+    (no shear), which a tip inertia (moment j theta''(1)) and a tip mass (its inertia force as
+    shear) contradict, so that the modal series converges slowly there (docs/elastica.md: the
+    second frequency with mu = 0.2, j = 0.005 is 1.4 % off at six modes, 0.6 % at fourteen).
+    xi^2 (1 - 2 xi / 3) carries the shear (theta'(1) = 0, theta''(1) = -2) and xi the moment."""
+    shapes = ()
+    if body.tip_mass_ratio or body.tip_inertia_ratio:
+        shapes += ("shear",)
+    if body.tip_inertia_ratio:
+        shapes += ("moment",)
+    return shapes
+
+
+def basis(xi, modes, body=PAPER_BODY, derivative=0):
+    """The tangent angle's basis functions at xi (an array), or their ``derivative``-th
+    derivatives (0 or 1): the slopes of the first clamped-free modes, and with a tip body its
+    :func:`tip_functions` in place of the last (while at least one mode is left)."""
+    xi = np.asarray(xi, dtype=float)
+    extra = tip_functions(body)[:max(modes - 1, 0)]
+    out = clamped_free_modes(xi, modes - len(extra), 1 + derivative)
+    for shape in extra:
+        if shape == "shear":
+            column = xi**2 * (1.0 - 2.0 * xi / 3.0) if derivative == 0 else 2.0 * xi * (1.0 - xi)
+        else:
+            column = xi if derivative == 0 else np.ones_like(xi)
+        out = np.column_stack([out, column])
+    return out
+
+
+def stiffness_matrix(modes, body=PAPER_BODY):
+    """K = int_0^1 phi_i' phi_j' (per c_b): int W_i'' W_j'' = beta_i^4 delta_ij for the modes."""
     x, w = legendre.leggauss(STIFFNESS_POINTS)
-    curvature = clamped_free_modes(0.5 * (x + 1.0), modes, 2)
+    curvature = basis(0.5 * (x + 1.0), modes, body, 1)
     return (curvature * (0.5 * w)[:, None]).T @ curvature
 
 
@@ -138,12 +170,11 @@ def _models(n, points, body):
     array[ROTARY] = body.tip_inertia_ratio
     array[CHORDWISE] = 0.0 if body.bending == "flapwise" else 1.0
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
-    stiffness = stiffness_matrix(n)
+    stiffness = stiffness_matrix(n, body)
     outer = np.append(weights, body.tip_mass_ratio)
-    model = ElasticaModel(f64(clamped_free_modes(xi, n, 1)), f64(cumulative), f64(outer),
-                          f64(np.sqrt(outer)),
-                          f64(clamped_free_modes(np.array([1.0]), n, 1)[0]), f64(stiffness),
-                          array, ())
+    model = ElasticaModel(f64(basis(xi, n, body)), f64(cumulative), f64(outer),
+                          f64(np.sqrt(outer)), f64(basis(np.array([1.0]), n, body)[0]),
+                          f64(stiffness), array, ())
     if body.damping_ratio:
         # beta = 2 zeta / omega_1, omega_1 = sqrt(c_b lambda_1) of this model at rest with its
         # tip body: the kernel multiplies d = 2 zeta / sqrt(lambda_1) by sqrt(c_b).

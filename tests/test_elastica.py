@@ -64,12 +64,13 @@ def test_large_rotation_statics(case):
     x_ref, y_ref, theta_ref = inextensible_elastica(-mu * lateral, -lateral)
     assert np.degrees(theta_ref) > 50.0
     x, y, theta = static_tip(8, mu, lateral)
-    # Measured at 8 modes: 1.6e-5 L (tip and distributed) and 1.9e-6 L (distributed) off the
-    # shooting solution, the rotation 1.5e-3 and 5.4e-5 rad.  The clamped-free slopes all have
-    # phi''(1) = 0 (no shear at the tip) and phi'''(0) = 0, which a tip load and a distributed
-    # load violate, so the modal series converges algebraically (next test); twice the measured
-    # error is the tolerance, while a wrong load or a small-rotation model are off by 1e-2 L.
-    tolerance = {"tip and distributed": (3.2e-5, 3e-3), "distributed": (4e-6, 1.1e-4)}[case]
+    # Measured at 8 modes: 3.5e-7 L (tip and distributed: the basis' shear shape carries the
+    # tip load) and 1.9e-6 L (distributed) off the shooting solution, the rotation 3.3e-5 and
+    # 5.4e-5 rad.  The clamped-free slopes all have phi'''(0) = 0, which a distributed load
+    # violates (theta'''(0) = p), so the modal series converges algebraically (next test); twice
+    # the measured error is the tolerance, while a wrong load or a small-rotation model is off
+    # by 1e-2 L.
+    tolerance = {"tip and distributed": (7e-7, 7e-5), "distributed": (4e-6, 1.1e-4)}[case]
     assert np.hypot(x - x_ref, y - y_ref) < tolerance[0]
     assert abs(theta - theta_ref) < tolerance[1]
 
@@ -82,10 +83,11 @@ def test_statics_converge_in_modes(case):
     errors = [np.hypot(*(np.array(static_tip(n, mu, lateral)[:2]) - (x_ref, y_ref)))
               for n in counts]
     orders = -np.diff(np.log(errors)) / np.diff(np.log(counts))
-    # Measured orders 3.0 (tip load: the basis' phi''(1) = 0) and 5.4 (distributed load, the
-    # basis' phi'''(0) = 0); these bounds separate them from no convergence (a stuck error
-    # from a wrong term) with a margin of half an order.
-    assert np.all(orders > {"tip and distributed": 2.5, "distributed": 4.8}[case]), orders
+    # Measured orders 5.5-5.7 (tip and distributed) and 5.3-5.4 (distributed: the basis'
+    # phi'''(0) = 0); 4.8 separates them from no convergence (a stuck error from a wrong term)
+    # and from the order 3 of the bare modes under a tip load (whose phi''(1) = 0 cannot carry
+    # its shear) with a margin of half an order.
+    assert np.all(orders > 4.8), orders
 
 
 @pytest.mark.parametrize("modes", [2, 6, 12])

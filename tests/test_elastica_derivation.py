@@ -1,8 +1,9 @@
 """An independent symbolic check of the elastica's equations of motion (kernels/elastica.py).
 
 The test writes the discrete Lagrangian of the inextensible beam on its own: two tangent-angle
-modes (the slopes of the clamped-free modes, from the textbook cosh/cos form in mpmath, matched
-to the package's only for sign), a Gauss rule with its own cumulative table (each Lagrange
+functions (the slopes of the clamped-free modes, from the textbook cosh/cos form in mpmath, and
+with a tip body the shear shape in the second's place; matched to the package's only for
+sign), a Gauss rule with its own cumulative table (each Lagrange
 polynomial integrated in the monomial basis), positions as running sums of (cos theta,
 sin theta), and the energies of docs/elastica.md in sympy:
 
@@ -30,7 +31,6 @@ from numpy.polynomial import Polynomial
 
 from sweepbeam import elastica
 from sweepbeam.body import Body
-from sweepbeam.modes import clamped_free_modes
 
 N_MODES = 2
 POINTS = 4
@@ -45,37 +45,40 @@ C_B = 1.7  # EI / (rho L^4), 1/s^2
 RTOL = 1e-9
 
 
-def textbook_slopes(xi, count):
-    """W_i'(xi) of the clamped-free modes normalized to int W^2 = 1, from the classical form
-    W = cosh z - cos z - sigma (sinh z - sin z), z = beta xi, in mpmath (exact enough for two
-    modes), and the roots of 1 + cos b cosh b = 0."""
+def textbook_basis(body):
+    """The basis as mpmath callables (value, slope) of xi: the slopes W_i' of the clamped-free
+    modes normalized to int W^2 = 1, from the classical form W = cosh z - cos z - sigma (sinh z
+    - sin z), z = beta xi, with 1 + cos b cosh b = 0; with a tip body the last is the shear
+    shape xi^2 (1 - 2 xi / 3) (docs/elastica.md, "The basis")."""
     mpmath.mp.dps = 30
-    out = np.empty((len(xi), count))
-    for i in range(count):
-        beta = mpmath.findroot(lambda b: 1 + mpmath.cos(b) * mpmath.cosh(b),
-                               (1.875, 4.694)[i])
-        sigma = (mpmath.cosh(beta) + mpmath.cos(beta)) / (mpmath.sinh(beta) + mpmath.sin(beta))
-        shape = lambda z: mpmath.cosh(z) - mpmath.cos(z) - sigma * (mpmath.sinh(z) - mpmath.sin(z))  # noqa: E731
-        norm = mpmath.sqrt(mpmath.quad(lambda x: shape(beta * x) ** 2, [0, 1]))
-        slope = lambda z: beta * (mpmath.sinh(z) + mpmath.sin(z)  # noqa: E731
-                                  - sigma * (mpmath.cosh(z) - mpmath.cos(z))) / norm
-        out[:, i] = [float(slope(beta * x)) for x in xi]
-    return out
-
-
-def textbook_stiffness(count):
-    """K_ij = int W_i'' W_j'' by mpmath quadrature."""
-    mpmath.mp.dps = 30
-    curv = []
-    for i in range(count):
+    functions = []
+    for i in range(N_MODES):
+        if i == N_MODES - 1 and (body.tip_mass_ratio or body.tip_inertia_ratio):
+            functions.append((lambda x: x**2 * (1 - 2 * x / 3), lambda x: 2 * x * (1 - x)))
+            continue
         beta = mpmath.findroot(lambda b: 1 + mpmath.cos(b) * mpmath.cosh(b), (1.875, 4.694)[i])
         sigma = (mpmath.cosh(beta) + mpmath.cos(beta)) / (mpmath.sinh(beta) + mpmath.sin(beta))
-        shape = lambda z, s=sigma: mpmath.cosh(z) - mpmath.cos(z) - s * (mpmath.sinh(z) - mpmath.sin(z))  # noqa: E731
+
+        def shape(z, s=sigma):
+            return mpmath.cosh(z) - mpmath.cos(z) - s * (mpmath.sinh(z) - mpmath.sin(z))
+
         norm = mpmath.sqrt(mpmath.quad(lambda x, b=beta, f=shape: f(b * x) ** 2, [0, 1]))
-        curv.append(lambda x, b=beta, s=sigma, nm=norm: b**2 * (
-            mpmath.cosh(b * x) + mpmath.cos(b * x) - s * (mpmath.sinh(b * x) + mpmath.sin(b * x))) / nm)
-    return np.array([[float(mpmath.quad(lambda x: curv[i](x) * curv[j](x), [0, 1]))
-                      for j in range(count)] for i in range(count)])
+        functions.append((
+            lambda x, b=beta, s=sigma, nm=norm: b * (mpmath.sinh(b * x) + mpmath.sin(b * x)
+                                                     - s * (mpmath.cosh(b * x) - mpmath.cos(b * x))) / nm,
+            lambda x, b=beta, s=sigma, nm=norm: b**2 * (mpmath.cosh(b * x) + mpmath.cos(b * x)
+                                                        - s * (mpmath.sinh(b * x) + mpmath.sin(b * x))) / nm))
+    return functions
+
+
+def textbook_values(functions, xi):
+    return np.array([[float(value(mpmath.mpf(x))) for value, _ in functions] for x in xi])
+
+
+def textbook_stiffness(functions):
+    """K_ij = int phi_i' phi_j' by mpmath quadrature."""
+    return np.array([[float(mpmath.quad(lambda x: fi[1](x) * fj[1](x), [0, 1]))
+                      for fj in functions] for fi in functions])
 
 
 def own_rule(points):
@@ -103,10 +106,12 @@ def lagrangian_equations(body):
     rhs = P^T (dL/dtheta - (d2L/dtheta' dtheta) P q' - (d2L/dtheta' dOmega) Omega') - beta c_b K q'.
     sympy differentiates the (small) Lagrangian in theta; nothing else is derived by hand."""
     xi, w, table = own_rule(POINTS)
-    phi = textbook_slopes(np.append(xi, 1.0), N_MODES)
-    package = clamped_free_modes(np.append(xi, 1.0), N_MODES, 1)
-    phi *= np.sign(phi[-1] * package[-1])  # the package's sign convention, nothing else
-    stiffness = textbook_stiffness(N_MODES)
+    functions = textbook_basis(body)
+    phi = textbook_values(functions, np.append(xi, 1.0))
+    # the package's sign convention of each function (the tip's sign), nothing else
+    sign = np.sign(phi[-1] * elastica.basis(np.array([1.0]), N_MODES, body)[0])
+    phi *= sign
+    stiffness = textbook_stiffness(functions) * np.outer(sign, sign)
     theta = sp.symbols(f"th0:{POINTS + 1}", real=True)  # the last: the tip
     rates = sp.symbols(f"thd0:{POINTS + 1}", real=True)
     om, a1, a2 = sp.symbols("Omega a1 a2", real=True)
