@@ -69,9 +69,14 @@ COLUMNS = 6
 # The integration schemes (sweepbeam/elastica.py argues the choice): classical RK4, and the
 # exponential Adams-Bashforth scheme of order 3 (one evaluation a step).
 RK4, EXPONENTIAL_AB3 = 0, 1
-# The exponential scheme's matrices of a scene (sweepbeam/elastica.py forms them), each stored
-# transposed (row j is column j, so that a product is a sum of contiguous columns), in this
-# order: the linear part A, e^{hA}, and the weights of the remainders at t_n, t_{n-1}, t_{n-2}.
+# The exponential scheme's matrices of a scene (sweepbeam/elastica.py forms them) at each of its
+# spin levels, each stored transposed (row j is column j, so that a product is a sum of
+# contiguous columns), in this order: the linear part A, e^{hA}, and the weights of the
+# remainders at t_n, t_{n-1}, t_{n-2}.  The levels are the straight beam's linearizations at
+# Omega^2 = k / (levels - 1) Omega_max^2; a step takes the level nearest to its spin, so that
+# the remainder does not carry the centrifugal stiffening of a spin far from the linearization's
+# (with one level at Omega_max, the highest modes' stiffening at the spin-up's start is of
+# their frequency's size, and the scheme went unstable at some steps: docs/elastica.md).
 LINEAR, WHOLE, WEIGHT_0, WEIGHT_1, WEIGHT_2 = range(5)
 PROPAGATORS = 5
 HISTORY = 3
@@ -113,10 +118,11 @@ def counts_for(n, points):
 
 ElasticaWork = namedtuple("ElasticaWork", ["columns", "running", "force", "scaled", "mass",
                                            "rhs", "k1", "k2", "k3", "k4", "stage", "spin",
-                                           "remainders", "propagator"])
+                                           "remainders", "past_states", "past_accelerations",
+                                           "propagator"])
 
 
-def make_work(n, points):
+def make_work(n, points, levels=1):
     """Scratch of one batch (the loop allocates nothing)."""
     width = COLUMNS + 2 * n
     spin = np.zeros(15)
@@ -125,7 +131,9 @@ def make_work(n, points):
                         np.empty((points + 1, 2)), np.empty((2 * points + 2, n)),
                         np.empty((n, n)), np.empty(n),
                         *(np.empty(2 * n) for _ in range(5)), spin,
-                        np.empty((HISTORY, n)), np.empty((PROPAGATORS, 2 * n, 2 * n)))
+                        np.empty((HISTORY, n)), np.empty((HISTORY, 2 * n)),
+                        np.empty((HISTORY, n)),
+                        np.empty((levels, PROPAGATORS, 2 * n, 2 * n)))
 
 
 @jit(inline="always")
@@ -339,20 +347,21 @@ def _rk4_substeps(model, y, t, h, substeps, drive, table, c_b, ws):
 
 
 @jit(inline="always")
-def _remainder(p, y, derivative, out):
-    """out = (f - A y)[n:]: the part of the derivative that the exponential scheme extrapolates.
-    Its upper half is zero: A's upper rows are (0, I), and f's upper half is q' itself."""
+def _remainder(p, level, state, acceleration_, out):
+    """out = (f - A y)[n:] at the spin level: the part of the derivative that the exponential
+    scheme extrapolates.  Its upper half is zero (A's upper rows are (0, I), and f's upper half
+    is q' itself), so only q'' of f is kept (``acceleration_``)."""
     n = out.shape[0]
     for i in range(n):
-        out[i] = derivative[n + i]
+        out[i] = acceleration_[i]
     for j in range(2 * n):
-        x = y[j]
+        x = state[j]
         for i in range(n):
-            out[i] -= p[LINEAR, j, n + i] * x
+            out[i] -= p[level, LINEAR, j, n + i] * x
 
 
 @jit(inline="always")
-def _exponential_ab3(p, y, step, ws):
+def _exponential_ab3(p, level, y, step, ws):
     """y_{n+1} = e^{hA} y_n + W0 N_n + W1 N_{n-1} + W2 N_{n-2} (in place; the remainders N,
     their lower halves, are ws.remainders, a ring over the step number)."""
     m = y.shape[0]
@@ -366,22 +375,31 @@ def _exponential_ab3(p, y, step, ws):
     for j in range(m):
         x = y[j]
         for i in range(m):
-            out[i] += p[WHOLE, j, i] * x
+            out[i] += p[level, WHOLE, j, i] * x
     for j in range(n):
         a, b, c = remainders[now, j], remainders[before, j], remainders[earlier, j]
         for i in range(m):
-            out[i] += (p[WEIGHT_0, n + j, i] * a + p[WEIGHT_1, n + j, i] * b
-                       + p[WEIGHT_2, n + j, i] * c)
+            out[i] += (p[level, WEIGHT_0, n + j, i] * a + p[level, WEIGHT_1, n + j, i] * b
+                       + p[level, WEIGHT_2, n + j, i] * c)
     for i in range(m):
         y[i] = out[i]
 
 
 @jit(inline="always")
-def _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending, drives, table,
-                dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                wall_time, rotation_peak):
+def _spin_level(omega, top, levels):
+    """The level nearest to omega^2 on the uniform grid 0 .. top = Omega_max^2."""
+    if levels == 1 or not top > 0.0:
+        return levels - 1
+    return min(levels - 1, int(omega * omega / top * (levels - 1) + 0.5))
+
+
+@jit(inline="always")
+def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, c_bending,
+                drives, table, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time, rotation_peak):
     n, points = elastica_counts(model)
     record = hist_u2.shape[1] > 0
+    levels = propagators.shape[1]
     for s in range(c_axial.shape[0]):
         started = wall_clock()
         h = dt[s]
@@ -390,12 +408,14 @@ def _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending,
             y[i] = y0[s, i]
         drive = drives[s]
         ws.spin[0] = np.nan
+        p = ws.propagator
         if scheme == EXPONENTIAL_AB3:
-            p = ws.propagator
-            for k in range(PROPAGATORS):
-                for i in range(2 * n):
-                    for j in range(2 * n):
-                        p[k, i, j] = propagators[s, k, i, j]
+            for level in range(levels):
+                for k in range(PROPAGATORS):
+                    for i in range(2 * n):
+                        for j in range(2 * n):
+                            p[level, k, i, j] = propagators[s, level, k, i, j]
+        level = -1
         u2_min, u2_max, t_min, n_steady, mean, m2 = summary_start()
         diverged = False
         turn = 0.0
@@ -428,13 +448,24 @@ def _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending,
             if step == n_steps:
                 break
             if scheme == EXPONENTIAL_AB3:
-                _remainder(ws.propagator, y, ws.k1, ws.remainders[step % HISTORY])
+                now = step % HISTORY
+                for i in range(2 * n):
+                    ws.past_states[now, i] = y[i]
+                for i in range(n):
+                    ws.past_accelerations[now, i] = ws.k1[n + i]
+                nearest = _spin_level(ws.spin[3], spin_top[s], levels)
+                # A new level takes the remainders of the past steps against its own A.
+                for k in range(HISTORY if nearest != level else 1):
+                    back = (step + HISTORY - k) % HISTORY
+                    _remainder(p, nearest, ws.past_states[back], ws.past_accelerations[back],
+                               ws.remainders[back])
+                level = nearest
             if scheme == RK4 or step < HISTORY - 1:
                 # RK4 starts the exponential scheme's history, in substeps within its
                 # stability limit (sweepbeam/elastica.py sets them).
                 _rk4_substeps(model, y, t, h, substeps[s], drive, table, c_bending[s], ws)
             else:
-                _exponential_ab3(ws.propagator, y, step, ws)
+                _exponential_ab3(p, level, y, step, ws)
             step += 1
         steps_done[s] = step
         rotation_peak[s] = np.nan if diverged else turn
@@ -444,22 +475,23 @@ def _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending,
 
 
 @jit
-def integrate_elastica_batch(model, ws, y, scheme, propagators, substeps, c_axial, c_bending,
-                             drives, table, dt, stride, length, y0, n_out, hist_u2, hist_u1,
-                             summary, status, steps_done, wall_time, rotation_peak):
+def integrate_elastica_batch(model, ws, y, scheme, propagators, spin_top, substeps, c_axial,
+                             c_bending, drives, table, dt, stride, length, y0, n_out, hist_u2,
+                             hist_u1, summary, status, steps_done, wall_time, rotation_peak):
     """Integrate every scene of the batch from t = 0 to (n_out - 1) * stride * dt.
 
-    ``scheme``: RK4 or EXPONENTIAL_AB3; ``propagators`` (scenes x PROPAGATORS x 2n x 2n) the
-    exponential scheme's matrices of each scene, each transposed (unread by RK4); ``substeps`` (scenes) the RK4
+    ``scheme``: RK4 or EXPONENTIAL_AB3; ``propagators`` (scenes x levels x PROPAGATORS x 2n x
+    2n) the exponential scheme's matrices of each scene at its spin levels, each transposed
+    (unread by RK4), ``spin_top`` (scenes) the top level's Omega^2; ``substeps`` (scenes) the RK4
     substeps a step takes (RK4: its steps; the exponential scheme: its first two, which start
     its history).  The other per-scene inputs and outputs are those of
     kernels/batch.integrate_batch (``y0`` rows hold q then q', the tangent-angle coordinates and
     their rates; ``y`` is the state's scratch), plus ``rotation_peak``: the largest |rotation|
     of the tip section (rad; NaN if diverged).  A diverged scene keeps NaN for the rest of its
     history and its summaries."""
-    _scene_loop(model, ws, y, scheme, propagators, substeps, c_axial, c_bending, drives, table,
-                dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status, steps_done,
-                wall_time, rotation_peak)
+    _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, c_bending,
+                drives, table, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
+                steps_done, wall_time, rotation_peak)
 
 
 @jit

@@ -21,12 +21,11 @@ from scipy.linalg import eigh
 from .body import PAPER_BODY, as_body, body_of
 from .drive import drive_attrs, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
-from .exponential import phi_functions
 from .kernels.elastica import (BODY, CHORDWISE, DAMPING, EXPONENTIAL_AB3, HUB, LINEAR,
                                PROPAGATORS, ROTARY, RK4, WEIGHT_0, WEIGHT_1, WEIGHT_2, WHOLE,
                                ElasticaModel, advance, counts_for, integrate_elastica_batch,
                                make_work, mass_and_load, state_derivative)
-from .modes import clamped_free_modes
+from .modes import clamped_free_modes, clamped_free_roots
 from ._run_limits import check_run, warn_if_step_too_long
 from .status import Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_SAFETY, RK4_STABILITY_LIMIT, dividing_step
@@ -41,8 +40,11 @@ DEFAULT_MODES = 6
 # Gauss points: at least n + 2 (fewer cannot carry the highest mode's slope: the mass matrix
 # is then far off or singular), at most MAX_QUADRATURE (past converged for 16 modes).
 MAX_QUADRATURE = 96
-# Default points: 2 n + 6 (docs/elastica.md, "Quadrature").
-QUADRATURE_PER_MODE, QUADRATURE_EXTRA = 2, 6
+# Default points: n + 4.  The rule converges spectrally (docs/elastica.md, "Quadrature": on a
+# 0.3 L swing with 6 modes, 8 points are 7e-7 of the peak off 40 points, 10 points 7e-8, 12
+# points 7e-9), far ahead of the modes (3e-5 at 6 modes).  The highest modes' frequencies at
+# rest need more (2 n + 6 for 1e-9), but they carry little of the motion.
+QUADRATURE_PER_MODE, QUADRATURE_EXTRA = 1, 4
 # The stiffness K = int W_i'' W_j'' is constant: integrated once on a rule far finer than any
 # mode needs (its entries are beta_i^4 delta_ij to round-off).
 STIFFNESS_POINTS = 160
@@ -88,7 +90,7 @@ def default_quadrature(modes):
 
 def check_quadrature(quadrature, modes):
     """Gauss points for ``modes`` modes: an integer in [modes + 2, MAX_QUADRATURE]; None is the
-    default 2 modes + 6."""
+    default modes + 4."""
     if quadrature is None:
         return default_quadrature(modes)
     return _count("quadrature", quadrature, modes + 2, MAX_QUADRATURE)
@@ -101,6 +103,7 @@ def check_support(scene):
                          f"{reason}")
 
 
+@lru_cache(maxsize=128)
 def gauss_tables(points):
     """(xi, weights, cumulative) of the Gauss-Legendre rule on [0, 1]: ``cumulative``
     ((points + 1) x points) integrates the interpolating polynomial through the points from 0 to
@@ -112,7 +115,10 @@ def gauss_tables(points):
     coefficients = (2.0 * np.arange(points)[:, None] + 1.0) / 2.0 * (vander.T * w[None, :])
     integrals = legendre.legint(coefficients, lbnd=-1.0, axis=0)
     running = 0.5 * legendre.legval(np.append(x, 1.0), integrals).T  # d xi = dx / 2
-    return 0.5 * (x + 1.0), 0.5 * w, np.ascontiguousarray(running)
+    tables = (0.5 * (x + 1.0), 0.5 * w, np.ascontiguousarray(running))
+    for table in tables:
+        table.flags.writeable = False  # remembered
+    return tables
 
 
 def tip_functions(body):
@@ -183,9 +189,9 @@ def _models(n, points, body):
     return model, model._replace(counts=counts_for(n, points))
 
 
-def _work(model):
+def _work(model, levels=1):
     n, points = model.phi.shape[1], model.phi.shape[0]
-    return make_work(n, points)
+    return make_work(n, points, levels)
 
 
 def mass_and_rhs(model, y, omega=0.0, omega_dot=0.0, base=(0.0, 0.0), c_bending=1.0):
@@ -297,11 +303,18 @@ def spin_stiffening(model):
 # measures it against RK4), and "rk4".
 INTEGRATORS = {"etdab3": EXPONENTIAL_AB3, "rk4": RK4}
 DEFAULT_INTEGRATOR = "etdab3"
-# The exponential scheme's step: the remainder it extrapolates carries the centrifugal
-# stiffening of the modes as the spin changes, omega^2 s_max at most for the highest mode; the
-# scheme stays stable and accurate while dt * omega_max * sqrt(s_max) <= AB3_SPIN_STEP (measured
-# on spin-ups to 12 rad/s of 6-14 m beams: stable up to 1.24 with 6 modes, diverging at 1.85
-# with 8; docs/elastica.md), and its step is at most the output interval.
+# The exponential scheme's step (docs/elastica.md, "The integrator").  Its remainder carries
+# what the straight beam's linearization at the step's spin level leaves out: the stiffening of
+# a spin between two levels (at most omega_max^2 s_max / (2 (levels - 1)), s_max the highest
+# mode's centrifugal stiffening per unit spin), and the change of the mass matrix with the
+# swing, which grows with the highest mode's frequency.  Measured on spin-ups to 12 rad/s of
+# 6-20 m beams (swings to 0.97 L, the tip turned by 160 degrees): six modes stay stable at the
+# 10 ms output interval everywhere (within 1.5e-4 of the peak up to 0.9 L); eight modes went
+# unstable there at swings past 0.8 L and are stable at 5 ms.  So the step is the output
+# interval for up to AB3_FULL_STEP_MODES modes, scaled by omega_6 / omega_n beyond (as the
+# highest frequency of the same beam), and at most AB3_SPIN_STEP / (omega_max sqrt(s_max))
+# times the levels' spacing factor.
+AB3_FULL_STEP_MODES = 6
 AB3_SPIN_STEP = 1.0
 
 
@@ -309,14 +322,18 @@ def default_step(model, beam, omega_max, integrator=DEFAULT_INTEGRATOR,
                  interval=DEFAULT_OUTPUT_INTERVAL):
     """The largest default step (s): RK4's half its stability limit 2.785 / omega_max at the
     highest frequency of the straight state at the highest spin (the modal models' rule); the
-    exponential scheme's AB3_SPIN_STEP / (omega_max sqrt(s_max)), the output ``interval`` at
-    most."""
+    exponential scheme's the output ``interval``, shortened by (beta_6 / beta_n)^2 past six
+    modes and by the spin levels' remainder (the comment above)."""
     if integrator == "rk4":
         return RK4_SAFETY * RK4_STABILITY_LIMIT / highest_frequency(model, beam.c_bending,
                                                                     omega_max)
-    if omega_max <= 0.0:
-        return interval
-    return min(interval, AB3_SPIN_STEP / (omega_max * spin_stiffening(model)))
+    n = model.phi.shape[1]
+    roots = clamped_free_roots(max(n, AB3_FULL_STEP_MODES))
+    step = interval * min(1.0, (roots[AB3_FULL_STEP_MODES - 1] / roots[n - 1]) ** 2)
+    if omega_max > 0.0:
+        spacing = math.sqrt(2.0 * (SPIN_LEVELS - 1))
+        step = min(step, AB3_SPIN_STEP * spacing / (omega_max * spin_stiffening(model)))
+    return step
 
 
 def startup_substeps(model, beam, omega_max, dt):
@@ -325,19 +342,58 @@ def startup_substeps(model, beam, omega_max, dt):
     return max(1, math.ceil(dt / default_step(model, beam, omega_max, "rk4") - 1e-9))
 
 
+# The exponential scheme's spin levels (kernels/elastica.py): linearizations at Omega^2 =
+# k / 8 Omega_max^2.  Measured on spin-ups to 8 rad/s of an 8 m beam (docs/elastica.md): with one
+# level the 10 ms step was 1.7e-3 of the peak off (6 modes) or unstable at 5 ms (10 modes);
+# with 9 levels both are within 1e-7, and 17 levels change nothing.
+SPIN_LEVELS = 9
+# |z| below which phi_k(z) is summed as its series (the closed forms cancel there).
+PHI_SERIES = 1.0
+PHI_TERMS = 24
+
+
+def _phi_scalars(z):
+    """phi_0 .. phi_3 of the complex numbers z: phi_0 = e^z, phi_k = (phi_{k-1} - 1/(k-1)!) / z,
+    by their series sum_j z^j / (j + k)! where |z| < PHI_SERIES."""
+    z = np.asarray(z, dtype=complex)
+    out = np.empty((4,) + z.shape, dtype=complex)
+    out[0] = np.exp(z)
+    small = np.abs(z) < PHI_SERIES
+    safe = np.where(small, 1.0, z)
+    for k in range(1, 4):
+        out[k] = (out[k - 1] - 1.0 / math.factorial(k - 1)) / safe
+    if small.any():
+        zs = z[small]
+        for k in range(1, 4):
+            term = np.full(zs.shape, 1.0 / math.factorial(k), dtype=complex)
+            total = term.copy()
+            for j in range(1, PHI_TERMS):
+                term = term * zs / (j + k)
+                total += term
+            out[k][small] = total
+    return out
+
+
+def phi_matrices(z):
+    """(e^Z, phi_1(Z), phi_2(Z), phi_3(Z)) of diagonalizable real matrices Z (one, or a stack) by
+    their eigenvectors (Z = V diag(lambda) V^-1): the straight beam's linear part has distinct
+    eigenvalues (its frequencies +-i omega_j, damped), and this costs a small fraction of the
+    block exponential of sweepbeam.exponential.phi_functions, which tests/test_elastica.py
+    checks it against."""
+    values, vectors = np.linalg.eig(z)
+    inverse = np.linalg.inv(vectors)
+    return tuple(((vectors * scalars[..., None, :]) @ inverse).real
+                 for scalars in _phi_scalars(values))
+
+
 def ab3_propagators(linear, dt):
-    """(PROPAGATORS, m, m): A, e^{hA} and the weights W_k = h int_0^1 e^{(1 - s) hA} l_k(s) ds of
+    """(..., PROPAGATORS, m, m) of A (m x m, or a stack of them): A, e^{hA} and the weights W_k = h int_0^1 e^{(1 - s) hA} l_k(s) ds of
     the remainders at t_n, t_{n-1}, t_{n-2} (l_k the Lagrange polynomials on s = 0, -1, -2):
     W0 = h (phi1 + 3/2 phi2 + phi3), W1 = -2 h (phi2 + phi3), W2 = h (phi2 / 2 + phi3) of hA,
     which at A = 0 are Adams-Bashforth's 23/12, -16/12, 5/12 h."""
-    whole, phi1, phi2, phi3 = phi_functions(dt * linear, 3)
-    out = np.empty((PROPAGATORS,) + linear.shape)
-    out[LINEAR] = linear
-    out[WHOLE] = whole
-    out[WEIGHT_0] = dt * (phi1 + 1.5 * phi2 + phi3)
-    out[WEIGHT_1] = -2.0 * dt * (phi2 + phi3)
-    out[WEIGHT_2] = dt * (0.5 * phi2 + phi3)
-    return out
+    whole, phi1, phi2, phi3 = phi_matrices(dt * linear)
+    return np.stack([linear, whole, dt * (phi1 + 1.5 * phi2 + phi3), -2.0 * dt * (phi2 + phi3),
+                     dt * (0.5 * phi2 + phi3)], axis=-3)
 
 
 def kernel_propagators(propagators):
@@ -345,12 +401,28 @@ def kernel_propagators(propagators):
     return np.ascontiguousarray(np.swapaxes(propagators, -1, -2))
 
 
+def spin_levels(omega_max):
+    """The spin rates of the exponential scheme's levels: Omega^2 uniform in [0, Omega_max^2]."""
+    if not omega_max > 0.0:
+        return np.zeros(1)
+    return omega_max * np.sqrt(np.linspace(0.0, 1.0, SPIN_LEVELS))
+
+
 @lru_cache(maxsize=1024)
 def scene_propagators(modes, quadrature, body, c_bending, omega_max, dt):
-    """The exponential scheme's matrices of a scene (read-only; remembered: the scenes of a sweep
-    over the drive's timing share them)."""
+    """The exponential scheme's matrices of a scene at its spin levels, (levels, PROPAGATORS,
+    2n, 2n) (read-only; remembered: the scenes of a sweep over the drive's timing share them)."""
     model = build_model(modes, quadrature, body)
-    out = kernel_propagators(ab3_propagators(linear_part(model, c_bending, omega_max), dt))
+    mass, damping, stiffness = straight_linearization(model, c_bending, 0.0)
+    _, _, spun = straight_linearization(model, c_bending, 1.0)
+    n = mass.shape[0]
+    inverse = np.linalg.inv(mass)
+    omega = spin_levels(omega_max)
+    linear = np.zeros((omega.size, 2 * n, 2 * n))
+    linear[:, :n, n:] = np.eye(n)
+    linear[:, n:, :n] = -inverse @ (stiffness + omega[:, None, None] ** 2 * (spun - stiffness))
+    linear[:, n:, n:] = -inverse @ damping
+    out = kernel_propagators(ab3_propagators(linear, dt))
     out.flags.writeable = False
     return out
 
@@ -369,15 +441,18 @@ def batch_inputs(model, modes, quadrature, body, c_bending, omega_max, dt, integ
     RK4's stability needs at the scene's highest spin)."""
     scheme = INTEGRATORS[check_integrator(integrator)]
     n_scenes, n = len(dt), model.phi.shape[1]
-    propagators = np.zeros((n_scenes, PROPAGATORS, 2 * n, 2 * n))
+    levels = SPIN_LEVELS if scheme == EXPONENTIAL_AB3 else 1
+    propagators = np.zeros((n_scenes, levels, PROPAGATORS, 2 * n, 2 * n))
     substeps = np.ones(n_scenes, np.int64)
     for s in range(n_scenes):
         if scheme == EXPONENTIAL_AB3:
-            propagators[s] = scene_propagators(modes, quadrature, body, float(c_bending[s]),
-                                               float(omega_max[s]), float(dt[s]))
+            table = scene_propagators(modes, quadrature, body, float(c_bending[s]),
+                                      float(omega_max[s]), float(dt[s]))
+            propagators[s, :table.shape[0]] = table
+            propagators[s, table.shape[0]:] = table[-1]  # a scene at rest has one level
             substeps[s] = startup_substeps(model, _Scales(c_bending[s]), float(omega_max[s]),
                                            float(dt[s]))
-    return scheme, propagators, substeps
+    return scheme, propagators, np.asarray(omega_max, dtype=np.float64) ** 2, substeps
 
 
 def integrate_elastica(model, c_axial, c_bending, drives, table, dt, stride, length, n_out,
@@ -397,15 +472,16 @@ def integrate_elastica(model, c_axial, c_bending, drives, table, dt, stride, len
     if inputs is None:
         inputs = batch_inputs(model, n, points, as_body(body), c_bending, as_batch(omega_max),
                               dt, integrator)
-    scheme, propagators, substeps = inputs
+    scheme, propagators, spin_top, substeps = inputs
     y0 = np.zeros((n_scenes, 2 * n)) if y0 is None else y0
     n_hist = n_out if record else 0
     out = dict(u2_probe=np.empty((n_scenes, n_hist)), u1_probe=np.empty((n_scenes, n_hist)),
                summary=np.empty((n_scenes, 5)), status=np.empty(n_scenes, np.int8),
                steps=np.empty(n_scenes, np.int64), kernel_time=np.empty(n_scenes),
                rotation_peak=np.empty(n_scenes))
-    integrate_elastica_batch(model, _work(model), np.empty(2 * n), scheme, propagators, substeps,
-                             c_axial, c_bending,
+    integrate_elastica_batch(model, _work(model, propagators.shape[1]), np.empty(2 * n), scheme,
+                             propagators, np.ascontiguousarray(spin_top, dtype=np.float64),
+                             substeps, c_axial, c_bending,
                              np.array(np.broadcast_to(drives, (n_scenes, WIDTH_DRIVE)),
                                       dtype=np.float64, order="C"),
                              np.array(table, dtype=np.float64, order="C"), dt,

@@ -5,7 +5,9 @@ versus how far the beam swings.
     python sweeps/validity.py --workers 1
 
 Sweeps fast and slow spin-ups of cantilevers (Table 1 material) with the four modal formulations
-(RK4, default steps, the paper's modes) and the exact beam, measures each scene's error against
+(RK4, default steps, the paper's modes), the elastica (its defaults) and the exact beam
+(EXACT_ELEMENTS elements: its default 16 is 4e-4 off at swings of about L, docs/exact.md, which
+the elastica's row would show as its own error), measures each scene's error against
 the exact beam (sweepbeam.classify.probe_error: the larger of the history error during the
 spin-up and the error of the extremes and steady statistics after it, as a fraction of the
 exact peak), and plots it against the exact beam's peak tip deflection / L and its peak tip
@@ -29,12 +31,15 @@ GRID = dict(omega_s=[1.0, 2.0, 3.0, 4.0, 6.0, 8.0], T_s=[5.0, 15.0],
             L=[6.0, 8.0, 10.0, 12.0, 14.0])
 T_END = 20.0
 LIMITS = (0.01, 0.05)
+EXACT_ELEMENTS = 32
+# The rows of the table and chart: every modal formulation and the elastica.
+COMPARED = tuple(sb.FORMULATIONS) + ("elastica",)
 DIVERGED_AT = 3.0  # where diverged scenes are drawn (error axis)
 
 
 def config():
-    return dict(support="cantilever", formulations=list(sb.FORMULATIONS) + ["exact"],
-                t_end=T_END, history_interval=0.05, grid=GRID)
+    return dict(support="cantilever", formulations=list(COMPARED) + ["exact"],
+                t_end=T_END, history_interval=0.05, grid=GRID, elements=EXACT_ELEMENTS)
 
 
 def errors(workers):
@@ -52,7 +57,7 @@ def peak_rotations():
     per_formulation = plan.n_scenes // plan.shape[0]
     start = (plan.shape[0] - 1) * per_formulation  # exact is the last formulation
     job = plan.job(start, start + per_formulation)
-    out = exact.integrate_exact(exact.build_mesh("cantilever", None), job["c_axial"],
+    out = exact.integrate_exact(exact.build_mesh("cantilever", EXACT_ELEMENTS), job["c_axial"],
                                 job["c_bending"], job["drive"], job["table"], job["dt"],
                                 job["stride"], job["L"], job["n_out"], record=False)
     return np.degrees(out["rotation_peak"])
@@ -72,7 +77,7 @@ def main(argv=None):
           f"{x.max():.3g}, peak tip rotation from {rotation.min():.3g} to {rotation.max():.3g} deg")
     print(f"{'formulation':12s} {'within 1 % up to swing/L':>25s} {'(rotation)':>11s} "
           f"{'within 5 % up to':>17s} {'(rotation)':>11s} {'diverged':>9s}")
-    for formulation in sb.FORMULATIONS:
+    for formulation in COMPARED:
         e = error.sel(formulation=formulation).values.reshape(-1)
         diverged = ~np.isfinite(e)
         for ax, abscissa in zip(axes, (x, rotation)):
