@@ -42,6 +42,11 @@ convective term and every J_i at once, with the tip as one more point.
 
 The columns of an evaluation (``COLUMNS + 2 n`` of them) are t, theta' n, theta'^2 t, then
 phi_i n for each mode.
+
+Integration (sweepbeam/elastica.py argues the choice and sets the steps): RK4, or the
+exponential Adams-Bashforth scheme of order 3, which integrates the straight beam's
+linearization at the step's spin level exactly and extrapolates the rest from the last three
+steps: one evaluation a step, at steps far past RK4's stability limit of the highest mode.
 """
 import math
 from collections import namedtuple
@@ -52,7 +57,7 @@ from numba.extending import overload
 from .accelerate import jit
 from .clock import wall_clock
 from .drive import T_STEADY, drive_of_step
-from .probe_summary import N_SUMMARY, add_sample, close_scene, summary_start  # noqa: F401
+from .probe_summary import add_sample, close_scene, summary_start
 
 # A run is called diverged when a coordinate (a mode's amplitude of the tangent angle, rad)
 # exceeds this bound or is not finite: the mode slopes are O(1) to O(beta_n), so the beam would
@@ -511,17 +516,6 @@ def mass_and_load(model, y, omega, omega_dot, base1, base2, c_b, ws, mass, rhs):
         for k in range(i + 1):
             mass[i, k] = ws.mass[i, k]
             mass[k, i] = ws.mass[i, k]
-
-
-@jit
-def probe_state(model, y, omega, omega_dot, base1, base2, c_a, c_b, ws, out):
-    """(x, y) of the tip per L relative to the root, and its axial stretch, at the state y (the
-    acceleration is evaluated into ``out``, as :func:`state_derivative`)."""
-    n, points = elastica_counts(model)
-    acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out)
-    x = ws.running[points, TANGENT]
-    lateral = ws.running[points, TANGENT + 1]
-    return x, lateral, axial_stretch(model, out[n:], c_a, ws)
 
 
 @jit

@@ -310,10 +310,13 @@ DEFAULT_INTEGRATOR = "etdab3"
 # swing, which grows with the highest mode's frequency.  Measured on spin-ups to 12 rad/s of
 # 6-20 m beams (swings to 0.97 L, the tip turned by 160 degrees): six modes stay stable at the
 # 10 ms output interval everywhere (within 1.5e-4 of the peak up to 0.9 L); eight modes went
-# unstable there at swings past 0.8 L and are stable at 5 ms.  So the step is the output
-# interval for up to AB3_FULL_STEP_MODES modes, scaled by omega_6 / omega_n beyond (as the
-# highest frequency of the same beam), and at most AB3_SPIN_STEP / (omega_max sqrt(s_max))
-# times the levels' spacing factor.
+# unstable there at swings past 0.8 L and are stable at 5 ms.  So the step is AB3_STEP (or the
+# output interval if shorter) for up to AB3_FULL_STEP_MODES modes, scaled by omega_6 / omega_n
+# beyond (as the highest frequency of the same beam), and at most AB3_SPIN_STEP /
+# (omega_max sqrt(s_max)) times the levels' spacing factor.  Not longer with a longer output
+# interval (a sweep's history every 50 ms): six modes at 25-50 ms went unstable on the largest
+# swings of the validity grid.
+AB3_STEP = 0.01
 AB3_FULL_STEP_MODES = 6
 AB3_SPIN_STEP = 1.0
 
@@ -322,14 +325,14 @@ def default_step(model, beam, omega_max, integrator=DEFAULT_INTEGRATOR,
                  interval=DEFAULT_OUTPUT_INTERVAL):
     """The largest default step (s): RK4's half its stability limit 2.785 / omega_max at the
     highest frequency of the straight state at the highest spin (the modal models' rule); the
-    exponential scheme's the output ``interval``, shortened by (beta_6 / beta_n)^2 past six
-    modes and by the spin levels' remainder (the comment above)."""
+    exponential scheme's AB3_STEP or the output ``interval`` if shorter, shortened by
+    (beta_6 / beta_n)^2 past six modes and by the spin levels' remainder (the comment above)."""
     if integrator == "rk4":
         return RK4_SAFETY * RK4_STABILITY_LIMIT / highest_frequency(model, beam.c_bending,
                                                                     omega_max)
     n = model.phi.shape[1]
     roots = clamped_free_roots(max(n, AB3_FULL_STEP_MODES))
-    step = interval * min(1.0, (roots[AB3_FULL_STEP_MODES - 1] / roots[n - 1]) ** 2)
+    step = min(interval, AB3_STEP) * min(1.0, (roots[AB3_FULL_STEP_MODES - 1] / roots[n - 1]) ** 2)
     if omega_max > 0.0:
         spacing = math.sqrt(2.0 * (SPIN_LEVELS - 1))
         step = min(step, AB3_SPIN_STEP * spacing / (omega_max * spin_stiffening(model)))

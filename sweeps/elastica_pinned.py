@@ -7,9 +7,13 @@ beam, and how close the proposed method (von Karman, converged modes) stays to i
 The inextensible elastica cannot carry a beam held at both ends: its load goes through the
 membrane tension of the held ends.  This sweeps the range of the validity and stability grids
 (Omega_s 1-12 rad/s, L 4-20 m, T_s 0-30 s; Table 1 material) with the exact beam and the
-proposed method (axial modes condensed, classify's reference modes (4, 6, 5, 6)), and prints the
-largest midpoint swing per L of the exact beam and the proposed method's error against it
-(sweepbeam.classify.probe_error, a fraction of the exact peak), overall and per L.
+proposed method (axial modes condensed, MODES: converged in the deep post-buckling of long beams,
+where classify's (4, 6, 5, 6) are 3-9 % off), and prints the largest midpoint swing per L of
+the exact beam and the proposed method's error against it (sweepbeam.classify.probe_error, a
+fraction of the exact peak), overall and per L.  Constant spins from rest (T_s = 0: below the
+buckling speed the exact beam's axial waves move its midpoint by at
+most ~1e-5 L, the modal beams not at all; past the buckling speed the exact beam buckles and
+the modal one stays on the unstable straight state) are counted apart.
 """
 import argparse
 import pathlib
@@ -17,21 +21,27 @@ import pathlib
 import numpy as np
 
 import sweepbeam as sb
-from sweepbeam.classify import REFERENCE_MODES, probe_error
+from sweepbeam.classify import probe_error
 
 GRID = dict(omega_s=[float(w) for w in range(1, 13)], T_s=[0.0, 5.0, 15.0, 30.0],
             L=[4.0, 8.0, 12.0, 16.0, 20.0])
 T_END = 35.0  # s: 5 s of steady spin after the slowest spin-up
 
 
+MODES = (6, 10, 7, 10)
+
+
 def config(formulation):
+    # The exact beam has no modes; the config's (its hash) names classify's reference modes.
+    modes = MODES if formulation == "proposed" else (4, 6, 5, 6)
     return dict(support="pinned", formulations=[formulation], t_end=T_END, history_interval=0.05,
-                grid=GRID, modes=list(REFERENCE_MODES["pinned"]), axial="condensed")
+                grid=GRID, modes=list(modes), axial="condensed")
 
 
 def swept(formulation, work, workers):
     """The sweep of one formulation, kept in ``work`` (rerunning reuses it)."""
-    out = work / f"pinned-{formulation}.nc"
+    name = formulation + ("-" + "-".join(map(str, MODES)) if formulation == "proposed" else "")
+    out = work / f"pinned-{name}.nc"
     return sb.sweep(config(formulation), out=out, workers=workers,
                     progress=False).isel(formulation=0)
 
@@ -54,34 +64,32 @@ def main(argv=None):
     print(f"exact beam: diverged {int((exact.status != 0).sum())}; largest midpoint swing / L "
           f"{float(swing.max()):.4f} (Omega_s = {float(swing.omega_s[at['omega_s']]):g} rad/s, "
           f"T_s = {float(swing.T_s[at['T_s']]):g} s, L = {float(swing.L[at['L']]):g} m)")
-    # Past its buckling speed the held beam settles in one of two mirror-image wells, and which
-    # one is decided by the spin-up's history: a run in the other well is "wrong" by twice its
-    # amplitude whatever its strain model, so those are counted apart.
-    settled = proposed.T_s < T_END
-    mirrored = (np.sign(proposed.steady_mean) != np.sign(exact.steady_mean)) & settled & (
-        abs(exact.steady_mean) > 0.5 * np.maximum(abs(exact.u2_min), abs(exact.u2_max)))
-    e = error.values.reshape(-1)
-    same = ~mirrored.values.reshape(-1)
-    print(f"proposed {REFERENCE_MODES['pinned']} condensed against it: diverged "
-          f"{int(np.sum(~np.isfinite(e)))}; settled in the mirror-image well "
-          f"{int(np.sum(~same))} scenes")
-    for label, pick in (("all scenes", np.ones_like(same)), ("same well", same)):
-        err = e[pick]
-        print(f"  {label:10s} ({pick.sum():3d}): error median {np.nanmedian(err):.2e}, 90th "
-              f"percentile {np.nanpercentile(err, 90):.2e}, max {np.nanmax(err):.2e}; within "
-              f"1 % in {np.mean(err <= 0.01):.1%}")
-    print(f"{'L (m)':>6s} {'max swing/L':>12s} {'max error, same well':>21s} {'within 1 %':>11s}")
+    # A constant spin from rest (T_s = 0) leaves the modal beam exactly straight: nothing breaks
+    # its symmetry, so past the buckling speed it stays on the unstable straight state, while the
+    # exact beam's axial waves seed the buckling.  Those scenes compare no strain models.
+    constant = swing.T_s == 0.0
+    print(f"T_s = 0 (constant spin from rest): the exact beam's swing up to "
+          f"{float(swing.where(constant).max()):.4f} L, the proposed method's "
+          f"{float((np.maximum(abs(proposed.u2_min), abs(proposed.u2_max)) / proposed.L).where(constant).max()):.1e} L")
+    spun_up = ~constant
+    e = error.where(spun_up).values.reshape(-1)
+    e = e[np.isfinite(e)]
+    print(f"spin-ups (T_s > 0), {e.size} scenes: the exact beam's swing up to "
+          f"{float(swing.where(spun_up).max()):.4f} L; proposed {MODES} condensed against it: "
+          f"diverged {int((proposed.status != 0).sum())}; error median {np.median(e):.1e}, 90th "
+          f"percentile {np.percentile(e, 90):.1e}, max {e.max():.1e}; within 1 % in "
+          f"{np.mean(e <= 0.01):.1%}")
+    print(f"{'L (m)':>6s} {'max swing/L':>12s} {'max error':>10s} {'within 1 %':>11s}")
     for length in GRID["L"]:
-        s = swing.sel(L=length).values
-        err = error.where(~mirrored).sel(L=length).values
-        print(f"{length:6g} {np.nanmax(s):12.4f} {np.nanmax(err):21.2e} "
-              f"{np.mean(err[np.isfinite(err)] <= 0.01):11.1%}")
-    worst = error.where(~mirrored)
+        s = swing.where(spun_up).sel(L=length).values
+        err = error.where(spun_up).sel(L=length).values
+        err = err[np.isfinite(err)]
+        print(f"{length:6g} {np.nanmax(s):12.4f} {err.max():10.1e} {np.mean(err <= 0.01):11.1%}")
+    worst = error.where(spun_up)
     at = worst.fillna(-1.0).argmax(...)
-    print(f"largest same-well error {float(worst.max()):.2e} at Omega_s = "
+    print(f"largest error {float(worst.max()):.1e} at Omega_s = "
           f"{float(worst.omega_s[at['omega_s']]):g} rad/s, T_s = {float(worst.T_s[at['T_s']]):g} "
-          f"s, L = {float(worst.L[at['L']]):g} m; its swing / L "
-          f"{float(swing.isel(at)):.4f}")
+          f"s, L = {float(worst.L[at['L']]):g} m; its swing / L {float(swing.isel(at)):.4f}")
 
 
 if __name__ == "__main__":

@@ -92,7 +92,9 @@ def test_statics_converge_in_modes(case):
 
 @pytest.mark.parametrize("modes", [2, 6, 12])
 def test_frequencies_at_rest_are_euler_bernoullis(modes):
-    model = elastica.build_model(modes)
+    # 2 n + 6 points: the default n + 4 resolves the motion (tests/test_elastica_dynamics.py)
+    # but not the highest modes' own frequencies to round-off.
+    model = elastica.build_model(modes, 2 * modes + 6)
     c_b = 1.3
     roots = elastica.frequencies(model, c_b, 0.0)
     omega = np.sort(np.abs(roots.imag))[::2]
@@ -211,3 +213,34 @@ def test_spinning_bar_stretch_is_the_axial_probe():
         # polynomial tension.  2e-4 relative is the tolerance, a missing hub or tip term is
         # off by 10 % or more.
         np.testing.assert_allclose(ds.u1_probe.values, expected, rtol=2e-4)
+
+
+@pytest.mark.parametrize("body", [PAPER, Body(0.4, 0.3, 0.02, 0.05, "chordwise"),
+                                  Body(0.4, 0.3, 0.02, 0.05, "flapwise")],
+                         ids=["paper", "chordwise body", "flapwise body"])
+def test_closed_form_linearization_is_the_kernels(body):
+    """The exponential scheme's linear part comes from the closed form of the straight beam's
+    linearization (elastica.straight_linearization); the kernel's own central differences must
+    give the same matrices."""
+    model = elastica.build_model(6, None, body)
+    for omega in (0.0, 4.0):
+        closed = elastica.straight_linearization(model, 1.3, omega)
+        differenced = elastica.linearization(model, 1.3, omega)
+        for a, b in zip(closed, differenced):
+            # Central differences with a 1e-6 step are exact to ~1e-9 of the largest entry
+            # (the highest mode's stiffness); a missing term is O(omega^2) of its entries.
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-8 * np.abs(b).max() + 1e-12)
+
+
+def test_phi_matrices_by_eigenvectors_are_the_block_exponentials():
+    from sweepbeam.exponential import phi_functions
+
+    model = elastica.build_model(6, None, Body(0.0, 0.0, 0.0, 0.05, "chordwise"))
+    linear = elastica.linear_part(model, 1.2, 5.0)
+    for dt in (1e-4, 0.01, 0.1):  # |h lambda| from 0.03 to 30, either side of the series' 1
+        ours = elastica.phi_matrices(dt * linear)
+        theirs = phi_functions(dt * linear, 3)
+        for a, b in zip(ours, theirs):
+            # Both are exact to round-off of matrices of norm up to ~1e2 (the eigenvectors'
+            # condition number is the frequencies' range, ~1e2): measured 3e-14 relative.
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * np.abs(b).max())
