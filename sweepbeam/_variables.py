@@ -9,17 +9,14 @@ its grid dims in front (``over=``).  dtypes are the netCDF types CF 1.8 allows (
 data are cast on the way in, and an integer that does not fit is an error, not a wrap-around.
 """
 import datetime as _dt
-import threading
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 import xarray as xr
-from xarray.core.indexes import PandasIndex
-from xarray.core.indexing import PandasIndexingAdapter
 
 from .stability import INSTABILITY_NAMES
 from .status import STATUS_NAMES, flag_attrs
+from ._compat import XARRAY_MOVED, direct_history_dataset
 from ._version import __version__, provenance
 
 CONVENTIONS = "CF-1.8"
@@ -112,28 +109,43 @@ VARIABLES = {
                                      "condensed axial modes)", "rad/s"),
     "omega_bending_max": Spec((), _F8, "upper estimate of the highest bending frequency at "
                                        "omega_s", "rad/s"),
-    # the choice of formulation "auto" (sweepbeam/auto.py), per scene
+    # the choice of formulation "auto" (sweepbeam/auto/), per scene
     "model": Spec((), None, "the model the scene ran (formulation, modes, axial model, "
-                            "integrator, dt): auto's choice at the tolerance"),
+                            "integrator, dt): auto's choice at its tolerance; a fixed "
+                            "formulation's own settings (dt=default: steps.py's, per scene)"),
     "error_estimate": Spec((), _F8, "a posteriori estimate of the relative error of the probe "
-                                    "history (auto only; NaN for fixed formulations)", "1",
+                                    "history against the exact beam, to its peak (auto only; "
+                                    "NaN for fixed formulations)", "1",
                            comment="step + mode truncation + axial condensation + strain model "
-                                   "(the strain part uncalibrated, pending the exact formulation)"),
-    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (a rotation "
-                                           "measure, pending calibration against the exact "
-                                           "formulation)", "1"),
+                                   "(sweepbeam/auto/, docs/auto.md)"),
+    "error_estimate_strain": Spec((), _F8, "strain-model part of error_estimate (the von "
+                                           "Karman strain against the exact beam; auto only)",
+                                  "1"),
+    "within_tolerance": Spec((), _I1, "the run's error estimate is within auto's tolerance "
+                                      "(auto only)", "1", flags=("no", "yes", "not_auto"),
+                             comment="auto's tolerance (the attr tolerance) is of the probe "
+                                     "history; not classify's peak_tolerance, which judges a "
+                                     "run against a reference"),
+    "decision_kernel_time": Spec((), _F8, "time the compiled loops spent on the runs that "
+                                          "decided the scene besides its own (auto only; "
+                                          "measured)", "s"),
     # added by classify
-    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model", "rad/s"),
-    "stable_physics": Spec((), _I1, "the steady state at omega_s is stable (linearized)", "1",
-                           flags=("unstable", "stable")),
+    "omega_max": Spec((), _F8, "highest frequency of the linearized modal model the scene ran",
+                      "rad/s", comment="over the spin from rest to the scene's peak speed; NaN "
+                                       "where the scene ran the exact beam (its implicit "
+                                       "integrator has no step limit)"),
+    "stable_physics": Spec((), _I1, "the steady state at the scene's peak spin speed is stable "
+                                    "(linearized)", "1", flags=("unstable", "stable"),
+                           comment="of the scene's own modal model; where it ran the exact "
+                                   "beam, of the proposed method with converged modes"),
     "dt_omega_max": Spec((), _F8, "time step times the highest frequency", "1"),
     "peak_deflection": Spec((), _F8, "peak lateral deflection of the probe", "m"),
-    "error": Spec((), _F8, "error of the probe deflection against the reference", "1",
-                  comment=_VS_REFERENCE),
-    "error_spin_up": Spec((), _F8, "error of the probe history during the spin-up", "1",
-                          comment=_VS_REFERENCE),
-    "error_steady": Spec((), _F8, "error of the extremes and of the steady mean and std", "1",
-                         comment=_VS_REFERENCE),
+    "error": Spec((), _F8, "departure of the probe deflection from the reference (judged "
+                           "against the attr peak_tolerance)", "1", comment=_VS_REFERENCE),
+    "error_spin_up": Spec((), _F8, "departure of the probe history from the reference's during "
+                                   "the spin-up", "1", comment=_VS_REFERENCE),
+    "error_steady": Spec((), _F8, "departure of the extremes and of the steady mean and std "
+                                  "from the reference's", "1", comment=_VS_REFERENCE),
     # Campbell diagrams and critical speeds (over constant spin speeds "omega")
     "frequency": Spec(("omega", "mode"), _F8, "natural frequency in the spinning frame", "rad/s"),
     "growth_rate": Spec(("omega", "mode"), _F8, "growth rate |Re(lambda)| of unstable modes",
@@ -213,63 +225,26 @@ def history_dataset(histories, times, attrs):
     histories over one index cost some 0.25 ms a call, more than half of simulate's work
     outside its kernel (docs/speed.md, "The whole call").  Here each variable is made with
     ``fastpath`` (the data are already arrays of the table's dtype), the time index comes from
-    :func:`_time_index`, and the Dataset from ``Dataset._construct_direct``: xarray's own
-    private route, so an xarray that changes it falls back to :func:`make_dataset` rather
-    than fail.
+    sweepbeam._compat.time_index, and the Dataset from ``Dataset._construct_direct``: xarray's
+    own private route (sweepbeam/_compat.py), so an xarray that changes it falls back to
+    :func:`make_dataset` rather than fail.
     """
     try:
         return _direct_history_dataset(histories, times, attrs)
-    except (AttributeError, TypeError):  # xarray's private constructors moved
+    except XARRAY_MOVED:  # xarray's private constructors moved (sweepbeam/_compat.py)
         return make_dataset(histories, {"time": times}, attrs)
 
 
 def _direct_history_dataset(histories, times, attrs):
     dims = ("time",)
-
-    def made(name, data):
+    data = {}
+    for name, values in histories.items():
         spec = VARIABLES[name]
         if spec.dims != dims:
             raise ValueError(f"{name} is over {spec.dims}, not a history over time")
-        return xr.Variable(dims, _cast(name, data, spec.dtype), _ATTRS[name], fastpath=True)
-
-    index, data = _time_index(_cast("time", times, VARIABLES["time"].dtype))
-    variables = {name: made(name, data) for name, data in histories.items()}
-    variables["time"] = xr.IndexVariable(dims, data, _ATTRS["time"], fastpath=True)
-    return xr.Dataset._construct_direct(variables, {"time"}, {"time": len(index.index)},
-                                        dict(attrs or {}), {"time": index})
-
-
-# The time indexes of the last few histories, by (samples, last time).  pandas and xarray
-# treat an index as immutable (its values read back read-only, as make_dataset's do), so
-# Datasets may share one: a warm simulate of a scene seen before makes no index.  Only
-# indexes up to _CACHED_SAMPLES long are kept, so the cache holds at most a few MB.
-_TIME_INDEXES = {}
-_TIME_INDEXES_LOCK = threading.Lock()
-_CACHED_INDEXES = 8
-_CACHED_SAMPLES = 100_000
-
-
-def _time_index(times):
-    """(PandasIndex over ``time``, the IndexVariable's data) of ``times``; a remembered index
-    is used only when its values equal ``times`` exactly (checked on every use, but for the
-    read-only array it was made from: a remembered simulate plan's)."""
-    key = (times.shape[0], float(times[-1]) if times.shape[0] else 0.0)
-    hit = _TIME_INDEXES.get(key)
-    if hit is not None and ((hit[2] is times and not times.flags.writeable)
-                            or np.array_equal(hit[0].index.values, times)):
-        return hit[:2]
-    # An index of its own, read-only whatever pandas' copy rules: Datasets share it.
-    values = times.copy()
-    values.flags.writeable = False
-    index = PandasIndex(pd.Index(values, name="time", copy=False), "time",
-                        coord_dtype=times.dtype, fastpath=True)
-    made = index, PandasIndexingAdapter(index.index, dtype=times.dtype)
-    if times.shape[0] <= _CACHED_SAMPLES:
-        with _TIME_INDEXES_LOCK:  # simulate may run on several threads
-            while len(_TIME_INDEXES) >= _CACHED_INDEXES:
-                del _TIME_INDEXES[next(iter(_TIME_INDEXES))]  # the oldest
-            _TIME_INDEXES[key] = made + (times,)
-    return made
+        data[name] = (_cast(name, values, spec.dtype), _ATTRS[name])
+    return direct_history_dataset(data, _cast("time", times, VARIABLES["time"].dtype),
+                                  _ATTRS["time"], attrs)
 
 
 def now():

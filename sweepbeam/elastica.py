@@ -10,7 +10,6 @@ bounds the step.  With a tip body two polynomial shapes take the last modes' pla
 (:func:`tip_functions`).
 """
 import math
-import numbers
 import time
 from functools import lru_cache
 
@@ -29,10 +28,12 @@ from .modes import clamped_free_modes, clamped_free_roots
 from ._run_limits import check_run, warn_if_step_too_long
 from .status import Status
 from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_SAFETY, RK4_STABILITY_LIMIT, dividing_step
-from ._validation import boolean, integer_in_range, max_steps_setting, positive_finite
+from ._validation import (ParameterTypeError, boolean, integer_in_range, max_steps_setting,
+                          positive_finite, whole_intervals, whole_steps)
 from ._variables import dataset_attrs, history_dataset
 
 ELASTICA = "elastica"
+AXIAL = "inextensible"  # its axial model, as a ModelChoice names it
 # Mode counts accepted: the clamped-free modes are accurate to 16 (sweepbeam/modes.py), far past
 # the 8 that the accuracy targets need (docs/elastica.md).
 MIN_MODES, MAX_MODES = 1, 16
@@ -60,28 +61,15 @@ REFUSED_SUPPORTS = {
 }
 
 
-class ElasticaTypeError(TypeError, ValueError):
-    """A wrong type for an elastica option: a TypeError, and a ValueError as every other option
-    that ``simulate`` refuses."""
-
-
-def _count(name, value, low, high):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ElasticaTypeError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
-    if not low <= value <= high:
-        raise ValueError(f"{name} must be an integer in [{low}, {high}]; got {value!r}")
-    return int(value)
-
-
-def check_modes(modes):
+def check_modes(modes, name="modes"):
     """The elastica's mode count: one integer in [MIN_MODES, MAX_MODES]; None is the default."""
     if modes is None:
         return DEFAULT_MODES
     if isinstance(modes, (tuple, list, np.ndarray)):
-        raise ElasticaTypeError(f"modes must be one integer in [{MIN_MODES}, {MAX_MODES}] for "
-                                f"formulation 'elastica' (the tangent angle's modes, not "
-                                f"(mu1, mu2, nu1, nu2)); got {modes!r}")
-    return _count("modes", modes, MIN_MODES, MAX_MODES)
+        raise ParameterTypeError(f"{name} must be one integer in [{MIN_MODES}, {MAX_MODES}] for "
+                                 f"formulation 'elastica' (the tangent angle's modes, not "
+                                 f"(mu1, mu2, nu1, nu2)); got {modes!r}")
+    return integer_in_range(name, modes, MIN_MODES, MAX_MODES)
 
 
 def default_quadrature(modes):
@@ -93,7 +81,7 @@ def check_quadrature(quadrature, modes):
     default modes + 4."""
     if quadrature is None:
         return default_quadrature(modes)
-    return _count("quadrature", quadrature, modes + 2, MAX_QUADRATURE)
+    return integer_in_range("quadrature", quadrature, modes + 2, MAX_QUADRATURE)
 
 
 def check_support(scene):
@@ -517,37 +505,32 @@ def step_and_stride(model, beam, omega_max, integrator, dt, output_every, t_end,
     return dt, output_every
 
 
-def simulate_elastica(scene, modes=None, quadrature=None, dt=None, output_every=None,
-                      initial_state=None, max_steps=None, specialize=None,
-                      integrator=DEFAULT_INTEGRATOR):
-    """``sweepbeam.simulate(scene, formulation="elastica")``: the same Dataset contract.
-
-    modes : the tangent angle's mode count, an integer in [MIN_MODES, MAX_MODES]; default
-        DEFAULT_MODES
-    quadrature : Gauss points, an integer in [modes + 2, MAX_QUADRATURE]; default
-        :func:`default_quadrature`
-    integrator : "etdab3" (default: exponential Adams-Bashforth of order 3) | "rk4"
-    dt : step (s); default :func:`default_step`, rounded down to divide the output interval
-    output_every : output stride in steps; default one sample per 10 ms
-    initial_state : not supported (the modal models' coordinates have no meaning here)
-    max_steps : the step budget of ``simulate``
-    specialize : compile the loop for the mode and point counts (None: yes)
-    """
-    started = time.perf_counter()
+def simulate_elastica(scene, modes=None, quadrature=None, integrator=None, dt=None,
+                      output_every=None, output_interval=None, specialize=None, max_steps=None,
+                      started=None):
+    """``sweepbeam.simulate(scene, formulation="elastica")``, its options checked by the table
+    (sweepbeam/_options.py) except what needs the scene or the mode count: the support, the
+    quadrature's lower bound (modes + 2), whole intervals and steps.  None is the default:
+    DEFAULT_MODES modes, :func:`default_quadrature` points, DEFAULT_INTEGRATOR, the default
+    step (:func:`default_step`) fitted to the output interval (default 10 ms), specialized."""
+    started = time.perf_counter() if started is None else started
     check_support(scene)
-    if initial_state is not None:
-        raise ValueError("initial_state is not supported for formulation='elastica' (it holds "
-                         "the modal models' coordinates); the beam starts straight and at rest")
-    check_integrator(integrator)
+    integrator = check_integrator(DEFAULT_INTEGRATOR if integrator is None else integrator)
     max_steps = max_steps_setting(max_steps)
     n = check_modes(modes)
     points = check_quadrature(quadrature, n)
     specialize = True if specialize is None else boolean("specialize", specialize)
     if dt is not None:
         dt = positive_finite("dt", dt, "s")
-    if output_every is not None:
+    interval = DEFAULT_OUTPUT_INTERVAL
+    if output_interval is not None:
+        interval = positive_finite("output_interval", output_interval, "s")
+        whole_intervals(scene.t_end, interval, "output_interval")
+        if dt is not None:
+            output_every = whole_steps(interval, dt)
+    elif output_every is not None:
         output_every = integer_in_range("output_every", output_every, 1, 10**9)
-    plan = _plan(scene, n, points, integrator, dt, output_every, max_steps, specialize)
+    plan = _plan(scene, n, points, integrator, dt, output_every, interval, max_steps, specialize)
     # A fixed RK4 step past its limit is warned about on every call, at the caller's line.
     warn_if_step_too_long(integrator, plan.dt, plan.omega_bending_max, stacklevel=4)
     beam = scene.beam
@@ -580,13 +563,14 @@ class _Plan:
     """What a run of one scene with one set of options needs before its kernel (remembered: a
     warm call builds no model, step, propagators or spin history again)."""
 
-    def __init__(self, scene, n, points, integrator, dt, output_every, max_steps, specialize):
+    def __init__(self, scene, n, points, integrator, dt, output_every, interval, max_steps,
+                 specialize):
         body = body_of(scene)
         self.model = build_model(n, points, body, specialize)
         beam, omega_max = scene.beam, scene.spin.omega_max
         dt_given = dt is not None
         self.dt, self.stride = step_and_stride(self.model, beam, omega_max, integrator, dt,
-                                               output_every, scene.t_end)
+                                               output_every, scene.t_end, interval)
         self.omega_bending_max = highest_frequency(self.model, beam.c_bending, omega_max)
         self.n_out = check_run(scene, integrator, self.dt, self.stride, self.omega_bending_max,
                                8, max_steps, dt_given, warn=False)

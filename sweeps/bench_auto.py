@@ -2,21 +2,22 @@
 estimate and the tolerance, and its cost against today's fixed default and against the oracle;
 and the calibration of auto's strain-model estimate.
 
-Two grids, disjoint in every value but T_s = 0 (a spin from t = 0, which both must hold); no
-random draw, so no seed: the grids are the whole record.
+The grids are sweeps/_auto_grids.py's, disjoint in every value but the spin from t = 0 (which
+both must hold) and the supports; no random draw, so no seed: the grids are the whole record.
 
-- **validation** (issue 12): both supports, Omega_s in {0.5, 4, 12} rad/s, T_s in {0, 12, 30} s,
-  L in {4, 9, 16} m; 54 scenes.  Nothing of auto is fitted on it.
-- **calibration** (``--calibration``): both supports, Omega_s in {2, 7} rad/s, T_s in {0, 6, 20}
-  s, L in {6, 12} m; 24 scenes.  The strain-model coefficients of sweepbeam/auto.py
-  (STRAIN_SLOPE_COEFFICIENT, STRAIN_SCALE_COEFFICIENT) are the ones this mode prints.
-
-t_end = T_s + 10 s, paper material, on both grids.
+- **validation**: both supports' spin-ups of the paper's beam (Omega_s 0.5, 4, 12 rad/s, T_s 0,
+  12, 30 s, L 4, 9, 16 m: 54 scenes) and every addition a scene may carry (a hub, a tip body,
+  damping, flapwise bending, a slew, a ripple, a table, a base acceleration: 60 scenes).
+  Nothing of auto is fitted on it.
+- **calibration** (``--calibration``): the same kinds on other values (24 + 60 scenes); the
+  strain-model coefficients of sweepbeam/auto/strain_calibration.json are this mode's fit
+  (``--write`` writes them).
 
 - truth: formulation="exact", converged: its defaults (within ~5e-5 of a 4x finer mesh and step,
-  docs/exact.md) for T_s > 0, 32 elements where the beam swings beyond half its length; for
-  T_s = 0 (a spin from t = 0, whose step load sets the axial waves ringing) 32 elements and an
-  eighth of the default step, since the defaults are several % off there.  The column ``truth?``
+  docs/exact.md), 32 elements where the beam swings beyond half its length; for a load that
+  starts abruptly (a spin from t = 0, a base acceleration: step_load_share over a half, whose
+  axial waves ring) 32 elements and an eighth of the default step, since the defaults are
+  several % off there.  Kept in scratch/auto_truth/ between runs.  The column ``truth?``
   is the defaults' distance from the truth: what the truth's own uncertainty is at most about.
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
   its cost is the chosen run's kernel time (the decision is printed apart);
@@ -34,64 +35,76 @@ modal model at CALIBRATION_MODAL_TOLERANCE (auto's modal decision, the exact bea
 less that model's own modal estimate; the coefficients (all >= 0) of auto.strain_model_error
 are the least-overestimating upper envelope of those errors (a linear programme).
 
-    python sweeps/bench_auto.py                  # the 54 validation scenes (~20 min, loaded)
-    python sweeps/bench_auto.py --quick          # 8 of them
+    python sweeps/bench_auto.py                  # the 114 validation scenes
+    python sweeps/bench_auto.py --quick          # every 7th of them
     python sweeps/bench_auto.py --example-1      # example 1 decided and run warm, 300 calls
-    python sweeps/bench_auto.py --calibration    # the 24 calibration scenes, and the fit
+    python sweeps/bench_auto.py --calibration    # the 84 calibration scenes, and the fit
     NUMBA_CACHE_DIR=$(mktemp -d) python sweeps/bench_auto.py --compile-cost
                                                  # auto.COMPILE_COST, SPECIALIZED_SAVING_PER_STEP
+
+With --write-docs each mode replaces its own section of docs/benchmarks.md (auto-validation,
+auto-example-1, auto-calibration, auto-compile-cost).
 """
 import argparse
-import time
+import hashlib
+import os
 import warnings
 
 import numpy as np
 
-from sweepbeam import Beam, ConstantSpin, Scene, SpinUp, auto, exact, paper_example, simulate
-from sweepbeam.scenes import PAPER_MATERIAL
+from sweepbeam import (__version__, auto, exact, paper_example,
+                       simulate)
+import sweepbeam as sb
+from sweepbeam.kernels.accelerate import KERNEL_SOURCES_DIGEST
+from sweepbeam.netcdf import write_netcdf
 
-VALIDATION = dict(omegas=(0.5, 4.0, 12.0), t_ss=(0.0, 12.0, 30.0), lengths=(4.0, 9.0, 16.0))
-CALIBRATION = dict(omegas=(2.0, 7.0), t_ss=(0.0, 6.0, 20.0), lengths=(6.0, 12.0))
-AFTER_SPIN_UP = 10.0
+import _auto_grids as auto_grids
+import _harness as harness
+
 ORACLE_COUNTS = [(1, 2), (2, 2), (2, 3), (3, 3), (4, 3), (3, 4), (4, 5), (5, 6), (6, 7)]
 ORACLE_STEPS = [0.04, 0.02, 0.01, 0.005, 0.0025]
 # (elements, fraction of the default step) of the exact beam, cheapest first
 ORACLE_EXACT = [(16, 1), (16, 2), (32, 2), (32, 4), (32, 8)]
 OPTIMISM = 3.0
 CALIBRATION_MODAL_TOLERANCE = 1e-3
-# The truth at T_s = 0: 32 elements at an eighth of the default step.
+# The truth of a load that starts abruptly: 32 elements at an eighth of the default step.
 STEP_LOAD_TRUTH = (32, 8)
+# The truths are kept here between runs (the calibration's and the validation's scenes are the
+# same on every run: sweeps/_auto_grids.py), keyed by the scene and the kernels' digest.
+TRUTHS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scratch", "auto_truth")
 
 
 def scenes(grid, quick=False):
-    supports = ("cantilever", "pinned")
-    cells = [(s, w, t, length) for s in supports for w in grid["omegas"] for t in grid["t_ss"]
-             for length in grid["lengths"]]
-    if quick:
-        cells = cells[::7]
-    for support, omega, t_s, length in cells:
-        spin = SpinUp(omega, t_s) if t_s > 0 else ConstantSpin(omega)
-        yield Scene(Beam(L=length, **PAPER_MATERIAL), support, spin, t_s + AFTER_SPIN_UP)
+    """The Scenes of the "validation" or "calibration" grid (sweeps/_auto_grids.py)."""
+    return [scene for _, scene in auto_grids.scenes(grid, quick)]
 
 
-def run_cost(ds):
-    return ds.attrs["kernel_time"]
+run_cost = harness.kernel_time
 
 
 def exact_run(scene, elements, fraction):
-    dt, stride = exact.step_and_stride(None, scene.beam, scene.support, scene.spin.omega_s)
+    dt, stride = exact.step_and_stride(None, scene.beam, scene.support, exact.string_speed(scene))
     return simulate(scene, formulation="exact", elements=elements, dt=dt / fraction,
-                    output_every=stride * fraction)
+                    output_interval=dt * stride)
 
 
 def truth(scene):
-    """(truth, the exact beam at its defaults)."""
+    """(truth, the exact beam at its defaults), kept on disk between runs (TRUTHS)."""
+    key = hashlib.sha256(f"{scene!r} {KERNEL_SOURCES_DIGEST}".encode()).hexdigest()[:20]
+    paths = [os.path.join(TRUTHS, f"{key}-{name}.nc") for name in ("truth", "default")]
+    if all(os.path.exists(p) for p in paths):
+        return tuple(sb.open_dataset(p).load() for p in paths)
     default = simulate(scene, formulation="exact")
-    if scene.spin.T_s == 0:
-        return exact_run(scene, *STEP_LOAD_TRUTH), default
-    if not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
-        return exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1), default
-    return default, default
+    if auto.step_load_share(scene) > 0.5:
+        reference = exact_run(scene, *STEP_LOAD_TRUTH)
+    elif not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
+        reference = exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1)
+    else:
+        reference = default
+    os.makedirs(TRUTHS, exist_ok=True)
+    for ds, path in zip((reference, default), paths):
+        write_netcdf(ds, path)
+    return reference, default
 
 
 def oracle(scene, reference, tolerance):
@@ -108,7 +121,7 @@ def _oracle(scene, reference, tolerance):
 
     def consider(ds, label):
         nonlocal best
-        if auto.history_error(ds, reference, scene.beam.L) > tolerance:
+        if harness.relative_error(ds, reference, scene.beam.L) > tolerance:
             return False
         if best is None or run_cost(ds) < best[1]:
             best = (label, run_cost(ds))
@@ -118,7 +131,7 @@ def _oracle(scene, reference, tolerance):
         modes = auto.mode_set(scene.support, *counts)
         for dt in ORACLE_STEPS:
             ds = simulate(scene, formulation="proposed", modes=modes, axial="condensed", dt=dt,
-                          output_every=max(1, int(round(0.01 / dt))))
+                          output_interval=dt * max(1, round(0.01 / dt)))
             if consider(ds, f"{','.join(map(str, modes))} cond dt={dt}"):
                 break  # smaller steps of these modes only cost more
         if scene.spin.T_s == 0:  # a dynamic run costs 20-100x a condensed one: only here
@@ -131,46 +144,42 @@ def _oracle(scene, reference, tolerance):
     return best
 
 
-def example_1_warm(repeats=20):
+def example_1_warm(report, repeats=20):
     """Example 1 (t_end 30 s) decided and run by auto, warm: the decision cached and the chosen
-    model's specialized loop compiled (once, then on disk: its cost is printed); best and
-    median wall time of the whole simulate call."""
+    model's specialized loop compiled (once, then on disk: its cost is printed); the Timing of
+    ``repeats`` whole simulate calls."""
     scene = paper_example(1, t_end=30.0)
-    started = time.perf_counter()
-    simulate(scene, formulation="auto", specialize=True)
-    print(f"\nexample 1: first call (decision, and the compilation if not on disk yet) "
-          f"{time.perf_counter() - started:.1f} s")
-    times = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        ds = simulate(scene, formulation="auto")
-        times.append(time.perf_counter() - started)
-    return ds, min(times), float(np.median(times))
+    first = harness.timed(lambda: simulate(scene, formulation="auto", specialize=True))
+    report.line(f"Example 1: the first call (the decision, and the compilation if not on disk "
+                f"yet) {first.best:.1f} s.")
+    return harness.timed(lambda: simulate(scene, formulation="auto"), repeats)
 
 
 def label(scene):
-    return (f"{scene.support[:4]} W={scene.spin.omega_s:g} Ts={scene.spin.T_s:g} "
-            f"L={scene.beam.L:g}")
+    kind = auto.calibration_basis(scene).replace("extrapolated: ", "")
+    kind = "" if kind == "calibrated" else f" [{kind}]"
+    return (f"{scene.support[:4]} W={scene.spin.omega_max:g} Ts={scene.spin.T_s:g} "
+            f"L={scene.beam.L:g}{kind}")
 
 
-def calibrate(quick):
-    """The strain-model errors of the calibration grid and the coefficients they give."""
+def calibrate(report, quick, write=False):
+    """The strain-model errors of the calibration grid and the coefficients they give; with
+    ``write``, the coefficients replace sweepbeam/auto/strain_calibration.json."""
     from scipy.optimize import linprog
 
     rows = []
-    print(f"{'scene':>30} {'modal model':>44} {'error':>8} {'modal':>8} {'slope^2':>8} "
-          f"{'W2 ratio':>8} {'truth?':>8}")
-    for scene in scenes(CALIBRATION, quick):
+    table = report.table(["scene", "modal model", "error", "modal", "slope^2", "W2 ratio",
+                          "truth?"], widths=[30, 44, 8, 8, 8, 8, 8])
+    for scene in scenes("calibration", quick):
         decision, main, _ = auto.decide(scene, CALIBRATION_MODAL_TOLERANCE, allow_exact=False)
         reference, default = truth(scene)
-        error = auto.history_error(main, reference, scene.beam.L)
+        error = harness.relative_error(main, reference, scene.beam.L)
         modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
-        uncertainty = auto.history_error(default, reference, scene.beam.L)
+        uncertainty = harness.relative_error(default, reference, scene.beam.L)
         rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever"))
-        print(f"{label(scene):>30} {decision.choice.name.replace('proposed ', ''):>44} "
-              f"{error:8.1e} {modal:8.1e} {slope2:8.1e} {ratio:8.1e} {uncertainty:8.1e}",
-              flush=True)
+        table.row(label(scene), decision.choice.name.replace("proposed ", ""), f"{error:.1e}",
+                  f"{modal:.1e}", f"{slope2:.1e}", f"{ratio:.1e}", f"{uncertainty:.1e}")
     err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*rows))
     # The features of auto.strain_model_error: C1 s^2 and C3 ratio per support, C2 s^4, FLOOR.
     features = np.column_stack([s2 * cantilever, s2 * (1 - cantilever), s2**2,
@@ -184,30 +193,38 @@ def calibrate(quick):
                   bounds=[(0, None)] * features.shape[1])
     c_cant, c_pin, c2, c3_cant, c3_pin, floor = fit.x
     estimate = features @ fit.x
-    print(f"\nstrain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
-          f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, STRAIN_QUARTIC_COEFFICIENT = "
-          f"{c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = {{'cantilever': {c3_cant:.3g}, 'pinned': "
-          f"{c3_pin:.3g}}}, STRAIN_FLOOR = {floor:.2g}")
-    print(f"auto.py has {auto.STRAIN_SLOPE_COEFFICIENT}, {auto.STRAIN_QUARTIC_COEFFICIENT:g}, "
-          f"{auto.STRAIN_STEP_LOAD_COEFFICIENT}, {auto.STRAIN_FLOOR:g}")
+    report.line(f"Strain-model fit on {err.size} calibration scenes: STRAIN_SLOPE_COEFFICIENT = "
+                f"{{'cantilever': {c_cant:.3g}, 'pinned': {c_pin:.3g}}}, "
+                f"STRAIN_QUARTIC_COEFFICIENT = {c2:.3g}, STRAIN_STEP_LOAD_COEFFICIENT = "
+                f"{{'cantilever': {c3_cant:.3g}, 'pinned': {c3_pin:.3g}}}, STRAIN_FLOOR = "
+                f"{floor:.2g}.")
+    report.line(f"auto has {auto.STRAIN_SLOPE_COEFFICIENT}, "
+                f"{auto.STRAIN_QUARTIC_COEFFICIENT:g}, {auto.STRAIN_STEP_LOAD_COEFFICIENT}, "
+                f"{auto.STRAIN_FLOOR:g}.")
     measurable = err > 1e-4
     over = estimate[measurable] / err[measurable]
-    print(f"estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
-          f"min {over.min():.2f}")
+    report.line(f"Estimate / error where the error is > 1e-4: median {np.median(over):.2f}, "
+                f"min {over.min():.2f}.")
+    if write and not quick:
+        auto.write_strain_calibration({"cantilever": float(c_cant), "pinned": float(c_pin)},
+                                      float(c2), {"cantilever": float(c3_cant),
+                                                  "pinned": float(c3_pin)}, float(floor),
+                                      dict(scenes=int(err.size), software=__version__))
+        report.line(f"Wrote {auto.STRAIN_CALIBRATION_FILE}.")
 
 
-def validate(tol, quick):
+def validate(report, tol, quick):
     rows = []
-    print(f"{'scene':>30} {'auto model':>46} {'actual':>8} {'estim.':>8} {'strain':>8} "
-          f"{'truth?':>8} {'auto ms':>8} {'dec. ms':>8} {'dflt ms':>8} {'dflt err':>8} "
-          f"{'oracle':>24} {'orc ms':>7}")
-    for scene in scenes(VALIDATION, quick):
+    table = report.table(["scene", "auto model", "actual", "estim.", "strain", "truth?",
+                          "auto ms", "dec. ms", "dflt ms", "dflt err", "oracle", "orc ms"],
+                         widths=[30, 46, 8, 8, 8, 8, 8, 8, 8, 8, 24, 7])
+    for scene in scenes("validation", quick):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
         reference, at_defaults = truth(scene)
-        actual = auto.history_error(ds, reference, scene.beam.L)
+        actual = harness.relative_error(ds, reference, scene.beam.L)
         default = simulate(scene, formulation="proposed")
-        default_error = auto.history_error(default, reference, scene.beam.L)
+        default_error = harness.relative_error(default, reference, scene.beam.L)
         best = oracle(scene, reference, tol)
         row = dict(actual=actual, estimate=ds.attrs["error_estimate"],
                    claimed=ds.attrs["within_tolerance"], exact=ds.attrs["formulation"] == "exact",
@@ -217,34 +234,40 @@ def validate(tol, quick):
         rows.append(row)
         model = ds.attrs["model"].replace("proposed ", "").replace("generalized_alpha", "g-a")
         model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
-        print(f"{label(scene):>30} {model:>46} {actual:8.1e} {row['estimate']:8.1e} "
-              f"{row['strain']:8.1e} {auto.history_error(at_defaults, reference, scene.beam.L):8.1e} "
-              f"{row['run'] * 1e3:8.2f} {row['decision'] * 1e3:8.1f} {row['default'] * 1e3:8.2f} "
-              f"{default_error:8.1e} {best[0] if best else 'none':>24} "
-              f"{row['oracle'] * 1e3 if best else np.nan:7.2f}", flush=True)
+        table.row(label(scene), model, f"{actual:.1e}", f"{row['estimate']:.1e}",
+                  f"{row['strain']:.1e}",
+                  f"{harness.relative_error(at_defaults, reference, scene.beam.L):.1e}",
+                  f"{row['run'] * 1e3:.2f}", f"{row['decision'] * 1e3:.1f}",
+                  f"{row['default'] * 1e3:.2f}", f"{default_error:.1e}",
+                  best[0] if best else "none", f"{row['oracle'] * 1e3:.2f}" if best else "")
     col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     n = len(rows)
     ratio = col["actual"] / col["estimate"]
     has_oracle = np.isfinite(col["oracle"])
-    print(f"\n{n} scenes, tolerance {tol:g}; auto ran the exact beam on {col['exact'].sum()}")
-    print(f"within tolerance of the truth: {np.mean(col['actual'] <= tol):.0%} (target >= 95 %)")
-    print(f"estimate not optimistic by > {OPTIMISM:g}x: "
-          f"{np.mean(col['actual'] <= OPTIMISM * col['estimate']):.0%}; actual/estimate median "
-          f"{np.median(ratio):.2f}, max {ratio.max():.2f}")
+    report.line(f"- {n} scenes, tolerance {tol:g}; auto ran the exact beam on "
+                f"{col['exact'].sum()}")
+    report.line(f"- within tolerance of the truth: **{np.mean(col['actual'] <= tol):.0%}** "
+                f"(target >= 95 %)")
+    report.line(f"- estimate not optimistic by > {OPTIMISM:g}x: "
+                f"{np.mean(col['actual'] <= OPTIMISM * col['estimate']):.0%}; actual/estimate "
+                f"median {np.median(ratio):.2f}, max {ratio.max():.2f}")
     silent = (col["actual"] > tol) & (col["claimed"] == 1)
-    print(f"outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} of "
-          f"{(col['actual'] > tol).sum()} outside")
-    print(f"default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
-    print(f"auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
-          f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
-          f"{np.median(col['run'][has_oracle] / col['oracle'][has_oracle]):.2f}x (target <= 1.5x)")
-    print(f"auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x; "
-          f"decision cost / auto run cost: total {col['decision'].sum() / col['run'].sum():.1f}x, "
-          f"median {np.median(col['decision'] / col['run']):.1f}x")
-    ds, best, median = example_1_warm()
-    print(f"\nexample 1 (t_end 30 s), auto warm: {best * 1e3:.2f} ms best, {median * 1e3:.2f} ms "
-          f"median per simulate call (target <= 1 ms); model {ds.attrs['model']}, specialized "
-          f"{ds.attrs['specialize']}")
+    report.line(f"- outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} "
+                f"of {(col['actual'] > tol).sum()} outside")
+    report.line(f"- default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
+    report.line(f"- auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
+                f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
+                f"{np.median(col['run'][has_oracle] / col['oracle'][has_oracle]):.2f}x "
+                f"(target <= 1.5x)")
+    report.line(f"- auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x;"
+                f" decision cost / auto run cost: total "
+                f"{col['decision'].sum() / col['run'].sum():.1f}x, median "
+                f"{np.median(col['decision'] / col['run']):.1f}x")
+    calls = example_1_warm(report)
+    ds = calls.result
+    report.line(f"Example 1 (t_end 30 s), auto warm: {calls.best * 1e3:.2f} ms best, "
+                f"{calls.median * 1e3:.2f} ms median per simulate call (target <= 1 ms); model "
+                f"{ds.attrs['model']}, specialized {ds.attrs['specialize']}.")
 
 
 # The specialized loops whose compilation and saving set auto.COMPILE_COST and
@@ -258,47 +281,52 @@ SAVING_T_END = 300.0
 SAVING_REPEATS = 5
 
 
-def compile_cost():
+def compile_cost(report):
     """Cold compilation of a specialized RK4 loop (condensed and dynamic), with the generic loop
     compiled first so that only the specialization is timed; then the kernel time saved per step
     by the specialized loop against the generic one (best of SAVING_REPEATS each).  Run it with
     an empty NUMBA_CACHE_DIR, or the compilations are loads from disk."""
-    import os
-
-    print(f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default)')}")
+    report.line(f"NUMBA_CACHE_DIR={os.environ.get('NUMBA_CACHE_DIR', '(default)')}")
     scene = paper_example(1, t_end=SAVING_T_END)
+    short = paper_example(1, t_end=1.0)
+    table = report.table(["axial", "modes", "generic first call (s)",
+                          "specialized first call (s)", "steps", "generic (ms)",
+                          "specialized (ms)", "saving (ns/step)"])
     for axial, dt in COMPILE_STEPS.items():
         options = dict(formulation="proposed", modes=COMPILE_MODES, axial=axial, dt=dt)
-        short = paper_example(1, t_end=1.0)
-        started = time.perf_counter()
-        simulate(short, specialize=False, **options)
-        generic_compile = time.perf_counter() - started
-        started = time.perf_counter()
-        simulate(short, specialize=True, **options)
-        special_compile = time.perf_counter() - started
-        kernel = {}
-        for spec in (False, True):
-            runs = [simulate(scene, specialize=spec, **options) for _ in range(SAVING_REPEATS)]
-            kernel[spec] = min(run_cost(ds) for ds in runs)
-            steps = runs[0].attrs["steps"]
-        saving = (kernel[False] - kernel[True]) / steps
-        print(f"{axial:>9} modes {COMPILE_MODES}: generic first call {generic_compile:.1f} s, "
-              f"specialized first call {special_compile:.1f} s; {steps} steps: generic "
-              f"{kernel[False] * 1e3:.2f} ms, specialized {kernel[True] * 1e3:.2f} ms, saving "
-              f"{saving * 1e9:.0f} ns/step", flush=True)
+        generic_compile = harness.timed(lambda: simulate(short, specialize=False, **options))
+        special_compile = harness.timed(lambda: simulate(short, specialize=True, **options))
+        kernel = {spec: harness.timed(lambda: simulate(scene, specialize=spec, **options),
+                                      SAVING_REPEATS, clock=run_cost)
+                  for spec in (False, True)}
+        steps = kernel[False].result.attrs["steps"]
+        saving = (kernel[False].best - kernel[True].best) / steps
+        table.row(axial, str(COMPILE_MODES), f"{generic_compile.best:.1f}",
+                  f"{special_compile.best:.1f}", steps, f"{kernel[False].best * 1e3:.2f}",
+                  f"{kernel[True].best * 1e3:.2f}", f"{saving * 1e9:.0f}")
     # A further mode set: what the specialized loops share is compiled by now.
     for axial, dt in COMPILE_STEPS.items():
-        started = time.perf_counter()
-        simulate(paper_example(1, t_end=1.0), formulation="proposed", modes=FURTHER_MODES,
-                 axial=axial, dt=dt, specialize=True)
-        print(f"{axial:>9} modes {FURTHER_MODES}: specialized first call "
-              f"{time.perf_counter() - started:.1f} s", flush=True)
+        further = harness.timed(lambda: simulate(short, formulation="proposed",
+                                                 modes=FURTHER_MODES, axial=axial, dt=dt,
+                                                 specialize=True))
+        report.line(f"{axial} modes {FURTHER_MODES}: specialized first call "
+                    f"{further.best:.1f} s")
 
 
-def main():
+SECTIONS = {"example_1": ("auto-example-1", "auto on example 1, warm"),
+            "compile_cost": ("auto-compile-cost", "auto's compile cost and specialized saving"),
+            "calibration": ("auto-calibration", "auto's strain-model calibration"),
+            "validation": ("auto-validation", "auto against the truth (the exact beam): the "
+                                              "validation grid")}
+
+
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--tolerance", type=float, default=auto.DEFAULT_TOLERANCE)
+    parser.add_argument("--write", action="store_true",
+                        help="with --calibration: write the fitted coefficients to "
+                             "sweepbeam/auto/strain_calibration.json")
     parser.add_argument("--calibration", action="store_true",
                         help="the calibration grid (Omega_s 2, 7; T_s 0, 6, 20; L 6, 12) and the "
                              "strain-model fit")
@@ -307,18 +335,27 @@ def main():
                              "(run with an empty NUMBA_CACHE_DIR)")
     parser.add_argument("--example-1", action="store_true",
                         help="only example 1 (t_end 30 s) decided and run warm (target <= 1 ms)")
-    args = parser.parse_args()
+    harness.add_docs_flag(parser)
+    args = parser.parse_args(argv)
+    mode = ("example_1" if args.example_1 else "compile_cost" if args.compile_cost else
+            "calibration" if args.calibration else "validation")
+    section, title = SECTIONS[mode]
+    report = harness.Report(section, title, script=__file__, argv=argv,
+                            prefix="NUMBA_CACHE_DIR=$(mktemp -d)" if args.compile_cost else "")
     if args.example_1:
-        ds, best, median = example_1_warm(repeats=300)
-        print(f"example 1 (t_end 30 s), auto warm: {best * 1e3:.3f} ms best, {median * 1e3:.3f} "
-              f"ms median of 300 whole calls; kernel {ds.attrs['kernel_time'] * 1e3:.3f} ms "
-              f"(the last call); model {ds.attrs['model']}")
+        calls = example_1_warm(report, repeats=300)
+        ds = calls.result
+        report.line(f"Example 1 (t_end 30 s), auto warm: **{calls.best * 1e3:.3f} ms** best, "
+                    f"{calls.median * 1e3:.3f} ms median of {len(calls.seconds)} whole calls "
+                    f"(target <= 1 ms); kernel {ds.attrs['kernel_time'] * 1e3:.3f} ms (the last "
+                    f"call); model {ds.attrs['model']}.")
     elif args.compile_cost:
-        compile_cost()
+        compile_cost(report)
     elif args.calibration:
-        calibrate(args.quick)
+        calibrate(report, args.quick, args.write)
     else:
-        validate(args.tolerance, args.quick)
+        validate(report, args.tolerance, args.quick)
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

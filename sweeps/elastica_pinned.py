@@ -34,7 +34,7 @@ MODES = (6, 10, 7, 10)
 def config(formulation):
     # The exact beam has no modes; the config's (its hash) names classify's reference modes.
     modes = MODES if formulation == "proposed" else (4, 6, 5, 6)
-    return dict(support="pinned", formulations=[formulation], t_end=T_END, history_interval=0.05,
+    return dict(support="pinned", formulations=[formulation], t_end=T_END, output_interval=0.05,
                 grid=GRID, modes=list(modes), axial="condensed")
 
 

@@ -31,7 +31,7 @@ SWINGS = (0.25, 0.5, 0.75, 1.0)  # the swing / L bounds of the table's columns
 
 def config(formulation, **options):
     return dict(support="cantilever", formulations=[formulation], t_end=T_END,
-                history_interval=0.05, grid=GRID, **options)
+                output_interval=0.05, grid=GRID, **options)
 
 
 def swept(name, cfg, work, workers):

@@ -39,7 +39,7 @@ DIVERGED_AT = 3.0  # where diverged scenes are drawn (error axis)
 
 def config():
     return dict(support="cantilever", formulations=list(COMPARED) + ["exact"],
-                t_end=T_END, history_interval=0.05, grid=GRID, elements=EXACT_ELEMENTS)
+                t_end=T_END, output_interval=0.05, grid=GRID, elements=EXACT_ELEMENTS)
 
 
 def errors(workers):

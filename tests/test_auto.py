@@ -61,17 +61,17 @@ def test_a_cached_decision_gives_the_same_run():
     assert again.attrs["error_estimate_step"] == first.attrs["error_estimate_step"]
     assert "cache" in again.attrs["error_estimate_modes_source"]
     # A cached decision whose peak the run does not reproduce is not trusted: decided afresh.
-    key, decision = next(iter(auto._DECISIONS.items()))
-    auto._DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
+    key, decision = next(iter(auto.PROCESS_DECISIONS.items()))
+    auto.PROCESS_DECISIONS[key] = auto.replace(decision, peak=2 * decision.peak)
     doubted = simulate(scene, formulation="auto", specialize=False)
     assert doubted.attrs["decision_cached"] == 0
-    assert doubted.attrs["error_estimate_modes_source"] == "this run's own decision"
+    assert "cache" not in doubted.attrs["error_estimate_modes_source"]  # decided afresh
 
 
 def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
     grid = dict(omega_s=[2.0, 5.0], T_s=[4.0], L=[8.0, 10.0])
     ds = sweep(dict(support="cantilever", formulations=["auto"], t_end=6.0,
-                    history_interval=0.01, grid=grid), progress=False)
+                    output_interval=0.01, grid=grid), progress=False)
     assert ds.model.dims == ds.error_estimate.dims == ("formulation", "omega_s", "T_s", "L")
     assert np.isfinite(ds.error_estimate).all()
     for w in grid["omega_s"]:
@@ -93,24 +93,19 @@ def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
             np.testing.assert_array_equal(ds.u2_probe.sel(**at).values, alone.u2_probe.values)
 
 
-def test_a_sweeps_decisions_on_threads_are_the_serial_ones():
-    """rho and E doubled together keep every dimensionless number: those scenes share a
-    decision key, so the plan has deciders and followers (auto.choose's cache hits)."""
-    from sweepbeam.engine import resolve_config
-    from sweepbeam.engine._plan import ScenePlan
-
-    cfg = resolve_config(dict(support="cantilever", formulations=["auto"], t_end=2.0,
-                              grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0],
-                                        rho=[1.2, 2.4], E=[7e10, 1.4e11])))
-    plans = [ScenePlan(cfg, threads=k) for k in (1, 3)]
-    scenes = [plans[0].scene(flat) for flat in range(plans[0].n_scenes)]
-    keys = {auto.decision_key(sc, cfg.tolerance, cfg.output_interval) for sc in scenes}
-    assert len(keys) < len(scenes)  # some scenes follow another's decision
-    serial, threaded = plans
-    np.testing.assert_array_equal(serial.model_names(), threaded.model_names())
-    for name in ("scene_dt", "scene_stride", "error_estimate", "error_estimate_strain",
-                 "scene_model", "order"):
-        np.testing.assert_array_equal(getattr(serial, name), getattr(threaded, name), name)
+def test_an_auto_sweeps_decisions_do_not_depend_on_its_batches_or_workers():
+    """The decisions run in the sweep's tasks (sweepbeam/auto/_batch.py): one scene a batch on
+    one worker and every scene in one batch on two give the same models, steps, estimates and
+    histories.  rho and E doubled together keep every dimensionless number, so some scenes
+    share a decision key (in simulate, a cache hit) and must still decide alike."""
+    config = dict(support="cantilever", formulations=["auto"], t_end=2.0, history_interval=0.01,
+                  grid=dict(omega_s=[1.0, 2.0], T_s=[2.0], L=[6.0], rho=[1.2, 2.4],
+                            E=[7e10, 1.4e11]))
+    one = sweep(config, batch_size=1, workers=1, progress=False)
+    all_ = sweep(config, batch_size=64, workers=2, progress=False)
+    for name in ("model", "dt", "error_estimate", "error_estimate_strain", "within_tolerance",
+                 "u2_probe", "u2_min", "status"):
+        np.testing.assert_array_equal(one[name].values, all_[name].values, name)
 
 
 def test_a_finished_auto_sweep_is_reused_without_deciding_again(tmp_path, monkeypatch):
@@ -195,9 +190,9 @@ def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():
     assert ds.attrs["error_estimate"] <= tolerance
     # Against the exact beam at 4x the elements and a quarter of the chosen step: the estimate
     # (step halving + the mesh's bound) is not optimistic by more than the issue's 3x.
-    dt, stride = ds.attrs["dt"], ds.attrs["output_every"]
+    dt = ds.attrs["dt"]
     fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
-                    output_every=4 * stride)
+                    output_interval=ds.attrs["output_interval"])
     actual = auto.history_error(ds, fine, scene.beam.L)
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (actual, ds.attrs["error_estimate"])
 

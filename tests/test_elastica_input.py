@@ -27,9 +27,16 @@ def test_mode_counts_of_a_wrong_type_are_named(modes):
 @pytest.mark.parametrize("quadrature,kind", [(7, ValueError), (97, ValueError),
                                              (12.0, TypeError), ("12", TypeError)])
 def test_quadrature_is_checked_against_the_modes(quadrature, kind):
-    # six modes need at least eight points
-    with pytest.raises(kind, match=r"quadrature must be an integer in \[8, 96\]"):
+    # six modes need at least eight points: the run says so with the count; the table's check
+    # (a type, past 96) before the modes are known, with the bound in words
+    with pytest.raises(kind, match=r"^quadrature must be an integer in \[(8|modes \+ 2), 96\]"):
         sb.simulate(EXAMPLE, formulation="elastica", modes=6, quadrature=quadrature)
+
+
+def test_sweep_config_refuses_the_elastica_keys_without_it():
+    config = dict(support="cantilever", formulations=["proposed"], t_end=1.0, quadrature=12)
+    with pytest.raises(ValueError, match="^quadrature applies to formulation 'elastica' only"):
+        sb.sweep(config, progress=False)
 
 
 def test_options_of_other_formulations_are_refused():
@@ -51,8 +58,10 @@ def test_the_pinned_beam_is_refused_with_its_reason():
 
 
 @pytest.mark.parametrize("key,value,message", [
-    ("elastica_modes", 0, r"elastica_modes: modes must be an integer in \[1, 16\]"),
-    ("quadrature", 3, r"quadrature: quadrature must be an integer in \[8, 96\]"),
+    ("elastica_modes", 0, r"^elastica_modes must be an integer in \[1, 16\]"),
+    ("elastica_modes", [6], r"^elastica_modes must be one integer in \[1, 16\]"),
+    ("quadrature", 3, r"^quadrature must be an integer in \[8, 96\]"),
+    ("quadrature", 97, r"^quadrature must be an integer in \[modes \+ 2, 96\]"),
 ])
 def test_sweep_config_checks_the_elastica_keys(key, value, message):
     config = dict(support="cantilever", formulations=["elastica"], t_end=1.0, **{key: value})
@@ -89,7 +98,7 @@ def test_a_warm_call_repeats_itself_to_the_bit():
 def test_sweep_runs_elastica_scenes_as_simulate_does():
     grid = dict(omega_s=[2.0, 6.0], T_s=[0.0, 1.5], L=[8.0, 10.0])
     config = dict(support="cantilever", formulations=["elastica"], t_end=2.0,
-                  history_interval=0.01, grid=grid)
+                  output_interval=0.01, grid=grid)
     # batch sizes 1 and 8 (the whole grid): a scene's result does not depend on its batch
     results = [sb.sweep(config, workers=1, batch_size=size, progress=False) for size in (1, 8)]
     for result in results:

@@ -40,7 +40,7 @@ BAD = [
     (with_(grid_L=[0.0, 10.0]), "grid.L"),
     (with_(grid_L=[10.0, 10.0]), "grid.L"),
     (with_(grid_omega_s=["fast"]), "grid.omega_s[0]"),
-    (with_(formulations=["proposed", "elastica"]), "formulations"),
+    (with_(formulations=["proposed", "abaqus"]), "formulations"),
     (with_(formulations=[]), "formulations"),
     (with_(formulations=["hdv", "hdv"]), "formulations"),
     (with_(support="clamped"), "support"),
@@ -81,8 +81,8 @@ def test_bad_execution_options_are_named(option, value, monkeypatch):
 
 def test_local_options_with_a_cluster_are_refused(monkeypatch):
     monkeypatch.setattr(SWEEP_MODULE, "_compute", lambda *a, **k: pytest.fail("computed"))
-    with pytest.raises(ValueError, match="workers and executor"):
-        sb.sweep(GOOD, scheduler="tcp://127.0.0.1:8786", workers=2)
+    with pytest.raises(ValueError, match="workers and scheduler"):
+        sb.sweep(GOOD, address="tcp://127.0.0.1:8786", workers=2)
 
 
 def test_ranges_resolve_to_their_values_and_equal_configs_hash_alike():

@@ -14,14 +14,12 @@ that groups the models (:attr:`ScenePlan.order`); a job carries the flat indices
 """
 import math
 import os
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
 
 import numpy as np
 
 from .. import auto, elastica, exact
 from ..formulations import ELASTICA, EXACT
-from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequencies
+from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
 from .._validation import check_work, whole_intervals
 from ._batch import kernel_inputs, model_of
 from ._grid import UNITS
@@ -44,10 +42,10 @@ def model_key(choice, scene):
 
 def _elastica_choice(cfg):
     """The elastica's model in a sweep: its mode count and Gauss points in ``modes``, its own
-    integrator (the config's integrator names the modal formulations')."""
-    n = elastica.check_modes(cfg.elastica_modes)
+    integrator (the config's integrator names the modal formulations'), specialized."""
+    n = cfg.elastica_modes
     return auto.ModelChoice(ELASTICA, (n, elastica.check_quadrature(cfg.quadrature, n)),
-                            "inextensible", elastica.DEFAULT_INTEGRATOR, np.nan, True)
+                            elastica.AXIAL, elastica.DEFAULT_INTEGRATOR, np.nan, True)
 
 
 def _usable_cores():
@@ -85,7 +83,6 @@ class ScenePlan:
         self.dims = config.dims
         self.step_dims = ("formulation",) + tuple(a for a in config.axes if a in STEP_SCALARS)
         self._fixed = fixed_dt
-        self._steps = {}  # (formulation, model, scales, peak spin) -> (dt, stride, w_a, w_b)
         self._plan_steps(n_intervals, max_steps)
         self._decide()
         self._check_work(self.n_steps, max_steps,
@@ -120,10 +117,10 @@ class ScenePlan:
             choice = (_elastica_choice(cfg) if formulation == ELASTICA else
                       auto.ModelChoice(formulation, tuple(cfg.modes), cfg.axial, cfg.integrator,
                                        np.nan, cfg.specialize))
-            for sub in np.ndindex(shape[1:]):
-                scene = self.grid.scene(self._step_index(sub))
-                key = model_key(choice, scene)
-                dt, stride, w_a, w_b = self._step(key, scene)
+            subs = list(np.ndindex(shape[1:]))
+            scenes = [self.grid.scene(self._step_index(sub)) for sub in subs]
+            keys = [model_key(choice, scene) for scene in scenes]
+            for sub, key, (dt, stride, w_a, w_b) in zip(subs, keys, self._steps(keys, scenes)):
                 # One point past the limit is refused by name (and before its stride could
                 # overflow int64).
                 where = ", ".join(f"{a} = {cfg.axes[a][i]:g} {UNITS[a]}"
@@ -142,35 +139,45 @@ class ScenePlan:
             self.models.append((f,) + key)
         return self._model_index[f, key]
 
-    def _step(self, key, scene):
-        """(dt, stride, omega_axial_max, omega_bending_max) of a scene of model ``key``, by
-        simulate's rules; cached by everything it depends on."""
-        cfg, beam = self.config, scene.beam
-        cached = (key, beam.c_axial, beam.c_bending, scene.spin.omega_max)
-        if cached not in self._steps:
-            choice, body = key
+    def _steps(self, keys, scenes):
+        """(dt, stride, omega_axial_max, omega_bending_max) of each scene (of model ``keys[i]``)
+        by simulate's rules: the frequencies of a model's scenes in one call (steps.py's
+        frequency_bounds, which gives each scene simulate's numbers)."""
+        cfg = self.config
+        out = [None] * len(scenes)
+        by_model = {}
+        for i, key in enumerate(keys):
+            by_model.setdefault(key, []).append(i)
+        for (choice, body), points in by_model.items():
             if choice.formulation == EXACT:  # no modal frequencies
-                dt, stride = exact.step_and_stride(self._fixed, beam, cfg.support,
-                                                   exact.string_speed(scene),
-                                                   cfg.output_interval)
-                self._steps[cached] = (dt, stride, np.nan, np.nan)
-            elif choice.formulation == ELASTICA:  # no axial frequencies
+                for i in points:
+                    scene = scenes[i]
+                    dt, stride = exact.step_and_stride(self._fixed, scene.beam, cfg.support,
+                                                       exact.string_speed(scene),
+                                                       cfg.output_interval)
+                    out[i] = (dt, stride, np.nan, np.nan)
+                continue
+            if choice.formulation == ELASTICA:  # no axial frequencies
                 model = elastica.build_model(*choice.modes, body)
-                dt, stride = elastica.step_and_stride(
-                    model, beam, scene.spin.omega_max, choice.integrator, self._fixed, None,
-                    cfg.t_end, cfg.output_interval)
-                self._steps[cached] = (dt, stride, np.nan, elastica.highest_frequency(
-                    model, beam.c_bending, scene.spin.omega_max))
-            else:
-                model = model_of(cfg.support, choice.formulation, choice.modes,
-                                 cfg.constant_strain, choice.axial, False, body)
-                w_a, w_b = step_frequencies(model, beam.c_axial, beam.c_bending,
-                                            scene.spin.omega_max, cfg.support, cfg.modes,
-                                            cfg.constant_strain, cfg.axial, body)
-                dt, stride = step_and_stride(cfg.integrator, self._fixed, w_a, w_b,
-                                             cfg.output_interval)
-                self._steps[cached] = (dt, stride, w_a, w_b)
-        return self._steps[cached]
+                for i in points:
+                    beam, omega_max = scenes[i].beam, scenes[i].spin.omega_max
+                    dt, stride = elastica.step_and_stride(
+                        model, beam, omega_max, choice.integrator, self._fixed, None, cfg.t_end,
+                        cfg.output_interval)
+                    out[i] = (dt, stride, np.nan, elastica.highest_frequency(
+                        model, beam.c_bending, omega_max))
+                continue
+            model = model_of(cfg.support, choice.formulation, choice.modes, cfg.constant_strain,
+                             choice.axial, False, body)
+            beams = [scenes[i].beam for i in points]
+            w_a, w_b = step_frequency_bounds(
+                model, [b.c_axial for b in beams], [b.c_bending for b in beams],
+                [scenes[i].spin.omega_max for i in points], cfg.support, cfg.modes,
+                cfg.constant_strain, cfg.axial, body)
+            for i, a, b in zip(points, w_a.tolist(), w_b.tolist()):
+                out[i] = step_and_stride(cfg.integrator, self._fixed, a, b,
+                                         cfg.output_interval) + (a, b)
+        return out
 
     def over_grid(self, step_array):
         """A per-scene (flat) copy of an array over the step grid."""
@@ -219,71 +226,51 @@ class ScenePlan:
             position = int(np.flatnonzero(left & (group == m))[0])
             yield self.job(position, position + 1)
 
+    @property
+    def auto_max_dt(self):
+        """The longest step auto may take: simulate's (up to 4 output intervals, dividing
+        t_end), so that a sweep's scene is its simulate call; with histories, the interval,
+        so that every scene samples on the sweep's one time axis."""
+        cfg = self.config
+        if cfg.history_interval is not None:
+            return cfg.output_interval
+        return auto.largest_dividing_step(cfg.t_end, cfg.output_interval)
+
     def _decide(self):
-        """Per-scene models of the "auto" formulations, and the order that groups the models."""
+        """Per-scene models of the "auto" formulations, and the order that groups the models.
+
+        An auto scene is grouped by the model the atlas proposes for it (sweepbeam/auto/, its
+        decision before any run; the scenes it cannot decide so, by runs, form a group of their
+        own); the decisions themselves, with their shadow runs and escalations, run in the
+        batches' tasks (sweepbeam/auto/_batch.py), on the workers, and are checkpointed with
+        the batches' results, so that a resume never decides again.  The steps and models here
+        are the proposals'; the dataset takes each scene's from its batch."""
         cfg = self.config
         n = self.n_scenes
         # Every scene's step, stride and model (fixed formulations: from the step grid).
         self.scene_dt = self.over_grid(self.dt)
         self.scene_stride = self.over_grid(self.stride)
         self.scene_model = self.over_grid(self.step_model)
-        self.error_estimate = np.full(n, np.nan)
-        self.error_estimate_strain = np.full(n, np.nan)
-        steps_of = {}
         per_formulation = n // len(cfg.formulations)
         for f, name in enumerate(cfg.formulations):
             if name != auto.AUTO:
                 continue
-            flats = range(f * per_formulation, (f + 1) * per_formulation)
-            for flat, (scene, choice, est) in zip(flats, self._choices(flats)):
-                self.scene_dt[flat] = choice.dt
-                self.scene_stride[flat] = int(round(cfg.output_interval / choice.dt))
-                self.error_estimate[flat] = est.total
-                self.error_estimate_strain[flat] = est.strain
-                m = self._model_id(f, model_key(choice, scene))
-                self.scene_model[flat] = m
-                steps_of[m] = steps_of.get(m, 0) + cfg.t_end / self.scene_dt[flat]
-        # A model of the auto formulation runs specialized when its scenes' steps pay for the
-        # compilation (or it is compiled already): the group is the workload.
-        for m, steps in steps_of.items():
-            f, choice, body = self.models[m]
-            self.models[m] = (f, replace(choice, specialize=auto.should_specialize(
-                choice, cfg.support, steps, lanes=True)), body)
+            for flat in range(f * per_formulation, (f + 1) * per_formulation):
+                scene = self.scene(flat)
+                proposal = auto.propose(scene, cfg.tolerance, self.auto_max_dt,
+                                        cfg.output_interval)
+                choice = auto.BY_RUNS if proposal is None else proposal.choice
+                if proposal is not None:
+                    self.scene_dt[flat] = choice.dt
+                    self.scene_stride[flat] = auto.stride(choice.dt, cfg.output_interval)
+                else:  # its step is known once it is decided: at least the interval's
+                    self.scene_dt[flat] = cfg.output_interval
+                    self.scene_stride[flat] = 1
+                self.scene_model[flat] = self._model_id(f, model_key(choice, scene))
         # Positions: scenes of one formulation stay together (C order of the formulation axis);
         # within it they are ordered by model (stable, so by flat index next).
         self.order = np.lexsort((np.arange(n), self.scene_model, np.unravel_index(
             np.arange(n), self.shape)[0]))
-
-    def _choices(self, flats):
-        """(scene, choice, estimate) of each scene ``flats`` of an auto formulation, decided on
-        ``self.threads`` threads (the kernels release the GIL, and a decision's time is mostly
-        its runs').  The result depends on the config only, not on the threads: the first scene
-        of each decision key (in flat order) decides it into this plan's own cache, all of them
-        at once, and only then do the others run against the finished cache, which they read
-        and never write (auto.choose)."""
-        cfg = self.config
-        decisions = {}
-        flats = list(flats)
-        first = {}  # decision key -> the position of its first scene
-        decider_of = [first.setdefault(auto.decision_key(self.scene(flat), cfg.tolerance,
-                                                          cfg.output_interval), i)
-                      for i, flat in enumerate(flats)]
-        deciders = sorted(first.values())
-        followers = [i for i, decider in enumerate(decider_of) if decider != i]
-
-        def choose(i):
-            scene = self.scene(flats[i])
-            choice, _, est, _, _ = auto.choose(scene, cfg.tolerance, cfg.output_interval,
-                                               cfg.output_interval, specialize=False,
-                                               decisions=decisions)
-            return scene, choice, est
-
-        chosen = [None] * len(flats)
-        with ThreadPoolExecutor(max_workers=self.threads) as pool:
-            for group in (deciders, followers):
-                for i, result in zip(group, pool.map(choose, group)):
-                    chosen[i] = result
-        return chosen
 
     def scene(self, flat):
         """The Scene of the scene with flat index ``flat`` (made now, held by nobody)."""
@@ -313,8 +300,16 @@ class ScenePlan:
         models = np.unique(self.scene_model[index])
         if models.size != 1:
             raise ValueError(f"batch {start}..{stop} spans {models.size} models")
-        _, model, body = self.models[models[0]]
+        f, model, body = self.models[models[0]]
         cfg = self.config
+        scenes = [self.grid.scene(at) for at in zip(*np.unravel_index(index, self.shape)[1:])]
+        if cfg.formulations[f] == auto.AUTO:
+            return dict(
+                support=cfg.support, formulation=auto.AUTO, start=int(start), stop=int(stop),
+                index=index, scenes=scenes, tolerance=cfg.tolerance,
+                output_interval=cfg.output_interval, n_out=self.n_out,
+                record=cfg.history_interval is not None, max_dt=self.auto_max_dt,
+                **kernel_inputs(scenes))
         return dict(
             support=cfg.support, formulation=model.formulation, modes=model.modes,
             constant_strain=cfg.constant_strain, axial=model.axial, specialize=model.specialize,
@@ -323,8 +318,7 @@ class ScenePlan:
             start=int(start), stop=int(stop), index=index,
             dt=self.scene_dt[index], stride=self.scene_stride[index],
             n_out=self.n_out, record=cfg.history_interval is not None,
-            **kernel_inputs([self.grid.scene(at) for at in zip(*np.unravel_index(
-                index, self.shape)[1:])]))
+            **kernel_inputs(scenes))
 
     def scene_labels(self, start, stop):
         """'(formulation, axis=value, ...)' of the scenes at positions start..stop-1."""
