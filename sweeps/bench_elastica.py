@@ -1,79 +1,90 @@
 """The elastica's whole simulate call beside the proposed method's and the exact beam's, in one
 run, warm (docs/elastica.md, "Speed").
 
-    python sweeps/bench_elastica.py               # ~2 min
+    python sweeps/bench_elastica.py                # ~2 min on an idle machine
     python sweeps/bench_elastica.py --rounds 9
+    python sweeps/bench_elastica.py --write-docs   # and its section of docs/benchmarks.md
 
 Two scenes: the paper's example 1 over 30 s (a swing of 0.06 L) and a large swing (L = 14 m
-spun to 4 rad/s in 5 s, 30 s: 0.58 L, where the proposed method diverges).  Each call is the
-whole ``sweepbeam.simulate`` a user waits for: the elastica at its defaults, the proposed
-method condensed and specialized at its default step, the exact beam at its defaults.  The
-calls are warmed first, then timed in alternating rounds (a burst of other work lands on one
-round, not on one formulation); the best round of each is reported with its ratio to the
-others, and each run's error against the exact beam (peak and history, fractions of its peak).
-The machine's load is printed: on a shared machine the figures are noisy.
+spun to 4 rad/s in 5 s, 30 s: about 0.58 L, where the proposed method diverges).  Each call is
+the whole ``sweepbeam.simulate`` a user waits for: the elastica at its defaults, the proposed
+method condensed and specialized at its default step, the exact beam at its defaults.  The calls
+are warmed first (compiled or loaded, plans remembered), then timed in alternating rounds (a
+burst of other work lands on one round, not on one formulation); the best of each is reported
+with the ratios issue 24 sets (the elastica at most 10x the proposed method's call, at least
+100x cheaper than the exact beam's), and each run's error against the exact beam: the peak and
+the whole history (sweepbeam.auto.history_error), fractions of the exact peak.  The exact beam
+at its default mesh is the reference here; its own error is docs/exact.md's.  The load average
+is recorded: on a shared machine the times are noisy.
 """
 import argparse
-import os
-import time
 
 import numpy as np
 
 import sweepbeam as sb
+
+import _harness as harness
 
 SCENES = {
     "example 1, 30 s": sb.paper_example(1, t_end=30.0),
     "L = 14 m, 4 rad/s in 5 s, 30 s": sb.Scene(sb.Beam(L=14.0, **sb.scenes.PAPER_MATERIAL),
                                                "cantilever", sb.SpinUp(4.0, 5.0), 30.0),
 }
+ELASTICA = "elastica"
+PROPOSED = "proposed (condensed, specialized)"
+EXACT = "exact"
 CALLS = {
-    "elastica": dict(formulation="elastica"),
-    "proposed (condensed, specialized)": dict(formulation="proposed", axial="condensed",
-                                              specialize=True),
-    "exact": dict(formulation="exact"),
+    ELASTICA: dict(formulation="elastica"),
+    PROPOSED: dict(formulation="proposed", axial="condensed", specialize=True),
+    EXACT: dict(formulation="exact"),
 }
+# Calls a round: the exact beam's take seconds, one is enough; the others' milliseconds.
+PER_ROUND = {ELASTICA: 3, PROPOSED: 3, EXACT: 1}
 
 
-def timed(scene, options, rounds):
-    """(best whole-call time in s, the last run) over ``rounds`` calls."""
-    best, run = np.inf, None
-    for _ in range(rounds):
-        started = time.perf_counter()
-        run = sb.simulate(scene, **options)
-        best = min(best, time.perf_counter() - started)
-    return best, run
+def peak(u2):
+    return float(np.max(np.abs(u2)))
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5, help="timed rounds (default 5)")
+    harness.add_docs_flag(parser)
     args = parser.parse_args(argv)
-    print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())} "
-          f"on {os.cpu_count()} cores")
+    report = harness.Report("elastica", "The elastica's whole call beside the proposed "
+                            "method's and the exact beam's", script=__file__, argv=argv)
+    report.line(f"The whole `simulate` call, warm, best of {args.rounds} alternating rounds; "
+                f"errors against the exact beam at its defaults, fractions of its peak.  "
+                f"Targets (issue 24): at most 10x the proposed method's call, at least 100x "
+                f"cheaper than the exact beam's.")
     for label, scene in SCENES.items():
-        runs = {name: sb.simulate(scene, **options) for name, options in CALLS.items()}  # warm
-        best = {name: np.inf for name in CALLS}
-        for _ in range(args.rounds):  # alternating: one round of each formulation at a time
-            for name, options in CALLS.items():
-                seconds, runs[name] = timed(scene, options, 1 if name == "exact" else 3)
-                best[name] = min(best[name], seconds)
-        exact = runs["exact"].u2_probe.values
-        peak = float(np.max(np.abs(exact)))
-        print(f"\n{label}: exact peak |u2| {peak:.4g} m ({peak / scene.beam.L:.3f} L)")
-        print(f"{'':36s} {'whole call':>11s} {'steps':>7s} {'status':>14s} {'peak error':>11s}"
-              f" {'history error':>14s}")
+        calls = {name: (lambda options=options: sb.simulate(scene, **options))
+                 for name, options in CALLS.items()}
+        for call in calls.values():
+            call()  # warm: compiled or loaded, plans remembered
+        best, runs = {name: np.inf for name in CALLS}, {}
+        for _ in range(args.rounds):  # one round of each formulation at a time
+            for name, call in calls.items():
+                timing = harness.timed(call, PER_ROUND[name])
+                best[name] = min(best[name], timing.best)
+                runs[name] = timing.result
+        exact = runs[EXACT]
+        exact_peak = peak(exact.u2_probe.values)
+        report.line(f"\n{label}: exact peak |u2| {exact_peak:.4g} m "
+                    f"({exact_peak / scene.beam.L:.3f} L)")
+        table = report.table(["formulation", "whole call (ms)", "steps", "status",
+                              "peak error", "history error"], widths=[36, 16, 8, 14, 11, 14])
         for name, run in runs.items():
+            ok = not harness.failed(run)
             u2 = run.u2_probe.values
-            ok = run.attrs["status"] == "ok"
-            peak_error = abs(np.max(np.abs(u2)) / peak - 1.0) if ok else np.nan
-            history = np.max(np.abs(u2 - exact)) / peak if ok else np.nan
-            print(f"{name:36s} {1e3 * best[name]:9.2f} ms {run.attrs['steps']:7d} "
-                  f"{run.attrs['status']:>14s} {peak_error:11.1e} {history:14.1e}")
-        ratio_proposed = best["elastica"] / best["proposed (condensed, specialized)"]
-        ratio_exact = best["exact"] / best["elastica"]
-        print(f"elastica: {ratio_proposed:.1f}x the proposed method's call (target <= 10x), "
-              f"{ratio_exact:.0f}x cheaper than the exact beam's (target >= 100x)")
-    print(f"\nload average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+            peak_error = abs(peak(u2) / exact_peak - 1.0) if ok else np.nan
+            history = harness.relative_error(run, exact, scene.beam.L) if ok else np.nan
+            table.row(name, f"{1e3 * best[name]:.2f}", f"{run.attrs['steps']}",
+                      run.attrs["status"], f"{peak_error:.1e}", f"{history:.1e}")
+        report.line(f"elastica: {best[ELASTICA] / best[PROPOSED]:.1f}x the proposed method's "
+                    f"call (target <= 10x), {best[EXACT] / best[ELASTICA]:.0f}x cheaper than "
+                    f"the exact beam's (target >= 100x)")
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":
