@@ -1,7 +1,7 @@
 """The attrs that say what auto chose and how far off it believes the run is."""
 from functools import lru_cache
 
-from ._choice import EXACT
+from ._choice import ELASTICA, EXACT
 from ._estimates import STRAIN_CALIBRATION
 
 
@@ -21,6 +21,12 @@ def _estimate_attrs(choice, est, tolerance, cached, basis):
                        f"estimate {est.modal_strain:.3g} over what the modal estimates left of "
                        f"the tolerance {tolerance:g}, or the modal model diverged; "
                        f"calibration {STRAIN_CALIBRATION})")
+    elif choice.formulation == ELASTICA:
+        strain_note = (f"elastica: the von Karman strain was out of its depth here (its "
+                       f"estimate {est.modal_strain:.3g}, or the modal model diverged; "
+                       f"calibration {STRAIN_CALIBRATION}); the elastica's kinematics are "
+                       f"exact, its strain term ({est.strain:.3g}) the stretch it neglects "
+                       f"(docs/elastica.md)")
     elif strain_ok:
         strain_note = (f"von Karman strain within tolerance by the rotation and stretch "
                        f"measures (calibration {STRAIN_CALIBRATION})")

@@ -12,13 +12,14 @@ from collections import defaultdict
 
 import numpy as np
 
+from .. import elastica
 from ..body import body_of
 from ..exact import build_mesh, integrate_exact
 from ..formulations import build_model
 from ..kernels.batch import N_SUMMARY
 from ..modal import integrate_scenes
 from ._attrs import estimate_values
-from ._choice import EXACT
+from ._choice import ELASTICA, EXACT
 from ._estimates import estimate
 from ._flow import Run, atlas_flow, stride
 from ._search import decide
@@ -67,6 +68,12 @@ class _Runner:
             mesh = build_mesh(self.support, choice.elements, body=self.body)
             out = integrate_exact(mesh, sub["c_axial"], sub["c_bending"], sub["drive"],
                                   sub["table"], h, strides, sub["L"], n_out, record=True)
+        elif choice.formulation == ELASTICA:  # modes: (mode count, Gauss points)
+            model = elastica.build_model(*choice.modes, self.body, bool(choice.specialize))
+            out = elastica.integrate_elastica(
+                model, sub["c_axial"], sub["c_bending"], sub["drive"], sub["table"], h,
+                strides, sub["L"], n_out, record=True, integrator=choice.integrator,
+                omega_max=sub["omega_max"], body=self.body)
         else:
             steps = n * self.scenes[0].t_end / choice.dt
             specialize = should_specialize(choice, self.support, steps, lanes=True)

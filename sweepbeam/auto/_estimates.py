@@ -13,7 +13,7 @@ from ..accuracy import ZERO_DEFLECTION, history_error, peak_deflection
 from ..body import body_of
 from ..modes import SUPPORTS, clamped_free_roots
 from ..scenes import Ripple, Slew, SpinUp, TabulatedSpin
-from ._choice import EXACT, ErrorEstimate
+from ._choice import ELASTICA, EXACT, ErrorEstimate
 from ._numbers import first_frequencies
 
 # RK4 is fourth order: a run at dt / 2 is 2^4 = 16 times closer, so the error of u_dt is 16/15
@@ -293,6 +293,40 @@ def strain_model_error(support, peak_squared_slope, step_load_ratio=0.0):
 
 
 
+# The elastica's shadow has this many modes fewer (sweepbeam/auto/_flow.elastica_flow).
+ELASTICA_SHADOW_MODES = 2
+
+
+def stretch_error(scene, u2_peak):
+    """Relative error of the elastica's probe u2 (a fraction of its peak ``u2_peak``, m) from
+    the stretch it neglects (docs/elastica.md, "The stretch"):
+
+        e (1 + omega t_end s) + (for a load that starts abruptly) the axial waves' swing
+
+    with e = rho Omega^2 L^2 / 2EA the spinning bar's axial strain at its root at the peak speed
+    (axial_strain_scale), s = u2_peak / L the swing and omega the first bending frequency at
+    speed (at most sqrt(omega_1^2 + Omega_max^2)).  The stretched beam is longer by at most a
+    share e, so its positions move by up to e of the swing (the first term), and at a large
+    swing the stretch shifts the bending frequency by a share that grows with the swing, so the
+    history drifts in phase over the run (the second): an envelope measured, not derived, on
+    the spin-ups of sweeps/elastica_convergence.py, where the elastica's error against the
+    exact beam less its error against the same beam made 4x stiffer axially is 0.3-0.75x it.
+    A load that starts abruptly (a spin turning at t = 0, a base acceleration) rings the axial
+    waves an inextensible beam cannot have, whose Coriolis force drives the lateral swing
+    step_ringing_deflection gives: relative to the rest of the motion, as the condensation
+    bound takes it (at most 1: all of it)."""
+    w_b, _ = first_frequencies(scene)
+    length, speed = scene.beam.L, scene.spin.omega_max
+    swing = abs(u2_peak) / length
+    drift = axial_strain_scale(scene) * (1.0 + math.sqrt(w_b**2 + speed**2) * scene.t_end
+                                         * swing)
+    if not (_loaded(scene) and starts_abruptly(scene)):
+        return drift
+    ringing = step_ringing_deflection(scene)
+    motion = max(abs(u2_peak) - ringing, ZERO_DEFLECTION * length)
+    return min(1.0, drift + ringing / motion)
+
+
 def step_error(main, fine, length):
     """Richardson: RK4 at dt / 2 is 16 times closer, so main's error is 16/15 of the change."""
     return history_error(main, fine, length) * RICHARDSON_FACTOR
@@ -307,6 +341,13 @@ def estimate(scene, main, decision, source, peak=None):
         return ErrorEstimate(decision.step_error, decision.modes_error, 0.0, 0.0,
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
+    if decision.choice.formulation == ELASTICA:
+        peak = peak_deflection(main) if peak is None else peak
+        n = decision.choice.modes[0]
+        return ErrorEstimate(decision.step_error, decision.modes_error, 0.0,
+                             stretch_error(scene, float(peak)),
+                             f"shadow run ({n - ELASTICA_SHADOW_MODES} modes), {source}",
+                             decision.modal_strain)
     peak = peak_deflection(main) if peak is None else peak
     return _modal_estimate(scene, decision, decision.choice.axial == "condensed", source,
                            float(peak))

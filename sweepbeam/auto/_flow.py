@@ -11,17 +11,21 @@ in lockstep, running each round's requests grouped by model, one kernel call per
 a sweep's scene equals its simulate call to the bit.
 
 The rungs: the proposed method from the atlas (its model, one shadow run, the checks of
-sweepbeam/auto/_propose.py, escalations), then the exact beam where the von Karman strain is
-out of its depth or the modal model runs away.
+sweepbeam/auto/_propose.py, escalations); where the von Karman strain is out of its depth or
+the modal model runs away, the elastica on a cantilever (exact kinematics, inextensible:
+:func:`elastica_flow`, its own estimate of modes, step and the neglected stretch), and the
+exact beam where the elastica's estimate fails too (or the beam is held at both ends).
 """
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .. import exact
+from .. import elastica, exact
 from ..accuracy import relative_error
-from ._choice import EXACT, Decision, ModelChoice
-from ._estimates import estimate, scene_strain_error, starts_abruptly, step_load_share
+from ..body import body_of
+from ._choice import ELASTICA, EXACT, Decision, ModelChoice
+from ._estimates import (ELASTICA_SHADOW_MODES, estimate, scene_strain_error, starts_abruptly,
+                         step_load_share, stretch_error)
 from ._propose import (AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose,
                        strain_beyond_depth)
 
@@ -62,7 +66,8 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
     length = scene.beam.L
     if strain_beyond_depth(scene, proposal, tolerance):
         modal_strain = scene_strain_error(scene, proposal.peak_least * length)
-        return (yield from exact_flow(scene, tolerance, output_interval, np.inf, modal_strain))
+        return (yield from beyond_modal_flow(scene, tolerance, output_interval,
+                                             proposal.peak_least, modal_strain))
     for _ in range(MAX_ESCALATIONS + 1):
         choice = proposal.choice
         main = yield choice
@@ -74,7 +79,8 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
                     return None
                 continue
             # the von Karman model itself runs away (a swing past its depth): the next rung
-            return (yield from exact_flow(scene, tolerance, output_interval, np.inf, np.inf))
+            return (yield from beyond_modal_flow(scene, tolerance, output_interval, np.inf,
+                                                 np.inf))
         shadow = yield proposal.shadow
         est = check(scene, proposal, main, shadow, choice.axial == "condensed")
         if est.modes > MODES_SHARE * tolerance:
@@ -97,11 +103,131 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
                 return None
             continue
         if est.modal + est.strain > tolerance:
-            return (yield from exact_flow(scene, tolerance, output_interval, main.peak / length,
-                                          est.strain))
+            return (yield from beyond_modal_flow(scene, tolerance, output_interval,
+                                                 main.peak / length, est.strain))
         return Decision(choice, est.modes, est.step, main.peak / length, 0.0, est.strain), \
             main, est
     return None
+
+
+def beyond_modal_flow(scene, tolerance, output_interval, modal_peak, modal_strain):
+    """The rungs past the modal models: the elastica where it takes the scene (a cantilever),
+    the exact beam where it does not or its estimate fails.  ``modal_peak``: the modal run's
+    peak / L (inf where it diverged), ``modal_strain`` its strain estimate."""
+    if scene.support not in elastica.REFUSED_SUPPORTS:
+        return (yield from elastica_flow(scene, tolerance, output_interval, modal_peak,
+                                         modal_strain))
+    return (yield from exact_flow(scene, tolerance, output_interval, modal_peak, modal_strain))
+
+
+# The elastica's mode count by the swing (the probe's peak / L) that the modal run showed:
+# (largest swing, modes).  Measured on the large-swing cantilever spin-ups of
+# sweeps/elastica_convergence.py (docs/elastica.md, "In auto"): at a swing of 0.58 L, 4 modes
+# are 1.2e-2 off the converged exact beam, 6 modes 3.8e-3 and 8 modes 2.6e-3 (the rest of that
+# the stretch); below 0.35 L 4 modes are within 0.6 % (issue 24's prototype).  Where the modal
+# run diverged its swing is unknown: the most.  Each escalation adds ELASTICA_MODES_STEP modes,
+# up to ELASTICA_MAX_MODES (past which the modes converge no further than the stretch lets
+# the history: the exact beam runs instead).
+ELASTICA_MODES_BY_SWING = ((0.3, 4), (0.6, 6), (np.inf, 8))
+ELASTICA_MODES_STEP = 2
+ELASTICA_MAX_MODES = 12
+# The exponential Adams-Bashforth scheme is third order (measured on those scenes: a run at
+# twice the step is 6.6-7.1 times as far off as the run, against 2^3 - 1 = 7): the difference
+# of a run at twice the step is 7 times the run's error; a run at half the step, where twice
+# it would not sample on the run's grid, differs by 7/8 of it.
+ELASTICA_ORDER = 3
+# Halvings of the elastica's default step tried where its step estimate exceeds STEP_SHARE of
+# the tolerance (on the measured scenes it is 1e-6-1e-5: never).
+ELASTICA_MAX_HALVINGS = 2
+
+
+def elastica_modes_for(swing):
+    return next(n for bound, n in ELASTICA_MODES_BY_SWING if swing <= bound)
+
+
+def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.0):
+    """The elastica at the modes the swing asks for (ELASTICA_MODES_BY_SWING), its default
+    quadrature and step (fitted to the output interval); its estimate (docs/elastica.md, "In
+    auto"): modes and quadrature by a shadow run with ELASTICA_SHADOW_MODES modes fewer (each at
+    its own default quadrature) at the same step, their difference standing for the run's error
+    (the measured ratio of the run's error to that difference is 0.1-0.5 where the modes
+    converge); the step by Richardson against a run at twice the step (or half, where twice does
+    not sample on the run's grid); the neglected stretch (stretch_error).  A run that swings
+    further than the modal run did takes the modes its own swing asks for.  Where the whole
+    estimate exceeds the tolerance: ELASTICA_MODES_STEP more modes while the modes' part is the
+    larger refinable one, a halved step while the step's is over its share, else (or where the
+    stretch alone exceeds the tolerance, which no refinement reduces) the exact beam.  ``modal_peak``, ``modal_strain``: the modal run's peak / L and its strain
+    estimate (reported with the decision)."""
+    length = scene.beam.L
+    n, dt, halvings = elastica_modes_for(modal_peak), None, 0
+    while True:
+        choice = elastica_choice(scene, n, output_interval, dt)
+        main = yield choice
+        if not main.ok:
+            break  # the integrator ran away at the default step: the exact beam
+        wanted = elastica_modes_for(main.peak / length)
+        if wanted > n:  # it swung further than the modal run did
+            n, dt = wanted, None
+            continue
+        shadow = yield elastica_choice(scene, n - ELASTICA_SHADOW_MODES, output_interval,
+                                       choice.dt)
+        modes_error = (relative_error(shadow.u2, main.u2, length) if shadow.ok else np.inf)
+        step_error = yield from _elastica_step_error(scene, choice, main, output_interval)
+        stretch = stretch_error(scene, main.peak)
+        total = modes_error + step_error + stretch
+        if total <= tolerance:
+            decision = Decision(choice, modes_error, step_error, main.peak / length, 0.0,
+                                modal_strain)
+            return decision, main, estimate(scene, None, decision, "this run's own decision",
+                                            main.peak)
+        if stretch > tolerance:
+            break  # no refinement of the elastica reduces it
+        if modes_error >= step_error and n + ELASTICA_MODES_STEP <= ELASTICA_MAX_MODES:
+            n, dt = n + ELASTICA_MODES_STEP, None
+            continue
+        if step_error > STEP_SHARE * tolerance and halvings < ELASTICA_MAX_HALVINGS:
+            dt, halvings = choice.dt / 2, halvings + 1
+            continue
+        break
+    peak = main.peak / length if main.ok else np.inf
+    return (yield from exact_flow(scene, tolerance, output_interval, peak, modal_strain))
+
+
+def elastica_choice(scene, n, output_interval, dt=None):
+    """The elastica at ``n`` modes and their default quadrature, its default integrator at
+    ``dt`` (None: its default step fitted to the output interval); the generic kernels (a
+    specialized loop is a compilation per mode count, and the same bits:
+    sweepbeam/auto/_specialize.py)."""
+    if dt is None:
+        model = elastica.build_model(n, None, body_of(scene))
+        dt, _ = elastica.step_and_stride(model, scene.beam, scene.spin.omega_max,
+                                         elastica.DEFAULT_INTEGRATOR, None, None, scene.t_end,
+                                         output_interval)
+    return ModelChoice(ELASTICA, (n, elastica.default_quadrature(n)), elastica.AXIAL,
+                       elastica.DEFAULT_INTEGRATOR, dt, specialize=False)
+
+
+def _elastica_step_error(scene, choice, main, output_interval):
+    """The step's part of the elastica's estimate (Richardson at ELASTICA_ORDER): against a run
+    at twice the step where its samples fall on the run's (twice the step divides the output
+    interval, or the run samples every step and twice it divides t_end) and it runs to the end,
+    else against a run at half the step."""
+    length, dt = scene.beam.L, choice.dt
+    every = stride(dt, output_interval)
+    richardson = 2**ELASTICA_ORDER - 1
+    if every % 2 == 0 or (every == 1 and _divides(2 * dt, scene.t_end)):
+        coarse = yield replace(choice, dt=2 * dt)
+        if coarse.ok:
+            ratio = int(round(coarse.interval / main.interval))
+            return relative_error(coarse.u2, main.u2, length, ratio) / richardson
+    fine = yield replace(choice, dt=dt / 2)
+    ratio = int(round(main.interval / fine.interval))
+    return relative_error(main.u2, fine.u2, length, ratio) * (richardson + 1) / richardson
+
+
+def _divides(step, span):
+    count = span / step
+    return abs(count - round(count)) <= 1e-9 * max(1.0, count)
 
 
 def _counts(choice):

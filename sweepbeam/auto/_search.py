@@ -9,17 +9,20 @@ from functools import lru_cache
 import numpy as np
 
 from ..accuracy import history_error, peak_deflection as _peak
+from ..elastica import simulate_elastica
 from ..exact import simulate_exact
 from ..modal import simulate_checked
 from ..scenes import as_modes
 from ..steps import MAX_STEP_DIVISIONS, stable_step
 from .._validation import DEFAULT_MAX_STEPS
 from ._cache import PROCESS_DECISIONS
-from ._choice import DEFAULT_TOLERANCE, EXACT, Decision, ModelChoice, check_tolerance, mode_set
-from ._estimates import (axial_condensation_error, estimate, starts_abruptly, step_error)
+from ._choice import (DEFAULT_TOLERANCE, ELASTICA, EXACT, Decision, ModelChoice, check_tolerance,
+                      mode_set)
+from ._estimates import (axial_condensation_error, estimate, scene_strain_error, starts_abruptly,
+                         step_error)
 from ._numbers import decision_key
 from ._flow import (EXACT_LARGE_SWING, EXACT_LARGE_SWING_ELEMENTS, EXACT_MESH_ERROR,  # noqa: F401
-                    Run, atlas_flow, exact_flow, stride)
+                    Run, atlas_flow, beyond_modal_flow, exact_flow, stride)
 from ._propose import AXIAL_SHARE, MODES_SHARE, STEP_SHARE
 from ._specialize import should_specialize
 
@@ -39,6 +42,11 @@ def _run(scene, choice, output_every):
     if choice.formulation == EXACT:
         return simulate_exact(scene, elements=choice.elements, dt=choice.dt,
                               output_every=output_every)
+    if choice.formulation == ELASTICA:
+        n, points = choice.modes
+        return simulate_elastica(scene, modes=n, quadrature=points, integrator=choice.integrator,
+                                 dt=float(choice.dt), output_every=int(output_every),
+                                 specialize=bool(choice.specialize))
     # A choice is made of checked values: its run skips simulate's checks (a share of a warm
     # call).
     return simulate_checked(scene, choice.formulation, as_modes(choice.modes, scene.support),
@@ -49,23 +57,53 @@ def _run(scene, choice, output_every):
 def decide(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01,
            allow_exact=True):
     """The cheapest model meeting ``tolerance`` on ``scene`` and the runs that show it: the
-    cheapest modal one (:func:`decide_modal`), or the exact beam where the modal model's whole
-    estimate (step, modes, axial and strain model) is over the tolerance or it diverges
-    (``allow_exact=False``: the modal one regardless, as the calibration needs).
+    cheapest modal one (:func:`decide_modal`), or past it where the modal model's whole
+    estimate (step, modes, axial and strain model) is over the tolerance or it diverges: the
+    elastica on a cantilever where its own estimate meets the tolerance, else the exact beam
+    (sweepbeam/auto/_flow.beyond_modal_flow; ``allow_exact=False``: the modal one regardless,
+    as the calibration needs).
 
     Returns (Decision, main, fine): ``main`` the chosen run (a Dataset), ``fine`` the same model
     at dt / 2 (its step estimate).
     """
     tolerance = check_tolerance(tolerance)
     started = time.perf_counter()
+    if allow_exact:
+        beyond = _beyond_at_once(scene, tolerance, max_dt, output_interval)
+        if beyond is not None:
+            return _decide_beyond(scene, tolerance, output_interval, *beyond, started)
     decision, main, fine = decide_modal(scene, tolerance, max_dt, output_interval)
     meets, strain = _whole_estimate_meets(scene, main, decision, tolerance)
     if not allow_exact or meets:
         return replace(decision, modal_strain=strain), main, fine
-    exact_decision, main, fine = decide_exact(scene, tolerance, output_interval,
-                                              decision.peak)
+    return _decide_beyond(scene, tolerance, output_interval, decision.peak, strain, started)
+
+
+def _decide_beyond(scene, tolerance, output_interval, modal_peak, modal_strain, started):
+    """decide's result past the modal models (beyond_modal_flow, its runs made here)."""
+    beyond, main, _ = drive(beyond_modal_flow(scene, tolerance, output_interval, modal_peak,
+                                              modal_strain), scene, output_interval)
     cost = time.perf_counter() - started - main.attrs["wall_time"]
-    return replace(exact_decision, cost=cost, modal_strain=strain), main, fine
+    return replace(beyond, cost=cost, modal_strain=modal_strain), main, None
+
+
+def _beyond_at_once(scene, tolerance, max_dt, output_interval):
+    """(the modal peak / L, its strain estimate) where one run of the first candidate (its
+    axial model by the condensation bound, at its stable step) already puts the scene past
+    the modal models: it diverges, or the strain model's estimate at its peak alone exceeds
+    the tolerance, which no modal refinement reduces (the search of decide_modal, dozens of runs
+    down the step ladder of a scene that swings far, costs minutes for nothing); else None."""
+    axial = ("condensed" if axial_condensation_error(scene) <= AXIAL_SHARE * tolerance
+             else "dynamic")
+    modes = mode_set(scene.support, *FIRST_MODES)
+    dt = stable_step(scene, modes, axial, max_dt, output_interval)
+    probe = _run(scene, ModelChoice("proposed", modes, axial, "rk4", dt),
+                 stride(dt, output_interval))
+    if probe.attrs["status"] != "ok":
+        return np.inf, np.inf
+    peak = _peak(probe)
+    strain = scene_strain_error(scene, peak)
+    return (peak / scene.beam.L, strain) if strain > tolerance else None
 
 
 def decide_exact(scene, tolerance, output_interval, modal_peak):
@@ -248,7 +286,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
         choice = decision.choice
         n_steps = scene.t_end / choice.dt
         spec = (should_specialize(choice, scene.support, n_steps) if specialize is None
-                else specialize and choice.formulation != EXACT)
+                else specialize and choice.formulation not in (EXACT, ELASTICA))
         choice = _specialized(choice, bool(spec))
         main = _run(scene, choice, stride(choice.dt, output_interval))
         peak = _peak(main)
@@ -265,7 +303,7 @@ def choose(scene, tolerance=DEFAULT_TOLERANCE, max_dt=0.04, output_interval=0.01
     if decision is None:
         decisions[key] = fresh
     choice = fresh.choice
-    if specialize and choice.formulation != EXACT:
+    if specialize and choice.formulation not in (EXACT, ELASTICA):
         # asked for: the chosen run again, specialized (the same bits; compiled once per mode
         # set, then on disk), so that the next scene like it finds the loop ready
         choice = _specialized(choice, True)

@@ -3,7 +3,7 @@ more than a compilation costs, or when the compiled loop is there already."""
 from functools import lru_cache
 
 from .._compat import cached_signatures
-from ._choice import EXACT
+from ._choice import ELASTICA, EXACT
 
 # A cold compilation of the loop specialized for one mode set, by axial model (s), and what it
 # saves per RK4 step (s): a specialized loop pays after ~2e7 condensed or ~1e7 dynamic steps,
@@ -45,8 +45,11 @@ def _in_cache(support, formulation, modes, axial, integrator, lanes):
 def should_specialize(choice, support, n_steps, lanes=False):
     """Compile for the mode counts when the steps to run save more than a compilation costs, or
     when the compiled loop is there already (the exact beam has one loop: never); ``lanes``:
-    the loop of a sweep's batches (specialized_loop_ready)."""
-    if choice.formulation == EXACT:
+    the loop of a sweep's batches (specialized_loop_ready).  The elastica auto chooses runs its
+    generic loop: a specialized one is a compilation per mode count and quadrature (tens of
+    seconds) for about a fifth off its kernel (17 against 14 ms on a 30 s large-swing scene,
+    sweeps/bench_elastica.py's), which no single scene's steps repay."""
+    if choice.formulation in (EXACT, ELASTICA):
         return False
     if n_steps * SPECIALIZED_SAVING_PER_STEP > COMPILE_COST[choice.axial]:
         return True
