@@ -81,9 +81,14 @@ def test_sweep_groups_by_model_and_gives_each_scenes_own_run():
             fields = dict(part.split("=") for part in name.split()[1:] if "=" in part)
             dt = float(ds.dt.sel(**at))  # the name rounds it to 6 digits
             scene = Scene(Beam(L=length, **PAPER_MATERIAL), "cantilever", SpinUp(w, 4.0), 6.0)
-            if name.startswith("exact"):  # the swing of 10 m at 5 rad/s: past von Karman
+            if name.startswith("exact"):
                 alone = simulate(scene, formulation="exact", elements=int(fields["elements"]),
                                  dt=dt, output_every=int(round(0.01 / dt)))
+            elif name.startswith("elastica"):  # the swing of 10 m at 5 rad/s: past von Karman
+                alone = simulate(scene, formulation="elastica", modes=int(fields["modes"]),
+                                 quadrature=int(fields["quadrature"]),
+                                 integrator=name.split()[3], dt=dt, specialize=False,
+                                 output_interval=0.01)
             else:
                 alone = simulate(scene, formulation="proposed",
                                  modes=tuple(int(m) for m in fields["modes"].split(",")),
@@ -177,11 +182,14 @@ def test_strain_measures_are_the_first_modes_slope_and_the_centrifugal_stretch()
         omega**2 * auto.step_load_share(smooth) * stretch / 0.02)
 
 
-def test_auto_runs_the_exact_beam_where_the_strain_model_cannot_and_says_so():
+def test_auto_runs_the_exact_beam_where_neither_strain_model_can_and_says_so():
     # A 14 m cantilever spun to 4 rad/s in 5 s swings 8 m (docs/exact.md): far past the von
     # Karman strain's 1 % (it holds to a swing of ~6 % of L); 3 s of it reach 0.3 L already.
+    # At 5e-4 the elastica's neglected stretch (its estimate 5.9e-4 here, docs/elastica.md)
+    # cannot meet the tolerance either: the exact beam runs (at 1 % the elastica does,
+    # tests/test_auto_elastica.py).
     scene = Scene(Beam(L=14.0, **PAPER_MATERIAL), "cantilever", SpinUp(4.0, 5.0), 3.0)
-    tolerance = 0.05
+    tolerance = 5e-4
     auto.clear_decisions()
     ds = simulate(scene, tolerance=tolerance)
     assert ds.attrs["formulation"] == "exact" and ds.attrs["model"].startswith("exact elements=")

@@ -248,16 +248,17 @@ def test_a_spin_from_rest_that_barely_moves_runs_condensed_within_its_estimate(s
 
 @pytest.mark.parametrize("drive", ["tip mass", "slew"])
 def test_the_exact_fallback_beyond_the_paper_meets_a_finer_exact_run(drive):
-    """Where the von Karman strain cannot hold (a 14 m cantilever swinging 0.7-0.9 L in 3 s, as
-    in tests/test_auto.py), auto's exact beam carries a tip body and a slew too; its estimate
-    (step halving + the mesh's bound) is not optimistic by more than the issue's 3x against the
-    exact beam at 4x the elements and a quarter of the chosen step (measured: 3.4e-6 against
-    1.0e-4 with the tip mass, 2.2e-4 against 4.4e-4 on the slew, 32 elements at 5 ms)."""
+    """Where the von Karman strain cannot hold (a 14 m cantilever swinging 0.3 L in 3 s, as
+    in tests/test_auto.py) and the tolerance is below what the elastica's neglected stretch
+    allows (its estimate 7e-4 with the tip mass, 9e-4 on the slew), auto's exact beam carries a
+    tip body and a slew too; its estimate (step halving + the mesh's bound) is not optimistic by
+    more than the issue's 3x against the exact beam at 4x the elements and a quarter of the
+    chosen step."""
     beam = Beam(L=14.0, **PAPER_MATERIAL)
     scene = (Scene(beam, "cantilever", SpinUp(4.0, 5.0), 3.0, tip_mass=0.1 * beam.rho * beam.L)
              if drive == "tip mass" else Scene(beam, "cantilever", Slew(4.0, 2.0, 0.5), 3.0))
     auto.clear_decisions()
-    ds = simulate(scene, tolerance=0.05)
+    ds = simulate(scene, tolerance=5e-4)
     assert ds.attrs["formulation"] == "exact", ds.attrs["model"]
     assert ds.attrs["error_estimate_basis"].startswith("extrapolated: ")
     dt = ds.attrs["dt"]
