@@ -66,3 +66,24 @@ def test_a_sweep_decides_the_elastica_as_simulate_does():
         assert ds.model.sel(**at).item() == alone.attrs["model"]
         assert float(ds.error_estimate.sel(**at)) == alone.attrs["error_estimate"]
         np.testing.assert_array_equal(ds.u2_probe.sel(**at).values, alone.u2_probe.values)
+
+
+def test_the_stretch_term_is_the_spinning_bars_strain_and_its_drift():
+    """stretch_error: e (1 + omega t_end s) with e = rho Omega^2 L^2 / 2EA, omega =
+    sqrt(omega_1^2 + Omega^2) the first bending frequency at speed's bound, s the swing; a load
+    that starts abruptly adds its axial waves' swing relative to the rest of the motion."""
+    beam = Beam(L=14.0, **PAPER_MATERIAL)
+    scene = Scene(beam, "cantilever", SpinUp(4.0, 5.0), 10.0)
+    e = 4.0**2 * beam.rho * beam.L**2 / (2 * beam.E * beam.A)  # closed form, not c_axial's
+    omega_1 = 1.8751**2 * np.sqrt(beam.E * beam.I / (beam.rho * beam.L**4))
+    swing = 0.5
+    expected = e * (1 + np.sqrt(omega_1**2 + 16.0) * 10.0 * swing)
+    # 1.8751 is the first clamped-free root to 5 digits: 1e-4 relative
+    assert auto.stretch_error(scene, swing * beam.L) == pytest.approx(expected, rel=1e-4)
+    from sweepbeam import ConstantSpin
+
+    at_once = Scene(beam, "cantilever", ConstantSpin(4.0), 10.0)
+    ringing = auto.step_ringing_deflection(at_once)
+    assert auto.stretch_error(at_once, 10 * ringing) == pytest.approx(
+        auto.stretch_error(scene, 10 * ringing) + 1 / 9, rel=1e-9)
+    assert auto.stretch_error(at_once, 0.0) == 1.0  # a beam that does not move beside its waves

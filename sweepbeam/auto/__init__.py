@@ -35,9 +35,12 @@ The error of a run has four sources; each has its own estimate here:
   law runs at the peak speed with a base acceleration's load added, widened by
   EXTRAPOLATION_FACTOR, and the attrs say "extrapolated: <what>".
   Where this estimate and the modal ones are over the tolerance (or the modal model diverges),
-  no modal refinement can help: auto runs the exact beam (formulation "exact", sweepbeam/exact.py)
-  and estimates its error by step halving (generalized-alpha is second order) plus its mesh
-  error at the defaults (docs/exact.md).
+  no modal refinement can help: a cantilever runs the elastica (formulation "elastica",
+  sweepbeam/elastica.py: exact kinematics, inextensible), its estimate a shadow with two modes
+  fewer, the step by Richardson and the stretch it neglects (stretch_error; docs/elastica.md,
+  "In auto"); where that fails too, or on a pinned beam, auto runs the exact beam (formulation
+  "exact", sweepbeam/exact.py) and estimates its error by step halving (generalized-alpha is
+  second order) plus its mesh error at the defaults (docs/exact.md).
 
 The relative error of a history u against a reference r is max_t |u - r| / max_t |r| on their
 common samples: it bounds the error of the peak too (| max|u| - max|r| | <= max |u - r|).
@@ -69,7 +72,7 @@ from ._estimates import (EXTRAPOLATION_FACTOR, RICHARDSON_FACTOR, STRAIN_CALIBRA
                          axial_strain_scale, calibration_basis, estimate, load_ramp_time,
                          peak_slope, scene_strain_error, starts_abruptly, step_error,
                          step_load_share, step_ringing_deflection, strain_measures,
-                         strain_model_error, write_strain_calibration)
+                         strain_model_error, stretch_error, write_strain_calibration)
 from ._estimates import _oscillating_load_share  # noqa: F401
 from ._numbers import decision_key, drive_numbers, first_frequencies, scene_numbers
 from ._flow import stride
