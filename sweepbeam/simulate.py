@@ -29,7 +29,8 @@ def simulate(scene: Scene, formulation: str = "auto", *, modes=None, integrator:
              constant_strain: bool | None = None, initial_state=None, axial: str | None = None,
              specialize: bool | None = None, max_steps: int | None = None,
              elements: int | None = None, quadrature: int | None = None,
-             tolerance: float | None = None, output_every: int | None = None) -> "xarray.Dataset":  # noqa: F821
+             tolerance: float | None = None,
+             output_every: int | None = None) -> "xarray.Dataset":  # noqa: F821
     """Integrate ``scene`` with one formulation and return its probe history.
 
     formulation : "auto" (the default: the cheapest model meeting ``tolerance``, the proposed

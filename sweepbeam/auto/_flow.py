@@ -156,8 +156,9 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
     further than the modal run did takes the modes its own swing asks for.  Where the whole
     estimate exceeds the tolerance: ELASTICA_MODES_STEP more modes while the modes' part is the
     larger refinable one, a halved step while the step's is over its share, else (or where the
-    stretch alone exceeds the tolerance, which no refinement reduces) the exact beam.  ``modal_peak``, ``modal_strain``: the modal run's peak / L and its strain
-    estimate (reported with the decision)."""
+    stretch alone exceeds the tolerance, which no refinement reduces) the exact beam.
+    ``modal_peak``, ``modal_strain``: the modal run's peak / L and its strain estimate
+    (reported with the decision)."""
     length = scene.beam.L
     n, dt, halvings = elastica_modes_for(modal_peak), None, 0
     while True:
@@ -196,8 +197,7 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
 def elastica_choice(scene, n, output_interval, dt=None):
     """The elastica at ``n`` modes and their default quadrature, its default integrator at
     ``dt`` (None: its default step fitted to the output interval); the generic kernels (a
-    specialized loop is a compilation per mode count, and the same bits:
-    sweepbeam/auto/_specialize.py)."""
+    specialized loop is a compilation per mode count: sweepbeam/auto/_specialize.py)."""
     if dt is None:
         model = elastica.build_model(n, None, body_of(scene))
         dt, _ = elastica.step_and_stride(model, scene.beam, scene.spin.omega_max,
