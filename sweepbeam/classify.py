@@ -269,10 +269,12 @@ def _peak_spin(spin):
 
 def _linearized(scene, support, model, constant_strain, cache):
     """(omega_max, stable) of one scene's model: at rest and at its peak spin.  The exact beam
-    has no modal model: no step limit applies to its implicit integrator (omega_max NaN), and the
-    proposed method with converged modes stands in for its steady states (the two
-    linearizations agree to the order of the axial strain: tests/test_exact_linear.py)."""
-    exact = model.formulation == EXACT
+    and the elastica have no modal model: no RK4 step limit applies to their integrators
+    (generalized-alpha, the exponential Adams-Bashforth scheme: omega_max NaN), and the
+    proposed method with converged modes stands in for their steady states (the linearizations
+    agree to the order of the axial strain: tests/test_exact_linear.py; the elastica's straight
+    state is the Euler-Bernoulli beam's, tests/test_elastica.py)."""
+    exact = model.formulation in (EXACT, ELASTICA)
     form, modes, condensed = (("proposed", REFERENCE_MODES[support], False) if exact else
                               (model.formulation, model.modes, model.axial == "condensed"))
     body, beam, omega = body_of(scene), scene.beam, _peak_spin(scene.spin)

@@ -106,7 +106,9 @@ def test_each_scene_is_linearized_on_the_model_it_ran(mixed):
                 at = dict(formulation=f, omega_s=w, T_s=2.0, L=length)
                 model = parse_model(ds.model.sel(**at).item())
                 omega_max = float(dynamics.omega_max.sel(**at))
-                if model.formulation == "exact":  # implicit: no step limit, nothing to judge
+                # the exact beam (implicit) and the elastica (exponential): no RK4 step limit,
+                # nothing to judge
+                if model.formulation in ("exact", "elastica"):
                     assert np.isnan(omega_max)
                     continue
                 # At Omega <= 2 rad/s the spin stiffens modes of >= 37 rad/s by less than
@@ -127,8 +129,10 @@ def test_an_auto_sweep_is_classified_against_the_exact_beam(mixed, classified):
     auto_row = classified.sel(formulation="auto")
     assert (auto_row.status == OK).all(), auto_row.error.values
     assert float(auto_row.error.max()) < 3 * ds.attrs["tolerance"]
-    # The step limit is judged only where RK4 ran: the exact beam's scenes have no omega_max.
-    exact = np.char.startswith(ds.model.values.astype(str), "exact ")
+    # The step limit is judged only where RK4 ran: the exact beam's and the elastica's scenes
+    # have no omega_max.
+    names = ds.model.values.astype(str)
+    exact = np.char.startswith(names, "exact ") | np.char.startswith(names, "elastica ")
     assert np.isnan(classified.dt_omega_max.values[exact]).all()
     assert np.isfinite(classified.dt_omega_max.values[~exact]).all()
     text = judged_by(classified)
