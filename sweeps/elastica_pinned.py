@@ -32,10 +32,11 @@ MODES = (6, 10, 7, 10)
 
 
 def config(formulation):
-    # The exact beam has no modes; the config's (its hash) names classify's reference modes.
-    modes = MODES if formulation == "proposed" else (4, 6, 5, 6)
+    # Modes and the axial model are the proposed method's (a sweep config refuses them for the
+    # exact beam alone).
+    modal = dict(modes=list(MODES), axial="condensed") if formulation == "proposed" else {}
     return dict(support="pinned", formulations=[formulation], t_end=T_END, output_interval=0.05,
-                grid=GRID, modes=list(modes), axial="condensed")
+                grid=GRID, **modal)
 
 
 def swept(formulation, work, workers):
