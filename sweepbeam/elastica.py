@@ -56,8 +56,9 @@ LINEARIZATION_STEP = 1e-6
 REFUSED_SUPPORTS = {
     "pinned": "the held beam carries its load by membrane tension, which an inextensible beam "
               "cannot have; on the validity and stability grids (Omega_s up to 12 rad/s, L 4-20 "
-              "m, T_s 0-30 s) its swing stays where the proposed method is within 1 % of the "
-              "exact beam (docs/elastica.md): use formulation='proposed' or 'exact'",
+              "m, T_s 0-30 s) it swings at most 0.018 L, far below where rotations outgrow the "
+              "von Karman strain (docs/elastica.md): use formulation='proposed' (within 1 % of "
+              "the exact beam on 92 % of those spin-ups), 'exact' or 'auto'",
 }
 
 
