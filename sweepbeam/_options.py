@@ -16,6 +16,7 @@ for another model), each with its own check.  None means "not given" everywhere:
 default then applies (``default``, or what the run decides, said in ``default_text``).
 """
 import argparse
+import numbers
 import os
 import reprlib
 import sys
@@ -24,9 +25,10 @@ import warnings
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
+from . import elastica
 from .auto._choice import AUTO, DEFAULT_TOLERANCE, TOLERANCE_RANGE, check_tolerance
 from .exact import DEFAULT_ELEMENTS, MAX_ELEMENTS, check_elements
-from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, EXACT, FORMULATIONS
+from .formulations import ALL_FORMULATIONS, AXIAL_MODELS, ELASTICA, EXACT, FORMULATIONS
 from .modal import INTEGRATORS
 from .scenes import MAX_MODES
 from .steps import DEFAULT_OUTPUT_INTERVAL, RK4_STABILITY_LIMIT
@@ -34,7 +36,7 @@ from ._validation import (DEFAULT_MAX_STEPS, ParameterTypeError, boolean, intege
                           max_steps_setting, one_of, positive_finite)
 
 MODAL = FORMULATIONS  # linear, hdv, naive, proposed: modal models on one kernel
-STEPPED = MODAL + (EXACT,)  # the formulations that run as told (auto chooses its own)
+STEPPED = MODAL + (EXACT, ELASTICA)  # the formulations that run as told (auto chooses its own)
 EVERY = ALL_FORMULATIONS + (AUTO,)  # what ``formulation=`` accepts, "auto" last
 SWEEP = "sweep"  # the applies-to of the options of ``sweep`` itself (how the scenes are run)
 # How the local cluster of a sweep runs its tasks, by dask's names (engine/_executor.py).
@@ -65,6 +67,21 @@ def _mode_counts(name, value):
                                                or hasattr(value, "as_tuple")):
         raise ParameterTypeError(f"{name} must be (mu1, mu2, nu1, nu2); got {value!r}")
     return value
+
+
+def _elastica_modes(name, value):
+    return elastica.check_modes(value, name)
+
+
+def _quadrature(name, value):
+    """Gauss points; the bound below by the mode count (modes + 2) is the run's check, which
+    knows the modes (sweepbeam.elastica.check_quadrature)."""
+    expected = f"{name} must be an integer in [modes + 2, {elastica.MAX_QUADRATURE}]"
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ParameterTypeError(f"{expected}; got {value!r}")
+    if not elastica.MIN_MODES + 2 <= value <= elastica.MAX_QUADRATURE:
+        raise ValueError(f"{expected}; got {value!r}")
+    return int(value)
 
 
 def _max_steps(name, value):
@@ -146,6 +163,9 @@ class Option:
     flags: tuple | None = ()
     cli: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     flag_text: str = ""  # the flag's help where it says another thing than ``help``
+    # A keyword of simulate (and a flag of sweepbeam simulate); False: a sweep config's key
+    # only (a sweep config runs several formulations at once: a key per meaning).
+    simulate: bool = True
     # A deprecated name: the option that replaces it, and whether it is the same option renamed
     # (its value passes on as it is) or another meaning kept for old callers.
     deprecated_for: str | None = None
@@ -182,7 +202,7 @@ class Option:
 def _by_formulation(**defaults):
     table = {}
     for group, value in defaults.items():
-        for formulation in {"modal": MODAL, "auto": (AUTO,)}[group]:
+        for formulation in {"modal": MODAL, "auto": (AUTO,), "elastica": (ELASTICA,)}[group]:
             table[formulation] = value
     return MappingProxyType(table)
 
@@ -202,6 +222,11 @@ OPTIONS = (
            accepts=f"four integers in [1, {MAX_MODES}]; nu1 >= mu1 (pinned with the constant "
                    f"strain: mu1 + 1), nu2 >= mu2",
            cli=MappingProxyType(dict(type=int, nargs=4, metavar=("MU1", "MU2", "NU1", "NU2")))),
+    Option("modes", (ELASTICA,), "the tangent angle's modes (the slopes of the clamped-free "
+           "beam's; with a tip body two polynomial shapes replace the last two)",
+           check=_elastica_modes, unit="1", default=elastica.DEFAULT_MODES,
+           accepts=f"one integer in [{elastica.MIN_MODES}, {elastica.MAX_MODES}]", config=False,
+           cli=MappingProxyType(dict(type=int, metavar="N"))),
     Option("integrator", MODAL, f"rk4: fixed-step classical Runge-Kutta (stable for dt * "
            f"omega_max < {RK4_STABILITY_LIMIT}, omega_max the model's highest frequency); "
            f"newmark: average acceleration with Newton iterations (unconditionally stable); "
@@ -209,14 +234,20 @@ OPTIONS = (
            f"linearization at the highest spin rate integrated exactly: a step past RK4's "
            f"limit stays stable, its accuracy that of the slow motion)",
            check=_choice(tuple(INTEGRATORS)), default="rk4", choices=tuple(INTEGRATORS)),
+    Option("integrator", (ELASTICA,), "etdab3: exponential Adams-Bashforth of order 3 (the "
+           "straight beam's linearization at the step's spin level integrated exactly, one "
+           "evaluation a step, steps far past RK4's limit); rk4: classical Runge-Kutta",
+           check=_choice(tuple(elastica.INTEGRATORS)), default=elastica.DEFAULT_INTEGRATOR,
+           choices=tuple(elastica.INTEGRATORS), config=False),
     Option("dt", STEPPED, "time step", check=_positive("s"), unit="s",
            cli=MappingProxyType(dict(type=float, metavar="SECONDS")),
            default_text="from the model's highest frequency (rk4, etdrk4: half RK4's stability "
                         "limit; newmark: 0.1 rad a step of the stiffest bending mode; exact: "
-                        "0.025 rad of the first bending frequency at speed) and the drive's "
-                        "(0.1 rad a step of a ripple's, the base's or a table's frequency; "
-                        "exact: 0.025 rad), shortened to divide the output interval; attrs "
-                        "dt_set_by say which",
+                        "0.025 rad of the first bending frequency at speed; elastica's etdab3: "
+                        "10 ms up to six modes, shorter past them and at high spin) and the "
+                        "drive's (0.1 rad a step of a ripple's, the base's or a table's "
+                        "frequency; exact: 0.025 rad), shortened to divide the output interval; "
+                        "attrs dt_set_by say which",
            accepts="a finite number > 0; exact: at most 1 rad of its first bending frequency "
                    "at speed",
            config_none="auto", config_text='"auto" (the default) or a step in s'),
@@ -238,9 +269,11 @@ OPTIONS = (
     Option("initial_state", MODAL, "initial modal coordinates and rates (q1, q2, q1', q2')",
            unit="m, m/s", default_text="the beam at rest, undeformed",
            accepts="2 (mu1 + mu2) finite numbers", config=False, flags=None,
-           refusals=MappingProxyType({EXACT: "is not supported for formulation='exact' (it "
-                                             "holds modal coordinates; the exact beam starts "
-                                             "straight and at rest)"})),
+           refusals=MappingProxyType({
+               EXACT: "is not supported for formulation='exact' (it holds modal coordinates; "
+                      "the exact beam starts straight and at rest)",
+               ELASTICA: "is not supported for formulation='elastica' (it holds the modal "
+                         "models' coordinates; the elastica starts straight and at rest)"})),
     Option("axial", MODAL, "dynamic: axial modes with their inertia; condensed: they follow the "
            "bending quasi-statically (q1 solves the axial equation without inertia, so the "
            "default RK4 step is set by the bending alone; q1, q1' of initial_state are then "
@@ -251,12 +284,12 @@ OPTIONS = (
                         "(sweepbeam.condensation)",
            config_none="per_scene", config_text='"per_scene" (the default: each scene its own, '
                                                 'the model variable says which) or a model'),
-    Option("specialize", MODAL + (AUTO,), "compile the step loop for the model's mode counts: "
-           "the same results to the last bit, cheaper steps, one compilation (then cached on "
-           "disk) per mode set, axial model and integrator", check=boolean,
-           default=_by_formulation(modal=False, auto=None),
-           default_text="False; auto: where the compilation pays (sweepbeam.auto."
-                        "should_specialize)", accepts="True or False",
+    Option("specialize", MODAL + (ELASTICA, AUTO), "compile the step loop for the model's mode "
+           "counts: the same results to the last bit, cheaper steps, one compilation (then "
+           "cached on disk) per mode set, axial model and integrator", check=boolean,
+           default=_by_formulation(modal=False, elastica=True, auto=None),
+           default_text="False; elastica: True (its sweeps too); auto: where the compilation "
+                        "pays (sweepbeam.auto.should_specialize)", accepts="True or False",
            config_applies=MODAL, config_text="fixed formulations (auto decides by the sweep's "
                                              "workload)",
            cli=MappingProxyType(dict(action="store_const", const=True))),
@@ -270,6 +303,15 @@ OPTIONS = (
            check=lambda name, value: check_elements(value),
            default_text=f"converged ({DEFAULT_ELEMENTS})", unit="1",
            accepts=f"an integer in [2, {MAX_ELEMENTS}]",
+           cli=MappingProxyType(dict(type=int, metavar="N"))),
+    Option("elastica_modes", (ELASTICA,), "the elastica's modes in a sweep config (a sweep's "
+           "modes key is the modal formulations')", check=_elastica_modes, unit="1",
+           default=elastica.DEFAULT_MODES, simulate=False, flags=None,
+           accepts=f"one integer in [{elastica.MIN_MODES}, {elastica.MAX_MODES}]"),
+    Option("quadrature", (ELASTICA,), "Gauss points along the beam of the elastica's integrals "
+           "(the mass matrix, the loads, the running position)", check=_quadrature, unit="1",
+           default_text="modes + 4 (converged far ahead of the modes, docs/elastica.md)",
+           accepts=f"an integer in [modes + 2, {elastica.MAX_QUADRATURE}]",
            cli=MappingProxyType(dict(type=int, metavar="N"))),
     Option("tolerance", (AUTO,), "relative error of the probe's peak and history that auto's "
            "choice meets", check=lambda name, value: check_tolerance(value),
@@ -348,7 +390,7 @@ def row_for(name, formulation):
 
 # simulate's keyword options (output_every, deprecated, last), sweep's own, a config's keys.
 SIMULATE_OPTIONS = tuple(n for n in NAMES if any(f in EVERY for f in applies_of(n))
-                         and not rows(n)[0].renamed)
+                         and not rows(n)[0].renamed and rows(n)[0].simulate)
 SWEEP_OPTIONS = tuple(n for n in NAMES if SWEEP in applies_of(n))
 CONFIG_OPTIONS = tuple(n for n in NAMES if rows(n)[0].config)  # the keys, deprecated included
 CONFIG_NAMES = tuple(n for n in CONFIG_OPTIONS if not rows(n)[0].renamed)  # the options
@@ -509,6 +551,11 @@ def _with_unit(text, unit):
 
 
 def flag_help(name, context=""):
+    if len(rows(name)) > 1:  # each group of formulations' reading, one after the other
+        return context + " | ".join(
+            f"--formulation {_applies_words(r.applies)}: "
+            f"{_with_unit(r.flag_text or r.help, r.unit)}; default {r.default_words}"
+            for r in rows(name))
     row = rows(name)[0]
     applies = tuple(f for f in applies_of(name) if f != SWEEP)
     only = "" if not applies or set(applies) == set(EVERY) else (
@@ -535,7 +582,8 @@ def add_flags(parser, names, context=None):
             # and each formulation's row reads them (check_flag)
             kwargs = {"nargs": "+", "type": row.cli.get("type", str), "metavar": "N"}
         if row.choices is not None and "choices" not in kwargs:
-            kwargs["choices"] = row.choices
+            # every row's names (an integrator of each formulation): each row checks its own
+            kwargs["choices"] = tuple(dict.fromkeys(c for r in rows(name) for c in r.choices))
         if kwargs.get("choices", 0) is None:
             del kwargs["choices"]
         parser.add_argument(*row.flag_names, dest=name, default=None,
@@ -621,8 +669,8 @@ def _cell(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-def _config_cell(name):
-    row = rows(name)[0]
+def _config_cell(row):
+    name = row.name
     if not row.config:
         return ""
     if row.renamed:
@@ -635,8 +683,8 @@ def _config_cell(name):
     return text
 
 
-def _flag_cell(name):
-    row = rows(name)[0]
+def _flag_cell(row):
+    name = row.name
     if not row.flag_names:
         return ""
     metavar = row.cli.get("metavar")
@@ -656,16 +704,16 @@ def docstring(names, indent=""):
     formulations it applies to where that is not every one."""
     lines = []
     for name in names:
-        row = rows(name)[0]
-        applies = _applies_words(applies_of(name))
-        where = "" if applies in ("all", "") else f" [{applies}]"
-        text = _with_unit(row.help, row.unit)
-        if row.deprecated_for:
-            text = f"deprecated: use {row.deprecated_for}; {text}"
-        else:
-            text = f"{text}; default {row.default_words}"
-        lines.append(textwrap.fill(f"{name}{where} : {text}", 96, initial_indent=indent,
-                                   subsequent_indent=indent + "    "))
+        for row in rows(name):  # one per group of formulations that reads it its own way
+            applies = _applies_words(row.applies)
+            where = "" if applies in ("all", "") else f" [{applies}]"
+            text = _with_unit(row.help, row.unit)
+            if row.deprecated_for:
+                text = f"deprecated: use {row.deprecated_for}; {text}"
+            else:
+                text = f"{text}; default {row.default_words}"
+            lines.append(textwrap.fill(f"{name}{where} : {text}", 96, initial_indent=indent,
+                                       subsequent_indent=indent + "    "))
     return "\n".join(lines).lstrip()
 
 
@@ -696,13 +744,15 @@ def markdown():
     rule = "|---|---|---|---|---|---|---|---|"
 
     def row_line(name):
-        row = rows(name)[0]
-        applies = _applies_words(applies_of(name))
-        if SWEEP in applies_of(name):
+        return "\n".join(_row_line(row) for row in rows(name))
+
+    def _row_line(row):
+        applies = _applies_words(row.applies)
+        if SWEEP in row.applies:
             applies = "sweep" if applies == "" else f"{applies}; sweep"
         accepts = row.accepts or (", ".join(map(repr, row.choices)) if row.choices else "")
-        cells = (f"`{name}`", applies, row.default_words, row.unit, accepts, _config_cell(name),
-                 _flag_cell(name), row.help)
+        cells = (f"`{row.name}`", applies, row.default_words, row.unit, accepts,
+                 _config_cell(row), _flag_cell(row), row.help)
         return "| " + " | ".join(_cell(c) for c in cells) + " |"
 
     current = [n for n in NAMES if rows(n)[0].deprecated_for is None]

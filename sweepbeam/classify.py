@@ -40,11 +40,12 @@ import xarray as xr
 from ._variables import make_dataset, now, variable
 from .auto import AUTO, ModelChoice
 from .body import body_of
+from .elastica import AXIAL as ELASTICA_AXIAL
 from .engine._config import PER_SCENE, diff_configs, parse_config
 from .engine._grid import CLASSIC_AXES, MATERIAL, SCALARS, SceneGrid, defaults
 from .engine._plan import STEP_SCALARS
 from .exact import INTEGRATOR as EXACT_INTEGRATOR
-from .formulations import EXACT, PROPOSED
+from .formulations import ELASTICA, EXACT, PROPOSED
 from .netcdf import open_dataset
 from .scenes import Beam, ConstantSpin, Scene, TabulatedSpin
 from .simulate import simulate
@@ -206,6 +207,9 @@ def parse_model(name):
         if words[0] == EXACT:
             return ModelChoice(EXACT, (), "dynamic", bare[0], math.nan,
                                elements=int(fields["elements"]))
+        if words[0] == ELASTICA:
+            return ModelChoice(ELASTICA, (int(fields["modes"]), int(fields["quadrature"])),
+                               ELASTICA_AXIAL, bare[0], math.nan, True)
         return ModelChoice(words[0], tuple(int(m) for m in fields["modes"].split(",")),
                            fields["axial"], bare[0], math.nan)
     except (IndexError, KeyError, ValueError):
@@ -273,10 +277,12 @@ def _peak_spin(spin):
 
 def _linearized(scene, support, model, constant_strain, cache):
     """(omega_max, stable) of one scene's model: at rest and at its peak spin.  The exact beam
-    has no modal model: no step limit applies to its implicit integrator (omega_max NaN), and the
-    proposed method with converged modes stands in for its steady states (the two
-    linearizations agree to the order of the axial strain: tests/test_exact_linear.py)."""
-    exact = model.formulation == EXACT
+    and the elastica have no modal model: no RK4 step limit applies to their integrators
+    (generalized-alpha, the exponential Adams-Bashforth scheme: omega_max NaN), and the
+    proposed method with converged modes stands in for their steady states (the linearizations
+    agree to the order of the axial strain: tests/test_exact_linear.py; the elastica's straight
+    state is the Euler-Bernoulli beam's, tests/test_elastica.py)."""
+    exact = model.formulation in (EXACT, ELASTICA)
     form, modes, condensed = (("proposed", REFERENCE_MODES[support], False) if exact else
                               (model.formulation, model.modes, model.axial == "condensed"))
     body, beam, omega = body_of(scene), scene.beam, _peak_spin(scene.spin)

@@ -31,7 +31,7 @@ from .auto import AUTO
 from .body import body_of
 from .classify import SweepScenes, as_sweep, listed
 from .engine._grid import UNITS, make_scene
-from .formulations import EXACT
+from .formulations import ELASTICA, EXACT
 from .plots import new_figure
 from .stability import critical_speed
 from .status import STATUS_NAMES
@@ -251,7 +251,7 @@ def _step_limited(ds):
 
 def _fixed_modal(formulation):
     """A row whose scenes all ran the config's integrator at the config's step rule."""
-    return str(formulation) not in (AUTO, EXACT)
+    return str(formulation) not in (AUTO, EXACT, ELASTICA)
 
 
 def _spacing(v):

@@ -1,18 +1,18 @@
 """One scene, one formulation: ``simulate`` checks the call against the table of options
 (sweepbeam/_options.py) and returns the probe history as an xarray Dataset (the modal
-formulations run in sweepbeam/modal.py, the exact beam in sweepbeam/exact.py, "auto" chooses
-among them in sweepbeam/auto/)."""
+formulations run in sweepbeam/modal.py, the exact beam in sweepbeam/exact.py, the elastica in
+sweepbeam/elastica.py, "auto" chooses among them in sweepbeam/auto/)."""
 import math
 import time
 import warnings
 from typing import TYPE_CHECKING
 
-from . import auto, exact
+from . import auto, elastica, exact
 from .body import body_of
 from .condensation import default_axial
 from .drive import drive_frequency
 from .exponential import check_axial
-from .formulations import EXACT
+from .formulations import ELASTICA, EXACT
 from .modal import INTEGRATORS, simulate_checked
 from .scenes import Scene, as_modes
 from .steps import default_step, dividing_step, scene_step_frequencies, step_rule
@@ -42,7 +42,7 @@ def simulate(scene: Scene, formulation: str = "auto", *,
              constant_strain: bool | None = None, initial_state: "ArrayLike | None" = None,
              axial: str | None = None, specialize: bool | None = None,
              max_steps: int | None = None, elements: int | None = None,
-             tolerance: float | None = None,
+             quadrature: int | None = None, tolerance: float | None = None,
              output_every: int | None = None) -> "xarray.Dataset":
     """Integrate ``scene`` with one formulation and return its probe history.
 
@@ -51,7 +51,9 @@ def simulate(scene: Scene, formulation: str = "auto", *,
         where the von Karman strain cannot meet it; it says what it chose in the attrs ``model``
         and ``error_estimate``, and in ``error_estimate_basis`` whether the scene lies within
         the strain model's calibration) | "linear" | "hdv" | "naive" | "proposed" | "exact" (the
-        fully nonlinear beam of cable elements, sweepbeam/exact.py)
+        fully nonlinear beam of cable elements, sweepbeam/exact.py) | "elastica" (the reduced
+        geometrically exact cantilever on tangent-angle modes, inextensible, sweepbeam/
+        elastica.py: ``modes`` is one count, ``quadrature`` its Gauss points)
 
     Every other option is keyword-only, and None (its default) means not given: the
     formulation's own default applies.  An option given to a formulation it does not apply to
@@ -88,7 +90,7 @@ def simulate(scene: Scene, formulation: str = "auto", *,
     given = dict(modes=modes, integrator=integrator, dt=dt, output_interval=output_interval,
                  constant_strain=constant_strain, initial_state=initial_state, axial=axial,
                  specialize=specialize, max_steps=max_steps, elements=elements,
-                 tolerance=tolerance, output_every=output_every)
+                 quadrature=quadrature, tolerance=tolerance, output_every=output_every)
     # Called here, not inside the preparation: a warning of the run (an RK4 step past its
     # limit) points at the caller's line, two frames up from the run.
     run, arguments = _RUNS[formulation](scene, formulation, resolve(formulation, given), started)
@@ -183,6 +185,15 @@ def _run_exact(scene, formulation, options, started):
                                       dt_from_default=from_default)
 
 
+def _run_elastica(scene, formulation, options, started):
+    """(the run, its arguments) of the elastica's options (its steps and samples are fitted by
+    sweepbeam/elastica.py, which knows the model the default step depends on)."""
+    names = ("modes", "quadrature", "integrator", "dt", "output_every", "output_interval",
+             "specialize", "max_steps")
+    return elastica.simulate_elastica, dict(scene=scene, started=started,
+                                            **{name: options[name] for name in names})
+
+
 def _run_auto(scene, formulation, options, started):
     """(the run, its arguments) of auto's options."""
     return auto.simulate_auto, dict(scene=scene, tolerance=options["tolerance"],
@@ -193,7 +204,8 @@ def _run_auto(scene, formulation, options, started):
 
 # How each formulation's options become its run (a new formulation: its rows in
 # sweepbeam/_options.py and a line here).
-_RUNS = {**{name: _run_modal for name in MODAL}, EXACT: _run_exact, AUTO: _run_auto}
+_RUNS = {**{name: _run_modal for name in MODAL}, EXACT: _run_exact, ELASTICA: _run_elastica,
+         AUTO: _run_auto}
 
 if simulate.__doc__:  # python -OO drops docstrings
     simulate.__doc__ = simulate.__doc__.replace("{options}", docstring(SIMULATE_OPTIONS, "    "))

@@ -25,7 +25,8 @@ CONFIG = dict(support="cantilever", formulations=["proposed"], t_end=1.0,
 # A value of each option that its check accepts, to give it where it does not apply.
 ACCEPTED = dict(modes=(2, 3, 2, 3), integrator="rk4", axial="dynamic", dt=0.01,
                 output_interval=0.01, constant_strain=True, initial_state=np.zeros(10),
-                specialize=False, elements=8, tolerance=0.01, max_steps=10**9, output_every=1)
+                specialize=False, elements=8, quadrature=10, tolerance=0.01, max_steps=10**9,
+                output_every=1)
 
 
 def test_the_docs_table_is_the_modules():
@@ -266,7 +267,9 @@ def test_the_flags_are_the_tables():
             continue
         action = actions[name]
         assert action.option_strings == list(row.flag_names) and action.default is None
-        assert action.choices is None or tuple(action.choices) == row.choices
+        # every row's names (the integrators of the modal models and of the elastica)
+        assert action.choices is None or tuple(action.choices) == tuple(dict.fromkeys(
+            c for r in rows(name) for c in (r.choices or ())))
 
 
 def test_each_formulation_gets_the_flags_that_apply_to_it(monkeypatch, tmp_path):

@@ -5,6 +5,7 @@ from .._validation import positive_finite
 
 AUTO = "auto"  # the formulation name that asks for a choice
 EXACT = "exact"  # formulations.EXACT (not imported: formulations imports the kernels)
+ELASTICA = "elastica"  # formulations.ELASTICA
 DEFAULT_TOLERANCE = 0.01
 # Below 1e-6 the modal model's own fidelity (condensation, round-off over 1e5 steps) is the
 # floor; above a half, "within tolerance" would not say the run resembles the beam at all.
@@ -43,12 +44,19 @@ class ModelChoice:
         model it is, so it is not in the name."""
         if self.formulation == EXACT:
             return f"exact elements={self.elements} {self.integrator} dt={self.dt:.6g}"
+        if self.formulation == ELASTICA:  # modes: (mode count, Gauss points)
+            n, points = self.modes
+            return f"elastica modes={n} quadrature={points} {self.integrator} dt={self.dt:.6g}"
         return (f"{self.formulation} modes={','.join(map(str, self.modes))} axial={self.axial} "
                 f"{self.integrator} dt={self.dt:.6g}")
 
     def simulate_options(self):
         if self.formulation == EXACT:
             return dict(formulation=EXACT, elements=self.elements, dt=self.dt)
+        if self.formulation == ELASTICA:
+            n, points = self.modes
+            return dict(formulation=ELASTICA, modes=n, quadrature=points,
+                        integrator=self.integrator, dt=self.dt, specialize=self.specialize)
         return dict(formulation=self.formulation, modes=self.modes, axial=self.axial,
                     integrator=self.integrator, dt=self.dt, specialize=self.specialize)
 

@@ -8,10 +8,10 @@ import os
 
 import numpy as np
 
-from .. import auto
+from .. import auto, elastica
 from ..body import body_of
 from ..exact import build_mesh, check_elements, integrate_exact
-from ..formulations import EXACT, build_model
+from ..formulations import ELASTICA, EXACT, build_model
 from ..modal import integrate_scenes, kernel_inputs  # noqa: F401 (the plan's inputs)
 from .._version import provenance
 
@@ -35,6 +35,8 @@ def integrate_job(job):
     """
     if job["formulation"] == EXACT:
         return _integrate_exact_job(job)
+    if job["formulation"] == ELASTICA:
+        return _integrate_elastica_job(job)
     if job["formulation"] == auto.AUTO:
         out = auto.decide_batch(job["scenes"], job, job["tolerance"], job["max_dt"],
                                 job["output_interval"], int(job["n_out"]), job["record"])
@@ -55,6 +57,18 @@ def _integrate_exact_job(job):
                           record=bool(job["record"]))
     for extra in ("iterations", "rotation_peak"):  # not (yet) in the sweep's dataset
         out.pop(extra)
+    return dict(out, start=job["start"], stop=job["stop"])
+
+
+def _integrate_elastica_job(job):
+    """An elastica job: ``modes`` holds its (mode count, Gauss points), ``integrator`` its own."""
+    model = elastica.build_model(*job["modes"], job.get("body"), specialize=True)
+    out = elastica.integrate_elastica(model, job["c_axial"], job["c_bending"], job["drive"],
+                                      job["table"], job["dt"], job["stride"], job["L"],
+                                      int(job["n_out"]), record=bool(job["record"]),
+                                      integrator=job["integrator"], omega_max=job["omega_max"],
+                                      body=job.get("body"))
+    out.pop("rotation_peak")  # not (yet) in the sweep's dataset
     return dict(out, start=job["start"], stop=job["stop"])
 
 

@@ -54,8 +54,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..auto import AUTO, DEFAULT_TOLERANCE
+from ..elastica import DEFAULT_MODES as ELASTICA_MODES, REFUSED_SUPPORTS, check_quadrature
 from ..exponential import EXPONENTIAL_RK4, check_axial
-from ..formulations import ALL_FORMULATIONS
+from ..formulations import ALL_FORMULATIONS, ELASTICA
 from ..modes import SUPPORTS
 from ..scenes import BENDING_PLANES, PAPER_T_END, as_modes
 from ..steps import DEFAULT_OUTPUT_INTERVAL
@@ -108,6 +109,9 @@ class SweepConfig:
     # Cable elements of the exact formulation (None: its converged default).
     elements: object = None
     tolerance: float = DEFAULT_TOLERANCE  # of the "auto" formulation
+    # The elastica's mode count and Gauss points (None: its default for the modes).
+    elastica_modes: int = ELASTICA_MODES
+    quadrature: object = None
 
     @property
     def dims(self):
@@ -186,6 +190,9 @@ class SweepConfig:
             axial=self.axial or PER_SCENE,
             **({} if self.elements is None else {"elements": self.elements}),
             **({"tolerance": self.tolerance} if AUTO in self.formulations else {}),
+            **({"elastica_modes": self.elastica_modes,
+                "quadrature": check_quadrature(self.quadrature, self.elastica_modes)}
+               if ELASTICA in self.formulations else {}),
             **({"scene": scene} if scene else {}),
             # JSON sorts the grid's keys: the order of the dims is kept here.
             **({} if tuple(self.axes) == CLASSIC_AXES else {"dims": list(self.dims)}))
@@ -412,6 +419,8 @@ def _run_options(mapping, support, formulations):
         options["axial"] = None
     if options["axial"] is None and options["integrator"] == EXPONENTIAL_RK4:
         options["axial"] = "condensed"  # the only axial model it runs (a per-scene choice else)
+    if options["quadrature"] is not None:  # its lower bound is the mode count's
+        check_quadrature(options["quadrature"], options["elastica_modes"])
     if AUTO in formulations:
         if options["dt"] != "auto":
             raise ValueError(f"dt must be 'auto' when formulations include 'auto' (it chooses "
@@ -438,6 +447,9 @@ def parse_config(mapping):
         raise ValueError(f"support is required: one of {', '.join(map(repr, SUPPORTS))}")
     support = one_of("support", mapping["support"], tuple(SUPPORTS))
     formulations = _formulations(mapping.get("formulations", AUTO))
+    if ELASTICA in formulations and support in REFUSED_SUPPORTS:
+        raise ValueError(f"formulations: 'elastica' does not take support {support!r}: "
+                         f"{REFUSED_SUPPORTS[support]}")
     t_end = positive_finite("t_end", mapping.get("t_end", PAPER_T_END), "s")
     options, keys = _run_options(mapping, support, formulations)
     dt, history_interval = options["dt"], options["output_interval"]
@@ -460,7 +472,9 @@ def parse_config(mapping):
                          options["modes"], options["constant_strain"], history_interval,
                          axes=axes, fixed=fixed, spin=spin, spin_table=table, bending=bending,
                          axial=options["axial"], specialize=options["specialize"],
-                         elements=options["elements"], tolerance=options["tolerance"])
+                         elements=options["elements"], tolerance=options["tolerance"],
+                         elastica_modes=options["elastica_modes"],
+                         quadrature=options["quadrature"])
     given = {**{n: f"scene.{n}" for n in mapping.get("scene", {})},
              **{n: f"material.{n}" for n in mapping.get("material", {})}}
     _check_scenes(config, given)

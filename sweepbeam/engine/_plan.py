@@ -17,8 +17,8 @@ import os
 
 import numpy as np
 
-from .. import auto, exact
-from ..formulations import EXACT, PROPOSED
+from .. import auto, elastica, exact
+from ..formulations import ELASTICA, EXACT, PROPOSED
 from ..steps import RK4_STABILITY_LIMIT, step_and_stride, step_frequency_bounds
 from .._run_limits import LONG_RUN_SECONDS, MODAL_STEP_SECONDS, describe_duration
 from .._validation import check_work, whole_intervals
@@ -43,6 +43,14 @@ def model_key(choice, scene):
     """The model a scene runs: its formulation, modes, axial model (``choice``) and body
     (sweepbeam.body.body_of: hub ratio, tip ratios, damping, bending plane)."""
     return (choice, body_of(scene))
+
+
+def _elastica_choice(cfg):
+    """The elastica's model in a sweep: its mode count and Gauss points in ``modes``, its own
+    integrator (the config's integrator names the modal formulations'), specialized."""
+    n = cfg.elastica_modes
+    return auto.ModelChoice(ELASTICA, (n, elastica.check_quadrature(cfg.quadrature, n)),
+                            elastica.AXIAL, elastica.DEFAULT_INTEGRATOR, np.nan, True)
 
 
 def _usable_cores():
@@ -138,6 +146,8 @@ class ScenePlan:
         """The ModelChoice of a fixed formulation's scene: the config's, its axial model the
         scene's own default where the config gives none (sweepbeam.condensation)."""
         cfg = self.config
+        if formulation == ELASTICA:
+            return _elastica_choice(cfg)
         axial = cfg.axial
         if axial is None:
             axial = default_axial(scene, formulation, cfg.integrator)
@@ -168,6 +178,16 @@ class ScenePlan:
                                                        cfg.output_interval,
                                                        drive_frequency(scene))
                     out[i] = (dt, stride, np.nan, np.nan)
+                continue
+            if choice.formulation == ELASTICA:  # no axial frequencies
+                model = elastica.build_model(*choice.modes, body)
+                for i in points:
+                    beam, omega_max = scenes[i].beam, scenes[i].spin.omega_max
+                    dt, stride = elastica.step_and_stride(
+                        model, beam, omega_max, choice.integrator, self._fixed, None, cfg.t_end,
+                        cfg.output_interval)
+                    out[i] = (dt, stride, np.nan, elastica.highest_frequency(
+                        model, beam.c_bending, omega_max))
                 continue
             model = model_of(cfg.support, choice.formulation, choice.modes, cfg.constant_strain,
                              choice.axial, False, body)
