@@ -236,7 +236,7 @@ def calibrate(report, quick, write=False):
                                                   "pinned": float(c3_pin)}, float(floor),
                                       factors, dict(scenes=int(finite.sum()),
                                                     software=__version__))
-        report.line(f"Wrote {auto.STRAIN_CALIBRATION_FILE}.")
+        report.line(f"Wrote {_estimates.STRAIN_CALIBRATION_FILE}.")
 
 
 def validate(report, tol, quick):
