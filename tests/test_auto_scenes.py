@@ -48,13 +48,20 @@ def test_default_simulate_meets_its_estimate_beyond_the_paper(name):
     auto.clear_decisions()
     ds = simulate(scene)  # the default formulation, auto
     assert ds.attrs["formulation_requested"] == "auto" and ds.attrs["status"] == "ok"
-    assert ds.attrs["error_estimate_basis"].startswith("extrapolated: "), ds.attrs
-    assert ds.attrs["formulation"] == "proposed", ds.attrs["model"]
-    chosen = tuple(int(m) for m in ds.attrs["modes"])
-    # The reference must be richer than the choice, else it proves nothing.
-    assert chosen[0] < REFERENCE_COUNTS[0] and chosen[1] < REFERENCE_COUNTS[1], ds.attrs["model"]
-    modes = auto.mode_set(scene.support, *REFERENCE_COUNTS)
-    reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
+    assert ds.attrs["error_estimate_basis"].startswith("calibrated per kind: "), ds.attrs
+    if ds.attrs["formulation"] == "proposed":
+        chosen = tuple(int(m) for m in ds.attrs["modes"])
+        # The reference must be richer than the choice, else it proves nothing.
+        assert chosen[0] < REFERENCE_COUNTS[0] and chosen[1] < REFERENCE_COUNTS[1], \
+            ds.attrs["model"]
+        modes = auto.mode_set(scene.support, *REFERENCE_COUNTS)
+        reference = simulate(scene, formulation="proposed", modes=modes, axial="dynamic")
+    else:
+        # A kind whose calibrated factor puts the strain law past the tolerance (the base's,
+        # 11.8) leaves the proposed method: the elastica's estimate is then checked against
+        # the exact beam.
+        assert ds.attrs["formulation"] == "elastica", ds.attrs["model"]
+        reference = simulate(scene, formulation="exact")
     actual = auto.history_error(ds, reference, scene.beam.L)
     assert actual <= OPTIMISM * ds.attrs["error_estimate"], (name, actual, ds.attrs["model"])
 
@@ -276,7 +283,7 @@ def test_the_exact_fallback_beyond_the_paper_meets_a_finer_exact_run(drive):
     auto.clear_decisions()
     ds = simulate(scene, tolerance=5e-4)
     assert ds.attrs["formulation"] == "exact", ds.attrs["model"]
-    assert ds.attrs["error_estimate_basis"].startswith("extrapolated: ")
+    assert ds.attrs["error_estimate_basis"].startswith("calibrated per kind: ")
     dt = ds.attrs["dt"]
     fine = simulate(scene, formulation="exact", elements=4 * ds.attrs["elements"], dt=dt / 4,
                     output_interval=ds.attrs["output_interval"])
