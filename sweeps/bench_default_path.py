@@ -52,6 +52,8 @@ NEW_SCENES = [(10.0, 5.7, 14.3), (8.0, 3.1, 9.7), (12.0, 2.2, 21.0), (6.0, 9.5, 
 MODEL = re.compile(r"(?P<formulation>\w+) modes=(?P<modes>[\d,]+) axial=(?P<axial>\w+) "
                    r"(?P<integrator>\w+) dt=(?P<dt>[\d.e+-]+)")
 EXACT = re.compile(r"exact elements=(?P<elements>\d+) generalized_alpha dt=(?P<dt>[\d.e+-]+)")
+ELASTICA = re.compile(r"elastica modes=(?P<modes>\d+) quadrature=(?P<quadrature>\d+) etdab3 "
+                      r"dt=(?P<dt>[\d.e+-]+)")
 
 
 def fixed_options(name):
@@ -65,6 +67,10 @@ def fixed_options(name):
     if found:
         return dict(formulations=["exact"], elements=int(found["elements"]),
                     dt=float(found["dt"]))
+    found = ELASTICA.fullmatch(name)
+    if found:  # its default integrator, etdab3
+        return dict(formulations=["elastica"], elastica_modes=int(found["modes"]),
+                    quadrature=int(found["quadrature"]), dt=float(found["dt"]))
     raise ValueError(f"not a model name: {name!r}")
 
 
