@@ -56,21 +56,28 @@ ELASTICA = re.compile(r"elastica modes=(?P<modes>\d+) quadrature=(?P<quadrature>
                       r"dt=(?P<dt>[\d.e+-]+)")
 
 
+def _step(text):
+    """A model name's step (6 digits) as the step it was: a divisor or a multiple of the output
+    interval (sweepbeam.steps: the default steps are fitted to it)."""
+    dt, interval = float(text), sb.steps.DEFAULT_OUTPUT_INTERVAL
+    return interval / round(interval / dt) if dt < interval else interval * round(dt / interval)
+
+
 def fixed_options(name):
     """The sweep options that fix the model ``name`` (auto's ``model`` string)."""
     found = MODEL.fullmatch(name)
     if found:
         return dict(formulations=[found["formulation"]],
                     modes=[int(m) for m in found["modes"].split(",")], axial=found["axial"],
-                    integrator=found["integrator"], dt=float(found["dt"]))
+                    integrator=found["integrator"], dt=_step(found["dt"]))
     found = EXACT.fullmatch(name)
     if found:
         return dict(formulations=["exact"], elements=int(found["elements"]),
-                    dt=float(found["dt"]))
+                    dt=_step(found["dt"]))
     found = ELASTICA.fullmatch(name)
     if found:  # its default integrator, etdab3
         return dict(formulations=["elastica"], elastica_modes=int(found["modes"]),
-                    quadrature=int(found["quadrature"]), dt=float(found["dt"]))
+                    quadrature=int(found["quadrature"]), dt=_step(found["dt"]))
     raise ValueError(f"not a model name: {name!r}")
 
 
