@@ -1,7 +1,7 @@
-"""The axial model a named modal formulation runs when none is given.
+"""The axial model the proposed method runs when none is given.
 
 Condensed axial modes follow the bending quasi-statically, so that the default step is set by the
-bending modes alone: on the paper's spin-ups that is 17x fewer steps and a whole call 7-19x
+bending modes alone: on the paper's spin-ups that is 17x fewer steps and a whole call 5-13x
 cheaper, with the same error against the exact beam to two digits (sweeps/bench_fixed_defaults.py,
 docs/benchmarks.md).  But a load that starts abruptly (a spin already turning at t = 0, a base
 acceleration) sets axial waves ringing whose Coriolis force swings the beam sideways, a motion
