@@ -13,7 +13,7 @@ from .auto._estimates import axial_condensation_error
 from .exponential import EXPONENTIAL_RK4
 from .formulations import PROPOSED
 
-# The largest condensation bound (relative to the peak) at which a named formulation condenses by
+# The largest condensation bound (relative to the peak) at which the proposed method condenses by
 # default: below the default model's own error against the exact beam on every scene measured
 # (2.9e-4 to 1e-2 of the peak: sweeps/bench_fixed_defaults.py), so that condensing leaves the
 # default as accurate as the dynamic modes would be.
