@@ -2,9 +2,10 @@
 Numba's disk cache holds, so that a first call's minute of silence is explained.
 
 The estimates are what a cold compilation took from an empty ``NUMBA_CACHE_DIR`` (Numba 0.68.1,
-2 cores shared with other work): the generic condensed RK4 loop of the first default
-``simulate(paper_example(1))`` 22-26 s of CPU; loops compiled for their mode counts 45 s
-(dynamic) to 100 s (condensed; sweepbeam/auto/_specialize.COMPILE_COST).
+2 cores): the generic condensed RK4 loop of the first default ``simulate(paper_example(1))``
+12 s on an idle machine, 14 s of CPU and 50-90 s of wall time under a load of 6-12
+(sweeps/bench_cold_start.py); loops compiled for their mode counts 45 s (dynamic) to 100 s
+(condensed; sweepbeam/auto/_specialize.COMPILE_COST).
 """
 import sys
 
@@ -15,7 +16,7 @@ from .kernels import batch
 from .kernels.model import is_condensed
 
 SCHEMES = {batch.RK4: "RK4", batch.NEWMARK: "Newmark", batch.ETDRK4: "exponential RK4"}
-ESTIMATES = {False: "about half a minute", True: "one to two minutes"}
+ESTIMATES = {False: "about 15 s (longer on a busy machine)", True: "one to two minutes"}
 
 # The loops (scheme, condensed, mode counts of a specialized model) known compiled or announced in
 # this process: each is looked up on disk once, and announced at most once.

@@ -5,8 +5,9 @@ Reports the import and the call, wall time and the process's CPU time (the CPU t
 steadier figure on a machine that other work shares: the wall time of a compilation stretches
 with the load, its CPU time much less), and the load average at the start.
 
-    python sweeps/bench_cold_start.py             # three fresh processes, ~2 min idle
+    python sweeps/bench_cold_start.py             # three fresh processes, ~1 min idle
     python sweeps/bench_cold_start.py --runs 1
+    python sweeps/bench_cold_start.py --write-docs  # and its section of docs/benchmarks.md
 """
 import argparse
 import json
@@ -14,6 +15,8 @@ import os
 import subprocess
 import sys
 import tempfile
+
+import _harness as harness
 
 CHILD = """
 import json, time, warnings
@@ -43,15 +46,24 @@ def cold_call():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3, help="fresh processes (default 3)")
+    harness.add_docs_flag(parser)
     args = parser.parse_args(argv)
+    report = harness.Report("cold_start", "A user's first call with an empty Numba cache",
+                            script=__file__, argv=argv)
+    report.line("`sweepbeam.simulate(sweepbeam.paper_example(1))` in a fresh process with an "
+                "empty NUMBA_CACHE_DIR (issue 23's target: within 20 s).")
+    table = report.table(["load", "import wall (s)", "import CPU (s)", "first simulate wall (s)",
+                          "first simulate CPU (s)", "model"])
+    notices = set()
     for _ in range(args.runs):
         load = os.getloadavg()[0]
         r = cold_call()
-        print(f"load {load:.1f}: import {r['import_wall']:.1f} s wall ({r['import_cpu']:.1f} s "
-              f"CPU), first simulate {r['call_wall']:.1f} s wall ({r['call_cpu']:.1f} s CPU); "
-              f"{r['model']}", flush=True)
-        for line in r["notices"]:
-            print("  it said:", line)
+        table.row(f"{load:.1f}", f"{r['import_wall']:.1f}", f"{r['import_cpu']:.1f}",
+                  f"{r['call_wall']:.1f}", f"{r['call_cpu']:.1f}", r["model"])
+        notices.update(r["notices"])
+    for line in sorted(notices):
+        report.line(f"It said: `{line}`")
+    report.write(args.write_docs)
 
 
 if __name__ == "__main__":

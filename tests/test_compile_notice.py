@@ -21,7 +21,7 @@ def test_a_loop_not_compiled_is_announced_once(monkeypatch, capsys, model):
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert "compiling the RK4 loop (condensed axial modes, generic mode counts)" in err
-    assert "about half a minute" in err
+    assert "about 15 s" in err
     notice.announce_compilation(model, RK4)
     assert capsys.readouterr().err == ""
 
