@@ -137,16 +137,28 @@ def step_ringing_deflection(scene):
         f_spin = (delta / 2 + 1 / 6) * xi - delta * xi**2 / 2 - xi**3 / 6
         f_base = (xi - xi**2) / 2
     u1 = beam.L * (speed0**2 * f_spin + radial / beam.L * f_base) / beam.c_axial
-    shape = SUPPORTS[scene.support]
-    phi = shape.bending(xi, RINGING_MODES)
-    tip = shape.bending(np.ones(1), RINGING_MODES)[0]
-    probe = np.abs(shape.bending(np.array([shape.probe_xi]), RINGING_MODES)[0])
+    phi, tip, probe, roots = _ringing_basis(scene.support)
     weights = np.trapezoid(phi * u1[:, None], xi, axis=0) + mu * tip * u1[-1]
     norms = np.trapezoid(phi**2, xi, axis=0) + mu * tip**2
-    roots = (clamped_free_roots(RINGING_MODES) if scene.support == "cantilever"
-             else math.pi * np.arange(1, RINGING_MODES + 1))
     frequencies = first_frequencies(scene)[0] * (roots / roots[0]) ** 2
     return float(2 * spin_speed * np.sum(np.abs(weights / norms) * probe / frequencies))
+
+
+@lru_cache(maxsize=None)
+def _ringing_basis(support):
+    """The bare beam's bending modes on _RINGING_XI, at the tip and at the probe, and their
+    eigenvalue roots (RINGING_MODES of them): the support's alone, so made once (four fifths of
+    a step_ringing_deflection, which every default run of a scene that starts abruptly asks
+    for).  Read only."""
+    shape = SUPPORTS[support]
+    phi = shape.bending(_RINGING_XI, RINGING_MODES)
+    tip = shape.bending(np.ones(1), RINGING_MODES)[0]
+    probe = np.abs(shape.bending(np.array([shape.probe_xi]), RINGING_MODES)[0])
+    roots = (clamped_free_roots(RINGING_MODES) if support == "cantilever"
+             else math.pi * np.arange(1, RINGING_MODES + 1))
+    for array in (phi, tip, probe, roots):
+        array.flags.writeable = False
+    return phi, tip, probe, roots
 
 
 def _loaded(scene):
