@@ -22,6 +22,7 @@ import argparse
 import numpy as np
 
 import sweepbeam as sb
+from sweepbeam.accuracy import peak_deflection
 
 import _harness as harness
 
@@ -40,10 +41,6 @@ CALLS = {
 }
 # Calls a round: the exact beam's take seconds, one is enough; the others' milliseconds.
 PER_ROUND = {ELASTICA: 3, PROPOSED: 3, EXACT: 1}
-
-
-def peak(u2):
-    return float(np.max(np.abs(u2)))
 
 
 def main(argv=None):
@@ -69,15 +66,14 @@ def main(argv=None):
                 best[name] = min(best[name], timing.best)
                 runs[name] = timing.result
         exact = runs[EXACT]
-        exact_peak = peak(exact.u2_probe.values)
+        exact_peak = peak_deflection(exact)
         report.line(f"\n{label}: exact peak |u2| {exact_peak:.4g} m "
                     f"({exact_peak / scene.beam.L:.3f} L)")
         table = report.table(["formulation", "whole call (ms)", "steps", "status",
                               "peak error", "history error"], widths=[36, 16, 8, 14, 11, 14])
         for name, run in runs.items():
             ok = not harness.failed(run)
-            u2 = run.u2_probe.values
-            peak_error = abs(peak(u2) / exact_peak - 1.0) if ok else np.nan
+            peak_error = abs(peak_deflection(run) / exact_peak - 1.0) if ok else np.nan
             history = harness.relative_error(run, exact, scene.beam.L) if ok else np.nan
             table.row(name, f"{1e3 * best[name]:.2f}", f"{run.attrs['steps']}",
                       run.attrs["status"], f"{peak_error:.1e}", f"{history:.1e}")
