@@ -13,7 +13,7 @@ both supports), the whole warm ``simulate(scene, formulation="proposed", **setti
 - condensed with the exponential RK4 at its default step;
 
 each with its error against the exact beam (formulation="exact" at its defaults) relative to the
-exact peak (sweepbeam.auto.history_error), and the condensation bound auto reads before any run
+exact peak (the harness's relative_error), and the condensation bound auto reads before any run
 (sweepbeam.auto.axial_condensation_error).  The figures say where a faster default would do and
 where it would be wrong: a load that starts abruptly sets axial waves ringing that condensed modes
 cannot carry, and no setting fixed before the scene is seen can know that; auto, the default
@@ -78,7 +78,7 @@ def main(argv=None):
                                    REPEATS, warm=True)
             ds = timing.best_result
             dynamic_call = dynamic_call or timing.best
-            error = auto.history_error(ds, truth, scene.beam.L)
+            error = harness.relative_error(ds, truth, scene.beam.L)
             table.row(name, f"{bound:.1e}", setting_name, f"{ds.attrs['dt']:.3g}",
                       f"{timing.best * 1e3:.2f}", f"{dynamic_call / timing.best:.1f}",
                       f"{error:.1e}")
