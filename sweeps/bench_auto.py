@@ -13,12 +13,19 @@ both must hold) and the supports; no random draw, so no seed: the grids are the 
   strain-model coefficients of sweepbeam/auto/strain_calibration.json are this mode's fit
   (``--write`` writes them).
 
-- truth: formulation="exact", converged: its defaults (within ~5e-5 of a 4x finer mesh and step,
-  docs/exact.md), 32 elements where the beam swings beyond half its length; for a load that
-  starts abruptly (a spin from t = 0, a base acceleration: step_load_share over a half, whose
-  axial waves ring) 32 elements and an eighth of the default step, since the defaults are
-  several % off there.  Kept in scratch/auto_truth/ between runs.  The column ``truth?``
-  is the defaults' distance from the truth: what the truth's own uncertainty is at most about.
+- truth: formulation="exact", converged in its step by its own check: from its default mesh and
+  step (16 elements; 32 where the beam swings beyond half its length; 32 and an eighth of the
+  step for a load that starts abruptly: a spin from t = 0, a base acceleration, whose axial
+  waves ring), the step is halved until the run's step error (Richardson: its distance from
+  the run at twice its step, over 3, generalized-alpha being second order) is within
+  TRUTH_STEP_ERROR.  The defaults are within ~5e-5 of a 4x finer mesh and step on the paper's
+  spin-ups (docs/exact.md), but 2e-2 to 0.7 off on pinned beams driven by a ripple, a slew or a
+  table (measured: there the mesh is converged and the step is not).  A scene whose truth
+  is still outside TRUTH_STEP_ERROR at TRUTH_MAX_FRACTION of the step has no converged
+  history (a pinned beam snapping between its buckled wells: the peak converges, the history
+  does not); it is listed and left out of the accuracy figures.  Kept in scratch/auto_truth/
+  between runs.  The column ``truth?`` is the defaults' distance from the truth, ``t.err``
+  the truth's own step error.
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
   its cost is the chosen run's kernel time (the decision is printed apart);
 - default: today's fixed default, ``simulate(scene, formulation="proposed")`` (the paper's
@@ -70,6 +77,12 @@ OPTIMISM = 3.0
 CALIBRATION_MODAL_TOLERANCE = 1e-3
 # The truth of a load that starts abruptly: 32 elements at an eighth of the default step.
 STEP_LOAD_TRUTH = (32, 8)
+# The truth's step error (Richardson) it is halved to: a tenth of the validation's tolerance,
+# so that the truth's own error moves a scene's actual error by at most 10 %.
+TRUTH_STEP_ERROR = 1e-3
+TRUTH_MAX_FRACTION = 32
+# In the truths' keys: a truth made by another rule is not reused.
+TRUTH_RULE = f"step converged to {TRUTH_STEP_ERROR:g}, at most 1/{TRUTH_MAX_FRACTION}"
 # The truths are kept here between runs (the calibration's and the validation's scenes are the
 # same on every run: sweeps/_auto_grids.py), keyed by the scene and the kernels' digest.
 TRUTHS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scratch", "auto_truth")
@@ -90,22 +103,40 @@ def exact_run(scene, elements, fraction):
 
 
 def truth(scene):
-    """(truth, the exact beam at its defaults), kept on disk between runs (TRUTHS)."""
-    key = hashlib.sha256(f"{scene!r} {KERNEL_SOURCES_DIGEST}".encode()).hexdigest()[:20]
+    """(truth, the exact beam at its defaults), kept on disk between runs (TRUTHS); the truth's
+    attrs ``truth_step_error`` holds its own step error (Richardson)."""
+    key = hashlib.sha256(f"{scene!r} {KERNEL_SOURCES_DIGEST} {TRUTH_RULE}".encode()).hexdigest()[:20]
     paths = [os.path.join(TRUTHS, f"{key}-{name}.nc") for name in ("truth", "default")]
     if all(os.path.exists(p) for p in paths):
         return tuple(sb.open_dataset(p).load() for p in paths)
     default = simulate(scene, formulation="exact")
     if auto.step_load_share(scene) > 0.5:
-        reference = exact_run(scene, *STEP_LOAD_TRUTH)
+        elements, fraction = STEP_LOAD_TRUTH
     elif not auto._peak(default) / scene.beam.L <= auto.EXACT_LARGE_SWING:
-        reference = exact_run(scene, auto.EXACT_LARGE_SWING_ELEMENTS, 1)
+        elements, fraction = auto.EXACT_LARGE_SWING_ELEMENTS, 1
     else:
-        reference = default
+        elements, fraction = exact.DEFAULT_ELEMENTS, 1
+    coarse = default if (elements, fraction) == (exact.DEFAULT_ELEMENTS, 1) else None
+    coarse = coarse or exact_run(scene, elements, fraction)
+    while True:
+        fine = exact_run(scene, elements, 2 * fraction)
+        # second order: the coarse run is 4 times as far off, their difference 3 times the fine's
+        step_error = harness.relative_error(coarse, fine, scene.beam.L) / 3
+        fraction *= 2
+        if step_error <= TRUTH_STEP_ERROR or fraction >= TRUTH_MAX_FRACTION:
+            break
+        coarse = fine
+    fine.attrs["truth_step_error"] = step_error
+    fine.attrs["truth_rule"] = f"{elements} elements, 1/{fraction} of the default step"
     os.makedirs(TRUTHS, exist_ok=True)
-    for ds, path in zip((reference, default), paths):
+    for ds, path in zip((fine, default), paths):
         write_netcdf(ds, path)
-    return reference, default
+    return fine, default
+
+
+def converged(reference):
+    """Whether a truth's history is converged in its step (TRUTH_STEP_ERROR)."""
+    return reference.attrs["truth_step_error"] <= TRUTH_STEP_ERROR
 
 
 def oracle(scene, reference, tolerance):
@@ -170,7 +201,7 @@ def calibrate(report, quick, write=False):
 
     rows = []
     table = report.table(["scene", "modal model", "error", "modal", "slope^2", "W2 ratio",
-                          "truth?"], widths=[30, 44, 8, 8, 8, 8, 8])
+                          "truth?", "t.err"], widths=[30, 44, 8, 8, 8, 8, 8, 8])
     calibration_scenes = list(scenes("calibration", quick))
     # The modal decisions are made on the law alone (every kind's factor 1): the factors are what
     # this fit measures.
@@ -183,10 +214,13 @@ def calibrate(report, quick, write=False):
         modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
         uncertainty = harness.relative_error(default, reference, scene.beam.L)
+        if not converged(reference):
+            error = np.nan  # no converged history to measure the strain model's error by
         rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever",
                      auto.scene_kinds(scene), scene.support))
         table.row(label(scene), decision.choice.name.replace("proposed ", ""), f"{error:.1e}",
-                  f"{modal:.1e}", f"{slope2:.1e}", f"{ratio:.1e}", f"{uncertainty:.1e}")
+                  f"{modal:.1e}", f"{slope2:.1e}", f"{ratio:.1e}", f"{uncertainty:.1e}",
+                  f"{reference.attrs['truth_step_error']:.1e}")
     kinds = [row[4] for row in rows]
     supports = [row[5] for row in rows]
     err, s2, ratio, cantilever = (np.array(c, dtype=float) for c in zip(*(r[:4] for r in rows)))
@@ -242,8 +276,8 @@ def calibrate(report, quick, write=False):
 def validate(report, tol, quick):
     rows = []
     table = report.table(["scene", "auto model", "actual", "estim.", "strain", "truth?",
-                          "auto ms", "dec. ms", "dflt ms", "dflt err", "oracle", "orc ms"],
-                         widths=[30, 46, 8, 8, 8, 8, 8, 8, 8, 8, 24, 7])
+                          "t.err", "auto ms", "dec. ms", "dflt ms", "dflt err", "oracle",
+                          "orc ms"], widths=[30, 46, 8, 8, 8, 8, 8, 8, 8, 8, 8, 24, 7])
     for scene in scenes("validation", quick):
         auto.clear_decisions()
         ds = simulate(scene, formulation="auto", tolerance=tol, specialize=False)
@@ -256,22 +290,30 @@ def validate(report, tol, quick):
                    claimed=ds.attrs["within_tolerance"], exact=ds.attrs["formulation"] == "exact",
                    strain=ds.attrs["error_estimate_strain"], run=run_cost(ds),
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
-                   default_error=default_error, oracle=best[1] if best else np.nan)
+                   default_error=default_error, oracle=best[1] if best else np.nan,
+                   converged=converged(reference), scene=label(scene))
         rows.append(row)
         model = ds.attrs["model"].replace("proposed ", "").replace("generalized_alpha", "g-a")
         model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
         table.row(label(scene), model, f"{actual:.1e}", f"{row['estimate']:.1e}",
                   f"{row['strain']:.1e}",
                   f"{harness.relative_error(at_defaults, reference, scene.beam.L):.1e}",
-                  f"{row['run'] * 1e3:.2f}", f"{row['decision'] * 1e3:.1f}",
-                  f"{row['default'] * 1e3:.2f}", f"{default_error:.1e}",
+                  f"{reference.attrs['truth_step_error']:.1e}", f"{row['run'] * 1e3:.2f}",
+                  f"{row['decision'] * 1e3:.1f}", f"{row['default'] * 1e3:.2f}",
+                  f"{default_error:.1e}",
                   best[0] if best else "none", f"{row['oracle'] * 1e3:.2f}" if best else "")
-    col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    every = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     n = len(rows)
-    ratio = col["actual"] / col["estimate"]
-    has_oracle = np.isfinite(col["oracle"])
+    has_oracle = np.isfinite(every["oracle"])
     report.line(f"- {n} scenes, tolerance {tol:g}; auto ran the exact beam on "
-                f"{col['exact'].sum()}")
+                f"{every['exact'].sum()}")
+    unconverged = ~every["converged"]
+    report.line(f"- truth not converged in its step (t.err > {TRUTH_STEP_ERROR:g} at 1/"
+                f"{TRUTH_MAX_FRACTION} of the default step: no converged history to judge by), "
+                f"left out of the accuracy figures: {unconverged.sum()}"
+                + (f" ({', '.join(every['scene'][unconverged])})" if unconverged.any() else ""))
+    col = {k: v[every["converged"]] for k, v in every.items()}
+    ratio = col["actual"] / col["estimate"]
     report.line(f"- within tolerance of the truth: **{np.mean(col['actual'] <= tol):.0%}** "
                 f"(target >= 95 %)")
     report.line(f"- estimate not optimistic by > {OPTIMISM:g}x: "
@@ -281,14 +323,14 @@ def validate(report, tol, quick):
     report.line(f"- outside tolerance yet claimed within (within_tolerance = 1): {silent.sum()} "
                 f"of {(col['actual'] > tol).sum()} outside")
     report.line(f"- default model within tolerance: {np.mean(col['default_error'] <= tol):.0%}")
-    report.line(f"- auto run cost / oracle (scenes with an oracle, {has_oracle.sum()}): total "
-                f"{col['run'][has_oracle].sum() / col['oracle'][has_oracle].sum():.2f}x, median "
-                f"{np.median(col['run'][has_oracle] / col['oracle'][has_oracle]):.2f}x "
-                f"(target <= 1.5x)")
-    report.line(f"- auto run cost / default: total {col['run'].sum() / col['default'].sum():.3f}x;"
-                f" decision cost / auto run cost: total "
-                f"{col['decision'].sum() / col['run'].sum():.1f}x, median "
-                f"{np.median(col['decision'] / col['run']):.1f}x")
+    cost = {k: v[has_oracle] for k, v in every.items()}
+    report.line(f"- auto run cost / oracle (all scenes with an oracle, {has_oracle.sum()}): total "
+                f"{cost['run'].sum() / cost['oracle'].sum():.2f}x, median "
+                f"{np.median(cost['run'] / cost['oracle']):.2f}x (target <= 1.5x)")
+    report.line(f"- auto run cost / default: total "
+                f"{every['run'].sum() / every['default'].sum():.3f}x; decision cost / auto run "
+                f"cost: total {every['decision'].sum() / every['run'].sum():.1f}x, median "
+                f"{np.median(every['decision'] / every['run']):.1f}x")
     calls = example_1_warm(report)
     ds = calls.result
     report.line(f"Example 1 (t_end 30 s), auto warm: {calls.best * 1e3:.2f} ms best, "
