@@ -82,6 +82,13 @@ def atlas_flow(scene, tolerance, max_dt, output_interval):
             # the von Karman model itself runs away (a swing past its depth): the next rung
             return (yield from beyond_modal_flow(scene, tolerance, output_interval, np.inf,
                                                  np.inf))
+        # The strain model's estimate at the run's own peak, with the atlas's step estimate,
+        # already over the tolerance: no count of modes the shadow could vouch for meets it, so
+        # the next rung runs without the shadow's run.
+        strain = scene_strain_error(scene, main.peak)
+        if strain + proposal.step_error > tolerance:
+            return (yield from beyond_modal_flow(scene, tolerance, output_interval,
+                                                 main.peak / length, strain))
         shadow = yield proposal.shadow
         est = check(scene, proposal, main, shadow, choice.axial == "condensed")
         if est.modes > MODES_SHARE * tolerance:
@@ -156,7 +163,8 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
     not sample on the run's grid); the neglected stretch (stretch_error).  A run that swings
     further than the modal run did takes the modes its own swing asks for.  Where the whole
     estimate exceeds the tolerance: ELASTICA_MODES_STEP more modes while the modes' part is the
-    larger refinable one, a halved step while the step's is over its share, else (or where the
+    larger refinable one (at once, before the step's run, where the modes' and the stretch's
+    parts alone exceed it), a halved step while the step's is over its share, else (or where the
     stretch alone exceeds the tolerance, which no refinement reduces) the exact beam.
     ``modal_peak``, ``modal_strain``: the modal run's peak / L and its strain estimate
     (reported with the decision)."""
@@ -174,8 +182,13 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
         shadow = yield elastica_choice(scene, n - ELASTICA_SHADOW_MODES, output_interval,
                                        choice.dt)
         modes_error = (relative_error(shadow.u2, main.u2, length) if shadow.ok else np.inf)
-        step_error = yield from _elastica_step_error(scene, choice, main, output_interval)
         stretch = stretch_error(scene, main.peak)
+        if (modes_error + stretch > tolerance and stretch <= tolerance
+                and n + ELASTICA_MODES_STEP <= ELASTICA_MAX_MODES):
+            # more modes whatever the step's part: its run is spent on the model that stands
+            n, dt = n + ELASTICA_MODES_STEP, None
+            continue
+        step_error = yield from _elastica_step_error(scene, choice, main, output_interval)
         total = modes_error + step_error + stretch
         if total <= tolerance:
             decision = Decision(choice, modes_error, step_error, main.peak / length, 0.0,
