@@ -179,11 +179,13 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
         if wanted > n:  # it swung further than the modal run did
             n, dt = wanted, None
             continue
+        stretch = stretch_error(scene, main.peak)
+        if stretch > tolerance:
+            break  # no refinement of the elastica reduces it: no shadow or step run either
         shadow = yield elastica_choice(scene, n - ELASTICA_SHADOW_MODES, output_interval,
                                        choice.dt)
         modes_error = (relative_error(shadow.u2, main.u2, length) if shadow.ok else np.inf)
-        stretch = stretch_error(scene, main.peak)
-        if (modes_error + stretch > tolerance and stretch <= tolerance
+        if (modes_error + stretch > tolerance
                 and n + ELASTICA_MODES_STEP <= ELASTICA_MAX_MODES):
             # more modes whatever the step's part: its run is spent on the model that stands
             n, dt = n + ELASTICA_MODES_STEP, None
@@ -195,8 +197,6 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
                                 modal_strain)
             return decision, main, estimate(scene, None, decision, "this run's own decision",
                                             main.peak)
-        if stretch > tolerance:
-            break  # no refinement of the elastica reduces it
         if modes_error >= step_error and n + ELASTICA_MODES_STEP <= ELASTICA_MAX_MODES:
             n, dt = n + ELASTICA_MODES_STEP, None
             continue
