@@ -21,11 +21,13 @@ both must hold) and the supports; no random draw, so no seed: the grids are the 
   TRUTH_STEP_ERROR.  The defaults are within ~5e-5 of a 4x finer mesh and step on the paper's
   spin-ups (docs/exact.md), but 2e-2 to 0.7 off on pinned beams driven by a ripple, a slew or a
   table (measured: there the mesh is converged and the step is not).  A scene whose truth
-  is still outside TRUTH_STEP_ERROR at TRUTH_MAX_FRACTION of the step has no converged
-  history (a pinned beam snapping between its buckled wells: the peak converges, the history
-  does not); it is listed and left out of the accuracy figures.  Kept in scratch/auto_truth/
-  between runs.  The column ``truth?`` is the defaults' distance from the truth, ``t.err``
-  the truth's own step error.
+  is still outside TRUTH_STEP_ERROR at TRUTH_MAX_FRACTION of the step has no history
+  converged that far (a spin from t = 0, whose axial waves ring at the highest frequencies;
+  a pinned beam snapping between its buckled wells: the peak converges, the history less):
+  the validation counts it apart (within the tolerance plus the truth's own error), and the
+  calibration measures against it all the same (the truth's error then widens the fit: the
+  safe side).  Kept in scratch/auto_truth/ between runs.  The column ``truth?`` is the
+  defaults' distance from the truth, ``t.err`` the truth's own step error.
 - auto: ``simulate(scene, formulation="auto", tolerance=...)`` from an empty decision cache;
   its cost is the chosen run's kernel time (the decision is printed apart);
 - default: today's fixed default, ``simulate(scene, formulation="proposed")`` (the paper's
@@ -214,8 +216,6 @@ def calibrate(report, quick, write=False):
         modal = auto.estimate(scene, main, decision, "").modal
         slope2, ratio = auto.strain_measures(scene, auto._peak(main))
         uncertainty = harness.relative_error(default, reference, scene.beam.L)
-        if not converged(reference):
-            error = np.nan  # no converged history to measure the strain model's error by
         rows.append((max(error - modal, 0.0), slope2, ratio, scene.support == "cantilever",
                      auto.scene_kinds(scene), scene.support))
         table.row(label(scene), decision.choice.name.replace("proposed ", ""), f"{error:.1e}",
@@ -291,7 +291,8 @@ def validate(report, tol, quick):
                    strain=ds.attrs["error_estimate_strain"], run=run_cost(ds),
                    decision=ds.attrs["decision_cost"], default=run_cost(default),
                    default_error=default_error, oracle=best[1] if best else np.nan,
-                   converged=converged(reference), scene=label(scene))
+                   converged=converged(reference),
+                   truth_error=reference.attrs["truth_step_error"], scene=label(scene))
         rows.append(row)
         model = ds.attrs["model"].replace("proposed ", "").replace("generalized_alpha", "g-a")
         model = model.replace("axial=condensed", "cond").replace("axial=dynamic", "dyn")
@@ -308,11 +309,16 @@ def validate(report, tol, quick):
     report.line(f"- {n} scenes, tolerance {tol:g}; auto ran the exact beam on "
                 f"{every['exact'].sum()}")
     unconverged = ~every["converged"]
-    report.line(f"- truth not converged in its step (t.err > {TRUTH_STEP_ERROR:g} at 1/"
-                f"{TRUTH_MAX_FRACTION} of the default step: no converged history to judge by), "
-                f"left out of the accuracy figures: {unconverged.sum()}"
-                + (f" ({', '.join(every['scene'][unconverged])})" if unconverged.any() else ""))
+    apart = {k: v[unconverged] for k, v in every.items()}
+    report.line(f"- truth not converged to {TRUTH_STEP_ERROR:g} at 1/{TRUTH_MAX_FRACTION} of the "
+                f"default step (t.err), counted apart from the figures below: "
+                f"{unconverged.sum()}; of them within the tolerance plus the truth's own error "
+                f"{np.sum(apart['actual'] <= tol + apart['truth_error'])}, within {OPTIMISM:g}x "
+                f"the estimate plus it "
+                f"{np.sum(apart['actual'] <= OPTIMISM * apart['estimate'] + apart['truth_error'])}"
+                + (f" ({', '.join(apart['scene'])})" if unconverged.any() else ""))
     col = {k: v[every["converged"]] for k, v in every.items()}
+    report.line(f"- the {col['actual'].size} scenes whose truth is converged:")
     ratio = col["actual"] / col["estimate"]
     report.line(f"- within tolerance of the truth: **{np.mean(col['actual'] <= tol):.0%}** "
                 f"(target >= 95 %)")
