@@ -56,8 +56,8 @@ def scipy_seconds():
 PARTS = (("sweepbeam.engine._plan", "ScenePlan.__init__", "plan (client)"),
          ("sweepbeam.engine._plan", "ScenePlan._plan_steps", "  its step frequencies"),
          ("sweepbeam.engine._plan", "ScenePlan.job", "jobs: Scenes, kernel inputs (client)"),
-         ("sweepbeam.engine._batch", "batch_propagators", "task: propagators"),
-         ("sweepbeam.engine._batch", "integrate_batch", "task: kernel (integrate_batch)"),
+         ("sweepbeam.modal", "batch_propagators", "task: propagators"),
+         ("sweepbeam.modal", "integrate_batch", "task: kernel (integrate_batch)"),
          ("sweepbeam.engine._dataset", "SceneResults.store", "results kept (client)"),
          ("sweepbeam.engine._dataset", "SceneResults.to_dataset", "Dataset (client)"))
 
