@@ -37,11 +37,20 @@ Gauss-Legendre rule, and every running integral int_0^xi by the cumulative rule 
 points (the interpolating polynomial of degree G - 1 integrated exactly).  ``cumulative`` holds
 G + 1 rows: the running integral at the G points, and the whole integral (the Gauss weights) that
 places the tip; ``outer`` the weights of the outer integral at those G + 1 places: the Gauss
-weights and the tip mass mu.  One product ``cumulative @ columns`` then gives r, r', the
-convective term and every J_i at once, with the tip as one more point.
+weights and the tip mass mu.  J_i, r and r' are running integrals (rows of ``cumulative``) of
+integrands at the points, so every outer integral of them is a double sum over the points with
+the constant weights P = cumulative^T diag(outer) cumulative (G x G, symmetric; ``pair``):
 
-The columns of an evaluation (``COLUMNS + 2 n`` of them) are t, theta' n, theta'^2 t, then
-phi_i n for each mode.
+    M = sum_{h,l} P_hl cos(theta_h - theta_l) phi_h phi_l^T + j phi(1) phi(1)^T,
+    b_i = -sum_h phi_hi n_h . F_h - ...,   F_h = sum_l P_hl l_l + s_h e,   s = cumulative^T outer,
+
+(n_h . n_l = cos(theta_h - theta_l)), with f split into the part linear in the integrands at
+each point, l = -(theta'^2 + 2 c Omega theta') t + c Omega' n - Omega^2 (t_x, c t_y), and the
+part constant along the beam, e = (a_b1 - Omega^2 delta, a_b2 + c Omega' delta).  So an
+evaluation is O(G^2 n) and forms no running integral (forming J, r, r' at every point and the
+outer sums over them took twice the arithmetic, in two BLAS calls), in lane vectors over the
+points (kernels/simd.py; POINT_LANES points a vector, the tables padded with zeros to whole
+vectors, which add exact zeros).  The tip's position is sum_h w_h t_h.
 
 Integration (sweepbeam/elastica.py argues the choice and sets the steps): RK4, or the
 exponential Adams-Bashforth scheme of order 3, which integrates the straight beam's
@@ -57,17 +66,18 @@ from numba.extending import overload
 from .accelerate import jit
 from .drive import T_STEADY, drive_of_step
 from .scene_record import DIVERGENCE_BOUND, scene_closed, scene_observed, scene_opened
+from .simd import lanes_of, total
 
 # A run is called diverged when a coordinate (a mode's amplitude of the tangent angle, rad)
 # exceeds the one DIVERGENCE_BOUND, or a rate is not finite: the mode slopes are O(1) to
 # O(beta_n), so the beam would be coiled on itself several times, which no spinning beam does;
 # an unstable step grows exponentially and crosses it within a few steps.
 
-# Columns of an evaluation: t (2), theta' n (2), theta'^2 t (2), then the x components of
-# phi_i n for every mode and their y components (J_i = dr / dq_i at the rows of the running
-# integrals: x at MODE + i, y at MODE + n + i).
-TANGENT, VELOCITY, CONVECTIVE, MODE = 0, 2, 4, 6
-COLUMNS = 6
+# Points a lane vector holds (kernels/simd.py): AVX2's four doubles, the width the machine this
+# was measured on (AVX-512, which splits 512-bit operations in two) runs fastest; the default 10
+# points fill 3 vectors.
+POINT_LANES = 4
+LANES = (0,) * POINT_LANES
 
 # The integration schemes (sweepbeam/elastica.py argues the choice): classical RK4, and the
 # exponential Adams-Bashforth scheme of order 3 (one evaluation a step).
@@ -89,15 +99,19 @@ HISTORY = 3
 HUB, ROTARY, DAMPING, CHORDWISE = 0, 1, 2, 3
 BODY = 4
 
-ElasticaModel = namedtuple("ElasticaModel", ["phi", "cumulative", "outer", "root_outer",
-                                             "phi_tip", "stiffness", "body", "counts"])
+ElasticaModel = namedtuple("ElasticaModel", ["phi", "cumulative", "outer", "phi_tip",
+                                             "stiffness", "body", "modes", "pair", "pair_sum",
+                                             "weights", "tension", "tension_sum", "counts"])
 ElasticaModel.__doc__ = """The tables of one basis and quadrature with one body.
 
 phi (G x n): the modes at the Gauss points; cumulative ((G + 1) x G): the running integral at the
-points and the whole integral; outer (G + 1): the Gauss weights and mu, root_outer their square
-roots; phi_tip (n): the modes at
-xi = 1; stiffness (n x n): K = int phi' phi'^T (per c_b); body (BODY); counts: () for loops that
-read (n, G) from the arrays, or (zeros(n), zeros(G)) as tuples to compile them in."""
+points and the whole integral; outer (G + 1): the Gauss weights and mu; phi_tip (n): the modes at
+xi = 1; stiffness (n x n): K = int phi' phi'^T (per c_b); body (BODY).  In lanes over the points
+(the last two axes (B, POINT_LANES), B = ceil(G / POINT_LANES), zeros past G): modes (n): phi^T;
+pair (G) and pair_sum (1): the rows of P = cumulative^T diag(outer) cumulative and s =
+cumulative^T outer (the module docstring); weights (1): the Gauss weights; tension (G) and
+tension_sum (G, plain): the axial probe's tables (:func:`axial_stretch`).  counts: () for loops
+that read (n, G) from the arrays, or (zeros(n), zeros(G)) as tuples to compile them in."""
 
 
 def elastica_counts(model):
@@ -119,19 +133,27 @@ def counts_for(n, points):
     return ((0,) * n, (0,) * points)
 
 
-ElasticaWork = namedtuple("ElasticaWork", ["columns", "running", "force", "scaled", "mass",
+ElasticaWork = namedtuple("ElasticaWork", ["trig", "field", "kernel", "row", "offset", "mass",
                                            "rhs", "k1", "k2", "k3", "k4", "stage", "spin",
                                            "remainders", "past_states", "past_accelerations",
                                            "propagator"])
 
 
+@jit(inline="always")
+def point_blocks(points):
+    """The lane vectors that hold ``points`` points."""
+    return -(-points // POINT_LANES)
+
+
 def make_work(n, points, levels=1):
-    """Scratch of one batch (the loop allocates nothing)."""
-    width = COLUMNS + 2 * n
+    """Scratch of one batch (the loop allocates nothing); trig, field, kernel, row are lane
+    arrays over the points: cos and sin theta, the linear part l of f (x, y) and n . F, the
+    weights P_hl cos(theta_h - theta_l) of the mass, one row of the mass's inner product."""
     spin = np.zeros(15)
     spin[0] = np.nan  # kernels/spin.spin_rates_of_step: no phase cached yet
-    return ElasticaWork(np.empty((points, width)), np.empty((points + 1, width)),
-                        np.empty((points + 1, 2)), np.empty((2 * points + 2, n)),
+    lanes = (point_blocks(points), POINT_LANES)
+    return ElasticaWork(np.zeros((2,) + lanes), np.zeros((3,) + lanes),
+                        np.zeros((points,) + lanes), np.zeros((1,) + lanes), np.zeros(2),
                         np.empty((n, n)), np.empty(n),
                         *(np.empty(2 * n) for _ in range(5)), spin,
                         np.empty((HISTORY, n)), np.empty((HISTORY, 2 * n)),
@@ -140,80 +162,75 @@ def make_work(n, points, levels=1):
 
 
 @jit(inline="always")
-def _columns(model, y, ws):
-    """The integrands at the Gauss points of the state y = (q, q')."""
-    n, points = elastica_counts(model)
-    phi, columns = model.phi, ws.columns
-    for g in range(points):
-        angle = 0.0
-        rate = 0.0
-        for i in range(n):
-            angle += phi[g, i] * y[i]
-            rate += phi[g, i] * y[n + i]
-        c = math.cos(angle)
-        s = math.sin(angle)
-        columns[g, TANGENT] = c
-        columns[g, TANGENT + 1] = s
-        columns[g, VELOCITY] = -rate * s
-        columns[g, VELOCITY + 1] = rate * c
-        columns[g, CONVECTIVE] = rate * rate * c
-        columns[g, CONVECTIVE + 1] = rate * rate * s
-        for i in range(n):
-            columns[g, MODE + i] = -phi[g, i] * s
-        for i in range(n):
-            columns[g, MODE + n + i] = phi[g, i] * c
-
-
-@jit(inline="always")
-def _running(model, ws):
-    """running = cumulative @ columns: the running integrals at the points and at the tip.
-
-    The one dense product of an evaluation ((G + 1) x G by G x (6 + 2 n)), by BLAS: Numba's
-    loops reach a quarter of its speed on these short rows (the vectorized body is longer than
-    a row, so the scalar remainder loop does the work; measured in docs/elastica.md).  OpenBLAS
-    computes a product this small in the calling thread with a fixed kernel, so the result does
-    not depend on the batch or the worker (tests/test_elastica_engine.py)."""
-    np.dot(model.cumulative, ws.columns, ws.running)
+def _lane(a, row, point):
+    """a[row] at one point, a number (a a lane array's owner: row, vector, lane)."""
+    return a[row, point // POINT_LANES, point % POINT_LANES]
 
 
 @jit(inline="always")
 def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
-    """M(q) into ws.mass and b(q, q', t) into ws.rhs at the state y = (q, q'); ws.running and
-    ws.force keep the running integrals and f at the points and the tip (the axial probe reads
-    them)."""
+    """M(q) into ws.mass (its lower triangle) and b(q, q', t) into ws.rhs at the state y = (q,
+    q'); ws.trig, ws.field and ws.offset keep cos and sin theta, l and e (the axial probe and
+    the tip's position read them)."""
     n, points = elastica_counts(model)
-    _columns(model, y, ws)
-    _running(model, ws)
-    body, outer, root, running, force = (model.body, model.outer, model.root_outer, ws.running,
-                                         ws.force)
-    scaled, mass, rhs = ws.scaled, ws.mass, ws.rhs
+    blocks = point_blocks(points)
+    modes, pair, pair_sum = (lanes_of(model.modes, LANES), lanes_of(model.pair, LANES),
+                             lanes_of(model.pair_sum, LANES))
+    trig, field, kernel, row = (lanes_of(ws.trig, LANES), lanes_of(ws.field, LANES),
+                                lanes_of(ws.kernel, LANES), lanes_of(ws.row, LANES))
+    body, mass, rhs = model.body, ws.mass, ws.rhs
     delta, c = body[HUB], body[CHORDWISE]
     spin2 = omega * omega
+    for k in range(blocks):
+        angle = modes[0, k] * y[0]
+        rate = modes[0, k] * y[n]
+        for i in range(1, n):
+            angle += modes[i, k] * y[i]
+            rate += modes[i, k] * y[n + i]
+        cos = math.cos(angle)
+        sin = math.sin(angle)
+        trig[0, k] = cos
+        trig[1, k] = sin
+        # l = -(theta'^2 + 2 c Omega theta') t + c Omega' n - Omega^2 (t_x, c t_y)
+        convective = rate * (rate + 2.0 * c * omega)
+        field[0, k] = -convective * cos - c * omega_dot * sin - spin2 * cos
+        field[1, k] = -convective * sin + c * omega_dot * cos - c * spin2 * sin
+    ex = base1 - spin2 * delta
+    ey = base2 + c * omega_dot * delta
+    ws.offset[0] = ex
+    ws.offset[1] = ey
+    # n_h . F_h, F_h = sum_l P_hl l_l + s_h e (P symmetric: its row l is its column), into
+    # field[2]; then b = -phi^T (n . F).
+    for k in range(blocks):
+        fx = pair_sum[0, k] * ex
+        fy = pair_sum[0, k] * ey
+        for h in range(points):
+            fx += pair[h, k] * _lane(ws.field, 0, h)
+            fy += pair[h, k] * _lane(ws.field, 1, h)
+        field[2, k] = trig[0, k] * fy - trig[1, k] * fx
     for i in range(n):
-        rhs[i] = 0.0
-    for g in range(points + 1):
-        weight = outer[g]
-        rx = delta + running[g, TANGENT]
-        ry = running[g, TANGENT + 1]
-        vx = running[g, VELOCITY]
-        vy = running[g, VELOCITY + 1]
-        # a3 x (x, y) = (-y, x)
-        fx = -running[g, CONVECTIVE] - c * (2.0 * omega * vy + omega_dot * ry) - spin2 * rx + base1
-        fy = (-running[g, CONVECTIVE + 1] + c * (2.0 * omega * vx + omega_dot * rx - spin2 * ry)
-              + base2)
-        force[g, 0] = fx
-        force[g, 1] = fy
-        wx = weight * fx
-        wy = weight * fy
-        w = root[g]
-        for i in range(n):
-            jx = running[g, MODE + i]
-            jy = running[g, MODE + n + i]
-            rhs[i] -= wx * jx + wy * jy
-            scaled[2 * g, i] = w * jx
-            scaled[2 * g + 1, i] = w * jy
-    # M = sum_g w_g J_g^T J_g = S^T S with S the rows sqrt(w_g) J_g, by BLAS (as _running).
-    np.dot(scaled.T, scaled, mass)
+        load = modes[i, 0] * field[2, 0]
+        for k in range(1, blocks):
+            load += modes[i, k] * field[2, k]
+        rhs[i] = -total(load)
+    # M = phi^T (P o cos(theta_h - theta_l)) phi: the weights a row h at a time, then each row
+    # i of phi^T times them (its lanes kept in ws.row), times every column k <= i of phi.
+    for h in range(points):
+        cos_h = _lane(ws.trig, 0, h)
+        sin_h = _lane(ws.trig, 1, h)
+        for k in range(blocks):
+            kernel[h, k] = pair[h, k] * (cos_h * trig[0, k] + sin_h * trig[1, k])
+    for i in range(n):
+        for k in range(blocks):
+            inner = _lane(model.modes, i, 0) * kernel[0, k]
+            for h in range(1, points):
+                inner += _lane(model.modes, i, h) * kernel[h, k]
+            row[0, k] = inner
+        for m in range(i + 1):
+            entry = row[0, 0] * modes[m, 0]
+            for k in range(1, blocks):
+                entry += row[0, k] * modes[m, k]
+            mass[i, m] = total(entry)
     phi_tip, stiffness = model.phi_tip, model.stiffness
     j_tip = body[ROTARY]
     if j_tip != 0.0:
@@ -224,7 +241,7 @@ def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
                         + (1.0 - c) * spin2 * math.sin(tip_angle) * math.cos(tip_angle))
         for i in range(n):
             rhs[i] -= load * phi_tip[i]
-            for k in range(n):
+            for k in range(i + 1):
                 mass[i, k] += j_tip * phi_tip[i] * phi_tip[k]
     damping = body[DAMPING] * math.sqrt(c_b)
     for i in range(n):
@@ -232,6 +249,20 @@ def assemble(model, y, omega, omega_dot, base1, base2, c_b, ws):
         for k in range(n):
             elastic += stiffness[i, k] * (c_b * y[k] + damping * y[n + k])
         rhs[i] -= elastic
+
+
+@jit(inline="always")
+def tip_position(model, ws):
+    """(x - delta, y) of the tip (per L) at the state of the last :func:`assemble`: the
+    integral of t."""
+    n, points = elastica_counts(model)
+    weights, trig = lanes_of(model.weights, LANES), lanes_of(ws.trig, LANES)
+    x = weights[0, 0] * trig[0, 0]
+    y = weights[0, 0] * trig[1, 0]
+    for k in range(1, point_blocks(points)):
+        x += weights[0, k] * trig[0, k]
+        y += weights[0, k] * trig[1, k]
+    return total(x), total(y)
 
 
 # Called, not inlined (as the evaluations below): a step loop holds it up to five times, and an
@@ -273,38 +304,42 @@ def acceleration(model, y, omega, omega_dot, base1, base2, c_b, ws, out):
 def axial_stretch(model, qdd, c_a, ws):
     """The tip's axial displacement (per L) by the stretch of the beam, to first order in the
     strain: eps = N / EA with the tension N = -t . (int_xi^1 a + mu a(1)) that the inextensible
-    motion carries, and du1 = int_0^1 eps cos theta.  Reads the running integrals and f of the
-    last :func:`acceleration` at this state and its q'' (``qdd``)."""
+    motion carries, and du1 = int_0^1 eps cos theta.  Reads cos, sin theta, l and e of the last
+    :func:`acceleration` at this state and its q'' (``qdd``).
+
+    a = f + J q'' is, as f, a running integral of an integrand at the points, alpha = theta'' n
+    + l, plus the constant e, so the tail integrals of a in N are double sums over the points
+    with constant weights: int eps cos theta = -(1 / c_a) sum_l alpha_l . gamma_l + e . sum_g d_g
+    u_g, with u_g = w_g cos theta_g t_g, gamma_l = sum_g Q_gl u_g (``tension``: rows g of Q =
+    D cumulative, D the tails' weights, (D)_gh = w_h - cumulative_gh and mu at the tip) and d =
+    D 1 (``tension_sum``): O(G^2), no running integral."""
     n, points = elastica_counts(model)
-    cumulative, running, force, columns, outer = (model.cumulative, ws.running, ws.force,
-                                                   ws.columns, model.outer)
-    # The inertial acceleration a = J q'' + f at the points (rows 0..G-1) and the tip (row G),
-    # into force (f is not needed after this).
-    for g in range(points + 1):
-        ax = force[g, 0]
-        ay = force[g, 1]
-        for i in range(n):
-            ax += running[g, MODE + i] * qdd[i]
-            ay += running[g, MODE + n + i] * qdd[i]
-        force[g, 0] = ax
-        force[g, 1] = ay
-    mu = outer[points]
-    total_x = mu * force[points, 0]
-    total_y = mu * force[points, 1]
-    for h in range(points):
-        total_x += cumulative[points, h] * force[h, 0]
-        total_y += cumulative[points, h] * force[h, 1]
-    stretch = 0.0
+    blocks = point_blocks(points)
+    modes, tension = lanes_of(model.modes, LANES), lanes_of(model.tension, LANES)
+    trig, field = lanes_of(ws.trig, LANES), lanes_of(ws.field, LANES)
+    outer, tension_sum = model.outer, model.tension_sum
+    ux = 0.0
+    uy = 0.0
     for g in range(points):
-        tail_x = total_x
-        tail_y = total_y
-        for h in range(points):
-            tail_x -= cumulative[g, h] * force[h, 0]
-            tail_y -= cumulative[g, h] * force[h, 1]
-        c = columns[g, TANGENT]
-        tension = -(c * tail_x + columns[g, TANGENT + 1] * tail_y)
-        stretch += outer[g] * tension * c
-    return stretch / c_a
+        u = outer[g] * _lane(ws.trig, 0, g)
+        ux += tension_sum[g] * u * _lane(ws.trig, 0, g)
+        uy += tension_sum[g] * u * _lane(ws.trig, 1, g)
+    stretch = ux * ws.offset[0] + uy * ws.offset[1]
+    for k in range(blocks):
+        gamma_x = 0.0 * trig[0, k]
+        gamma_y = 0.0 * trig[0, k]
+        for g in range(points):
+            u = outer[g] * _lane(ws.trig, 0, g)
+            gamma_x += tension[g, k] * (u * _lane(ws.trig, 0, g))
+            gamma_y += tension[g, k] * (u * _lane(ws.trig, 1, g))
+        angle = modes[0, k] * qdd[0]
+        for i in range(1, n):
+            angle += modes[i, k] * qdd[i]
+        # alpha = theta'' n + l
+        ax = field[0, k] - angle * trig[1, k]
+        ay = field[1, k] + angle * trig[0, k]
+        stretch += total(ax * gamma_x + ay * gamma_y)
+    return -stretch / c_a
 
 
 @jit
@@ -400,7 +435,7 @@ def _spin_level(omega, top, levels):
 def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, c_bending,
                 drives, table, dt, stride, length, y0, n_out, hist_u2, hist_u1, summary, status,
                 steps_done, wall_time, rotation_peak):
-    n, points = elastica_counts(model)
+    n, _ = elastica_counts(model)
     levels = propagators.shape[1]
     for s in range(c_axial.shape[0]):
         record = scene_opened()
@@ -434,7 +469,8 @@ def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, 
             drive_of_step(drive, table, t, h / substeps[s], ws.spin)
             acceleration(model, y, ws.spin[3], ws.spin[4], ws.spin[9], ws.spin[10],
                          c_bending[s], ws, ws.k1)
-            u2 = ws.running[points, TANGENT + 1] * length[s]
+            tip_x, tip_y = tip_position(model, ws)
+            u2 = tip_y * length[s]
             turn = max(turn, abs(_tip_angle(model, y)))
             record, sample = scene_observed(record, s, step, t, drive[T_STEADY], stride[s], u2,
                                             hist_u2)
@@ -442,8 +478,7 @@ def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, 
                 # u1: the tip's foreshortening, 1 - int cos theta (as a sum of -2 sin^2(theta/2)
                 # it would keep more digits; the sum of the weights is 1 to round-off, far
                 # below the stretch added to it), and the stretch of the moving beam.
-                u1 = (ws.running[points, TANGENT] - 1.0
-                      + axial_stretch(model, ws.k1[n:], c_axial[s], ws))
+                u1 = tip_x - 1.0 + axial_stretch(model, ws.k1[n:], c_axial[s], ws)
                 hist_u1[s, sample] = u1 * length[s]
             if step == n_steps:
                 break

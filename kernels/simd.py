@@ -1,4 +1,5 @@
 """Lane vectors: W float64 values, one per scene, that every operation treats lane by lane.
+(kernels/elastica.py puts a beam's quadrature points in the lanes instead.)
 
 Two Numba types let the scalar kernels (kernels/motion.py, elastic.py, stages.py), written once
 for numbers, run W scenes at a time unchanged:
@@ -8,7 +9,9 @@ for numbers, run W scenes at a time unchanged:
   ``math.sqrt`` are each one packed instruction (``vaddpd``, ``vmulpd`` on ymm registers with
   AVX2), so the vectorization does not hang on LLVM's auto-vectorizers, which give up on the
   step's short loops over arrays they cannot prove apart.  A number unifies with a lane vector,
-  so a sum started at ``0.0`` becomes a lane vector when one is added to it.
+  so a sum started at ``0.0`` becomes a lane vector when one is added to it.  ``math.cos`` and
+  ``math.sin`` of a lane vector call the scalar function on each lane (the same bits), and
+  :func:`total` sums its lanes in order.
 - ``LaneArray(W, ndim)``, the lanes of a C-contiguous float64 array whose last axis is the lane
   axis (``a[i, lane]``), seen as an ``ndim``-array of lane vectors: ``x[i]`` (ndim 1) or
   ``x[k, j]`` (ndim 2) loads or stores the vector of row i, ``x[i:j]`` is a view (no step).
@@ -151,6 +154,46 @@ def _sqrt(context, builder, signature, args):
     fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(x.type, [x.type]),
                                         f"llvm.sqrt.v{x.type.count}f64")
     return builder.call(fn, [x])
+
+
+def _lane_by_lane(name):
+    """math.<name> of a lane vector: the scalar function of each lane (llvm.<name>.f64, as
+    math.<name> compiles to), so every lane has the scalar call's bits."""
+    function = getattr(math, name)
+
+    @type_callable(function)
+    def _typer(context):
+        return lambda a: a if isinstance(a, LaneVector) else None
+
+    @lower_builtin(function, LaneVector)
+    def _lower(context, builder, signature, args):
+        x = args[0]
+        double = ir.DoubleType()
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(double, [double]),
+                                            f"llvm.{name}.f64")
+        out = x
+        for i in range(x.type.count):
+            out = builder.insert_element(out, builder.call(fn, [builder.extract_element(x, _I32(i))]),
+                                         _I32(i))
+        return out
+
+
+for _name in ("cos", "sin"):
+    _lane_by_lane(_name)
+
+
+@intrinsic
+def total(typingctx, v):
+    """The sum of the lanes of v, in lane order (((v0 + v1) + v2) + ...: the scalar loop's)."""
+    if not isinstance(v, LaneVector):
+        return None
+
+    def codegen(context, builder, signature, args):
+        out = builder.extract_element(args[0], _I32(0))
+        for i in range(1, v.width):
+            out = builder.fadd(out, builder.extract_element(args[0], _I32(i)))
+        return out
+    return types.float64(v), codegen
 
 
 def _nonzero(context, builder, ty, value):

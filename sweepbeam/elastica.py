@@ -21,9 +21,9 @@ from .body import PAPER_BODY, as_body, body_of
 from .drive import drive_attrs, drive_rows
 from .kernels.drive import WIDTH as WIDTH_DRIVE, omega_history
 from .kernels.elastica import (BODY, CHORDWISE, DAMPING, EXPONENTIAL_AB3, HUB, LINEAR,
-                               PROPAGATORS, ROTARY, RK4, WEIGHT_0, WEIGHT_1, WEIGHT_2, WHOLE,
-                               ElasticaModel, advance, counts_for, integrate_elastica_batch,
-                               make_work, mass_and_load, state_derivative)
+                               POINT_LANES, PROPAGATORS, ROTARY, RK4, WEIGHT_0, WEIGHT_1, WEIGHT_2,
+                               WHOLE, ElasticaModel, advance, counts_for, integrate_elastica_batch,
+                               make_work, mass_and_load, point_blocks, state_derivative)
 from .modes import clamped_free_modes, clamped_free_roots
 from ._run_limits import check_run, warn_if_step_too_long
 from .status import Status
@@ -157,6 +157,27 @@ def build_model(modes=None, quadrature=None, body=None, specialize=False):
     return _models(n, check_quadrature(quadrature, n), as_body(body))[1 if specialize else 0]
 
 
+def point_lanes(a):
+    """The last axis of a (the G points) in lane vectors: (..., B, POINT_LANES), zeros past G."""
+    a = np.asarray(a, dtype=np.float64)
+    points = a.shape[-1]
+    out = np.zeros(a.shape[:-1] + (point_blocks(points) * POINT_LANES,))
+    out[..., :points] = a
+    return out.reshape(a.shape[:-1] + (point_blocks(points), POINT_LANES))
+
+
+def pair_tables(cumulative, outer):
+    """(P, s, Q, d) of the rule (kernels/elastica.py): P = C^T diag(outer) C (symmetrized: the
+    kernel reads its rows as its columns), s = C^T outer, and the axial probe's Q = D C, d = D 1
+    with D (G x (G + 1)) the weights of the tail integrals int_xi_g^1 + mu at the tip."""
+    points = cumulative.shape[1]
+    pair = cumulative.T @ (outer[:, None] * cumulative)
+    tails = np.empty((points, points + 1))
+    tails[:, :points] = cumulative[points][None, :] - cumulative[:points]
+    tails[:, points] = outer[points]
+    return (0.5 * (pair + pair.T), cumulative.T @ outer, tails @ cumulative, tails.sum(axis=1))
+
+
 @lru_cache(maxsize=64)
 def _models(n, points, body):
     xi, weights, cumulative = gauss_tables(points)
@@ -167,9 +188,12 @@ def _models(n, points, body):
     f64 = lambda a: np.ascontiguousarray(a, dtype=np.float64)  # noqa: E731
     stiffness = stiffness_matrix(n, body)
     outer = np.append(weights, body.tip_mass_ratio)
-    model = ElasticaModel(f64(basis(xi, n, body)), f64(cumulative), f64(outer),
-                          f64(np.sqrt(outer)), f64(basis(np.array([1.0]), n, body)[0]),
-                          f64(stiffness), array, ())
+    phi = basis(xi, n, body)
+    pair, pair_sum, tension, tension_sum = pair_tables(cumulative, outer)
+    model = ElasticaModel(f64(phi), f64(cumulative), f64(outer),
+                          f64(basis(np.array([1.0]), n, body)[0]), f64(stiffness), array,
+                          point_lanes(phi.T), point_lanes(pair), point_lanes(pair_sum[None]),
+                          point_lanes(weights[None]), point_lanes(tension), f64(tension_sum), ())
     if body.damping_ratio:
         # beta = 2 zeta / omega_1, omega_1 = sqrt(c_b lambda_1) of this model at rest with its
         # tip body: the kernel multiplies d = 2 zeta / sqrt(lambda_1) by sqrt(c_b).
