@@ -2,7 +2,8 @@
 cantilever spin-ups, the elastica's error against the exact beam converged, by mode count,
 beside the estimates the rung makes of it (docs/elastica.md, "In auto").
 
-    python sweeps/elastica_convergence.py          # ~5 min on 2 busy cores (the exact runs)
+    python sweeps/elastica_convergence.py              # ~5 min on 2 busy cores (the exact runs)
+    python sweeps/elastica_convergence.py --held-out   # only HELD_OUT: another material
 
 For each scene and mode count n: the error of the elastica at n modes (default quadrature and
 step) against the exact beam at REFERENCE_ELEMENTS elements and a quarter of its default step
@@ -11,15 +12,18 @@ difference (n against n - 2 modes at n's step, each with its default quadrature)
 difference (n at twice its step against n, where twice the step samples on the run's grid) and
 the error the step alone makes (n against n at a quarter of its step).  "stiff error" is the
 same elastica run against the exact beam made STIFF_AXIAL times stiffer axially (EI and rho as
-they are): what of the error is the stretch the elastica neglects.  The exact beam's own error
-at this mesh is docs/exact.md's (~1e-5 at 32 elements).
+they are): what of the error is the stretch the elastica neglects; "stretch est." auto's
+estimate of it (sweepbeam.auto.stretch_error at the run's peak), an envelope fitted on SCENES.
+HELD_OUT are scenes of another beam that no constant was set on (issue 23's 6 m aluminium
+blade, spun up in 2 s), where the stretch's share is ten times the paper's beam's.  The exact
+beam's own error at this mesh is docs/exact.md's (~1e-5 at 32 elements).
 """
 import argparse
 
 import numpy as np
 
 import sweepbeam as sb
-from sweepbeam.accuracy import history_error
+from sweepbeam.accuracy import history_error, peak_deflection
 
 REFERENCE_ELEMENTS = 32
 MATERIAL = sb.scenes.PAPER_MATERIAL
@@ -31,14 +35,22 @@ SCENES = {
     "L = 12 m, 2.5 rad/s in 5 s": sb.Scene(sb.Beam(L=12.0, **MATERIAL), "cantilever",
                                            sb.SpinUp(2.5, 5.0), 15.0),
 }
+BLADE = dict(rho=2.7, E=7.0e10, A=1.0e-3, I=2.0e-7)
+HELD_OUT = {
+    f"6 m blade, {omega:g} rad/s in 2 s": sb.Scene(sb.Beam(L=6.0, **BLADE), "cantilever",
+                                                  sb.SpinUp(omega, 2.0), 20.0)
+    for omega in (11.0, 13.0, 15.0)
+}
 MODES = (4, 6, 8, 10)
 STIFF_AXIAL = 4.0  # EA x 4 with EI and rho as they are: E / 4, A x 16, I x 4
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.parse_args(argv)
-    for label, scene in SCENES.items():
+    parser.add_argument("--held-out", action="store_true", help="only the HELD_OUT scenes")
+    args = parser.parse_args(argv)
+    scenes = HELD_OUT if args.held_out else {**SCENES, **HELD_OUT}
+    for label, scene in scenes.items():
         default = sb.simulate(scene, "exact")
         dt = default.attrs["dt"] / 4
         exact = sb.simulate(scene, "exact", elements=REFERENCE_ELEMENTS, dt=dt,
@@ -56,7 +68,7 @@ def main(argv=None):
         print(f"\n{label}, t_end {scene.t_end:g} s: exact swing {swing:.3f} L, axial strain "
               f"scale {sb.auto.axial_strain_scale(scene):.2e}")
         print(f"{'modes':>5s} {'error':>9s} {'stiff error':>12s} {'shadow diff':>12s} "
-              f"{'2dt diff':>9s} {'step error':>11s} {'dt (ms)':>8s}")
+              f"{'2dt diff':>9s} {'step error':>11s} {'dt (ms)':>8s} {'stretch est.':>12s}")
         for n in MODES:
             run = sb.simulate(scene, "elastica", modes=n, specialize=False)
             step = run.attrs["dt"]
@@ -73,7 +85,8 @@ def main(argv=None):
                            if coarse.attrs["status"] == "ok" else np.inf)
             stiff_error = history_error(run, exact_stiff, length)
             print(f"{n:5d} {error:9.1e} {stiff_error:12.1e} {shadow_diff:12.1e} {coarse_diff:9.1e} "
-                  f"{history_error(run, fine, length):11.1e} {1e3 * step:8.3g}")
+                  f"{history_error(run, fine, length):11.1e} {1e3 * step:8.3g} "
+                  f"{sb.auto.stretch_error(scene, peak_deflection(run)):12.1e}")
 
 
 if __name__ == "__main__":
