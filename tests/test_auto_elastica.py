@@ -87,3 +87,28 @@ def test_the_stretch_term_is_the_spinning_bars_strain_and_its_drift():
     assert auto.stretch_error(at_once, 10 * ringing) == pytest.approx(
         auto.stretch_error(scene, 10 * ringing) + 1 / 9, rel=1e-9)
     assert auto.stretch_error(at_once, 0.0) == 1.0  # a beam that does not move beside its waves
+    # The drift acts on what oscillates where that exceeds the swing (a table's residual swing
+    # about a small deflection): the larger of the two.
+    assert auto.stretch_error(scene, swing * beam.L, 0.2) == auto.stretch_error(scene, swing * beam.L)
+    assert auto.stretch_error(scene, 0.05 * beam.L, 0.5) == pytest.approx(expected, rel=1e-4)
+
+
+def test_the_oscillating_share_is_what_swings_about_the_running_mean():
+    """oscillating_share: a swing of amplitude a about a deflection d (at the first bending
+    frequency at speed) is a / (a + d) of the peak; a slow ramp alone is ~0; a history shorter
+    than three periods, or one that does not move, is 1 (nothing to tell it by)."""
+    beam = Beam(L=10.0, **PAPER_MATERIAL)
+    scene = Scene(beam, "cantilever", SpinUp(6.0, 15.0), 30.0)
+    omega_1 = 1.8751**2 * np.sqrt(beam.E * beam.I / (beam.rho * beam.L**4))
+    w = np.hypot(omega_1, 6.0)
+    # 100 samples a period, so that the window is the period to 1 % and the mean of the sine
+    # over it is ~1e-3 of its amplitude
+    interval = 2 * np.pi / w / 100
+    t = np.arange(3000) * interval
+    d, a = 0.4, 0.1
+    share = auto.oscillating_share(scene, d + a * np.sin(w * t), interval)
+    assert share == pytest.approx(a / (a + d), rel=2e-2)
+    ramp = auto.oscillating_share(scene, t / t[-1], interval)
+    assert ramp < 1e-9  # a centred mean follows a straight line exactly
+    assert auto.oscillating_share(scene, np.sin(w * t[:250]), interval) == 1.0
+    assert auto.oscillating_share(scene, np.zeros(3000), interval) == 1.0

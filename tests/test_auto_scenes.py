@@ -294,15 +294,17 @@ def test_the_exact_fallback_beyond_the_paper_meets_a_finer_exact_run(drive):
 def test_a_base_acceleration_is_a_step_load_that_condensed_modes_carry():
     """a cos(f t) starts at its whole amplitude for every f, so the base's step sets axial waves
     ringing (share 1), but the swing they drive (1e-8 L for the gentle base scene) is 1e-6 of
-    the bending the base drives directly (1 % of L): auto runs condensed modes, its axial bound
-    ~1e-4, where the blanket bound 1 of a step load sent it to dynamic ones (its estimate
-    against the converged reference:
-    test_default_simulate_meets_its_estimate_beyond_the_paper)."""
+    the bending the base drives directly (1 % of L): the condensed modes' axial bound is ~1e-4,
+    within its share, where the blanket bound 1 of a step load would send auto to dynamic ones.
+    (auto runs the elastica on this scene now: the base's calibrated factor, 33, puts the
+    modal strain estimate past the tolerance; the estimate against the converged reference:
+    test_default_simulate_meets_its_estimate_beyond_the_paper.)"""
     scene = SCENES["base"]
     assert auto.starts_abruptly(scene) and auto.step_load_share(scene) == 1.0
     auto.clear_decisions()
     ds = simulate(scene)
-    assert ds.attrs["axial"] == "condensed", ds.attrs["model"]
-    assert ds.attrs["error_estimate_axial"] < auto.AXIAL_SHARE * ds.attrs["tolerance"]
+    condensed = simulate(scene, formulation="proposed", axial="condensed")
+    bound = auto.axial_condensation_error(scene, np.abs(condensed.u2_probe.values).max())
+    assert bound < auto.AXIAL_SHARE * ds.attrs["tolerance"]
     swing = auto.step_ringing_deflection(scene)
     assert 0 < swing < 1e-4 * np.abs(ds.u2_probe.values).max()

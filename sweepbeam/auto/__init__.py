@@ -74,7 +74,8 @@ from ._estimates import (RICHARDSON_FACTOR, STRAIN_CALIBRATION, STRAIN_KIND_FACT
                          load_ramp_time, scene_kinds,
                          peak_slope, scene_strain_error, starts_abruptly, step_error,
                          step_load_share, step_ringing_deflection, strain_measures,
-                         strain_model_error, stretch_error, write_strain_calibration)
+                         strain_model_error, stretch_error, oscillating_share,
+                         write_strain_calibration)
 from ._estimates import _oscillating_load_share  # noqa: F401
 from ._numbers import decision_key, drive_numbers, first_frequencies, scene_numbers
 from ._flow import stride

@@ -20,7 +20,7 @@ from ..kernels.batch import N_SUMMARY
 from ..modal import integrate_scenes
 from ._attrs import estimate_values
 from ._choice import ELASTICA, EXACT
-from ._estimates import estimate
+from ._estimates import estimate, oscillating_share
 from ._flow import Run, atlas_flow, stride
 from ._search import decide
 from ._specialize import should_specialize
@@ -141,7 +141,8 @@ def decide_batch(scenes, inputs, tolerance, max_dt, output_interval, n_out, reco
         row = {name: value[0] for name, value in out.items()
                if isinstance(value, np.ndarray) and value.shape[:1] == (1,)}
         est = estimate(scenes[i], None, decision, "this run's own decision",
-                       _peak(row["u2_probe"]))
+                       _peak(row["u2_probe"]),
+                       oscillating_share(scenes[i], row["u2_probe"], out["interval"]))
         chosen[i] = (decision.choice, est, row)
     return _assemble(chosen, runner, n_out, record, tolerance, time.perf_counter() - started)
 

@@ -323,29 +323,32 @@ def strain_model_error(support, peak_squared_slope, step_load_ratio=0.0):
 ELASTICA_SHADOW_MODES = 2
 
 
-def stretch_error(scene, u2_peak):
+def stretch_error(scene, u2_peak, oscillation=0.0):
     """Relative error of the elastica's probe u2 (a fraction of its peak ``u2_peak``, m) from
     the stretch it neglects (docs/elastica.md, "The stretch"):
 
-        e (1 + omega t_end s) + (for a load that starts abruptly) the axial waves' swing
+        e (1 + omega t_end max(s, a)) + (for a load that starts abruptly) the axial waves' swing
 
     with e = rho Omega^2 L^2 / 2EA the spinning bar's axial strain at its root at the peak speed
-    (axial_strain_scale), s = u2_peak / L the swing and omega the first bending frequency at
-    speed (at most sqrt(omega_1^2 + Omega_max^2)).  The stretched beam is longer by at most a
-    share e, so its positions move by up to e of the swing (the first term), and at a large
-    swing the stretch shifts the bending frequency by a share that grows with the swing, so the
-    history drifts in phase over the run (the second): an envelope measured, not derived, on
-    the spin-ups of sweeps/elastica_convergence.py, where the elastica's error against the
-    exact beam less its error against the same beam made 4x stiffer axially is 0.3-0.75x it.
-    A load that starts abruptly (a spin turning at t = 0, a base acceleration) rings the axial
-    waves an inextensible beam cannot have, whose Coriolis force drives the lateral swing
-    step_ringing_deflection gives: relative to the rest of the motion, as the condensation
-    bound takes it (at most 1: all of it)."""
+    (axial_strain_scale), s = u2_peak / L the swing, a the run's ``oscillation`` (its
+    oscillating share, :func:`oscillating_share`) and omega the first bending frequency at speed
+    (at most sqrt(omega_1^2 + Omega_max^2)).  The stretched beam is longer by at most a share
+    e, so its positions move by up to e of the swing (the first term), and the stretch shifts
+    the bending frequency by a share of e, so the oscillation drifts in phase over the run (the
+    second): by a share that grows with the swing at a large one, on all that oscillates at a
+    small one (a table's deceleration leaves the beam swinging about a small deflection).  An
+    envelope measured, not derived: on the spin-ups of sweeps/elastica_convergence.py (fitted
+    on its three, held by its held-out blade at 1.1-1.5x) and on a table's validation scene
+    (1.0x), the elastica's error against the exact beam less its error against the same beam
+    made 4x stiffer axially.  A load that starts abruptly (a spin turning at t = 0, a base
+    acceleration) rings the axial waves an inextensible beam cannot have, whose Coriolis force
+    drives the lateral swing step_ringing_deflection gives: relative to the rest of the
+    motion, as the condensation bound takes it (at most 1: all of it)."""
     w_b, _ = first_frequencies(scene)
     length, speed = scene.beam.L, scene.spin.omega_max
     swing = abs(u2_peak) / length
     drift = axial_strain_scale(scene) * (1.0 + math.sqrt(w_b**2 + speed**2) * scene.t_end
-                                         * swing)
+                                         * max(swing, oscillation))
     if not (_loaded(scene) and starts_abruptly(scene)):
         return drift
     ringing = step_ringing_deflection(scene)
@@ -353,25 +356,48 @@ def stretch_error(scene, u2_peak):
     return min(1.0, drift + ringing / motion)
 
 
+def oscillating_share(scene, u2, interval):
+    """The largest distance of the probe's history ``u2`` (sampled every ``interval`` s) from its
+    centred running mean over one period of the first bending frequency at speed, over its
+    peak: the share of the motion that oscillates about the slowly moving deflection (1 where
+    the run is too short to tell, or did not move)."""
+    u2 = np.asarray(u2, dtype=float)
+    w_b, _ = first_frequencies(scene)
+    # odd, so that the mean of a window is centred on a sample
+    window = 2 * int(round(math.pi / math.hypot(w_b, scene.spin.omega_max) / interval)) + 1
+    peak = float(np.max(np.abs(u2))) if u2.size else 0.0
+    if u2.size < 3 * window or not peak > 0.0:
+        return 1.0
+    sums = np.concatenate(([0.0], np.cumsum(u2)))
+    mean = (sums[window:] - sums[:-window]) / window  # mean[i] of u2[i : i + window]
+    half = window // 2
+    inner = u2[half:half + mean.size]
+    return float(np.max(np.abs(inner - mean)) / peak)
+
+
 def step_error(main, fine, length):
     """Richardson: RK4 at dt / 2 is 16 times closer, so main's error is 16/15 of the change."""
     return history_error(main, fine, length) * RICHARDSON_FACTOR
 
 
-def estimate(scene, main, decision, source, peak=None):
+def estimate(scene, main, decision, source, peak=None, oscillation=None):
     """The ErrorEstimate of a run ``main`` of ``decision``'s choice: the decision's step and
     truncation (for the exact beam: mesh) estimates, the condensation bound and the strain
     measure of this run (none for the exact beam, which has no strain model to be off).
-    ``peak``: main's peak deflection, if the caller has it (a share of a warm call)."""
+    ``peak``: main's peak deflection, ``oscillation`` an elastica run's oscillating_share, if
+    the caller has them (a share of a warm call)."""
     if decision.choice.formulation == EXACT:
         return ErrorEstimate(decision.step_error, decision.modes_error, 0.0, 0.0,
                              f"the exact beam's mesh at {decision.choice.elements} elements "
                              f"(docs/exact.md), {source}", decision.modal_strain)
     if decision.choice.formulation == ELASTICA:
         peak = peak_deflection(main) if peak is None else peak
+        if oscillation is None:
+            oscillation = oscillating_share(scene, main.u2_probe.values,
+                                            main.attrs["dt"] * main.attrs["output_every"])
         n = decision.choice.modes[0]
         return ErrorEstimate(decision.step_error, decision.modes_error, 0.0,
-                             stretch_error(scene, float(peak)),
+                             stretch_error(scene, float(peak), oscillation),
                              f"shadow run ({n - ELASTICA_SHADOW_MODES} modes), {source}",
                              decision.modal_strain)
     peak = peak_deflection(main) if peak is None else peak

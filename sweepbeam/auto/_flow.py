@@ -25,8 +25,8 @@ from ..accuracy import relative_error
 from ..body import body_of
 from ..drive import drive_frequency
 from ._choice import ELASTICA, EXACT, Decision, ModelChoice
-from ._estimates import (ELASTICA_SHADOW_MODES, estimate, scene_strain_error, starts_abruptly,
-                         step_load_share, stretch_error)
+from ._estimates import (ELASTICA_SHADOW_MODES, estimate, oscillating_share, scene_strain_error,
+                         starts_abruptly, step_load_share, stretch_error)
 from ._propose import (AXIAL_SHARE, MODES_SHARE, STEP_SHARE, check, propose,
                        strain_beyond_depth)
 
@@ -179,7 +179,8 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
         if wanted > n:  # it swung further than the modal run did
             n, dt = wanted, None
             continue
-        stretch = stretch_error(scene, main.peak)
+        oscillation = oscillating_share(scene, main.u2, main.interval)
+        stretch = stretch_error(scene, main.peak, oscillation)
         if stretch > tolerance:
             break  # no refinement of the elastica reduces it: no shadow or step run either
         shadow = yield elastica_choice(scene, n - ELASTICA_SHADOW_MODES, output_interval,
@@ -196,7 +197,7 @@ def elastica_flow(scene, tolerance, output_interval, modal_peak, modal_strain=0.
             decision = Decision(choice, modes_error, step_error, main.peak / length, 0.0,
                                 modal_strain)
             return decision, main, estimate(scene, None, decision, "this run's own decision",
-                                            main.peak)
+                                            main.peak, oscillation)
         if modes_error >= step_error and n + ELASTICA_MODES_STEP <= ELASTICA_MAX_MODES:
             n, dt = n + ELASTICA_MODES_STEP, None
             continue
