@@ -55,8 +55,10 @@ With --write-docs each mode replaces its own section of docs/benchmarks.md (auto
 auto-example-1, auto-calibration, auto-compile-cost).
 """
 import argparse
+import ast
 import hashlib
 import os
+import pathlib
 import warnings
 
 import numpy as np
@@ -65,7 +67,6 @@ from sweepbeam import (__version__, auto, exact, paper_example,
                        simulate)
 import sweepbeam as sb
 from sweepbeam.auto import _estimates
-from sweepbeam.kernels.accelerate import KERNEL_SOURCES_DIGEST
 from sweepbeam.netcdf import write_netcdf
 
 import _auto_grids as auto_grids
@@ -104,10 +105,34 @@ def exact_run(scene, elements, fraction):
                     output_interval=dt * stride)
 
 
+KERNELS = pathlib.Path(sb.kernels.__path__[0])
+
+
+def _kernel_closure(module, seen=None):
+    """The kernel source files ``module`` (a file name in kernels/) imports, itself included,
+    transitively: what a run of its kernels depends on."""
+    seen = set() if seen is None else seen
+    if module in seen:
+        return seen
+    seen.add(module)
+    tree = ast.parse(pathlib.Path(KERNELS, module).read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+            _kernel_closure(f"{node.module}.py", seen)
+    return seen
+
+
+# The truths are keyed on the exact beam's kernels only: another kernel's change (the
+# elastica's, the modal loops') leaves them as they are.
+EXACT_KERNELS_DIGEST = hashlib.sha256(b"".join(
+    pathlib.Path(KERNELS, name).read_bytes()
+    for name in sorted(_kernel_closure("exact_integrator.py")))).hexdigest()[:16]
+
+
 def truth(scene):
     """(truth, the exact beam at its defaults), kept on disk between runs (TRUTHS); the truth's
     attrs ``truth_step_error`` holds its own step error (Richardson)."""
-    key = hashlib.sha256(f"{scene!r} {KERNEL_SOURCES_DIGEST} {TRUTH_RULE}".encode()).hexdigest()[:20]
+    key = hashlib.sha256(f"{scene!r} {EXACT_KERNELS_DIGEST} {TRUTH_RULE}".encode()).hexdigest()[:20]
     paths = [os.path.join(TRUTHS, f"{key}-{name}.nc") for name in ("truth", "default")]
     if all(os.path.exists(p) for p in paths):
         return tuple(sb.open_dataset(p).load() for p in paths)
