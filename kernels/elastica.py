@@ -136,7 +136,7 @@ def counts_for(n, points):
 ElasticaWork = namedtuple("ElasticaWork", ["trig", "field", "kernel", "row", "offset", "mass",
                                            "rhs", "k1", "k2", "k3", "k4", "stage", "spin",
                                            "remainders", "past_states", "past_accelerations",
-                                           "propagator"])
+                                           "propagator", "update"])
 
 
 @jit(inline="always")
@@ -148,17 +148,20 @@ def point_blocks(points):
 def make_work(n, points, levels=1):
     """Scratch of one batch (the loop allocates nothing); trig, field, kernel, row are lane
     arrays over the points: cos and sin theta, the linear part l of f (x, y) and n . F, the
-    weights P_hl cos(theta_h - theta_l) of the mass, one row of the mass's inner product."""
+    weights P_hl cos(theta_h - theta_l) of the mass, one row of the mass's inner product.
+    propagator, remainders, past_accelerations and update are lane arrays over the state's
+    coordinates (:func:`_exponential_ab3`)."""
     spin = np.zeros(15)
     spin[0] = np.nan  # kernels/spin.spin_rates_of_step: no phase cached yet
     lanes = (point_blocks(points), POINT_LANES)
+    half, whole = (point_blocks(n), POINT_LANES), (point_blocks(2 * n), POINT_LANES)
     return ElasticaWork(np.zeros((2,) + lanes), np.zeros((3,) + lanes),
                         np.zeros((points,) + lanes), np.zeros((1,) + lanes), np.zeros(2),
                         np.empty((n, n)), np.empty(n),
                         *(np.empty(2 * n) for _ in range(5)), spin,
-                        np.empty((HISTORY, n)), np.empty((HISTORY, 2 * n)),
-                        np.empty((HISTORY, n)),
-                        np.empty((levels, PROPAGATORS, 2 * n, 2 * n)))
+                        np.zeros((HISTORY,) + half), np.empty((HISTORY, 2 * n)),
+                        np.zeros((HISTORY,) + half),
+                        np.zeros((levels, PROPAGATORS, 2 * n) + whole), np.zeros((1,) + whole))
 
 
 @jit(inline="always")
@@ -385,42 +388,62 @@ def _rk4_substeps(model, y, t, h, substeps, drive, table, c_b, ws):
 
 
 @jit(inline="always")
-def _remainder(p, level, state, acceleration_, out):
+def _remainder(p, level, n, state, acceleration_, out):
     """out = (f - A y)[n:] at the spin level: the part of the derivative that the exponential
     scheme extrapolates.  Its upper half is zero (A's upper rows are (0, I), and f's upper half
-    is q' itself), so only q'' of f is kept (``acceleration_``)."""
-    n = out.shape[0]
-    for i in range(n):
-        out[i] = acceleration_[i]
-    for j in range(2 * n):
-        x = state[j]
-        for i in range(n):
-            out[i] -= p[level, LINEAR, j, n + i] * x
+    is q' itself), so only q'' of f is kept (``acceleration_``, as out a lane array over the n
+    coordinates; p[level, LINEAR, j] holds A's lower rows' column j, :func:`_propagators_in`)."""
+    columns, known, rest = (lanes_of(p, LANES), lanes_of(acceleration_, LANES),
+                            lanes_of(out, LANES))
+    for k in range(point_blocks(n)):
+        part = known[k]
+        for j in range(2 * n):
+            part -= columns[level, LINEAR, j, k] * state[j]
+        rest[k] = part
 
 
 @jit(inline="always")
-def _exponential_ab3(p, level, y, step, ws):
+def _exponential_ab3(p, level, n, y, step, ws):
     """y_{n+1} = e^{hA} y_n + W0 N_n + W1 N_{n-1} + W2 N_{n-2} (in place; the remainders N,
-    their lower halves, are ws.remainders, a ring over the step number)."""
-    m = y.shape[0]
-    n = m // 2
+    their lower halves, are ws.remainders, a ring over the step number).
+
+    In lane vectors over the rows of the result (p[level, k, j] a column of a matrix, padded
+    with zeros to whole vectors): each lane adds the same products in the same order as the
+    scalar loop over the rows did, so the same bits, in a quarter of the instructions."""
     now = step % HISTORY
     before = (step + HISTORY - 1) % HISTORY
     earlier = (step + HISTORY - 2) % HISTORY
-    remainders, out = ws.remainders, ws.stage
-    for i in range(m):
-        out[i] = 0.0
-    for j in range(m):
-        x = y[j]
-        for i in range(m):
-            out[i] += p[level, WHOLE, j, i] * x
-    for j in range(n):
-        a, b, c = remainders[now, j], remainders[before, j], remainders[earlier, j]
-        for i in range(m):
-            out[i] += (p[level, WEIGHT_0, n + j, i] * a + p[level, WEIGHT_1, n + j, i] * b
-                       + p[level, WEIGHT_2, n + j, i] * c)
-    for i in range(m):
-        y[i] = out[i]
+    remainders = ws.remainders
+    columns, out = lanes_of(p, LANES), lanes_of(ws.update, LANES)
+    for k in range(point_blocks(2 * n)):
+        # (the scalar loop started from 0.0: the same sums but for the sign of an exact zero)
+        row = columns[level, WHOLE, 0, k] * y[0]
+        for j in range(1, 2 * n):
+            row += columns[level, WHOLE, j, k] * y[j]
+        for j in range(n):
+            a = _lane(remainders, now, j)
+            b = _lane(remainders, before, j)
+            c = _lane(remainders, earlier, j)
+            row += (columns[level, WEIGHT_0, n + j, k] * a + columns[level, WEIGHT_1, n + j, k] * b
+                    + columns[level, WEIGHT_2, n + j, k] * c)
+        out[0, k] = row
+    for i in range(2 * n):
+        y[i] = _lane(ws.update, 0, i)
+
+
+@jit(inline="always")
+def _propagators_in(propagators, s, n, p):
+    """A scene's propagators (levels x PROPAGATORS x 2n x 2n, each transposed) into the lane
+    layout of ws.propagator (zeros past each column's end); of A only the columns of its lower
+    rows, from lane 0, the rows :func:`_remainder` subtracts."""
+    for level in range(propagators.shape[1]):
+        for k in range(PROPAGATORS):
+            start = n if k == LINEAR else 0
+            for j in range(2 * n):
+                for i in range(start, 2 * n):
+                    row = i - start
+                    p[level, k, j, row // POINT_LANES, row % POINT_LANES] = \
+                        propagators[s, level, k, j, i]
 
 
 @jit(inline="always")
@@ -447,11 +470,7 @@ def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, 
         ws.spin[0] = np.nan
         p = ws.propagator
         if scheme == EXPONENTIAL_AB3:
-            for level in range(levels):
-                for k in range(PROPAGATORS):
-                    for i in range(2 * n):
-                        for j in range(2 * n):
-                            p[level, k, i, j] = propagators[s, level, k, i, j]
+            _propagators_in(propagators, s, n, p)
         level = -1
         diverged = False
         turn = 0.0
@@ -487,12 +506,12 @@ def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, 
                 for i in range(2 * n):
                     ws.past_states[now, i] = y[i]
                 for i in range(n):
-                    ws.past_accelerations[now, i] = ws.k1[n + i]
+                    ws.past_accelerations[now, i // POINT_LANES, i % POINT_LANES] = ws.k1[n + i]
                 nearest = _spin_level(ws.spin[3], spin_top[s], levels)
                 # A new level takes the remainders of the past steps against its own A.
                 for k in range(HISTORY if nearest != level else 1):
                     back = (step + HISTORY - k) % HISTORY
-                    _remainder(p, nearest, ws.past_states[back], ws.past_accelerations[back],
+                    _remainder(p, nearest, n, ws.past_states[back], ws.past_accelerations[back],
                                ws.remainders[back])
                 level = nearest
             if scheme == RK4 or step < HISTORY - 1:
@@ -500,7 +519,7 @@ def _scene_loop(model, ws, y, scheme, propagators, spin_top, substeps, c_axial, 
                 # stability limit (sweepbeam/elastica.py sets them).
                 _rk4_substeps(model, y, t, h, substeps[s], drive, table, c_bending[s], ws)
             else:
-                _exponential_ab3(p, level, y, step, ws)
+                _exponential_ab3(p, level, n, y, step, ws)
             step += 1
         rotation_peak[s] = np.nan if diverged else turn
         scene_closed(record, s, diverged, step, stride[s], n_out, hist_u2, hist_u1, summary,
