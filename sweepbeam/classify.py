@@ -64,7 +64,11 @@ RK4_STEP_LIMIT = 2.0 * math.sqrt(2.0)
 # paper's axial and bending modes.  Refining further to (6, 8, 6, 8) / (6, 8, 7, 8) moves the
 # paper examples' probe histories by 0.04 % (cantilever) and 1.3 % (pinned) of their peak.
 REFERENCE_MODES = {"cantilever": (4, 6, 4, 6), "pinned": (4, 6, 5, 6)}
-REFERENCE_FORMULATIONS = (EXACT, "proposed")
+# The formulations a reference sweep may run, nearest the truth first (the row a reference of
+# several is judged by): the exact beam; the elastica, within 1 % of it up to a swing of 0.82 L
+# on the cantilever (docs/elastica.md); the proposed method, which shares the von Karman strain
+# of the modal formulations and so judges their integration and modes, not their strain.
+REFERENCE_FORMULATIONS = (EXACT, ELASTICA, "proposed")
 # A scene is inaccurate when it departs from the reference by more than this fraction of the
 # reference's peak deflection (:func:`probe_error`).  The reference is the truth (the exact beam,
 # converged to ~1e-4 of its peak), so the tolerance only says how wrong is wrong: 5 % is what a
@@ -80,7 +84,8 @@ SWEEP_KINDS = ("an xarray.Dataset made by sweepbeam.sweep or the path (str or os
                "its netCDF file")
 # The settings of a sweep's config that say how its formulations run, not what its scenes are.
 RUN_SETTINGS = ("formulations", "integrator", "dt", "modes", "constant_strain", "axial",
-                "elements", "tolerance", "output_interval", "dims")
+                "elements", "elastica_modes", "quadrature", "tolerance", "output_interval",
+                "dims")
 
 
 # --- reading a sweep ------------------------------------------------------------------------
@@ -339,16 +344,17 @@ def _ran_rk4(result, dims):
 def reference_config(result, formulation=EXACT, modes=None):
     """The config of ``result``'s reference sweep: the result's own scenes (its config less how
     its formulations run, over the grid of its coordinates, with what a selection fixed) run by
-    ``formulation``: the exact beam at its converged defaults, or the proposed method with
+    ``formulation``: the exact beam at its converged defaults; the elastica (cantilever only)
+    at its defaults, or with ``modes`` (its one mode count); or the proposed method with
     converged modes (``modes``, default REFERENCE_MODES) and RK4 at its default step.  Its
     histories are kept at the result's interval (the spin-up's error compares them)."""
     result = as_sweep("result", result)
     if formulation not in REFERENCE_FORMULATIONS:
         raise ValueError(f"reference formulation must be one of "
                          f"{', '.join(map(repr, REFERENCE_FORMULATIONS))}; got {formulation!r}")
-    if modes is not None and formulation != "proposed":
-        raise ValueError("modes set the proposed reference's mode counts; the exact beam has "
-                         "none")
+    if modes is not None and formulation == EXACT:
+        raise ValueError("modes set the mode counts of a proposed or elastica reference; the "
+                         "exact beam has none")
     scenes = SweepScenes(result)
     cfg = scenes.config
     config = dict(scenes.description(), formulations=[formulation],
@@ -358,6 +364,8 @@ def reference_config(result, formulation=EXACT, modes=None):
     if formulation == "proposed":
         config.update(integrator="rk4", dt="auto", constant_strain=cfg.constant_strain,
                       modes=list(modes or REFERENCE_MODES[cfg.support]))
+    elif formulation == ELASTICA and modes is not None:
+        config["elastica_modes"] = modes
     return config
 
 
@@ -407,13 +415,13 @@ def cached_reference(result, path, recompute=False, formulation=EXACT, **sweep_o
 
 
 def _reference_row(reference):
-    """The row of a reference sweep to judge by: "exact" if it has one, else "proposed", else
-    its only one."""
+    """The row of a reference sweep to judge by: the first of REFERENCE_FORMULATIONS it has
+    ("exact", "elastica", "proposed"), else its only one."""
     names = [str(f) for f in reference.formulation.values]
     preferred = next((name for name in REFERENCE_FORMULATIONS if name in names), None)
     if preferred is None and len(names) != 1:
         raise ValueError(f"reference sweep has formulations {names}: give one, or one with "
-                         f"'exact' or 'proposed'")
+                         f"{', '.join(map(repr, REFERENCE_FORMULATIONS))}")
     return reference.sel(formulation=preferred or names[0])
 
 
@@ -486,12 +494,19 @@ def _reference_name(ref):
     formulation = str(ref.formulation.values)
     if formulation in (EXACT, AUTO):
         return formulation
+    if formulation == ELASTICA:  # its mode count is the config's, not the modal attr modes
+        return f"{formulation}, modes {json.loads(ref.attrs['config'])['elastica_modes']}"
     return f"{formulation}, modes " + " ".join(map(str, ref.attrs.get("modes", ())))
 
 
 def _blew_up(status):
     """Scenes that did not run to the end (a classified file may be classified again)."""
     return status.isin([DIVERGED, UNSTABLE_STEP])
+
+
+def _peak(ds):
+    """The probe's peak |u2| (m) from a sweep's extremes."""
+    return np.maximum(abs(ds.u2_min), abs(ds.u2_max))
 
 
 def probe_error(result, reference):
@@ -506,8 +521,7 @@ def probe_error(result, reference):
     buckled beam staying in one well or snapping between both).  NaN where either run diverged.
     Returns (error, error_spin_up, error_steady).
     """
-    floor = DEFLECTION_FLOOR * result.L
-    peak = np.maximum(np.maximum(abs(reference.u2_min), abs(reference.u2_max)), floor)
+    peak = np.maximum(_peak(reference), DEFLECTION_FLOOR * result.L)
     statistics = [abs(result[name] - reference[name]) for name in
                   ("u2_min", "u2_max", "steady_mean", "steady_std")]
     steady = statistics[0]
@@ -610,8 +624,7 @@ def classify(result: "xr.Dataset | str | os.PathLike[str]",
     dynamics = linearized_dynamics(result) if dynamics is None else dynamics
     out.update(dynamics)
     out["dt_omega_max"] = variable("dt_omega_max", result.dt * dynamics.omega_max)
-    out["peak_deflection"] = variable("peak_deflection",
-                                      np.maximum(abs(result.u2_min), abs(result.u2_max)))
+    out["peak_deflection"] = variable("peak_deflection", _peak(result))
     out["error"], out["error_spin_up"], out["error_steady"] = probe_error(result, ref)
     diverged = _blew_up(result.status)
     step_limited = (out.dt_omega_max > rk4_limit) & _ran_rk4(result, _dynamics_dims(result))
@@ -637,6 +650,41 @@ def classify(result: "xr.Dataset | str | os.PathLike[str]",
                 f"peak |u2|, rk4_step_limit {rk4_limit:g})",
         peak_tolerance=peak_tolerance, rk4_step_limit=rk4_limit, **described)
     return out
+
+
+def reference_agreement(reference, truth, by_reference, by_truth):
+    """How far a reference stands from the truth on the scenes both swept, and whether the
+    statuses a result is given against it are those it is given against the truth: what says
+    whether a map judged by a cheaper reference (the elastica on 40 000 pixels) is the map the
+    truth (the exact beam, on a sample of them) would draw.
+
+    reference, truth : sweeps over the same scenes (their rows to judge by are compared,
+        :func:`_reference_row`).
+    by_reference, by_truth : one result over those scenes classified against each
+        (:func:`classify`).
+
+    Returns a Dataset over the scenes: ``peak_difference``, |peak - the truth's peak| / the
+    truth's peak |u2| (floored as classify floors it; NaN where either did not run to the end);
+    ``reference_error``, the reference's :func:`probe_error` against the truth; over
+    (formulation, scenes) the two classifications' ``status`` and ``status_truth``, ``error``
+    and ``error_truth``, and ``same_status``.  A ValueError if the four are not over the same
+    scene coordinates."""
+    ref, true = (_reference_row(ds).drop_vars("formulation") for ds in (reference, truth))
+    try:
+        ref, true, mine, theirs = xr.align(ref, true, by_reference, by_truth, join="exact")
+    except ValueError as err:
+        raise ValueError(f"reference_agreement needs the same scenes in all four: {err}") from None
+    ran = ~(_blew_up(ref.status) | _blew_up(true.status))
+    floor = DEFLECTION_FLOOR * true.L
+    difference = abs(_peak(ref) - _peak(true)) / np.maximum(_peak(true), floor)
+    return xr.Dataset({
+        "peak_difference": difference.where(ran),
+        "reference_error": probe_error(ref, true)[0].where(ran),
+        "status": mine.status, "status_truth": theirs.status,
+        "error": mine.error, "error_truth": theirs.error,
+        "same_status": mine.status == theirs.status,
+    }, attrs={"reference": _reference_name(_reference_row(reference)),
+              "truth": _reference_name(_reference_row(truth))})
 
 
 def validity_limit(error, measure, limit):

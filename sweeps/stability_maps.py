@@ -3,6 +3,7 @@ trace the divergence boundaries, draw.
 
     python sweeps/stability_maps.py                  # 200 x 200 (Omega_s x L) per formulation
     python sweeps/stability_maps.py --resolution 40  # a quick look (40 x 40)
+    python sweeps/stability_maps.py --support cantilever --reference elastica --exact-sample 20
 
 Each support is swept over 200 x 200 (Omega_s, L) at the paper's spin-up time T_s = 15 s (40 000
 scenes per formulation) and over 200 x 50 (Omega_s, T_s) at the paper's beam length, with RK4
@@ -10,16 +11,22 @@ at its default step (the naive formulation at a fixed, smaller one: NAIVE_DT say
 modes condensed (their frequencies sit two decades above the bending ones: condensing them lets
 the step follow the bending modes) and the step loops compiled for the mode counts.  Every
 scene is classified against the proposed formulation with converged modes, swept the same way
-(sweepbeam.classify); the linearized dynamics that classify needs per (Omega_s, L) come from a
-coarser grid, interpolated (they are smooth there and only decide unstable_step, which the
-default step never reaches).  On each (Omega_s, L) map the
-divergence boundary of each formulation is traced by bisection (sweepbeam.trace_boundaries, the
+(sweepbeam.classify), or with --reference elastica against the elastica at its defaults (the
+cantilever's maps: geometrically exact, so it sees where the von Karman strain fails; the pinned
+maps keep the proposed method, docs/stability.md says why); the linearized dynamics that
+classify needs per (Omega_s, L) come from a coarser grid, interpolated (they are smooth there
+and only decide unstable_step, which the default step never reaches).  On each (Omega_s, L) map
+the divergence boundary of each formulation is traced by bisection (sweepbeam.trace_boundaries, the
 same scenes as the pixels) to 1e-3 rad/s on a subset of the lengths.  The script prints the time
-of every stage and the fractions of scenes by status.
+of every stage and the fractions of scenes by status.  With --exact-sample POINTS the exact beam
+runs on a sub-grid of each map (POINTS values per axis, ends included) and says how far the
+reference is from it there (sweepbeam.classify.reference_agreement): the peaks' difference and
+the pixels whose status against the reference is not their status against the exact beam.
 
 The classified datasets (summaries, no histories) are written to --work; with --keep the sweeps
 too, with their histories (resumable: rerunning reuses finished sweeps).  The same maps come from
-`sweepbeam plot WORK/<support>-Ts200-classified.nc --no-classify` (and -L200- for T_s).
+`sweepbeam plot WORK/<support>-Ts200-classified.nc --no-classify` (and -L200- for T_s;
+-classified-elastica.nc against the elastica; -agreement-elastica.nc holds the sample).
 """
 import argparse
 import pathlib
@@ -28,10 +35,13 @@ import numpy as np
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.classify import (REFERENCE_MODES, classify, linearized_dynamics, reference_sweep,
-                                status_fractions)
+from sweepbeam.classify import (REFERENCE_MODES, classify, linearized_dynamics, reference_agreement,
+                                reference_sweep, status_fractions)
+from sweepbeam.elastica import REFUSED_SUPPORTS
+from sweepbeam.formulations import ELASTICA
 from sweepbeam.maps import plot_maps
 from sweepbeam.netcdf import write_netcdf
+from sweepbeam.status import STATUS_NAMES
 
 import _harness as harness
 
@@ -89,11 +99,16 @@ def grouped(run, support, n, over):
     return joined.sel(formulation=[f for f in sb.FORMULATIONS if f in joined.formulation])
 
 
+def sub_grid(ds, points, axes):
+    """Indices of at most ``points`` values along each of ``axes``, evenly spread, both ends
+    included (the corners of the map, where the largest swings are)."""
+    return {axis: np.unique(np.linspace(0, ds[axis].size - 1, min(points, ds[axis].size))
+                            .round().astype(int)) for axis in axes}
+
+
 def coarse_dynamics(ds):
     """classify's linearized dynamics on a coarse (Omega_s, L) grid, interpolated onto ds's."""
-    pick = {axis: np.unique(np.linspace(0, ds[axis].size - 1, min(DYNAMICS_POINTS, ds[axis].size))
-                            .round().astype(int)) for axis in ("omega_s", "L")}
-    coarse = linearized_dynamics(ds.isel(**pick))
+    coarse = linearized_dynamics(ds.isel(**sub_grid(ds, DYNAMICS_POINTS, ("omega_s", "L"))))
     if ds.L.size == 1:
         omega_max = coarse.omega_max.interp(omega_s=ds.omega_s)
     else:
@@ -121,35 +136,97 @@ def traced(support, n, work, workers):
     return bounds
 
 
-def classified(support, over, n, work, workers, keep, clock):
+def reference_of(support, asked):
+    """The formulation that judges ``support``'s maps: the one asked for, but the converged
+    proposed method where the elastica refuses the support (the held beam: docs/stability.md)."""
+    if asked == ELASTICA and support in REFUSED_SUPPORTS:
+        print(f"{support}: judged against the converged proposed method (the elastica refuses "
+              f"it: {REFUSED_SUPPORTS[support]})")
+        return "proposed"
+    return asked
+
+
+def classified(support, over, judge, args, clock):
+    """Sweep, judge against the reference ``judge`` (and, given --exact-sample, a sample of the
+    pixels against the exact beam too), write the classified summaries; (classified, scenes
+    run)."""
+    n, work, workers = args.resolution, pathlib.Path(args.work), args.workers
     name = f"{support}-{'Ts' if over == 'L' else 'L'}{n}"
+    suffix = "" if judge == "proposed" else f"-{judge}"
 
     def kept(tag):
-        return work / f"{name}-{tag}.nc" if keep else None
+        return work / f"{name}-{tag}.nc" if args.keep else None
 
     ds = grouped(lambda cfg, tag: sb.sweep(cfg, out=kept(tag), workers=workers, progress=False),
                  support, n, over)
     clock(f"{name}: sweep of {ds.status.size} scenes")
-    # The converged proposed method: the exact beam on 40 000 scenes would take hours
-    # (sweeps/truth_maps.py judges against it on coarser grids).
-    reference = reference_sweep(ds, out=kept("reference"), workers=workers,
-                                formulation="proposed", **RUN)
-    clock(f"{name}: reference sweep of {reference.status.size} scenes")
+    # The converged proposed method or the elastica: the exact beam on 40 000 scenes would take
+    # hours (--exact-sample judges the reference by it on a sample of the pixels).
+    how = RUN if judge == "proposed" else {}  # the elastica runs its own integrator and step
+    reference = reference_sweep(ds, out=kept(f"reference-{judge}"), workers=workers,
+                                formulation=judge, **how)
+    # The largest swing says whether the reference's modes hold there (docs/elastica.md).
+    swing = float((np.maximum(abs(reference.u2_min), abs(reference.u2_max)) / reference.L).max())
+    clock(f"{name}: reference ({judge}) sweep of {reference.status.size} scenes (largest swing "
+          f"{swing:.3f} L)")
     dynamics = coarse_dynamics(ds)
     clock(f"{name}: linearized dynamics on {DYNAMICS_POINTS} x {min(DYNAMICS_POINTS, ds.L.size)} points")
     out = classify(ds, reference=reference, dynamics=dynamics)
-    out.attrs["reference"] = (f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}, "
-                              "condensed axial")
+    if judge == "proposed":
+        out.attrs["reference"] = (f"proposed, modes {' '.join(map(str, REFERENCE_MODES[support]))}, "
+                                  "condensed axial")
     # The histories have served the classification; the maps need the summaries only.
     write_netcdf(out.drop_vars(["u2_probe", "u1_probe"], errors="ignore"),
-                 work / f"{name}-classified.nc")
+                 work / f"{name}-classified{suffix}.nc")
     clock(f"{name}: classification")
-    return out, ds.status.size + reference.status.size
+    scenes = ds.status.size + reference.status.size
+    if args.exact_sample:
+        agreement = sampled(ds, reference, dynamics, out, args.exact_sample, kept, workers)
+        write_netcdf(agreement.assign(same_status=agreement.same_status.astype(np.int8)),
+                     work / f"{name}-agreement{suffix}.nc")
+        clock(f"{name}: exact beam on {agreement.peak_difference.size} sampled pixels")
+        report_agreement(name, agreement)
+        scenes += agreement.peak_difference.size
+    return out, scenes
 
 
-def report(support, ds):
-    print(f"{support}: fractions of the {ds.status.sel(formulation='linear').size} scenes per "
-          f"formulation by status")
+def sampled(ds, reference, dynamics, out, points, kept, workers):
+    """The exact beam on a sub-grid of ``points`` values per axis of the map, and the result
+    classified against it there: reference_agreement of the map's reference with the truth."""
+    pick = sub_grid(ds, points, ("omega_s", "T_s", "L"))
+    part = ds.isel(pick)
+    truth = reference_sweep(part, out=kept(f"exact{points}"), workers=workers)
+    on_pick = {axis: i for axis, i in pick.items() if axis in dynamics.dims}  # it has no T_s
+    by_truth = classify(part, reference=truth, dynamics=dynamics.isel(on_pick))
+    return reference_agreement(reference.isel(pick), truth, out.isel(pick), by_truth)
+
+
+def report_agreement(name, agreement, listed=6):
+    """The sample's figures: the peaks' difference, the statuses by formulation, the pixels
+    where the two judgements disagree (the first ``listed`` of each formulation)."""
+    difference = agreement.peak_difference
+    print(f"{name}: {agreement.reference} against {agreement.truth} on {difference.size} sampled "
+          f"pixels ({int(difference.notnull().sum())} where both ran): peak |u2| differs by at "
+          f"most {float(difference.max()):.2e} (median {float(difference.median()):.2e}); "
+          f"probe error at most {float(agreement.reference_error.max()):.2e}")
+    axes = [d for d in difference.dims if agreement[d].size > 1]
+    for formulation in agreement.formulation.values:
+        row = agreement.sel(formulation=formulation).stack(pixel=difference.dims)
+        counts = ", ".join(f"{status} {int((row.status == code).sum())}"
+                           for code, status in enumerate(STATUS_NAMES) if (row.status == code).any())
+        wrong = row.isel(pixel=np.flatnonzero(~row.same_status.values))
+        print(f"  {formulation:9s} sample by status ({counts}); {wrong.pixel.size} disagree with "
+              f"the exact beam's judgement")
+        for i in range(min(listed, wrong.pixel.size)):
+            at = wrong.isel(pixel=i)
+            where = ", ".join(f"{d} {float(at[d]):g}" for d in axes)
+            print(f"    {where}: {STATUS_NAMES[int(at.status)]} (error {float(at.error):.2%}) vs "
+                  f"{STATUS_NAMES[int(at.status_truth)]} ({float(at.error_truth):.2%})")
+
+
+def report(what, ds):
+    print(f"{what}: fractions of the {ds.status.sel(formulation='linear').size} scenes per "
+          f"formulation by status, against {ds.attrs['reference']}")
     for formulation in ds.formulation.values:
         fractions = status_fractions(ds, formulation=formulation)
         print(f"  {formulation:9s} " + "  ".join(f"{k} {v:5.1%}" for k, v in fractions.items()))
@@ -182,27 +259,36 @@ def main(argv=None):
     parser.add_argument("--keep", action="store_true",
                         help="write every sweep with its histories to --work (resumable; "
                              "~1 GB per support at full resolution, and the writing takes time)")
+    parser.add_argument("--reference", choices=("proposed", ELASTICA), default="proposed",
+                        help="what judges the maps: the proposed method with converged modes, or "
+                             "the elastica (geometrically exact; the cantilever only, the pinned "
+                             "maps keep the proposed method); maps docs/elastica-map-*.png")
+    parser.add_argument("--exact-sample", type=int, default=0, metavar="POINTS",
+                        help="judge the reference by the exact beam on a sub-grid of POINTS "
+                             "values per axis of each map (ends included; 0: none)")
     args = parser.parse_args(argv)
     if args.resolution < 4:
         parser.error("--resolution must be at least 4")
-    work, docs = pathlib.Path(args.work), pathlib.Path(args.docs)
-    work.mkdir(parents=True, exist_ok=True)
+    if args.exact_sample and args.exact_sample < 2:
+        parser.error("--exact-sample must be 0 (none) or at least 2 (the ends of each axis)")
+    docs = pathlib.Path(args.docs)
+    pathlib.Path(args.work).mkdir(parents=True, exist_ok=True)
     clock = Clock()
     scenes = 0
     for support in args.support or ("cantilever", "pinned"):
-        over_length, n_length = classified(support, "L", args.resolution, work, args.workers,
-                                           args.keep, clock)
-        bounds = traced(support, args.resolution, work, args.workers)
+        judge = reference_of(support, args.reference)
+        over_length, n_length = classified(support, "L", judge, args, clock)
+        bounds = traced(support, args.resolution, pathlib.Path(args.work), args.workers)
         clock(f"{support}: {int(bounds.scenes.sum())} scenes to trace {bounds.L.size} x "
               f"{bounds.formulation.size} divergence boundaries")
-        over_spin_up, n_spin_up = classified(support, "T_s", args.resolution, work,
-                                             args.workers, args.keep, clock)
+        over_spin_up, n_spin_up = classified(support, "T_s", judge, args, clock)
         scenes += n_length + n_spin_up + int(bounds.scenes.sum())
-        prefix = str(docs / f"stability-map-{support}")
+        prefix = str(docs / f"{'stability' if judge == 'proposed' else judge}-map-{support}")
         paths = plot_maps(over_length, prefix, boundaries=bounds)
         paths += plot_maps(over_spin_up, prefix)
         clock(f"{support}: maps " + ", ".join(paths))
-        report(support, over_length)
+        report(f"{support} over (Omega_s, L)", over_length)
+        report(f"{support} over (Omega_s, T_s)", over_spin_up)
     print(f"total {clock.total:.1f} s for {scenes} scenes (with the references), "
           f"{1e3 * clock.total / scenes:.3f} ms a scene")
 
