@@ -29,7 +29,10 @@ too, with their histories (resumable: rerunning reuses finished sweeps).  The sa
 -classified-elastica.nc against the elastica; -agreement-elastica.nc holds the sample).
 """
 import argparse
+import os
 import pathlib
+import shlex
+import sys
 
 import numpy as np
 import xarray as xr
@@ -273,6 +276,8 @@ def main(argv=None):
         parser.error("--exact-sample must be 0 (none) or at least 2 (the ends of each axis)")
     docs = pathlib.Path(args.docs)
     pathlib.Path(args.work).mkdir(parents=True, exist_ok=True)
+    # The machine is shared: the times below mean little without the load they ran under.
+    print("\n".join(harness.header(harness.provenance(), shlex.join(sys.argv))[:3]), flush=True)
     clock = Clock()
     scenes = 0
     for support in args.support or ("cantilever", "pinned"):
@@ -290,7 +295,8 @@ def main(argv=None):
         report(f"{support} over (Omega_s, L)", over_length)
         report(f"{support} over (Omega_s, T_s)", over_spin_up)
     print(f"total {clock.total:.1f} s for {scenes} scenes (with the references), "
-          f"{1e3 * clock.total / scenes:.3f} ms a scene")
+          f"{1e3 * clock.total / scenes:.3f} ms a scene; load average "
+          f"{' / '.join(f'{x:.2f}' for x in os.getloadavg())} at the end")
 
 
 if __name__ == "__main__":
