@@ -38,7 +38,7 @@ import numpy as np
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.classify import (REFERENCE_MODES, classify, linearized_dynamics, reference_agreement,
+from sweepbeam.classify import (INACCURATE, REFERENCE_MODES, classify, linearized_dynamics, reference_agreement,
                                 reference_sweep, status_fractions)
 from sweepbeam.elastica import REFUSED_SUPPORTS
 from sweepbeam.formulations import ELASTICA
@@ -208,11 +208,19 @@ def report_agreement(name, agreement, listed=6):
     """The sample's figures: the peaks' difference, the statuses by formulation, the pixels
     where the two judgements disagree (the first ``listed`` of each formulation)."""
     difference = agreement.peak_difference
+    axes = [d for d in difference.dims if agreement[d].size > 1]
+
+    def at_most(values):
+        """The largest value and the pixel it is at."""
+        flat = values.stack(pixel=values.dims)
+        top = flat.isel(pixel=int(np.nanargmax(flat.values)))
+        return f"{float(top):.2e} (at {', '.join(f'{d} {float(top[d]):g}' for d in axes)})"
+
     print(f"{name}: {agreement.reference} against {agreement.truth} on {difference.size} sampled "
           f"pixels ({int(difference.notnull().sum())} where both ran): peak |u2| differs by at "
-          f"most {float(difference.max()):.2e} (median {float(difference.median()):.2e}); "
-          f"probe error at most {float(agreement.reference_error.max()):.2e}")
-    axes = [d for d in difference.dims if agreement[d].size > 1]
+          f"most {at_most(difference)}, median {float(difference.median()):.2e}; probe error at "
+          f"most {at_most(agreement.reference_error)}, median "
+          f"{float(agreement.reference_error.median()):.2e}")
     for formulation in agreement.formulation.values:
         row = agreement.sel(formulation=formulation).stack(pixel=difference.dims)
         counts = ", ".join(f"{status} {int((row.status == code).sum())}"
@@ -230,9 +238,16 @@ def report_agreement(name, agreement, listed=6):
 def report(what, ds):
     print(f"{what}: fractions of the {ds.status.sel(formulation='linear').size} scenes per "
           f"formulation by status, against {ds.attrs['reference']}")
+    swing = ds.peak_deflection / ds.L
     for formulation in ds.formulation.values:
         fractions = status_fractions(ds, formulation=formulation)
-        print(f"  {formulation:9s} " + "  ".join(f"{k} {v:5.1%}" for k, v in fractions.items()))
+        # where its error sets in: the smallest swing (its own peak / L) it is inaccurate at
+        first = float(swing.sel(formulation=formulation).where(
+            ds.status.sel(formulation=formulation) == INACCURATE).min())
+        largest = float(ds.error.sel(formulation=formulation).max())
+        print(f"  {formulation:9s} " + "  ".join(f"{k} {v:5.1%}" for k, v in fractions.items())
+              + f"  (largest error {largest:.1%}"
+              + (f", inaccurate from a swing of {first:.3f} L)" if first == first else ")"))
 
 
 class Clock:
