@@ -38,8 +38,9 @@ import numpy as np
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.classify import (INACCURATE, REFERENCE_MODES, classify, linearized_dynamics, reference_agreement,
-                                reference_sweep, status_fractions)
+from sweepbeam.classify import (DEFAULT_PEAK_TOLERANCE, INACCURATE, REFERENCE_MODES, classify,
+                                linearized_dynamics, reference_agreement, reference_sweep,
+                                status_fractions)
 from sweepbeam.elastica import REFUSED_SUPPORTS
 from sweepbeam.formulations import ELASTICA
 from sweepbeam.maps import plot_maps
@@ -227,12 +228,22 @@ def report_agreement(name, agreement, listed=6):
                            for code, status in enumerate(STATUS_NAMES) if (row.status == code).any())
         wrong = row.isel(pixel=np.flatnonzero(~row.same_status.values))
         print(f"  {formulation:9s} sample by status ({counts}); {wrong.pixel.size} disagree with "
-              f"the exact beam's judgement")
+              f"the exact beam's judgement" + (f": {borderline(wrong, axes)}" if wrong.pixel.size else ""))
         for i in range(min(listed, wrong.pixel.size)):
             at = wrong.isel(pixel=i)
             where = ", ".join(f"{d} {float(at[d]):g}" for d in axes)
             print(f"    {where}: {STATUS_NAMES[int(at.status)]} (error {float(at.error):.2%}) vs "
                   f"{STATUS_NAMES[int(at.status_truth)]} ({float(at.error_truth):.2%})")
+
+
+def borderline(wrong, axes, within=0.01):
+    """Where the disagreeing pixels are (the range of each of ``axes``) and how many of them are
+    borderline: both errors within ``within`` of classify's tolerance (either judgement a toss)."""
+    near = ((abs(wrong.error - DEFAULT_PEAK_TOLERANCE) < within)
+            & (abs(wrong.error_truth - DEFAULT_PEAK_TOLERANCE) < within))
+    ranges = ", ".join(f"{d} {float(wrong[d].min()):g}-{float(wrong[d].max()):g}" for d in axes)
+    return (f"{ranges}; {int(near.sum())} with both errors within {within:.0%} of the "
+            f"{DEFAULT_PEAK_TOLERANCE:.0%} tolerance")
 
 
 def report(what, ds):
