@@ -221,7 +221,8 @@ def report_agreement(name, agreement, listed=6):
           f"pixels ({int(difference.notnull().sum())} where both ran): peak |u2| differs by at "
           f"most {at_most(difference)}, median {float(difference.median()):.2e}; probe error at "
           f"most {at_most(agreement.reference_error)}, median "
-          f"{float(agreement.reference_error.median()):.2e}")
+          f"{float(agreement.reference_error.median()):.2e}, beyond the {DEFAULT_PEAK_TOLERANCE:.0%} "
+          f"tolerance on {int((agreement.reference_error > DEFAULT_PEAK_TOLERANCE).sum())}")
     for formulation in agreement.formulation.values:
         row = agreement.sel(formulation=formulation).stack(pixel=difference.dims)
         counts = ", ".join(f"{status} {int((row.status == code).sum())}"
@@ -241,9 +242,13 @@ def borderline(wrong, axes, within=0.01):
     borderline: both errors within ``within`` of classify's tolerance (either judgement a toss)."""
     near = ((abs(wrong.error - DEFAULT_PEAK_TOLERANCE) < within)
             & (abs(wrong.error_truth - DEFAULT_PEAK_TOLERANCE) < within))
-    ranges = ", ".join(f"{d} {float(wrong[d].min()):g}-{float(wrong[d].max()):g}" for d in axes)
-    return (f"{ranges}; {int(near.sum())} with both errors within {within:.0%} of the "
-            f"{DEFAULT_PEAK_TOLERANCE:.0%} tolerance")
+    def spread(values, form):
+        return f"{float(values.min()):{form}}-{float(values.max()):{form}}"
+
+    ranges = ", ".join(f"{d} {spread(wrong[d], 'g')}" for d in axes)
+    return (f"{ranges}; errors {spread(wrong.error, '.1%')} against the reference, "
+            f"{spread(wrong.error_truth, '.1%')} against the exact beam; {int(near.sum())} with "
+            f"both within {within:.0%} of the {DEFAULT_PEAK_TOLERANCE:.0%} tolerance")
 
 
 def report(what, ds):
