@@ -38,7 +38,7 @@ import numpy as np
 import xarray as xr
 
 import sweepbeam as sb
-from sweepbeam.classify import (DEFAULT_PEAK_TOLERANCE, INACCURATE, REFERENCE_MODES, classify,
+from sweepbeam.classify import (DEFAULT_PEAK_TOLERANCE, INACCURATE, OK, REFERENCE_MODES, classify,
                                 linearized_dynamics, reference_agreement, reference_sweep,
                                 status_fractions)
 from sweepbeam.elastica import REFUSED_SUPPORTS
@@ -246,9 +246,11 @@ def borderline(wrong, axes, within=0.01):
         return f"{float(values.min()):{form}}-{float(values.max()):{form}}"
 
     ranges = ", ".join(f"{d} {spread(wrong[d], 'g')}" for d in axes)
+    passed = int(((wrong.status == OK) & (wrong.status_truth == INACCURATE)).sum())
     return (f"{ranges}; errors {spread(wrong.error, '.1%')} against the reference, "
-            f"{spread(wrong.error_truth, '.1%')} against the exact beam; {int(near.sum())} with "
-            f"both within {within:.0%} of the {DEFAULT_PEAK_TOLERANCE:.0%} tolerance")
+            f"{spread(wrong.error_truth, '.1%')} against the exact beam; {passed} ok that the "
+            f"exact beam calls inaccurate; {int(near.sum())} with both within {within:.0%} of "
+            f"the {DEFAULT_PEAK_TOLERANCE:.0%} tolerance")
 
 
 def report(what, ds):
