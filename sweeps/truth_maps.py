@@ -4,9 +4,10 @@ beam swept on the same grid, draw.
     python sweeps/truth_maps.py                 # PNGs docs/truth-map-*.png (docs/stability.md)
     python sweeps/truth_maps.py --all-maps      # every L and T_s map, not only the docs' ones
 
-The full-resolution maps of sweeps/stability_maps.py judge against the converged proposed method,
-since the exact beam on their 40 000 scenes a support would take hours; these coarser grids are
-where "inaccurate" means wrong against the truth.
+The full-resolution maps of sweeps/stability_maps.py judge against the converged proposed method
+(or the cantilever's against the elastica: --reference elastica, with the exact beam on a sample
+of their pixels: --exact-sample), since the exact beam on their 40 000 scenes a support would
+take hours; these coarser grids are where "inaccurate" means wrong against the truth itself.
 
 Each support is swept over (Omega_s, T_s, L) with RK4 at its default step, classified against
 the exact beam swept on the same grid (sweepbeam.classify's default reference), and mapped
