@@ -599,7 +599,7 @@ def classify(result: "xr.Dataset | str | os.PathLike[str]",
         :func:`reference_config`; keyword ``sweep_options`` such as ``scheduler``, ``workers``,
         ``out`` go to that sweep), the name of a formulation in ``result``, or a sweep Dataset
         over the same scenes, or the path of its file (its "exact" row if it has one, else its
-        "proposed" row, else its only one).
+        "elastica" row, else its "proposed" row, else its only one).
     peak_tolerance : largest accepted departure from the reference, as a fraction of the
         reference's peak deflection (default 5 %).  Not auto's ``tolerance``, which is the error
         of the history that auto aims at in each scene; ``tolerance=`` is this one's deprecated
