@@ -11,6 +11,8 @@ to n modes leaves, a lower bound of the run's error against the exact beam).  Th
 the swings the elastica runs: the paper's example 1 (0.06 L), auto's large swing (0.58 L) and
 the validity grid's largest swings (up to 0.82 L).
 """
+import argparse
+
 import numpy as np
 
 import sweepbeam as sb
@@ -32,7 +34,8 @@ REFERENCE_POINTS = 40
 TRUNCATION_MODES = 14
 
 
-def main():
+def main(argv=None):
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
     for label, scene in SCENES.items():
         length = scene.beam.L
         print(f"\n{label}")
