@@ -87,7 +87,8 @@ TRUTH_MAX_FRACTION = 32
 # In the truths' keys: a truth made by another rule is not reused.
 TRUTH_RULE = f"step converged to {TRUTH_STEP_ERROR:g}, at most 1/{TRUTH_MAX_FRACTION}"
 # The truths are kept here between runs (the calibration's and the validation's scenes are the
-# same on every run: sweeps/_auto_grids.py), keyed by the scene and the kernels' digest.
+# same on every run: sweeps/_auto_grids.py), keyed by the scene, the exact beam's kernels'
+# digest (EXACT_KERNELS_DIGEST) and the rule (TRUTH_RULE).
 TRUTHS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scratch", "auto_truth")
 
 
@@ -143,8 +144,10 @@ def truth(scene):
         elements, fraction = auto.EXACT_LARGE_SWING_ELEMENTS, 1
     else:
         elements, fraction = exact.DEFAULT_ELEMENTS, 1
-    coarse = default if (elements, fraction) == (exact.DEFAULT_ELEMENTS, 1) else None
-    coarse = coarse or exact_run(scene, elements, fraction)
+    if (elements, fraction) == (exact.DEFAULT_ELEMENTS, 1):
+        coarse = default
+    else:
+        coarse = exact_run(scene, elements, fraction)
     while True:
         fine = exact_run(scene, elements, 2 * fraction)
         # second order: the coarse run is 4 times as far off, their difference 3 times the fine's
