@@ -132,11 +132,15 @@ def beyond_modal_flow(scene, tolerance, output_interval, modal_peak, modal_strai
 # (largest swing, modes).  Measured on the large-swing cantilever spin-ups of
 # sweeps/elastica_convergence.py (docs/elastica.md, "In auto"): at a swing of 0.58 L, 4 modes
 # are 1.2e-2 off the converged exact beam, 6 modes 3.8e-3 and 8 modes 2.6e-3 (the rest of that
-# the stretch); below 0.35 L 4 modes are within 0.6 % (issue 24's prototype).  Where the modal
-# run diverged its swing is unknown: the most.  Each escalation adds ELASTICA_MODES_STEP modes,
+# the stretch); below 0.35 L 4 modes are within 0.6 % (issue 24's prototype), but what the
+# rung can show of them is their difference from a 2-mode shadow, 8-10x their error: past a
+# swing of 0.08 L that difference exceeded the tolerance's share on about two thirds of the
+# elastica scenes of sweeps/bench_default_path.py's grids, whose 4-mode start was then two
+# runs spent on the way to 6 modes.  Where the modal run diverged its swing is unknown: the
+# most.  Each escalation adds ELASTICA_MODES_STEP modes,
 # up to ELASTICA_MAX_MODES (past which the modes converge no further than the stretch lets
 # the history: the exact beam runs instead).
-ELASTICA_MODES_BY_SWING = ((0.3, 4), (0.6, 6), (np.inf, 8))
+ELASTICA_MODES_BY_SWING = ((0.08, 4), (0.6, 6), (np.inf, 8))
 ELASTICA_MODES_STEP = 2
 ELASTICA_MAX_MODES = 12
 # The exponential Adams-Bashforth scheme is third order (measured on those scenes: a run at
