@@ -202,6 +202,11 @@ class SweepTiming:
         return int((self.dataset.status == 0).sum())
 
 
+# Issue 23's beam of a user's own (a 6 m aluminium blade: rho 2.7 kg/m, E 70 GPa, A 1e-3 m^2,
+# I 2e-7 m^4), whose axial strain at speed is ten times the paper's beam's: the default path's
+# grid (b) and the elastica's held-out scenes.
+BLADE = dict(rho=2.7, E=7.0e10, A=1.0e-3, I=2.0e-7)
+
 # Scenes of the warm-up sweep: enough for a batch in SIMD lanes (kernels/batch.LANES), so that
 # the timed sweep loads no loop the warm one did not.
 WARM_SCENES = 8

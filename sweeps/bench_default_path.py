@@ -31,14 +31,13 @@ from sweepbeam.scenes import PAPER_MATERIAL
 
 import _harness as harness
 
-BLADE = dict(rho=2.7, E=7.0e10, A=1.0e-3, I=2.0e-7)
 GRIDS = {
     "(a) 64 scenes around example 1": dict(
         support="cantilever", t_end=30.0, material=PAPER_MATERIAL,
         grid=dict(omega_s=list(np.linspace(5.0, 7.0, 8)), T_s=list(np.linspace(12.0, 18.0, 8)),
                   L=10.0)),
     "(b) a 6 m aluminium blade, 8 x 8": dict(
-        support="cantilever", t_end=20.0, material=BLADE,
+        support="cantilever", t_end=20.0, material=harness.BLADE,
         grid=dict(omega_s=list(np.linspace(1.0, 15.0, 8)), T_s=list(np.linspace(2.0, 30.0, 8)),
                   L=6.0)),
     "(c) 4096 distinct scenes of example 1's beam": dict(

@@ -13,7 +13,8 @@ difference (n at twice its step against n, where twice the step samples on the r
 the error the step alone makes (n against n at a quarter of its step).  "stiff error" is the
 same elastica run against the exact beam made STIFF_AXIAL times stiffer axially (EI and rho as
 they are): what of the error is the stretch the elastica neglects; "stretch est." auto's
-estimate of it (sweepbeam.auto.stretch_error at the run's peak), an envelope fitted on SCENES.
+estimate of it (sweepbeam.auto.stretch_error at the run's peak and oscillating share), an
+envelope fitted on SCENES.
 HELD_OUT are scenes of another beam that no constant was set on (issue 23's 6 m aluminium
 blade, spun up in 2 s), where the stretch's share is ten times the paper's beam's.  The exact
 beam's own error at this mesh is docs/exact.md's (~1e-5 at 32 elements).
@@ -25,6 +26,8 @@ import numpy as np
 import sweepbeam as sb
 from sweepbeam.accuracy import history_error, peak_deflection
 
+import _harness as harness
+
 REFERENCE_ELEMENTS = 32
 MATERIAL = sb.scenes.PAPER_MATERIAL
 SCENES = {
@@ -35,10 +38,9 @@ SCENES = {
     "L = 12 m, 2.5 rad/s in 5 s": sb.Scene(sb.Beam(L=12.0, **MATERIAL), "cantilever",
                                            sb.SpinUp(2.5, 5.0), 15.0),
 }
-BLADE = dict(rho=2.7, E=7.0e10, A=1.0e-3, I=2.0e-7)
 HELD_OUT = {
-    f"6 m blade, {omega:g} rad/s in 2 s": sb.Scene(sb.Beam(L=6.0, **BLADE), "cantilever",
-                                                  sb.SpinUp(omega, 2.0), 20.0)
+    f"6 m blade, {omega:g} rad/s in 2 s": sb.Scene(sb.Beam(L=6.0, **harness.BLADE),
+                                                  "cantilever", sb.SpinUp(omega, 2.0), 20.0)
     for omega in (11.0, 13.0, 15.0)
 }
 MODES = (4, 6, 8, 10)
@@ -86,7 +88,14 @@ def main(argv=None):
             stiff_error = history_error(run, exact_stiff, length)
             print(f"{n:5d} {error:9.1e} {stiff_error:12.1e} {shadow_diff:12.1e} {coarse_diff:9.1e} "
                   f"{history_error(run, fine, length):11.1e} {1e3 * step:8.3g} "
-                  f"{sb.auto.stretch_error(scene, peak_deflection(run)):12.1e}")
+                  f"{stretch_estimate(scene, run):12.1e}")
+
+
+def stretch_estimate(scene, run):
+    """auto's stretch estimate of an elastica run (its peak and oscillating share)."""
+    interval = run.attrs["dt"] * run.attrs["output_every"]
+    return sb.auto.stretch_error(scene, peak_deflection(run),
+                                 sb.auto.oscillating_share(scene, run.u2_probe.values, interval))
 
 
 if __name__ == "__main__":
